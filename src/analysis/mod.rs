@@ -1,0 +1,8 @@
+//! The measuring instrument: runs of the model, spectra, Poincaré sections,
+//! parameter sweeps and the classification of each response.
+
+pub mod classify;
+pub mod poincare;
+pub mod run;
+pub mod spectrum;
+pub mod sweep;

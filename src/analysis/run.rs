@@ -1,0 +1,159 @@
+//! One simulation of the rotor: the model of [`crate::model`] integrated by
+//! [`crate::solver::Dopri5`] from the static rest position, a transient dropped, then
+//! sampled through dense output (uniformly for time series and spectra, or at the
+//! instants of a Poincaré section). Memory is what the caller keeps of the samples,
+//! never the steps.
+
+use crate::config::Params;
+use crate::model::RotorBearing;
+use crate::solver::{Dopri5, Dopri5Params, SolverError, Stats};
+use nalgebra::{Matrix2, Vector2};
+
+/// A model together with its integrator, positioned at some `(t, y)`.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    pub model: RotorBearing,
+    solver: Dopri5<4>,
+}
+
+/// Uniform samples of a run: `t` in s, `states` `[u, v, u', v']` in m and m/s.
+#[derive(Debug, Clone, Default)]
+pub struct TimeSeries {
+    pub t: Vec<f64>,
+    pub states: Vec<[f64; 4]>,
+}
+
+impl TimeSeries {
+    /// Y = v, the vertical displacement the paper plots, m.
+    pub fn y(&self) -> Vec<f64> {
+        self.states.iter().map(|s| s[1]).collect()
+    }
+
+    pub fn sample_rate(&self) -> f64 {
+        if self.t.len() < 2 {
+            return 0.0;
+        }
+        (self.t.len() - 1) as f64 / (self.t[self.t.len() - 1] - self.t[0])
+    }
+}
+
+/// The Dormand-Prince settings a parameter set asks for. Displacements get
+/// `abs_tol_nm`; velocities that times the contact-mode angular frequency, their
+/// natural scale.
+pub fn solver_params(model: &RotorBearing, params: &Params) -> Dopri5Params<4> {
+    let a_pos = params.solver.abs_tol_nm * 1e-9;
+    let a_vel = a_pos * model.contact_mode_omega();
+    Dopri5Params::new(params.solver.rel_tol, [a_pos, a_pos, a_vel, a_vel])
+        .expect("validated tolerances are positive and finite")
+}
+
+/// Static rest position under the radial load with the cage at time `t` (no
+/// unbalance, no motion): Newton on `F_b(q) - k q + (0, -W) = 0` with a
+/// finite-difference Jacobian, started below the centre by half the gap plus the
+/// single-ball Hertz deflection. Returns the centre when nothing loads the rotor.
+pub fn static_equilibrium(model: &RotorBearing, t: f64) -> [f64; 2] {
+    if model.load <= 0.0 {
+        return [0.0, 0.0];
+    }
+    let residual = |q: Vector2<f64>| {
+        let f = model.bearing_force(t, [q.x, q.y]);
+        Vector2::new(
+            f[0] - model.stiffness * q.x,
+            f[1] - model.stiffness * q.y - model.load,
+        )
+    };
+    let hertz = (model.load / model.bearing.c_b).powf(2.0 / 3.0);
+    let mut q = Vector2::new(0.0, -(0.5 * model.bearing.gap + hertz));
+    let h = 1e-3 * hertz.max(1e-9);
+    for _ in 0..100 {
+        let r = residual(q);
+        let mut jac = Matrix2::zeros();
+        for j in 0..2 {
+            let mut dq = Vector2::zeros();
+            dq[j] = h;
+            let col = (residual(q + dq) - residual(q - dq)) / (2.0 * h);
+            jac.set_column(j, &col);
+        }
+        let Some(inv) = jac.try_inverse() else { break };
+        let step = inv * r;
+        // Damped Newton: never move more than one Hertz deflection at a time, so the
+        // iteration cannot jump out of contact where the Jacobian vanishes.
+        let scale = (hertz / step.norm().max(1e-300)).min(1.0);
+        q -= step * scale;
+        if step.norm() < 1e-15 {
+            break;
+        }
+    }
+    [q.x, q.y]
+}
+
+impl Simulation {
+    /// Start at the static rest position at `t = 0`, at rest.
+    pub fn new(params: &Params) -> Simulation {
+        let model = RotorBearing::from_params(params);
+        let q = static_equilibrium(&model, 0.0);
+        Simulation::from_state(params, 0.0, [q[0], q[1], 0.0, 0.0])
+    }
+
+    /// Start from a given state (a warm start from another run's end).
+    pub fn from_state(params: &Params, t0: f64, y0: [f64; 4]) -> Simulation {
+        let model = RotorBearing::from_params(params);
+        let sp = solver_params(&model, params);
+        let solver = Dopri5::new(&model, sp, t0, y0);
+        Simulation { model, solver }
+    }
+
+    /// Replace the state at the current time (keeps the statistics).
+    pub fn reset_state(&mut self, y: [f64; 4]) {
+        self.solver.reset_state(&self.model, y);
+    }
+
+    pub fn t(&self) -> f64 {
+        self.solver.t()
+    }
+
+    pub fn state(&self) -> [f64; 4] {
+        *self.solver.y()
+    }
+
+    pub fn stats(&self) -> Stats {
+        self.solver.stats()
+    }
+
+    /// Integrate to `t_end` and return the state there (from dense output).
+    pub fn advance_to(&mut self, t_end: f64) -> Result<[f64; 4], SolverError> {
+        self.solver.advance_to(&self.model, t_end)
+    }
+
+    /// Integrate through the instants `times` (increasing, not before the current
+    /// time) and hand each with its state to `f`.
+    pub fn sample_at(
+        &mut self,
+        times: impl IntoIterator<Item = f64>,
+        mut f: impl FnMut(f64, &[f64; 4]),
+    ) -> Result<(), SolverError> {
+        for t in times {
+            let y = self.solver.advance_to(&self.model, t)?;
+            f(t, &y);
+        }
+        Ok(())
+    }
+
+    /// `n` samples at `t_start + k dt`, k = 0..n.
+    pub fn sample_uniform(
+        &mut self,
+        t_start: f64,
+        dt: f64,
+        n: usize,
+    ) -> Result<TimeSeries, SolverError> {
+        let mut ts = TimeSeries {
+            t: Vec::with_capacity(n),
+            states: Vec::with_capacity(n),
+        };
+        self.sample_at((0..n).map(|k| t_start + k as f64 * dt), |t, y| {
+            ts.t.push(t);
+            ts.states.push(*y);
+        })?;
+        Ok(ts)
+    }
+}
