@@ -13,3 +13,6 @@ pub mod config;
 pub mod model;
 pub mod solver;
 pub mod analysis;
+pub mod figures;
+pub mod io;
+pub mod tui;
