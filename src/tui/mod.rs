@@ -1,1 +1,80 @@
-//! (in progress)
+//! `bearing tui`: a live dashboard to scrub the parameters and watch the orbit, the
+//! time history of Y, the spectrum with its labelled lines, the Poincaré section and
+//! a speed-bifurcation strip (the paper's Fig. 4 for the current gap, eccentricity
+//! and mass) change as they do.
+//!
+//! - [`app`]: the state and its update (keys → named methods, worker reports);
+//! - [`ui`]: drawing, which only reads the state;
+//! - [`event`]: one queue of key presses, resizes and worker reports;
+//! - [`worker`]: the run and the strip, computed on their own threads through
+//!   `crate::analysis`, stale work dropped by generation.
+//!
+//! The dashboard derives no physics: every number it shows comes from the analysis
+//! layer, so it shows what `bearing simulate` and the figures would.
+
+pub mod app;
+pub mod event;
+pub mod ui;
+pub mod worker;
+
+pub use app::App;
+
+use crate::config::Params;
+use crossterm::execute;
+use crossterm::terminal::{
+    disable_raw_mode, enable_raw_mode, EnterAlternateScreen, LeaveAlternateScreen,
+};
+use ratatui::backend::CrosstermBackend;
+use ratatui::Terminal;
+use std::io::stdout;
+use std::panic::{self, PanicHookInfo};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// Run the dashboard until `q` or Ctrl-C, starting from `params` (loaded from
+/// `params_path`, which is only shown, never overwritten unless asked to).
+///
+/// The terminal is restored on quit, on error and on a panic of the UI thread (a
+/// panic hook); a panic on a worker thread becomes an error on screen instead.
+pub fn run(params: Params, params_path: Option<PathBuf>) -> anyhow::Result<()> {
+    let mut events = event::Events::new();
+    let workers = worker::Workers::spawn(events.report_sink())?;
+    let mut app = App::new(params, params_path, workers);
+
+    let previous = install_panic_hook();
+    let result = (|| -> anyhow::Result<()> {
+        enable_raw_mode()?;
+        execute!(stdout(), EnterAlternateScreen)?;
+        let mut terminal = Terminal::new(CrosstermBackend::new(stdout()))?;
+        events.start_input()?;
+        app.run(&mut terminal, &events)
+    })();
+    restore_terminal();
+    drop(events);
+    let _ = panic::take_hook();
+    panic::set_hook(Box::new(move |info| previous(info)));
+    result
+}
+
+type Hook = Box<dyn Fn(&PanicHookInfo<'_>) + Sync + Send + 'static>;
+
+/// Restore the terminal before the usual panic report, so the message is readable
+/// and the shell usable. Worker threads catch their own panics (see
+/// [`worker`]) and must not tear the screen down under a running UI.
+fn install_panic_hook() -> Arc<Hook> {
+    let previous: Arc<Hook> = Arc::new(panic::take_hook());
+    let chained = Arc::clone(&previous);
+    panic::set_hook(Box::new(move |info| {
+        if worker::is_worker_thread() {
+            return;
+        }
+        restore_terminal();
+        chained(info);
+    }));
+    previous
+}
+
+fn restore_terminal() {
+    let _ = disable_raw_mode();
+    let _ = execute!(stdout(), LeaveAlternateScreen, crossterm::cursor::Show);
+}

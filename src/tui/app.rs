@@ -1,0 +1,984 @@
+//! The dashboard's state and its update: one [`App`] owns everything on screen, each
+//! key maps to a small named method, and worker reports are folded in by
+//! [`App::on_report`]. Nothing here draws; [`super::ui`] only reads an `App`.
+//!
+//! Parameters change only through [`Params::set`], so a value from the keyboard
+//! passes exactly the validation a value from a file does, and a refused value
+//! leaves the parameters as they were, with the error (naming the allowed range)
+//! on screen.
+
+use super::event::{Event, Events};
+use super::ui;
+use super::worker::{strip_speeds, Report, RunJob, RunView, StripJob, Workers};
+use crate::config::{ranges, ContactModel, Params};
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::backend::Backend;
+use ratatui::{Frame, Terminal};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// One row of the parameter panel: the `Params::set` key, its label, and the steps
+/// of ←/→ (fine) and Shift+←/→ (coarse) in the key's unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Field {
+    pub key: &'static str,
+    pub label: &'static str,
+    pub fine: f64,
+    pub coarse: f64,
+}
+
+pub const MODEL_KEY: &str = "model";
+
+pub const FIELDS: [Field; 7] = [
+    Field {
+        key: "speed_rpm",
+        label: "speed",
+        fine: 10.0,
+        coarse: 100.0,
+    },
+    Field {
+        key: "gap_um",
+        label: "gap",
+        fine: 0.5,
+        coarse: 5.0,
+    },
+    Field {
+        key: "eccentricity_um",
+        label: "eccentr.",
+        fine: 0.5,
+        coarse: 5.0,
+    },
+    Field {
+        key: "mass_kg",
+        label: "mass",
+        fine: 0.05,
+        coarse: 0.5,
+    },
+    Field {
+        key: "damping_ns_per_m",
+        label: "damping",
+        fine: 10.0,
+        coarse: 100.0,
+    },
+    Field {
+        key: "radial_load_n",
+        label: "load",
+        fine: 0.5,
+        coarse: 5.0,
+    },
+    Field {
+        key: MODEL_KEY,
+        label: "model",
+        fine: 0.0,
+        coarse: 0.0,
+    },
+];
+
+/// The keys, for the help overlay and the hint line (kept beside [`App::on_key`]).
+pub const KEYS: &[(&str, &str)] = &[
+    ("↑ ↓  Tab", "select parameter"),
+    ("← →", "change it (Shift or < >: coarse)"),
+    ("Enter  e", "type an exact value"),
+    ("m", "toggle model traditional / improved"),
+    ("[ ]", "move the strip cursor ({ }: coarse)"),
+    ("g", "set the speed to the strip cursor"),
+    ("space", "pause / resume computing"),
+    ("s", "save parameters as TOML (--params)"),
+    ("x", "export the run as CSV"),
+    ("?", "this help"),
+    ("q  Ctrl-C", "quit"),
+];
+
+/// The file `s` proposes when no `--params` file was given.
+pub const DEFAULT_SAVE_PATH: &str = "bearing-params.toml";
+pub const DEFAULT_EXPORT_PATH: &str = "bearing-run.csv";
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Mode {
+    Normal,
+    Help,
+    Input(Input),
+}
+
+/// What a line of typed text is for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InputPurpose {
+    /// A value for `FIELDS[i]`.
+    Value(usize),
+    SavePath,
+    ExportPath,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Input {
+    pub purpose: InputPurpose,
+    pub text: String,
+    /// Why the last Enter was refused (stays until the text changes).
+    pub error: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Message {
+    pub text: String,
+    pub is_error: bool,
+}
+
+/// The speed-bifurcation strip: Poincaré values of Y at each speed, for the current
+/// parameters other than the speed, filled in as the strip worker reports.
+#[derive(Debug, Clone)]
+pub struct Strip {
+    pub speeds_rpm: Vec<f64>,
+    /// `None`: not computed yet; `Some(empty)`: the point failed.
+    pub points: Vec<Option<Vec<f64>>>,
+    pub cursor: usize,
+    pub generation: u64,
+    /// The parameters the points belong to, with the speed zeroed.
+    basis: Params,
+}
+
+impl Strip {
+    fn new(params: &Params) -> Strip {
+        let speeds_rpm = strip_speeds();
+        let mut s = Strip {
+            points: vec![None; speeds_rpm.len()],
+            speeds_rpm,
+            cursor: 0,
+            generation: 0,
+            basis: strip_basis(params),
+        };
+        s.cursor = s.nearest(params.operating.speed_rpm);
+        s
+    }
+
+    pub fn done(&self) -> usize {
+        self.points.iter().filter(|p| p.is_some()).count()
+    }
+
+    pub fn cursor_rpm(&self) -> f64 {
+        self.speeds_rpm[self.cursor]
+    }
+
+    pub fn max_rpm(&self) -> f64 {
+        self.speeds_rpm.last().copied().unwrap_or(0.0)
+    }
+
+    fn nearest(&self, speed_rpm: f64) -> usize {
+        let mut best = 0;
+        for (i, s) in self.speeds_rpm.iter().enumerate() {
+            if (s - speed_rpm).abs() < (self.speeds_rpm[best] - speed_rpm).abs() {
+                best = i;
+            }
+        }
+        best
+    }
+
+    fn first_missing(&self) -> Option<usize> {
+        self.points.iter().position(|p| p.is_none())
+    }
+}
+
+fn strip_basis(p: &Params) -> Params {
+    let mut b = p.clone();
+    b.operating.speed_rpm = 0.0;
+    b
+}
+
+/// Measured latencies, shown in the status line.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Timing {
+    /// When the key that asked for the pending run arrived.
+    pub requested_at: Option<Instant>,
+    /// Key → new run on screen, of the last run shown.
+    pub key_to_result: Option<Duration>,
+    /// Key → frame drawn, of the last key.
+    pub key_to_draw: Option<Duration>,
+}
+
+pub struct App {
+    pub params: Params,
+    pub params_path: Option<PathBuf>,
+    pub selected: usize,
+    pub mode: Mode,
+    pub paused: bool,
+    pub should_quit: bool,
+    /// The last run received (it may be older than `params` while a run is pending).
+    pub run: Option<Box<RunView>>,
+    pub run_error: Option<String>,
+    /// Generation of the newest run asked for, and of the one on screen.
+    pub generation: u64,
+    pub shown_generation: u64,
+    /// Parameters changed while paused: run them on resume.
+    stale: bool,
+    pub strip: Strip,
+    pub message: Option<Message>,
+    pub timing: Timing,
+    workers: Workers,
+}
+
+impl App {
+    /// The dashboard at `params`; asks the workers for the first run and strip.
+    pub fn new(params: Params, params_path: Option<PathBuf>, workers: Workers) -> App {
+        let mut app = App {
+            strip: Strip::new(&params),
+            params,
+            params_path,
+            selected: 0,
+            mode: Mode::Normal,
+            paused: false,
+            should_quit: false,
+            run: None,
+            run_error: None,
+            generation: 0,
+            shown_generation: 0,
+            stale: false,
+            message: None,
+            timing: Timing::default(),
+            workers,
+        };
+        app.submit_run(Instant::now());
+        app.restart_strip();
+        app
+    }
+
+    /// Waiting for the run of the current parameters.
+    pub fn running(&self) -> bool {
+        !self.paused && self.shown_generation < self.generation
+    }
+
+    pub fn field(&self) -> Field {
+        FIELDS[self.selected]
+    }
+
+    // ---- the loop --------------------------------------------------------------
+
+    /// Draw, then wait for and handle events, until quit.
+    pub fn run<B: Backend>(
+        &mut self,
+        terminal: &mut Terminal<B>,
+        events: &Events,
+    ) -> anyhow::Result<()>
+    where
+        B::Error: Send + Sync + 'static,
+    {
+        let mut key_at = None;
+        while !self.should_quit {
+            terminal.draw(|frame| self.draw(frame))?;
+            if let Some(at) = key_at.take() {
+                let at: Instant = at;
+                self.timing.key_to_draw = Some(at.elapsed());
+            }
+            key_at = self.handle_events(events)?;
+        }
+        Ok(())
+    }
+
+    pub fn draw(&self, frame: &mut Frame) {
+        ui::draw(frame, self);
+    }
+
+    /// Wait for one event, then take everything else already queued (a burst of
+    /// strip points is one redraw). Returns when the first key of the batch arrived.
+    fn handle_events(&mut self, events: &Events) -> anyhow::Result<Option<Instant>> {
+        let mut next = events.next(Duration::from_secs(1));
+        let mut key_at = None;
+        while let Some(event) = next {
+            match event {
+                Event::Key(key, at) => {
+                    self.on_key_at(key, at);
+                    key_at.get_or_insert(at);
+                }
+                Event::Resize => {}
+                Event::Report(r) => self.on_report(r),
+                Event::InputError(e) => anyhow::bail!("reading the terminal: {e}"),
+            }
+            if self.should_quit {
+                break;
+            }
+            next = events.try_next();
+        }
+        Ok(key_at)
+    }
+
+    // ---- keys ------------------------------------------------------------------
+
+    pub fn on_key(&mut self, key: KeyEvent) {
+        self.on_key_at(key, Instant::now());
+    }
+
+    /// Handle `key`, read at `at` (latencies are measured from then).
+    pub fn on_key_at(&mut self, key: KeyEvent, at: Instant) {
+        let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
+        if ctrl && matches!(key.code, KeyCode::Char('c')) {
+            return self.quit();
+        }
+        let shift = key.modifiers.contains(KeyModifiers::SHIFT);
+        match &self.mode {
+            Mode::Input(_) => self.input_key(key, at),
+            Mode::Help => match key.code {
+                KeyCode::Char('q') => self.quit(),
+                _ => self.close_help(),
+            },
+            Mode::Normal => {
+                self.message = None;
+                match key.code {
+                    KeyCode::Char('q') => self.quit(),
+                    KeyCode::Char('?') => self.open_help(),
+                    KeyCode::Down | KeyCode::Tab => self.next_param(),
+                    KeyCode::Up | KeyCode::BackTab => self.prev_param(),
+                    KeyCode::Right => self.increase(shift, at),
+                    KeyCode::Left => self.decrease(shift, at),
+                    KeyCode::Char('>') => self.increase(true, at),
+                    KeyCode::Char('<') => self.decrease(true, at),
+                    KeyCode::Enter | KeyCode::Char('e') => self.start_edit(at),
+                    KeyCode::Char('m') => self.toggle_model(at),
+                    KeyCode::Char(' ') => self.toggle_pause(at),
+                    KeyCode::Char('s') => self.start_save(),
+                    KeyCode::Char('x') => self.start_export(),
+                    KeyCode::Char(']') => self.move_cursor(1),
+                    KeyCode::Char('[') => self.move_cursor(-1),
+                    KeyCode::Char('}') => self.move_cursor(10),
+                    KeyCode::Char('{') => self.move_cursor(-10),
+                    KeyCode::Char('g') => self.jump_to_cursor(at),
+                    _ => {}
+                }
+            }
+        }
+    }
+
+    pub fn quit(&mut self) {
+        self.should_quit = true;
+    }
+
+    pub fn open_help(&mut self) {
+        self.mode = Mode::Help;
+    }
+
+    pub fn close_help(&mut self) {
+        self.mode = Mode::Normal;
+    }
+
+    pub fn next_param(&mut self) {
+        self.selected = (self.selected + 1) % FIELDS.len();
+    }
+
+    pub fn prev_param(&mut self) {
+        self.selected = (self.selected + FIELDS.len() - 1) % FIELDS.len();
+    }
+
+    pub fn increase(&mut self, coarse: bool, at: Instant) {
+        self.step(1.0, coarse, at);
+    }
+
+    pub fn decrease(&mut self, coarse: bool, at: Instant) {
+        self.step(-1.0, coarse, at);
+    }
+
+    /// Move the selected parameter by one step, clamped into its allowed range.
+    fn step(&mut self, sign: f64, coarse: bool, at: Instant) {
+        let f = self.field();
+        if f.key == MODEL_KEY {
+            return self.toggle_model(at);
+        }
+        let step = if coarse { f.coarse } else { f.fine };
+        let mut v = value_of(&self.params, f.key) + sign * step;
+        if let Some((lo, hi, _)) = ranges::of(f.key) {
+            v = v.clamp(lo, hi);
+        }
+        // Print with the step's precision so repeated steps stay on clean decimals
+        // (0.6 - 0.05 is 0.55, not 0.5499999999999999).
+        let decimals = (-step.log10().floor()).max(0.0) as usize + 2;
+        let text = trim_number(&format!("{v:.decimals$}"));
+        self.set_value(f.key, &text, at);
+    }
+
+    pub fn toggle_model(&mut self, at: Instant) {
+        let model = self.params.operating.model.toggled();
+        self.set_value(MODEL_KEY, model.name(), at);
+    }
+
+    pub fn toggle_pause(&mut self, at: Instant) {
+        self.paused = !self.paused;
+        if self.paused {
+            self.strip.generation += 1;
+            self.workers.cancel_strip(self.strip.generation);
+        } else {
+            if self.stale || self.shown_generation < self.generation {
+                self.stale = false;
+                self.submit_run(at);
+            }
+            self.continue_strip();
+        }
+    }
+
+    pub fn move_cursor(&mut self, by: isize) {
+        let n = self.strip.speeds_rpm.len() as isize;
+        self.strip.cursor = (self.strip.cursor as isize + by).clamp(0, n - 1) as usize;
+    }
+
+    pub fn jump_to_cursor(&mut self, at: Instant) {
+        let rpm = trim_number(&format!("{:.3}", self.strip.cursor_rpm()));
+        self.set_value("speed_rpm", &rpm, at);
+    }
+
+    pub fn start_edit(&mut self, at: Instant) {
+        let f = self.field();
+        if f.key == MODEL_KEY {
+            return self.toggle_model(at);
+        }
+        let text = trim_number(&format!("{:.6}", value_of(&self.params, f.key)));
+        self.mode = Mode::Input(Input {
+            purpose: InputPurpose::Value(self.selected),
+            text,
+            error: None,
+        });
+    }
+
+    pub fn start_save(&mut self) {
+        // Never the `--params` file by default: saving must not overwrite its comments.
+        self.mode = Mode::Input(Input {
+            purpose: InputPurpose::SavePath,
+            text: DEFAULT_SAVE_PATH.into(),
+            error: None,
+        });
+    }
+
+    pub fn start_export(&mut self) {
+        if self.run.is_none() {
+            return self.info_error("no run to export yet".into());
+        }
+        self.mode = Mode::Input(Input {
+            purpose: InputPurpose::ExportPath,
+            text: DEFAULT_EXPORT_PATH.into(),
+            error: None,
+        });
+    }
+
+    fn input_key(&mut self, key: KeyEvent, at: Instant) {
+        let Mode::Input(input) = &mut self.mode else {
+            return;
+        };
+        match key.code {
+            KeyCode::Esc => self.mode = Mode::Normal,
+            KeyCode::Backspace => {
+                input.text.pop();
+                input.error = None;
+            }
+            KeyCode::Char(c) => {
+                input.text.push(c);
+                input.error = None;
+            }
+            KeyCode::Enter => {
+                let (purpose, text) = (input.purpose, input.text.trim().to_string());
+                let outcome = match purpose {
+                    InputPurpose::Value(i) => self.try_set(FIELDS[i].key, &text, at),
+                    InputPurpose::SavePath => self.save_to(Path::new(&text)),
+                    InputPurpose::ExportPath => self.export_to(Path::new(&text)),
+                };
+                match outcome {
+                    Ok(()) => self.mode = Mode::Normal,
+                    Err(e) => {
+                        if let Mode::Input(input) = &mut self.mode {
+                            input.error = Some(e);
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    // ---- parameters ------------------------------------------------------------
+
+    /// Set `key` to `value` or, if `Params::set` refuses it, say why.
+    fn set_value(&mut self, key: &str, value: &str, at: Instant) {
+        if let Err(e) = self.try_set(key, value, at) {
+            self.info_error(e);
+        }
+    }
+
+    fn try_set(&mut self, key: &str, value: &str, at: Instant) -> Result<(), String> {
+        let params = self.params.set(key, value).map_err(|e| e.to_string())?;
+        self.apply_params(params, at);
+        Ok(())
+    }
+
+    /// Adopt `params`: rerun (unless paused), restart the strip if anything but the
+    /// speed changed, keep the strip cursor on the speed.
+    pub fn apply_params(&mut self, params: Params, at: Instant) {
+        if params == self.params {
+            return;
+        }
+        let speed_changed = params.operating.speed_rpm != self.params.operating.speed_rpm;
+        self.params = params;
+        if speed_changed {
+            self.strip.cursor = self.strip.nearest(self.params.operating.speed_rpm);
+        }
+        if self.paused {
+            self.stale = true;
+        } else {
+            self.submit_run(at);
+        }
+        if strip_basis(&self.params) != self.strip.basis {
+            self.restart_strip();
+        }
+    }
+
+    fn submit_run(&mut self, at: Instant) {
+        self.generation += 1;
+        self.timing.requested_at = Some(at);
+        self.workers.submit_run(RunJob {
+            generation: self.generation,
+            params: self.params.clone(),
+        });
+    }
+
+    /// Throw the strip away and compute it again for the current parameters.
+    fn restart_strip(&mut self) {
+        let cursor = self.strip.cursor;
+        self.strip.generation += 1;
+        self.strip.basis = strip_basis(&self.params);
+        self.strip.points.iter_mut().for_each(|p| *p = None);
+        self.strip.cursor = cursor;
+        if self.paused {
+            self.workers.cancel_strip(self.strip.generation);
+        } else {
+            self.continue_strip();
+        }
+    }
+
+    /// Ask for the points still missing (after a resume, or at the start).
+    fn continue_strip(&mut self) {
+        if let Some(start) = self.strip.first_missing() {
+            self.strip.generation += 1;
+            self.workers.submit_strip(StripJob {
+                generation: self.strip.generation,
+                params: self.params.clone(),
+                speeds_rpm: self.strip.speeds_rpm.clone(),
+                start,
+            });
+        }
+    }
+
+    // ---- reports -----------------------------------------------------------------
+
+    pub fn on_report(&mut self, report: Report) {
+        match report {
+            Report::Run { generation, result } => {
+                if generation != self.generation {
+                    return; // superseded while it ran
+                }
+                self.shown_generation = generation;
+                match result {
+                    Ok(view) => {
+                        self.run = Some(view);
+                        self.run_error = None;
+                    }
+                    Err(e) => self.run_error = Some(e),
+                }
+                if let Some(at) = self.timing.requested_at.take() {
+                    self.timing.key_to_result = Some(at.elapsed());
+                }
+            }
+            Report::StripPoint {
+                generation,
+                index,
+                result,
+            } => {
+                if generation != self.strip.generation || index >= self.strip.points.len() {
+                    return;
+                }
+                self.strip.points[index] = Some(result.unwrap_or_default());
+            }
+        }
+    }
+
+    // ---- files -------------------------------------------------------------------
+
+    /// Write the parameters as TOML that `--params` loads.
+    pub fn save_to(&mut self, path: &Path) -> Result<(), String> {
+        if path.as_os_str().is_empty() {
+            return Err("give a file name".into());
+        }
+        crate::io::write_atomic(path, self.params.to_toml_string().as_bytes())
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        self.info(format!(
+            "saved parameters to {} (bearing tui --params {})",
+            path.display(),
+            path.display()
+        ));
+        Ok(())
+    }
+
+    /// Write the steady state of the run on screen as CSV, SI units.
+    pub fn export_to(&mut self, path: &Path) -> Result<(), String> {
+        if path.as_os_str().is_empty() {
+            return Err("give a file name".into());
+        }
+        let Some(run) = &self.run else {
+            return Err("no run to export yet".into());
+        };
+        let csv = run_csv(run);
+        crate::io::write_atomic(path, csv.as_bytes())
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let rows = run.steady.t.len();
+        self.info(format!("exported {rows} samples to {}", path.display()));
+        Ok(())
+    }
+
+    fn info(&mut self, text: String) {
+        self.message = Some(Message {
+            text,
+            is_error: false,
+        });
+    }
+
+    fn info_error(&mut self, text: String) {
+        self.message = Some(Message {
+            text,
+            is_error: true,
+        });
+    }
+}
+
+/// The CSV of a run's steady state: `t_s,u_m,v_m,du_m_per_s,dv_m_per_s`.
+pub fn run_csv(run: &RunView) -> String {
+    let mut out = String::with_capacity(run.steady.t.len() * 80);
+    out.push_str("t_s,u_m,v_m,du_m_per_s,dv_m_per_s\n");
+    for (t, s) in run.steady.t.iter().zip(&run.steady.states) {
+        let _ = writeln!(out, "{t:e},{:e},{:e},{:e},{:e}", s[0], s[1], s[2], s[3]);
+    }
+    out
+}
+
+/// The value of one of the panel's numeric keys.
+pub fn value_of(p: &Params, key: &str) -> f64 {
+    match key {
+        "speed_rpm" => p.operating.speed_rpm,
+        "radial_load_n" => p.operating.radial_load_n,
+        "gap_um" => p.bearing.gap_um,
+        "eccentricity_um" => p.rotor.eccentricity_um,
+        "mass_kg" => p.rotor.mass_kg,
+        "damping_ns_per_m" => p.rotor.damping_ns_per_m,
+        other => unreachable!("`{other}` is not a panel field"),
+    }
+}
+
+/// The model's display name for the panel.
+pub fn model_of(p: &Params) -> ContactModel {
+    p.operating.model
+}
+
+/// `280.000` → `280`, `0.550` → `0.55`.
+pub fn trim_number(s: &str) -> String {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tui::worker::RunView;
+    use crossterm::event::KeyEvent;
+    use std::sync::mpsc::Receiver;
+
+    fn app() -> (App, Receiver<RunJob>, Receiver<StripJob>) {
+        let (w, runs, strips) = Workers::detached();
+        (App::new(Params::paper(), None, w), runs, strips)
+    }
+
+    fn press(app: &mut App, code: KeyCode) {
+        app.on_key(KeyEvent::new(code, KeyModifiers::NONE));
+    }
+
+    fn shift(app: &mut App, code: KeyCode) {
+        app.on_key(KeyEvent::new(code, KeyModifiers::SHIFT));
+    }
+
+    fn type_text(app: &mut App, s: &str) {
+        for c in s.chars() {
+            press(app, KeyCode::Char(c));
+        }
+    }
+
+    fn last<T>(rx: &Receiver<T>) -> Option<T> {
+        rx.try_iter().last()
+    }
+
+    #[test]
+    fn start_asks_for_a_run_and_the_whole_strip() {
+        let (app, runs, strips) = app();
+        assert_eq!(last(&runs).unwrap().generation, app.generation);
+        let s = last(&strips).unwrap();
+        assert_eq!(s.start, 0);
+        assert_eq!(s.speeds_rpm.len(), app.strip.speeds_rpm.len());
+        // 280 rpm sits between the 250 and 300 rpm points; the nearer wins.
+        assert_eq!(app.strip.cursor_rpm(), 300.0);
+    }
+
+    #[test]
+    fn arrows_select_and_step_the_speed() {
+        let (mut app, runs, _) = app();
+        press(&mut app, KeyCode::Right);
+        assert_eq!(app.params.operating.speed_rpm, 290.0);
+        shift(&mut app, KeyCode::Right);
+        assert_eq!(app.params.operating.speed_rpm, 390.0);
+        press(&mut app, KeyCode::Char('<'));
+        assert_eq!(app.params.operating.speed_rpm, 290.0);
+        let job = last(&runs).unwrap();
+        assert_eq!(job.params.operating.speed_rpm, 290.0);
+        assert_eq!(job.generation, app.generation);
+        assert!(app.running());
+    }
+
+    #[test]
+    fn selection_wraps_and_tab_moves_down() {
+        let (mut app, _, _) = app();
+        press(&mut app, KeyCode::Up);
+        assert_eq!(app.field().key, MODEL_KEY);
+        press(&mut app, KeyCode::Tab);
+        assert_eq!(app.field().key, "speed_rpm");
+        press(&mut app, KeyCode::Down);
+        assert_eq!(app.field().key, "gap_um");
+    }
+
+    #[test]
+    fn mass_steps_stay_on_clean_decimals() {
+        let (mut app, _, _) = app();
+        app.selected = 3;
+        press(&mut app, KeyCode::Left);
+        assert_eq!(app.params.rotor.mass_kg, 0.55);
+        press(&mut app, KeyCode::Left);
+        assert_eq!(app.params.rotor.mass_kg, 0.5);
+    }
+
+    #[test]
+    fn steps_clamp_at_the_range_and_open_bounds_are_refused() {
+        let (mut app, _, _) = app();
+        app.apply_params(
+            Params::paper().set("speed_rpm", "5").unwrap(),
+            Instant::now(),
+        );
+        press(&mut app, KeyCode::Left);
+        assert_eq!(app.params.operating.speed_rpm, 0.0);
+        // mass > 0 strictly: clamping to 0 is refused with the range, not applied.
+        app.selected = 3;
+        app.apply_params(app.params.set("mass_kg", "0.3").unwrap(), Instant::now());
+        shift(&mut app, KeyCode::Left);
+        assert_eq!(app.params.rotor.mass_kg, 0.3);
+        let m = app.message.clone().unwrap();
+        assert!(m.is_error && m.text.contains("mass_kg"), "{}", m.text);
+    }
+
+    #[test]
+    fn model_key_toggles_and_reruns() {
+        let (mut app, runs, strips) = app();
+        let g = app.generation;
+        press(&mut app, KeyCode::Char('m'));
+        assert_eq!(app.params.operating.model, ContactModel::Traditional);
+        assert!(app.generation > g);
+        assert_eq!(
+            last(&runs).unwrap().params.operating.model,
+            ContactModel::Traditional
+        );
+        // The model is not the speed: the strip starts over.
+        assert_eq!(last(&strips).unwrap().start, 0);
+        press(&mut app, KeyCode::Char('m'));
+        assert_eq!(app.params.operating.model, ContactModel::Improved);
+    }
+
+    #[test]
+    fn speed_change_keeps_the_strip() {
+        let (mut app, _, strips) = app();
+        let _ = last(&strips);
+        app.strip.points[0] = Some(vec![1.0]);
+        press(&mut app, KeyCode::Right);
+        assert!(last(&strips).is_none());
+        assert!(app.strip.points[0].is_some());
+        // ... but a gap change throws it away and asks again.
+        app.selected = 1;
+        press(&mut app, KeyCode::Right);
+        assert_eq!(app.params.bearing.gap_um, 10.5);
+        assert!(app.strip.points[0].is_none());
+        assert_eq!(last(&strips).unwrap().params.bearing.gap_um, 10.5);
+    }
+
+    #[test]
+    fn typed_value_applies_and_invalid_one_is_refused_with_range() {
+        let (mut app, _, _) = app();
+        press(&mut app, KeyCode::Enter);
+        assert!(matches!(app.mode, Mode::Input(_)));
+        for _ in 0..5 {
+            press(&mut app, KeyCode::Backspace);
+        }
+        type_text(&mut app, "-40");
+        press(&mut app, KeyCode::Enter);
+        let Mode::Input(input) = &app.mode else {
+            panic!("prompt closed on an invalid value")
+        };
+        let e = input.error.clone().unwrap();
+        assert!(
+            e.contains("speed_rpm") && e.contains("-40") && e.contains("100000"),
+            "{e}"
+        );
+        assert_eq!(app.params.operating.speed_rpm, 280.0);
+        // Not a number at all: refused too.
+        press(&mut app, KeyCode::Backspace);
+        press(&mut app, KeyCode::Backspace);
+        press(&mut app, KeyCode::Backspace);
+        type_text(&mut app, "fast");
+        press(&mut app, KeyCode::Enter);
+        assert!(matches!(&app.mode, Mode::Input(i) if i.error.is_some()));
+        assert_eq!(app.params.operating.speed_rpm, 280.0);
+        for _ in 0..4 {
+            press(&mut app, KeyCode::Backspace);
+        }
+        type_text(&mut app, "1980");
+        press(&mut app, KeyCode::Enter);
+        assert_eq!(app.mode, Mode::Normal);
+        assert_eq!(app.params.operating.speed_rpm, 1980.0);
+    }
+
+    #[test]
+    fn escape_cancels_typing() {
+        let (mut app, _, _) = app();
+        press(&mut app, KeyCode::Char('e'));
+        type_text(&mut app, "9");
+        press(&mut app, KeyCode::Esc);
+        assert_eq!(app.mode, Mode::Normal);
+        assert_eq!(app.params.operating.speed_rpm, 280.0);
+    }
+
+    #[test]
+    fn pause_holds_runs_and_resume_catches_up() {
+        let (mut app, runs, strips) = app();
+        let _ = (last(&runs), last(&strips));
+        press(&mut app, KeyCode::Char(' '));
+        assert!(app.paused);
+        press(&mut app, KeyCode::Right);
+        assert_eq!(app.params.operating.speed_rpm, 290.0);
+        assert!(last(&runs).is_none());
+        press(&mut app, KeyCode::Char(' '));
+        assert!(!app.paused);
+        assert_eq!(last(&runs).unwrap().params.operating.speed_rpm, 290.0);
+        assert_eq!(last(&strips).unwrap().start, 0);
+    }
+
+    #[test]
+    fn stale_reports_are_ignored() {
+        let (mut app, _, _) = app();
+        press(&mut app, KeyCode::Right);
+        let old = app.generation - 1;
+        app.on_report(Report::Run {
+            generation: old,
+            result: Ok(Box::default()),
+        });
+        assert!(app.run.is_none());
+        app.on_report(Report::Run {
+            generation: app.generation,
+            result: Ok(Box::new(RunView {
+                speed_rpm: 290.0,
+                ..RunView::default()
+            })),
+        });
+        assert_eq!(app.run.as_ref().unwrap().speed_rpm, 290.0);
+        assert!(!app.running());
+        assert!(app.timing.key_to_result.is_some());
+        app.on_report(Report::StripPoint {
+            generation: app.strip.generation - 1,
+            index: 0,
+            result: Ok(vec![1.0]),
+        });
+        assert_eq!(app.strip.done(), 0);
+        app.on_report(Report::StripPoint {
+            generation: app.strip.generation,
+            index: 0,
+            result: Ok(vec![1.0]),
+        });
+        assert_eq!(app.strip.done(), 1);
+    }
+
+    #[test]
+    fn cursor_moves_and_jumps_the_speed() {
+        let (mut app, _, _) = app();
+        press(&mut app, KeyCode::Char(']'));
+        press(&mut app, KeyCode::Char('}'));
+        assert_eq!(app.strip.cursor_rpm(), 850.0);
+        press(&mut app, KeyCode::Char('g'));
+        assert_eq!(app.params.operating.speed_rpm, 850.0);
+        for _ in 0..20 {
+            press(&mut app, KeyCode::Char('{'));
+        }
+        assert_eq!(app.strip.cursor, 0);
+    }
+
+    #[test]
+    fn save_writes_toml_that_loads_again() {
+        let (mut app, _, _) = app();
+        press(&mut app, KeyCode::Char('m'));
+        let dir = std::env::temp_dir().join(format!("bd-tui-save-{}", std::process::id()));
+        let path = dir.join("p.toml");
+        press(&mut app, KeyCode::Char('s'));
+        let Mode::Input(input) = &mut app.mode else {
+            panic!("no prompt")
+        };
+        input.text = path.display().to_string();
+        press(&mut app, KeyCode::Enter);
+        assert_eq!(app.mode, Mode::Normal);
+        let loaded = Params::load(&path).unwrap();
+        assert_eq!(loaded, app.params);
+        assert_eq!(loaded.operating.model, ContactModel::Traditional);
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn export_writes_si_csv() {
+        let (mut app, _, _) = app();
+        press(&mut app, KeyCode::Char('x'));
+        assert!(
+            app.message.as_ref().unwrap().is_error,
+            "nothing to export yet"
+        );
+        let mut view = RunView::default();
+        view.steady.t = vec![0.0, 0.001];
+        view.steady.states = vec![[1e-6, -5e-6, 0.0, 1e-3]; 2];
+        app.on_report(Report::Run {
+            generation: app.generation,
+            result: Ok(Box::new(view)),
+        });
+        let csv = run_csv(app.run.as_ref().unwrap());
+        let mut lines = csv.lines();
+        assert_eq!(lines.next(), Some("t_s,u_m,v_m,du_m_per_s,dv_m_per_s"));
+        let row: Vec<f64> = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert_eq!(row, vec![0.0, 1e-6, -5e-6, 0.0, 1e-3]);
+    }
+
+    #[test]
+    fn ctrl_c_quits_from_any_mode() {
+        let (mut app, _, _) = app();
+        press(&mut app, KeyCode::Char('e'));
+        app.on_key(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL));
+        assert!(app.should_quit);
+    }
+
+    #[test]
+    fn help_opens_and_any_key_closes() {
+        let (mut app, _, _) = app();
+        press(&mut app, KeyCode::Char('?'));
+        assert_eq!(app.mode, Mode::Help);
+        press(&mut app, KeyCode::Right);
+        assert_eq!(app.mode, Mode::Normal);
+        assert_eq!(
+            app.params.operating.speed_rpm, 280.0,
+            "the closing key is not applied"
+        );
+    }
+}
