@@ -79,7 +79,10 @@ pub const FIELDS: [Field; 7] = [
 pub const KEYS: &[(&str, &str)] = &[
     ("↑ ↓  Tab", "select parameter"),
     ("← →", "change it (Shift or < >: coarse)"),
-    ("Enter  e", "type an exact value"),
+    (
+        "Enter  e",
+        "type an exact value (Ctrl-U clears, Esc cancels)",
+    ),
     ("m", "toggle model traditional / improved"),
     ("[ ]", "move the strip cursor ({ }: coarse)"),
     ("g", "set the speed to the strip cursor"),
@@ -464,6 +467,11 @@ impl App {
                 input.text.pop();
                 input.error = None;
             }
+            KeyCode::Char('u') if key.modifiers.contains(KeyModifiers::CONTROL) => {
+                input.text.clear();
+                input.error = None;
+            }
+            KeyCode::Char(_) if key.modifiers.contains(KeyModifiers::CONTROL) => {}
             KeyCode::Char(c) => {
                 input.text.push(c);
                 input.error = None;

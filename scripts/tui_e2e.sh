@@ -1,0 +1,137 @@
+#!/usr/bin/env bash
+# End-to-end test of `bearing tui` in a real terminal (tmux, 80x24): start it,
+# change the speed, toggle the model, save the parameters, quit; then check that the
+# saved TOML holds what was set and that `bearing tui --params` starts from it, that
+# Ctrl-C quits too, and that the terminal is restored (alternate screen left) each
+# time. Writes the captured screen to $SCREEN_OUT (default: e2e dir/screen.txt).
+#
+#   scripts/tui_e2e.sh            # uses target/release/bearing (cargo build --release)
+#   BEARING="target/release/examples/tui_dev" scripts/tui_e2e.sh
+set -euo pipefail
+
+root=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d "${TMPDIR:-/tmp}/bearing-tui-e2e.XXXXXX")
+base="bearing-tui-e2e-$$"
+runs=0
+session="$base-0"
+screen_out=${SCREEN_OUT:-$work/screen.txt}
+
+# `bearing tui`, or the dev example until the CLI has the subcommand.
+if [[ -z "${BEARING:-}" ]]; then
+    if "$root/target/release/bearing" tui --help >/dev/null 2>&1; then
+        BEARING="$root/target/release/bearing tui"
+    elif [[ -x "$root/target/release/examples/tui_dev" ]]; then
+        BEARING="$root/target/release/examples/tui_dev"
+    else
+        echo "build first: cargo build --release (or --example tui_dev)" >&2
+        exit 1
+    fi
+fi
+# The dashboard runs in the work directory: make a relative program path absolute.
+read -r prog rest <<<"$BEARING"
+if [[ $prog != /* && -e $prog ]]; then
+    BEARING="$(cd "$(dirname "$prog")" && pwd)/$(basename "$prog")${rest:+ $rest}"
+fi
+echo "dashboard: $BEARING; work dir: $work"
+
+cleanup() {
+    for n in $(seq 0 "$runs"); do tmux kill-session -t "$base-$n" 2>/dev/null || true; done
+}
+trap cleanup EXIT
+
+fail() {
+    echo "FAIL: $*" >&2
+    tmux capture-pane -p -t "$session" >&2 2>/dev/null || true
+    exit 1
+}
+
+# Start `$1` in a fresh 80x24 session; the pane stays open after it exits so the
+# exit status and the restored screen can be inspected.
+start() {
+    # A new session each time (killing the only session stops the tmux server,
+    # which races with starting the next one); the old one goes afterwards.
+    local old=$session
+    runs=$((runs + 1))
+    session="$base-$runs"
+    rm -f "$work/exit"
+    tmux new-session -d -s "$session" -x 80 -y 24 \
+        "cd '$work' && $1; echo \"EXIT=\$?\" > '$work/exit'; sleep 600"
+    tmux kill-session -t "$old" 2>/dev/null || true
+}
+
+screen() { tmux capture-pane -p -t "$session"; }
+
+# Wait up to 10 s for the screen to contain every one of the arguments.
+wait_for() {
+    for _ in $(seq 100); do
+        local s ok=1
+        s=$(screen)
+        for want in "$@"; do
+            grep -qF -- "$want" <<<"$s" || ok=0
+        done
+        [[ $ok == 1 ]] && return 0
+        sleep 0.1
+    done
+    fail "screen never showed: $*"
+}
+
+# Wait for the program to exit with status 0 and the alternate screen to be left.
+wait_exit() {
+    for _ in $(seq 100); do
+        [[ -f "$work/exit" ]] && break
+        sleep 0.1
+    done
+    [[ -f "$work/exit" ]] || fail "did not exit"
+    grep -qx "EXIT=0" "$work/exit" || fail "exit status: $(cat "$work/exit")"
+    [[ $(tmux display -p -t "$session" '#{alternate_on}') == 0 ]] ||
+        fail "terminal left in the alternate screen"
+}
+
+keys() { tmux send-keys -t "$session" "$@"; }
+
+# 1. Start from the paper's parameters; wait for the first run and some strip.
+start "$BEARING"
+wait_for "bearing tui" "improved · 280 rpm" "● live" "dominant 16.3 Hz"
+
+# 2. Speed: three fine steps (+10 rpm) and one coarse (Shift, +100 rpm).
+keys Right Right Right
+keys S-Right
+wait_for "improved · 410 rpm" "● live"
+
+# 3. Toggle the model.
+keys m
+wait_for "traditional · 410 rpm" "● live"
+
+# 4. A refused value: typed speed out of range shows the allowed range.
+keys Enter C-u
+keys -l -- "-7"
+keys Enter
+wait_for "out of range" "100000 rpm"
+keys Escape
+wait_for "traditional · 410 rpm"
+
+# Let the strip fill a little, then capture the screen for the README.
+sleep 2
+screen >"$screen_out"
+echo "screen captured to $screen_out"
+
+# 5. Save (the prompt proposes bearing-params.toml), then quit.
+keys s
+wait_for "Save parameters"
+keys Enter
+wait_for "saved parameters to bearing-params.toml"
+keys q
+wait_exit
+
+saved="$work/bearing-params.toml"
+[[ -f "$saved" ]] || fail "no $saved"
+grep -qx 'speed_rpm = 410.0' "$saved" || fail "speed not saved: $(cat "$saved")"
+grep -qx 'model = "traditional"' "$saved" || fail "model not saved"
+
+# 6. The saved file loads again: the dashboard starts from it. Ctrl-C quits.
+start "$BEARING --params '$saved'"
+wait_for "traditional · 410 rpm" "● live"
+keys C-c
+wait_exit
+
+echo "PASS: tui end-to-end (start, speed, model, refused value, save, quit, reload, Ctrl-C)"
