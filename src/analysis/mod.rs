@@ -2,7 +2,10 @@
 //! parameter sweeps and the classification of each response.
 
 pub mod classify;
+pub mod lyapunov;
 pub mod poincare;
 pub mod run;
 pub mod spectrum;
+pub mod steady;
 pub mod sweep;
+pub mod zero_one;

@@ -1,0 +1,36 @@
+# bearing-dynamics recipes; each is the plain cargo command shown, so nothing here
+# needs `just` (cargo install just brings it).
+
+# Regenerate every paper figure (SVG + CSV + provenance) into figures/
+figures:
+    cargo run --release -- figures --profile paper
+
+# The test suite, as CI runs it (golden images use the quick profile)
+test:
+    cargo test --release
+
+# Quick-profile figures into target/figures-quick (what the golden tests render)
+figures-quick:
+    cargo run --release -- figures --profile quick --out target/figures-quick
+
+# Rewrite the golden images after an intended change to a figure
+bless:
+    BLESS=1 cargo test --release --test figures_golden
+
+# The terminal dashboard
+tui:
+    cargo run --release -- tui
+
+# Speed goals: simulator (criterion) and full sweeps (timed runs)
+bench:
+    cargo bench --bench simulate
+    cargo bench --bench sweep
+
+# Formatting and lints, as required before a commit
+check:
+    cargo fmt --check
+    cargo clippy --all-targets -- -D warnings
+
+# The tmux end-to-end run of the dashboard
+tui-e2e:
+    bash scripts/tui_e2e.sh

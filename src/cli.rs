@@ -1,0 +1,362 @@
+//! The command line: arguments parsed by clap, validated into trusted types
+//! ([`Params`], [`SweepSpec`], ...) before anything runs or any file is written,
+//! then handed to the library.
+
+use anyhow::{Context, Result};
+use bearing_dynamics::analysis::poincare::SectionPeriod;
+use bearing_dynamics::analysis::steady::{self, SteadySpec};
+use bearing_dynamics::analysis::sweep::{self, Direction, SweepParameter, SweepSpec};
+use bearing_dynamics::config::{ContactModel, ParamError, Params};
+use bearing_dynamics::io::write_atomic;
+use clap::{Args, Parser, Subcommand};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+const AFTER_HELP: &str = "\
+Examples:
+  bearing simulate --set speed_rpm=280 --out run.csv --summary run.json
+  bearing sweep speed --from 0 --to 6000 --step 50 --direction both --out sweep.csv
+  bearing figures --profile paper
+  bearing tui
+
+Parameters come from a TOML file (--params; the paper's set, paper/params.toml, by
+default). Any of them can be overridden with --set KEY=VALUE using the flat key
+names: speed_rpm, radial_load_n, model, mass_kg, damping_ns_per_m,
+stiffness_n_per_m, eccentricity_um, balls, pitch_diameter_mm, ball_diameter_mm,
+gap_um, hertz_constant, rel_tol, abs_tol_nm. `bearing params` prints a full file.
+
+Exit codes: 0 success, 1 failure, 2 bad input (the message names the parameter,
+its value and the allowed range).";
+
+/// Rotor on a ball bearing with clearance: simulate, sweep, reproduce the paper's
+/// figures, explore in a terminal dashboard.
+#[derive(Debug, Parser)]
+#[command(name = "bearing", version, about, after_help = AFTER_HELP)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate one operating point: a CSV time series and a JSON summary.
+    Simulate(SimulateArgs),
+    /// Bifurcation sweep of one parameter: Poincaré values of Y per value, classified.
+    Sweep(SweepArgs),
+    /// Regenerate the paper's figures as SVG (with CSV and provenance beside each).
+    Figures(FiguresArgs),
+    /// Terminal dashboard: scrub parameters, watch orbit, spectrum and Poincaré section.
+    Tui(TuiArgs),
+    /// Print a parameter file (the paper's set with any --set applied).
+    Params(ParamsArgs),
+}
+
+/// Where the parameters come from; shared by every subcommand that simulates.
+#[derive(Debug, Args)]
+pub struct ParamArgs {
+    /// Parameter file (TOML); the paper's set (paper/params.toml) when omitted.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    /// Override one parameter, e.g. --set gap_um=20 (repeatable; flat key names).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Contact model: improved (the paper's, eqs. 18-23) or traditional (collinear).
+    #[arg(long, value_name = "MODEL")]
+    pub model: Option<ContactModel>,
+}
+
+impl ParamArgs {
+    pub fn resolve(&self) -> Result<Params, ParamError> {
+        let mut p = Params::load_or_paper(self.params.as_deref())?.with_overrides(&self.sets)?;
+        if let Some(m) = self.model {
+            p = p.set("model", m.name())?;
+        }
+        Ok(p)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Time dropped before recording, s (starts at the static rest position).
+    #[arg(long, default_value_t = 0.5, value_name = "S")]
+    pub transient_s: f64,
+    /// Length of the recorded steady state, s (rounded down to whole forcing periods).
+    #[arg(long, default_value_t = 1.0, value_name = "S")]
+    pub duration_s: f64,
+    /// Sampling rate of the CSV and the spectrum, Hz.
+    #[arg(long, default_value_t = 5000.0, value_name = "HZ")]
+    pub sample_rate_hz: f64,
+    /// CSV time series: t, u, v, u', v' in SI units.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// JSON summary: f_r, f_vc, spectral peaks, min/max Y, regime, solver statistics.
+    #[arg(long, value_name = "FILE")]
+    pub summary: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The swept parameter: speed (rpm), gap (µm, diametral), eccentricity (µm), mass (kg).
+    pub parameter: SweepParameter,
+    /// First value, in the parameter's unit (rpm, µm, µm, kg).
+    #[arg(long, allow_negative_numbers = true)]
+    pub from: f64,
+    /// Last value, in the parameter's unit.
+    #[arg(long, allow_negative_numbers = true)]
+    pub to: f64,
+    /// Step, in the parameter's unit (> 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub step: f64,
+    /// up (from -> to), down (to -> from) or both; warm starts make the two differ
+    /// where the response has several attractors (the paper's "jumping phenomenon").
+    #[arg(long, default_value = "up")]
+    pub direction: Direction,
+    /// Time dropped at each value before sampling, s.
+    #[arg(long, default_value_t = sweep::DEFAULT_TRANSIENT_S, value_name = "S")]
+    pub transient_s: f64,
+    /// Poincaré samples per value.
+    #[arg(long, default_value_t = 100)]
+    pub samples: usize,
+    /// Section period: vc (1/f_vc, the paper's figures), shaft (60/n), or forcing
+    /// (the common period of shaft and VC forcing).
+    #[arg(long, default_value = "vc")]
+    pub section: SectionPeriod,
+    /// Values per parallel block (each block is warm-started in sequence).
+    #[arg(long, default_value_t = sweep::DEFAULT_BLOCK_SIZE)]
+    pub block_size: usize,
+    /// Worker threads (default: all cores). The output does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// CSV of the Poincaré samples: parameter, direction, sample, Y.
+    #[arg(long, value_name = "FILE", default_value = "sweep.csv")]
+    pub out: PathBuf,
+    /// CSV table per value: class, period, 0-1 test K, Lyapunov exponent, min/max Y.
+    /// Defaults to OUT with `-table` before the extension.
+    #[arg(long, value_name = "FILE")]
+    pub table: Option<PathBuf>,
+    /// Provenance JSON; defaults to OUT with `.json` as extension.
+    #[arg(long, value_name = "FILE")]
+    pub provenance: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct FiguresArgs {
+    /// quick (small, for tests) or paper (full fidelity, the committed figures).
+    #[arg(long, default_value = "paper")]
+    pub profile: String,
+    /// Only these figure ids, comma-separated (e.g. fig04,fig11).
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// Output directory.
+    #[arg(long, default_value = "figures")]
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct TuiArgs {
+    /// Parameter file to start from (the paper's set when omitted).
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct ParamsArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+}
+
+/// Bad input that is not a parameter: arguments that contradict each other.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct BadInput(pub String);
+
+/// Whether an error is the user's input (exit code 2) rather than a failure (1).
+pub fn is_bad_input(err: &anyhow::Error) -> bool {
+    err.chain().any(|e| {
+        e.is::<ParamError>()
+            || e.is::<BadInput>()
+            || e.is::<bearing_dynamics::analysis::sweep::SpecError>()
+    })
+}
+
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Simulate(a) => simulate(a),
+        Command::Sweep(a) => sweep_cmd(a),
+        Command::Figures(a) => {
+            let profile = a.profile.parse().map_err(BadInput)?;
+            let report = bearing_dynamics::figures::run(&bearing_dynamics::figures::Options {
+                profile,
+                only: a.only,
+                out: a.out,
+            })?;
+            eprintln!("{report}");
+            Ok(())
+        }
+        Command::Tui(a) => {
+            let params = Params::load_or_paper(a.params.as_deref())?;
+            bearing_dynamics::tui::run(params, a.params)
+        }
+        Command::Params(a) => {
+            print!("{}", a.params.resolve()?.to_toml_string());
+            Ok(())
+        }
+    }
+}
+
+fn positive(name: &str, value: f64, unit: &str) -> Result<(), BadInput> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(BadInput(format!(
+            "--{name} = {value}: must be a finite number > 0 {unit}"
+        )))
+    }
+}
+
+fn simulate(a: SimulateArgs) -> Result<()> {
+    let params = a.params.resolve()?;
+    if !(a.transient_s.is_finite() && a.transient_s >= 0.0) {
+        return Err(BadInput(format!(
+            "--transient-s = {}: must be a finite number ≥ 0 s",
+            a.transient_s
+        ))
+        .into());
+    }
+    positive("duration-s", a.duration_s, "s")?;
+    positive("sample-rate-hz", a.sample_rate_hz, "Hz")?;
+    let spec = SteadySpec {
+        transient_s: a.transient_s,
+        duration_s: a.duration_s,
+        sample_rate_hz: a.sample_rate_hz,
+        ..SteadySpec::default()
+    };
+    let progress = Progress::spinner("simulating");
+    let run = steady::analyse(&params, &spec).context("simulation failed")?;
+    progress.finish();
+    if let Some(path) = &a.out {
+        write_atomic(path, steady::time_series_csv(&run.steady).as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let summary = steady::summary_json(&params, &spec, &run);
+    if let Some(path) = &a.summary {
+        let text = serde_json::to_string_pretty(&summary)? + "\n";
+        write_atomic(path, text.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    eprintln!("{}", steady::summary_text(&run));
+    Ok(())
+}
+
+fn sibling(path: &Path, suffix: &str, ext: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}{suffix}.{ext}"))
+}
+
+fn sweep_cmd(a: SweepArgs) -> Result<()> {
+    let params = a.params.resolve()?;
+    let spec = SweepSpec {
+        parameter: a.parameter,
+        from: a.from,
+        to: a.to,
+        step: a.step,
+        direction: a.direction,
+        transient_s: a.transient_s,
+        samples: a.samples,
+        section: a.section,
+        block_size: a.block_size,
+    };
+    // Every value is validated (as a parameter set) before any work starts.
+    spec.validate(&params)?;
+    if let Some(0) = a.threads {
+        return Err(BadInput("--threads = 0: need at least 1 thread".into()).into());
+    }
+    let table = a
+        .table
+        .clone()
+        .unwrap_or_else(|| sibling(&a.out, "-table", "csv"));
+    let provenance = a
+        .provenance
+        .clone()
+        .unwrap_or_else(|| a.out.with_extension("json"));
+    let total = spec.total_points();
+    let progress = Progress::bar(total as u64, "sweeping");
+    let job = || sweep::run_sweep(&params, &spec, &|done, _| progress.set(done as u64));
+    let result = match a.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .context("building the thread pool")?
+            .install(job),
+        None => job(),
+    }
+    .context("sweep failed")?;
+    progress.finish();
+    write_atomic(&a.out, result.samples_csv().as_bytes())
+        .with_context(|| format!("writing {}", a.out.display()))?;
+    write_atomic(&table, result.table_csv().as_bytes())
+        .with_context(|| format!("writing {}", table.display()))?;
+    let prov = serde_json::to_string_pretty(&result.provenance_json())? + "\n";
+    write_atomic(&provenance, prov.as_bytes())
+        .with_context(|| format!("writing {}", provenance.display()))?;
+    eprintln!(
+        "{} values in {:.2} s ({}); wrote {}, {}, {}",
+        result.points.len(),
+        result.wall.as_secs_f64(),
+        result.stats,
+        a.out.display(),
+        table.display(),
+        provenance.display()
+    );
+    Ok(())
+}
+
+/// A progress indicator on a terminal; nothing when stderr is not one.
+pub struct Progress(Option<indicatif::ProgressBar>);
+
+impl Progress {
+    pub fn bar(total: u64, what: &str) -> Progress {
+        if !std::io::stderr().is_terminal() {
+            return Progress(None);
+        }
+        let bar = indicatif::ProgressBar::new(total);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{msg} [{bar:40}] {pos}/{len} values, {elapsed} elapsed, eta {eta}",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
+        );
+        bar.set_message(what.to_string());
+        Progress(Some(bar))
+    }
+
+    pub fn spinner(what: &str) -> Progress {
+        if !std::io::stderr().is_terminal() {
+            return Progress(None);
+        }
+        let bar = indicatif::ProgressBar::new_spinner();
+        bar.set_message(what.to_string());
+        bar.enable_steady_tick(std::time::Duration::from_millis(100));
+        Progress(Some(bar))
+    }
+
+    pub fn set(&self, pos: u64) {
+        if let Some(b) = &self.0 {
+            b.set_position(pos);
+        }
+    }
+
+    pub fn finish(&self) {
+        if let Some(b) = &self.0 {
+            b.finish_and_clear();
+        }
+    }
+}
