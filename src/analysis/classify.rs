@@ -1,1 +1,379 @@
-//! (in progress)
+//! What kind of response a run shows: equilibrium, period-k, quasi-periodic or
+//! chaotic (DESIGN.md §3, "Classification"). The paper judges by eye; we measure.
+//!
+//! The evidence is the steady-state peak-to-peak range of Y, the Poincaré section of
+//! Y at the forcing period `T_F` ([`super::poincare::SectionPeriod::Forcing`]), the
+//! largest Lyapunov exponent `lambda` ([`super::lyapunov`]) and the 0-1 test's `K`
+//! ([`super::zero_one`]). In this order:
+//!
+//! 1. **equilibrium** when the range is below [`EQUILIBRIUM_RANGE_M`];
+//! 2. **period-k** when the section repeats with period `k <= MAX_PERIOD`
+//!    ([`poincare_period`]): at the forcing period a periodic response is a finite
+//!    set of points, `k` of them for a response of period `k T_F`, each the same to
+//!    within `PERIOD_TOL_REL * range + PERIOD_TOL_ABS_M`;
+//! 3. **chaotic** when `lambda > LYAPUNOV_CHAOS_PER_PERIOD * f_F` (separations grow
+//!    by more than `e^0.01` per forcing period on average), or when `K > K_CHAOS` and
+//!    `lambda` is not negative (missing, or positive but small): `K` may tip a weak
+//!    positive exponent, never overrule a contracting one, because solver noise on
+//!    a long-period orbit also makes `K` large;
+//! 4. **quasi-periodic** otherwise: a section that does not repeat, on an attractor
+//!    that does not separate nearby trajectories. (A periodic orbit of period above
+//!    `MAX_PERIOD T_F`, or a transient not yet decayed, also lands here.)
+//!
+//! When `Bn` is irrational the forcing section is the shaft period and never
+//! repeats exactly; then steps 3-4 decide (DESIGN.md, "Which Poincaré section").
+
+use std::fmt;
+
+/// Steady-state peak-to-peak range of Y below which the rotor is at rest, m: ten
+/// times the solver's default absolute tolerance (1e-3 nm). Motion that has decayed
+/// below the absolute tolerance is not resolved; the integrator's steps then grow to
+/// their stability limit and leave noise of a few tolerances (3.5 x on the damped
+/// oscillator of the tests). 1e-11 m is still 1e-6 of a 10 µm gap.
+pub const EQUILIBRIUM_RANGE_M: f64 = 1e-11;
+
+/// Clustering tolerance of the section, relative to the range of Y. A periodic
+/// section scatters by the solver's error (relative tolerance 1e-6 by default) and
+/// by what is left of the transient; 1e-3 of the range is a thousand times that,
+/// yet far below the spread of a quasi-periodic or chaotic section, which fills a
+/// good fraction of the range. (A torus thinner than 1e-3 of the range would pass
+/// for periodic: that is the resolution of this classifier.)
+pub const PERIOD_TOL_REL: f64 = 1e-3;
+
+/// Absolute part of the clustering tolerance, m: the noise floor of
+/// [`EQUILIBRIUM_RANGE_M`], so that a nearly still response still clusters.
+pub const PERIOD_TOL_ABS_M: f64 = 1e-11;
+
+/// Largest period, in forcing periods, reported as period-k.
+pub const MAX_PERIOD: usize = 32;
+
+/// Chaos threshold on the largest Lyapunov exponent per forcing period (nats). A
+/// regular response has exponent <= 0 exactly; a finite-time estimate over `n`
+/// forcing periods is off by `O(1) / n` per period, below 0.01 for the few hundred
+/// periods a sweep averages over. The rotor's chaotic responses are far above it:
+/// the paper's set at 3000 rpm measures lambda = 34 1/s = 1.4 per forcing period
+/// (f_F = 25 Hz).
+pub const LYAPUNOV_CHAOS_PER_PERIOD: f64 = 0.01;
+
+/// `K` of the 0-1 test above which the series counts as chaotic: midway between
+/// the test's two limits 0 and 1 (Gottwald & Melbourne's own cut).
+pub const K_CHAOS: f64 = 0.5;
+
+/// The kind of response.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub enum Regime {
+    Equilibrium,
+    /// Period `period` forcing periods.
+    Periodic {
+        period: u32,
+    },
+    QuasiPeriodic,
+    Chaotic,
+}
+
+impl Regime {
+    /// Short name for CSV columns: `E`, `P1`, `P2`, ..., `QP`, `C`.
+    pub fn short_name(&self) -> String {
+        match self {
+            Regime::Equilibrium => "E".into(),
+            Regime::Periodic { period } => format!("P{period}"),
+            Regime::QuasiPeriodic => "QP".into(),
+            Regime::Chaotic => "C".into(),
+        }
+    }
+
+    /// Periodic or at rest: the paper's "S" (stable) regions.
+    pub fn is_regular_periodic(&self) -> bool {
+        matches!(self, Regime::Equilibrium | Regime::Periodic { .. })
+    }
+}
+
+impl fmt::Display for Regime {
+    /// `equilibrium`, `period-2`, `quasi-periodic`, `chaotic`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Regime::Equilibrium => f.write_str("equilibrium"),
+            Regime::Periodic { period } => write!(f, "period-{period}"),
+            Regime::QuasiPeriodic => f.write_str("quasi-periodic"),
+            Regime::Chaotic => f.write_str("chaotic"),
+        }
+    }
+}
+
+/// The smallest `k <= max_period` such that the section is `k`-periodic: for every
+/// phase `r < k`, the points `p[r], p[r + k], p[r + 2k], ...` all lie within `tol` of
+/// each other (their span is at most `tol`). That is stricter than
+/// `|p[j + k] - p[j]| <= tol` for all `j`, which a slow drift passes. `k` is only
+/// tried when there are at least two full repeats, `points.len() >= 2k`, so that
+/// every phase is compared at least once. `None` when no such `k`.
+pub fn poincare_period(points: &[f64], tol: f64, max_period: usize) -> Option<usize> {
+    (1..=max_period)
+        .take_while(|k| points.len() >= 2 * k)
+        .find(|&k| {
+            (0..k).all(|r| {
+                let (lo, hi) = points[r..]
+                    .iter()
+                    .step_by(k)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                        (lo.min(*p), hi.max(*p))
+                    });
+                hi - lo <= tol
+            })
+        })
+}
+
+/// Peak-to-peak range of a signal (0 for an empty one).
+pub fn peak_to_peak(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
+    hi - lo
+}
+
+/// What [`classify`] judges by (see the module docs for how each is obtained).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Evidence {
+    /// Y at the forcing period after the transient, m.
+    pub section: Vec<f64>,
+    /// Peak-to-peak range of Y in the steady state, m.
+    pub signal_range: f64,
+    /// `K` of the 0-1 test (`NaN` when not measured).
+    pub k01: f64,
+    /// Largest Lyapunov exponent, 1/s (`NaN` when not measured).
+    pub lyapunov: f64,
+    /// `f_F = 1 / T_F`, the frequency of the section, Hz.
+    pub forcing_frequency_hz: f64,
+}
+
+/// The clustering tolerance for a response of peak-to-peak range `range`, m.
+pub fn cluster_tolerance(range: f64) -> f64 {
+    PERIOD_TOL_REL * range + PERIOD_TOL_ABS_M
+}
+
+/// The regime the evidence shows (see the module docs for the rules).
+pub fn classify(e: &Evidence) -> Regime {
+    if e.signal_range < EQUILIBRIUM_RANGE_M {
+        return Regime::Equilibrium;
+    }
+    if let Some(k) = poincare_period(&e.section, cluster_tolerance(e.signal_range), MAX_PERIOD) {
+        return Regime::Periodic { period: k as u32 };
+    }
+    let lambda_per_period = e.lyapunov / e.forcing_frequency_hz;
+    if lambda_per_period > LYAPUNOV_CHAOS_PER_PERIOD {
+        return Regime::Chaotic;
+    }
+    // NaN compares false: a missing exponent does not block K.
+    let contracting = e.lyapunov < 0.0;
+    if e.k01 > K_CHAOS && !contracting {
+        return Regime::Chaotic;
+    }
+    Regime::QuasiPeriodic
+}
+
+#[cfg(test)]
+mod tests {
+    //! Known answers: the logistic map's period-doubling cascade and its fully
+    //! chaotic r = 4 (exponent ln 2 per iterate), damped and forced linear
+    //! oscillators (analytic steady states, exponent -zeta w), and a linear
+    //! oscillator forced at two incommensurate frequencies (a torus).
+    use super::*;
+    use crate::analysis::lyapunov::largest_lyapunov;
+    use crate::analysis::zero_one::zero_one_test;
+    use crate::solver::{Dopri5, Dopri5Params, System};
+    use std::f64::consts::PI;
+
+    fn logistic(r: f64, n: usize) -> Vec<f64> {
+        let mut x = 0.3;
+        for _ in 0..2000 {
+            x = r * x * (1.0 - x);
+        }
+        (0..n)
+            .map(|_| {
+                x = r * x * (1.0 - x);
+                x
+            })
+            .collect()
+    }
+
+    #[test]
+    fn logistic_cascade_periods() {
+        // After 2000 iterates the orbits have converged to double precision (the
+        // multipliers are |f'| < 0.9 on these cycles), so a 1e-9 tolerance is ample.
+        assert_eq!(poincare_period(&logistic(2.8, 64), 1e-9, 32), Some(1));
+        assert_eq!(poincare_period(&logistic(3.2, 64), 1e-9, 32), Some(2));
+        assert_eq!(poincare_period(&logistic(3.5, 64), 1e-9, 32), Some(4));
+        assert_eq!(poincare_period(&logistic(3.56, 64), 1e-9, 32), Some(8));
+        assert_eq!(poincare_period(&logistic(4.0, 64), 1e-9, 32), None);
+    }
+
+    #[test]
+    fn period_needs_two_repeats_and_no_drift() {
+        assert_eq!(poincare_period(&[1.0, 2.0, 1.0], 1e-9, 8), None);
+        assert_eq!(poincare_period(&[1.0, 2.0, 1.0, 2.0], 1e-9, 8), Some(2));
+        assert_eq!(poincare_period(&[], 1e-9, 8), None);
+        // Each step 0.5 tol, 100 steps: |p[j+1] - p[j]| <= tol everywhere, but the
+        // points span 50 tol; this is a drift, not a fixed point.
+        let drift: Vec<f64> = (0..100).map(|j| 0.5e-6 * j as f64).collect();
+        assert_eq!(poincare_period(&drift, 1e-6, 8), None);
+    }
+
+    /// x'' + 2 zeta w x' + w^2 x = sum_i f_i cos(W_i t).
+    struct Oscillator {
+        zeta: f64,
+        w: f64,
+        forcing: Vec<(f64, f64)>,
+    }
+    impl System<2> for Oscillator {
+        fn rhs(&self, t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+            let f: f64 = self
+                .forcing
+                .iter()
+                .map(|(a, big_w)| a * (big_w * t).cos())
+                .sum();
+            dy[0] = y[1];
+            dy[1] = f - 2.0 * self.zeta * self.w * y[1] - self.w * self.w * y[0];
+        }
+    }
+
+    /// Evidence from a run of `osc`: transient to `t_ss`, then the section at
+    /// `period` (n points), the range from 20 samples per section period, K from
+    /// the section, lambda over the same stretch.
+    fn evidence(osc: &Oscillator, t_ss: f64, period: f64, n: usize) -> Evidence {
+        let p = Dopri5Params::new(1e-10, [1e-13; 2]).unwrap();
+        let mut s = Dopri5::new(osc, p, 0.0, [1.0, 0.0]);
+        let y_ss = s.advance_to(osc, t_ss).unwrap();
+        let mut section = vec![];
+        let mut y = vec![];
+        for k in 0..n {
+            for j in 0..20 {
+                let t = t_ss + (k as f64 + j as f64 / 20.0) * period;
+                let v = s.advance_to(osc, t).unwrap()[0];
+                if j == 0 {
+                    section.push(v);
+                }
+                y.push(v);
+            }
+        }
+        let lyap = largest_lyapunov(osc, p, t_ss, y_ss, [1.0, osc.w], 1e-6, period, n).unwrap();
+        Evidence {
+            k01: zero_one_test(&section),
+            signal_range: peak_to_peak(&y),
+            section,
+            lyapunov: lyap.exponent,
+            forcing_frequency_hz: 1.0 / period,
+        }
+    }
+
+    #[test]
+    fn damped_oscillator_comes_to_rest() {
+        // zeta w = 1.26 1/s: by t = 40 s the motion is e^-50 ~ 2e-22 of the start;
+        // what the run shows is the solver's noise at its absolute tolerance 1e-13
+        // (measured 3.5e-13), and that is below the floor.
+        let osc = Oscillator {
+            zeta: 0.2,
+            w: 2.0 * PI,
+            forcing: vec![],
+        };
+        let e = evidence(&osc, 40.0, 1.0, 200);
+        assert!(e.signal_range < 10.0 * 1e-13, "{}", e.signal_range);
+        assert_eq!(classify(&e), Regime::Equilibrium);
+    }
+
+    #[test]
+    fn forced_oscillator_is_period_1_and_subharmonic_forcing_period_2() {
+        // zeta w = 1.26 1/s, transient to 40 s: what is left (~1e-22) is far below
+        // the tolerance 1e-3 x range. Forcing at W = 3 rad/s, section at 2 pi / W.
+        let big_w = 3.0;
+        let osc = Oscillator {
+            zeta: 0.2,
+            w: 2.0 * PI,
+            forcing: vec![(10.0, big_w)],
+        };
+        let e = evidence(&osc, 40.0, 2.0 * PI / big_w, 200);
+        assert!(e.lyapunov < 0.0);
+        assert_eq!(classify(&e), Regime::Periodic { period: 1 });
+        // Adding W/2: sampled at 2 pi / W the section alternates.
+        let osc2 = Oscillator {
+            forcing: vec![(10.0, big_w), (10.0, big_w / 2.0)],
+            ..osc
+        };
+        let e2 = evidence(&osc2, 40.0, 2.0 * PI / big_w, 200);
+        assert_eq!(classify(&e2), Regime::Periodic { period: 2 });
+        assert_eq!(classify(&e2).to_string(), "period-2");
+    }
+
+    #[test]
+    fn two_incommensurate_frequencies_are_quasi_periodic() {
+        // Forcing at W and sqrt(2) W, section at 2 pi / W: the points trace the
+        // sqrt(2) W component's circle and never repeat; lambda = -zeta w < 0 and K
+        // near 0, so the torus is called quasi-periodic.
+        let big_w = 3.0;
+        let osc = Oscillator {
+            zeta: 0.2,
+            w: 2.0 * PI,
+            forcing: vec![(10.0, big_w), (10.0, 2f64.sqrt() * big_w)],
+        };
+        let e = evidence(&osc, 40.0, 2.0 * PI / big_w, 400);
+        eprintln!("torus: K = {}, lambda = {}", e.k01, e.lyapunov);
+        assert!(e.k01 < 0.1, "K = {}", e.k01);
+        assert_eq!(classify(&e), Regime::QuasiPeriodic);
+        // Without the exponent, K alone says the same.
+        let e = Evidence {
+            lyapunov: f64::NAN,
+            ..e
+        };
+        assert_eq!(classify(&e), Regime::QuasiPeriodic);
+    }
+
+    #[test]
+    fn logistic_map_at_r4_is_chaotic() {
+        // One iterate per "forcing period" of 1 s: lambda = ln 2 1/s exactly for
+        // r = 4, 69 times the threshold. K is measured.
+        let section = logistic(4.0, 2000);
+        let e = Evidence {
+            signal_range: peak_to_peak(&section),
+            k01: zero_one_test(&section),
+            section,
+            lyapunov: 2f64.ln(),
+            forcing_frequency_hz: 1.0,
+        };
+        eprintln!("logistic r = 4: K = {}", e.k01);
+        assert_eq!(classify(&e), Regime::Chaotic);
+        // Either indicator alone suffices: K alone (no exponent) ...
+        let k_only = Evidence {
+            lyapunov: f64::NAN,
+            ..e.clone()
+        };
+        assert_eq!(classify(&k_only), Regime::Chaotic);
+        // ... the exponent alone (K not measured) ...
+        let l_only = Evidence {
+            k01: f64::NAN,
+            ..e.clone()
+        };
+        assert_eq!(classify(&l_only), Regime::Chaotic);
+        // ... but K does not overrule a contracting exponent.
+        let contracting = Evidence {
+            lyapunov: -0.1,
+            ..e
+        };
+        assert_eq!(classify(&contracting), Regime::QuasiPeriodic);
+    }
+
+    #[test]
+    fn names() {
+        let p3 = Regime::Periodic { period: 3 };
+        assert_eq!(p3.to_string(), "period-3");
+        assert_eq!(p3.short_name(), "P3");
+        assert_eq!(Regime::Equilibrium.to_string(), "equilibrium");
+        assert_eq!(Regime::QuasiPeriodic.to_string(), "quasi-periodic");
+        assert_eq!(Regime::Chaotic.to_string(), "chaotic");
+        assert_eq!(Regime::QuasiPeriodic.short_name(), "QP");
+        assert_eq!(Regime::Chaotic.short_name(), "C");
+        assert_eq!(Regime::Equilibrium.short_name(), "E");
+    }
+}
