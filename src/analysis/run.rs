@@ -37,14 +37,23 @@ impl TimeSeries {
     }
 }
 
+/// Largest step in units of the contact mode's period over 2 pi: h w_contact at most
+/// 1.5 keeps the mode's eigenvalues well inside DOPRI5's stability region. Without
+/// it, a settled state (n = 0, or a response following the forcing slowly) lets the
+/// step grow to the stability boundary, where the integrator sustains a spurious
+/// ringing at the contact mode (measured 2e-11 m at n = 0) that reads as motion.
+pub const MAX_STEP_CONTACT_RADIANS: f64 = 1.5;
+
 /// The Dormand-Prince settings a parameter set asks for. Displacements get
 /// `abs_tol_nm`; velocities that times the contact-mode angular frequency, their
-/// natural scale.
+/// natural scale; the step is bounded by [`MAX_STEP_CONTACT_RADIANS`].
 pub fn solver_params(model: &RotorBearing, params: &Params) -> Dopri5Params<4> {
+    let omega = model.contact_mode_omega();
     let a_pos = params.solver.abs_tol_nm * 1e-9;
-    let a_vel = a_pos * model.contact_mode_omega();
+    let a_vel = a_pos * omega;
     Dopri5Params::new(params.solver.rel_tol, [a_pos, a_pos, a_vel, a_vel])
         .expect("validated tolerances are positive and finite")
+        .with_h_max(MAX_STEP_CONTACT_RADIANS / omega)
 }
 
 /// Static rest position under the radial load with the cage at time `t` (no

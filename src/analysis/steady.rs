@@ -31,6 +31,14 @@ pub const STATIC_SECTION_S: f64 = 0.01;
 /// evaluations only; no extra integration).
 const SUBSAMPLES: usize = 8;
 
+/// Section intervals at the start of an observation left out of the Lyapunov
+/// average: the shadow starts displaced equally in every scaled component and needs
+/// a few intervals to turn into the most expanding direction; that turning can show
+/// as growth (measured ln(d/d0) = +1.9 in the first interval at n = 0, where the true
+/// exponent is -0.9/s) and would bias a short average. The first tenth of the
+/// intervals, at most this many, are skipped.
+pub const LYAPUNOV_WARMUP_INTERVALS: usize = 10;
+
 /// What one steady-state observation found.
 #[derive(Debug, Clone)]
 pub struct Observation {
@@ -105,6 +113,9 @@ fn observe_from(
     let stats_before = sim.stats();
     let period = section_period(&sim.model, section);
     let mut tracker = LyapunovTracker::for_rotor(sim, params, t0, &y0, ROTOR_D0)?;
+    let warmup = LYAPUNOV_WARMUP_INTERVALS.min(samples / 10);
+    let mut intervals = 0usize;
+    let (mut log_growth, mut t_growth_start, mut t_last) = (0.0, t0, t0);
     let mut section_states = Vec::with_capacity(samples);
     let (mut y_min, mut y_max) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut series = TimeSeries::default();
@@ -130,7 +141,14 @@ fn observe_from(
         match kind {
             0 => {
                 if t > t0 {
-                    tracker.renormalise_at(&y, t)?;
+                    let g = tracker.renormalise_at(&y, t)?;
+                    intervals += 1;
+                    t_last = t;
+                    if intervals <= warmup {
+                        t_growth_start = t;
+                    } else {
+                        log_growth += g;
+                    }
                 }
                 section_states.push(y);
                 y_min = y_min.min(y[1]);
@@ -149,7 +167,11 @@ fn observe_from(
 
     let section_y: Vec<f64> = section_states.iter().map(|s| s[1]).collect();
     let k01 = zero_one_test(&section_y);
-    let lyapunov = tracker.exponent();
+    let lyapunov = if intervals > warmup {
+        log_growth / (t_last - t_growth_start)
+    } else {
+        f64::NAN
+    };
     // The section at the forcing period: every m-th point when the forcing period
     // is m section periods (7 VC periods for Bn = 3.5), else the section itself.
     let tf = forcing_period(&sim.model);
