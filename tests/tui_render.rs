@@ -4,9 +4,10 @@
 //! one (`worker::analyse_run` at the paper's 280 rpm), so these also guard that the
 //! analysis fills every panel.
 
+use bearing_dynamics::analysis::classify::Regime;
 use bearing_dynamics::config::Params;
 use bearing_dynamics::tui::app::{App, Mode};
-use bearing_dynamics::tui::worker::{analyse_run, Report, Workers, DASHBOARD_RUN};
+use bearing_dynamics::tui::worker::{analyse_run, dashboard_spec, Report, StripValue, Workers};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::backend::TestBackend;
 use ratatui::Terminal;
@@ -14,7 +15,7 @@ use ratatui::Terminal;
 fn app_with_run() -> App {
     let (workers, _runs, _strips) = Workers::detached();
     let mut app = App::new(Params::paper(), None, workers);
-    let view = analyse_run(&app.params, &DASHBOARD_RUN).expect("the paper's run succeeds");
+    let view = analyse_run(&app.params, &dashboard_spec()).expect("the paper's run succeeds");
     app.on_report(Report::Run {
         generation: app.generation,
         result: Ok(Box::new(view)),
@@ -23,7 +24,10 @@ fn app_with_run() -> App {
         app.on_report(Report::StripPoint {
             generation: app.strip.generation,
             index: i,
-            result: Ok(vec![-5.0, -5.1]),
+            result: Ok(StripValue {
+                y_um: vec![-5.0, -5.1],
+                regime: Regime::Periodic { period: 7 },
+            }),
         });
     }
     app

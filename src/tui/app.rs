@@ -9,7 +9,7 @@
 
 use super::event::{Event, Events};
 use super::ui;
-use super::worker::{strip_speeds, Report, RunJob, RunView, StripJob, Workers};
+use super::worker::{strip_speeds, Report, RunJob, RunView, StripJob, StripValue, Workers};
 use crate::config::{ranges, ContactModel, Params};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::backend::Backend;
@@ -132,8 +132,8 @@ pub struct Message {
 #[derive(Debug, Clone)]
 pub struct Strip {
     pub speeds_rpm: Vec<f64>,
-    /// `None`: not computed yet; `Some(empty)`: the point failed.
-    pub points: Vec<Option<Vec<f64>>>,
+    /// `None`: not computed yet; `Some(Err)`: the point failed, and why.
+    pub points: Vec<Option<Result<StripValue, String>>>,
     pub cursor: usize,
     pub generation: u64,
     /// The parameters the points belong to, with the speed zeroed.
@@ -596,7 +596,7 @@ impl App {
                 if generation != self.strip.generation || index >= self.strip.points.len() {
                     return;
                 }
-                self.strip.points[index] = Some(result.unwrap_or_default());
+                self.strip.points[index] = Some(result);
             }
         }
     }
@@ -712,6 +712,13 @@ mod tests {
         }
     }
 
+    fn point() -> StripValue {
+        StripValue {
+            y_um: vec![1.0],
+            regime: crate::analysis::classify::Regime::Chaotic,
+        }
+    }
+
     fn last<T>(rx: &Receiver<T>) -> Option<T> {
         rx.try_iter().last()
     }
@@ -802,7 +809,7 @@ mod tests {
     fn speed_change_keeps_the_strip() {
         let (mut app, _, strips) = app();
         let _ = last(&strips);
-        app.strip.points[0] = Some(vec![1.0]);
+        app.strip.points[0] = Some(Err("test".into()));
         press(&mut app, KeyCode::Right);
         assert!(last(&strips).is_none());
         assert!(app.strip.points[0].is_some());
@@ -898,13 +905,13 @@ mod tests {
         app.on_report(Report::StripPoint {
             generation: app.strip.generation - 1,
             index: 0,
-            result: Ok(vec![1.0]),
+            result: Ok(point()),
         });
         assert_eq!(app.strip.done(), 0);
         app.on_report(Report::StripPoint {
             generation: app.strip.generation,
             index: 0,
-            result: Ok(vec![1.0]),
+            result: Ok(point()),
         });
         assert_eq!(app.strip.done(), 1);
     }

@@ -16,6 +16,7 @@
 
 use super::app::{trim_number, value_of};
 use super::app::{App, InputPurpose, Mode, FIELDS, KEYS, MODEL_KEY};
+use crate::analysis::classify::Regime;
 use crate::config::ranges;
 use ratatui::layout::{Alignment, Constraint, Layout, Rect};
 use ratatui::style::{Color, Modifier, Style, Stylize};
@@ -219,13 +220,13 @@ fn draw_peaks(frame: &mut Frame, app: &App, area: Rect) {
             .peaks
             .iter()
             .map(|p| {
+                // A long label (`4f_vc+5f_r`) pushes the amplitude right rather
+                // than being cut: the name is the point of the list.
+                let label = p.label.as_deref().unwrap_or("·");
                 Line::from(vec![
                     Span::raw(format!("{:>6.1} ", p.freq_hz)),
-                    Span::styled(
-                        format!("{:<9}", p.label.as_deref().unwrap_or("·")),
-                        Style::new().yellow(),
-                    ),
-                    Span::raw(format!("{:>7.3}", p.amplitude_um)),
+                    Span::styled(format!("{label:<10}"), Style::new().yellow()),
+                    Span::raw(format!("{:>6.3}", p.amplitude_um)),
                 ])
             })
             .collect(),
@@ -394,13 +395,21 @@ fn draw_strip(frame: &mut Frame, app: &App, area: Rect) {
         fmt_value(p.rotor.eccentricity_um),
         fmt_value(p.rotor.mass_kg),
     );
-    let pts: Vec<(f64, f64)> = s
-        .speeds_rpm
-        .iter()
-        .zip(&s.points)
-        .filter_map(|(rpm, ys)| ys.as_ref().map(|ys| (rpm, ys)))
-        .flat_map(|(rpm, ys)| ys.iter().map(move |y| (*rpm, *y)))
-        .collect();
+    // One layer of points per regime class, coloured as in the status line.
+    let mut layers: Vec<(Color, Vec<(f64, f64)>)> = vec![];
+    for (rpm, cell) in s.speeds_rpm.iter().zip(&s.points) {
+        let Some(Ok(v)) = cell else { continue };
+        let color = regime_color(v.regime);
+        let layer = match layers.iter_mut().find(|(c, _)| *c == color) {
+            Some(l) => l,
+            None => {
+                layers.push((color, vec![]));
+                layers.last_mut().expect("just pushed")
+            }
+        };
+        layer.1.extend(v.y_um.iter().map(|y| (*rpm, *y)));
+    }
+    let pts: Vec<(f64, f64)> = layers.iter().flat_map(|l| l.1.iter().copied()).collect();
     let (_, yb) = bounds(&pts);
     let xb = [0.0, s.max_rpm()];
     let cursor = s.cursor_rpm();
@@ -424,7 +433,9 @@ fn draw_strip(frame: &mut Frame, app: &App, area: Rect) {
         .x_bounds(xb)
         .y_bounds(yb)
         .paint(move |ctx| {
-            ctx.draw(&Points::new(&pts, Color::White));
+            for (color, layer) in &layers {
+                ctx.draw(&Points::new(layer, *color));
+            }
             ctx.layer();
             ctx.draw(&CanvasLine::new(
                 cursor,
@@ -443,12 +454,11 @@ fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
     let mut spans = vec![];
     match &app.run {
         Some(run) => {
-            let regime_style = match run.regime.as_str() {
-                r if r.starts_with("chaotic") => Style::new().red().bold(),
-                r if r.starts_with("quasi") => Style::new().yellow().bold(),
-                _ => Style::new().green().bold(),
+            let (text, color) = match run.regime {
+                Some(r) => (r.to_string(), regime_color(r)),
+                None => ("…".into(), Color::DarkGray),
             };
-            spans.push(Span::styled(run.regime.clone(), regime_style));
+            spans.push(Span::styled(text, Style::new().fg(color).bold()));
             spans.push(sep());
             spans.push(Span::raw(if run.lyapunov.is_finite() {
                 format!("λ {:+.1}/s", run.lyapunov)
@@ -496,6 +506,16 @@ fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
         )));
     }
     frame.render_widget(Line::from(spans), area);
+}
+
+/// Regular responses in green, quasi-periodic yellow, chaos red (as in the figures'
+/// S/U shading).
+fn regime_color(r: Regime) -> Color {
+    match r {
+        Regime::Equilibrium | Regime::Periodic { .. } => Color::Green,
+        Regime::QuasiPeriodic => Color::Yellow,
+        Regime::Chaotic => Color::Red,
+    }
 }
 
 fn draw_hint(frame: &mut Frame, app: &App, area: Rect) {

@@ -12,8 +12,12 @@
 //! `crate::analysis`) turned into a [`RunView`], the few screen-ready vectors the
 //! panels plot.
 
+use crate::analysis::classify::Regime;
+use crate::analysis::poincare::SectionPeriod;
 use crate::analysis::run::{Simulation, TimeSeries};
-use crate::analysis::spectrum::{self, Peak};
+use crate::analysis::spectrum::Peak;
+use crate::analysis::steady::{self, SteadyRun, SteadySpec};
+use crate::analysis::sweep::{self, Direction, SweepParameter, SweepSpec};
 use crate::config::Params;
 use crate::solver::Stats;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -23,39 +27,44 @@ use std::thread;
 use std::time::{Duration, Instant};
 
 /// How long the dashboard's runs are. Chosen so one run stays well under the
-/// 150 ms budget at the paper's speeds (a second of rotor time costs about 7 ms at
-/// 3000 rpm): the transient of the rest-start decays with `c / 2m ≈ 200 /s`, so
-/// 0.2 s leaves `e^-40` of it; one second of steady state gives 1 Hz bins.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunSpec {
-    pub transient_s: f64,
-    pub duration_s: f64,
-    pub sample_rate_hz: f64,
-    /// Points of the Poincaré section (once per VC period).
-    pub section_samples: usize,
+/// 150 ms budget (it takes about 20 ms at the paper's speeds, Lyapunov shadow
+/// included; `tests/tui_latency.rs` measures it): the transient of the rest start
+/// decays with `c / 2m ≈ 200 /s`, so 0.2 s leaves `e^-40` of it; one second of
+/// steady state gives 1 Hz bins; 64 VC periods make the section.
+pub fn dashboard_spec() -> SteadySpec {
+    SteadySpec {
+        transient_s: 0.2,
+        duration_s: 1.0,
+        sample_rate_hz: 5000.0,
+        section: SectionPeriod::Vc,
+        section_samples: 64,
+        // The dashboard shows the steady state only.
+        full_points: 2,
+    }
 }
 
-pub const DASHBOARD_RUN: RunSpec = RunSpec {
-    transient_s: 0.2,
-    duration_s: 1.0,
-    sample_rate_hz: 5000.0,
-    section_samples: 64,
-};
-
 /// The speed-bifurcation strip: the paper's Fig. 4 grid (0-6000 rpm in 50 rpm steps,
-/// without the standstill point, where there is no VC period).
-pub const STRIP_STEP_RPM: f64 = 50.0;
-pub const STRIP_MAX_RPM: f64 = 6000.0;
-/// Transient per strip point after the warm start from the previous point, s.
-const STRIP_TRANSIENT_S: f64 = 0.2;
-/// Poincaré points per strip point (once per VC period).
-const STRIP_SECTION_SAMPLES: usize = 24;
+/// without the standstill point, where there is no VC period), swept up with warm
+/// starts, the section once per VC period as in the paper's figures.
+pub fn strip_spec() -> SweepSpec {
+    SweepSpec {
+        parameter: SweepParameter::Speed,
+        from: 50.0,
+        to: 6000.0,
+        step: 50.0,
+        direction: Direction::Up,
+        transient_s: sweep::DEFAULT_TRANSIENT_S,
+        samples: 32,
+        section: SectionPeriod::Vc,
+        block_size: 1,
+    }
+}
 
 /// Everything the panels show of one run, in display units (µm, Hz), computed off
 /// the UI thread so that drawing only reads.
 #[derive(Debug, Clone, Default)]
 pub struct RunView {
-    /// The parameters this run was made with.
+    /// The speed this run was made at.
     pub speed_rpm: f64,
     /// Steady-state samples (SI), kept for the CSV export.
     pub steady: TimeSeries,
@@ -65,12 +74,12 @@ pub struct RunView {
     pub y_history_um: Vec<(f64, f64)>,
     /// (f in Hz, amplitude of Y in µm), up to a few times f_vc.
     pub spectrum_um: Vec<(f64, f64)>,
-    /// The strongest lines, strongest first: (f in Hz, amplitude in µm, label).
+    /// The strongest lines, strongest first.
     pub peaks: Vec<PeakView>,
     /// Poincaré section (u, v) in µm.
     pub section_um: Vec<(f64, f64)>,
-    pub regime: String,
-    /// Largest Lyapunov exponent, 1/s (NaN when not estimated).
+    pub regime: Option<Regime>,
+    /// Largest Lyapunov exponent, 1/s.
     pub lyapunov: f64,
     pub dominant_hz: Option<f64>,
     pub f_r: f64,
@@ -97,128 +106,87 @@ impl From<&Peak> for PeakView {
     }
 }
 
-/// One run of the model at `params`, analysed.
-// TODO(steady): replace the body by `crate::analysis::steady::analyse` once it lands;
-// until then the run is sampled here with `Simulation` and only the spectrum is
-// analysed (regime and Lyapunov exponent are left unknown).
-pub fn analyse_run(params: &Params, spec: &RunSpec) -> Result<RunView, String> {
+/// One run of the model at `params`, analysed by [`steady::analyse`].
+pub fn analyse_run(params: &Params, spec: &SteadySpec) -> Result<RunView, String> {
     let started = Instant::now();
-    let mut sim = Simulation::new(params);
-    let (f_r, f_vc) = (sim.model.f_r(), sim.model.f_vc());
-    let err = |e: crate::solver::SolverError| e.to_string();
-    sim.advance_to(spec.transient_s).map_err(err)?;
-    let n = (spec.duration_s * spec.sample_rate_hz).round() as usize;
-    let dt = 1.0 / spec.sample_rate_hz;
-    let steady = sim.sample_uniform(spec.transient_s, dt, n).map_err(err)?;
-    let mut section = Vec::new();
-    if f_vc > 0.0 {
-        let t0 = sim.t();
-        let period = 1.0 / f_vc;
-        sim.sample_at(
-            (1..=spec.section_samples).map(|k| t0 + k as f64 * period),
-            |_, y| section.push(*y),
-        )
-        .map_err(err)?;
-    }
-    let spec_y = spectrum::amplitude_spectrum(&steady.y(), spec.sample_rate_hz);
-    let peaks = spectrum::find_peaks(&spec_y, f_vc, f_r, 8, 0.02);
-    let dominant_hz = peaks.first().map(|p| p.freq_hz);
-    let mut view = RunView {
-        speed_rpm: params.operating.speed_rpm,
-        regime: "…".into(),
-        lyapunov: f64::NAN,
-        dominant_hz,
-        f_r,
-        f_vc,
-        stats: sim.stats(),
-        ..RunView::default()
-    };
-    view.fill(steady, &spec_y.freq, &spec_y.amp, &peaks, &section);
+    let run = steady::analyse(params, spec).map_err(|e| e.to_string())?;
+    let mut view = RunView::from_run(params, run);
     view.compute = started.elapsed();
     Ok(view)
 }
 
 impl RunView {
-    /// Convert the analysis' SI vectors into the display vectors.
-    fn fill(
-        &mut self,
-        steady: TimeSeries,
-        freq: &[f64],
-        amp: &[f64],
-        peaks: &[Peak],
-        section: &[[f64; 4]],
-    ) {
-        self.orbit_um = steady
+    /// The display vectors of an analysed run.
+    pub fn from_run(params: &Params, run: SteadyRun) -> RunView {
+        let orbit_um = run
+            .steady
             .states
             .iter()
             .map(|s| (s[0] * 1e6, s[1] * 1e6))
             .collect();
         // Six shaft periods (at least 50 ms) show the shape of the response; the whole
         // window would be a solid band at high speed.
-        let t_end = steady.t.last().copied().unwrap_or(0.0);
-        let window = if self.f_r > 0.0 {
-            (6.0 / self.f_r).max(0.05)
+        let t_end = run.steady.t.last().copied().unwrap_or(0.0);
+        let window = if run.f_r > 0.0 {
+            (6.0 / run.f_r).max(0.05)
         } else {
             f64::INFINITY
         };
-        self.y_history_um = steady
+        let y_history_um = run
+            .steady
             .t
             .iter()
-            .zip(&steady.states)
+            .zip(&run.steady.states)
             .filter(|(t, _)| **t >= t_end - window)
             .map(|(t, s)| (*t, s[1] * 1e6))
             .collect();
         // Up to 4.5 f_vc shows f_vc and its first multiples (the paper's spectra).
-        let f_max = if self.f_vc > 0.0 {
-            4.5 * self.f_vc
+        let f_max = if run.f_vc > 0.0 {
+            4.5 * run.f_vc
         } else {
             f64::INFINITY
         };
-        self.spectrum_um = freq
+        let spectrum_um = run
+            .spectrum
+            .freq
             .iter()
-            .zip(amp)
+            .zip(&run.spectrum.amp)
             .filter(|(f, _)| **f <= f_max)
             .map(|(f, a)| (*f, a * 1e6))
             .collect();
-        self.peaks = peaks.iter().map(PeakView::from).collect();
-        self.section_um = section.iter().map(|s| (s[0] * 1e6, s[1] * 1e6)).collect();
-        self.steady = steady;
+        RunView {
+            speed_rpm: params.operating.speed_rpm,
+            orbit_um,
+            y_history_um,
+            spectrum_um,
+            peaks: run.peaks.iter().map(PeakView::from).collect(),
+            section_um: run
+                .section
+                .iter()
+                .map(|s| (s[0] * 1e6, s[1] * 1e6))
+                .collect(),
+            regime: Some(run.regime),
+            lyapunov: run.lyapunov,
+            dominant_hz: run.dominant().map(|p| p.freq_hz),
+            f_r: run.f_r,
+            f_vc: run.f_vc,
+            stats: run.stats,
+            compute: Duration::ZERO,
+            steady: run.steady,
+        }
     }
 }
 
-/// The Poincaré values of Y (µm) at one speed of the strip, and the state to
-/// warm-start the next speed from.
-// TODO(sweep): replace by the single-point evaluation of `crate::analysis::sweep`.
-pub fn strip_point(
-    params: &Params,
-    warm: Option<[f64; 4]>,
-) -> Result<(Vec<f64>, [f64; 4]), String> {
-    let mut sim = match warm {
-        Some(y) => Simulation::from_state(params, 0.0, y),
-        None => Simulation::new(params),
-    };
-    let f_vc = sim.model.f_vc();
-    if f_vc <= 0.0 {
-        return Err("no VC period at standstill".into());
-    }
-    let period = 1.0 / f_vc;
-    let err = |e: crate::solver::SolverError| e.to_string();
-    sim.advance_to(STRIP_TRANSIENT_S.max(10.0 * period))
-        .map_err(err)?;
-    let t0 = sim.t();
-    let mut ys = Vec::with_capacity(STRIP_SECTION_SAMPLES);
-    sim.sample_at(
-        (1..=STRIP_SECTION_SAMPLES).map(|k| t0 + k as f64 * period),
-        |_, y| ys.push(y[1] * 1e6),
-    )
-    .map_err(err)?;
-    Ok((ys, sim.state()))
+/// One speed of the strip: the Poincaré values of Y (µm) and the regime.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StripValue {
+    pub y_um: Vec<f64>,
+    pub regime: Regime,
 }
 
 /// The speeds of the strip, rpm.
 pub fn strip_speeds() -> Vec<f64> {
-    let n = (STRIP_MAX_RPM / STRIP_STEP_RPM).round() as usize;
-    (1..=n).map(|k| k as f64 * STRIP_STEP_RPM).collect()
+    strip_spec().values()
 }
 
 /// Run `params` (speed ignored) at each of `speeds_rpm[start..]`.
@@ -246,7 +214,7 @@ pub enum Report {
     StripPoint {
         generation: u64,
         index: usize,
-        result: Result<Vec<f64>, String>,
+        result: Result<StripValue, String>,
     },
 }
 
@@ -368,7 +336,8 @@ fn run_loop(rx: &Receiver<RunJob>, latest: &AtomicU64, sink: &impl Fn(Report) ->
         if job.generation < latest.load(Ordering::SeqCst) {
             continue;
         }
-        let result = guarded("the run", || analyse_run(&job.params, &DASHBOARD_RUN)).map(Box::new);
+        let result =
+            guarded("the run", || analyse_run(&job.params, &dashboard_spec())).map(Box::new);
         if job.generation < latest.load(Ordering::SeqCst) {
             continue;
         }
@@ -387,23 +356,36 @@ fn strip_loop(rx: &Receiver<StripJob>, latest: &AtomicU64, sink: &impl Fn(Report
         while let Ok(newer) = rx.try_recv() {
             job = newer;
         }
-        let mut warm = None;
+        let spec = strip_spec();
+        let mut warm: Option<(f64, [f64; 4])> = None;
         for index in job.start..job.speeds_rpm.len() {
             if job.generation != latest.load(Ordering::SeqCst) {
                 break;
             }
             let speed = job.speeds_rpm[index];
             let result = guarded("the strip point", || {
-                let p = job
-                    .params
-                    .set("speed_rpm", &speed.to_string())
-                    .map_err(|e| e.to_string())?;
-                strip_point(&p, warm)
+                // A cold start (the static rest position) for the first speed and
+                // after a failure; the previous speed's end state otherwise.
+                let start = match warm {
+                    Some(s) => s,
+                    None => {
+                        let p = spec
+                            .params_at(&job.params, speed)
+                            .map_err(|e| e.to_string())?;
+                        let sim = Simulation::new(&p);
+                        (sim.t(), sim.state())
+                    }
+                };
+                sweep::sweep_point(&job.params, &spec, speed, Direction::Up, start)
+                    .map_err(|e| e.to_string())
             });
             let result = match result {
-                Ok((ys, end)) => {
+                Ok((point, end)) => {
                     warm = Some(end);
-                    Ok(ys)
+                    Ok(StripValue {
+                        y_um: point.section_y.iter().map(|y| y * 1e6).collect(),
+                        regime: point.regime,
+                    })
                 }
                 Err(e) => {
                     warm = None;
@@ -428,9 +410,12 @@ mod tests {
 
     #[test]
     fn dashboard_run_has_orbit_section_and_spectrum() {
-        let view = analyse_run(&Params::paper(), &DASHBOARD_RUN).unwrap();
-        assert_eq!(view.orbit_um.len(), 5000);
-        assert_eq!(view.section_um.len(), DASHBOARD_RUN.section_samples);
+        let spec = dashboard_spec();
+        let view = analyse_run(&Params::paper(), &spec).unwrap();
+        // The window is whole forcing periods (2 shaft turns, 0.43 s) within 1 s.
+        assert!(view.orbit_um.len() > 4000, "{}", view.orbit_um.len());
+        assert_eq!(view.section_um.len(), spec.section_samples);
+        assert!(view.regime.is_some() && view.lyapunov.is_finite());
         assert!(!view.spectrum_um.is_empty());
         // 280 rpm: the paper's pure-VC case, the strongest line is f_vc = 16.3 Hz.
         let f = view.dominant_hz.unwrap();
