@@ -178,7 +178,9 @@ pub enum ParamError {
     BadOverride(String),
     #[error("--set `{key}`: no such parameter; known keys: {known}")]
     UnknownKey { key: String, known: String },
-    #[error("bearing: give exactly one of `hertz_constant` (C_b in N/m^1.5) and `[bearing.material]`")]
+    #[error(
+        "bearing: give exactly one of `hertz_constant` (C_b in N/m^1.5) and `[bearing.material]`"
+    )]
     HertzSource,
 }
 
@@ -213,9 +215,12 @@ impl Range {
 
     fn describe(&self) -> String {
         let lo = if self.min_open { "<" } else { "≤" };
-        format!("{} {lo} {} ≤ {} {}", self.min, self.key, self.max, self.unit)
-            .trim_end()
-            .to_string()
+        format!(
+            "{} {lo} {} ≤ {} {}",
+            self.min, self.key, self.max, self.unit
+        )
+        .trim_end()
+        .to_string()
     }
 
     fn check(&self, value: f64) -> Result<(), ParamError> {
@@ -347,8 +352,7 @@ impl Params {
                     found = true;
                     break;
                 }
-                if let Some(material) = table.get_mut("material").and_then(|m| m.as_table_mut())
-                {
+                if let Some(material) = table.get_mut("material").and_then(|m| m.as_table_mut()) {
                     if let Some(slot) = material.get_mut(key) {
                         *slot = coerce_like(slot, parsed.clone());
                         found = true;
@@ -410,7 +414,12 @@ impl Params {
         ECCENTRICITY.check(self.rotor.eccentricity_um)?;
         BALLS.check(f64::from(self.bearing.balls))?;
         PITCH.check(self.bearing.pitch_diameter_mm)?;
-        let ball = Range::open_min("ball_diameter_mm", 0.0, self.bearing.pitch_diameter_mm, "mm");
+        let ball = Range::open_min(
+            "ball_diameter_mm",
+            0.0,
+            self.bearing.pitch_diameter_mm,
+            "mm",
+        );
         ball.check(self.bearing.ball_diameter_mm)?;
         if self.bearing.ball_diameter_mm >= self.bearing.pitch_diameter_mm {
             return Err(ParamError::OutOfRange {
@@ -449,7 +458,9 @@ impl Params {
 fn parse_value(value: &str) -> toml::Value {
     let doc = format!("v = {value}");
     match toml::from_str::<toml::Table>(&doc) {
-        Ok(mut t) => t.remove("v").unwrap_or_else(|| toml::Value::String(value.into())),
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or_else(|| toml::Value::String(value.into())),
         Err(_) => toml::Value::String(value.to_string()),
     }
 }
@@ -482,8 +493,14 @@ mod tests {
             ContactModel::Traditional
         );
         let err = p.set("gap_um", "-1").unwrap_err().to_string();
-        assert!(err.contains("gap_um") && err.contains("-1") && err.contains("≤"), "{err}");
-        assert!(matches!(p.set("nope", "1"), Err(ParamError::UnknownKey { .. })));
+        assert!(
+            err.contains("gap_um") && err.contains("-1") && err.contains("≤"),
+            "{err}"
+        );
+        assert!(matches!(
+            p.set("nope", "1"),
+            Err(ParamError::UnknownKey { .. })
+        ));
     }
 
     #[test]
@@ -492,6 +509,9 @@ mod tests {
             .set("ball_diameter_mm", "60")
             .unwrap_err()
             .to_string();
-        assert!(err.contains("ball_diameter_mm") && err.contains("60"), "{err}");
+        assert!(
+            err.contains("ball_diameter_mm") && err.contains("60"),
+            "{err}"
+        );
     }
 }

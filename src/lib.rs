@@ -9,10 +9,10 @@
 //! - [`analysis`]: runs, spectra, Poincaré sections, sweeps, regime classification;
 //! - `figures` and `tui`: the paper's figures and the dashboard, both on `analysis`.
 
-pub mod config;
-pub mod model;
-pub mod solver;
 pub mod analysis;
+pub mod config;
 pub mod figures;
 pub mod io;
+pub mod model;
+pub mod solver;
 pub mod tui;

@@ -346,10 +346,15 @@ mod tests {
         let m = model(ContactModel::Improved);
         let q = [3.0e-6, -7.0e-6];
         for b in m.ball_contacts(0.031, q) {
-            let naive = (b.outer_point[0].powi(2) + b.outer_point[1].powi(2)).sqrt()
-                - m.bearing.r_outer();
+            let naive =
+                (b.outer_point[0].powi(2) + b.outer_point[1].powi(2)).sqrt() - m.bearing.r_outer();
             // naive subtraction loses ~1e-17 m to rounding on a 3e-2 m radius
-            assert!((b.deformation - naive).abs() < 1e-14, "{} {}", b.deformation, naive);
+            assert!(
+                (b.deformation - naive).abs() < 1e-14,
+                "{} {}",
+                b.deformation,
+                naive
+            );
         }
     }
 
@@ -365,9 +370,15 @@ mod tests {
                 let mut qm = q;
                 qp[axis] += h;
                 qm[axis] -= h;
-                let grad = (m.potential_energy(0.01, qp) - m.potential_energy(0.01, qm)) / (2.0 * h);
+                let grad =
+                    (m.potential_energy(0.01, qp) - m.potential_energy(0.01, qm)) / (2.0 * h);
                 // central difference error ~ h^2 V''' ~ 1e-6 relative here
-                assert!((f[axis] + grad).abs() < 1e-5 * f[axis].abs().max(1.0), "{kind}: {} vs {}", f[axis], -grad);
+                assert!(
+                    (f[axis] + grad).abs() < 1e-5 * f[axis].abs().max(1.0),
+                    "{kind}: {} vs {}",
+                    f[axis],
+                    -grad
+                );
             }
         }
     }

@@ -273,7 +273,8 @@ impl<const N: usize> Dopri5<N> {
 
             let mut sum = 0.0;
             for i in 0..N {
-                let sk = self.params.abs_tol[i] + self.params.rel_tol * y[i].abs().max(y_new[i].abs());
+                let sk =
+                    self.params.abs_tol[i] + self.params.rel_tol * y[i].abs().max(y_new[i].abs());
                 let e = h
                     * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
                 sum += (e / sk) * (e / sk);
@@ -292,7 +293,8 @@ impl<const N: usize> Dopri5<N> {
             let fac11 = err.powf(0.2 - BETA * 0.75);
             if err <= 1.0 {
                 // PI controller (Gustafsson), as in Hairer's DOPRI5.
-                let fac = (fac11 / self.err_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                let fac =
+                    (fac11 / self.err_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
                 let mut h_new = (h / fac).min(self.params.h_max);
                 if self.last_rejected {
                     h_new = h_new.min(h);
@@ -307,7 +309,12 @@ impl<const N: usize> Dopri5<N> {
                     self.cont[2][i] = bspl;
                     self.cont[3][i] = ydiff - h * k7[i] - bspl;
                     self.cont[4][i] = h
-                        * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+                        * (D1 * k1[i]
+                            + D3 * k3[i]
+                            + D4 * k4[i]
+                            + D5 * k5[i]
+                            + D6 * k6[i]
+                            + D7 * k7[i]);
                 }
                 self.t_old = t;
                 self.h_old = h;

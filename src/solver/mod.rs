@@ -117,7 +117,10 @@ mod tests {
         }
         for w in errs.windows(2) {
             let order = (w[0] / w[1]).log2();
-            assert!((order - 4.0).abs() < 0.1, "observed order {order}, errors {errs:?}");
+            assert!(
+                (order - 4.0).abs() < 0.1,
+                "observed order {order}, errors {errs:?}"
+            );
         }
     }
 
@@ -145,7 +148,10 @@ mod tests {
         }
         for w in errs.windows(2) {
             let order = (w[0] / w[1]).log2();
-            assert!((order - 5.0).abs() < 0.2, "observed order {order}, errors {errs:?}");
+            assert!(
+                (order - 5.0).abs() < 0.2,
+                "observed order {order}, errors {errs:?}"
+            );
         }
     }
 
