@@ -112,6 +112,9 @@ fn check(fig: &Figure, svg: &str, bless: bool) -> Result<(), String> {
         Some((n, mask)) => {
             let frac = n as f64 / mask.len() as f64;
             if frac < PIXEL_FRACTION_TOL {
+                // a pass clears this figure's images from an earlier failing run
+                let _ = std::fs::remove_file(failures.join(format!("{id}.png")));
+                let _ = std::fs::remove_file(failures.join(format!("{id}-diff.png")));
                 return Ok(());
             }
             let diff = failures.join(format!("{id}-diff.png"));

@@ -113,6 +113,9 @@ fn scatter(points: &[PointResult], dir: Option<Direction>) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Dots of one colour with their legend label (empty: none).
+type Layer<'a> = (Vec<(f64, f64)>, RGBColor, &'a str);
+
 /// Bifurcation panel: shading from the classifier (of `shade_from`), dots on top.
 #[allow(clippy::too_many_arguments)]
 fn diagram(
@@ -120,20 +123,21 @@ fn diagram(
     area: &Area,
     x: (f64, f64),
     xd: &str,
-    layers: &[(Vec<(f64, f64)>, RGBColor, &str)],
+    layers: &[Layer],
     shade_from: Option<&[PointResult]>,
     marks: &[f64],
     marks_label: &str,
     letter: Option<char>,
+    y: Option<(f64, f64)>,
 ) -> Result<usize> {
-    let y = padded_range(layers.iter().flat_map(|l| l.0.iter().map(|p| p.1)), 0.06);
+    let y = y.unwrap_or_else(|| y_range(layers.iter().flat_map(|l| l.0.iter().map(|p| p.1))));
     let axes = Axes {
         x,
         y,
         x_desc: xd.into(),
         y_desc: "Y (µm)".into(),
     };
-    let mut chart = plot::chart(area, &axes, letter)?;
+    let mut chart = plot::chart_with(area, &axes, letter, plot::LEGEND_ROW)?;
     if let Some(points) = shade_from {
         let mut vs: Vec<(f64, bool)> = points
             .iter()
@@ -160,9 +164,12 @@ fn diagram(
             HPos::Center,
         )?;
     }
+    // Earlier layers are drawn larger, so a later layer's dots on top of them leave
+    // a visible ring where both coincide (up and down sweeps, say).
     let mut n = 0;
-    for (pts, c, _) in layers {
-        n += plot::dots(&mut chart, pts, &axes, c, 1)?;
+    let top = layers.len() as u32;
+    for (k, (pts, c, _)) in layers.iter().enumerate() {
+        n += plot::dots(&mut chart, pts, &axes, c, top - k as u32)?;
     }
     let mut entries: Vec<(RGBColor, &str)> = layers
         .iter()
@@ -177,9 +184,19 @@ fn diagram(
         entries.push((palette::UNSTABLE_BG, "U: quasi-periodic or chaotic"));
     }
     if !entries.is_empty() {
-        plot::manual_legend(root, &chart, &entries)?;
+        plot::legend_row(root, &chart, &entries)?;
     }
     Ok(n)
+}
+
+/// The Y axis of a diagram: the data with a small margin.
+fn y_range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    padded_range(values, 0.04)
+}
+
+/// A parameter value for text: no more digits than it has.
+fn fmt_value(v: f64) -> String {
+    format!("{}", (v * 1e6).round() / 1e6)
 }
 
 fn sweep(ctx: &Ctx, t: &SweepToml, params: &Params) -> Result<SweepResult> {
@@ -219,7 +236,13 @@ fn describe_transitions(points: &[PointResult], unit: &str) -> String {
         return "no S/U transition".into();
     }
     t.iter()
-        .map(|(v, s)| format!("{} at {v:.3} {unit}", if *s { "S" } else { "U" }))
+        .map(|(v, s)| {
+            format!(
+                "{} from {} {unit}",
+                if *s { "S" } else { "U" },
+                fmt_value(*v)
+            )
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -252,6 +275,7 @@ fn paper_diagram(ctx: &Ctx, what: &str) -> Result<Rendered> {
             &t.marks,
             &t.marks_label,
             None,
+            None,
         )?;
         Ok(())
     })?;
@@ -261,7 +285,7 @@ fn paper_diagram(ctx: &Ctx, what: &str) -> Result<Rendered> {
         svg,
         csv: result.samples_csv(),
         caption: format!(
-            "Bifurcation diagram of Y vs {what}: Poincaré values once per {} period after a \\
+            "Bifurcation diagram of Y vs {what}: Poincaré values once per {} period after a \
              {} s transient, {} per value, warm-started {}-sweep. Shading from the classifier: {}.",
             t.section,
             t.transient_s,
@@ -354,7 +378,7 @@ pub fn fig14(ctx: &Ctx) -> Result<Rendered> {
             x_desc: "speed n (rpm)".into(),
             y_desc: "gap c (µm)".into(),
         };
-        let mut chart = plot::chart(root, &axes, None)?;
+        let mut chart = plot::chart_with(root, &axes, None, plot::LEGEND_ROW)?;
         for (gi, (_, r)) in rows.iter().enumerate() {
             let (g0, g1) = half(gaps, gi);
             let mut pts: Vec<&PointResult> = r.points.iter().collect();
@@ -372,7 +396,7 @@ pub fn fig14(ctx: &Ctx) -> Result<Rendered> {
                     .map_err(render::plot_err)?;
             }
         }
-        plot::manual_legend(
+        plot::legend_row(
             root,
             &chart,
             &[
@@ -398,8 +422,8 @@ pub fn fig14(ctx: &Ctx) -> Result<Rendered> {
         svg,
         csv,
         caption: format!(
-            "Regime map over speed and gap, each cell classified from its Poincaré section, the \\
-             0-1 test and the largest Lyapunov exponent ({} equilibrium, {} periodic, {} \\
+            "Regime map over speed and gap, each cell classified from its Poincaré section, the \
+             0-1 test and the largest Lyapunov exponent ({} equilibrium, {} periodic, {} \
              quasi-periodic, {} chaotic cells).",
             counts[0], counts[1], counts[2], counts[3]
         ),
@@ -424,12 +448,13 @@ pub fn fig15(ctx: &Ctx) -> Result<Rendered> {
             x,
             &x_desc(p),
             &[
-                (up.clone(), palette::BLACK, "sweep up"),
                 (down.clone(), palette::RED, "sweep down"),
+                (up.clone(), palette::BLACK, "sweep up"),
             ],
             None,
             &t.marks,
             &t.marks_label,
+            None,
             None,
         )?;
         Ok(())
@@ -455,9 +480,9 @@ pub fn fig15(ctx: &Ctx) -> Result<Rendered> {
         svg,
         csv: result.samples_csv(),
         caption: format!(
-            "Hysteresis: Y vs {} swept up (black) and down (red), each value warm-started from its \\
+            "Hysteresis: Y vs {} swept up (black) and down (orange), each value warm-started from its \
              neighbour. Up and down differ in stability at {} of {} values.",
-            p.key(),
+            p.name(),
             differ.len(),
             result.points.len() / 2
         ),
@@ -476,6 +501,7 @@ pub fn fig16(ctx: &Ctx) -> Result<Rendered> {
     let p = t.parameter()?;
     let x = (t.from.min(t.to), t.from.max(t.to));
     let (pi, pt) = (scatter(&imp.points, None), scatter(&trad.points, None));
+    let y = y_range(pi.iter().chain(&pt).map(|p| p.1));
     let svg = render::svg((1100, 1100), |root| {
         let panels = root.split_evenly((2, 1));
         diagram(
@@ -488,6 +514,7 @@ pub fn fig16(ctx: &Ctx) -> Result<Rendered> {
             &t.marks,
             &t.marks_label,
             Some('a'),
+            Some(y),
         )?;
         diagram(
             root,
@@ -499,6 +526,7 @@ pub fn fig16(ctx: &Ctx) -> Result<Rendered> {
             &t.marks,
             &t.marks_label,
             Some('b'),
+            Some(y),
         )?;
         Ok(())
     })?;
@@ -537,7 +565,7 @@ pub fn fig16(ctx: &Ctx) -> Result<Rendered> {
         svg,
         csv,
         caption: format!(
-            "Y vs speed for (a) the improved and (b) the traditional contact model, same spec as \\
+            "Y vs speed for (a) the improved and (b) the traditional contact model, same spec as \
              Fig. 4. The S/U verdicts agree at {agree} of {} speeds. Improved: {}. Traditional: {}.",
             imp.points.len(),
             describe_transitions(&imp.points, "rpm"),

@@ -6,6 +6,7 @@ use super::render::{self, palette, plot_err, rich_text, rich_width, Band, TEXT, 
 use anyhow::Result;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
+use plotters::element::{DashedPathElement, IntoDynElement};
 use plotters::prelude::*;
 use plotters::style::text_anchor::HPos;
 
@@ -44,8 +45,18 @@ pub fn chart<'a, 'b>(
     axes: &Axes,
     letter: Option<char>,
 ) -> Result<Chart<'a, 'b>> {
+    chart_with(area, axes, letter, 0)
+}
+
+/// [`chart`] with `extra_top` px more above the plot (for a [`legend_row`]).
+pub fn chart_with<'a, 'b>(
+    area: &'a Area<'b>,
+    axes: &Axes,
+    letter: Option<char>,
+    extra_top: u32,
+) -> Result<Chart<'a, 'b>> {
     let mut chart = ChartBuilder::on(area)
-        .margin_top(if letter.is_some() { 30 } else { 14 })
+        .margin_top(if letter.is_some() { 30 } else { 14 } + extra_top)
         .margin_right(22)
         .margin_left(8)
         .margin_bottom(6)
@@ -144,12 +155,12 @@ pub fn draw_lines<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, lines: &[Line]) -> Resu
             labelled = true;
             let (c, dashed) = (l.color, l.dashed);
             anno.label(name).legend(move |(x, y)| {
-                let pts = if dashed {
-                    vec![(x, y), (x + 8, y), (x + 14, y), (x + 22, y)]
+                let style = c.stroke_width(2);
+                if dashed {
+                    DashedPathElement::new(vec![(x, y), (x + 22, y)], 7, 4, style).into_dyn()
                 } else {
-                    vec![(x, y), (x + 22, y)]
-                };
-                PathElement::new(pts, c.stroke_width(2))
+                    PathElement::new(vec![(x, y), (x + 22, y)], style).into_dyn()
+                }
             });
         }
     }
@@ -325,6 +336,36 @@ pub fn manual_legend(root: &Area, chart: &Chart, entries: &[(RGBColor, &str)]) -
             &palette::BLACK,
             HPos::Left,
         )?;
+    }
+    Ok(())
+}
+
+/// Height [`legend_row`] needs above the plot.
+pub const LEGEND_ROW: u32 = 28;
+
+/// A legend in one row above the plot, left-aligned with it: swatches (filled
+/// squares) and rich-text labels. Keeps the data area free.
+pub fn legend_row(root: &Area, chart: &Chart, entries: &[(RGBColor, &str)]) -> Result<()> {
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let y = yr.start - 16;
+    let mut x = xr.start;
+    for (c, l) in entries {
+        root.draw(&Rectangle::new([(x, y - 6), (x + 12, y + 6)], c.filled()))
+            .map_err(plot_err)?;
+        root.draw(&Rectangle::new(
+            [(x, y - 6), (x + 12, y + 6)],
+            palette::GREY.stroke_width(1),
+        ))
+        .map_err(plot_err)?;
+        rich_text(
+            root,
+            l,
+            (x + 18, y),
+            TEXT_SMALL,
+            &palette::BLACK,
+            HPos::Left,
+        )?;
+        x += 18 + rich_width(l, TEXT_SMALL) + 26;
     }
     Ok(())
 }

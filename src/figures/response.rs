@@ -314,10 +314,10 @@ fn best_lag(a: &[f64], b: &[f64], max_lag: usize) -> isize {
     let mut best = (f64::NEG_INFINITY, 0isize);
     for lag in -(max_lag as isize)..=(max_lag as isize) {
         let mut acc = 0.0;
-        for i in 0..n {
+        for (i, ai) in a.iter().enumerate().take(n) {
             let j = i as isize + lag;
             if j >= 0 && (j as usize) < n {
-                acc += (a[i] - ma) * (b[j as usize] - mb);
+                acc += (ai - ma) * (b[j as usize] - mb);
             }
         }
         if acc > best.0 {
@@ -362,8 +362,16 @@ pub fn fig03(ctx: &Ctx) -> Result<Rendered> {
     let phase_deg = dom_i.map(|(f, _)| 360.0 * f * lag_s).unwrap_or(f64::NAN);
     let rms_um = rms_difference(&yi, &yt) * 1e6;
 
-    let svg = render::svg((1300, 520), |root| {
-        let panels = root.split_evenly((1, 2));
+    // (c) the difference of the two, sample by sample (same instants in both runs).
+    let diff_nm: Vec<(f64, f64)> = {
+        let (t, a) = y_um(&wi);
+        let (_, b) = y_um(&wt);
+        let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| (x - y) * 1e3).collect();
+        plot::minmax_decimate(&t, &d, COLUMNS)
+    };
+    let svg = render::svg((1300, 940), |root| {
+        let (top, bottom) = root.split_vertically(520);
+        let panels = top.split_evenly((1, 2));
         history_panel(
             root,
             &panels[0],
@@ -385,6 +393,23 @@ pub fn fig03(ctx: &Ctx) -> Result<Rendered> {
             s.f_max_hz,
             'b',
             "",
+        )?;
+        let axes = Axes {
+            x: padded_range(diff_nm.iter().map(|p| p.0), 0.0),
+            y: padded_range(diff_nm.iter().map(|p| p.1), 0.08),
+            x_desc: "t (s)".into(),
+            y_desc: "ΔY, improved − traditional (nm)".into(),
+        };
+        let mut chart = plot::chart(&bottom, &axes, Some('c'))?;
+        plot::draw_lines(
+            &mut chart,
+            &[Line {
+                points: &diff_nm,
+                color: palette::BLACK,
+                dashed: false,
+                width: 1,
+                label: None,
+            }],
         )
     })?;
     let mut csv = String::from(LONG_HEADER);
@@ -426,7 +451,7 @@ pub fn fig03(ctx: &Ctx) -> Result<Rendered> {
         caption: format!(
             "Improved vs traditional model at {speed} rpm, the speed at which f_vc = {:.1} Hz, \
              the paper's dominant 49 Hz. (a) steady-state Y(t): traditional solid blue, improved \
-             dashed red; (b) spectra: improved black, traditional dashed red. Measured: dominant \
+             dashed red; (b) spectra: improved black, traditional dashed red; (c) their difference in nm. Measured: dominant \
              {:.2} Hz vs {:.2} Hz, improved lags by {:.3} ms ({:.2}° at the dominant line), RMS \
              difference {:.4} µm.",
             imp.f_vc,

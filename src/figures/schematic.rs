@@ -122,7 +122,7 @@ impl Sheet<'_, '_> {
     fn dashed(&self, a: [f64; 2], b: [f64; 2], style: ShapeStyle) -> Result<()> {
         let pts = vec![self.px(a), self.px(b)];
         self.root
-            .draw(&DashedPathElement::new(pts.into_iter(), 6, 4, style))
+            .draw(&DashedPathElement::new(pts, 6, 4, style))
             .map_err(plot_err)
     }
 
@@ -331,7 +331,7 @@ pub fn fig01(ctx: &Ctx) -> Result<Rendered> {
         {
             let model = scene.exaggerated(model_kind)?;
             let balls = model.ball_contacts(scene.t, q);
-            contacts_csv(&mut csv, &["a", "b"][k], &model, q, &balls);
+            contacts_csv(&mut csv, ["a", "b"][k], &model, q, &balls);
             let (pw, ph) = panel.dim_in_pixel();
             let extent = model.bearing.r_outer() + model.bearing.r_ball;
             let scale = 0.44 * (pw.min(ph - 60) as f64) / (extent * 1e3);
