@@ -51,6 +51,11 @@ impl Events {
         move |r| tx.send(Event::Report(r)).is_ok()
     }
 
+    /// A sender into the queue (tests script key presses with it).
+    pub fn sender(&self) -> Sender<Event> {
+        self.tx.clone()
+    }
+
     /// Start reading the terminal. The thread polls with a short timeout so that
     /// dropping `Events` ends it promptly.
     pub fn start_input(&mut self) -> std::io::Result<()> {
