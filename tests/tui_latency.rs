@@ -76,7 +76,7 @@ fn key_to_frame_under_50_ms() {
 fn key_to_new_run_under_200_ms() {
     // The paper's three regimes (Fig. 5: periodic, quasi-periodic, chaotic) and its
     // pure-VC case; each measured while the strip worker computes.
-    for rpm in ["280", "900", "1980", "4980"] {
+    for rpm in ["280", "900", "1980", "4980", "20000"] {
         let (mut app, rx) = live_app(Params::paper().set("speed_rpm", rpm).unwrap());
         wait_for_run(&mut app, &rx);
         let mut times = vec![];

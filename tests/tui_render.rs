@@ -15,7 +15,8 @@ use ratatui::Terminal;
 fn app_with_run() -> App {
     let (workers, _runs, _strips) = Workers::detached();
     let mut app = App::new(Params::paper(), None, workers);
-    let view = analyse_run(&app.params, &dashboard_spec()).expect("the paper's run succeeds");
+    let view =
+        analyse_run(&app.params, &dashboard_spec(&app.params)).expect("the paper's run succeeds");
     app.on_report(Report::Run {
         generation: app.generation,
         result: Ok(Box::new(view)),

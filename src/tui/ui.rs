@@ -519,10 +519,11 @@ fn regime_color(r: Regime) -> Color {
 }
 
 fn draw_hint(frame: &mut Frame, app: &App, area: Rect) {
-    let line = match &app.message {
-        Some(m) if m.is_error => Line::from(m.text.clone()).red(),
-        Some(m) => Line::from(m.text.clone()).green(),
-        None => Line::from(
+    let line = match (&app.message, &app.run_error) {
+        (Some(m), _) if m.is_error => Line::from(m.text.clone()).red(),
+        (Some(m), _) => Line::from(m.text.clone()).green(),
+        (None, Some(e)) => Line::from(format!("run failed: {e}")).red(),
+        (None, None) => Line::from(
             "↑↓ select ←→ change ⏎ type m model []g strip ␣ pause s save x csv ? help q quit",
         )
         .dark_gray(),

@@ -19,6 +19,7 @@ use crate::analysis::spectrum::Peak;
 use crate::analysis::steady::{self, SteadyRun, SteadySpec};
 use crate::analysis::sweep::{self, Direction, SweepParameter, SweepSpec};
 use crate::config::Params;
+use crate::model::RotorBearing;
 use crate::solver::Stats;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
@@ -26,16 +27,22 @@ use std::sync::Arc;
 use std::thread;
 use std::time::{Duration, Instant};
 
-/// How long the dashboard's runs are. Chosen so one run stays well under the
-/// 150 ms budget (it takes about 20 ms at the paper's speeds, Lyapunov shadow
+/// How long the dashboard's runs at `params` are. Chosen so one run stays well
+/// under the 150 ms budget (about 20-40 ms at the paper's speeds, Lyapunov shadow
 /// included; `tests/tui_latency.rs` measures it): the transient of the rest start
 /// decays with `c / 2m ≈ 200 /s`, so 0.2 s leaves `e^-40` of it; one second of
-/// steady state gives 1 Hz bins; 64 VC periods make the section.
-pub fn dashboard_spec() -> SteadySpec {
+/// steady state at 5 kHz gives 1 Hz bins; 64 VC periods make the section. Above
+/// about 8500 rpm the rate rises to keep 16 samples per VC period (f_vc resolved,
+/// its third multiple below Nyquist) and the window shrinks to keep 5000 samples,
+/// so drawing and memory stay bounded at any speed.
+pub fn dashboard_spec(params: &Params) -> SteadySpec {
+    const SAMPLES: f64 = 5000.0;
+    let f_vc = RotorBearing::from_params(params).f_vc();
+    let sample_rate_hz = (16.0 * f_vc).max(SAMPLES);
     SteadySpec {
         transient_s: 0.2,
-        duration_s: 1.0,
-        sample_rate_hz: 5000.0,
+        duration_s: SAMPLES / sample_rate_hz,
+        sample_rate_hz,
         section: SectionPeriod::Vc,
         section_samples: 64,
         // The dashboard shows the steady state only.
@@ -336,8 +343,10 @@ fn run_loop(rx: &Receiver<RunJob>, latest: &AtomicU64, sink: &impl Fn(Report) ->
         if job.generation < latest.load(Ordering::SeqCst) {
             continue;
         }
-        let result =
-            guarded("the run", || analyse_run(&job.params, &dashboard_spec())).map(Box::new);
+        let result = guarded("the run", || {
+            analyse_run(&job.params, &dashboard_spec(&job.params))
+        })
+        .map(Box::new);
         if job.generation < latest.load(Ordering::SeqCst) {
             continue;
         }
@@ -410,7 +419,7 @@ mod tests {
 
     #[test]
     fn dashboard_run_has_orbit_section_and_spectrum() {
-        let spec = dashboard_spec();
+        let spec = dashboard_spec(&Params::paper());
         let view = analyse_run(&Params::paper(), &spec).unwrap();
         // The window is whole forcing periods (2 shaft turns, 0.43 s) within 1 s.
         assert!(view.orbit_um.len() > 4000, "{}", view.orbit_um.len());
@@ -420,6 +429,25 @@ mod tests {
         // 280 rpm: the paper's pure-VC case, the strongest line is f_vc = 16.3 Hz.
         let f = view.dominant_hz.unwrap();
         assert!((f - 16.3).abs() < 1.0, "dominant {f} Hz");
+    }
+
+    #[test]
+    fn standstill_and_top_speed_runs_are_bounded() {
+        for rpm in ["0", "100000"] {
+            let p = Params::paper().set("speed_rpm", rpm).unwrap();
+            let spec = dashboard_spec(&p);
+            let view = analyse_run(&p, &spec).unwrap();
+            assert!(
+                view.orbit_um.len() <= 5001,
+                "{rpm} rpm: {}",
+                view.orbit_um.len()
+            );
+            assert!(
+                view.compute < Duration::from_millis(150),
+                "{rpm} rpm: {:?}",
+                view.compute
+            );
+        }
     }
 
     #[test]
