@@ -348,10 +348,7 @@ impl<const N: usize> Dopri5<N> {
             0.01 * dny / dnf
         };
         h = h.min(p.h_max);
-        let mut y1 = [0.0; N];
-        for i in 0..N {
-            y1[i] = self.y[i] + h * self.f[i];
-        }
+        let y1: [f64; N] = std::array::from_fn(|i| self.y[i] + h * self.f[i]);
         let mut f1 = [0.0; N];
         sys.rhs(self.t + h, &y1, &mut f1);
         self.stats.rhs_evals += 1;
