@@ -4,12 +4,11 @@
 //! into a buffer, and nothing allocates per step.
 //!
 //! Why hand-written: the rotor's state is four numbers and its right-hand side costs
-//! about a hundred nanoseconds, so the solver's own overhead decides the speed goal
-//! (1 s of rotor time in 20 ms). `ode_solvers` 0.4 (the well-kept Rust DOPRI5) keeps
-//! every accepted step in its output vectors and samples only on a fixed grid from
-//! its start, with no dense output that can be queried at an arbitrary time such as
-//! a Poincaré instant `t_0 + k T`; the stroboscopic sections and the bounded memory
-//! of long runs need exactly that. The measurement of ours is in the README.
+//! about 70 ns, so the solver's own overhead decides the speed goal (1 s of rotor
+//! time in 20 ms; measured 6.8 ms, see the README), and the Poincaré sections need
+//! dense output queried at arbitrary instants `t_0 + k T` with nothing stored per
+//! step. We did not benchmark a crate (e.g. `ode_solvers`) against it; that
+//! comparison is open.
 
 mod dopri5;
 mod rk4;
