@@ -194,6 +194,14 @@ fn y_range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
     padded_range(values, 0.04)
 }
 
+fn section_name(s: SectionPeriod) -> &'static str {
+    match s {
+        SectionPeriod::Vc => "VC",
+        SectionPeriod::Shaft => "shaft",
+        SectionPeriod::Forcing => "forcing",
+    }
+}
+
 /// A parameter value for text: no more digits than it has.
 fn fmt_value(v: f64) -> String {
     format!("{}", (v * 1e6).round() / 1e6)
@@ -287,7 +295,7 @@ fn paper_diagram(ctx: &Ctx, what: &str) -> Result<Rendered> {
         caption: format!(
             "Bifurcation diagram of Y vs {what}: Poincaré values once per {} period after a \
              {} s transient, {} per value, warm-started {}-sweep. Shading from the classifier: {}.",
-            t.section,
+            section_name(t.section),
             t.transient_s,
             t.samples,
             t.direction,

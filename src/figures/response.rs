@@ -10,7 +10,7 @@ use super::{csv_line, Ctx, Rendered};
 use crate::analysis::classify::Regime;
 use crate::analysis::poincare::SectionPeriod;
 use crate::analysis::run::TimeSeries;
-use crate::analysis::spectrum::Peak;
+use crate::analysis::spectrum::{find_peaks, Peak, Spectrum};
 use crate::analysis::steady::{self, SteadyRun, SteadySpec};
 use crate::config::Params;
 use anyhow::{ensure, Result};
@@ -107,13 +107,18 @@ fn tail(ts: &TimeSeries, window_s: f64) -> TimeSeries {
     }
 }
 
-/// The peaks of a run worth labelling below `f_max`, as plot marks in µm.
+/// The peaks worth labelling in the plotted band: [`find_peaks`] on the spectrum up
+/// to `f_max` (the run's own list holds the strongest over the whole band, many of
+/// them above the plot), as plot marks in µm.
 fn marks(run: &SteadyRun, s: &ResponseSpec) -> Vec<PeakMark> {
-    let strongest = run.peaks.iter().map(|p| p.amplitude).fold(0.0, f64::max);
-    run.peaks
+    let k = run.spectrum.freq.partition_point(|&f| f <= s.f_max_hz);
+    let band = Spectrum {
+        freq: run.spectrum.freq[..k].to_vec(),
+        amp: run.spectrum.amp[..k].to_vec(),
+        df: run.spectrum.df,
+    };
+    find_peaks(&band, run.f_vc, run.f_r, s.max_peaks, s.min_relative)
         .iter()
-        .filter(|p| p.freq_hz <= s.f_max_hz && p.amplitude >= s.min_relative * strongest)
-        .take(s.max_peaks)
         .map(|p| PeakMark {
             freq: p.freq_hz,
             amp: p.amplitude * 1e6,
@@ -633,6 +638,16 @@ pub fn fig06(ctx: &Ctx) -> Result<Rendered> {
     })
 }
 
+/// The spectrum's amplitude at the bin nearest `f_hz` (signal units).
+fn amplitude_at(run: &SteadyRun, f_hz: f64) -> f64 {
+    let df = run.spectrum.df;
+    if !(df > 0.0) || f_hz < 0.0 {
+        return f64::NAN;
+    }
+    let k = (f_hz / df).round() as usize;
+    run.spectrum.amp.get(k).copied().unwrap_or(f64::NAN)
+}
+
 /// A label's markup as plain text for captions (`f_vc−3f_r`).
 fn plain(label: &str) -> String {
     label.to_string()
@@ -664,16 +679,33 @@ fn spectrum_figure(ctx: &Ctx) -> Result<Rendered> {
     prov.insert("params".into(), json!(p));
     prov.insert("runs".into(), json!([run_json(speed, &run)]));
     let dom = run.peaks.first();
+    // The paper's "f_vc − 3f_r strongest at 1600-1800 rpm": read that line's bin.
+    let combo = run.f_vc - 3.0 * run.f_r;
+    let combo_um = amplitude_at(&run, combo) * 1e6;
+    let strongest_um = dom.map(|p| p.amplitude * 1e6).unwrap_or(f64::NAN);
+    prov.insert(
+        "measured".into(),
+        json!({
+            "f_vc_minus_3f_r_hz": combo,
+            "f_vc_minus_3f_r_amplitude_um": combo_um,
+            "strongest_amplitude_um": strongest_um,
+        }),
+    );
     Ok(Rendered {
         svg,
         csv,
         caption: format!(
             "Spectrum of Y at {speed} rpm (f_r = {:.2} Hz, f_vc = {:.2} Hz), peaks labelled by the \
-             analysis. Strongest: {} at {:.1} Hz; regime {}.",
+             analysis. Strongest: {} at {:.1} Hz ({:.4} µm); f_vc−3f_r = {:.2} Hz has {:.4} µm \
+             ({:.0}% of the strongest); regime {}.",
             run.f_r,
             run.f_vc,
             dom.map(peak_label).unwrap_or_default(),
             dom.map(|p| p.freq_hz).unwrap_or(f64::NAN),
+            strongest_um,
+            combo,
+            combo_um,
+            100.0 * combo_um / strongest_um,
             regime_name(&run.regime)
         ),
         provenance: prov,
