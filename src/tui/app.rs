@@ -10,7 +10,7 @@
 use super::event::{Event, Events};
 use super::ui;
 use super::worker::{strip_speeds, Report, RunJob, RunView, StripJob, StripValue, Workers};
-use crate::config::{ranges, ContactModel, Params};
+use crate::config::{ranges, Params};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::backend::Backend;
 use ratatui::{Frame, Terminal};
@@ -672,11 +672,6 @@ pub fn value_of(p: &Params, key: &str) -> f64 {
     }
 }
 
-/// The model's display name for the panel.
-pub fn model_of(p: &Params) -> ContactModel {
-    p.operating.model
-}
-
 /// `280.000` → `280`, `0.550` → `0.55`.
 pub fn trim_number(s: &str) -> String {
     if s.contains('.') {
@@ -689,6 +684,7 @@ pub fn trim_number(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::ContactModel;
     use crate::tui::worker::RunView;
     use crossterm::event::KeyEvent;
     use std::sync::mpsc::Receiver;

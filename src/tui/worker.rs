@@ -451,6 +451,21 @@ mod tests {
     }
 
     #[test]
+    fn worker_panic_becomes_an_error_report() {
+        let r = thread::Builder::new()
+            .name(RUN_THREAD.into())
+            .spawn(|| {
+                assert!(is_worker_thread());
+                guarded::<()>("the run", || panic!("boom"))
+            })
+            .unwrap()
+            .join()
+            .unwrap();
+        assert_eq!(r.unwrap_err(), "the run failed: boom");
+        assert!(!is_worker_thread());
+    }
+
+    #[test]
     fn stale_strip_job_stops_between_points() {
         let (tx, rx) = mpsc::channel();
         let w = Workers::spawn(move |r| tx.send(r).is_ok()).unwrap();
