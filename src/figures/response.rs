@@ -641,7 +641,7 @@ pub fn fig06(ctx: &Ctx) -> Result<Rendered> {
 /// The spectrum's amplitude at the bin nearest `f_hz` (signal units).
 fn amplitude_at(run: &SteadyRun, f_hz: f64) -> f64 {
     let df = run.spectrum.df;
-    if !(df > 0.0) || f_hz < 0.0 {
+    if df.is_nan() || df <= 0.0 || f_hz < 0.0 {
         return f64::NAN;
     }
     let k = (f_hz / df).round() as usize;
