@@ -28,7 +28,7 @@ pub mod spec;
 pub use render::{rasterize, rasterize_png};
 
 use crate::config::Params;
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, Context, Result};
 use serde_json::{json, Map, Value};
 use std::fmt;
 use std::io::IsTerminal;
@@ -302,13 +302,25 @@ pub fn figures() -> &'static [Figure] {
     ]
 }
 
+/// A figure id that is not one of [`figures`]: bad input (the CLI's exit code 2; find
+/// it with `err.downcast_ref::<UnknownFigure>()`).
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("figure `{id}` is not known; valid ids: {valid}")]
+pub struct UnknownFigure {
+    pub id: String,
+    pub valid: String,
+}
+
 /// The figures `only` names, in id order; all when `only` is empty.
 pub fn select(only: &[String]) -> Result<Vec<Figure>> {
     let all = figures();
-    let valid = || all.iter().map(|f| f.id).collect::<Vec<_>>().join(", ");
     for id in only {
         if !all.iter().any(|f| f.id == id) {
-            bail!("figure `{id}` is not known; valid ids: {}", valid());
+            return Err(UnknownFigure {
+                id: id.clone(),
+                valid: all.iter().map(|f| f.id).collect::<Vec<_>>().join(", "),
+            }
+            .into());
         }
     }
     Ok(all
@@ -558,7 +570,9 @@ mod tests {
 
     #[test]
     fn unknown_figure_ids_are_listed_with_the_valid_ones() {
-        let e = select(&["fig99".to_string()]).unwrap_err().to_string();
+        let err = select(&["fig99".to_string()]).unwrap_err();
+        assert!(err.downcast_ref::<UnknownFigure>().is_some());
+        let e = err.to_string();
         assert!(
             e.contains("fig99") && e.contains("fig01") && e.contains("fig13"),
             "{e}"
