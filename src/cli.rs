@@ -180,6 +180,7 @@ pub fn is_bad_input(err: &anyhow::Error) -> bool {
         e.is::<ParamError>()
             || e.is::<BadInput>()
             || e.is::<bearing_dynamics::analysis::sweep::SpecError>()
+            || e.is::<bearing_dynamics::figures::UnknownFigure>()
     })
 }
 

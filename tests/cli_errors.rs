@@ -174,3 +174,20 @@ fn simulate_writes_csv_and_summary() {
     assert!(summary["solver"]["rhs_evals"].as_u64().unwrap() > 0);
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn unknown_figure_and_profile_are_bad_input() {
+    let dir = scratch("figs");
+    for args in [["--only", "fig99"], ["--profile", "nope"]] {
+        let out = bearing(&["figures", args[0], args[1], "--out", dir.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(args[1]), "{err}");
+    }
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "nothing written"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
