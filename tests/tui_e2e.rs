@@ -1,0 +1,38 @@
+//! The dashboard end to end in a real terminal: `scripts/tui_e2e.sh` drives
+//! `bearing tui` in tmux at 80x24 (start, change speed, toggle model, a refused
+//! value, save, quit, reload the saved file with --params, Ctrl-C) and checks the
+//! terminal is restored each time. Needs tmux; `.ci/run` installs it, so CI always
+//! runs this. Without tmux the test says so and does nothing.
+
+use std::process::Command;
+
+#[test]
+fn dashboard_end_to_end_in_tmux() {
+    let has_tmux = Command::new("tmux")
+        .arg("-V")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !has_tmux {
+        eprintln!(
+            "tmux is not installed: the end-to-end dashboard run is skipped (CI installs tmux)"
+        );
+        if std::env::var_os("CI").is_some() {
+            panic!("CI must run the dashboard end to end: install tmux (see .ci/run)");
+        }
+        return;
+    }
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/tui_e2e.sh");
+    let out = Command::new("bash")
+        .arg(script)
+        .env("BEARING", format!("{} tui", env!("CARGO_BIN_EXE_bearing")))
+        .output()
+        .expect("run scripts/tui_e2e.sh");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains("PASS: tui end-to-end"), "{text}");
+}
