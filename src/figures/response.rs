@@ -182,7 +182,17 @@ fn history_panel(
         y_desc: "Y (µm)".into(),
     };
     let mut chart = plot::chart(area, &axes, Some(letter))?;
-    let lines: Vec<Line> = series
+    plot::draw_lines(&mut chart, &lines_of(series))?;
+    if !note.is_empty() {
+        plot::corner_note(root, &chart, note)?;
+    }
+    Ok(())
+}
+
+/// The drawable lines of `series`: dashed lines drawn 2 px wide so that a dashed
+/// curve over a solid one stays visible.
+fn lines_of<'s>(series: &'s [Series<'s>]) -> Vec<Line<'s>> {
+    series
         .iter()
         .map(|(pts, c, dashed, label)| Line {
             points: pts,
@@ -191,12 +201,7 @@ fn history_panel(
             width: if *dashed { 2 } else { 1 },
             label: *label,
         })
-        .collect();
-    plot::draw_lines(&mut chart, &lines)?;
-    if !note.is_empty() {
-        plot::corner_note(root, &chart, note)?;
-    }
-    Ok(())
+        .collect()
 }
 
 /// A spectrum panel: amplitude (µm) against frequency (Hz), peaks labelled.
@@ -222,17 +227,7 @@ fn spectrum_panel(
         y_desc: "amplitude of Y (µm)".into(),
     };
     let mut chart = plot::chart(area, &axes, Some(letter))?;
-    let lines: Vec<Line> = series
-        .iter()
-        .map(|(pts, c, dashed, label)| Line {
-            points: pts,
-            color: *c,
-            dashed: *dashed,
-            width: if *dashed { 2 } else { 1 },
-            label: *label,
-        })
-        .collect();
-    plot::draw_lines(&mut chart, &lines)?;
+    plot::draw_lines(&mut chart, &lines_of(series))?;
     plot::label_peaks(root, &chart, peaks, &palette::RED)?;
     if !note.is_empty() {
         plot::corner_note(root, &chart, note)?;
