@@ -1,6 +1,7 @@
 //! Figs. 4 and 11-13, the paper's bifurcation diagrams, and three beyond the paper:
 //! a speed × gap regime map (fig14), up- and down-sweeps overlaid (fig15), and the
-//! traditional vs the improved model (fig16).
+//! traditional vs the improved model (fig16), and fig11 and fig04 with the
+//! alternative parameter set of support stiffness 1e5 N/m (fig17, fig18).
 //!
 //! Every diagram is one [`run_sweep`] (warm-started, parallel over blocks, identical
 //! whatever the thread count): for each parameter value the Poincaré values of Y
@@ -316,6 +317,14 @@ pub fn fig12(ctx: &Ctx) -> Result<Rendered> {
 }
 pub fn fig13(ctx: &Ctx) -> Result<Rendered> {
     paper_diagram(ctx, "rotor mass")
+}
+/// fig11 with the alternative parameter set (support stiffness, from the spec's `set`).
+pub fn fig17(ctx: &Ctx) -> Result<Rendered> {
+    paper_diagram(ctx, "gap, support stiffness 1e5 N/m")
+}
+/// fig04 with the alternative parameter set.
+pub fn fig18(ctx: &Ctx) -> Result<Rendered> {
+    paper_diagram(ctx, "speed, support stiffness 1e5 N/m")
 }
 
 /// Regime classes and their colours on the map.
