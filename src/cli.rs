@@ -236,8 +236,9 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         sample_rate_hz: a.sample_rate_hz,
         ..SteadySpec::default()
     };
-    let progress = Progress::spinner("simulating");
-    let run = steady::analyse(&params, &spec).context("simulation failed")?;
+    let progress = Progress::bar(1000, "simulating", "‰ of the rotor time");
+    let run = steady::analyse_with_progress(&params, &spec, &|f| progress.set((f * 1000.0) as u64))
+        .context("simulation failed")?;
     progress.finish();
     if let Some(path) = &a.out {
         write_atomic(path, steady::time_series_csv(&run.steady).as_bytes())
@@ -288,7 +289,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| a.out.with_extension("json"));
     let total = spec.total_points();
-    let progress = Progress::bar(total as u64, "sweeping");
+    let progress = Progress::bar(total as u64, "sweeping", "values");
     let job = || sweep::run_sweep(&params, &spec, &|done, _| progress.set(done as u64));
     let result = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
@@ -323,29 +324,19 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
 pub struct Progress(Option<indicatif::ProgressBar>);
 
 impl Progress {
-    pub fn bar(total: u64, what: &str) -> Progress {
+    pub fn bar(total: u64, what: &str, unit: &str) -> Progress {
         if !std::io::stderr().is_terminal() {
             return Progress(None);
         }
         let bar = indicatif::ProgressBar::new(total);
         bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{msg} [{bar:40}] {pos}/{len} values, {elapsed} elapsed, eta {eta}",
-            )
+            indicatif::ProgressStyle::with_template(&format!(
+                "{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit}, {{elapsed}} elapsed, eta {{eta}}"
+            ))
             .expect("valid template")
             .progress_chars("=> "),
         );
         bar.set_message(what.to_string());
-        Progress(Some(bar))
-    }
-
-    pub fn spinner(what: &str) -> Progress {
-        if !std::io::stderr().is_terminal() {
-            return Progress(None);
-        }
-        let bar = indicatif::ProgressBar::new_spinner();
-        bar.set_message(what.to_string());
-        bar.enable_steady_tick(std::time::Duration::from_millis(100));
         Progress(Some(bar))
     }
 

@@ -97,11 +97,12 @@ pub fn observe(
 ) -> Result<Observation, SolverError> {
     let t0 = aligned_start(&sim.model, sim.t() + transient_s);
     let y0 = sim.advance_to(t0)?;
-    observe_from(sim, params, (t0, y0), section, samples, None).map(|(o, _)| o)
+    observe_from(sim, params, (t0, y0), section, samples, None, &|_| {}).map(|(o, _)| o)
 }
 
 /// [`observe`] from an aligned `t0` already reached (state `y0` there), optionally also recording a
-/// uniform time series `(dt, n)` starting at `t0` in the same pass.
+/// uniform time series `(dt, n)` starting at `t0` in the same pass. `progress` gets
+/// the rotor time reached, s, every [`PROGRESS_EVERY`] samples.
 fn observe_from(
     sim: &mut Simulation,
     params: &Params,
@@ -109,6 +110,7 @@ fn observe_from(
     section: SectionPeriod,
     samples: usize,
     uniform: Option<(f64, usize)>,
+    progress: &dyn Fn(f64),
 ) -> Result<(Observation, TimeSeries), SolverError> {
     let stats_before = sim.stats();
     let period = section_period(&sim.model, section);
@@ -136,8 +138,11 @@ fn observe_from(
     }
     times.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
 
-    for (t, kind) in times {
+    for (i, (t, kind)) in times.into_iter().enumerate() {
         let y = sim.advance_to(t)?;
+        if i % PROGRESS_EVERY == 0 {
+            progress(t);
+        }
         match kind {
             0 => {
                 if t > t0 {
@@ -275,18 +280,35 @@ impl SteadyRun {
 pub const MAX_PEAKS: usize = 12;
 pub const MIN_RELATIVE_PEAK: f64 = 0.01;
 
+/// Samples between two progress reports of a run.
+pub const PROGRESS_EVERY: usize = 256;
+
 /// Run and measure one operating point.
 pub fn analyse(params: &Params, spec: &SteadySpec) -> Result<SteadyRun, SolverError> {
+    analyse_with_progress(params, spec, &|_| {})
+}
+
+/// [`analyse`], reporting the fraction of the run's rotor time done (0 to 1) as it
+/// goes, for a progress bar.
+pub fn analyse_with_progress(
+    params: &Params,
+    spec: &SteadySpec,
+    progress: &dyn Fn(f64),
+) -> Result<SteadyRun, SolverError> {
     let mut sim = Simulation::new(params);
     let model = sim.model.clone();
     let t0 = aligned_start(&model, spec.transient_s);
     let full_n = spec.full_points.max(2);
-    let full = sim.sample_uniform(0.0, t0 / (full_n - 1) as f64, full_n)?;
-    let y0 = sim.advance_to(t0)?;
     let tf = forcing_period(&model);
     let window = whole_periods_duration(spec.duration_s, tf);
     let n = (window * spec.sample_rate_hz).round().max(2.0) as usize;
     let dt = window / n as f64;
+    let period = section_period(&model, spec.section);
+    let t_end = t0 + window.max(spec.section_samples as f64 * period);
+    let fraction = |t: f64| progress((t / t_end).clamp(0.0, 1.0));
+    let full = sim.sample_uniform(0.0, t0 / (full_n - 1) as f64, full_n)?;
+    fraction(t0);
+    let y0 = sim.advance_to(t0)?;
     let (obs, steady) = observe_from(
         &mut sim,
         params,
@@ -294,7 +316,9 @@ pub fn analyse(params: &Params, spec: &SteadySpec) -> Result<SteadyRun, SolverEr
         spec.section,
         spec.section_samples,
         Some((dt, n)),
+        &fraction,
     )?;
+    progress(1.0);
     let spectrum = amplitude_spectrum(&steady.y(), 1.0 / dt);
     let peaks = find_peaks(
         &spectrum,
