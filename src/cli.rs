@@ -116,14 +116,19 @@ pub struct SweepArgs {
     /// Time dropped at each value before sampling, s.
     #[arg(long, default_value_t = sweep::DEFAULT_TRANSIENT_S, value_name = "S")]
     pub transient_s: f64,
-    /// Poincaré samples per value.
+    /// Poincaré samples per value (the 0-1 test for chaos needs at least 100; with
+    /// fewer its K is reported as NaN and the class rests on the section and the
+    /// Lyapunov exponent).
     #[arg(long, default_value_t = 100)]
     pub samples: usize,
     /// Section period: vc (1/f_vc, the paper's figures), shaft (60/n), or forcing
     /// (the common period of shaft and VC forcing).
     #[arg(long, default_value = "vc")]
     pub section: SectionPeriod,
-    /// Values per parallel block (each block is warm-started in sequence).
+    /// Values per parallel block. Inside a block each value starts from the previous
+    /// value's end state; a block's first value starts from the rest position settled
+    /// for one transient at the value before it. The output depends on this, never on
+    /// --threads.
     #[arg(long, default_value_t = sweep::DEFAULT_BLOCK_SIZE)]
     pub block_size: usize,
     /// Worker threads (default: all cores). The output does not depend on it.
