@@ -7,8 +7,13 @@
 //! about 70 ns, so the solver's own overhead decides the speed goal (1 s of rotor
 //! time in 20 ms; measured 6.8 ms, see the README), and the Poincaré sections need
 //! dense output queried at arbitrary instants `t_0 + k T` with nothing stored per
-//! step. We did not benchmark a crate (e.g. `ode_solvers`) against it; that
-//! comparison is open.
+//! step. Measured against `ode_solvers` 0.6.2's `Dopri5` on that problem with the
+//! same tolerances and h_max (`benches/solver_compare.rs`): the same steps and RHS
+//! evaluations, the crate 2-6 % faster (6.5 vs 6.7 ms), end states in agreement to
+//! within the tolerance where the motion is not chaotic; but its dense output only
+//! samples a grid fixed at construction, keeps every sample (or, for arbitrary
+//! instants, every step's coefficients, 247 B a step) until the run ends, and gets
+//! the last sample wrong, so we keep this one.
 
 mod dopri5;
 mod rk4;
