@@ -202,7 +202,9 @@ impl<const N: usize> Dopri5<N> {
     }
 
     /// Step until `t >= t_target` and return the state at `t_target` from the dense
-    /// output (the integrator itself may stand a little beyond `t_target`).
+    /// output (the integrator itself may stand a little beyond `t_target`). Times
+    /// must not decrease between calls by more than the last step: a `t_target`
+    /// before the last step's start is an error, never a silently wrong state.
     pub fn advance_to<S: System<N>>(
         &mut self,
         sys: &S,
@@ -219,8 +221,11 @@ impl<const N: usize> Dopri5<N> {
         if t_target >= self.t_old {
             Ok(self.dense(t_target))
         } else {
-            // t_target lies before the last step: only when asked for the past.
-            Ok(self.y)
+            // The dense output covers the last step only; earlier states are gone.
+            Err(SolverError::BeforeLastStep {
+                t: t_target,
+                t_old: self.t_old,
+            })
         }
     }
 

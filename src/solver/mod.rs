@@ -84,6 +84,8 @@ pub enum SolverError {
     TooManySteps(u64),
     #[error("solver: the state is no longer finite at t = {0} s")]
     NonFinite(f64),
+    #[error("solver: t = {t} s lies before the last step, which starts at {t_old} s; dense output covers only the last step")]
+    BeforeLastStep { t: f64, t_old: f64 },
 }
 
 #[cfg(test)]
@@ -211,6 +213,19 @@ mod tests {
         let mut s = Dopri5::new(&Oscillator, params, 0.0, [1.0, 0.0]);
         let y = s.advance_to(&Oscillator, t_end).unwrap();
         assert!((y[0] - fixed[0]).abs() < 1e-9 && (y[1] - fixed[1]).abs() < 1e-9);
+    }
+
+    #[test]
+    fn asking_for_the_past_is_an_error() {
+        let params = Dopri5Params::new(1e-9, [1e-9; 2]).unwrap();
+        let mut s = Dopri5::new(&Oscillator, params, 0.0, [1.0, 0.0]);
+        s.advance_to(&Oscillator, 5.0).unwrap();
+        let (t_old, _) = s.last_step();
+        assert!(s.advance_to(&Oscillator, t_old).is_ok());
+        assert!(matches!(
+            s.advance_to(&Oscillator, 1.0),
+            Err(SolverError::BeforeLastStep { .. })
+        ));
     }
 
     #[test]
