@@ -363,50 +363,20 @@ pub fn fig01(ctx: &Ctx) -> Result<Rendered> {
                         palette::BLUE.stroke_width(1),
                     )?;
                     sheet.dashed(q, [q[0] + model.bearing.r_inner() * 0.45, q[1]], grey)?;
-                    sheet.arc(
-                        q,
-                        55.0,
-                        0.0,
-                        signed(ball.theta),
-                        palette::BLUE.stroke_width(2),
-                    )?;
-                    let mid = 0.5 * signed(ball.theta);
-                    let p = sheet.px(q);
-                    rich_text(
-                        root,
-                        "θ_i",
-                        (
-                            p.0 + (75.0 * mid.cos()) as i32,
-                            p.1 - (75.0 * mid.sin()) as i32,
-                        ),
-                        TEXT,
-                        &palette::BLUE,
-                        HPos::Center,
-                    )?;
+                    angle_mark(&sheet, q, 55.0, 75.0, ball.theta, "θ_i", &palette::BLUE)?;
                 }
                 ContactModel::Improved => {
                     sheet.line(o, ball.outer_point, palette::RED.stroke_width(2))?;
                     sheet.dashed(q, ball.centre, palette::BLUE.stroke_width(1))?;
                     sheet.dashed(o, [model.bearing.r_inner() * 0.45, 0.0], grey)?;
-                    sheet.arc(
+                    angle_mark(
+                        &sheet,
                         o,
                         70.0,
-                        0.0,
-                        signed(ball.theta_tilde),
-                        palette::RED.stroke_width(2),
-                    )?;
-                    let mid = 0.5 * signed(ball.theta_tilde);
-                    let p = sheet.px(o);
-                    rich_text(
-                        root,
+                        92.0,
+                        ball.theta_tilde,
                         "θ\u{303}_i",
-                        (
-                            p.0 + (92.0 * mid.cos()) as i32,
-                            p.1 - (92.0 * mid.sin()) as i32,
-                        ),
-                        TEXT,
                         &palette::RED,
-                        HPos::Center,
                     )?;
                     sheet.point(ball.outer_point, "R_t", (16, 12), &palette::RED)?;
                 }
@@ -460,6 +430,33 @@ pub fn fig01(ctx: &Ctx) -> Result<Rendered> {
 }
 
 /// An angle in (-π, π], for arcs drawn the short way from the x axis.
+/// An angle from the x axis at `at`: an arc of radius `arc_px` and its label at
+/// `label_px` on the bisector.
+fn angle_mark(
+    sheet: &Sheet,
+    at: [f64; 2],
+    arc_px: f64,
+    label_px: f64,
+    angle: f64,
+    label: &str,
+    colour: &RGBColor,
+) -> Result<()> {
+    let a = signed(angle);
+    sheet.arc(at, arc_px, 0.0, a, colour.stroke_width(2))?;
+    let p = sheet.px(at);
+    rich_text(
+        sheet.root,
+        label,
+        (
+            p.0 + (label_px * (0.5 * a).cos()) as i32,
+            p.1 - (label_px * (0.5 * a).sin()) as i32,
+        ),
+        TEXT,
+        colour,
+        HPos::Center,
+    )
+}
+
 fn signed(a: f64) -> f64 {
     let a = a.rem_euclid(2.0 * PI);
     if a > PI {
@@ -516,32 +513,16 @@ pub fn fig02(ctx: &Ctx) -> Result<Rendered> {
         // I -> R_c at θ_i (eqs. 18-19), O -> R_c -> R_t at θ̃_i (eqs. 20-22)
         sheet.line(q, ball.centre, palette::BLUE.stroke_width(2))?;
         sheet.line(o, ball.outer_point, palette::RED.stroke_width(2))?;
-        let th = signed(ball.theta);
-        let tt = signed(ball.theta_tilde);
-        sheet.arc(q, 60.0, 0.0, th, palette::BLUE.stroke_width(2))?;
-        sheet.arc(o, 95.0, 0.0, tt, palette::RED.stroke_width(2))?;
-        let (pq, po) = (sheet.px(q), sheet.px(o));
-        rich_text(
-            root,
-            "θ_i",
-            (
-                pq.0 + (80.0 * (0.5 * th).cos()) as i32,
-                pq.1 - (80.0 * (0.5 * th).sin()) as i32,
-            ),
-            TEXT,
-            &palette::BLUE,
-            HPos::Center,
-        )?;
-        rich_text(
-            root,
+        let (th, tt) = (signed(ball.theta), signed(ball.theta_tilde));
+        angle_mark(&sheet, q, 60.0, 80.0, ball.theta, "θ_i", &palette::BLUE)?;
+        angle_mark(
+            &sheet,
+            o,
+            95.0,
+            118.0,
+            ball.theta_tilde,
             "θ\u{303}_i",
-            (
-                po.0 + (118.0 * (0.5 * tt).cos()) as i32,
-                po.1 - (118.0 * (0.5 * tt).sin()) as i32,
-            ),
-            TEXT,
             &palette::RED,
-            HPos::Center,
         )?;
         sheet.point(o, "O", (-14, -14), &palette::BLACK)?;
         sheet.point(q, "I", (-14, 16), &palette::BLUE)?;
