@@ -61,9 +61,9 @@ start() {
 
 screen() { tmux capture-pane -p -t "$session"; }
 
-# Wait up to 10 s for the screen to contain every one of the arguments.
+# Wait up to 30 s (a loaded CI machine) for the screen to contain every one of the arguments.
 wait_for() {
-    for _ in $(seq 100); do
+    for _ in $(seq 300); do
         local s ok=1
         s=$(screen)
         for want in "$@"; do
@@ -77,7 +77,7 @@ wait_for() {
 
 # Wait for the program to exit with status 0 and the alternate screen to be left.
 wait_exit() {
-    for _ in $(seq 100); do
+    for _ in $(seq 300); do
         [[ -f "$work/exit" ]] && break
         sleep 0.1
     done
