@@ -21,10 +21,12 @@ bless:
 tui:
     cargo run --release -- tui
 
-# Speed goals: simulator (criterion) and full sweeps (timed runs)
+# Speed goals: simulator (criterion), full sweeps, dashboard latency, solver comparison
 bench:
     cargo bench --bench simulate
     cargo bench --bench sweep
+    cargo bench --bench tui_latency
+    cargo bench --bench solver_compare
 
 # Formatting and lints, as required before a commit
 check:
