@@ -48,9 +48,12 @@ struct SweepToml {
     block_size: usize,
     #[serde(default)]
     set: Vec<String>,
-    /// Fig. 14: the second axis, gap values in µm, one speed sweep each.
+    /// Regime maps (fig14, fig19): the parameter of the second axis (a flat key,
+    /// `gap_um` by default) and its values, one speed sweep each.
+    #[serde(default = "gap_key")]
+    map_key: String,
     #[serde(default)]
-    gaps_um: Vec<f64>,
+    map_values: Vec<f64>,
     /// Reference lines (parameter values) marked on the diagram, e.g. the paper's
     /// regime boundaries.
     #[serde(default)]
@@ -61,6 +64,21 @@ struct SweepToml {
 
 fn up() -> String {
     "up".into()
+}
+fn gap_key() -> String {
+    "gap_um".into()
+}
+
+/// Axis label of a regime map's second parameter.
+fn map_axis_label(key: &str) -> String {
+    match key {
+        "gap_um" => "gap c (µm)".into(),
+        "damping_ns_per_m" => "damping c (N s/m)".into(),
+        "eccentricity_um" => "eccentricity e (µm)".into(),
+        "mass_kg" => "rotor mass m (kg)".into(),
+        "stiffness_n_per_m" => "support stiffness k (N/m)".into(),
+        other => other.into(),
+    }
 }
 fn vc() -> SectionPeriod {
     SectionPeriod::Vc
@@ -339,27 +357,40 @@ fn class_colour(r: &Regime) -> (RGBColor, usize) {
 
 /// Fig. 14: one speed sweep per gap, each point coloured by its class.
 pub fn fig14(ctx: &Ctx) -> Result<Rendered> {
+    regime_map(ctx)
+}
+
+/// Fig. 19: the regime map over speed and damping, the parameter calibrated to the
+/// paper's onset of chaos.
+pub fn fig19(ctx: &Ctx) -> Result<Rendered> {
+    regime_map(ctx)
+}
+
+/// A regime map: one speed sweep per value of the spec's `map_key`, each point
+/// coloured by its class.
+fn regime_map(ctx: &Ctx) -> Result<Rendered> {
     let t: SweepToml = ctx.spec()?;
     ensure!(
         t.parameter == "speed",
-        "fig14 sweeps speed (one sweep per entry of gaps_um)"
+        "a regime map sweeps speed (one sweep per entry of map_values)"
     );
-    ensure!(!t.gaps_um.is_empty(), "fig14 needs gaps_um");
+    ensure!(!t.map_values.is_empty(), "a regime map needs map_values");
+    let key = t.map_key.as_str();
     let base = ctx.params_with(&t.set)?;
     let mut rows = Vec::new();
-    for (k, &gap) in t.gaps_um.iter().enumerate() {
-        let p = base.set("gap_um", &format!("{gap}"))?;
+    for (k, &v) in t.map_values.iter().enumerate() {
+        let p = base.set(key, &format!("{v:?}"))?;
         let r = run_sweep(&p, &t.spec()?, &|_, _| {})?;
-        ctx.progress(k + 1, t.gaps_um.len());
-        rows.push((gap, r));
+        ctx.progress(k + 1, t.map_values.len());
+        rows.push((v, r));
     }
-    let mut csv = String::from("gap_um,speed_rpm,regime,k01,lyapunov_per_s\n");
-    for (gap, r) in &rows {
+    let mut csv = format!("{key},speed_rpm,regime,k01,lyapunov_per_s\n");
+    for (v, r) in &rows {
         for p in &r.points {
             super::csv_line(
                 &mut csv,
                 &[
-                    format!("{gap}"),
+                    format!("{v}"),
                     format!("{}", p.value),
                     regime_name(&p.regime),
                     format!("{}", p.k01),
@@ -368,7 +399,7 @@ pub fn fig14(ctx: &Ctx) -> Result<Rendered> {
             );
         }
     }
-    let gaps = &t.gaps_um;
+    let values = &t.map_values;
     let half = |v: &[f64], i: usize| -> (f64, f64) {
         let lo = if i == 0 {
             v[0] - 0.5 * (v.get(1).unwrap_or(&(v[0] + 1.0)) - v[0])
@@ -382,7 +413,7 @@ pub fn fig14(ctx: &Ctx) -> Result<Rendered> {
         };
         (lo, hi)
     };
-    let y = (half(gaps, 0).0, half(gaps, gaps.len() - 1).1);
+    let y = (half(values, 0).0, half(values, values.len() - 1).1);
     let x = (
         t.from.min(t.to) - 0.5 * t.step,
         t.from.max(t.to) + 0.5 * t.step,
@@ -393,11 +424,11 @@ pub fn fig14(ctx: &Ctx) -> Result<Rendered> {
             x,
             y,
             x_desc: "speed n (rpm)".into(),
-            y_desc: "gap c (µm)".into(),
+            y_desc: map_axis_label(key),
         };
         let mut chart = plot::chart_with(root, &axes, None, plot::LEGEND_ROW)?;
         for (gi, (_, r)) in rows.iter().enumerate() {
-            let (g0, g1) = half(gaps, gi);
+            let (g0, g1) = half(values, gi);
             let mut pts: Vec<&PointResult> = r.points.iter().collect();
             pts.sort_by(|a, b| a.value.total_cmp(&b.value));
             let vals: Vec<f64> = pts.iter().map(|p| p.value).collect();
@@ -431,7 +462,7 @@ pub fn fig14(ctx: &Ctx) -> Result<Rendered> {
         "sweeps".into(),
         Value::Array(
             rows.iter()
-                .map(|(g, r)| json!({"gap_um": g, "sweep": r.provenance_json()}))
+                .map(|(g, r)| json!({ key: g, "sweep": r.provenance_json() }))
                 .collect(),
         ),
     );
@@ -439,10 +470,14 @@ pub fn fig14(ctx: &Ctx) -> Result<Rendered> {
         svg,
         csv,
         caption: format!(
-            "Regime map over speed and gap, each cell classified from its Poincaré section, the \
-             0-1 test and the largest Lyapunov exponent ({} equilibrium, {} periodic, {} \
+            "Regime map over speed and {}, each cell classified from its Poincaré section, \
+             the 0-1 test and the largest Lyapunov exponent ({} equilibrium, {} periodic, {} \
              quasi-periodic, {} chaotic cells).",
-            counts[0], counts[1], counts[2], counts[3]
+            map_axis_label(key),
+            counts[0],
+            counts[1],
+            counts[2],
+            counts[3]
         ),
         provenance: prov,
     })

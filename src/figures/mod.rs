@@ -16,7 +16,7 @@
 //! | fig01, fig02 | Figs. 1-2 | [`schematic`] |
 //! | fig03, fig05-fig10 | Figs. 3, 5-10 | [`response`] |
 //! | fig04, fig11-fig13 | Figs. 4, 11-13 | [`bifurcation`] |
-//! | fig14-fig18 | beyond the paper | [`bifurcation`] |
+//! | fig14-fig19 | beyond the paper | [`bifurcation`] |
 
 pub mod bifurcation;
 pub mod plot;
@@ -310,6 +310,12 @@ pub fn figures() -> &'static [Figure] {
             paper: "beyond the paper (Fig. 4, alternative set)",
             title: "Bifurcation diagram: Y vs speed with support stiffness 1e5 N/m",
             generate: bifurcation::fig18,
+        },
+        Figure {
+            id: "fig19",
+            paper: "beyond the paper",
+            title: "Regime map: speed x damping",
+            generate: bifurcation::fig19,
         },
     ]
 }
