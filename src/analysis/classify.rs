@@ -148,6 +148,11 @@ pub struct Evidence {
     pub lyapunov: f64,
     /// `f_F = 1 / T_F`, the frequency of the section, Hz.
     pub forcing_frequency_hz: f64,
+    /// Whether anything forces the system. An unforced damped system (the rotor at
+    /// n = 0: no unbalance, no cage motion) can only settle, so a response that does
+    /// not separate nearby trajectories is an equilibrium still being approached,
+    /// not a torus.
+    pub forced: bool,
 }
 
 /// The clustering tolerance for a response of peak-to-peak range `range`, m.
@@ -158,6 +163,10 @@ pub fn cluster_tolerance(range: f64) -> f64 {
 /// The regime the evidence shows (see the module docs for the rules).
 pub fn classify(e: &Evidence) -> Regime {
     if e.signal_range < EQUILIBRIUM_RANGE_M {
+        return Regime::Equilibrium;
+    }
+    // NaN compares false: an unforced run without an exponent is not called settled.
+    if !e.forced && e.lyapunov < 0.0 {
         return Regime::Equilibrium;
     }
     if let Some(k) = poincare_period(&e.section, cluster_tolerance(e.signal_range), MAX_PERIOD) {
@@ -266,6 +275,7 @@ mod tests {
             section,
             lyapunov: lyap.exponent,
             forcing_frequency_hz: 1.0 / period,
+            forced: !osc.forcing.is_empty(),
         }
     }
 
@@ -282,6 +292,18 @@ mod tests {
         let e = evidence(&osc, 40.0, 1.0, 200);
         assert!(e.signal_range < 10.0 * 1e-13, "{}", e.signal_range);
         assert_eq!(classify(&e), Regime::Equilibrium);
+        // Observed early (t = 2 s, still e^-2.5 of the start: far above the floor),
+        // the unforced decay is an equilibrium being approached ...
+        let early = evidence(&osc, 2.0, 1.0, 10);
+        assert!(early.signal_range > 1e-3 && early.lyapunov < 0.0);
+        assert_eq!(classify(&early), Regime::Equilibrium);
+        // ... while the same non-repeating, contracting section of a forced system
+        // would be a torus.
+        let as_if_forced = Evidence {
+            forced: true,
+            ..early
+        };
+        assert_eq!(classify(&as_if_forced), Regime::QuasiPeriodic);
     }
 
     #[test]
@@ -332,15 +354,25 @@ mod tests {
 
     #[test]
     fn logistic_map_at_r4_is_chaotic() {
-        // One iterate per "forcing period" of 1 s: lambda = ln 2 1/s exactly for
-        // r = 4, 69 times the threshold. K is measured.
+        // One iterate per "forcing period" of 1 s. The exponent is measured along the
+        // orbit as the mean of ln |f'(x)| = ln |4 (1 - 2x)|; for r = 4 it is ln 2
+        // exactly (the map is conjugate to the tent map), and 2000 iterates give it
+        // within 0.05 (the sum's fluctuation ~ pi / sqrt(2000 * 6)); that is 69 times
+        // the chaos threshold. K is measured.
         let section = logistic(4.0, 2000);
+        let lyapunov = section
+            .iter()
+            .map(|x| (4.0 * (1.0 - 2.0 * x)).abs().ln())
+            .sum::<f64>()
+            / section.len() as f64;
+        assert!((lyapunov - 2f64.ln()).abs() < 0.05, "lambda = {lyapunov}");
         let e = Evidence {
             signal_range: peak_to_peak(&section),
             k01: zero_one_test(&section),
             section,
-            lyapunov: 2f64.ln(),
+            lyapunov,
             forcing_frequency_hz: 1.0,
+            forced: true,
         };
         eprintln!("logistic r = 4: K = {}", e.k01);
         assert_eq!(classify(&e), Regime::Chaotic);

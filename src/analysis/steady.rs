@@ -79,8 +79,9 @@ fn section_period(model: &RotorBearing, section: SectionPeriod) -> f64 {
     }
 }
 
-/// The first whole forcing period at or after `t`.
-fn aligned_start(model: &RotorBearing, t: f64) -> f64 {
+/// The first whole forcing period at or after `t`: where the unbalance points along
+/// +x and the balls stand where they stood at t = 0, whatever the speed.
+pub fn aligned_start(model: &RotorBearing, t: f64) -> f64 {
     let tf = forcing_period(model);
     (t / tf - 1e-9).ceil() * tf
 }
@@ -193,6 +194,7 @@ fn observe_from(
         k01,
         lyapunov,
         forcing_frequency_hz: 1.0 / tf,
+        forced: sim.model.omega != 0.0,
     });
     let after = sim.stats();
     let stats = Stats {

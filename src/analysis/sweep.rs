@@ -1,9 +1,15 @@
 //! Bifurcation sweeps: for each value of one parameter, the Poincaré values of Y
 //! after a transient, and the regime they show.
 //!
-//! Warm start: each value starts from the previous value's final state (and time),
-//! as a sweep on a test rig would, so that sweeping up and down can land on different
-//! attractors (the paper's "jumping phenomenon" is this hysteresis).
+//! Warm start: each value starts from the previous value's final state, as a sweep
+//! on a test rig would, so that sweeping up and down can land on different
+//! attractors (the paper's "jumping phenomenon" is this hysteresis). The hand-over
+//! is phase-continuous: the previous value runs on to its next whole forcing period,
+//! where the unbalance points along +x and the balls stand as at t = 0, and the next
+//! value starts from that state at t = 0. (Handing over at the end time itself would
+//! turn the unbalance and the cage by (w' - w) t at once, a kick of tens of radians
+//! after a few seconds of sweep.) Where Bn is irrational the forcing period is the
+//! shaft period and only the unbalance is continuous.
 //!
 //! Parallelism without changing the answer: the values of one direction are cut into
 //! blocks of `block_size` consecutive values, and rayon runs the blocks in parallel.
@@ -15,7 +21,7 @@
 use super::classify::Regime;
 use super::poincare::SectionPeriod;
 use super::run::{static_equilibrium, Simulation};
-use super::steady::{observe, Observation};
+use super::steady::{aligned_start, observe, Observation};
 use crate::config::{ParamError, Params};
 use crate::model::RotorBearing;
 use crate::solver::{SolverError, Stats};
@@ -296,20 +302,30 @@ pub struct SweepResult {
     pub threads: usize,
 }
 
-/// Evaluate one value: warm-start from `(t, y)`, drop the transient, observe the
-/// section. Returns the result and the final `(t, y)` for the next value.
+/// Evaluate one value: warm-start from state `start` at t = 0, drop the transient,
+/// observe the section. Returns the result and the hand-over state for the next
+/// value: the state at the first whole forcing period after the observation.
 pub fn sweep_point(
     params: &Params,
     spec: &SweepSpec,
     value: f64,
     direction: Direction,
-    start: (f64, [f64; 4]),
-) -> Result<(PointResult, (f64, [f64; 4])), SweepError> {
+    start: [f64; 4],
+) -> Result<(PointResult, [f64; 4]), SweepError> {
     let p = spec.params_at(params, value)?;
-    let mut sim = Simulation::from_state(&p, start.0, start.1);
+    let mut sim = Simulation::from_state(&p, 0.0, start);
     let obs = observe(&mut sim, &p, spec.transient_s, spec.section, spec.samples)?;
-    let end = (sim.t(), sim.state());
-    Ok((PointResult::from_observation(value, direction, obs), end))
+    let handover = hand_over(&mut sim)?;
+    Ok((
+        PointResult::from_observation(value, direction, obs),
+        handover,
+    ))
+}
+
+/// Run on to the next whole forcing period and return the state there.
+fn hand_over(sim: &mut Simulation) -> Result<[f64; 4], SolverError> {
+    let t = aligned_start(&sim.model, sim.t());
+    sim.advance_to(t)
 }
 
 /// Why a sweep stopped.
@@ -321,15 +337,11 @@ pub enum SweepError {
     Solver(#[from] SolverError),
 }
 
-/// A cold start at `value`: the static rest position, at rest, at t = 0.
-fn cold_start(
-    params: &Params,
-    spec: &SweepSpec,
-    value: f64,
-) -> Result<(f64, [f64; 4]), SweepError> {
+/// A cold start at `value`: the static rest position, at rest (at t = 0).
+pub fn cold_start(params: &Params, spec: &SweepSpec, value: f64) -> Result<[f64; 4], SweepError> {
     let p = spec.params_at(params, value)?;
     let q = static_equilibrium(&RotorBearing::from_params(&p), 0.0);
-    Ok((0.0, [q[0], q[1], 0.0, 0.0]))
+    Ok([q[0], q[1], 0.0, 0.0])
 }
 
 /// Run the sweep; `progress(done, total)` is called as values finish (from any
@@ -363,10 +375,13 @@ pub fn run_sweep(
                 None => cold_start(params, spec, chunk[0])?,
                 Some(prev) => {
                     // Lead-in: settle at the previous value from a cold start.
-                    let (t, y) = cold_start(params, spec, *prev)?;
-                    let mut sim = Simulation::from_state(&spec.params_at(params, *prev)?, t, y);
-                    let y = sim.advance_to(t + spec.transient_s)?;
-                    (sim.t().max(t + spec.transient_s), y)
+                    let mut sim = Simulation::from_state(
+                        &spec.params_at(params, *prev)?,
+                        0.0,
+                        cold_start(params, spec, *prev)?,
+                    );
+                    sim.advance_to(spec.transient_s)?;
+                    hand_over(&mut sim)?
                 }
             };
             let mut out = Vec::with_capacity(chunk.len());

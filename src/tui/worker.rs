@@ -14,7 +14,7 @@
 
 use crate::analysis::classify::Regime;
 use crate::analysis::poincare::SectionPeriod;
-use crate::analysis::run::{Simulation, TimeSeries};
+use crate::analysis::run::TimeSeries;
 use crate::analysis::spectrum::Peak;
 use crate::analysis::steady::{self, SteadyRun, SteadySpec};
 use crate::analysis::sweep::{self, Direction, SweepParameter, SweepSpec};
@@ -366,7 +366,7 @@ fn strip_loop(rx: &Receiver<StripJob>, latest: &AtomicU64, sink: &impl Fn(Report
             job = newer;
         }
         let spec = strip_spec();
-        let mut warm: Option<(f64, [f64; 4])> = None;
+        let mut warm: Option<[f64; 4]> = None;
         for index in job.start..job.speeds_rpm.len() {
             if job.generation != latest.load(Ordering::SeqCst) {
                 break;
@@ -378,11 +378,7 @@ fn strip_loop(rx: &Receiver<StripJob>, latest: &AtomicU64, sink: &impl Fn(Report
                 let start = match warm {
                     Some(s) => s,
                     None => {
-                        let p = spec
-                            .params_at(&job.params, speed)
-                            .map_err(|e| e.to_string())?;
-                        let sim = Simulation::new(&p);
-                        (sim.t(), sim.state())
+                        sweep::cold_start(&job.params, &spec, speed).map_err(|e| e.to_string())?
                     }
                 };
                 sweep::sweep_point(&job.params, &spec, speed, Direction::Up, start)
