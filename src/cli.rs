@@ -7,7 +7,6 @@ use bearing_dynamics::analysis::poincare::SectionPeriod;
 use bearing_dynamics::analysis::steady::{self, SteadySpec};
 use bearing_dynamics::analysis::sweep::{self, Direction, SweepParameter, SweepSpec};
 use bearing_dynamics::config::{ContactModel, ParamError, Params};
-use bearing_dynamics::io::write_atomic;
 use clap::{Args, Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -82,7 +81,8 @@ pub struct SimulateArgs {
     /// Time dropped before recording, s (starts at the static rest position).
     #[arg(long, default_value_t = 0.5, value_name = "S")]
     pub transient_s: f64,
-    /// Length of the recorded steady state, s (rounded down to whole forcing periods).
+    /// Length of the recorded steady state, s: rounded down to whole forcing periods
+    /// (at least one). The run also covers 100 VC periods for the Poincaré section.
     #[arg(long, default_value_t = 1.0, value_name = "S")]
     pub duration_s: f64,
     /// Sampling rate of the CSV and the spectrum, Hz.
@@ -241,22 +241,77 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         sample_rate_hz: a.sample_rate_hz,
         ..SteadySpec::default()
     };
+    check_run_size(&params, &spec)?;
+    check_outputs(
+        [a.out.as_deref(), a.summary.as_deref()]
+            .into_iter()
+            .flatten(),
+    )?;
     let progress = Progress::bar(1000, "simulating", "‰ of the rotor time");
     let run = steady::analyse_with_progress(&params, &spec, &|f| progress.set((f * 1000.0) as u64))
         .context("simulation failed")?;
     progress.finish();
-    if let Some(path) = &a.out {
-        write_atomic(path, steady::time_series_csv(&run.steady).as_bytes())
-            .with_context(|| format!("writing {}", path.display()))?;
-    }
-    let summary = steady::summary_json(&params, &spec, &run);
-    if let Some(path) = &a.summary {
-        let text = serde_json::to_string_pretty(&summary)? + "\n";
-        write_atomic(path, text.as_bytes())
-            .with_context(|| format!("writing {}", path.display()))?;
-    }
+    let csv = a.out.as_ref().map(|_| steady::time_series_csv(&run.steady));
+    let summary = a
+        .summary
+        .as_ref()
+        .map(|_| serde_json::to_string_pretty(&steady::summary_json(&params, &spec, &run)))
+        .transpose()?
+        .map(|t| t + "\n");
+    let files: Vec<(&Path, &[u8])> = [(&a.out, &csv), (&a.summary, &summary)]
+        .into_iter()
+        .filter_map(|(p, t)| Some((p.as_deref()?, t.as_deref()?.as_bytes())))
+        .collect();
+    write_outputs(&files)?;
     eprintln!("{}", steady::summary_text(&run));
     Ok(())
+}
+
+/// Most uniform samples one `simulate` keeps (40 bytes each in memory, ~80 in CSV).
+const MAX_SAMPLES: usize = 5_000_000;
+/// Most solver steps one `simulate` may need: about a minute (a step is 6 RHS
+/// evaluations of ~70 ns, plus the Lyapunov shadow's).
+const MAX_STEPS: f64 = 1.0e8;
+
+/// Refuse, before any work, a run that would not fit in memory or time.
+fn check_run_size(params: &Params, spec: &SteadySpec) -> Result<(), BadInput> {
+    let model = bearing_dynamics::model::RotorBearing::from_params(params);
+    let plan = steady::RunPlan::new(&model, spec);
+    if plan.samples > MAX_SAMPLES {
+        return Err(BadInput(format!(
+            "the steady window is {:.6} s (--duration-s {} rounded to whole forcing periods, \
+             at least one) and at --sample-rate-hz {} that is {} samples; at most \
+             {MAX_SAMPLES}: shorten the window, lower the rate, or raise the speed",
+            plan.window, spec.duration_s, spec.sample_rate_hz, plan.samples
+        )));
+    }
+    let steps = plan.min_steps(&model);
+    if steps > MAX_STEPS {
+        return Err(BadInput(format!(
+            "this run covers {:.4} s of rotor time (transient, window and {} section periods) \
+             and needs at least {steps:.1e} solver steps; at most {MAX_STEPS:e}: \
+             shorten --transient-s or --duration-s, or raise the speed",
+            plan.t_end, spec.section_samples
+        )));
+    }
+    Ok(())
+}
+
+/// Every output path must be writable before the work starts (a typo in a directory
+/// must not cost a long run).
+fn check_outputs<'a>(paths: impl IntoIterator<Item = &'a Path>) -> Result<()> {
+    for p in paths {
+        bearing_dynamics::io::check_writable(p)
+            .map_err(|e| BadInput(format!("cannot write {}: {e}", p.display())))?;
+    }
+    Ok(())
+}
+
+/// Write a command's outputs together: all or none.
+fn write_outputs(files: &[(&Path, &[u8])]) -> Result<()> {
+    let names: Vec<String> = files.iter().map(|(p, _)| p.display().to_string()).collect();
+    bearing_dynamics::io::write_all_atomic(files)
+        .with_context(|| format!("writing {}", names.join(", ")))
 }
 
 fn sibling(path: &Path, suffix: &str, ext: &str) -> PathBuf {
@@ -293,6 +348,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         .provenance
         .clone()
         .unwrap_or_else(|| a.out.with_extension("json"));
+    check_outputs([a.out.as_path(), table.as_path(), provenance.as_path()])?;
     let total = spec.total_points();
     let progress = Progress::bar(total as u64, "sweeping", "values");
     let job = || sweep::run_sweep(&params, &spec, &|done, _| progress.set(done as u64));
@@ -306,13 +362,13 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
     }
     .context("sweep failed")?;
     progress.finish();
-    write_atomic(&a.out, result.samples_csv().as_bytes())
-        .with_context(|| format!("writing {}", a.out.display()))?;
-    write_atomic(&table, result.table_csv().as_bytes())
-        .with_context(|| format!("writing {}", table.display()))?;
     let prov = serde_json::to_string_pretty(&result.provenance_json())? + "\n";
-    write_atomic(&provenance, prov.as_bytes())
-        .with_context(|| format!("writing {}", provenance.display()))?;
+    let (samples, rows) = (result.samples_csv(), result.table_csv());
+    write_outputs(&[
+        (a.out.as_path(), samples.as_bytes()),
+        (table.as_path(), rows.as_bytes()),
+        (provenance.as_path(), prov.as_bytes()),
+    ])?;
     eprintln!(
         "{} values in {:.2} s ({}); wrote {}, {}, {}",
         result.points.len(),

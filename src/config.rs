@@ -245,6 +245,9 @@ impl Range {
     }
 }
 
+/// Largest damping rate c/m the solver is asked to resolve, 1/s.
+pub const MAX_DAMPING_RATE: f64 = 1.0e6;
+
 /// The ranges the tool accepts. They are wide on purpose (any sensible rotor fits)
 /// but exclude what the model cannot mean: no mass, a negative gap, a ball as big
 /// as the bearing. The TUI shows these same ranges.
@@ -252,7 +255,9 @@ pub mod ranges {
     use super::Range;
     pub(super) const SPEED: Range = Range::closed("speed_rpm", 0.0, 100_000.0, "rpm");
     pub(super) const LOAD: Range = Range::closed("radial_load_n", 0.0, 1.0e6, "N");
-    pub(super) const MASS: Range = Range::open_min("mass_kg", 0.0, 1.0e4, "kg");
+    /// At least a gram: lighter rotors make the contact mode (and c/m) so fast that
+    /// an explicit solver needs millions of steps per second of rotor time.
+    pub(super) const MASS: Range = Range::closed("mass_kg", 1.0e-3, 1.0e4, "kg");
     pub(super) const DAMPING: Range = Range::closed("damping_ns_per_m", 0.0, 1.0e7, "N s/m");
     pub(super) const STIFFNESS: Range = Range::closed("stiffness_n_per_m", 0.0, 1.0e12, "N/m");
     pub(super) const ECCENTRICITY: Range = Range::closed("eccentricity_um", 0.0, 1.0e4, "µm");
@@ -410,6 +415,23 @@ impl Params {
         LOAD.check(self.operating.radial_load_n)?;
         MASS.check(self.rotor.mass_kg)?;
         DAMPING.check(self.rotor.damping_ns_per_m)?;
+        // The damping's own time scale m/c must stay resolvable by the explicit
+        // solver: c/m above 1e6 1/s would need ~1e6 steps per second of rotor time
+        // for stability alone.
+        let decay = self.rotor.damping_ns_per_m / self.rotor.mass_kg;
+        if decay > MAX_DAMPING_RATE {
+            return Err(ParamError::OutOfRange {
+                key: "damping_ns_per_m".into(),
+                value: self.rotor.damping_ns_per_m.to_string(),
+                reason: format!(
+                    "damping over mass is {decay:e} 1/s, too stiff for the explicit solver"
+                ),
+                allowed: format!(
+                    "damping_ns_per_m / mass_kg ≤ {MAX_DAMPING_RATE:e} 1/s, here damping_ns_per_m ≤ {} N s/m",
+                    MAX_DAMPING_RATE * self.rotor.mass_kg
+                ),
+            });
+        }
         STIFFNESS.check(self.rotor.stiffness_n_per_m)?;
         ECCENTRICITY.check(self.rotor.eccentricity_um)?;
         BALLS.check(f64::from(self.bearing.balls))?;

@@ -71,7 +71,17 @@ fn non_finite_value_is_refused() {
 #[test]
 fn zero_mass_is_refused_with_range() {
     let toml = paper_toml().replace("mass_kg = 0.6", "mass_kg = 0.0");
-    refused_file("mass", &toml, &["mass_kg", "= 0", "0 < mass_kg"]);
+    refused_file("mass", &toml, &["mass_kg", "= 0", "0.001 ≤ mass_kg"]);
+}
+
+#[test]
+fn damping_too_stiff_for_the_solver_is_refused() {
+    let toml = paper_toml().replace("damping_ns_per_m = 250.0", "damping_ns_per_m = 1e6");
+    refused_file(
+        "stiff",
+        &toml,
+        &["damping_ns_per_m", "1000000", "≤ 600000 N s/m"],
+    );
 }
 
 #[test]
@@ -189,5 +199,46 @@ fn unknown_figure_and_profile_are_bad_input() {
         0,
         "nothing written"
     );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn an_unwritable_output_is_refused_before_the_run_and_nothing_is_written() {
+    // `afile/x.json` cannot be created (its directory is a file): the command must
+    // say so before simulating, exit 2, and leave the other output unwritten too.
+    let dir = scratch("partial");
+    std::fs::write(dir.join("afile"), "x").unwrap();
+    let csv = dir.join("ok.csv");
+    let bad = dir.join("afile").join("x.json");
+    let out = bearing(&[
+        "simulate",
+        "--out",
+        csv.to_str().unwrap(),
+        "--summary",
+        bad.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("cannot write") && err.contains("x.json"),
+        "{err}"
+    );
+    assert!(!csv.exists());
+    let sweep = bearing(&[
+        "sweep",
+        "speed",
+        "--from",
+        "100",
+        "--to",
+        "200",
+        "--step",
+        "50",
+        "--out",
+        csv.to_str().unwrap(),
+        "--table",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(sweep.status.code(), Some(2));
+    assert!(!csv.exists());
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -282,6 +282,42 @@ impl SteadyRun {
 pub const MAX_PEAKS: usize = 12;
 pub const MIN_RELATIVE_PEAK: f64 = 0.01;
 
+/// What a run of [`analyse`] will do, known before it starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunPlan {
+    /// Start of the steady window: the first whole forcing period after the
+    /// transient, s.
+    pub t0: f64,
+    /// Steady window: whole forcing periods, at least one, s.
+    pub window: f64,
+    /// Uniform samples in the window.
+    pub samples: usize,
+    /// Rotor time at the end of the run (window or section, whichever is longer), s.
+    pub t_end: f64,
+}
+
+impl RunPlan {
+    pub fn new(model: &RotorBearing, spec: &SteadySpec) -> RunPlan {
+        let t0 = aligned_start(model, spec.transient_s);
+        let window = whole_periods_duration(spec.duration_s, forcing_period(model));
+        let samples = (window * spec.sample_rate_hz).round().max(2.0) as usize;
+        let period = section_period(model, spec.section);
+        let t_end = t0 + window.max(spec.section_samples as f64 * period);
+        RunPlan {
+            t0,
+            window,
+            samples,
+            t_end,
+        }
+    }
+
+    /// Solver steps the run needs at least: the step is bounded by the contact
+    /// mode's stability limit ([`crate::analysis::run::MAX_STEP_CONTACT_RADIANS`]).
+    pub fn min_steps(&self, model: &RotorBearing) -> f64 {
+        self.t_end * model.contact_mode_omega() / crate::analysis::run::MAX_STEP_CONTACT_RADIANS
+    }
+}
+
 /// Samples between two progress reports of a run.
 pub const PROGRESS_EVERY: usize = 256;
 
@@ -299,14 +335,14 @@ pub fn analyse_with_progress(
 ) -> Result<SteadyRun, SolverError> {
     let mut sim = Simulation::new(params);
     let model = sim.model.clone();
-    let t0 = aligned_start(&model, spec.transient_s);
+    let RunPlan {
+        t0,
+        window,
+        samples: n,
+        t_end,
+    } = RunPlan::new(&model, spec);
     let full_n = spec.full_points.max(2);
-    let tf = forcing_period(&model);
-    let window = whole_periods_duration(spec.duration_s, tf);
-    let n = (window * spec.sample_rate_hz).round().max(2.0) as usize;
     let dt = window / n as f64;
-    let period = section_period(&model, spec.section);
-    let t_end = t0 + window.max(spec.section_samples as f64 * period);
     let fraction = |t: f64| progress((t / t_end).clamp(0.0, 1.0));
     let full = sim.sample_uniform(0.0, t0 / (full_n - 1) as f64, full_n)?;
     fraction(t0);
@@ -322,13 +358,18 @@ pub fn analyse_with_progress(
     )?;
     progress(1.0);
     let spectrum = amplitude_spectrum(&steady.y(), 1.0 / dt);
-    let peaks = find_peaks(
-        &spectrum,
-        model.f_vc(),
-        model.f_r(),
-        MAX_PEAKS,
-        MIN_RELATIVE_PEAK,
-    );
+    let peaks = if obs.regime == Regime::Equilibrium {
+        // at rest the spectrum is rounding noise (~1e-21 m): no lines to list
+        vec![]
+    } else {
+        find_peaks(
+            &spectrum,
+            model.f_vc(),
+            model.f_r(),
+            MAX_PEAKS,
+            MIN_RELATIVE_PEAK,
+        )
+    };
     let (y_min, y_max) = steady
         .y()
         .iter()

@@ -162,15 +162,22 @@ pub const DEFAULT_TRANSIENT_S: f64 = 0.2;
 /// direction, enough to keep 2 cores busy, while keeping 7 of 8 warm starts exact.
 pub const DEFAULT_BLOCK_SIZE: usize = 8;
 
+/// Fewest Poincaré samples per value that can be classified.
+pub const MIN_SAMPLES: usize = 16;
+
 /// Most values one sweep may have (a guard against a mistyped step).
 pub const MAX_VALUES: usize = 100_000;
 
 impl SweepSpec {
     /// The values of the sweep, in increasing order: `from + i step` up to `to`
     /// (within a millionth of a step, so that 0..6000 step 50 ends at 6000).
+    /// Each value is rounded to 1e-12 so that 0.1-steps print as 0.3, not
+    /// 0.30000000000000004, in the output and in the parameter set.
     pub fn values(&self) -> Vec<f64> {
         let n = ((self.to - self.from) / self.step + 1e-6).floor() as usize + 1;
-        (0..n).map(|i| self.from + i as f64 * self.step).collect()
+        (0..n)
+            .map(|i| ((self.from + i as f64 * self.step) * 1e12).round() / 1e12)
+            .collect()
     }
 
     fn directions(&self) -> Vec<Direction> {
@@ -222,11 +229,15 @@ impl SweepSpec {
                 "must be a finite number ≥ 0 s",
             ));
         }
-        if !(2..=1_000_000).contains(&self.samples) {
+        if !(MIN_SAMPLES..=1_000_000).contains(&self.samples) {
             return Err(bad(
                 "samples",
                 self.samples as f64,
-                "must be between 2 and 1000000",
+                &format!(
+                    "must be between {MIN_SAMPLES} and 1000000 (a VC section needs two forcing \
+                     periods of 7 points to show a period, and the Lyapunov estimate a few \
+                     intervals; the 0-1 test needs 100)"
+                ),
             ));
         }
         if self.block_size == 0 {
