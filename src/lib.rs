@@ -14,5 +14,6 @@ pub mod config;
 pub mod figures;
 pub mod io;
 pub mod model;
+pub mod provenance;
 pub mod solver;
 pub mod tui;

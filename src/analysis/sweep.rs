@@ -472,7 +472,7 @@ impl SweepResult {
         serde_json::json!({
             "program": "bearing-dynamics",
             "version": env!("CARGO_PKG_VERSION"),
-            "git_revision": git_revision(),
+            "git_revision": crate::provenance::git_revision(),
             "params": self.params,
             "sweep": self.spec,
             "section_note": "Y sampled at t_k = t_0 + k T, t_0 a whole number of forcing periods after the transient",
@@ -495,15 +495,4 @@ fn unit_ascii(p: SweepParameter) -> &'static str {
         SweepParameter::Gap | SweepParameter::Eccentricity => "um",
         SweepParameter::Mass => "kg",
     }
-}
-
-/// `git rev-parse HEAD` of the working directory, or "unknown".
-pub fn git_revision() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".to_string())
 }

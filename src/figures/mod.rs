@@ -382,7 +382,7 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
     use rayon::prelude::*;
     let start = Instant::now();
     let specs = spec::Specs::embedded()?;
-    let git = git_revision();
+    let git = crate::provenance::git_revision();
     let bars = Bars::new(figs.len());
     // Figures are independent; run them in parallel (a sweep inside one also uses
     // rayon, and work stealing balances the two). Results come back in id order.
@@ -485,33 +485,6 @@ fn write_figure(
             .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(vec![svg, csv, json_path])
-}
-
-/// `git rev-parse HEAD` of the working directory, `+dirty` if tracked files differ,
-/// or "unknown" outside a repository.
-pub fn git_revision() -> String {
-    let run = |args: &[&str]| {
-        std::process::Command::new("git")
-            .args(args)
-            .stderr(std::process::Stdio::null())
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-    };
-    match run(&["rev-parse", "HEAD"]) {
-        Some(rev) if !rev.is_empty() => {
-            let dirty = run(&["status", "--porcelain", "--untracked-files=no"])
-                .map(|s| !s.is_empty())
-                .unwrap_or(false);
-            if dirty {
-                format!("{rev}+dirty")
-            } else {
-                rev
-            }
-        }
-        _ => "unknown".to_string(),
-    }
 }
 
 /// Progress bars on a terminal (stderr), nothing otherwise.
