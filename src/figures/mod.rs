@@ -476,14 +476,13 @@ fn write_figure(
     }
     let mut json_text = serde_json::to_string_pretty(&Value::Object(prov))?;
     json_text.push('\n');
-    for (path, bytes) in [
-        (&svg, r.svg.as_bytes()),
-        (&csv, r.csv.as_bytes()),
-        (&json_path, json_text.as_bytes()),
-    ] {
-        crate::io::write_atomic(path, bytes)
-            .with_context(|| format!("writing {}", path.display()))?;
-    }
+    // The figure, its data and its provenance land together or not at all.
+    crate::io::write_all_atomic(&[
+        (svg.as_path(), r.svg.as_bytes()),
+        (csv.as_path(), r.csv.as_bytes()),
+        (json_path.as_path(), json_text.as_bytes()),
+    ])
+    .with_context(|| format!("writing {}", svg.display()))?;
     Ok(vec![svg, csv, json_path])
 }
 
