@@ -98,6 +98,18 @@ fn at_280_rpm_the_response_is_pure_vc_vibration() {
         dom.freq_hz,
         run.spectrum.df
     );
+    // No shaft line: the unbalance force m e w^2 = 0.5 mN at 280 rpm against a 5.9 N
+    // load; the peak list keeps lines down to 1% of the strongest, and none may sit
+    // at f_r above 3% of f_vc.
+    let f_r = 280.0 / 60.0;
+    assert!(
+        !run.peaks
+            .iter()
+            .any(|pk| (pk.freq_hz - f_r).abs() <= run.spectrum.df
+                && pk.amplitude > 0.03 * dom.amplitude),
+        "a shaft line at {f_r} Hz: {:?}",
+        run.peaks
+    );
     for harmonic in [2.0, 3.0] {
         let f = harmonic * f_vc;
         assert!(

@@ -4,7 +4,9 @@
 use bearing_dynamics::analysis::classify::Regime;
 use bearing_dynamics::analysis::poincare::SectionPeriod;
 use bearing_dynamics::analysis::steady::{analyse, SteadySpec};
-use bearing_dynamics::analysis::sweep::{run_sweep, Direction, SweepParameter, SweepSpec};
+use bearing_dynamics::analysis::sweep::{
+    cold_start, run_sweep, sweep_point, Direction, SweepParameter, SweepSpec,
+};
 use bearing_dynamics::config::Params;
 
 fn small_speed_sweep() -> SweepSpec {
@@ -73,29 +75,44 @@ fn sweep_csv_headers_state_units_and_rows_are_complete() {
 
 #[test]
 fn warm_start_continues_from_the_previous_value() {
-    // Inside a block each value starts where the previous ended, so the time at
-    // which the second value starts is after the first value's samples: with a
-    // block of 1 (all cold starts, each after a lead-in) the same sweep must still
-    // give the same regimes for this robustly periodic range (no hysteresis there).
+    // Inside a block each value must start from the previous value's hand-over
+    // state: the sweep equals a chain of sweep_point calls fed by hand, bit for bit.
+    // 2800-3000 rpm is chaotic at places, so a start state that was ignored or
+    // replaced (a cold start) gives different sections, which the last assertion
+    // checks, so this test can fail.
     let params = Params::paper();
-    let warm = SweepSpec {
+    let spec = SweepSpec {
         direction: Direction::Up,
-        from: 900.0,
-        to: 1000.0,
+        from: 2800.0,
+        to: 3000.0,
         block_size: 8,
         ..small_speed_sweep()
     };
-    let cold = SweepSpec {
-        block_size: 1,
-        ..warm.clone()
-    };
-    let a = run_sweep(&params, &warm, &|_, _| {}).unwrap();
-    let b = run_sweep(&params, &cold, &|_, _| {}).unwrap();
-    for (pa, pb) in a.points.iter().zip(&b.points) {
-        assert_eq!(pa.regime, pb.regime);
-        // the periodic attractor is unique: its range agrees within 0.1 nm
-        assert!((pa.y_min - pb.y_min).abs() < 1e-10 && (pa.y_max - pb.y_max).abs() < 1e-10);
+    let swept = run_sweep(&params, &spec, &|_, _| {}).unwrap();
+    let mut state = cold_start(&params, &spec, 2800.0).unwrap();
+    let mut chained = vec![];
+    for v in spec.values() {
+        let (point, next) = sweep_point(&params, &spec, v, Direction::Up, state).unwrap();
+        chained.push(point);
+        state = next;
     }
+    for (a, b) in swept.points.iter().zip(&chained) {
+        assert_eq!(a.value, b.value);
+        assert_eq!(a.section_y, b.section_y, "{} rpm", a.value);
+    }
+    let last = spec.values()[4];
+    let (cold, _) = sweep_point(
+        &params,
+        &spec,
+        last,
+        Direction::Up,
+        cold_start(&params, &spec, last).unwrap(),
+    )
+    .unwrap();
+    assert_ne!(
+        cold.section_y, chained[4].section_y,
+        "the start state must matter"
+    );
 }
 
 #[test]
