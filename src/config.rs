@@ -160,11 +160,8 @@ pub struct Params {
 /// (exit code 2).
 #[derive(Debug, thiserror::Error)]
 pub enum ParamError {
-    #[error("cannot read parameter file {path}: {source}")]
-    Read {
-        path: String,
-        source: std::io::Error,
-    },
+    #[error("cannot read parameter file {path}: {reason}")]
+    Read { path: String, reason: String },
     #[error("parameter file {origin}: {message}")]
     Parse { origin: String, message: String },
     #[error("parameter `{key}` = {value}: {reason}; allowed: {allowed}")]
@@ -178,6 +175,11 @@ pub enum ParamError {
     BadOverride(String),
     #[error("--set `{key}`: no such parameter; known keys: {known}")]
     UnknownKey { key: String, known: String },
+    #[error(
+        "--set `{0}`: this parameter set gives C_b directly (`hertz_constant`), so it has no \
+         [bearing.material] to change; give the material in a parameter file instead"
+    )]
+    NoMaterial(String),
     #[error(
         "bearing: give exactly one of `hertz_constant` (C_b in N/m^1.5) and `[bearing.material]`"
     )]
@@ -245,6 +247,14 @@ impl Range {
     }
 }
 
+/// The keys of `[bearing.material]`.
+const MATERIAL_KEYS: [&str; 4] = [
+    "youngs_modulus_gpa",
+    "poisson_ratio",
+    "inner_groove_curvature",
+    "outer_groove_curvature",
+];
+
 /// Largest damping rate c/m the solver is asked to resolve, 1/s.
 pub const MAX_DAMPING_RATE: f64 = 1.0e6;
 
@@ -308,9 +318,9 @@ impl Params {
     }
 
     pub fn load(path: &Path) -> Result<Params, ParamError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ParamError::Read {
+        let text = std::fs::read_to_string(path).map_err(|e| ParamError::Read {
             path: path.display().to_string(),
-            source,
+            reason: e.to_string(),
         })?;
         Params::from_toml_str(&text, &path.display().to_string())
     }
@@ -373,6 +383,8 @@ impl Params {
                 let bearing = root["bearing"].as_table_mut().expect("bearing is a table");
                 bearing.insert(key.to_string(), parsed);
                 bearing.remove("material");
+            } else if MATERIAL_KEYS.contains(&key) {
+                return Err(ParamError::NoMaterial(key.to_string()));
             } else {
                 return Err(ParamError::UnknownKey {
                     key: key.to_string(),

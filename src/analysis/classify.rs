@@ -82,8 +82,9 @@ impl Regime {
         }
     }
 
-    /// Periodic or at rest: the paper's "S" (stable) regions.
-    pub fn is_regular_periodic(&self) -> bool {
+    /// Periodic or at rest: the paper's "S" (relatively stable) regions; "U"
+    /// (quasi-periodic or chaotic) otherwise.
+    pub fn is_stable(&self) -> bool {
         matches!(self, Regime::Equilibrium | Regime::Periodic { .. })
     }
 }
@@ -407,5 +408,13 @@ mod tests {
         assert_eq!(Regime::QuasiPeriodic.short_name(), "QP");
         assert_eq!(Regime::Chaotic.short_name(), "C");
         assert_eq!(Regime::Equilibrium.short_name(), "E");
+    }
+
+    #[test]
+    fn stable_is_equilibrium_or_periodic() {
+        assert!(Regime::Equilibrium.is_stable());
+        assert!(Regime::Periodic { period: 4 }.is_stable());
+        assert!(!Regime::QuasiPeriodic.is_stable());
+        assert!(!Regime::Chaotic.is_stable());
     }
 }

@@ -62,14 +62,10 @@ pub struct Observation {
 /// The forcing period of a model: the common period of the shaft and VC forcing
 /// (2 shaft revolutions for Bn = 3.5), or the static section period at n = 0.
 pub fn forcing_period(model: &RotorBearing) -> f64 {
-    let t = SectionPeriod::Forcing.seconds(model);
-    if t.is_finite() && t > 0.0 {
-        t
-    } else {
-        STATIC_SECTION_S
-    }
+    section_period(model, SectionPeriod::Forcing)
 }
 
+/// The period of `section`, or the static section period where it has none (n = 0).
 fn section_period(model: &RotorBearing, section: SectionPeriod) -> f64 {
     let t = section.seconds(model);
     if t.is_finite() && t > 0.0 {
@@ -404,10 +400,9 @@ pub fn time_series_csv(ts: &TimeSeries) -> String {
     s
 }
 
-/// The JSON summary of `bearing simulate`.
-pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serde_json::Value {
-    let peaks: Vec<_> = run
-        .peaks
+/// Spectral lines as JSON, SI: `[{"freq_hz", "amplitude_m", "label"}, ...]`.
+pub fn peaks_json(peaks: &[Peak]) -> serde_json::Value {
+    peaks
         .iter()
         .map(|p| {
             serde_json::json!({
@@ -416,12 +411,16 @@ pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serd
                 "label": p.label.map(|l| l.ascii()),
             })
         })
-        .collect();
+        .collect()
+}
+
+/// The JSON summary of `bearing simulate`.
+pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serde_json::Value {
     serde_json::json!({
         "f_r_hz": run.f_r,
         "f_vc_hz": run.f_vc,
         "bn": if run.f_r > 0.0 { run.f_vc / run.f_r } else { f64::NAN },
-        "peaks": peaks,
+        "peaks": peaks_json(&run.peaks),
         "spectrum_resolution_hz": run.spectrum.df,
         "y_min_m": run.y_min,
         "y_max_m": run.y_max,

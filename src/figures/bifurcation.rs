@@ -104,15 +104,6 @@ impl SweepToml {
     }
 }
 
-/// S where the response is an equilibrium or period-k, U otherwise.
-fn stable(r: &Regime) -> bool {
-    matches!(r, Regime::Equilibrium | Regime::Periodic { .. })
-}
-
-fn regime_name(r: &Regime) -> String {
-    r.to_string()
-}
-
 /// Axis description of a swept parameter, with its unit.
 fn x_desc(p: SweepParameter) -> String {
     match p {
@@ -160,7 +151,7 @@ fn diagram(
     if let Some(points) = shade_from {
         let mut vs: Vec<(f64, bool)> = points
             .iter()
-            .map(|p| (p.value, stable(&p.regime)))
+            .map(|p| (p.value, p.regime.is_stable()))
             .collect();
         vs.sort_by(|a, b| a.0.total_cmp(&b.0));
         vs.dedup_by(|a, b| a.0 == b.0);
@@ -238,7 +229,7 @@ fn point_json(points: &[PointResult]) -> Value {
                 json!({
                     "value": p.value,
                     "direction": p.direction.name(),
-                    "regime": regime_name(&p.regime),
+                    "regime": p.regime.to_string(),
                     "k01": p.k01,
                     "lyapunov_per_s": p.lyapunov,
                 })
@@ -252,8 +243,8 @@ fn transitions(points: &[PointResult]) -> Vec<(f64, bool)> {
     let mut v: Vec<&PointResult> = points.iter().collect();
     v.sort_by(|a, b| a.value.total_cmp(&b.value));
     v.windows(2)
-        .filter(|w| stable(&w[0].regime) != stable(&w[1].regime))
-        .map(|w| (0.5 * (w[0].value + w[1].value), stable(&w[1].regime)))
+        .filter(|w| w[0].regime.is_stable() != w[1].regime.is_stable())
+        .map(|w| (0.5 * (w[0].value + w[1].value), w[1].regime.is_stable()))
         .collect()
 }
 
@@ -392,7 +383,7 @@ fn regime_map(ctx: &Ctx) -> Result<Rendered> {
                 &[
                     format!("{v}"),
                     format!("{}", p.value),
-                    regime_name(&p.regime),
+                    p.regime.to_string(),
                     format!("{}", p.k01),
                     format!("{}", p.lyapunov),
                 ],
@@ -516,7 +507,7 @@ pub fn fig15(ctx: &Ctx) -> Result<Rendered> {
         for q in &result.points {
             let k = (q.value * 1e6).round() as i64;
             let slot = if q.direction == Direction::Up { 0 } else { 1 };
-            by.entry(k).or_default()[slot] = Some(stable(&q.regime));
+            by.entry(k).or_default()[slot] = Some(q.regime.is_stable());
         }
         by.iter()
             .filter(|(_, v)| matches!(v, [Some(a), Some(b)] if a != b))
@@ -611,7 +602,7 @@ pub fn fig16(ctx: &Ctx) -> Result<Rendered> {
         .points
         .iter()
         .zip(&trad.points)
-        .filter(|(a, b)| stable(&a.regime) == stable(&b.regime))
+        .filter(|(a, b)| a.regime.is_stable() == b.regime.is_stable())
         .count();
     Ok(Rendered {
         svg,

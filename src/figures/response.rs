@@ -7,7 +7,6 @@
 use super::plot::{self, Area, Axes, Line, PeakMark};
 use super::render::{self, padded_range, palette};
 use super::{csv_line, Ctx, Rendered};
-use crate::analysis::classify::Regime;
 use crate::analysis::poincare::SectionPeriod;
 use crate::analysis::run::TimeSeries;
 use crate::analysis::spectrum::{find_peaks, Peak, Spectrum};
@@ -86,10 +85,6 @@ impl ResponseSpec {
     }
 }
 
-fn regime_name(r: &Regime) -> String {
-    r.to_string()
-}
-
 /// Y in µm against t in s.
 fn y_um(ts: &TimeSeries) -> (Vec<f64>, Vec<f64>) {
     (ts.t.clone(), ts.states.iter().map(|s| s[1] * 1e6).collect())
@@ -134,30 +129,15 @@ fn peak_label(p: &Peak) -> String {
     }
 }
 
-fn peaks_json(run: &SteadyRun) -> Value {
-    Value::Array(
-        run.peaks
-            .iter()
-            .map(|p| {
-                json!({
-                    "freq_hz": p.freq_hz,
-                    "amplitude_um": p.amplitude * 1e6,
-                    "label": p.label.map(|l| l.ascii()),
-                })
-            })
-            .collect(),
-    )
-}
-
 fn run_json(speed_rpm: f64, run: &SteadyRun) -> Value {
     json!({
         "speed_rpm": speed_rpm,
         "f_r_hz": run.f_r,
         "f_vc_hz": run.f_vc,
-        "regime": regime_name(&run.regime),
+        "regime": run.regime.to_string(),
         "k01": run.k01,
         "lyapunov_per_s": run.lyapunov,
-        "peaks": peaks_json(run),
+        "peaks": steady::peaks_json(&run.peaks),
         "solver": run.stats,
     })
 }
@@ -553,7 +533,7 @@ pub fn fig05(ctx: &Ctx) -> Result<Rendered> {
                 &panels[9 + col],
                 run,
                 letters[9 + col],
-                &format!("{note}, {}", regime_name(&run.regime)),
+                &format!("{note}, {}", run.regime),
             )?;
         }
         Ok(())
@@ -566,7 +546,7 @@ pub fn fig05(ctx: &Ctx) -> Result<Rendered> {
     );
     let regimes: Vec<String> = runs
         .iter()
-        .map(|(v, (_, r))| format!("{v} rpm {}", regime_name(&r.regime)))
+        .map(|(v, (_, r))| format!("{v} rpm {}", r.regime))
         .collect();
     Ok(Rendered {
         svg,
@@ -701,7 +681,7 @@ fn spectrum_figure(ctx: &Ctx) -> Result<Rendered> {
             combo,
             combo_um,
             100.0 * combo_um / strongest_um,
-            regime_name(&run.regime)
+            run.regime
         ),
         provenance: prov,
     })

@@ -10,11 +10,11 @@
 use super::event::{Event, Events};
 use super::ui;
 use super::worker::{strip_speeds, Report, RunJob, RunView, StripJob, StripValue, Workers};
+use crate::analysis::steady;
 use crate::config::{ranges, Params};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::backend::Backend;
 use ratatui::{Frame, Terminal};
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -618,7 +618,8 @@ impl App {
         Ok(())
     }
 
-    /// Write the steady state of the run on screen as CSV, SI units.
+    /// Write the steady state of the run on screen as CSV, SI units: the format of
+    /// `bearing simulate --out` ([`steady::time_series_csv`]).
     pub fn export_to(&mut self, path: &Path) -> Result<(), String> {
         if path.as_os_str().is_empty() {
             return Err("give a file name".into());
@@ -626,7 +627,7 @@ impl App {
         let Some(run) = &self.run else {
             return Err("no run to export yet".into());
         };
-        let csv = run_csv(run);
+        let csv = steady::time_series_csv(&run.steady);
         crate::io::write_atomic(path, csv.as_bytes())
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         let rows = run.steady.t.len();
@@ -647,16 +648,6 @@ impl App {
             is_error: true,
         });
     }
-}
-
-/// The CSV of a run's steady state: `t_s,u_m,v_m,du_m_per_s,dv_m_per_s`.
-pub fn run_csv(run: &RunView) -> String {
-    let mut out = String::with_capacity(run.steady.t.len() * 80);
-    out.push_str("t_s,u_m,v_m,du_m_per_s,dv_m_per_s\n");
-    for (t, s) in run.steady.t.iter().zip(&run.steady.states) {
-        let _ = writeln!(out, "{t:e},{:e},{:e},{:e},{:e}", s[0], s[1], s[2], s[3]);
-    }
-    out
 }
 
 /// The value of one of the panel's numeric keys.
@@ -960,16 +951,27 @@ mod tests {
             generation: app.generation,
             result: Ok(Box::new(view)),
         });
-        let csv = run_csv(app.run.as_ref().unwrap());
+        let dir = std::env::temp_dir().join(format!("bd-tui-export-{}", std::process::id()));
+        let path = dir.join("run.csv");
+        app.export_to(&path).unwrap();
+        let csv = std::fs::read_to_string(&path).unwrap();
+        std::fs::remove_dir_all(dir).unwrap();
+        // The format of `bearing simulate --out`.
+        assert_eq!(
+            csv,
+            steady::time_series_csv(&app.run.as_ref().unwrap().steady)
+        );
         let mut lines = csv.lines();
         assert_eq!(lines.next(), Some("t_s,u_m,v_m,du_m_per_s,dv_m_per_s"));
+        assert_eq!(lines.next(), Some("0.000000000,1e-6,-5e-6,0e0,1e-3"));
         let row: Vec<f64> = lines
             .next()
             .unwrap()
             .split(',')
             .map(|x| x.parse().unwrap())
             .collect();
-        assert_eq!(row, vec![0.0, 1e-6, -5e-6, 0.0, 1e-3]);
+        assert_eq!(row, vec![0.001, 1e-6, -5e-6, 0.0, 1e-3]);
+        assert_eq!(lines.next(), None);
     }
 
     #[test]
