@@ -758,7 +758,7 @@ mod tests {
     }
 
     #[test]
-    fn steps_clamp_at_the_range_and_open_bounds_are_refused() {
+    fn steps_clamp_at_the_range_and_refused_sets_are_not_applied() {
         let (mut app, _, _) = app();
         app.apply_params(
             Params::paper().set("speed_rpm", "5").unwrap(),
@@ -766,13 +766,28 @@ mod tests {
         );
         press(&mut app, KeyCode::Left);
         assert_eq!(app.params.operating.speed_rpm, 0.0);
-        // mass > 0 strictly: clamping to 0 is refused with the range, not applied.
+        // A coarse step down clamps the mass to its minimum, 1 g ...
         app.selected = 3;
         app.apply_params(app.params.set("mass_kg", "0.3").unwrap(), Instant::now());
         shift(&mut app, KeyCode::Left);
+        assert_eq!(app.params.rotor.mass_kg, 0.001);
+        // ... unless the whole set refuses it: with 2000 N s/m, 1 g would make
+        // c/m = 2e6 1/s, beyond what the solver resolves. Refused with the reason,
+        // not applied.
+        app.apply_params(
+            app.params
+                .with_overrides(&["mass_kg=0.3", "damping_ns_per_m=2000"])
+                .unwrap(),
+            Instant::now(),
+        );
+        shift(&mut app, KeyCode::Left);
         assert_eq!(app.params.rotor.mass_kg, 0.3);
         let m = app.message.clone().unwrap();
-        assert!(m.is_error && m.text.contains("mass_kg"), "{}", m.text);
+        assert!(
+            m.is_error && m.text.contains("damping_ns_per_m"),
+            "{}",
+            m.text
+        );
     }
 
     #[test]

@@ -602,6 +602,6 @@ mod tests {
     #[test]
     fn ranges_are_short() {
         assert_eq!(range_text("speed_rpm"), "0–1e5 rpm");
-        assert_eq!(range_text("mass_kg"), "0–1e4 kg");
+        assert_eq!(range_text("mass_kg"), "0.001–1e4 kg");
     }
 }
