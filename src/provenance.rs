@@ -5,8 +5,14 @@ use std::process::{Command, Stdio};
 
 /// `git rev-parse HEAD` of the source tree this program was built from (not the
 /// working directory it runs in), with `+dirty` when tracked files differ from it;
-/// "unknown" outside a git checkout.
+/// "unknown" outside a git checkout. Read once per process, when first asked: the
+/// revision the run started from, not one made dirty by the run's own outputs.
 pub fn git_revision() -> String {
+    static REVISION: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    REVISION.get_or_init(read_git_revision).clone()
+}
+
+fn read_git_revision() -> String {
     let source = env!("CARGO_MANIFEST_DIR");
     let run = |args: &[&str]| {
         Command::new("git")
