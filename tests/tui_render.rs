@@ -95,7 +95,7 @@ fn wide_screen_shows_every_range() {
     for range in [
         "0–1e5 rpm",
         "0–1e4 µm",
-        "0–1e4 kg",
+        "0.001–1e4 kg",
         "0–1e7 N s/m",
         "0–1e6 N",
         "traditional | improved",
