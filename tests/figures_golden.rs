@@ -12,6 +12,14 @@
 //! reader would notice (an axis range, a curve, a missing panel or legend, shading)
 //! changes well over 0.5% of the pixels.
 //!
+//! The data behind each figure are guarded too: the quick profile's CSV is compared
+//! with `tests/golden/<id>.csv`. Header and row count must match exactly, text cells
+//! exactly, numbers within a relative 1e-6 (plus 1e-18 absolute, for zeros); a figure
+//! fails when more than 1% of its numeric cells differ. The 1% has the same reason
+//! as the pixel fraction: in the chaotic parts of a sweep a last-bit difference
+//! between CPUs grows to any size, but only there; a changed model, spec or analysis
+//! moves far more cells.
+//!
 //! On failure the new image and a diff image (differing pixels red over a faded copy
 //! of the golden) are written to `target/golden-failures/` and their paths printed.
 //! Regenerate the goldens after an intended change with
@@ -31,6 +39,76 @@ const SCALE: f32 = 0.5;
 const CHANNEL_TOL: u8 = 32;
 /// A figure fails when more than this fraction of its pixels differ.
 const PIXEL_FRACTION_TOL: f64 = 0.005;
+/// A CSV number differs when off by more than this, relatively (plus 1e-18).
+const CSV_REL_TOL: f64 = 1e-6;
+/// A figure's data fail when more than this fraction of the numbers differ.
+const CSV_FRACTION_TOL: f64 = 0.01;
+
+/// Compare the figure's CSV with its golden (see the module docs).
+fn check_csv(id: &str, csv: &str, bless: bool) -> Result<(), String> {
+    let golden_path = root().join("tests/golden").join(format!("{id}.csv"));
+    if bless {
+        return bearing_dynamics::io::write_atomic(&golden_path, csv.as_bytes())
+            .map_err(|e| e.to_string());
+    }
+    let new_path = root()
+        .join("target/golden-failures")
+        .join(format!("{id}.csv"));
+    let fail = |what: String| {
+        let _ = bearing_dynamics::io::write_atomic(&new_path, csv.as_bytes());
+        Err(format!(
+            "{id}: data {what}; new CSV: {}",
+            new_path.display()
+        ))
+    };
+    let Ok(golden) = std::fs::read_to_string(&golden_path) else {
+        return fail(format!("have no golden at {}", golden_path.display()));
+    };
+    let (g, n): (Vec<&str>, Vec<&str>) = (golden.lines().collect(), csv.lines().collect());
+    if g.len() != n.len() || g.first() != n.first() {
+        return fail(format!(
+            "shape differs: {} rows, header {:?}, golden {} rows, header {:?}",
+            n.len(),
+            n.first(),
+            g.len(),
+            g.first()
+        ));
+    }
+    let (mut numbers, mut off) = (0usize, 0usize);
+    for (row, (a, b)) in g.iter().zip(&n).enumerate().skip(1) {
+        let (ca, cb): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
+        if ca.len() != cb.len() {
+            return fail(format!(
+                "row {row} has {} cells, golden {}",
+                cb.len(),
+                ca.len()
+            ));
+        }
+        for (x, y) in ca.iter().zip(&cb) {
+            match (x.parse::<f64>(), y.parse::<f64>()) {
+                (Ok(x), Ok(y)) => {
+                    numbers += 1;
+                    let same = (x.is_nan() && y.is_nan())
+                        || (x - y).abs() <= CSV_REL_TOL * x.abs().max(y.abs()) + 1e-18;
+                    if !same {
+                        off += 1;
+                    }
+                }
+                _ if x == y => {}
+                _ => return fail(format!("row {row}: `{y}` where the golden has `{x}`")),
+            }
+        }
+    }
+    let frac = off as f64 / numbers.max(1) as f64;
+    if frac > CSV_FRACTION_TOL {
+        return fail(format!(
+            "{:.2}% of {numbers} numbers differ beyond {CSV_REL_TOL:e} (tolerance {:.0}%)",
+            100.0 * frac,
+            100.0 * CSV_FRACTION_TOL
+        ));
+    }
+    Ok(())
+}
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -134,14 +212,20 @@ fn check(fig: &Figure, svg: &str, bless: bool) -> Result<(), String> {
 }
 
 #[test]
-fn golden_images_match() {
+fn golden_images_and_data_match() {
     let bless = std::env::var_os("BLESS").is_some_and(|v| v != "0");
     let results: Vec<Result<(), String>> = figures::figures()
         .par_iter()
         .map(|fig| {
             let r =
                 figures::render(fig, Profile::Quick).map_err(|e| format!("{}: {e:#}", fig.id))?;
-            check(fig, &r.svg, bless)
+            let image = check(fig, &r.svg, bless);
+            let data = check_csv(fig.id, &r.csv, bless);
+            match (image, data) {
+                (Ok(()), Ok(())) => Ok(()),
+                (Err(a), Err(b)) => Err(format!("{a}\n{b}")),
+                (Err(e), _) | (_, Err(e)) => Err(e),
+            }
         })
         .collect();
     let failures: Vec<String> = results.into_iter().filter_map(Result::err).collect();
