@@ -91,7 +91,7 @@ keys() { tmux send-keys -t "$session" "$@"; }
 
 # 1. Start from the paper's parameters; wait for the first run and some strip.
 start "$BEARING"
-wait_for "bearing tui" "improved · 280 rpm" "● live" "dominant 16.3 Hz"
+wait_for "bearing tui" "improved · 280 rpm" "● live" "peak 16.3 Hz"
 
 # 2. Speed: three fine steps (+10 rpm) and one coarse (Shift, +100 rpm).
 keys Right Right Right

@@ -76,7 +76,7 @@ fn all_panels_and_labels_at_80x24() {
     }
     // The selected row's range, the status line and a labelled spectral line.
     assert!(s.contains("0–1e5 rpm"), "{s}");
-    assert!(s.contains("dominant 16."), "{s}");
+    assert!(s.contains("peak 16.3 Hz"), "{s}");
     assert!(s.contains("f_vc"), "{s}");
     assert!(s.contains("10/120"), "strip progress shown:\n{s}");
     // Braille dots are plotted.

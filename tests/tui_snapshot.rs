@@ -136,7 +136,7 @@ const EXPECTED: &str = r#" bearing tui  improved · 280 rpm · f_r 4.67 Hz · f_
 │⠈⠈⠉⢸⡇⠁⠑⠂⠒⠒⠐⠒⠠⠤⠄⠤⠄⠤⠉⠈⠉⠐⠒⠐⠢⠄⠤⠄⣀⣀                                                │
 │   ⢸⡇                         ⠈⠉⠈⠑⠂⠒⠂⠤⠄⠄                                      │
 └ 0…6000 rpm · cursor 300 rpm ([ ] move, g go) · speed 280 rpm ────────────────┘
-period-1 │ λ -161.6/s │ dominant 16.3 Hz │ 37439 steps 2415 rej 23 ms
+period-1 │ λ -161.6/s │ peak 16.3 Hz │ 37439 steps 23 ms
 ↑↓ select ←→ change ⏎ type m model []g strip ␣ pause s save x csv ? help q quit
 "#;
 

@@ -451,6 +451,7 @@ fn draw_strip(frame: &mut Frame, app: &App, area: Rect) {
 
 fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
     let sep = || Span::raw(" │ ").dark_gray();
+    let wide = area.width >= WIDE;
     let mut spans = vec![];
     match &app.run {
         Some(run) => {
@@ -466,14 +467,15 @@ fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
                 "λ –".into()
             }));
             spans.push(sep());
+            // "peak" below WIDE so that the key→plot time still fits in 80 columns
+            let what = if wide { "dominant" } else { "peak" };
             spans.push(Span::raw(match run.dominant_hz {
-                Some(f) => format!("dominant {f:.1} Hz"),
-                None => "dominant –".into(),
+                Some(f) => format!("{what} {f:.1} Hz"),
+                None => format!("{what} –"),
             }));
         }
         None => spans.push(Span::raw("computing the first run…").dark_gray()),
     }
-    let wide = area.width >= WIDE;
     if let Some(run) = &app.run {
         spans.push(sep());
         spans.push(Span::raw(if wide {
@@ -484,9 +486,8 @@ fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
             )
         } else {
             format!(
-                "{} steps {} rej {:.0} ms",
+                "{} steps {:.0} ms",
                 run.stats.accepted_steps,
-                run.stats.rejected_steps,
                 run.compute.as_secs_f64() * 1e3
             )
         }));
