@@ -28,6 +28,7 @@ fn app_with_run() -> App {
             result: Ok(StripValue {
                 y_um: vec![-5.0, -5.1],
                 regime: Regime::Periodic { period: 7 },
+                handover: [0.0; 4],
             }),
         });
     }

@@ -97,7 +97,11 @@ fn screen() -> String {
         app.on_report(Report::StripPoint {
             generation: app.strip.generation,
             index: i,
-            result: Ok(StripValue { y_um, regime }),
+            result: Ok(StripValue {
+                y_um,
+                regime,
+                handover: [0.0; 4],
+            }),
         });
     }
     // The measured latencies are the one thing that varies between runs.

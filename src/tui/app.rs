@@ -559,11 +559,17 @@ impl App {
     fn continue_strip(&mut self) {
         if let Some(start) = self.strip.first_missing() {
             self.strip.generation += 1;
+            let warm = start
+                .checked_sub(1)
+                .and_then(|i| self.strip.points[i].as_ref())
+                .and_then(|p| p.as_ref().ok())
+                .map(|p| p.handover);
             self.workers.submit_strip(StripJob {
                 generation: self.strip.generation,
                 params: self.params.clone(),
                 speeds_rpm: self.strip.speeds_rpm.clone(),
                 start,
+                warm,
             });
         }
     }
@@ -703,6 +709,7 @@ mod tests {
         StripValue {
             y_um: vec![1.0],
             regime: crate::analysis::classify::Regime::Chaotic,
+            handover: [0.0; 4],
         }
     }
 
@@ -916,6 +923,25 @@ mod tests {
             result: Ok(point()),
         });
         assert_eq!(app.strip.done(), 1);
+    }
+
+    #[test]
+    fn a_continued_strip_warm_starts_from_the_last_done_speed() {
+        let (mut app, _, strips) = app();
+        let done = StripValue {
+            handover: [1.0, 2.0, 3.0, 4.0],
+            ..point()
+        };
+        app.strip.points.iter_mut().for_each(|p| *p = None);
+        app.strip.points[0] = Some(Ok(done));
+        app.continue_strip();
+        let job = last(&strips).unwrap();
+        assert_eq!(job.start, 1);
+        assert_eq!(job.warm, Some([1.0, 2.0, 3.0, 4.0]));
+        // a strip started from scratch has nothing to continue from
+        app.strip.points[0] = None;
+        app.continue_strip();
+        assert_eq!(last(&strips).unwrap().warm, None);
     }
 
     #[test]

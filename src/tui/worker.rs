@@ -184,11 +184,14 @@ impl RunView {
     }
 }
 
-/// One speed of the strip: the Poincaré values of Y (µm) and the regime.
+/// One speed of the strip: the Poincaré values of Y (µm), the regime, and the
+/// hand-over state the next speed warm-starts from (so that a strip continued after
+/// a pause is the strip computed in one go).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StripValue {
     pub y_um: Vec<f64>,
     pub regime: Regime,
+    pub handover: [f64; 4],
 }
 
 /// The speeds of the strip, rpm.
@@ -203,6 +206,8 @@ pub struct StripJob {
     pub params: Params,
     pub speeds_rpm: Vec<f64>,
     pub start: usize,
+    /// The hand-over state of speed `start - 1`, when that one is done.
+    pub warm: Option<[f64; 4]>,
 }
 
 #[derive(Debug, Clone)]
@@ -366,7 +371,7 @@ fn strip_loop(rx: &Receiver<StripJob>, latest: &AtomicU64, sink: &impl Fn(Report
             job = newer;
         }
         let spec = strip_spec();
-        let mut warm: Option<[f64; 4]> = None;
+        let mut warm: Option<[f64; 4]> = job.warm;
         for index in job.start..job.speeds_rpm.len() {
             if job.generation != latest.load(Ordering::SeqCst) {
                 break;
@@ -390,6 +395,7 @@ fn strip_loop(rx: &Receiver<StripJob>, latest: &AtomicU64, sink: &impl Fn(Report
                     Ok(StripValue {
                         y_um: point.section_y.iter().map(|y| y * 1e6).collect(),
                         regime: point.regime,
+                        handover: end,
                     })
                 }
                 Err(e) => {
@@ -470,6 +476,7 @@ mod tests {
             params: Params::paper(),
             speeds_rpm: strip_speeds(),
             start: 0,
+            warm: None,
         });
         // Wait for the first point, then make the job stale.
         let first = rx.recv_timeout(Duration::from_secs(5)).unwrap();
