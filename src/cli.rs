@@ -248,8 +248,11 @@ fn simulate(a: SimulateArgs) -> Result<()> {
             .flatten(),
     )?;
     let progress = Progress::bar(1000, "simulating", "‰ of the rotor time");
-    let run = steady::analyse_with_progress(&params, &spec, &|f| progress.set((f * 1000.0) as u64))
-        .context("simulation failed")?;
+    let run = steady::analyse_with_progress(&params, &spec, &|f| {
+        progress.set((f * 1000.0) as u64);
+        true
+    })
+    .context("simulation failed")?;
     progress.finish();
     let csv = a.out.as_ref().map(|_| steady::time_series_csv(&run.steady));
     let summary = a

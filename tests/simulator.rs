@@ -216,3 +216,23 @@ fn undamped_unforced_motion_conserves_energy() {
         assert!(loose / tight > 30.0, "{kind}: drift {loose:e} -> {tight:e}");
     }
 }
+
+#[test]
+fn a_run_stops_when_its_callback_says_so() {
+    // At 10 rpm the 100 VC periods of the section are 171 s of rotor time: the
+    // callback refuses after the first report, and the run must end there with
+    // Interrupted (the dashboard drops stale runs this way), having reported
+    // progress in [0, 1] only.
+    use bearing_dynamics::analysis::steady::analyse_with_progress;
+    use bearing_dynamics::solver::SolverError;
+    use std::cell::Cell;
+    let p = paper().set("speed_rpm", "10").unwrap();
+    let calls = Cell::new(0);
+    let r = analyse_with_progress(&p, &SteadySpec::default(), &|f| {
+        assert!((0.0..=1.0).contains(&f));
+        calls.set(calls.get() + 1);
+        calls.get() < 3
+    });
+    assert!(matches!(r, Err(SolverError::Interrupted { .. })), "{r:?}");
+    assert_eq!(calls.get(), 3);
+}

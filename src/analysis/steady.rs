@@ -94,12 +94,14 @@ pub fn observe(
 ) -> Result<Observation, SolverError> {
     let t0 = aligned_start(&sim.model, sim.t() + transient_s);
     let y0 = sim.advance_to(t0)?;
-    observe_from(sim, params, (t0, y0), section, samples, None, &|_| {}).map(|(o, _)| o)
+    observe_from(sim, params, (t0, y0), section, samples, None, &|_| true).map(|(o, _)| o)
 }
 
 /// [`observe`] from an aligned `t0` already reached (state `y0` there), optionally also recording a
 /// uniform time series `(dt, n)` starting at `t0` in the same pass. `progress` gets
-/// the rotor time reached, s, every [`PROGRESS_EVERY`] samples.
+/// the rotor time reached, s, at every sample and at least every
+/// [`PROGRESS_INTERVAL_S`] of rotor time, and stops the run
+/// ([`SolverError::Interrupted`]) by returning false.
 fn observe_from(
     sim: &mut Simulation,
     params: &Params,
@@ -107,7 +109,7 @@ fn observe_from(
     section: SectionPeriod,
     samples: usize,
     uniform: Option<(f64, usize)>,
-    progress: &dyn Fn(f64),
+    progress: &dyn Fn(f64) -> bool,
 ) -> Result<(Observation, TimeSeries), SolverError> {
     let stats_before = sim.stats();
     let period = section_period(&sim.model, section);
@@ -135,10 +137,10 @@ fn observe_from(
     }
     times.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
 
-    for (i, (t, kind)) in times.into_iter().enumerate() {
-        let y = sim.advance_to(t)?;
-        if i % PROGRESS_EVERY == 0 {
-            progress(t);
+    for (t, kind) in times {
+        let y = advance_checked(sim, t, progress)?;
+        if !progress(t) {
+            return Err(SolverError::Interrupted { t });
         }
         match kind {
             0 => {
@@ -314,20 +316,40 @@ impl RunPlan {
     }
 }
 
-/// Samples between two progress reports of a run.
-pub const PROGRESS_EVERY: usize = 256;
+/// Longest stretch of rotor time between two progress reports, s: about 1700
+/// solver steps (1 ms) at the paper's contact mode, so a stale dashboard run stops
+/// within a millisecond or two even where samples are far apart (low speeds).
+pub const PROGRESS_INTERVAL_S: f64 = 0.5;
+
+/// `sim.advance_to(t)` in slices of at most [`PROGRESS_INTERVAL_S`], asking
+/// `progress` after each whether to go on.
+fn advance_checked(
+    sim: &mut Simulation,
+    t: f64,
+    progress: &dyn Fn(f64) -> bool,
+) -> Result<[f64; 4], SolverError> {
+    while sim.t() + PROGRESS_INTERVAL_S < t {
+        let next = sim.t() + PROGRESS_INTERVAL_S;
+        sim.advance_to(next)?;
+        if !progress(next) {
+            return Err(SolverError::Interrupted { t: next });
+        }
+    }
+    sim.advance_to(t)
+}
 
 /// Run and measure one operating point.
 pub fn analyse(params: &Params, spec: &SteadySpec) -> Result<SteadyRun, SolverError> {
-    analyse_with_progress(params, spec, &|_| {})
+    analyse_with_progress(params, spec, &|_| true)
 }
 
 /// [`analyse`], reporting the fraction of the run's rotor time done (0 to 1) as it
-/// goes, for a progress bar.
+/// goes, for a progress bar; the callback returning false stops the run with
+/// [`SolverError::Interrupted`] (a dashboard whose parameters changed meanwhile).
 pub fn analyse_with_progress(
     params: &Params,
     spec: &SteadySpec,
-    progress: &dyn Fn(f64),
+    progress: &dyn Fn(f64) -> bool,
 ) -> Result<SteadyRun, SolverError> {
     let mut sim = Simulation::new(params);
     let model = sim.model.clone();
@@ -340,8 +362,18 @@ pub fn analyse_with_progress(
     let full_n = spec.full_points.max(2);
     let dt = window / n as f64;
     let fraction = |t: f64| progress((t / t_end).clamp(0.0, 1.0));
-    let full = sim.sample_uniform(0.0, t0 / (full_n - 1) as f64, full_n)?;
-    fraction(t0);
+    // The history up to t0, sample by sample so that a stale run stops here too (at
+    // low speed t0 is a whole forcing period: 120 s of rotor time at 1 rpm).
+    let mut full = TimeSeries::default();
+    let dt_full = t0 / (full_n - 1) as f64;
+    for k in 0..full_n {
+        let t = k as f64 * dt_full;
+        full.t.push(t);
+        full.states.push(advance_checked(&mut sim, t, &fraction)?);
+        if !fraction(t) {
+            return Err(SolverError::Interrupted { t });
+        }
+    }
     let y0 = sim.advance_to(t0)?;
     let (obs, steady) = observe_from(
         &mut sim,

@@ -115,8 +115,20 @@ impl From<&Peak> for PeakView {
 
 /// One run of the model at `params`, analysed by [`steady::analyse`].
 pub fn analyse_run(params: &Params, spec: &SteadySpec) -> Result<RunView, String> {
+    analyse_run_until(params, spec, &|| true)
+}
+
+/// [`analyse_run`], stopped early (an error) as soon as `wanted` says the run is
+/// stale: checked every few hundred samples, so a slow run (a very low speed has
+/// long section periods) never holds back the run that replaced it.
+pub fn analyse_run_until(
+    params: &Params,
+    spec: &SteadySpec,
+    wanted: &dyn Fn() -> bool,
+) -> Result<RunView, String> {
     let started = Instant::now();
-    let run = steady::analyse(params, spec).map_err(|e| e.to_string())?;
+    let run =
+        steady::analyse_with_progress(params, spec, &|_| wanted()).map_err(|e| e.to_string())?;
     let mut view = RunView::from_run(params, run);
     view.compute = started.elapsed();
     Ok(view)
@@ -349,7 +361,9 @@ fn run_loop(rx: &Receiver<RunJob>, latest: &AtomicU64, sink: &impl Fn(Report) ->
             continue;
         }
         let result = guarded("the run", || {
-            analyse_run(&job.params, &dashboard_spec(&job.params))
+            analyse_run_until(&job.params, &dashboard_spec(&job.params), &|| {
+                job.generation >= latest.load(Ordering::SeqCst)
+            })
         })
         .map(Box::new);
         if job.generation < latest.load(Ordering::SeqCst) {
