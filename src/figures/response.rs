@@ -104,8 +104,8 @@ fn tail(ts: &TimeSeries, window_s: f64) -> TimeSeries {
 
 /// The peaks worth labelling in the plotted band: [`find_peaks`] on the spectrum up
 /// to `f_max` (the run's own list holds the strongest over the whole band, many of
-/// them above the plot), as plot marks in µm.
-fn marks(run: &SteadyRun, s: &ResponseSpec) -> Vec<PeakMark> {
+/// them above the plot). The provenance records these beside the full list.
+fn labelled_peaks(run: &SteadyRun, s: &ResponseSpec) -> Vec<Peak> {
     let k = run.spectrum.freq.partition_point(|&f| f <= s.f_max_hz);
     let band = Spectrum {
         freq: run.spectrum.freq[..k].to_vec(),
@@ -113,6 +113,11 @@ fn marks(run: &SteadyRun, s: &ResponseSpec) -> Vec<PeakMark> {
         df: run.spectrum.df,
     };
     find_peaks(&band, run.f_vc, run.f_r, s.max_peaks, s.min_relative)
+}
+
+/// [`labelled_peaks`] as plot marks in µm.
+fn marks(run: &SteadyRun, s: &ResponseSpec) -> Vec<PeakMark> {
+    labelled_peaks(run, s)
         .iter()
         .map(|p| PeakMark {
             freq: p.freq_hz,
@@ -129,7 +134,9 @@ fn peak_label(p: &Peak) -> String {
     }
 }
 
-fn run_json(speed_rpm: f64, run: &SteadyRun) -> Value {
+/// A run's provenance: `peaks` is the run's full-band list, `labelled_peaks` the
+/// ones the figure draws (in its band, with its thresholds).
+fn run_json(speed_rpm: f64, run: &SteadyRun, s: &ResponseSpec) -> Value {
     json!({
         "speed_rpm": speed_rpm,
         "f_r_hz": run.f_r,
@@ -138,6 +145,7 @@ fn run_json(speed_rpm: f64, run: &SteadyRun) -> Value {
         "k01": run.k01,
         "lyapunov_per_s": run.lyapunov,
         "peaks": steady::peaks_json(&run.peaks),
+        "labelled_peaks": steady::peaks_json(&labelled_peaks(run, s)),
         "solver": run.stats,
     })
 }
@@ -411,7 +419,7 @@ pub fn fig03(ctx: &Ctx) -> Result<Rendered> {
     );
     prov.insert(
         "runs".into(),
-        json!({"improved": run_json(speed, &imp), "traditional": run_json(speed, &trad)}),
+        json!({"improved": run_json(speed, &imp, &s), "traditional": run_json(speed, &trad, &s)}),
     );
     prov.insert(
         "measured".into(),
@@ -542,7 +550,7 @@ pub fn fig05(ctx: &Ctx) -> Result<Rendered> {
     prov.insert("params".into(), json!(runs.first().map(|r| &r.1 .0)));
     prov.insert(
         "runs".into(),
-        Value::Array(runs.iter().map(|(v, (_, r))| run_json(*v, r)).collect()),
+        Value::Array(runs.iter().map(|(v, (_, r))| run_json(*v, r, &s)).collect()),
     );
     let regimes: Vec<String> = runs
         .iter()
@@ -599,7 +607,7 @@ pub fn fig06(ctx: &Ctx) -> Result<Rendered> {
     push_series(&mut csv, "b", speed, "f_hz", "amplitude_um", &spec);
     let mut prov = Map::new();
     prov.insert("params".into(), json!(p));
-    prov.insert("runs".into(), json!([run_json(speed, &run)]));
+    prov.insert("runs".into(), json!([run_json(speed, &run, &s)]));
     Ok(Rendered {
         svg,
         csv,
@@ -652,7 +660,7 @@ fn spectrum_figure(ctx: &Ctx) -> Result<Rendered> {
     push_series(&mut csv, "a", speed, "f_hz", "amplitude_um", &spec);
     let mut prov = Map::new();
     prov.insert("params".into(), json!(p));
-    prov.insert("runs".into(), json!([run_json(speed, &run)]));
+    prov.insert("runs".into(), json!([run_json(speed, &run, &s)]));
     let dom = run.peaks.first();
     // The paper's "f_vc − 3f_r strongest at 1600-1800 rpm": read that line's bin.
     let combo = run.f_vc - 3.0 * run.f_r;
