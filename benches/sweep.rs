@@ -24,6 +24,7 @@ fn main() {
             samples: 100,
             section: SectionPeriod::Vc,
             block_size: bearing_dynamics::analysis::sweep::DEFAULT_BLOCK_SIZE,
+            load_follows_weight: false,
         };
         let mut best = f64::INFINITY;
         let mut last = None;

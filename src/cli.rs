@@ -131,6 +131,10 @@ pub struct SweepArgs {
     /// --threads.
     #[arg(long, default_value_t = sweep::DEFAULT_BLOCK_SIZE)]
     pub block_size: usize,
+    /// Mass sweeps: the radial load follows the rotor's weight, W = m g (by default
+    /// it stays at the parameter set's radial_load_n for every mass).
+    #[arg(long)]
+    pub load_follows_weight: bool,
     /// Worker threads (default: all cores). The output does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -337,6 +341,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         samples: a.samples,
         section: a.section,
         block_size: a.block_size,
+        load_follows_weight: a.load_follows_weight,
     };
     // Every value is validated (as a parameter set) before any work starts.
     spec.validate(&params)?;

@@ -20,6 +20,7 @@ fn small_speed_sweep() -> SweepSpec {
         samples: 100,
         section: SectionPeriod::Vc,
         block_size: 3,
+        load_follows_weight: false,
     }
 }
 
@@ -162,4 +163,42 @@ fn paper_tolerance_resolves_the_spectrum() {
             assert!(rel < amp_tol, "{rpm} rpm {:?}: {rel}", pa.label);
         }
     }
+}
+
+#[test]
+fn a_mass_sweep_can_carry_the_weight_as_load() {
+    // With the flag each mass m gets W = m g; without it W stays the set's 5.886 N.
+    // Other parameters refuse the flag.
+    let params = Params::paper();
+    let spec = SweepSpec {
+        parameter: SweepParameter::Mass,
+        from: 0.4,
+        to: 1.2,
+        step: 0.4,
+        load_follows_weight: true,
+        ..small_speed_sweep()
+    };
+    let heavy = spec.params_at(&params, 1.2).unwrap();
+    assert!((heavy.operating.radial_load_n - 1.2 * 9.806_65).abs() < 1e-9);
+    let fixed = SweepSpec {
+        load_follows_weight: false,
+        ..spec.clone()
+    };
+    assert_eq!(
+        fixed
+            .params_at(&params, 1.2)
+            .unwrap()
+            .operating
+            .radial_load_n,
+        5.886
+    );
+    let speed = SweepSpec {
+        load_follows_weight: true,
+        ..small_speed_sweep()
+    };
+    let err = speed.validate(&params).unwrap_err().to_string();
+    assert!(
+        err.contains("load-follows-weight") && err.contains("mass"),
+        "{err}"
+    );
 }

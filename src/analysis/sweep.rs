@@ -133,6 +133,9 @@ pub struct SweepSpec {
     pub section: SectionPeriod,
     /// Values per parallel block.
     pub block_size: usize,
+    /// Mass sweeps only: the radial load follows the rotor's weight, W = m g, at
+    /// every mass (otherwise it stays at the parameter set's value).
+    pub load_follows_weight: bool,
 }
 
 /// A sweep specification that cannot run; bad input.
@@ -243,6 +246,13 @@ impl SweepSpec {
         if self.block_size == 0 {
             return Err(bad("block-size", 0.0, "must be at least 1"));
         }
+        if self.load_follows_weight && self.parameter != SweepParameter::Mass {
+            return Err(SpecError::Bad {
+                name: "load-follows-weight",
+                value: self.parameter.name().to_string(),
+                allowed: "only with a mass sweep".to_string(),
+            });
+        }
         for v in [
             self.from,
             *self.values().last().expect("at least one value"),
@@ -254,13 +264,19 @@ impl SweepSpec {
 
     /// The parameter set at one value of the sweep.
     pub fn params_at(&self, params: &Params, value: f64) -> Result<Params, SpecError> {
-        params
+        let err = |source| SpecError::Value {
+            value,
+            unit: self.parameter.unit(),
+            source,
+        };
+        let p = params
             .set(self.parameter.key(), &format!("{value:?}"))
-            .map_err(|source| SpecError::Value {
-                value,
-                unit: self.parameter.unit(),
-                source,
-            })
+            .map_err(err)?;
+        if self.load_follows_weight {
+            let weight = value * crate::model::STANDARD_GRAVITY;
+            return p.set("radial_load_n", &format!("{weight:?}")).map_err(err);
+        }
+        Ok(p)
     }
 }
 

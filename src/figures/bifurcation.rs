@@ -48,6 +48,9 @@ struct SweepToml {
     block_size: usize,
     #[serde(default)]
     set: Vec<String>,
+    /// Mass sweeps: the radial load follows the weight m g.
+    #[serde(default)]
+    load_follows_weight: bool,
     /// Regime maps (fig14, fig19): the parameter of the second axis (a flat key,
     /// `gap_um` by default) and its values, one speed sweep each.
     #[serde(default = "gap_key")]
@@ -100,6 +103,7 @@ impl SweepToml {
             samples: self.samples,
             section: self.section,
             block_size: self.block_size,
+            load_follows_weight: self.load_follows_weight,
         })
     }
 }

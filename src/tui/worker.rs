@@ -64,6 +64,7 @@ pub fn strip_spec() -> SweepSpec {
         samples: 32,
         section: SectionPeriod::Vc,
         block_size: 1,
+        load_follows_weight: false,
     }
 }
 
