@@ -449,6 +449,8 @@ pub fn peaks_json(peaks: &[Peak]) -> serde_json::Value {
 /// The JSON summary of `bearing simulate`.
 pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serde_json::Value {
     serde_json::json!({
+        // C_b as used: given, or computed from [bearing.material] (eqs. 10-12)
+        "hertz_constant_n_per_m1_5": RotorBearing::from_params(params).bearing.c_b,
         "f_r_hz": run.f_r,
         "f_vc_hz": run.f_vc,
         "bn": if run.f_r > 0.0 { run.f_vc / run.f_r } else { f64::NAN },
