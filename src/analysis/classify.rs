@@ -193,32 +193,35 @@ mod tests {
     //! oscillator forced at two incommensurate frequencies (a torus).
     use super::*;
     use crate::analysis::lyapunov::largest_lyapunov;
+    use crate::analysis::test_systems::logistic;
     use crate::analysis::zero_one::zero_one_test;
     use crate::solver::{Dopri5, Dopri5Params, System};
     use std::f64::consts::PI;
-
-    fn logistic(r: f64, n: usize) -> Vec<f64> {
-        let mut x = 0.3;
-        for _ in 0..2000 {
-            x = r * x * (1.0 - x);
-        }
-        (0..n)
-            .map(|_| {
-                x = r * x * (1.0 - x);
-                x
-            })
-            .collect()
-    }
 
     #[test]
     fn logistic_cascade_periods() {
         // After 2000 iterates the orbits have converged to double precision (the
         // multipliers are |f'| < 0.9 on these cycles), so a 1e-9 tolerance is ample.
-        assert_eq!(poincare_period(&logistic(2.8, 64), 1e-9, 32), Some(1));
-        assert_eq!(poincare_period(&logistic(3.2, 64), 1e-9, 32), Some(2));
-        assert_eq!(poincare_period(&logistic(3.5, 64), 1e-9, 32), Some(4));
-        assert_eq!(poincare_period(&logistic(3.56, 64), 1e-9, 32), Some(8));
-        assert_eq!(poincare_period(&logistic(4.0, 64), 1e-9, 32), None);
+        assert_eq!(
+            poincare_period(&logistic(2.8, 0.3, 64, 2000), 1e-9, 32),
+            Some(1)
+        );
+        assert_eq!(
+            poincare_period(&logistic(3.2, 0.3, 64, 2000), 1e-9, 32),
+            Some(2)
+        );
+        assert_eq!(
+            poincare_period(&logistic(3.5, 0.3, 64, 2000), 1e-9, 32),
+            Some(4)
+        );
+        assert_eq!(
+            poincare_period(&logistic(3.56, 0.3, 64, 2000), 1e-9, 32),
+            Some(8)
+        );
+        assert_eq!(
+            poincare_period(&logistic(4.0, 0.3, 64, 2000), 1e-9, 32),
+            None
+        );
     }
 
     #[test]
@@ -360,7 +363,7 @@ mod tests {
         // exactly (the map is conjugate to the tent map), and 2000 iterates give it
         // within 0.05 (the sum's fluctuation ~ pi / sqrt(2000 * 6)); that is 69 times
         // the chaos threshold. K is measured.
-        let section = logistic(4.0, 2000);
+        let section = logistic(4.0, 0.3, 2000, 2000);
         let lyapunov = section
             .iter()
             .map(|x| (4.0 * (1.0 - 2.0 * x)).abs().ln())

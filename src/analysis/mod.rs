@@ -8,4 +8,6 @@ pub mod run;
 pub mod spectrum;
 pub mod steady;
 pub mod sweep;
+#[cfg(test)]
+mod test_systems;
 pub mod zero_one;

@@ -196,6 +196,7 @@ mod tests {
     //! References: the naive O(N n_cut) mean-square displacement, and series of
     //! known character (periodic, quasi-periodic, the fully chaotic logistic map).
     use super::*;
+    use crate::analysis::test_systems::logistic;
 
     fn naive_displacement(phi: &[f64], c: f64) -> Vec<f64> {
         let n = phi.len();
@@ -215,19 +216,6 @@ mod tests {
                     .map(|j| (p[j + m] - p[j]).powi(2) + (q[j + m] - q[j]).powi(2))
                     .sum();
                 s / (n - m) as f64 - mean * mean * (1.0 - (m as f64 * c).cos()) / (1.0 - c.cos())
-            })
-            .collect()
-    }
-
-    fn logistic(r: f64, x0: f64, n: usize, skip: usize) -> Vec<f64> {
-        let mut x = x0;
-        for _ in 0..skip {
-            x = r * x * (1.0 - x);
-        }
-        (0..n)
-            .map(|_| {
-                x = r * x * (1.0 - x);
-                x
             })
             .collect()
     }
