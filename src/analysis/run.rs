@@ -112,11 +112,6 @@ impl Simulation {
         Simulation { model, solver }
     }
 
-    /// Replace the state at the current time (keeps the statistics).
-    pub fn reset_state(&mut self, y: [f64; 4]) {
-        self.solver.reset_state(&self.model, y);
-    }
-
     pub fn t(&self) -> f64 {
         self.solver.t()
     }
@@ -146,23 +141,5 @@ impl Simulation {
             f(t, &y);
         }
         Ok(())
-    }
-
-    /// `n` samples at `t_start + k dt`, k = 0..n.
-    pub fn sample_uniform(
-        &mut self,
-        t_start: f64,
-        dt: f64,
-        n: usize,
-    ) -> Result<TimeSeries, SolverError> {
-        let mut ts = TimeSeries {
-            t: Vec::with_capacity(n),
-            states: Vec::with_capacity(n),
-        };
-        self.sample_at((0..n).map(|k| t_start + k as f64 * dt), |t, y| {
-            ts.t.push(t);
-            ts.states.push(*y);
-        })?;
-        Ok(ts)
     }
 }

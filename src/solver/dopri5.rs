@@ -151,17 +151,6 @@ impl<const N: usize> Dopri5<N> {
         s
     }
 
-    /// Restart from a new state at the current time, keeping the step size and the
-    /// statistics (used to renormalise a perturbed trajectory).
-    pub fn reset_state<S: System<N>>(&mut self, sys: &S, y: [f64; N]) {
-        self.y = y;
-        sys.rhs(self.t, &self.y, &mut self.f);
-        self.stats.rhs_evals += 1;
-        self.t_old = self.t;
-        self.h_old = 0.0;
-        self.cont = [y, [0.0; N], [0.0; N], [0.0; N], [0.0; N]];
-    }
-
     pub fn t(&self) -> f64 {
         self.t
     }
