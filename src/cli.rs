@@ -2,12 +2,18 @@
 //! ([`Params`], [`SweepSpec`], ...) before anything runs or any file is written,
 //! then handed to the library.
 
-use anyhow::{Context, Result};
+use anyhow::Context;
 use bearing_dynamics::analysis::poincare::SectionPeriod;
 use bearing_dynamics::analysis::steady::{self, SteadySpec};
-use bearing_dynamics::analysis::sweep::{self, Direction, SweepParameter, SweepSpec};
+use bearing_dynamics::analysis::sweep::{
+    self, Direction, SpecError, SweepError, SweepParameter, SweepSpec,
+};
+use bearing_dynamics::analysis::{report, AnalysisError};
 use bearing_dynamics::config::{ContactModel, ParamError, Params};
+use bearing_dynamics::error::{ExitKind, HasExitKind};
+use bearing_dynamics::figures::UnknownFigure;
 use clap::{Args, Parser, Subcommand};
+use std::fmt;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -183,39 +189,123 @@ pub struct ParamsArgs {
 #[error("{0}")]
 pub struct BadInput(pub String);
 
-/// Whether an error is the user's input (exit code 2) rather than a failure (1).
-pub fn is_bad_input(err: &anyhow::Error) -> bool {
-    err.chain().any(|e| {
-        e.is::<ParamError>()
-            || e.is::<BadInput>()
-            || e.is::<bearing_dynamics::analysis::sweep::SpecError>()
-            || e.is::<bearing_dynamics::figures::UnknownFigure>()
-    })
+impl HasExitKind for BadInput {
+    fn exit_kind(&self) -> ExitKind {
+        ExitKind::BadInput
+    }
 }
+
+/// Why a command failed: the error with its context, and the exit code its type
+/// gave it ([`HasExitKind`]). A typed error of the library becomes one through
+/// `?` (or [`Failure::context`], to say what was being done); anything else
+/// (`anyhow`) is a failure.
+#[derive(Debug)]
+pub struct Failure {
+    kind: ExitKind,
+    error: anyhow::Error,
+}
+
+impl Failure {
+    fn new<E>(e: E) -> Failure
+    where
+        E: HasExitKind + std::error::Error + Send + Sync + 'static,
+    {
+        Failure {
+            kind: e.exit_kind(),
+            error: e.into(),
+        }
+    }
+
+    /// `e`, after what was being done.
+    fn context<E>(e: E, doing: &'static str) -> Failure
+    where
+        E: HasExitKind + std::error::Error + Send + Sync + 'static,
+    {
+        let kind = e.exit_kind();
+        Failure {
+            kind,
+            error: anyhow::Error::new(e).context(doing),
+        }
+    }
+
+    pub fn exit_code(&self) -> u8 {
+        self.kind.code()
+    }
+}
+
+impl fmt::Display for Failure {
+    /// The error and its causes on one line.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{:#}", self.error)
+    }
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(error: anyhow::Error) -> Self {
+        Failure {
+            kind: ExitKind::Failure,
+            error,
+        }
+    }
+}
+
+impl From<serde_json::Error> for Failure {
+    fn from(e: serde_json::Error) -> Self {
+        anyhow::Error::new(e).into()
+    }
+}
+
+/// The library's typed errors and the binary's own, by their kind.
+macro_rules! typed_failures {
+    ($($t:ty),*) => {
+        $(impl From<$t> for Failure {
+            fn from(e: $t) -> Self {
+                Failure::new(e)
+            }
+        })*
+    };
+}
+typed_failures!(
+    BadInput,
+    ParamError,
+    SpecError,
+    SweepError,
+    AnalysisError,
+    UnknownFigure
+);
+
+pub type Result<T, E = Failure> = std::result::Result<T, E>;
 
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Simulate(a) => simulate(a),
         Command::Sweep(a) => sweep_cmd(a),
-        Command::Figures(a) => {
-            let profile = a.profile.parse().map_err(BadInput)?;
-            let report = bearing_dynamics::figures::run(&bearing_dynamics::figures::Options {
-                profile,
-                only: a.only,
-                out: a.out,
-            })?;
-            eprintln!("{report}");
-            Ok(())
-        }
+        Command::Figures(a) => figures_cmd(a),
         Command::Tui(a) => {
             let params = Params::load_or_paper(a.params.as_deref())?;
-            bearing_dynamics::tui::run(params, a.params)
+            Ok(bearing_dynamics::tui::run(params, a.params)?)
         }
         Command::Params(a) => {
             print!("{}", a.params.resolve()?.to_toml_string());
             Ok(())
         }
     }
+}
+
+fn figures_cmd(a: FiguresArgs) -> Result<()> {
+    let profile = a.profile.parse().map_err(BadInput)?;
+    let options = bearing_dynamics::figures::Options {
+        profile,
+        only: a.only,
+        out: a.out,
+    };
+    // The figures speak anyhow; an unknown id is the one bad input among their errors.
+    let report = bearing_dynamics::figures::run(&options).map_err(|e| {
+        e.downcast::<UnknownFigure>()
+            .map_or_else(Failure::from, Failure::from)
+    })?;
+    eprintln!("{report}");
+    Ok(())
 }
 
 fn positive(name: &str, value: f64, unit: &str) -> Result<(), BadInput> {
@@ -256,13 +346,15 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         progress.set((f * 1000.0) as u64);
         true
     })
-    .context("simulation failed")?;
+    .map_err(|e| Failure::context(e, "simulation failed"))?
+    .completed()
+    .expect("the progress bar never stops the run");
     progress.finish();
-    let csv = a.out.as_ref().map(|_| steady::time_series_csv(&run.steady));
+    let csv = a.out.as_ref().map(|_| report::time_series_csv(&run.steady));
     let summary = a
         .summary
         .as_ref()
-        .map(|_| serde_json::to_string_pretty(&steady::summary_json(&params, &spec, &run)))
+        .map(|_| serde_json::to_string_pretty(&report::summary_json(&params, &spec, &run)))
         .transpose()?
         .map(|t| t + "\n");
     let files: Vec<(&Path, &[u8])> = [(&a.out, &csv), (&a.summary, &summary)]
@@ -270,7 +362,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         .filter_map(|(p, t)| Some((p.as_deref()?, t.as_deref()?.as_bytes())))
         .collect();
     write_outputs(&files)?;
-    eprintln!("{}", steady::summary_text(&run));
+    eprintln!("{}", report::summary_text(&run));
     Ok(())
 }
 
@@ -318,7 +410,8 @@ fn check_outputs<'a>(paths: impl IntoIterator<Item = &'a Path>) -> Result<()> {
 fn write_outputs(files: &[(&Path, &[u8])]) -> Result<()> {
     let names: Vec<String> = files.iter().map(|(p, _)| p.display().to_string()).collect();
     bearing_dynamics::io::write_all_atomic(files)
-        .with_context(|| format!("writing {}", names.join(", ")))
+        .with_context(|| format!("writing {}", names.join(", ")))?;
+    Ok(())
 }
 
 fn sibling(path: &Path, suffix: &str, ext: &str) -> PathBuf {
@@ -368,7 +461,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
             .install(job),
         None => job(),
     }
-    .context("sweep failed")?;
+    .map_err(|e| Failure::context(e, "sweep failed"))?;
     progress.finish();
     let prov = serde_json::to_string_pretty(&result.provenance_json())? + "\n";
     let (samples, rows) = (result.samples_csv(), result.table_csv());

@@ -1,4 +1,5 @@
-//! `bearing`: parse, dispatch, map errors to exit codes (0 ok, 1 failure, 2 bad input).
+//! `bearing`: parse, dispatch, map errors to exit codes (0 ok, 1 failure, 2 bad input,
+//! as the error's type says).
 
 mod cli;
 
@@ -9,13 +10,9 @@ fn main() -> ExitCode {
     let cli = cli::Cli::parse();
     match cli::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(err) => {
-            eprintln!("error: {err:#}");
-            if cli::is_bad_input(&err) {
-                ExitCode::from(2)
-            } else {
-                ExitCode::FAILURE
-            }
+        Err(failure) => {
+            eprintln!("error: {failure}");
+            ExitCode::from(failure.exit_code())
         }
     }
 }

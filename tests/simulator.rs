@@ -220,11 +220,11 @@ fn undamped_unforced_motion_conserves_energy() {
 #[test]
 fn a_run_stops_when_its_callback_says_so() {
     // At 10 rpm the 100 VC periods of the section are 171 s of rotor time: the
-    // callback refuses after the first report, and the run must end there with
-    // Interrupted (the dashboard drops stale runs this way), having reported
-    // progress in [0, 1] only.
+    // callback refuses at its third report, and the run must end there,
+    // Interrupted, which is not an error (the dashboard drops stale runs this way),
+    // having reported progress in [0, 1] only.
     use bearing_dynamics::analysis::steady::analyse_with_progress;
-    use bearing_dynamics::solver::SolverError;
+    use bearing_dynamics::analysis::Outcome;
     use std::cell::Cell;
     let p = paper().set("speed_rpm", "10").unwrap();
     let calls = Cell::new(0);
@@ -233,6 +233,11 @@ fn a_run_stops_when_its_callback_says_so() {
         calls.set(calls.get() + 1);
         calls.get() < 3
     });
-    assert!(matches!(r, Err(SolverError::Interrupted { .. })), "{r:?}");
+    // The third report is the third sample of the history before t_0 = 12 s (two
+    // shaft turns), 2/1999 of the way: t = 0.012 s.
+    match r {
+        Ok(Outcome::Interrupted { t_s }) => assert!((t_s - 24.0 / 1999.0).abs() < 1e-12, "{t_s}"),
+        other => panic!("{other:?}"),
+    }
     assert_eq!(calls.get(), 3);
 }

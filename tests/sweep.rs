@@ -69,8 +69,13 @@ fn sweep_csv_headers_state_units_and_rows_are_complete() {
     // 900-1000 rpm at gap 10 µm is periodic (the paper's Fig. 5j, 900 rpm): one
     // point per forcing period, seven per VC section.
     for p in &r.points {
-        assert_eq!(p.regime, Regime::Periodic { period: 1 }, "{} rpm", p.value);
-        assert!(p.lyapunov < 0.0);
+        assert_eq!(
+            p.obs.regime,
+            Regime::Periodic { period: 1 },
+            "{} rpm",
+            p.value
+        );
+        assert!(p.obs.lyapunov < 0.0);
     }
 }
 
@@ -93,16 +98,16 @@ fn warm_start_continues_from_the_previous_value() {
     let mut state = cold_start(&params, &spec, 2800.0).unwrap();
     let mut chained = vec![];
     for v in spec.values() {
-        let (point, next) = sweep_point(&params, &spec, v, Direction::Up, state).unwrap();
+        let point = sweep_point(&params, &spec, v, Direction::Up, state).unwrap();
+        state = point.handover;
         chained.push(point);
-        state = next;
     }
     for (a, b) in swept.points.iter().zip(&chained) {
         assert_eq!(a.value, b.value);
-        assert_eq!(a.section_y, b.section_y, "{} rpm", a.value);
+        assert_eq!(a.obs.section, b.obs.section, "{} rpm", a.value);
     }
     let last = spec.values()[4];
-    let (cold, _) = sweep_point(
+    let cold = sweep_point(
         &params,
         &spec,
         last,
@@ -111,7 +116,7 @@ fn warm_start_continues_from_the_previous_value() {
     )
     .unwrap();
     assert_ne!(
-        cold.section_y, chained[4].section_y,
+        cold.obs.section, chained[4].obs.section,
         "the start state must matter"
     );
 }
@@ -138,7 +143,7 @@ fn paper_tolerance_resolves_the_spectrum() {
             analyse(&base, &spec).unwrap(),
             analyse(&tight, &spec).unwrap(),
         );
-        assert_eq!(a.regime, b.regime, "{rpm} rpm");
+        assert_eq!(a.obs.regime, b.obs.regime, "{rpm} rpm");
         let n = if rpm == "1200" { 4 } else { 2 };
         let forced: Vec<_> = a
             .peaks

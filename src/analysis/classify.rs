@@ -1,5 +1,5 @@
 //! What kind of response a run shows: equilibrium, period-k, quasi-periodic or
-//! chaotic (DESIGN.md §3, "Classification"). The paper judges by eye; we measure.
+//! chaotic. The paper judges by eye; we measure.
 //!
 //! The evidence is the steady-state peak-to-peak range of Y, the Poincaré section of
 //! Y at the forcing period `T_F` ([`super::poincare::SectionPeriod::Forcing`]), the
@@ -21,7 +21,7 @@
 //!    `MAX_PERIOD T_F`, or a transient not yet decayed, also lands here.)
 //!
 //! When `Bn` is irrational the forcing section is the shaft period and never
-//! repeats exactly; then steps 3-4 decide (DESIGN.md, "Which Poincaré section").
+//! repeats exactly; then steps 3-4 decide.
 
 use std::fmt;
 
@@ -192,7 +192,7 @@ mod tests {
     //! oscillators (analytic steady states, exponent -zeta w), and a linear
     //! oscillator forced at two incommensurate frequencies (a torus).
     use super::*;
-    use crate::analysis::lyapunov::largest_lyapunov;
+    use crate::analysis::test_systems::largest_lyapunov;
     use crate::analysis::test_systems::logistic;
     use crate::analysis::zero_one::zero_one_test;
     use crate::solver::{Dopri5, Dopri5Params, System};
@@ -272,7 +272,7 @@ mod tests {
                 y.push(v);
             }
         }
-        let lyap = largest_lyapunov(osc, p, t_ss, y_ss, [1.0, osc.w], 1e-6, period, n).unwrap();
+        let lyap = largest_lyapunov(osc, p, (t_ss, y_ss), [1.0, osc.w], 1e-6, period, n);
         Evidence {
             k01: zero_one_test(&section),
             signal_range: peak_to_peak(&y),

@@ -23,17 +23,27 @@
 //! see [`ROTOR_D0`]); while `a / s << d0` it cannot make it positive.
 //!
 //! [`LyapunovTracker`] is the shadow on its own: it follows a main trajectory that
-//! someone else integrates (the sweep's [`Simulation`], sampled at Poincaré instants),
-//! and is told the main state at each renormalisation. [`largest_lyapunov`] drives a
-//! main trajectory and a tracker for a given system. The shadow is restarted at each
-//! renormalisation as a fresh Dormand-Prince integrator at `(t_k, y)`, with the last
-//! step size as its first: no allocation, no re-derivation of the model, and the
-//! result depends on nothing but the inputs.
+//! someone else integrates (the observation's [`Simulation`], sampled at Poincaré
+//! instants, [`super::observe`]), and is told the main state at each
+//! renormalisation. The shadow is restarted at each renormalisation as a fresh
+//! Dormand-Prince integrator at `(t_k, y)`, with the last step size as its first: no
+//! allocation, no re-derivation of the model, and the result depends on nothing but
+//! the inputs.
+//!
+//! # Warm-up
+//!
+//! The shadow starts displaced equally in every scaled component and needs a few
+//! intervals to turn into the most expanding direction; that turning can show as
+//! growth (measured ln(d/d0) = +1.9 in the first interval at n = 0, where the true
+//! exponent is -0.9/s) and biases a short average by `O(1 / T)`. A tracker built
+//! [`LyapunovTracker::with_warmup`] leaves its first intervals out of the average:
+//! the sum and the time base both start after them.
 
 use super::run::{solver_params, Simulation};
+use super::AnalysisError;
 use crate::config::Params;
 use crate::model::RotorBearing;
-use crate::solver::{Dopri5, Dopri5Params, SolverError, Stats, System};
+use crate::solver::{Dopri5, Dopri5Params, Stats, System};
 
 /// Separation at each renormalisation for the rotor, in units of [`rotor_scale`]
 /// (the gap): 1e-3 of a 10 µm gap is 1e-8 m, 1e4 times the default absolute
@@ -45,16 +55,15 @@ use crate::solver::{Dopri5, Dopri5Params, SolverError, Stats, System};
 /// noise, and 1e-2 is 12 % off from nonlinearity.
 pub const ROTOR_D0: f64 = 1e-3;
 
-/// The result of [`largest_lyapunov`].
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct LyapunovEstimate {
-    /// The largest exponent, 1/s.
-    pub exponent: f64,
-    /// Time averaged over, s.
-    pub duration: f64,
-    pub intervals: usize,
-    /// Both trajectories' solver costs together.
-    pub stats: Stats,
+/// Most intervals at the start of an average left out as warm-up (see the module
+/// docs); [`warmup_for`] takes a tenth of the intervals up to this.
+pub const LYAPUNOV_WARMUP_INTERVALS: usize = 10;
+
+/// The warm-up for an average over `intervals` renormalisations: the first tenth,
+/// at most [`LYAPUNOV_WARMUP_INTERVALS`], so that a short average keeps nine
+/// tenths of its intervals.
+pub fn warmup_for(intervals: usize) -> usize {
+    LYAPUNOV_WARMUP_INTERVALS.min(intervals / 10)
 }
 
 /// The natural scale of the rotor's state for the separation norm: the gap for
@@ -80,16 +89,19 @@ pub struct LyapunovTracker<S = RotorBearing, const N: usize = 4> {
     scale: [f64; N],
     d0: f64,
     log_sum: f64,
+    /// Start of the averaged time: the start, or the end of the warm-up.
     t_start: f64,
     t_last: f64,
     intervals: usize,
+    /// Intervals left out of the average at the start.
+    warmup: usize,
     /// Costs of the shadow integrators already replaced.
     retired: Stats,
 }
 
 impl<S: System<N>, const N: usize> LyapunovTracker<S, N> {
     /// Start a shadow at `d0` from `main_state` at time `t`, displaced equally in
-    /// every scaled component.
+    /// every scaled component; every interval counts (no warm-up).
     pub fn new(
         sys: S,
         params: Dopri5Params<N>,
@@ -97,20 +109,18 @@ impl<S: System<N>, const N: usize> LyapunovTracker<S, N> {
         main_state: &[f64; N],
         scale: [f64; N],
         d0: f64,
-    ) -> Result<Self, SolverError> {
+    ) -> Result<Self, AnalysisError> {
+        let bad = |name, value, allowed| AnalysisError::BadArgument {
+            what: "Lyapunov tracker",
+            name,
+            value,
+            allowed,
+        };
         if let Some(s) = scale.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
-            return Err(SolverError::BadParameter {
-                name: "scale",
-                value: *s,
-                allowed: "finite numbers > 0 for every component",
-            });
+            return Err(bad("scale", *s, "finite numbers > 0 for every component"));
         }
         if !(d0.is_finite() && d0 > 0.0) {
-            return Err(SolverError::BadParameter {
-                name: "d0",
-                value: d0,
-                allowed: "a finite number > 0",
-            });
+            return Err(bad("d0", d0, "a finite number > 0"));
         }
         let dir = [1.0 / (N as f64).sqrt(); N];
         let y = displaced(main_state, &dir, &scale, d0);
@@ -125,16 +135,25 @@ impl<S: System<N>, const N: usize> LyapunovTracker<S, N> {
             t_start: t,
             t_last: t,
             intervals: 0,
+            warmup: 0,
             retired: Stats::default(),
         })
     }
 
+    /// Leave the first `intervals` renormalisations out of the average (see the
+    /// module docs; [`warmup_for`] is the observation's choice).
+    pub fn with_warmup(mut self, intervals: usize) -> Self {
+        self.warmup = intervals;
+        self
+    }
+
     /// Advance the shadow to `t`, where the main trajectory is at `main_state`;
-    /// add `ln(d / d0)` and restart the shadow at `d0` along the separation. Returns
-    /// `ln(d / d0)` of this interval.
-    pub fn renormalise_at(&mut self, main_state: &[f64; N], t: f64) -> Result<f64, SolverError> {
+    /// add `ln(d / d0)` (after the warm-up) and restart the shadow at `d0` along the
+    /// separation. Returns `ln(d / d0)` of this interval.
+    pub fn renormalise_at(&mut self, main_state: &[f64; N], t: f64) -> Result<f64, AnalysisError> {
         if t.is_nan() || t <= self.t_last {
-            return Err(SolverError::BadParameter {
+            return Err(AnalysisError::BadArgument {
+                what: "Lyapunov tracker",
                 name: "t",
                 value: t,
                 allowed: "a time after the previous renormalisation",
@@ -149,7 +168,10 @@ impl<S: System<N>, const N: usize> LyapunovTracker<S, N> {
         }
         let d = d2.sqrt();
         if !d.is_finite() {
-            return Err(SolverError::NonFinite(t));
+            return Err(AnalysisError::NonFinite {
+                what: "the separation of the Lyapunov shadow",
+                t,
+            });
         }
         let growth = (d / self.d0).ln();
         if d > 0.0 {
@@ -169,25 +191,30 @@ impl<S: System<N>, const N: usize> LyapunovTracker<S, N> {
         }
         self.retired = self.retired.merged(self.shadow.stats());
         self.shadow = Dopri5::new(&self.sys, p, t, restart);
-        self.log_sum += growth;
-        self.t_last = t;
         self.intervals += 1;
+        if self.intervals <= self.warmup {
+            self.t_start = t;
+        } else {
+            self.log_sum += growth;
+        }
+        self.t_last = t;
         Ok(growth)
     }
 
-    /// The estimate so far, 1/s; `NaN` before the first renormalisation.
+    /// The estimate so far, 1/s; `NaN` until an interval after the warm-up is done.
     pub fn exponent(&self) -> f64 {
-        if self.intervals == 0 {
+        if self.intervals <= self.warmup {
             return f64::NAN;
         }
         self.log_sum / (self.t_last - self.t_start)
     }
 
+    /// Renormalisations so far, the warm-up included.
     pub fn intervals(&self) -> usize {
         self.intervals
     }
 
-    /// Time averaged over so far, s.
+    /// Time averaged over so far (after the warm-up), s.
     pub fn duration(&self) -> f64 {
         self.t_last - self.t_start
     }
@@ -209,7 +236,7 @@ impl LyapunovTracker<RotorBearing, 4> {
         t: f64,
         main_state: &[f64; 4],
         d0: f64,
-    ) -> Result<Self, SolverError> {
+    ) -> Result<Self, AnalysisError> {
         let model = sim.model.clone();
         let sp = solver_params(&model, params);
         let scale = rotor_scale(&model);
@@ -225,70 +252,13 @@ fn displaced<const N: usize>(y: &[f64; N], dir: &[f64; N], scale: &[f64; N], d0:
     out
 }
 
-/// A system by reference, so that [`largest_lyapunov`] can lend its caller's system
-/// to a tracker.
-struct ByRef<'a, S>(&'a S);
-
-impl<const N: usize, S: System<N>> System<N> for ByRef<'_, S> {
-    #[inline]
-    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
-        self.0.rhs(t, y, dy)
-    }
-}
-
-/// The largest Lyapunov exponent of `sys` along the trajectory from `(t0, y0)`:
-/// `n_intervals` renormalisations `interval` apart, separation `d0` in the norm
-/// scaled by `scale` (see the module docs). The estimate includes the first
-/// intervals, in which the separation turns from its start direction (equal in every
-/// scaled component) to the most expanding one; that biases it by
-/// `O(1 / (n_intervals interval))`.
-#[allow(clippy::too_many_arguments)] // the signature the sweep and the tests share
-pub fn largest_lyapunov<const N: usize, S: System<N>>(
-    sys: &S,
-    params: Dopri5Params<N>,
-    t0: f64,
-    y0: [f64; N],
-    scale: [f64; N],
-    d0: f64,
-    interval: f64,
-    n_intervals: usize,
-) -> Result<LyapunovEstimate, SolverError> {
-    if !(interval.is_finite() && interval > 0.0) {
-        return Err(SolverError::BadParameter {
-            name: "interval",
-            value: interval,
-            allowed: "a finite number > 0",
-        });
-    }
-    if n_intervals == 0 {
-        return Err(SolverError::BadParameter {
-            name: "n_intervals",
-            value: 0.0,
-            allowed: "at least 1",
-        });
-    }
-    let mut main = Dopri5::new(sys, params, t0, y0);
-    let mut tracker = LyapunovTracker::new(ByRef(sys), params, t0, &y0, scale, d0)?;
-    for k in 1..=n_intervals {
-        // t_k from k, so long runs do not drift.
-        let t = t0 + k as f64 * interval;
-        let y = main.advance_to(sys, t)?;
-        tracker.renormalise_at(&y, t)?;
-    }
-    Ok(LyapunovEstimate {
-        exponent: tracker.exponent(),
-        duration: tracker.duration(),
-        intervals: tracker.intervals(),
-        stats: main.stats().merged(tracker.stats()),
-    })
-}
-
 #[cfg(test)]
 mod tests {
     //! References: the Lorenz system's known exponent, and damped linear
     //! oscillators whose exponent is the real part of their eigenvalues.
     use super::*;
     use crate::analysis::poincare::{section, SectionPeriod};
+    use crate::analysis::test_systems::{largest_lyapunov, rotor_floquet};
 
     struct Lorenz;
     impl System<3> for Lorenz {
@@ -329,7 +299,7 @@ mod tests {
         // Onto the attractor first.
         let mut s = Dopri5::new(&Lorenz, p, 0.0, [1.0, 1.0, 1.0]);
         let y0 = s.advance_to(&Lorenz, 50.0).unwrap();
-        let est = largest_lyapunov(&Lorenz, p, 50.0, y0, [1.0; 3], 1e-6, 0.2, 2000).unwrap();
+        let est = largest_lyapunov(&Lorenz, p, (50.0, y0), [1.0; 3], 1e-6, 0.2, 2000);
         eprintln!(
             "Lorenz: lambda = {} over {} s, {}",
             est.exponent, est.duration, est.stats
@@ -361,7 +331,7 @@ mod tests {
         };
         let p = Dopri5Params::new(1e-12, [1e-12; 2]).unwrap();
         let t = 100.0;
-        let est = largest_lyapunov(&osc, p, 0.0, [1.0, 0.0], [1.0, osc.w], 1e-6, 0.5, 200).unwrap();
+        let est = largest_lyapunov(&osc, p, (0.0, [1.0, 0.0]), [1.0, osc.w], 1e-6, 0.5, 200);
         let want = -osc.zeta * osc.w;
         let bound = eigen_bound(osc.zeta, t);
         eprintln!(
@@ -385,7 +355,7 @@ mod tests {
         };
         let p = Dopri5Params::new(1e-12, [1e-12; 2]).unwrap();
         let t = 100.0;
-        let est = largest_lyapunov(&osc, p, 0.0, [0.3, 0.0], [1.0, osc.w], 1e-6, 0.5, 200).unwrap();
+        let est = largest_lyapunov(&osc, p, (0.0, [0.3, 0.0]), [1.0, osc.w], 1e-6, 0.5, 200);
         let want = -osc.zeta * osc.w;
         eprintln!("forced: lambda = {} (analytic {want})", est.exponent);
         // As above; the forced response (amplitude ~1) adds rounding of 1e-12 of
@@ -396,61 +366,53 @@ mod tests {
         );
     }
 
-    /// The rotor's variational equations, `y` and `Psi = e^{c (t - t_s) / 2m} Phi`
-    /// (row-major): `Psi' = (A(t) + c/2m I) Psi`, which stays O(1) where `Phi`
-    /// decays by e^{-21} over a forcing period. The contact stiffness is analytic
-    /// (improved model): with `n = R_c / |R_c|`, `delta = |R_c| - r - c/2`,
-    /// `dF/dq = -sum C_b [1.5 delta^0.5 n n^T + delta^1.5 (I - n n^T) / |R_c|]`.
-    struct Variational<'a>(&'a RotorBearing);
-
-    fn contact_jacobian(m: &RotorBearing, t: f64, q: [f64; 2]) -> [[f64; 2]; 2] {
-        let mut j = [[0.0; 2]; 2];
-        for b in m.ball_contacts(t, q) {
-            let d = b.deformation;
-            if d <= 0.0 {
-                continue;
-            }
-            let r = (b.centre[0].powi(2) + b.centre[1].powi(2)).sqrt();
-            let n = [b.centre[0] / r, b.centre[1] / r];
-            for (a, row) in j.iter_mut().enumerate() {
-                for (c, v) in row.iter_mut().enumerate() {
-                    let eye = if a == c { 1.0 } else { 0.0 };
-                    *v -= m.bearing.c_b
-                        * (1.5 * d.sqrt() * n[a] * n[c] + d * d.sqrt() * (eye - n[a] * n[c]) / r);
-                }
-            }
+    #[test]
+    fn warm_up_intervals_leave_the_average() {
+        // Naive reference: the growths renormalise_at returns, summed by hand after
+        // the warm-up and divided by the time after it. The warm-up must not change
+        // the shadow (the growths of two trackers, with and without, agree bit for
+        // bit), only what is averaged, and the estimate is NaN until one interval
+        // after the warm-up is done.
+        let make = || Oscillator {
+            zeta: 0.05,
+            w: 2.0 * std::f64::consts::PI,
+            f: 30.0,
+            big_w: 3.7,
+        };
+        let osc = make();
+        let p = Dopri5Params::new(1e-10, [1e-10; 2]).unwrap();
+        let (t0, y0, dt, n, w) = (0.0, [0.3, 0.0], 0.5, 40, 4);
+        let scale = [1.0, osc.w];
+        let mut plain = LyapunovTracker::new(make(), p, t0, &y0, scale, 1e-6).unwrap();
+        let mut warm = LyapunovTracker::new(make(), p, t0, &y0, scale, 1e-6)
+            .unwrap()
+            .with_warmup(w);
+        let mut main = Dopri5::new(&osc, p, t0, y0);
+        let mut growths = vec![];
+        for k in 1..=n {
+            let t = t0 + k as f64 * dt;
+            let y = main.advance_to(&osc, t).unwrap();
+            let g = plain.renormalise_at(&y, t).unwrap();
+            assert_eq!(warm.renormalise_at(&y, t).unwrap(), g);
+            growths.push(g);
+            assert_eq!(warm.exponent().is_nan(), k <= w, "interval {k}");
         }
-        j
-    }
-
-    impl System<20> for Variational<'_> {
-        fn rhs(&self, t: f64, y: &[f64; 20], dy: &mut [f64; 20]) {
-            let m = self.0;
-            let s = [y[0], y[1], y[2], y[3]];
-            let mut ds = [0.0; 4];
-            m.rhs(t, &s, &mut ds);
-            dy[..4].copy_from_slice(&ds);
-            let j = contact_jacobian(m, t, [s[0], s[1]]);
-            let (k, c, mass) = (m.stiffness, m.damping, m.mass);
-            let mut a = [[0.0; 4]; 4];
-            a[0][2] = 1.0;
-            a[1][3] = 1.0;
-            for r in 0..2 {
-                for col in 0..2 {
-                    let eye = if r == col { 1.0 } else { 0.0 };
-                    a[2 + r][col] = (j[r][col] - k * eye) / mass;
-                    a[2 + r][2 + col] = -c / mass * eye;
-                }
-            }
-            for (r, row) in a.iter_mut().enumerate() {
-                row[r] += c / (2.0 * mass);
-            }
-            for r in 0..4 {
-                for col in 0..4 {
-                    dy[4 + 4 * r + col] = (0..4).map(|l| a[r][l] * y[4 + 4 * l + col]).sum();
-                }
-            }
-        }
+        let want = growths[w..].iter().sum::<f64>() / ((n - w) as f64 * dt);
+        assert!((warm.exponent() - want).abs() <= 1e-12 * want.abs());
+        assert_eq!(warm.intervals(), n);
+        assert!((warm.duration() - (n - w) as f64 * dt).abs() < 1e-12);
+        let all = growths.iter().sum::<f64>() / (n as f64 * dt);
+        assert!((plain.exponent() - all).abs() <= 1e-12 * all.abs());
+        // The observation's choice: a tenth, at most ten.
+        assert_eq!(
+            [
+                warmup_for(0),
+                warmup_for(99),
+                warmup_for(100),
+                warmup_for(5000)
+            ],
+            [0, 9, 10, LYAPUNOV_WARMUP_INTERVALS]
+        );
     }
 
     #[test]
@@ -458,8 +420,8 @@ mod tests {
         // The paper's set at 1200 rpm responds periodically with the forcing period
         // T_F = 2 T_r = 7 T_vc (checked below). The reference is the largest Floquet
         // exponent of that orbit, -c/2m + ln rho(Psi(T_F)) / T_F, from the
-        // variational equations above (independent of the tracker: no second
-        // trajectory, no renormalisation). Structure check: the substitution makes
+        // variational equations ([`rotor_floquet`], independent of the tracker: no
+        // second trajectory, no renormalisation). Structure check: the substitution makes
         // the linear system Hamiltonian (the contact force is a gradient), so
         // det Psi(T_F) = exp(trace(A + c/2m I) T_F) = 1, and the rotor's exponent can
         // be no lower than -c/2m.
@@ -473,6 +435,7 @@ mod tests {
         let m = sim.model.clone();
         let t_vc = SectionPeriod::Vc.seconds(&m);
         let t_f = SectionPeriod::Forcing.seconds(&m);
+        assert!((t_f - 7.0 * t_vc).abs() < 1e-12 * t_f, "T_F = 7 T_vc");
         // Let the transient from rest decay (e^{-208 * 0.5} = 1e-45).
         let t0 = 0.5;
         let y0 = sim.advance_to(t0).unwrap();
@@ -486,39 +449,12 @@ mod tests {
         }
         let lambda = tr.exponent();
 
-        // Floquet reference, tight tolerances.
-        let sc = rotor_scale(&m);
-        let mut abs = [0.0; 20];
-        abs[..4].copy_from_slice(&[1e-16, 1e-16, 1e-16 * sc[2] / sc[0], 1e-16 * sc[2] / sc[0]]);
-        for r in 0..4 {
-            for c in 0..4 {
-                abs[4 + 4 * r + c] = 1e-11 * sc[r] / sc[c];
-            }
-        }
-        let p = Dopri5Params::new(1e-11, abs).unwrap();
-        let mut y = [0.0; 20];
-        y[..4].copy_from_slice(&y0);
-        for d in 0..4 {
-            y[4 + 5 * d] = 1.0;
-        }
-        let var = Variational(&m);
-        let mut s = Dopri5::new(&var, p, t0, y);
-        let y_end = s.advance_to(&var, t0 + t_f).unwrap();
+        let f = rotor_floquet(&m, t0, y0);
         // The orbit closes after T_F (to 1e-6 of the gap: what is left of the
         // transient and the solver error), so its Floquet exponents are the
         // exponents of the response.
-        for i in 0..2 {
-            assert!((y_end[i] - y0[i]).abs() < 1e-6 * sc[0], "not T_F-periodic");
-        }
-        let psi = nalgebra::Matrix4::from_fn(|r, c| y_end[4 + 4 * r + c]);
-        let det = psi.determinant();
-        let rho = psi
-            .complex_eigenvalues()
-            .iter()
-            .map(|z| z.norm())
-            .fold(0.0, f64::max);
-        let rate = m.damping / (2.0 * m.mass);
-        let reference = -rate + rho.ln() / t_f;
+        assert!(f.closure_m < 1e-6 * rotor_scale(&m)[0], "not T_F-periodic");
+        let (reference, det, rate) = (f.exponent, f.det, f.damping_rate);
         eprintln!(
             "rotor 1200 rpm: tracker {lambda} 1/s, Floquet {reference} 1/s, det {det}, -c/2m {}, {}",
             -rate,

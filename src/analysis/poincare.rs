@@ -1,6 +1,8 @@
 //! Stroboscopic Poincaré sections: the state at exactly `t_k = t_0 + k T`, read from
-//! the integrator's dense output (DESIGN.md §3), so the section costs no extra steps
-//! and no step lands on `t_k` by force.
+//! the integrator's dense output, so the section costs no extra steps and no step
+//! lands on `t_k` by force. Every section of the crate is read on one clock, a
+//! [`Strobe`]; [`section`] samples one on its own, and the observation of a steady
+//! state ([`super::observe`]) reads the same instants while it samples more.
 //!
 //! The forcing has two periods: the shaft's, `T_r = 1 / f_r = 60 / n` (unbalance,
 //! eq. 6), and the varying compliance's, `T_vc = 1 / f_vc = 1 / (Bn f_r)` (the balls
@@ -11,11 +13,17 @@
 //! period and the "forcing" section falls back to the shaft period.
 //!
 //! At speed 0 (`f_r = 0`) nothing turns and there is no section:
-//! [`SectionPeriod::seconds`] returns `f64::INFINITY`.
+//! [`SectionPeriod::seconds`] returns `f64::INFINITY`, and
+//! [`SectionPeriod::sampling_period`] falls back to [`STATIC_SECTION_S`] so that a
+//! standstill can still be observed settling.
+//!
+//! A section at the VC period shows a period-k response as `7 k` points; the
+//! classifier wants it at the forcing period, every 7th point
+//! ([`forcing_subsection`]).
 
 use super::run::Simulation;
+use super::AnalysisError;
 use crate::model::RotorBearing;
-use crate::solver::SolverError;
 use std::fmt;
 use std::str::FromStr;
 
@@ -30,8 +38,8 @@ pub const BN_RATIONAL_TOL: f64 = 1e-9;
 pub enum SectionPeriod {
     /// `T_r = 60 / n = 1 / f_r`.
     Shaft,
-    /// `T_vc = 1 / f_vc`: the section of the paper's bifurcation diagrams (DESIGN.md,
-    /// "Which Poincare section makes the paper's description hold").
+    /// `T_vc = 1 / f_vc`: the section of the paper's bifurcation diagrams, the one
+    /// with which their descriptions (a period-1 response as 7 points) hold.
     Vc,
     /// The common period `q / f_r = p / f_vc` of both forcings, or `T_r` when `Bn`
     /// is not rational.
@@ -106,6 +114,84 @@ pub fn rational_bn(bn: f64) -> Option<(u32, u32)> {
     })
 }
 
+/// Section period used when nothing rotates (n = 0), where no period exists: 10 ms,
+/// long against the contact mode (~1 ms), so the section still shows a settled state.
+pub const STATIC_SECTION_S: f64 = 0.01;
+
+impl SectionPeriod {
+    /// The period to sample at, s: [`SectionPeriod::seconds`], or
+    /// [`STATIC_SECTION_S`] where there is none (n = 0).
+    pub fn sampling_period(&self, model: &RotorBearing) -> f64 {
+        let t = self.seconds(model);
+        if t.is_finite() && t > 0.0 {
+            t
+        } else {
+            STATIC_SECTION_S
+        }
+    }
+}
+
+/// The instants of a stroboscopic section, `t_k = t_0 + k T` for `k = 0 .. n`:
+/// the one clock every section of the crate is read at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Strobe {
+    t0: f64,
+    period: f64,
+    n: usize,
+}
+
+impl Strobe {
+    /// `n` instants `period` apart from `t0`; `period` must be a finite number > 0
+    /// and `t0` finite.
+    pub fn new(t0: f64, period: f64, n: usize) -> Result<Strobe, AnalysisError> {
+        let bad = |name, value, allowed| AnalysisError::BadArgument {
+            what: "Poincaré section",
+            name,
+            value,
+            allowed,
+        };
+        if !(period.is_finite() && period > 0.0) {
+            return Err(bad(
+                "period",
+                period,
+                "a finite number of seconds > 0 (speed 0 has no section)",
+            ));
+        }
+        if !t0.is_finite() {
+            return Err(bad("t0", t0, "a finite time in s"));
+        }
+        Ok(Strobe { t0, period, n })
+    }
+
+    /// `t_0 + phase T`: the section instant `t_k` at `phase = k`, and points between
+    /// them at fractional phases. From the phase, never by accumulating `T`, so that
+    /// long sections do not drift.
+    pub fn at(&self, phase: f64) -> f64 {
+        self.t0 + phase * self.period
+    }
+
+    /// `t_0, t_1, ..., t_{n-1}`.
+    pub fn instants(&self) -> impl Iterator<Item = f64> + '_ {
+        (0..self.n).map(|k| self.at(k as f64))
+    }
+
+    pub fn t0(&self) -> f64 {
+        self.t0
+    }
+
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+}
+
 /// The states at `t0 + k period`, `k = 0 .. n`, from dense output.
 ///
 /// `t0` must not lie before the integrator's last step (any `t0 >= sim.t()` is
@@ -116,25 +202,25 @@ pub fn section(
     t0: f64,
     period: f64,
     n: usize,
-) -> Result<Vec<[f64; 4]>, SolverError> {
-    if !(period.is_finite() && period > 0.0) {
-        return Err(SolverError::BadParameter {
-            name: "period",
-            value: period,
-            allowed: "a finite number of seconds > 0 (speed 0 has no section)",
-        });
-    }
-    if !t0.is_finite() {
-        return Err(SolverError::BadParameter {
-            name: "t0",
-            value: t0,
-            allowed: "a finite time in s",
-        });
-    }
+) -> Result<Vec<[f64; 4]>, AnalysisError> {
+    let strobe = Strobe::new(t0, period, n)?;
     let mut out = Vec::with_capacity(n);
-    // t_k from k, not by accumulating period, so long sections do not drift.
-    sim.sample_at((0..n).map(|k| t0 + k as f64 * period), |_, y| out.push(*y))?;
+    sim.sample_at(strobe.instants(), |_, y| out.push(*y))?;
     Ok(out)
+}
+
+/// The section at the forcing period `forcing_period` from one taken every
+/// `period`: every m-th point when the forcing period is m section periods (7 VC
+/// periods for Bn = 3.5, to 1e-6), else the section itself (a section at the
+/// forcing period already, or one with no whole ratio to it).
+pub fn forcing_subsection(section: &[f64], period: f64, forcing_period: f64) -> Vec<f64> {
+    let ratio = forcing_period / period;
+    let m = ratio.round();
+    if m >= 1.0 && (ratio - m).abs() < 1e-6 {
+        section.iter().step_by(m as usize).copied().collect()
+    } else {
+        section.to_vec()
+    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! One-sided amplitude spectra of a steady-state signal, their peaks, and the
 //! labelling of each peak as a combination `a f_vc + b f_r` of the two forcing
-//! frequencies (DESIGN.md §3, "Spectrum").
+//! frequencies.
 //!
 //! # The spectrum
 //!
@@ -250,11 +250,6 @@ pub fn find_peaks(
         .collect()
 }
 
-/// The strongest line of `spec`, labelled; `None` for a spectrum without a peak.
-pub fn dominant(spec: &Spectrum, f_vc: f64, f_r: f64) -> Option<Peak> {
-    find_peaks(spec, f_vc, f_r, 1, 0.0).into_iter().next()
-}
-
 /// Vertex of the parabola through `(−1, ln l), (0, ln c), (1, ln r)`, in bins; 0 when
 /// a log is undefined (a zero bin) or the three points are not a strict maximum.
 fn parabolic_offset(l: f64, c: f64, r: f64) -> f64 {
@@ -409,9 +404,9 @@ mod tests {
         assert_eq!(peaks[3].label, None);
         // min_relative drops the weak lines, max_peaks truncates.
         assert_eq!(find_peaks(&spec, 35.0, 10.0, 10, 0.2).len(), 2);
-        assert_eq!(find_peaks(&spec, 35.0, 10.0, 1, 0.0).len(), 1);
-        let d = dominant(&spec, 35.0, 10.0).unwrap();
-        assert_eq!(d.label, Some(Label { a: 1, b: 0 }));
+        let strongest = find_peaks(&spec, 35.0, 10.0, 1, 0.0);
+        assert_eq!(strongest.len(), 1);
+        assert_eq!(strongest[0].label, Some(Label { a: 1, b: 0 }));
     }
 
     #[test]

@@ -11,23 +11,28 @@
 //! after a few seconds of sweep.) Where Bn is irrational the forcing period is the
 //! shaft period and only the unbalance is continuous.
 //!
+//! The warm-start chain is a [`Chain`], an iterator of points that can be stopped
+//! after any point and resumed from its hand-over state; the sweep runs one per
+//! block, the dashboard's speed strip one over the whole strip.
+//!
 //! Parallelism without changing the answer: the values of one direction are cut into
-//! blocks of `block_size` consecutive values, and rayon runs the blocks in parallel.
-//! A block's first value is warm-started from a state that depends only on the block:
-//! a cold start (the static rest position) run for one transient at the value just
-//! before the block. Inside a block the warm start is exact. Since nothing depends on
-//! which thread runs which block, the output is byte-identical for any thread count.
+//! blocks of `block_size` consecutive values ([`SweepSpec::blocks`]), and rayon runs
+//! the blocks in parallel. A block's first value is warm-started from a state that
+//! depends only on the block ([`Start::LeadIn`]): a cold start (the static rest
+//! position) run for one transient at the value just before the block. Inside a
+//! block the warm start is exact. Since nothing depends on which thread runs which
+//! block, the output is byte-identical for any thread count (and a sweep sharded by
+//! whole blocks is the same sweep).
 
-use super::classify::Regime;
+use super::observe::{aligned_start, observe, Observation};
 use super::poincare::SectionPeriod;
 use super::run::{static_equilibrium, Simulation};
-use super::steady::{aligned_start, observe, Observation};
+use super::AnalysisError;
 use crate::config::{ParamError, Params};
 use crate::model::RotorBearing;
 use crate::solver::{SolverError, Stats};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
@@ -285,83 +290,73 @@ impl SweepSpec {
 pub struct PointResult {
     pub value: f64,
     pub direction: Direction,
-    /// Y at the section instants, m.
-    pub section_y: Vec<f64>,
-    pub regime: Regime,
-    /// 0-1 test K of the section series.
-    pub k01: f64,
-    /// Largest Lyapunov exponent, 1/s.
-    pub lyapunov: f64,
-    /// Range of Y over the sampled steady state, m.
-    pub y_min: f64,
-    pub y_max: f64,
+    /// The section and what was measured on it.
+    pub obs: Observation,
+    /// The state the next value starts from: this value's at the first whole
+    /// forcing period after the observation (t = 0 of the next value). A chain
+    /// resumed from here ([`Start::Warm`]) goes on as if it had never stopped.
     #[serde(skip)]
-    pub stats: Stats,
-}
-
-impl PointResult {
-    fn from_observation(value: f64, direction: Direction, o: Observation) -> PointResult {
-        PointResult {
-            value,
-            direction,
-            section_y: o.section.iter().map(|s| s[1]).collect(),
-            regime: o.regime,
-            k01: o.k01,
-            lyapunov: o.lyapunov,
-            y_min: o.y_min,
-            y_max: o.y_max,
-            stats: o.stats,
-        }
-    }
+    pub handover: [f64; 4],
 }
 
 /// A finished sweep: the points in output order (up then down, each in its own
-/// sweep order), the parameters and spec, and what it cost.
+/// sweep order), the parameters and spec, and what it cost. Its reports (CSV,
+/// provenance JSON) are in [`super::report`].
 #[derive(Debug, Clone)]
 pub struct SweepResult {
     pub params: Params,
     pub spec: SweepSpec,
     pub points: Vec<PointResult>,
-    /// Solver statistics summed over all values (wall = summed solver time).
+    /// Solver statistics of the observations summed over all values (wall =
+    /// summed solver time).
     pub stats: Stats,
     /// Wall time of the whole sweep.
     pub wall: Duration,
     pub threads: usize,
 }
 
+/// Why a sweep stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// Bad input: a value the parameter set cannot take, or a spec that cannot run.
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
+}
+
+impl From<SolverError> for SweepError {
+    fn from(e: SolverError) -> Self {
+        SweepError::Analysis(e.into())
+    }
+}
+
 /// Evaluate one value: warm-start from state `start` at t = 0, drop the transient,
-/// observe the section. Returns the result and the hand-over state for the next
-/// value: the state at the first whole forcing period after the observation.
+/// observe the section ([`observe`]), and run on to the hand-over state for the
+/// next value.
 pub fn sweep_point(
     params: &Params,
     spec: &SweepSpec,
     value: f64,
     direction: Direction,
     start: [f64; 4],
-) -> Result<(PointResult, [f64; 4]), SweepError> {
+) -> Result<PointResult, SweepError> {
     let p = spec.params_at(params, value)?;
     let mut sim = Simulation::from_state(&p, 0.0, start);
     let obs = observe(&mut sim, &p, spec.transient_s, spec.section, spec.samples)?;
     let handover = hand_over(&mut sim)?;
-    Ok((
-        PointResult::from_observation(value, direction, obs),
+    Ok(PointResult {
+        value,
+        direction,
+        obs,
         handover,
-    ))
+    })
 }
 
 /// Run on to the next whole forcing period and return the state there.
 fn hand_over(sim: &mut Simulation) -> Result<[f64; 4], SolverError> {
     let t = aligned_start(&sim.model, sim.t());
     sim.advance_to(t)
-}
-
-/// Why a sweep stopped.
-#[derive(Debug, thiserror::Error)]
-pub enum SweepError {
-    #[error(transparent)]
-    Spec(#[from] SpecError),
-    #[error(transparent)]
-    Solver(#[from] SolverError),
 }
 
 /// A cold start at `value`: the static rest position, at rest (at t = 0).
@@ -371,8 +366,169 @@ pub fn cold_start(params: &Params, spec: &SweepSpec, value: f64) -> Result<[f64;
     Ok([q[0], q[1], 0.0, 0.0])
 }
 
+/// Where a chain's next value starts from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Start {
+    /// A cold start at the value itself ([`cold_start`]).
+    Cold,
+    /// The lead-in of a block: a cold start at `before`, the value just before the
+    /// block, settled for one transient and handed over. It depends only on the
+    /// block, so blocks can run in any order, on any thread.
+    LeadIn { before: f64 },
+    /// A hand-over state ([`PointResult::handover`]): the chain goes on from an
+    /// earlier point.
+    Warm([f64; 4]),
+}
+
+impl Start {
+    /// The state at t = 0 of `value`.
+    fn state(self, params: &Params, spec: &SweepSpec, value: f64) -> Result<[f64; 4], SweepError> {
+        match self {
+            Start::Cold => cold_start(params, spec, value),
+            Start::LeadIn { before } => {
+                let mut sim = Simulation::from_state(
+                    &spec.params_at(params, before)?,
+                    0.0,
+                    cold_start(params, spec, before)?,
+                );
+                sim.advance_to(spec.transient_s)?;
+                Ok(hand_over(&mut sim)?)
+            }
+            Start::Warm(state) => Ok(state),
+        }
+    }
+}
+
+/// The warm-start chain: values evaluated one at a time ([`sweep_point`]), each
+/// from the previous value's hand-over state, the first from a [`Start`]. An
+/// iterator, so that its caller decides when to go on: a sweep block collects it, the
+/// dashboard's strip checks between points whether it is still wanted, and a chain
+/// stopped at any point resumes bit for bit from the last point's
+/// [`PointResult::handover`] ([`Start::Warm`]).
+///
+/// After a failed point the chain goes on with a cold start at the next value (a
+/// diverged state is no start), which is what the dashboard wants; a sweep stops at
+/// the first error instead.
+#[derive(Debug, Clone)]
+pub struct Chain<'a> {
+    params: &'a Params,
+    spec: &'a SweepSpec,
+    direction: Direction,
+    values: std::vec::IntoIter<f64>,
+    start: Start,
+}
+
+impl<'a> Chain<'a> {
+    /// The chain through `values` in the given order (the sweep order of
+    /// `direction`), all of `params` but the swept parameter held, sampled as `spec`
+    /// says (its range and direction are not used). A two-parameter map is a chain
+    /// per row: `params` at the row's value of the other parameter.
+    pub fn new(
+        params: &'a Params,
+        spec: &'a SweepSpec,
+        direction: Direction,
+        values: impl IntoIterator<Item = f64>,
+        start: Start,
+    ) -> Chain<'a> {
+        let values: Vec<f64> = values.into_iter().collect();
+        Chain {
+            params,
+            spec,
+            direction,
+            values: values.into_iter(),
+            start,
+        }
+    }
+
+    /// Where the next value will start from.
+    pub fn next_start(&self) -> Start {
+        self.start
+    }
+
+    /// Values not yet evaluated.
+    pub fn remaining(&self) -> &[f64] {
+        self.values.as_slice()
+    }
+}
+
+impl Iterator for Chain<'_> {
+    type Item = Result<PointResult, SweepError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let value = self.values.next()?;
+        // Cold unless this point succeeds (also when it panics, for a caller that
+        // catches panics and goes on).
+        let start = std::mem::replace(&mut self.start, Start::Cold);
+        let point = start
+            .state(self.params, self.spec, value)
+            .and_then(|s| sweep_point(self.params, self.spec, value, self.direction, s));
+        if let Ok(p) = &point {
+            self.start = Start::Warm(p.handover);
+        }
+        Some(point)
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        self.values.size_hint()
+    }
+}
+
+/// A block of a sweep: consecutive values of one direction, in sweep order, with
+/// where the first starts ([`Start::Cold`] for the first block of a direction, else
+/// [`Start::LeadIn`]). Blocks are independent, so any subset (a shard) can run
+/// anywhere; the sweep's points are the blocks' points in [`SweepSpec::blocks`]
+/// order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Block {
+    pub direction: Direction,
+    pub values: Vec<f64>,
+    pub start: Start,
+}
+
+impl Block {
+    /// The block's warm-start chain.
+    pub fn chain<'a>(&self, params: &'a Params, spec: &'a SweepSpec) -> Chain<'a> {
+        Chain::new(
+            params,
+            spec,
+            self.direction,
+            self.values.iter().copied(),
+            self.start,
+        )
+    }
+}
+
+impl SweepSpec {
+    /// The sweep cut into blocks of `block_size` values, up before down (see the
+    /// module docs).
+    pub fn blocks(&self) -> Vec<Block> {
+        let values = self.values();
+        let mut blocks = vec![];
+        for direction in self.directions() {
+            let ordered: Vec<f64> = match direction {
+                Direction::Down => values.iter().rev().copied().collect(),
+                _ => values.clone(),
+            };
+            for (b, chunk) in ordered.chunks(self.block_size).enumerate() {
+                let start = match b {
+                    0 => Start::Cold,
+                    _ => Start::LeadIn {
+                        before: ordered[b * self.block_size - 1],
+                    },
+                };
+                blocks.push(Block {
+                    direction,
+                    values: chunk.to_vec(),
+                    start,
+                });
+            }
+        }
+        blocks
+    }
+}
+
 /// Run the sweep; `progress(done, total)` is called as values finish (from any
-/// thread). Uses the current rayon pool.
+/// thread). Uses the current rayon pool, one block per task.
 pub fn run_sweep(
     params: &Params,
     spec: &SweepSpec,
@@ -380,51 +536,26 @@ pub fn run_sweep(
 ) -> Result<SweepResult, SweepError> {
     spec.validate(params)?;
     let started = Instant::now();
-    let values = spec.values();
-    // Work items: (direction, block of values in sweep order, value before the block).
-    let mut blocks: Vec<(Direction, Vec<f64>, Option<f64>)> = vec![];
-    for dir in spec.directions() {
-        let ordered: Vec<f64> = match dir {
-            Direction::Down => values.iter().rev().copied().collect(),
-            _ => values.clone(),
-        };
-        for (b, chunk) in ordered.chunks(spec.block_size).enumerate() {
-            let before = (b > 0).then(|| ordered[b * spec.block_size - 1]);
-            blocks.push((dir, chunk.to_vec(), before));
-        }
-    }
     let total = spec.total_points();
     let done = AtomicUsize::new(0);
-    let results: Result<Vec<Vec<PointResult>>, SweepError> = blocks
+    let blocks: Result<Vec<Vec<PointResult>>, SweepError> = spec
+        .blocks()
         .par_iter()
-        .map(|(dir, chunk, before)| {
-            let mut state = match before {
-                None => cold_start(params, spec, chunk[0])?,
-                Some(prev) => {
-                    // Lead-in: settle at the previous value from a cold start.
-                    let mut sim = Simulation::from_state(
-                        &spec.params_at(params, *prev)?,
-                        0.0,
-                        cold_start(params, spec, *prev)?,
-                    );
-                    sim.advance_to(spec.transient_s)?;
-                    hand_over(&mut sim)?
-                }
-            };
-            let mut out = Vec::with_capacity(chunk.len());
-            for &v in chunk {
-                let (point, end) = sweep_point(params, spec, v, *dir, state)?;
-                state = end;
-                out.push(point);
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            }
-            Ok(out)
+        .map(|block| {
+            block
+                .chain(params, spec)
+                .inspect(|point| {
+                    if point.is_ok() {
+                        progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                    }
+                })
+                .collect()
         })
         .collect();
-    let points: Vec<PointResult> = results?.into_iter().flatten().collect();
+    let points: Vec<PointResult> = blocks?.into_iter().flatten().collect();
     let stats = points
         .iter()
-        .fold(Stats::default(), |acc, p| acc.merged(p.stats));
+        .fold(Stats::default(), |acc, p| acc.merged(p.obs.stats));
     Ok(SweepResult {
         params: params.clone(),
         spec: spec.clone(),
@@ -435,77 +566,8 @@ pub fn run_sweep(
     })
 }
 
-impl SweepResult {
-    fn param_header(&self) -> String {
-        format!(
-            "{}_{}",
-            self.spec.parameter.name(),
-            unit_ascii(self.spec.parameter)
-        )
-    }
-
-    /// Poincaré samples: parameter (its unit), direction, sample index, Y (m).
-    pub fn samples_csv(&self) -> String {
-        let mut s = format!("{},direction,sample,y_m\n", self.param_header());
-        for p in &self.points {
-            for (k, y) in p.section_y.iter().enumerate() {
-                let _ = writeln!(s, "{},{},{},{:e}", p.value, p.direction.name(), k, y);
-            }
-        }
-        s
-    }
-
-    /// One row per value and direction.
-    pub fn table_csv(&self) -> String {
-        let mut s = format!(
-            "{},direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m\n",
-            self.param_header()
-        );
-        for p in &self.points {
-            let period = match p.regime {
-                Regime::Periodic { period } => period.to_string(),
-                _ => String::new(),
-            };
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{:.4},{:.4e},{:e},{:e}",
-                p.value,
-                p.direction.name(),
-                p.regime.short_name(),
-                period,
-                p.k01,
-                p.lyapunov,
-                p.y_min,
-                p.y_max
-            );
-        }
-        s
-    }
-
-    /// Parameters, spec, solver settings and statistics, version, revision, timing.
-    /// Everything but `wall_s` and `threads` is deterministic.
-    pub fn provenance_json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "program": "bearing-dynamics",
-            "version": env!("CARGO_PKG_VERSION"),
-            "git_revision": crate::provenance::git_revision(),
-            "params": self.params,
-            "sweep": self.spec,
-            "section_note": "Y sampled at t_k = t_0 + k T, t_0 a whole number of forcing periods after the transient",
-            "solver": {
-                "method": "Dormand-Prince 5(4), PI step control, dense output",
-                "rel_tol": self.params.solver.rel_tol,
-                "abs_tol_nm": self.params.solver.abs_tol_nm,
-                "statistics": self.stats,
-            },
-            "points": self.points.len(),
-            "threads": self.threads,
-            "wall_s": self.wall.as_secs_f64(),
-        })
-    }
-}
-
-fn unit_ascii(p: SweepParameter) -> &'static str {
+/// The unit of a swept parameter in plain ASCII, for CSV headers.
+pub(crate) fn unit_ascii(p: SweepParameter) -> &'static str {
     match p {
         SweepParameter::Speed => "rpm",
         SweepParameter::Gap | SweepParameter::Eccentricity => "um",

@@ -123,7 +123,7 @@ fn scatter(points: &[PointResult], dir: Option<Direction>) -> Vec<(f64, f64)> {
     points
         .iter()
         .filter(|p| dir.is_none_or(|d| p.direction == d))
-        .flat_map(|p| p.section_y.iter().map(move |y| (p.value, y * 1e6)))
+        .flat_map(|p| p.obs.section_y().map(move |y| (p.value, y * 1e6)))
         .collect()
 }
 
@@ -155,7 +155,7 @@ fn diagram(
     if let Some(points) = shade_from {
         let mut vs: Vec<(f64, bool)> = points
             .iter()
-            .map(|p| (p.value, p.regime.is_stable()))
+            .map(|p| (p.value, p.obs.regime.is_stable()))
             .collect();
         vs.sort_by(|a, b| a.0.total_cmp(&b.0));
         vs.dedup_by(|a, b| a.0 == b.0);
@@ -233,9 +233,9 @@ fn point_json(points: &[PointResult]) -> Value {
                 json!({
                     "value": p.value,
                     "direction": p.direction.name(),
-                    "regime": p.regime.to_string(),
-                    "k01": p.k01,
-                    "lyapunov_per_s": p.lyapunov,
+                    "regime": p.obs.regime.to_string(),
+                    "k01": p.obs.k01,
+                    "lyapunov_per_s": p.obs.lyapunov,
                 })
             })
             .collect(),
@@ -247,8 +247,8 @@ fn transitions(points: &[PointResult]) -> Vec<(f64, bool)> {
     let mut v: Vec<&PointResult> = points.iter().collect();
     v.sort_by(|a, b| a.value.total_cmp(&b.value));
     v.windows(2)
-        .filter(|w| w[0].regime.is_stable() != w[1].regime.is_stable())
-        .map(|w| (0.5 * (w[0].value + w[1].value), w[1].regime.is_stable()))
+        .filter(|w| w[0].obs.regime.is_stable() != w[1].obs.regime.is_stable())
+        .map(|w| (0.5 * (w[0].value + w[1].value), w[1].obs.regime.is_stable()))
         .collect()
 }
 
@@ -387,9 +387,9 @@ fn regime_map(ctx: &Ctx) -> Result<Rendered> {
                 &[
                     format!("{v}"),
                     format!("{}", p.value),
-                    p.regime.to_string(),
-                    format!("{}", p.k01),
-                    format!("{}", p.lyapunov),
+                    p.obs.regime.to_string(),
+                    format!("{}", p.obs.k01),
+                    format!("{}", p.obs.lyapunov),
                 ],
             );
         }
@@ -429,7 +429,7 @@ fn regime_map(ctx: &Ctx) -> Result<Rendered> {
             let vals: Vec<f64> = pts.iter().map(|p| p.value).collect();
             for (k, p) in pts.iter().enumerate() {
                 let (s0, s1) = half(&vals, k);
-                let (c, class) = class_colour(&p.regime);
+                let (c, class) = class_colour(&p.obs.regime);
                 counts[class] += 1;
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
@@ -511,7 +511,7 @@ pub fn fig15(ctx: &Ctx) -> Result<Rendered> {
         for q in &result.points {
             let k = (q.value * 1e6).round() as i64;
             let slot = if q.direction == Direction::Up { 0 } else { 1 };
-            by.entry(k).or_default()[slot] = Some(q.regime.is_stable());
+            by.entry(k).or_default()[slot] = Some(q.obs.regime.is_stable());
         }
         by.iter()
             .filter(|(_, v)| matches!(v, [Some(a), Some(b)] if a != b))
@@ -606,7 +606,7 @@ pub fn fig16(ctx: &Ctx) -> Result<Rendered> {
         .points
         .iter()
         .zip(&trad.points)
-        .filter(|(a, b)| a.regime.is_stable() == b.regime.is_stable())
+        .filter(|(a, b)| a.obs.regime.is_stable() == b.obs.regime.is_stable())
         .count();
     Ok(Rendered {
         svg,

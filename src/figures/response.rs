@@ -8,6 +8,7 @@ use super::plot::{self, Area, Axes, Line, PeakMark};
 use super::render::{self, padded_range, palette};
 use super::{csv_line, Ctx, Rendered};
 use crate::analysis::poincare::SectionPeriod;
+use crate::analysis::report;
 use crate::analysis::run::TimeSeries;
 use crate::analysis::spectrum::{find_peaks, Peak, Spectrum};
 use crate::analysis::steady::{self, SteadyRun, SteadySpec};
@@ -141,11 +142,11 @@ fn run_json(speed_rpm: f64, run: &SteadyRun, s: &ResponseSpec) -> Value {
         "speed_rpm": speed_rpm,
         "f_r_hz": run.f_r,
         "f_vc_hz": run.f_vc,
-        "regime": run.regime.to_string(),
-        "k01": run.k01,
-        "lyapunov_per_s": run.lyapunov,
-        "peaks": steady::peaks_json(&run.peaks),
-        "labelled_peaks": steady::peaks_json(&labelled_peaks(run, s)),
+        "regime": run.obs.regime.to_string(),
+        "k01": run.obs.k01,
+        "lyapunov_per_s": run.obs.lyapunov,
+        "peaks": report::peaks_json(&run.peaks),
+        "labelled_peaks": report::peaks_json(&labelled_peaks(run, s)),
         "solver": run.stats,
     })
 }
@@ -243,6 +244,7 @@ fn section_panel(
     note: &str,
 ) -> Result<()> {
     let pts: Vec<(f64, f64)> = run
+        .obs
         .section
         .iter()
         .map(|s| (s[1] * 1e6, s[3] * 1e3))
@@ -471,6 +473,7 @@ pub fn fig05(ctx: &Ctx) -> Result<Rendered> {
         let steady = decimated(&tail(&run.steady, s.window_s));
         let spec = spectrum_points(run, s.f_max_hz);
         let section: Vec<(f64, f64)> = run
+            .obs
             .section
             .iter()
             .map(|x| (x[1] * 1e6, x[3] * 1e3))
@@ -541,7 +544,7 @@ pub fn fig05(ctx: &Ctx) -> Result<Rendered> {
                 &panels[9 + col],
                 run,
                 letters[9 + col],
-                &format!("{note}, {}", run.regime),
+                &format!("{note}, {}", run.obs.regime),
             )?;
         }
         Ok(())
@@ -554,7 +557,7 @@ pub fn fig05(ctx: &Ctx) -> Result<Rendered> {
     );
     let regimes: Vec<String> = runs
         .iter()
-        .map(|(v, (_, r))| format!("{v} rpm {}", r.regime))
+        .map(|(v, (_, r))| format!("{v} rpm {}", r.obs.regime))
         .collect();
     Ok(Rendered {
         svg,
@@ -689,7 +692,7 @@ fn spectrum_figure(ctx: &Ctx) -> Result<Rendered> {
             combo,
             combo_um,
             100.0 * combo_um / strongest_um,
-            run.regime
+            run.obs.regime
         ),
         provenance: prov,
     })

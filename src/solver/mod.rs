@@ -69,7 +69,8 @@ impl fmt::Display for Stats {
     }
 }
 
-/// Why a solve stopped early.
+/// Why a solve failed. (A run that its caller stops has not failed: the code that
+/// drives the solver returns such a stop as data.)
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolverError {
     #[error("solver: {name} = {value} is not allowed; {allowed}")]
@@ -84,9 +85,6 @@ pub enum SolverError {
     TooManySteps(u64),
     #[error("solver: the state is no longer finite at t = {0} s")]
     NonFinite(f64),
-    /// Not the solver's own: a caller's progress callback asked the run to stop.
-    #[error("stopped at t = {t} s: the run was no longer wanted")]
-    Interrupted { t: f64 },
     #[error("solver: t = {t} s lies before the last step, which starts at {t_old} s; dense output covers only the last step")]
     BeforeLastStep { t: f64, t_old: f64 },
 }

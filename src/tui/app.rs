@@ -10,7 +10,7 @@
 use super::event::{Event, Events};
 use super::ui;
 use super::worker::{strip_speeds, Report, RunJob, RunView, StripJob, StripValue, Workers};
-use crate::analysis::steady;
+use crate::analysis::report;
 use crate::config::{ranges, Params};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::backend::Backend;
@@ -625,7 +625,7 @@ impl App {
     }
 
     /// Write the steady state of the run on screen as CSV, SI units: the format of
-    /// `bearing simulate --out` ([`steady::time_series_csv`]).
+    /// `bearing simulate --out` ([`report::time_series_csv`]).
     pub fn export_to(&mut self, path: &Path) -> Result<(), String> {
         if path.as_os_str().is_empty() {
             return Err("give a file name".into());
@@ -633,7 +633,7 @@ impl App {
         let Some(run) = &self.run else {
             return Err("no run to export yet".into());
         };
-        let csv = steady::time_series_csv(&run.steady);
+        let csv = report::time_series_csv(&run.steady);
         crate::io::write_atomic(path, csv.as_bytes())
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         let rows = run.steady.t.len();
@@ -1000,7 +1000,7 @@ mod tests {
         // The format of `bearing simulate --out`.
         assert_eq!(
             csv,
-            steady::time_series_csv(&app.run.as_ref().unwrap().steady)
+            report::time_series_csv(&app.run.as_ref().unwrap().steady)
         );
         let mut lines = csv.lines();
         assert_eq!(lines.next(), Some("t_s,u_m,v_m,du_m_per_s,dv_m_per_s"));

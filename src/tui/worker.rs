@@ -17,7 +17,8 @@ use crate::analysis::poincare::SectionPeriod;
 use crate::analysis::run::TimeSeries;
 use crate::analysis::spectrum::Peak;
 use crate::analysis::steady::{self, SteadyRun, SteadySpec};
-use crate::analysis::sweep::{self, Direction, SweepParameter, SweepSpec};
+use crate::analysis::sweep::{self, Chain, Direction, Start, SweepParameter, SweepSpec};
+use crate::analysis::Outcome;
 use crate::config::Params;
 use crate::model::RotorBearing;
 use crate::solver::Stats;
@@ -116,23 +117,29 @@ impl From<&Peak> for PeakView {
 
 /// One run of the model at `params`, analysed by [`steady::analyse`].
 pub fn analyse_run(params: &Params, spec: &SteadySpec) -> Result<RunView, String> {
-    analyse_run_until(params, spec, &|| true)
+    let started = Instant::now();
+    let run = steady::analyse(params, spec).map_err(|e| e.to_string())?;
+    let mut view = RunView::from_run(params, run);
+    view.compute = started.elapsed();
+    Ok(view)
 }
 
-/// [`analyse_run`], stopped early (an error) as soon as `wanted` says the run is
-/// stale: checked every few hundred samples, so a slow run (a very low speed has
-/// long section periods) never holds back the run that replaced it.
+/// [`analyse_run`], stopped early ([`Outcome::Interrupted`]) as soon as `wanted`
+/// says the run is stale: checked every few hundred samples, so a slow run (a very
+/// low speed has long section periods) never holds back the run that replaced it.
 pub fn analyse_run_until(
     params: &Params,
     spec: &SteadySpec,
     wanted: &dyn Fn() -> bool,
-) -> Result<RunView, String> {
+) -> Result<Outcome<RunView>, String> {
     let started = Instant::now();
-    let run =
+    let outcome =
         steady::analyse_with_progress(params, spec, &|_| wanted()).map_err(|e| e.to_string())?;
-    let mut view = RunView::from_run(params, run);
-    view.compute = started.elapsed();
-    Ok(view)
+    Ok(outcome.map(|run| {
+        let mut view = RunView::from_run(params, run);
+        view.compute = started.elapsed();
+        view
+    }))
 }
 
 impl RunView {
@@ -181,12 +188,13 @@ impl RunView {
             spectrum_um,
             peaks: run.peaks.iter().map(PeakView::from).collect(),
             section_um: run
+                .obs
                 .section
                 .iter()
                 .map(|s| (s[0] * 1e6, s[1] * 1e6))
                 .collect(),
-            regime: Some(run.regime),
-            lyapunov: run.lyapunov,
+            regime: Some(run.obs.regime),
+            lyapunov: run.obs.lyapunov,
             dominant_hz: run.dominant().map(|p| p.freq_hz),
             f_r: run.f_r,
             f_vc: run.f_vc,
@@ -301,8 +309,9 @@ impl Workers {
     /// Ask for a run; everything submitted earlier becomes stale.
     pub fn submit_run(&self, job: RunJob) {
         self.run_generation.store(job.generation, Ordering::SeqCst);
-        // A closed channel means the thread is gone; the UI notices by never getting
-        // a report and says so (`App::worker_lost`), it must not panic here.
+        // A closed channel means the thread has ended, which it does only once
+        // nobody listens to its reports (the dashboard is closing; its panics are
+        // caught by `guarded`): nothing to do.
         let _ = self.run_tx.send(job);
     }
 
@@ -361,12 +370,16 @@ fn run_loop(rx: &Receiver<RunJob>, latest: &AtomicU64, sink: &impl Fn(Report) ->
         if job.generation < latest.load(Ordering::SeqCst) {
             continue;
         }
-        let result = guarded("the run", || {
+        let result = match guarded("the run", || {
             analyse_run_until(&job.params, &dashboard_spec(&job.params), &|| {
                 job.generation >= latest.load(Ordering::SeqCst)
             })
-        })
-        .map(Box::new);
+        }) {
+            Ok(Outcome::Completed(view)) => Ok(Box::new(view)),
+            // Stopped because a newer job came: nothing to report.
+            Ok(Outcome::Interrupted { .. }) => continue,
+            Err(e) => Err(e),
+        };
         if job.generation < latest.load(Ordering::SeqCst) {
             continue;
         }
@@ -386,38 +399,31 @@ fn strip_loop(rx: &Receiver<StripJob>, latest: &AtomicU64, sink: &impl Fn(Report
             job = newer;
         }
         let spec = strip_spec();
-        let mut warm: Option<[f64; 4]> = job.warm;
+        // The sweep's own warm-start chain, resumed where the strip stopped: from
+        // the hand-over of speed `start - 1` when that one is done, else cold (as
+        // after a failed point).
+        let start = job.warm.map_or(Start::Cold, Start::Warm);
+        let speeds = job.speeds_rpm.get(job.start..).unwrap_or_default();
+        let mut chain = Chain::new(
+            &job.params,
+            &spec,
+            Direction::Up,
+            speeds.iter().copied(),
+            start,
+        );
         for index in job.start..job.speeds_rpm.len() {
             if job.generation != latest.load(Ordering::SeqCst) {
                 break;
             }
-            let speed = job.speeds_rpm[index];
             let result = guarded("the strip point", || {
-                // A cold start (the static rest position) for the first speed and
-                // after a failure; the previous speed's end state otherwise.
-                let start = match warm {
-                    Some(s) => s,
-                    None => {
-                        sweep::cold_start(&job.params, &spec, speed).map_err(|e| e.to_string())?
-                    }
-                };
-                sweep::sweep_point(&job.params, &spec, speed, Direction::Up, start)
-                    .map_err(|e| e.to_string())
+                let point = chain.next().expect("one speed per index");
+                point.map_err(|e| e.to_string())
+            })
+            .map(|point| StripValue {
+                y_um: point.obs.section_y().map(|y| y * 1e6).collect(),
+                regime: point.obs.regime,
+                handover: point.handover,
             });
-            let result = match result {
-                Ok((point, end)) => {
-                    warm = Some(end);
-                    Ok(StripValue {
-                        y_um: point.section_y.iter().map(|y| y * 1e6).collect(),
-                        regime: point.regime,
-                        handover: end,
-                    })
-                }
-                Err(e) => {
-                    warm = None;
-                    Err(e)
-                }
-            };
             let report = Report::StripPoint {
                 generation: job.generation,
                 index,

@@ -1,0 +1,295 @@
+//! One steady-state observation of a running simulation: the one way the crate
+//! measures a response, for a single operating point ([`super::steady`]) and for
+//! every point of a sweep ([`super::sweep`]).
+//!
+//! From `t_0`, the first whole forcing period after the transient (so that sections
+//! of different runs share the phase of the forcing, [`aligned_start`]), in one pass
+//! of the integrator through the merged instants:
+//! - the Poincaré section at `t_k = t_0 + k T` ([`Strobe`], the clock of
+//!   [`super::poincare::section`]), each instant also renormalising the shadow
+//!   trajectory of a [`LyapunovTracker`] (warm-up [`warmup_for`]);
+//! - [`SUBSAMPLES`] points per section period for the range of Y, so that the range
+//!   the classifier compares with sees the whole orbit, not only the section;
+//! - optionally a uniform time series (for the spectrum of [`super::steady`]).
+//!
+//! Then the response is classified ([`super::classify`]) from the section at the
+//! forcing period ([`forcing_subsection`]), the range of Y, the 0-1 test of the
+//! section ([`super::zero_one`]) and the Lyapunov exponent.
+
+use super::classify::{classify, Evidence, Regime};
+use super::lyapunov::{warmup_for, LyapunovTracker, ROTOR_D0};
+use super::poincare::{forcing_subsection, SectionPeriod, Strobe};
+use super::run::{Simulation, TimeSeries};
+use super::zero_one::zero_one_test;
+use super::{AnalysisError, Outcome};
+use crate::config::Params;
+use crate::model::RotorBearing;
+use crate::solver::Stats;
+
+/// Uniform sub-samples per section period for the min/max of Y, the section instant
+/// included (dense output evaluations only; no extra integration).
+pub const SUBSAMPLES: usize = 8;
+
+/// Longest stretch of rotor time between two progress reports, s: about 1700
+/// solver steps (1 ms) at the paper's contact mode, so a stale dashboard run stops
+/// within a millisecond or two even where samples are far apart (low speeds).
+pub const PROGRESS_INTERVAL_S: f64 = 0.5;
+
+/// What one steady-state observation found: the measurements a single run
+/// ([`super::steady::SteadyRun`]) and a sweep point ([`super::sweep::PointResult`])
+/// both carry.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Observation {
+    /// States `[u, v, u', v']` at the section instants `t_0 + k T`.
+    pub section: Vec<[f64; 4]>,
+    /// `T`, s.
+    pub section_period_s: f64,
+    /// `t_0`, s.
+    pub t0: f64,
+    pub regime: Regime,
+    /// 0-1 test K of the section's Y.
+    pub k01: f64,
+    /// Largest Lyapunov exponent, 1/s.
+    pub lyapunov: f64,
+    /// Range of Y over the observation, m (for a single run, its uniform samples
+    /// too).
+    pub y_min: f64,
+    pub y_max: f64,
+    /// Cost of the observation: the main trajectory's steps from `t_0` on plus the
+    /// Lyapunov shadow's.
+    pub stats: Stats,
+}
+
+impl Observation {
+    /// Y at the section instants, m.
+    pub fn section_y(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
+        self.section.iter().map(|s| s[1])
+    }
+}
+
+/// The forcing period of a model: the common period of the shaft and VC forcing
+/// (2 shaft revolutions for Bn = 3.5), or the static section period at n = 0.
+pub fn forcing_period(model: &RotorBearing) -> f64 {
+    SectionPeriod::Forcing.sampling_period(model)
+}
+
+/// The first whole forcing period at or after `t`: where the unbalance points along
+/// +x and the balls stand where they stood at t = 0, whatever the speed.
+pub fn aligned_start(model: &RotorBearing, t: f64) -> f64 {
+    let tf = forcing_period(model);
+    (t / tf - 1e-9).ceil() * tf
+}
+
+/// What an observation samples from its aligned start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    pub section: SectionPeriod,
+    /// Section instants, the first at the start.
+    pub samples: usize,
+    /// A uniform time series `(dt, n)` from the start, recorded in the same pass.
+    pub uniform: Option<(f64, usize)>,
+}
+
+/// Drop `transient_s`, then observe `samples` section instants of period `section`
+/// (no time series). The simulation is left at the last section instant (or a
+/// little beyond).
+pub fn observe(
+    sim: &mut Simulation,
+    params: &Params,
+    transient_s: f64,
+    section: SectionPeriod,
+    samples: usize,
+) -> Result<Observation, AnalysisError> {
+    let t0 = aligned_start(&sim.model, sim.t() + transient_s);
+    let y0 = sim.advance_to(t0)?;
+    let window = Window {
+        section,
+        samples,
+        uniform: None,
+    };
+    let (obs, _) = never_stopped(observe_from(sim, params, (t0, y0), &window, &|_| true)?);
+    Ok(obs)
+}
+
+/// [`observe`] from an aligned `t0` already reached (state `y0` there), with the
+/// uniform series of `window` if it asks for one. `progress` gets the rotor time
+/// reached, s, at every sample and at least every [`PROGRESS_INTERVAL_S`] of rotor
+/// time, and stops the run by returning false ([`Outcome::Interrupted`]).
+pub fn observe_from(
+    sim: &mut Simulation,
+    params: &Params,
+    (t0, y0): (f64, [f64; 4]),
+    window: &Window,
+    progress: &dyn Fn(f64) -> bool,
+) -> Result<Outcome<(Observation, TimeSeries)>, AnalysisError> {
+    let main_before = sim.stats();
+    let strobe = Strobe::new(
+        t0,
+        window.section.sampling_period(&sim.model),
+        window.samples,
+    )?;
+    let tracker = LyapunovTracker::for_rotor(sim, params, t0, &y0, ROTOR_D0)?
+        .with_warmup(warmup_for(window.samples));
+    let mut rec = Recorder::new(tracker, t0, window);
+    for (t, kind) in schedule(&strobe, window.uniform) {
+        let y = try_completed!(advance_checked(sim, t, progress)?);
+        if !progress(t) {
+            return Ok(Outcome::Interrupted { t_s: t });
+        }
+        rec.record(kind, t, &y)?;
+    }
+    let main = stats_between(main_before, sim.stats());
+    Ok(Outcome::Completed(rec.finish(&sim.model, &strobe, main)))
+}
+
+/// The result of a run that was never asked to stop (its progress callback always
+/// says go on).
+pub(crate) fn never_stopped<T>(outcome: Outcome<T>) -> T {
+    match outcome {
+        Outcome::Completed(v) => v,
+        Outcome::Interrupted { t_s } => unreachable!("a run nobody stops stopped at {t_s} s"),
+    }
+}
+
+/// `sim.advance_to(t)` in slices of at most [`PROGRESS_INTERVAL_S`], asking
+/// `progress` after each whether to go on.
+pub(crate) fn advance_checked(
+    sim: &mut Simulation,
+    t: f64,
+    progress: &dyn Fn(f64) -> bool,
+) -> Result<Outcome<[f64; 4]>, AnalysisError> {
+    while sim.t() + PROGRESS_INTERVAL_S < t {
+        let next = sim.t() + PROGRESS_INTERVAL_S;
+        sim.advance_to(next)?;
+        if !progress(next) {
+            return Ok(Outcome::Interrupted { t_s: next });
+        }
+    }
+    Ok(Outcome::Completed(sim.advance_to(t)?))
+}
+
+/// What an instant of the pass is sampled for; at equal times the section comes
+/// first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Sample {
+    Section,
+    Range,
+    Uniform,
+}
+
+/// The instants of one pass in time order: the section and its sub-samples, and
+/// the uniform series.
+fn schedule(strobe: &Strobe, uniform: Option<(f64, usize)>) -> Vec<(f64, Sample)> {
+    let extra = uniform.map_or(0, |(_, n)| n);
+    let mut times = Vec::with_capacity(strobe.len() * SUBSAMPLES + extra);
+    for k in 0..strobe.len() {
+        for j in 0..SUBSAMPLES {
+            let kind = if j == 0 {
+                Sample::Section
+            } else {
+                Sample::Range
+            };
+            times.push((strobe.at(k as f64 + j as f64 / SUBSAMPLES as f64), kind));
+        }
+    }
+    if let Some((dt, n)) = uniform {
+        times.extend((0..n).map(|k| (strobe.t0() + k as f64 * dt, Sample::Uniform)));
+    }
+    times.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    times
+}
+
+/// What the pass has seen so far.
+struct Recorder {
+    t0: f64,
+    tracker: LyapunovTracker,
+    section: Vec<[f64; 4]>,
+    y_min: f64,
+    y_max: f64,
+    series: TimeSeries,
+}
+
+impl Recorder {
+    fn new(tracker: LyapunovTracker, t0: f64, window: &Window) -> Recorder {
+        let mut series = TimeSeries::default();
+        if let Some((_, n)) = window.uniform {
+            series.t.reserve(n);
+            series.states.reserve(n);
+        }
+        Recorder {
+            t0,
+            tracker,
+            section: Vec::with_capacity(window.samples),
+            y_min: f64::INFINITY,
+            y_max: f64::NEG_INFINITY,
+            series,
+        }
+    }
+
+    fn record(&mut self, kind: Sample, t: f64, y: &[f64; 4]) -> Result<(), AnalysisError> {
+        match kind {
+            Sample::Section => {
+                // The shadow starts at t_0; every later instant closes an interval.
+                if t > self.t0 {
+                    self.tracker.renormalise_at(y, t)?;
+                }
+                self.section.push(*y);
+                self.widen(y[1]);
+            }
+            Sample::Range => self.widen(y[1]),
+            Sample::Uniform => {
+                self.series.t.push(t);
+                self.series.states.push(*y);
+            }
+        }
+        Ok(())
+    }
+
+    fn widen(&mut self, y: f64) {
+        self.y_min = self.y_min.min(y);
+        self.y_max = self.y_max.max(y);
+    }
+
+    /// Classify what was seen; `main` is the main trajectory's cost of the pass.
+    fn finish(
+        self,
+        model: &RotorBearing,
+        strobe: &Strobe,
+        main: Stats,
+    ) -> (Observation, TimeSeries) {
+        let section_y: Vec<f64> = self.section.iter().map(|s| s[1]).collect();
+        let k01 = zero_one_test(&section_y);
+        let lyapunov = self.tracker.exponent();
+        let tf = forcing_period(model);
+        let regime = classify(&Evidence {
+            section: forcing_subsection(&section_y, strobe.period(), tf),
+            signal_range: self.y_max - self.y_min,
+            k01,
+            lyapunov,
+            forcing_frequency_hz: 1.0 / tf,
+            forced: model.omega != 0.0,
+        });
+        let obs = Observation {
+            section: self.section,
+            section_period_s: strobe.period(),
+            t0: self.t0,
+            regime,
+            k01,
+            lyapunov,
+            y_min: self.y_min,
+            y_max: self.y_max,
+            stats: main.merged(self.tracker.stats()),
+        };
+        (obs, self.series)
+    }
+}
+
+/// The cost between two readings of one integrator's statistics.
+fn stats_between(before: Stats, after: Stats) -> Stats {
+    Stats {
+        accepted_steps: after.accepted_steps - before.accepted_steps,
+        rejected_steps: after.rejected_steps - before.rejected_steps,
+        rhs_evals: after.rhs_evals - before.rhs_evals,
+        wall: after.wall - before.wall,
+    }
+}

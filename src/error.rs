@@ -1,0 +1,78 @@
+//! What an error of the library means for the program that called it: the user's
+//! input was wrong (exit code 2: the message names the parameter, its value and
+//! the allowed range), or the work failed (exit code 1). Each error type says which
+//! ([`HasExitKind`]), so that the binary takes its exit code from the type of the
+//! error instead of guessing from its text.
+
+use crate::analysis::sweep::{SpecError, SweepError};
+use crate::analysis::AnalysisError;
+use crate::config::ParamError;
+use crate::figures::UnknownFigure;
+use crate::solver::SolverError;
+
+/// How a failed command ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExitKind {
+    /// The input cannot be used: exit code 2.
+    BadInput,
+    /// The work failed: exit code 1.
+    Failure,
+}
+
+impl ExitKind {
+    /// The process exit code.
+    pub const fn code(self) -> u8 {
+        match self {
+            ExitKind::BadInput => 2,
+            ExitKind::Failure => 1,
+        }
+    }
+}
+
+/// An error that knows whether it is bad input or a failure.
+pub trait HasExitKind {
+    fn exit_kind(&self) -> ExitKind;
+}
+
+impl HasExitKind for ParamError {
+    /// Every parameter error is the input's: a file, a key or a value.
+    fn exit_kind(&self) -> ExitKind {
+        ExitKind::BadInput
+    }
+}
+
+impl HasExitKind for SpecError {
+    fn exit_kind(&self) -> ExitKind {
+        ExitKind::BadInput
+    }
+}
+
+impl HasExitKind for UnknownFigure {
+    fn exit_kind(&self) -> ExitKind {
+        ExitKind::BadInput
+    }
+}
+
+impl HasExitKind for SolverError {
+    /// The inputs were validated before the run: a solver that gives up has failed.
+    fn exit_kind(&self) -> ExitKind {
+        ExitKind::Failure
+    }
+}
+
+impl HasExitKind for AnalysisError {
+    /// The analysis is handed validated input: an argument it refuses is the
+    /// caller's bug, not the user's input.
+    fn exit_kind(&self) -> ExitKind {
+        ExitKind::Failure
+    }
+}
+
+impl HasExitKind for SweepError {
+    fn exit_kind(&self) -> ExitKind {
+        match self {
+            SweepError::Spec(e) => e.exit_kind(),
+            SweepError::Analysis(e) => e.exit_kind(),
+        }
+    }
+}
