@@ -514,3 +514,37 @@ impl Progress {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failure_keeps_the_kind_of_its_error_through_context() {
+        let bad: Failure = Params::paper().set("gap_um", "-1").unwrap_err().into();
+        assert_eq!(bad.exit_code(), 2);
+        assert!(bad.to_string().contains("gap_um"), "{bad}");
+        let spec = SpecError::Bad {
+            name: "step",
+            value: "0".into(),
+            allowed: "must be a finite number > 0".into(),
+        };
+        let wrapped = Failure::context(SweepError::from(spec), "sweep failed");
+        assert_eq!(wrapped.exit_code(), 2);
+        let text = wrapped.to_string();
+        assert!(
+            text.starts_with("sweep failed: ") && text.contains("--step"),
+            "{text}"
+        );
+        let solver = bearing_dynamics::solver::SolverError::NonFinite(0.5);
+        assert_eq!(
+            Failure::context(SweepError::from(solver), "sweep failed").exit_code(),
+            1
+        );
+        assert_eq!(Failure::from(anyhow::anyhow!("disk full")).exit_code(), 1);
+        assert_eq!(
+            Failure::from(BadInput("--threads = 0".into())).exit_code(),
+            2
+        );
+    }
+}

@@ -76,3 +76,38 @@ impl HasExitKind for SweepError {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Params;
+
+    #[test]
+    fn the_exit_code_follows_the_type_of_the_error() {
+        let param = Params::paper().set("gap_um", "-1").unwrap_err();
+        assert_eq!(param.exit_kind(), ExitKind::BadInput);
+        let spec = SpecError::Bad {
+            name: "step",
+            value: "0".into(),
+            allowed: "must be a finite number > 0".into(),
+        };
+        assert_eq!(spec.exit_kind(), ExitKind::BadInput);
+        // Through the sweep's error, wrapped: still the input's.
+        assert_eq!(SweepError::from(spec).exit_kind(), ExitKind::BadInput);
+        let solver = SolverError::NonFinite(1.0);
+        assert_eq!(
+            SweepError::from(solver.clone()).exit_kind(),
+            ExitKind::Failure
+        );
+        assert_eq!(AnalysisError::from(solver).exit_kind(), ExitKind::Failure);
+        let figure = UnknownFigure {
+            id: "fig99".into(),
+            valid: "fig01".into(),
+        };
+        assert_eq!(figure.exit_kind(), ExitKind::BadInput);
+        assert_eq!(
+            (ExitKind::BadInput.code(), ExitKind::Failure.code()),
+            (2, 1)
+        );
+    }
+}

@@ -293,3 +293,139 @@ fn stats_between(before: Stats, after: Stats) -> Stats {
         wall: after.wall - before.wall,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! References: the tested pieces themselves, run on their own on a copy of the
+    //! same simulation ([`super::super::poincare::section`] and a
+    //! [`LyapunovTracker`] fed by it), which the observation must reproduce bit for
+    //! bit: the code the tests check is the code that runs. The exponent against an
+    //! independent answer (the Floquet exponent) is in `steady` and `sweep`.
+    use super::*;
+    use crate::analysis::poincare::section;
+
+    /// The paper's set at `rpm`, run from rest for 0.2 s to an aligned start.
+    fn settled(rpm: &str) -> (Params, Simulation, f64, [f64; 4]) {
+        let params = Params::paper().set("speed_rpm", rpm).unwrap();
+        let mut sim = Simulation::new(&params);
+        let t0 = aligned_start(&sim.model, 0.2);
+        let y0 = sim.advance_to(t0).unwrap();
+        (params, sim, t0, y0)
+    }
+
+    #[test]
+    fn the_observation_is_the_section_sampler_and_the_tracker() {
+        // 3000 rpm is chaotic: any difference in the instants or the states the
+        // shadow is renormalised against would show in every digit.
+        let (params, mut sim, t0, y0) = settled("3000");
+        let mut alone = sim.clone();
+        let n = 50;
+        let window = Window {
+            section: SectionPeriod::Vc,
+            samples: n,
+            uniform: Some((1e-4, 300)),
+        };
+        let (obs, series) =
+            never_stopped(observe_from(&mut sim, &params, (t0, y0), &window, &|_| true).unwrap());
+
+        let period = SectionPeriod::Vc.seconds(&alone.model);
+        let mut tracker = LyapunovTracker::for_rotor(&alone, &params, t0, &y0, ROTOR_D0)
+            .unwrap()
+            .with_warmup(warmup_for(n));
+        let states = section(&mut alone, t0, period, n).unwrap();
+        for (k, y) in states.iter().enumerate().skip(1) {
+            tracker.renormalise_at(y, t0 + k as f64 * period).unwrap();
+        }
+        assert_eq!(obs.section, states);
+        assert_eq!(obs.lyapunov.to_bits(), tracker.exponent().to_bits());
+        assert_eq!(obs.section_period_s, period);
+        assert_eq!(obs.t0, t0);
+        assert!(obs.lyapunov > 0.0, "3000 rpm is chaotic: {}", obs.lyapunov);
+        // The uniform series of the same pass: from t0, dt apart.
+        assert_eq!(series.t.len(), 300);
+        assert_eq!(series.t[0], t0);
+        assert_eq!(series.states[0], obs.section[0]);
+        assert!((series.t[299] - (t0 + 299e-4)).abs() < 1e-15);
+        // The range covers the section (and the sub-samples between).
+        assert!(obs
+            .section_y()
+            .all(|y| (obs.y_min..=obs.y_max).contains(&y)));
+        // Costs: the shadow's and the main trajectory's from t0 on.
+        assert!(obs.stats.accepted_steps > tracker.stats().accepted_steps);
+    }
+
+    #[test]
+    fn observe_drops_the_transient_from_an_aligned_start() {
+        // observe = advance to the first whole forcing period after the transient,
+        // then observe_from there: the same observation as by hand.
+        let params = Params::paper().set("speed_rpm", "1200").unwrap();
+        let mut a = Simulation::new(&params);
+        let obs = observe(&mut a, &params, 0.25, SectionPeriod::Vc, 30).unwrap();
+        // T_F = 0.1 s at 1200 rpm: 0.25 s rounds up to 0.3 s.
+        assert!((obs.t0 - 0.3).abs() < 1e-12, "{}", obs.t0);
+        let mut b = Simulation::new(&params);
+        let (t0, y0) = (obs.t0, b.advance_to(obs.t0).unwrap());
+        let window = Window {
+            section: SectionPeriod::Vc,
+            samples: 30,
+            uniform: None,
+        };
+        let (by_hand, _) =
+            never_stopped(observe_from(&mut b, &params, (t0, y0), &window, &|_| true).unwrap());
+        assert_eq!(obs.section, by_hand.section);
+        assert_eq!(obs.regime, Regime::Periodic { period: 1 });
+        // Left at the last section instant or a little beyond.
+        assert!(a.t() >= obs.t0 + 29.0 * obs.section_period_s);
+    }
+
+    #[test]
+    fn aligned_starts_are_whole_forcing_periods() {
+        let (_, sim, _, _) = settled("1200");
+        let tf = forcing_period(&sim.model);
+        assert!((tf - 0.1).abs() < 1e-15, "2 shaft turns at 20 Hz");
+        // A time on the grid stays (up to the 1e-9 slack), one past it moves up.
+        assert!((aligned_start(&sim.model, 0.3) - 0.3).abs() < 1e-12);
+        assert!((aligned_start(&sim.model, 0.3 + 1e-6) - 0.4).abs() < 1e-12);
+        assert_eq!(aligned_start(&sim.model, 0.0), 0.0);
+    }
+
+    #[test]
+    fn the_schedule_is_in_time_order_with_the_section_first() {
+        let strobe = Strobe::new(1.0, 0.01, 4).unwrap();
+        // Uniform samples every 5 ms fall on section instants and sub-samples.
+        let times = schedule(&strobe, Some((0.005, 8)));
+        assert_eq!(times.len(), 4 * SUBSAMPLES + 8);
+        assert!(times.windows(2).all(|w| w[0] <= w[1]));
+        let sections: Vec<f64> = times
+            .iter()
+            .filter(|(_, k)| *k == Sample::Section)
+            .map(|(t, _)| *t)
+            .collect();
+        assert_eq!(sections, strobe.instants().collect::<Vec<_>>());
+        // At t0 both a section and a uniform sample: the section comes first.
+        assert_eq!(times[0], (1.0, Sample::Section));
+        assert_eq!(times[1], (1.0, Sample::Uniform));
+    }
+
+    #[test]
+    fn a_stop_is_reported_where_it_happened() {
+        // Stop at the first report past t0 + 0.05 s: the outcome says where, and
+        // the simulation has gone no further than the next sample or slice.
+        let (params, mut sim, t0, y0) = settled("1200");
+        let window = Window {
+            section: SectionPeriod::Vc,
+            samples: 100,
+            uniform: None,
+        };
+        let stop_after = t0 + 0.05;
+        let outcome =
+            observe_from(&mut sim, &params, (t0, y0), &window, &|t| t <= stop_after).unwrap();
+        match outcome {
+            Outcome::Interrupted { t_s } => {
+                // The sub-samples are T_vc / 8 = 1.8 ms apart.
+                assert!(t_s > stop_after && t_s < stop_after + 0.002, "{t_s}");
+            }
+            Outcome::Completed(_) => panic!("the run was asked to stop"),
+        }
+    }
+}

@@ -361,6 +361,66 @@ mod tests {
     }
 
     #[test]
+    fn strobe_instants_are_counted_from_k() {
+        // t_k = t_0 + k T exactly as written, never accumulated (which rounds at
+        // every addition: the accumulated t_k differs, checked so that this test
+        // can fail), and fractional phases fall between.
+        let s = Strobe::new(0.5, 1.0 / 70.0, 1_000_001).unwrap();
+        let last = s.instants().last().unwrap();
+        assert_eq!(last, 0.5 + 1e6 * (1.0 / 70.0));
+        let accumulated = (0..1_000_000).fold(0.5, |t, _| t + 1.0 / 70.0);
+        assert_ne!(accumulated, last);
+        assert_eq!(s.at(3.0), s.instants().nth(3).unwrap());
+        assert!(s.at(2.0) < s.at(2.5) && s.at(2.5) < s.at(3.0));
+        assert_eq!((s.len(), s.t0(), s.period()), (1_000_001, 0.5, 1.0 / 70.0));
+        for (t0, period) in [
+            (0.0, 0.0),
+            (0.0, -1.0),
+            (0.0, f64::NAN),
+            (f64::INFINITY, 1.0),
+        ] {
+            assert!(
+                matches!(
+                    Strobe::new(t0, period, 3),
+                    Err(AnalysisError::BadArgument { .. })
+                ),
+                "t0 {t0} period {period}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_static_period_stands_in_at_standstill() {
+        let mut m = crate::model::RotorBearing::from_params(&Params::paper());
+        m.omega = 0.0;
+        for p in SectionPeriod::ALL {
+            assert_eq!(p.sampling_period(&m), STATIC_SECTION_S);
+        }
+        m.omega = 2.0 * PI * 1200.0 / 60.0;
+        assert_eq!(
+            SectionPeriod::Vc.sampling_period(&m),
+            SectionPeriod::Vc.seconds(&m)
+        );
+    }
+
+    #[test]
+    fn forcing_subsection_keeps_one_point_per_forcing_period() {
+        // A VC section of Bn = 7/2 has 7 points per forcing period: keep 0, 7, 14.
+        let vc: Vec<f64> = (0..20).map(f64::from).collect();
+        let t_vc = 1.0 / 70.0;
+        assert_eq!(
+            forcing_subsection(&vc, t_vc, 7.0 * t_vc),
+            vec![0.0, 7.0, 14.0]
+        );
+        // Already at the forcing period, or no whole ratio: unchanged.
+        assert_eq!(forcing_subsection(&vc, 0.1, 0.1), vc);
+        assert_eq!(forcing_subsection(&vc, 1.0, 2f64.sqrt()), vc);
+        assert_eq!(forcing_subsection(&vc, 1.0, 0.3), vc);
+        // A ratio within 1e-6 of a whole number counts (rounding of 1/f periods).
+        assert_eq!(forcing_subsection(&vc, 1.0, 2.0 + 1e-9).len(), 10);
+    }
+
+    #[test]
     fn a_zero_period_is_refused() {
         let mut sim = Simulation::new(&Params::paper());
         let err = section(&mut sim, 0.0, f64::INFINITY, 3)

@@ -204,3 +204,131 @@ fn lines(spectrum: &Spectrum, model: &RotorBearing, regime: Regime) -> Vec<Peak>
         MIN_RELATIVE_PEAK,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    //! References: the Floquet exponent of the variational equations for the
+    //! production exponent, the run plan worked out by hand, and the observation
+    //! itself for what the run adds to it.
+    use super::*;
+    use crate::analysis::lyapunov::rotor_scale;
+    use crate::analysis::test_systems::rotor_floquet;
+
+    fn at(rpm: &str) -> Params {
+        Params::paper().set("speed_rpm", rpm).unwrap()
+    }
+
+    #[test]
+    fn production_exponent_matches_the_floquet_exponent_at_1200_rpm() {
+        // What `bearing simulate` reports (the default spec: 100 VC periods, the
+        // first 10 intervals as warm-up) against the largest Floquet exponent of the
+        // orbit through the run's own t_0 state (variational equations, tight
+        // tolerances). Error budget, measured: at tight tolerances (rel 1e-10) the
+        // estimate is 0.02 % off over 100 periods and 0.7 % above over 300 (the
+        // finite separation d0 = 1e-3 gap, see ROTOR_D0, and what is left of the
+        // start direction); the default tolerances' noise at d0 adds 0.4 %.
+        // Measured total +0.44 %
+        // (-173.65 vs -172.89 1/s; without the warm-up it would be -171.18). 1.5 %
+        // allows them all at once and still fails a time base off by the warm-up
+        // (10 %); the damping bound -c/2m = -208 1/s is 20 % away. (That the warm-up
+        // is the tracker's is checked bit for bit in `observe`.)
+        let params = at("1200");
+        let run = analyse(&params, &SteadySpec::default()).unwrap();
+        assert_eq!(run.obs.regime, Regime::Periodic { period: 1 });
+        let m = RotorBearing::from_params(&params);
+        let f = rotor_floquet(&m, run.obs.t0, run.obs.section[0]);
+        assert!(f.closure_m < 1e-6 * rotor_scale(&m)[0], "not T_F-periodic");
+        let (lambda, reference) = (run.obs.lyapunov, f.exponent);
+        eprintln!("1200 rpm: analyse {lambda} 1/s, Floquet {reference} 1/s");
+        assert!(
+            (lambda - reference).abs() < 0.015 * reference.abs(),
+            "{lambda} vs {reference}"
+        );
+    }
+
+    #[test]
+    fn the_plan_is_whole_forcing_periods() {
+        // 1200 rpm: T_F = 0.1 s, T_vc = 1/70 s. Transient 0.25 s -> t_0 = 0.3 s;
+        // 0.45 s -> a window of 4 periods, 0.4 s, 2000 samples at 5 kHz; the 100
+        // section periods (1.43 s) outlast the window: t_end = 1.7286 s.
+        let m = RotorBearing::from_params(&at("1200"));
+        let spec = SteadySpec {
+            transient_s: 0.25,
+            duration_s: 0.45,
+            ..SteadySpec::default()
+        };
+        let plan = RunPlan::new(&m, &spec);
+        assert!((plan.t0 - 0.3).abs() < 1e-12, "{plan:?}");
+        assert!((plan.window - 0.4).abs() < 1e-12, "{plan:?}");
+        assert_eq!(plan.samples, 2000);
+        assert!(
+            (plan.t_end - (0.3 + 100.0 / 70.0)).abs() < 1e-12,
+            "{plan:?}"
+        );
+        // At rest the static section period (10 ms) and no forcing period: the
+        // window stays as asked, from t_0 = the transient rounded to 10 ms.
+        let m0 = RotorBearing::from_params(&at("0"));
+        let p0 = RunPlan::new(&m0, &spec);
+        assert!((p0.t0 - 0.25).abs() < 1e-12 && (p0.window - 0.45).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_run_is_its_history_window_and_observation() {
+        let params = at("1200");
+        let spec = SteadySpec {
+            transient_s: 0.25,
+            duration_s: 0.45,
+            full_points: 50,
+            ..SteadySpec::default()
+        };
+        let plan = RunPlan::new(&RotorBearing::from_params(&params), &spec);
+        let run = analyse(&params, &spec).unwrap();
+        // The history: from t = 0 to t_0, evenly.
+        assert_eq!(run.full.t.len(), 50);
+        assert_eq!(run.full.t[0], 0.0);
+        assert!((run.full.t[49] - plan.t0).abs() < 1e-12);
+        // The window from t_0, the section's first instant, in the same pass.
+        assert_eq!(run.steady.t.len(), plan.samples);
+        assert_eq!(run.steady.t[0], run.obs.t0);
+        assert_eq!(run.steady.states[0], run.obs.section[0]);
+        assert_eq!(run.obs.section.len(), spec.section_samples);
+        // The range is the observation's widened by the window's samples.
+        let y = run.steady.y();
+        assert!(y
+            .iter()
+            .all(|v| (run.obs.y_min..=run.obs.y_max).contains(v)));
+        assert!(run
+            .obs
+            .section_y()
+            .all(|v| (run.obs.y_min..=run.obs.y_max).contains(&v)));
+        // The spectrum of the window: 2000 samples at 5 kHz, 2.5 Hz bins; f_vc on a
+        // bin and the strongest line. On a bin the refined frequency moves only by
+        // the other lines' leakage into the neighbouring bins (measured 1e-6 bin);
+        // allow 0.01 bin.
+        assert!((run.spectrum.df - 2.5).abs() < 1e-9);
+        let line = run.dominant().unwrap();
+        assert!(
+            (line.freq_hz - 70.0).abs() < 0.01 * run.spectrum.df,
+            "{line:?}"
+        );
+        assert_eq!((run.f_r, run.f_vc), (20.0, 70.0));
+        // The whole run's cost contains the observation's.
+        assert!(run.stats.accepted_steps > run.obs.stats.accepted_steps);
+        assert!(run.stats.rhs_evals > run.obs.stats.rhs_evals);
+    }
+
+    #[test]
+    fn at_rest_there_are_no_lines() {
+        let run = analyse(
+            &at("0"),
+            &SteadySpec {
+                duration_s: 0.2,
+                ..SteadySpec::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(run.obs.regime, Regime::Equilibrium);
+        assert!(run.peaks.is_empty() && run.dominant().is_none());
+        assert!(!run.spectrum.amp.is_empty());
+    }
+}

@@ -574,3 +574,175 @@ pub(crate) fn unit_ascii(p: SweepParameter) -> &'static str {
         SweepParameter::Mass => "kg",
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! References: the Floquet exponent for what a sweep point reports, the chain
+    //! run without a break for a resumed one, and a fresh cold chain for what
+    //! follows a failure.
+    use super::*;
+    use crate::analysis::classify::Regime;
+    use crate::analysis::lyapunov::rotor_scale;
+    use crate::analysis::test_systems::rotor_floquet;
+
+    fn speeds(from: f64, to: f64, block_size: usize, direction: Direction) -> SweepSpec {
+        SweepSpec {
+            parameter: SweepParameter::Speed,
+            from,
+            to,
+            step: 50.0,
+            direction,
+            transient_s: DEFAULT_TRANSIENT_S,
+            samples: 100,
+            section: SectionPeriod::Vc,
+            block_size,
+            load_follows_weight: false,
+        }
+    }
+
+    #[test]
+    fn blocks_cut_each_direction_in_sweep_order() {
+        let spec = speeds(0.0, 300.0, 3, Direction::Both);
+        let blocks = spec.blocks();
+        let got: Vec<(Direction, Vec<f64>, Start)> = blocks
+            .into_iter()
+            .map(|b| (b.direction, b.values, b.start))
+            .collect();
+        use Direction::{Down, Up};
+        let lead = |before| Start::LeadIn { before };
+        assert_eq!(
+            got,
+            vec![
+                (Up, vec![0.0, 50.0, 100.0], Start::Cold),
+                (Up, vec![150.0, 200.0, 250.0], lead(100.0)),
+                (Up, vec![300.0], lead(250.0)),
+                (Down, vec![300.0, 250.0, 200.0], Start::Cold),
+                (Down, vec![150.0, 100.0, 50.0], lead(200.0)),
+                (Down, vec![0.0], lead(50.0)),
+            ]
+        );
+        assert_eq!(spec.total_points(), 14);
+    }
+
+    #[test]
+    fn a_sweep_point_reports_the_floquet_exponent_at_1200_rpm() {
+        // What a sweep point reports (the default transient, 100 VC samples, warm
+        // started at 1200 rpm from 1150 rpm) against the largest Floquet exponent of
+        // the orbit through its own t_0 state. Same budget as the single run's test
+        // in `steady` (measured there +0.44 %); measured here +0.25 % (-173.32 vs
+        // -172.89 1/s). 1.5 % fails a time base off by the warm-up (10 %).
+        let params = Params::paper();
+        let r = run_sweep(
+            &params,
+            &speeds(1150.0, 1200.0, 8, Direction::Up),
+            &|_, _| {},
+        )
+        .unwrap();
+        let p = &r.points[1];
+        assert_eq!(
+            (p.value, p.obs.regime),
+            (1200.0, Regime::Periodic { period: 1 })
+        );
+        let m = RotorBearing::from_params(&params.set("speed_rpm", "1200").unwrap());
+        let f = rotor_floquet(&m, p.obs.t0, p.obs.section[0]);
+        assert!(f.closure_m < 1e-6 * rotor_scale(&m)[0], "not T_F-periodic");
+        let (lambda, reference) = (p.obs.lyapunov, f.exponent);
+        eprintln!("1200 rpm: sweep point {lambda} 1/s, Floquet {reference} 1/s");
+        assert!(
+            (lambda - reference).abs() < 0.015 * reference.abs(),
+            "{lambda} vs {reference}"
+        );
+    }
+
+    #[test]
+    fn a_chain_resumed_from_a_hand_over_is_the_chain_unbroken() {
+        // 2800-2950 rpm is chaotic at places: a resumed chain that did not start
+        // from the hand-over state exactly would differ in every digit.
+        let params = Params::paper();
+        let spec = SweepSpec {
+            samples: 32,
+            transient_s: 0.05,
+            ..speeds(2800.0, 2950.0, 8, Direction::Up)
+        };
+        let values = spec.values();
+        let whole: Vec<PointResult> =
+            Chain::new(&params, &spec, Direction::Up, values.clone(), Start::Cold)
+                .collect::<Result<_, _>>()
+                .unwrap();
+        let mut first = Chain::new(&params, &spec, Direction::Up, values.clone(), Start::Cold);
+        let a = first.next().unwrap().unwrap();
+        let b = first.next().unwrap().unwrap();
+        assert_eq!(first.remaining(), &values[2..]);
+        assert_eq!(first.next_start(), Start::Warm(b.handover));
+        let rest: Vec<PointResult> = Chain::new(
+            &params,
+            &spec,
+            Direction::Up,
+            values[2..].iter().copied(),
+            Start::Warm(b.handover),
+        )
+        .collect::<Result<_, _>>()
+        .unwrap();
+        let resumed: Vec<&PointResult> = [&a, &b].into_iter().chain(&rest).collect();
+        for (x, y) in whole.iter().zip(resumed) {
+            assert_eq!(x.value, y.value);
+            assert_eq!(x.obs.section, y.obs.section, "{} rpm", x.value);
+            assert_eq!(x.handover, y.handover);
+        }
+        // And a cold restart at the third value is not the same (the start matters).
+        let cold = Chain::new(&params, &spec, Direction::Up, [values[2]], Start::Cold)
+            .next()
+            .unwrap()
+            .unwrap();
+        assert_ne!(cold.obs.section, whole[2].obs.section);
+    }
+
+    #[test]
+    fn after_a_failed_point_the_chain_starts_cold() {
+        // A gap of -5 µm is refused (bad input); the value after it starts cold,
+        // as a fresh chain at that value does.
+        let params = Params::paper();
+        let spec = SweepSpec {
+            parameter: SweepParameter::Gap,
+            step: 5.0,
+            samples: 32,
+            ..speeds(5.0, 15.0, 8, Direction::Up)
+        };
+        let mut chain = Chain::new(
+            &params,
+            &spec,
+            Direction::Up,
+            [10.0, -5.0, 15.0],
+            Start::Cold,
+        );
+        assert!(chain.next().unwrap().is_ok());
+        let err = chain.next().unwrap().unwrap_err();
+        assert!(matches!(err, SweepError::Spec(_)), "{err}");
+        assert_eq!(chain.next_start(), Start::Cold);
+        let after = chain.next().unwrap().unwrap();
+        let fresh = Chain::new(&params, &spec, Direction::Up, [15.0], Start::Cold)
+            .next()
+            .unwrap()
+            .unwrap();
+        assert_eq!(after.obs.section, fresh.obs.section);
+        assert!(chain.next().is_none());
+    }
+
+    #[test]
+    fn a_lead_in_is_a_cold_start_settled_at_the_value_before() {
+        // The lead-in's state is the hand-over of a cold start at `before` run for
+        // one transient: a block's first point equals a point started from it.
+        let params = Params::paper();
+        let spec = speeds(1000.0, 1100.0, 2, Direction::Up);
+        let block = &spec.blocks()[1];
+        assert_eq!(block.start, Start::LeadIn { before: 1050.0 });
+        let from_block = block.chain(&params, &spec).next().unwrap().unwrap();
+        let p = spec.params_at(&params, 1050.0).unwrap();
+        let mut sim = Simulation::from_state(&p, 0.0, cold_start(&params, &spec, 1050.0).unwrap());
+        sim.advance_to(spec.transient_s).unwrap();
+        let state = hand_over(&mut sim).unwrap();
+        let by_hand = sweep_point(&params, &spec, 1100.0, Direction::Up, state).unwrap();
+        assert_eq!(from_block.obs.section, by_hand.obs.section);
+        assert_eq!(from_block.handover, by_hand.handover);
+    }
+}

@@ -489,6 +489,46 @@ mod tests {
     }
 
     #[test]
+    fn the_strip_is_the_sweeps_chain_and_resumes_where_it_stopped() {
+        // Three speeds through the strip thread, then the third again from the
+        // second's hand-over (a strip continued after a pause): bit for bit the
+        // points of a sweep over the same speeds in one block, whose chain starts
+        // cold at the first speed as the strip's does.
+        let (tx, rx) = mpsc::channel();
+        let w = Workers::spawn(move |r| tx.send(r).is_ok()).unwrap();
+        let speeds = vec![1000.0, 1050.0, 1100.0];
+        let job = |generation, start, warm| StripJob {
+            generation,
+            params: Params::paper(),
+            speeds_rpm: speeds.clone(),
+            start,
+            warm,
+        };
+        let next = || match rx.recv_timeout(Duration::from_secs(20)).unwrap() {
+            Report::StripPoint { index, result, .. } => (index, result.unwrap()),
+            other => panic!("{other:?}"),
+        };
+        w.submit_strip(job(1, 0, None));
+        let strip: Vec<StripValue> = (0..3).map(|_| next().1).collect();
+        let spec = SweepSpec {
+            from: 1000.0,
+            to: 1100.0,
+            block_size: 8,
+            ..strip_spec()
+        };
+        let swept = sweep::run_sweep(&Params::paper(), &spec, &|_, _| {}).unwrap();
+        for (s, p) in strip.iter().zip(&swept.points) {
+            let y_um: Vec<f64> = p.obs.section_y().map(|y| y * 1e6).collect();
+            assert_eq!(
+                (&s.y_um, s.regime, s.handover),
+                (&y_um, p.obs.regime, p.handover)
+            );
+        }
+        w.submit_strip(job(2, 2, Some(strip[1].handover)));
+        assert_eq!(next(), (2, strip[2].clone()));
+    }
+
+    #[test]
     fn stale_strip_job_stops_between_points() {
         let (tx, rx) = mpsc::channel();
         let w = Workers::spawn(move |r| tx.send(r).is_ok()).unwrap();
