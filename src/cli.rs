@@ -7,6 +7,7 @@ use bearing_dynamics::analysis::poincare::SectionPeriod;
 use bearing_dynamics::analysis::steady::{self, SteadySpec};
 use bearing_dynamics::analysis::sweep::{self, Direction, SweepParameter, SweepSpec};
 use bearing_dynamics::config::{ContactModel, ParamError, Params};
+use bearing_dynamics::io::{self, Contention, OutputId, OutputPlan, OutputSet};
 use clap::{Args, Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -190,10 +191,13 @@ pub fn is_bad_input(err: &anyhow::Error) -> bool {
             || e.is::<BadInput>()
             || e.is::<bearing_dynamics::analysis::sweep::SpecError>()
             || e.is::<bearing_dynamics::figures::UnknownFigure>()
+            || e.is::<io::PreflightError>()
     })
 }
 
 pub fn run(cli: Cli) -> Result<()> {
+    // From here on SIGINT, SIGTERM and SIGHUP remove this run's temporaries first.
+    bearing_dynamics::signal::install().context("installing the signal handlers")?;
     match cli.command {
         Command::Simulate(a) => simulate(a),
         Command::Sweep(a) => sweep_cmd(a),
@@ -246,10 +250,12 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         ..SteadySpec::default()
     };
     check_run_size(&params, &spec)?;
-    check_outputs(
-        [a.out.as_deref(), a.summary.as_deref()]
-            .into_iter()
-            .flatten(),
+    let (outputs, ids) = prepare_outputs(
+        &a.params,
+        &[
+            ("--out", a.out.as_deref()),
+            ("--summary", a.summary.as_deref()),
+        ],
     )?;
     let progress = Progress::bar(1000, "simulating", "‰ of the rotor time");
     let run = steady::analyse_with_progress(&params, &spec, &|f| {
@@ -258,18 +264,16 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     })
     .context("simulation failed")?;
     progress.finish();
-    let csv = a.out.as_ref().map(|_| steady::time_series_csv(&run.steady));
-    let summary = a
-        .summary
-        .as_ref()
+    let csv = ids[0].map(|_| steady::time_series_csv(&run.steady));
+    let summary = ids[1]
         .map(|_| serde_json::to_string_pretty(&steady::summary_json(&params, &spec, &run)))
         .transpose()?
         .map(|t| t + "\n");
-    let files: Vec<(&Path, &[u8])> = [(&a.out, &csv), (&a.summary, &summary)]
+    let contents: Vec<(OutputId, &[u8])> = [(ids[0], &csv), (ids[1], &summary)]
         .into_iter()
-        .filter_map(|(p, t)| Some((p.as_deref()?, t.as_deref()?.as_bytes())))
+        .filter_map(|(id, t)| Some((id?, t.as_deref()?.as_bytes())))
         .collect();
-    write_outputs(&files)?;
+    outputs.commit(&contents)?;
     eprintln!("{}", steady::summary_text(&run));
     Ok(())
 }
@@ -304,21 +308,23 @@ fn check_run_size(params: &Params, spec: &SteadySpec) -> Result<(), BadInput> {
     Ok(())
 }
 
-/// Every output path must be writable before the work starts (a typo in a directory
-/// must not cost a long run).
-fn check_outputs<'a>(paths: impl IntoIterator<Item = &'a Path>) -> Result<()> {
-    for p in paths {
-        bearing_dynamics::io::check_writable(p)
-            .map_err(|e| BadInput(format!("cannot write {}: {e}", p.display())))?;
+/// Declare a command's outputs (flag, path when given) and the parameter file it
+/// reads, and check them all before any work: a typo in a directory must not cost a
+/// long run, and no output may overwrite the input or another output (see
+/// [`bearing_dynamics::io`]). The ids follow `outputs`.
+fn prepare_outputs(
+    params: &ParamArgs,
+    outputs: &[(&str, Option<&Path>)],
+) -> Result<(OutputSet, Vec<Option<OutputId>>)> {
+    let mut plan = OutputPlan::new();
+    if let Some(p) = &params.params {
+        plan.input("--params", p);
     }
-    Ok(())
-}
-
-/// Write a command's outputs together: all or none.
-fn write_outputs(files: &[(&Path, &[u8])]) -> Result<()> {
-    let names: Vec<String> = files.iter().map(|(p, _)| p.display().to_string()).collect();
-    bearing_dynamics::io::write_all_atomic(files)
-        .with_context(|| format!("writing {}", names.join(", ")))
+    let ids = outputs
+        .iter()
+        .map(|(flag, path)| path.map(|p| plan.output(flag, p)))
+        .collect();
+    Ok((plan.prepare(Contention::Wait(io::tell_on_stderr))?, ids))
 }
 
 fn sibling(path: &Path, suffix: &str, ext: &str) -> PathBuf {
@@ -356,7 +362,14 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         .provenance
         .clone()
         .unwrap_or_else(|| a.out.with_extension("json"));
-    check_outputs([a.out.as_path(), table.as_path(), provenance.as_path()])?;
+    let (outputs, ids) = prepare_outputs(
+        &a.params,
+        &[
+            ("--out", Some(&a.out)),
+            ("--table", Some(&table)),
+            ("--provenance", Some(&provenance)),
+        ],
+    )?;
     let total = spec.total_points();
     let progress = Progress::bar(total as u64, "sweeping", "values");
     let job = || sweep::run_sweep(&params, &spec, &|done, _| progress.set(done as u64));
@@ -372,11 +385,9 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
     progress.finish();
     let prov = serde_json::to_string_pretty(&result.provenance_json())? + "\n";
     let (samples, rows) = (result.samples_csv(), result.table_csv());
-    write_outputs(&[
-        (a.out.as_path(), samples.as_bytes()),
-        (table.as_path(), rows.as_bytes()),
-        (provenance.as_path(), prov.as_bytes()),
-    ])?;
+    let contents = [samples.as_bytes(), rows.as_bytes(), prov.as_bytes()];
+    let contents: Vec<(OutputId, &[u8])> = ids.into_iter().flatten().zip(contents).collect();
+    outputs.commit(&contents)?;
     eprintln!(
         "{} values in {:.2} s ({}); wrote {}, {}, {}",
         result.points.len(),

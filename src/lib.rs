@@ -7,7 +7,9 @@
 //! - [`model`]: the equations of motion (traditional and improved contact);
 //! - [`solver`]: Dormand-Prince 5(4) with dense output, RK4;
 //! - [`analysis`]: runs, spectra, Poincaré sections, sweeps, regime classification;
-//! - `figures` and `tui`: the paper's figures and the dashboard, both on `analysis`.
+//! - `figures` and `tui`: the paper's figures and the dashboard, both on `analysis`;
+//! - [`io`] and [`signal`]: every output written whole or not at all, also when a
+//!   signal ends the run.
 
 pub mod analysis;
 pub mod config;
@@ -15,5 +17,6 @@ pub mod figures;
 pub mod io;
 pub mod model;
 pub mod provenance;
+pub mod signal;
 pub mod solver;
 pub mod tui;

@@ -55,6 +55,8 @@ fn check_csv(id: &str, csv: &str, bless: bool) -> Result<(), String> {
         .join("target/golden-failures")
         .join(format!("{id}.csv"));
     let fail = |what: String| {
+        // Outputs are not put in new directories (bearing_dynamics::io): make it.
+        let _ = std::fs::create_dir_all(new_path.parent().unwrap());
         let _ = bearing_dynamics::io::write_atomic(&new_path, csv.as_bytes());
         Err(format!(
             "{id}: data {what}; new CSV: {}",
@@ -163,6 +165,7 @@ fn check(fig: &Figure, svg: &str, bless: bool) -> Result<(), String> {
         return Ok(());
     }
     let failures = root().join("target/golden-failures");
+    let _ = std::fs::create_dir_all(&failures);
     let write_new = || -> String {
         let p = failures.join(format!("{id}.png"));
         let _ = bearing_dynamics::io::write_atomic(&p, &new.encode_png().unwrap_or_default());

@@ -5,8 +5,9 @@
 //! spec (ranges, steps, transients, samples) from `figures/specs.toml` under the
 //! chosen [`Profile`], calls the model and the analysis, and returns a [`Rendered`]:
 //! the SVG, the CSV and what the provenance record should say beyond the common
-//! fields. [`run`] writes the three files atomically ([`crate::io::write_atomic`]):
-//! a figure whose generator fails leaves its earlier files untouched.
+//! fields. [`run`] checks and locks every figure's three files before computing any,
+//! and writes each figure's three as one set ([`crate::io::OutputSet`]): a figure
+//! whose generator fails leaves its earlier files untouched.
 //!
 //! The SVG is deterministic (no time, no path, no machine in it): the same spec and
 //! program give it byte for byte. Wall time and the git revision go in the JSON only.
@@ -383,18 +384,21 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
     let start = Instant::now();
     let specs = spec::Specs::embedded()?;
     let git = crate::provenance::git_revision();
+    // Every figure's files are checked and locked before any is computed.
+    let outputs = prepare_outputs(&opts.out, figs)?;
     let bars = Bars::new(figs.len());
     // Figures are independent; run them in parallel (a sweep inside one also uses
     // rayon, and work stealing balances the two). Results come back in id order.
     let results: Vec<(Figure, Result<FigureReport>)> = figs
         .par_iter()
-        .map(|fig| {
+        .zip(outputs.into_par_iter())
+        .map(|(fig, files)| {
             let bar = bars.start(fig.id);
             let hook = |done: usize, total: usize| bars.set(&bar, done, total);
             let t0 = Instant::now();
             let out = render_with(fig, opts.profile, &specs, &hook).and_then(|r| {
                 let wall = t0.elapsed();
-                let files = write_figure(&opts.out, fig, opts.profile, &r, &specs, &git, wall)?;
+                let files = write_figure(files, fig, opts.profile, &r, &specs, &git, wall)?;
                 Ok(FigureReport {
                     id: fig.id,
                     files,
@@ -431,9 +435,37 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
     Ok(report)
 }
 
-/// Write `<id>.svg`, `<id>.csv`, `<id>.json`, each atomically.
+/// One figure's `<id>.svg`, `<id>.csv`, `<id>.json`, checked and locked.
+struct FigureFiles {
+    set: crate::io::OutputSet,
+    ids: [crate::io::OutputId; 3],
+    paths: [PathBuf; 3],
+}
+
+/// The preflight of every figure's files (see [`crate::io`]); the output directory
+/// is made if missing.
+fn prepare_outputs(out: &Path, figs: &[Figure]) -> Result<Vec<FigureFiles>> {
+    crate::io::create_output_dir(out)?;
+    let mut plans = Vec::with_capacity(figs.len());
+    let mut declared = Vec::with_capacity(figs.len());
+    for fig in figs {
+        let mut plan = crate::io::OutputPlan::new();
+        let paths = ["svg", "csv", "json"].map(|ext| out.join(format!("{}.{ext}", fig.id)));
+        declared.push((paths.each_ref().map(|p| plan.output("", p)), paths));
+        plans.push(plan);
+    }
+    let wait = crate::io::Contention::Wait(crate::io::tell_on_stderr);
+    let sets = crate::io::prepare_all(plans, wait)?;
+    Ok(sets
+        .into_iter()
+        .zip(declared)
+        .map(|(set, (ids, paths))| FigureFiles { set, ids, paths })
+        .collect())
+}
+
+/// Write `<id>.svg`, `<id>.csv`, `<id>.json` as one set.
 fn write_figure(
-    out: &Path,
+    files: FigureFiles,
     fig: &Figure,
     profile: Profile,
     r: &Rendered,
@@ -441,9 +473,6 @@ fn write_figure(
     git: &str,
     wall: Duration,
 ) -> Result<Vec<PathBuf>> {
-    let svg = out.join(format!("{}.svg", fig.id));
-    let csv = out.join(format!("{}.csv", fig.id));
-    let json_path = out.join(format!("{}.json", fig.id));
     let mut prov = Map::new();
     prov.insert("id".into(), json!(fig.id));
     prov.insert("paper".into(), json!(fig.paper));
@@ -477,13 +506,13 @@ fn write_figure(
     let mut json_text = serde_json::to_string_pretty(&Value::Object(prov))?;
     json_text.push('\n');
     // The figure, its data and its provenance land together or not at all.
-    crate::io::write_all_atomic(&[
-        (svg.as_path(), r.svg.as_bytes()),
-        (csv.as_path(), r.csv.as_bytes()),
-        (json_path.as_path(), json_text.as_bytes()),
-    ])
-    .with_context(|| format!("writing {}", svg.display()))?;
-    Ok(vec![svg, csv, json_path])
+    let [svg, csv, json] = files.ids;
+    files.set.commit(&[
+        (svg, r.svg.as_bytes()),
+        (csv, r.csv.as_bytes()),
+        (json, json_text.as_bytes()),
+    ])?;
+    Ok(files.paths.into())
 }
 
 /// Progress bars on a terminal (stderr), nothing otherwise.

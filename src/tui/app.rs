@@ -614,8 +614,7 @@ impl App {
         if path.as_os_str().is_empty() {
             return Err("give a file name".into());
         }
-        crate::io::write_atomic(path, self.params.to_toml_string().as_bytes())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        write_file(path, self.params.to_toml_string().as_bytes())?;
         self.info(format!(
             "saved parameters to {} (bearing tui --params {})",
             path.display(),
@@ -634,8 +633,7 @@ impl App {
             return Err("no run to export yet".into());
         };
         let csv = steady::time_series_csv(&run.steady);
-        crate::io::write_atomic(path, csv.as_bytes())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        write_file(path, csv.as_bytes())?;
         let rows = run.steady.t.len();
         self.info(format!("exported {rows} samples to {}", path.display()));
         Ok(())
@@ -654,6 +652,18 @@ impl App {
             is_error: true,
         });
     }
+}
+
+/// Write one file for save or export: whole or not at all, refused at once when
+/// another process is writing it (the dashboard must not freeze waiting for it).
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let mut plan = crate::io::OutputPlan::new();
+    let id = plan.output("", path);
+    let set = plan
+        .prepare(crate::io::Contention::Refuse)
+        .map_err(|e| e.to_string())?;
+    set.commit(&[(id, bytes)]).map_err(|e| e.to_string())?;
+    Ok(())
 }
 
 /// The value of one of the panel's numeric keys.

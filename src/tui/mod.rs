@@ -34,13 +34,17 @@ use std::sync::Arc;
 /// Run the dashboard until `q` or Ctrl-C, starting from `params` (loaded from
 /// `params_path`, which is only shown, never overwritten unless asked to).
 ///
-/// The terminal is restored on quit, on error and on a panic of the UI thread (a
-/// panic hook); a panic on a worker thread becomes an error on screen instead.
+/// The terminal is restored on quit, on error, on a panic of the UI thread (a
+/// panic hook) and on a signal that ends the process (SIGTERM, SIGHUP, SIGINT,
+/// SIGQUIT: a [`crate::signal`] hook); a panic on a worker thread becomes an error
+/// on screen instead.
 pub fn run(params: Params, params_path: Option<PathBuf>) -> anyhow::Result<()> {
     let mut events = event::Events::new();
     let workers = worker::Workers::spawn(events.report_sink())?;
     let mut app = App::new(params, params_path, workers);
 
+    crate::signal::install()?;
+    let _on_signal = crate::signal::on_signal(restore_terminal_for_exit);
     let previous = install_panic_hook();
     let result = (|| -> anyhow::Result<()> {
         enable_raw_mode()?;
@@ -77,4 +81,17 @@ fn install_panic_hook() -> Arc<Hook> {
 fn restore_terminal() {
     let _ = disable_raw_mode();
     let _ = execute!(stdout(), LeaveAlternateScreen, crossterm::cursor::Show);
+}
+
+/// [`restore_terminal`] from the signal thread, while the UI thread may be drawing:
+/// take stdout (waiting out a write in progress), let out what a frame left in its
+/// buffer, restore, and keep stdout so no later frame is drawn over the shell
+/// before the process exits.
+fn restore_terminal_for_exit() {
+    use std::io::Write;
+    let mut out = stdout().lock();
+    let _ = out.flush();
+    let _ = execute!(out, LeaveAlternateScreen, crossterm::cursor::Show);
+    let _ = disable_raw_mode();
+    std::mem::forget(out);
 }
