@@ -178,7 +178,8 @@ fn every_output_is_checked_before_any_is_written() {
     let dir = scratch("check");
     fs::create_dir(dir.join("d.json")).unwrap();
     fs::write(dir.join("afile"), "x").unwrap();
-    let cases: [(&str, fn(&PreflightError) -> bool); 3] = [
+    type Is = fn(&PreflightError) -> bool;
+    let cases: [(&str, Is); 3] = [
         ("d.json", |e| {
             matches!(e, PreflightError::IsDirectory { .. })
         }),
