@@ -3,7 +3,11 @@
 # change the speed, toggle the model, save the parameters, quit; then check that the
 # saved TOML holds what was set and that `bearing tui --params` starts from it, that
 # Ctrl-C quits too, and that the terminal is restored (alternate screen left) each
-# time. Writes the captured screen to $SCREEN_OUT (default: e2e dir/screen.txt).
+# time. Then end it with SIGTERM, SIGHUP and SIGINT (sent by kill, as a service
+# manager, a closed terminal or a script would) and check that the pane is usable
+# afterwards: alternate screen left, cursor shown, line editing and echo back, a
+# typed line read by the shell. Writes the captured screen to $SCREEN_OUT (default:
+# e2e dir/screen.txt).
 #
 #   scripts/tui_e2e.sh            # uses target/release/bearing (cargo build --release)
 #   BEARING="target/release/examples/tui_dev" scripts/tui_e2e.sh
@@ -46,16 +50,20 @@ fail() {
 }
 
 # Start `$1` in a fresh 80x24 session; the pane stays open after it exits so the
-# exit status and the restored screen can be inspected.
+# exit status and the restored screen can be inspected. The program's pid goes to
+# $work/pid (the wrapper shell writes its own and execs the program). After it exits,
+# the pane's shell records the terminal's settings ($work/stty) and reads one line
+# ($work/got), to show whether the terminal was left usable.
 start() {
     # A new session each time (killing the only session stops the tmux server,
     # which races with starting the next one); the old one goes afterwards.
     local old=$session
     runs=$((runs + 1))
     session="$base-$runs"
-    rm -f "$work/exit"
+    rm -f "$work/exit" "$work/pid" "$work/stty" "$work/got"
+    printf 'echo $$ > %q\nexec %s\n' "$work/pid" "$1" >"$work/run.sh"
     tmux new-session -d -s "$session" -x 80 -y 24 \
-        "cd '$work' && $1; echo \"EXIT=\$?\" > '$work/exit'; sleep 600"
+        "cd '$work' && sh ./run.sh; echo \"EXIT=\$?\" > '$work/exit'; stty -a > '$work/stty'; read -r line; echo \"GOT:\$line\" > '$work/got'; sleep 600"
     tmux kill-session -t "$old" 2>/dev/null || true
 }
 
@@ -75,16 +83,39 @@ wait_for() {
     fail "screen never showed: $*"
 }
 
-# Wait for the program to exit with status 0 and the alternate screen to be left.
-wait_exit() {
+# Wait up to 30 s for a file to exist.
+wait_file() {
     for _ in $(seq 300); do
-        [[ -f "$work/exit" ]] && break
+        [[ -f $1 ]] && return 0
         sleep 0.1
     done
-    [[ -f "$work/exit" ]] || fail "did not exit"
-    grep -qx "EXIT=0" "$work/exit" || fail "exit status: $(cat "$work/exit")"
+    return 1
+}
+
+# Wait for the program to exit with status $1 (default 0) and the alternate screen
+# to be left.
+wait_exit() {
+    local want=${1:-0}
+    wait_file "$work/exit" || fail "did not exit"
+    grep -qx "EXIT=$want" "$work/exit" || fail "exit status: $(cat "$work/exit"), want $want"
     [[ $(tmux display -p -t "$session" '#{alternate_on}') == 0 ]] ||
         fail "terminal left in the alternate screen"
+}
+
+# After the program exited: the cursor is shown, the line discipline is back
+# (canonical input and echo, not raw mode), and a line typed into the pane is
+# echoed and read by the shell.
+check_usable() {
+    [[ $(tmux display -p -t "$session" '#{cursor_flag}') == 1 ]] || fail "cursor left hidden"
+    wait_file "$work/stty" || fail "the shell did not run after the program"
+    if grep -Eq '(^|[ ;])-(icanon|echo|icrnl)([ ;]|$)' "$work/stty"; then
+        fail "terminal left raw: $(grep -Eo -- '-(icanon|echo|icrnl)\b' "$work/stty" | tr '\n' ' ')"
+    fi
+    keys -l "typed after exit"
+    keys Enter
+    wait_file "$work/got" || fail "a typed line did not reach the shell"
+    grep -qx "GOT:typed after exit" "$work/got" || fail "the shell read: $(cat "$work/got")"
+    wait_for "typed after exit"
 }
 
 keys() { tmux send-keys -t "$session" "$@"; }
@@ -133,5 +164,17 @@ start "$BEARING --params '$saved'"
 wait_for "traditional · 410 rpm" "● live"
 keys C-c
 wait_exit
+check_usable
 
-echo "PASS: tui end-to-end (start, speed, model, refused value, save, quit, reload, Ctrl-C)"
+# 7. A signal that ends the dashboard restores the terminal as q and Ctrl-C do, and
+#    the exit status says which signal (128 + its number).
+for sig in TERM:143 HUP:129 INT:130; do
+    start "$BEARING --params '$saved'"
+    wait_for "traditional · 410 rpm" "● live"
+    wait_file "$work/pid" || fail "no pid"
+    kill -"${sig%%:*}" "$(cat "$work/pid")"
+    wait_exit "${sig##*:}"
+    check_usable
+done
+
+echo "PASS: tui end-to-end (start, speed, model, refused value, save, quit, reload, Ctrl-C, SIGTERM, SIGHUP, SIGINT)"

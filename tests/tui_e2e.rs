@@ -1,7 +1,9 @@
 //! The dashboard end to end in a real terminal: `scripts/tui_e2e.sh` drives
 //! `bearing tui` in tmux at 80x24 (start, change speed, toggle model, a refused
-//! value, save, quit, reload the saved file with --params, Ctrl-C) and checks the
-//! terminal is restored each time. Needs tmux; `.ci/run` installs it, so CI always
+//! value, save, quit, reload the saved file with --params, Ctrl-C; then SIGTERM,
+//! SIGHUP and SIGINT sent by kill) and checks the terminal is restored each time:
+//! alternate screen left, cursor shown, not raw, a typed line read by the shell.
+//! Needs tmux; `.ci/run` installs it, so CI always
 //! runs this. Without tmux the test says so and does nothing.
 
 use std::process::Command;
