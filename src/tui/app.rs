@@ -973,6 +973,7 @@ mod tests {
         let (mut app, _, _) = app();
         press(&mut app, KeyCode::Char('m'));
         let dir = std::env::temp_dir().join(format!("bd-tui-save-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("p.toml");
         press(&mut app, KeyCode::Char('s'));
         let Mode::Input(input) = &mut app.mode else {
@@ -984,6 +985,28 @@ mod tests {
         let loaded = Params::load(&path).unwrap();
         assert_eq!(loaded, app.params);
         assert_eq!(loaded.operating.model, ContactModel::Traditional);
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn save_into_a_missing_directory_or_a_busy_file_is_refused_on_screen() {
+        let (mut app, _, _) = app();
+        let dir = std::env::temp_dir().join(format!("bd-tui-refuse-{}", std::process::id()));
+        let e = app.save_to(&dir.join("nodir/p.toml")).unwrap_err();
+        assert!(e.contains("nodir") && e.contains("does not exist"), "{e}");
+        assert!(!dir.exists(), "no directory made");
+        // Another writer holds the file: refused at once, naming it (the dashboard
+        // must not freeze waiting).
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("p.toml");
+        let mut plan = crate::io::OutputPlan::new();
+        plan.output("", &path);
+        let held = plan.prepare(crate::io::Contention::Refuse).unwrap();
+        let e = app.save_to(&path).unwrap_err();
+        assert!(e.contains(&format!("pid {}", std::process::id())), "{e}");
+        drop(held);
+        app.save_to(&path).unwrap();
+        assert!(Params::load(&path).is_ok());
         std::fs::remove_dir_all(dir).unwrap();
     }
 
@@ -1003,6 +1026,7 @@ mod tests {
             result: Ok(Box::new(view)),
         });
         let dir = std::env::temp_dir().join(format!("bd-tui-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("run.csv");
         app.export_to(&path).unwrap();
         let csv = std::fs::read_to_string(&path).unwrap();
