@@ -394,6 +394,7 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
     // The case: `.figNN.svg.tmp-PID` left in 4 of 6 tries. Interrupt at
     // several moments of a run; each figure ends up with all three files or none,
     // and nothing else is left.
+    let mut interrupted = 0;
     for delay_ms in [0, 150, 300, 450, 600, 900] {
         let dir = scratch(&format!("figs-{delay_ms}"));
         let child = start_in(&dir, &["figures", "--profile", "quick", "--out", "out"]);
@@ -408,6 +409,7 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
             "{code:?}: {}",
             stderr(&out)
         );
+        interrupted += usize::from(code == Some(130));
         let left = names(&dir.join("out"));
         assert!(
             left.iter().all(|n| !n.starts_with('.')),
@@ -425,6 +427,11 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
         assert_eq!(left.len() % 3, 0, "{left:?}");
         fs::remove_dir_all(dir).unwrap();
     }
+    // The whole quick set takes about a second: the signal at 0 ms always lands.
+    assert!(
+        interrupted > 0,
+        "no run was interrupted: the test tested nothing"
+    );
 }
 
 #[test]

@@ -7,28 +7,36 @@
 //! 2. **Preflight** ([`OutputPlan::prepare`], before any work): each output is
 //!    resolved (symlinks followed to the file they name) and refused, with exit code
 //!    2 at the command line ([`PreflightError`]), when its directory is missing or
-//!    not a directory, when it is a directory itself, when it is the same file as an
-//!    input or as another output (by device and inode, or canonical directory and
-//!    name for a file not made yet), or when its directory is not writable. Stale
-//!    temporaries of killed runs in the output directories are removed. Each output
-//!    gets an advisory lock ([`lock`]), taken in one global order so two runs cannot
-//!    deadlock; a second run writing the same file waits, saying for whom.
+//!    not a directory (a file's directory is never made; only output directories
+//!    proper are, [`create_output_dir`]), when it is a directory itself, when it is
+//!    the same file as an input or as another output (by device and inode, which
+//!    also catches hard links, or by canonical directory and name for a file not
+//!    made yet), or when its directory is not writable. Stale temporaries of killed
+//!    runs in the output directories are removed. Each regular output gets an
+//!    advisory lock (a `.<name>.lock` file beside it), taken in one global order so two runs cannot
+//!    deadlock, and held until the set is written or dropped: a second run writing
+//!    the same file waits for the whole first run, saying for whom, and its files
+//!    land after the first's, never mixed with them.
 //! 3. **Write** ([`OutputSet::commit`]): every regular file goes into a temporary
-//!    beside it (`.<name>.tmp-<pid>-<n>`, synced to disk); then devices, FIFOs and
-//!    descriptors (`/dev/null`, `/dev/stdout`) are written into, as a shell's `>`
-//!    would (they cannot be replaced, and must not be: renaming a file over
-//!    `/dev/null` breaks the machine); only when all of that succeeded are the
-//!    temporaries renamed over their targets. A replaced file keeps its permissions.
+//!    of its own beside it (`.<name>.tmp-<pid>-<n>`, synced to disk); then devices,
+//!    FIFOs and descriptors (`/dev/null`, `/dev/stdout`) are written into, as a
+//!    shell's `>` would (`>>` for a descriptor); they cannot be replaced, and must
+//!    not be: renaming a file over `/dev/null` breaks the machine. Only when all of
+//!    that succeeded are the temporaries renamed over their targets. A replaced file
+//!    keeps its permissions (and, when run as root, its owner).
 //! 4. **Clean up**: on any error, and when an [`OutputSet`] is dropped uncommitted,
 //!    every temporary is removed and no file of the set changes; a rename that fails
-//!    halfway puts back the files already renamed (from hard-link backups). On
-//!    SIGINT, SIGTERM and SIGHUP, [`crate::signal`] removes the temporaries through
-//!    the process-wide registry ([`end_of_process`]).
+//!    halfway puts back the files already renamed (from hard-link backups). Once
+//!    [`crate::signal::install`] has run (the binary and the dashboard call it),
+//!    SIGINT, SIGTERM, SIGHUP and SIGQUIT remove the temporaries and held lock files
+//!    through the process-wide registry ([`end_of_process`]) before the exit.
 //!
 //! What this cannot promise: a set written into several devices or FIFOs is not
 //! atomic (a stream cannot be taken back); after a SIGKILL during the renames the set
 //! may be mixed (the renames of one set take microseconds); replacing a file by
-//! rename gives it a new inode, so other hard links to it keep the old content.
+//! rename gives it a new inode, so other hard links to it keep the old content; a
+//! stale temporary is recognised by its writer's pid being dead, which a process in
+//! another pid namespace writing into the same directory would defeat.
 
 mod lock;
 mod resolve;
