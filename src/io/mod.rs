@@ -13,10 +13,10 @@
 //!    also catches hard links, or by canonical directory and name for a file not
 //!    made yet), or when its directory is not writable. Stale temporaries of killed
 //!    runs in the output directories are removed. Each regular output gets an
-//!    advisory lock (a `.<name>.lock` file beside it), taken in one global order so two runs cannot
-//!    deadlock, and held until the set is written or dropped: a second run writing
-//!    the same file waits for the whole first run, saying for whom, and its files
-//!    land after the first's, never mixed with them.
+//!    advisory lock (a `.<name>.lock` file beside it), taken in one global order so
+//!    two runs cannot deadlock, and held until the set is written or dropped: a
+//!    second run writing the same file waits for the whole first run, saying for
+//!    whom, and its files land after the first's, never mixed with them.
 //! 3. **Write** ([`OutputSet::commit`]): every regular file goes into a temporary
 //!    of its own beside it (`.<name>.tmp-<pid>-<n>`, synced to disk); then devices,
 //!    FIFOs and descriptors (`/dev/null`, `/dev/stdout`) are written into, as a
