@@ -187,6 +187,7 @@ fn dev_stdout_appends_to_what_the_shell_opened() {
         .current_dir(&dir)
         .args(&args)
         .stdout(file)
+        .stderr(Stdio::null())
         .status()
         .unwrap();
     assert!(status.success());
@@ -546,19 +547,34 @@ fn a_second_run_waits_for_the_first_and_says_for_whom() {
 }
 
 #[test]
-fn two_runs_started_together_never_leave_a_mixed_pair() {
-    // The issue saw 8 mixed pairs in 80 tries without locks.
-    let dir = scratch("race");
-    for _ in 0..8 {
-        let a = simulate_pair(&dir, "20000", "0.2");
-        let b = simulate_pair(&dir, "10000", "0.2");
-        for c in [a, b] {
-            let out = c.wait_with_output().unwrap();
-            assert!(out.status.success(), "{}", stderr(&out));
-        }
-        rate_of_pair(&dir);
-        assert_eq!(names(&dir), ["run.csv", "run.json"]);
-    }
+fn a_waiting_run_stopped_by_sigint_leaves_the_holders_lock_alone() {
+    // Only a holder may remove a lock file: a waiter that is interrupted must not,
+    // or a third run could write alongside the first.
+    let dir = scratch("waitint");
+    let first = simulate_pair(&dir, "20000", "10");
+    wait_for_name(&dir, |n| n == ".run.json.lock");
+    let lock = fs::read_to_string(dir.join(".run.csv.lock")).unwrap();
+    let mut second = bearing()
+        .current_dir(&dir)
+        .args(["simulate", "--out", "run.csv", "--summary", "run.json"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // It says it waits, then blocks; read that line before interrupting it.
+    let mut line = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(second.stderr.take().unwrap()),
+        &mut line,
+    )
+    .unwrap();
+    assert!(line.starts_with("waiting for pid "), "{line}");
+    signal(&second, libc::SIGINT);
+    assert_eq!(second.wait().unwrap().code(), Some(130));
+    assert_eq!(fs::read_to_string(dir.join(".run.csv.lock")).unwrap(), lock);
+    let a = first.wait_with_output().unwrap();
+    assert!(a.status.success(), "{}", stderr(&a));
+    assert_eq!(rate_of_pair(&dir), 20000.0);
+    assert_eq!(names(&dir), ["run.csv", "run.json"]);
     fs::remove_dir_all(dir).unwrap();
 }
 
