@@ -8,6 +8,7 @@ use crate::analysis::sweep::{SpecError, SweepError};
 use crate::analysis::AnalysisError;
 use crate::config::ParamError;
 use crate::figures::UnknownFigure;
+use crate::io::{OutputError, PreflightError, WriteError};
 use crate::solver::SolverError;
 
 /// How a failed command ends.
@@ -73,6 +74,30 @@ impl HasExitKind for SweepError {
         match self {
             SweepError::Spec(e) => e.exit_kind(),
             SweepError::Analysis(e) => e.exit_kind(),
+        }
+    }
+}
+
+impl HasExitKind for PreflightError {
+    /// An output that cannot be written (a missing directory, an output that is an
+    /// input) is found before any work: the command line asked for it.
+    fn exit_kind(&self) -> ExitKind {
+        ExitKind::BadInput
+    }
+}
+
+impl HasExitKind for WriteError {
+    /// A write that fails after the preflight (a full disk) is a failure.
+    fn exit_kind(&self) -> ExitKind {
+        ExitKind::Failure
+    }
+}
+
+impl HasExitKind for OutputError {
+    fn exit_kind(&self) -> ExitKind {
+        match self {
+            OutputError::Preflight(e) => e.exit_kind(),
+            OutputError::Write(e) => e.exit_kind(),
         }
     }
 }

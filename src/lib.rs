@@ -26,7 +26,9 @@
 //! - [`model`]: the equations of motion (traditional and improved contact);
 //! - [`solver`]: Dormand-Prince 5(4) with dense output, RK4;
 //! - [`analysis`]: runs, spectra, Poincaré sections, sweeps, regime classification;
-//! - `figures` and `tui`: the paper's figures and the dashboard, both on `analysis`.
+//! - `figures` and `tui`: the paper's figures and the dashboard, both on `analysis`;
+//! - [`io`] and [`signal`]: every output written whole or not at all, also when a
+//!   signal ends the run.
 //!
 //! [`error`] says which errors are bad input and which are failures (the exit codes
 //! of the `bearing` binary).
@@ -38,5 +40,6 @@ pub mod figures;
 pub mod io;
 pub mod model;
 pub mod provenance;
+pub mod signal;
 pub mod solver;
 pub mod tui;
