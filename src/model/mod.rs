@@ -18,12 +18,20 @@
 //! `r_0 = r_outer(c)` of eq. (17), which we use. Then `delta_i = |R_t| - r_outer =
 //! |R_c| - r_mean - c/2`, evaluated without cancellation (delta is micrometres on a
 //! radius of centimetres).
+//!
+//! Beyond the paper, an optional localized defect ([`defect`]) lowers the
+//! deformation of the balls over a spall, in either contact model; with none (the
+//! default) the model is the paper's. [`kinematics`] gives the defect frequencies.
 
+pub mod defect;
 pub mod hertz;
+pub mod kinematics;
 
 pub use crate::config::ContactModel;
 use crate::config::Params;
 use crate::solver::System;
+pub use defect::{DefectError, DefectKind, DefectModel, DefectParams};
+pub use kinematics::CharacteristicFrequencies;
 use std::f64::consts::PI;
 
 /// Standard gravity, for the rotor's weight.
@@ -85,8 +93,10 @@ pub struct BallContact {
     pub centre: [f64; 2],
     /// R_t, the ball's point on the line from O through R_c (eqs. 21-22), m.
     pub outer_point: [f64; 2],
-    /// delta_i, m (positive in contact).
+    /// delta_i, m (positive in contact), the defect's drop included.
     pub deformation: f64,
+    /// How much a defect takes off delta_i here, m (0 without one).
+    pub defect_drop: f64,
     /// Force of this ball on the inner ring, N.
     pub force: [f64; 2],
 }
@@ -105,6 +115,8 @@ pub struct RotorBearing {
     pub omega: f64,
     /// Radial load W in -y, N.
     pub load: f64,
+    /// A localized defect, none by default; set it with [`RotorBearing::set_defect`].
+    pub defect: Option<DefectModel>,
 }
 
 impl RotorBearing {
@@ -151,7 +163,24 @@ impl RotorBearing {
             eccentricity: p.rotor.eccentricity_um * 1e-6,
             omega: 2.0 * PI * p.operating.speed_rpm / 60.0,
             load: p.operating.radial_load_n,
+            defect: None,
         }
+    }
+
+    /// Give the bearing a defect (validated against its geometry); kind `none`
+    /// removes it.
+    pub fn set_defect(&mut self, p: &DefectParams) -> Result<(), DefectError> {
+        let d = DefectModel::new(p, &self.bearing)?;
+        self.defect = (d.kind() != DefectKind::None).then_some(d);
+        Ok(())
+    }
+
+    /// The defect's drop for each ball at time `t`, if there is a defect.
+    #[inline]
+    fn defect_phase(&self, t: f64) -> Option<defect::DefectPhase<'_>> {
+        self.defect
+            .as_ref()
+            .map(|d| d.phase(t, self.omega, self.bearing.cage_ratio))
     }
 
     /// Shaft frequency f_r, Hz.
@@ -203,16 +232,30 @@ impl RotorBearing {
     /// Resultant bearing force F_b on the inner ring at time `t`, eqs. (7)-(9).
     #[inline]
     pub fn bearing_force(&self, t: f64, q: [f64; 2]) -> [f64; 2] {
+        // Two instances of one loop, so that the healthy one carries no defect test.
+        match self.defect_phase(t) {
+            None => self.force_sum(t, q, |_| 0.0),
+            Some(ph) => self.force_sum(t, q, |i| ph.drop(i)),
+        }
+    }
+
+    /// Sum of the ball forces, ball `i`'s deformation lowered by `drop(i)`.
+    #[inline(always)]
+    fn force_sum(&self, t: f64, q: [f64; 2], drop: impl Fn(usize) -> f64) -> [f64; 2] {
         let (cp, sp) = self.cage_phase(t);
         let mut f = [0.0, 0.0];
         for i in 0..self.bearing.n_balls {
             let e = self.bearing.ball_direction(i, cp, sp);
             let (delta, dir) = self.deformation(q, e);
+            // A drop only ever lowers delta: balls out of contact need no look-up.
             if delta > 0.0 {
-                // eq. (9) with the Heaviside switch of eq. (13)
-                let mag = self.bearing.c_b * delta * delta.sqrt();
-                f[0] -= mag * dir[0];
-                f[1] -= mag * dir[1];
+                let delta = delta - drop(i);
+                if delta > 0.0 {
+                    // eq. (9) with the Heaviside switch of eq. (13)
+                    let mag = self.bearing.c_b * delta * delta.sqrt();
+                    f[0] -= mag * dir[0];
+                    f[1] -= mag * dir[1];
+                }
             }
         }
         f
@@ -222,10 +265,12 @@ impl RotorBearing {
     /// the support spring 0.5 k |q|^2; the bearing force is minus its gradient.
     pub fn potential_energy(&self, t: f64, q: [f64; 2]) -> f64 {
         let (cp, sp) = self.cage_phase(t);
+        let phase = self.defect_phase(t);
         let mut v = 0.5 * self.stiffness * (q[0] * q[0] + q[1] * q[1]);
         for i in 0..self.bearing.n_balls {
             let e = self.bearing.ball_direction(i, cp, sp);
             let (delta, _) = self.deformation(q, e);
+            let delta = delta - phase.map_or(0.0, |ph| ph.drop(i));
             if delta > 0.0 {
                 v += 0.4 * self.bearing.c_b * delta * delta * delta.sqrt();
             }
@@ -236,11 +281,14 @@ impl RotorBearing {
     /// Every ball's geometry and force at time `t` and position `q`.
     pub fn ball_contacts(&self, t: f64, q: [f64; 2]) -> Vec<BallContact> {
         let (cp, sp) = self.cage_phase(t);
+        let phase = self.defect_phase(t);
         let phi = self.cage_speed() * t;
         (0..self.bearing.n_balls)
             .map(|i| {
                 let e = self.bearing.ball_direction(i, cp, sp);
                 let (delta, dir) = self.deformation(q, e);
+                let defect_drop = phase.map_or(0.0, |ph| ph.drop(i));
+                let delta = delta - defect_drop;
                 let r = self.bearing.r_mean;
                 let centre = [q[0] + r * e[0], q[1] + r * e[1]];
                 // theta~ from the outer-ring centre (eq. 20), atan2 for the quadrant.
@@ -266,6 +314,7 @@ impl RotorBearing {
                     // eqs. (21)-(22)
                     outer_point: [centre[0] + rb * ct, centre[1] + rb * st],
                     deformation: delta,
+                    defect_drop,
                     force: [-mag * dir[0], -mag * dir[1]],
                 }
             })
@@ -289,6 +338,15 @@ impl RotorBearing {
         let delta = (w / self.bearing.c_b).powf(2.0 / 3.0);
         let k = 1.5 * self.bearing.c_b * delta.sqrt() + self.stiffness;
         (k / self.mass).sqrt()
+    }
+
+    /// The rotor's acceleration `(u'', v'')` in state `y = [u, v, u', v']` at time
+    /// `t`, m/s^2: what an accelerometer on the rotor reads, straight from the
+    /// equations of motion.
+    pub fn acceleration(&self, t: f64, y: &[f64; 4]) -> [f64; 2] {
+        let mut dy = [0.0; 4];
+        self.rhs(t, y, &mut dy);
+        [dy[2], dy[3]]
     }
 }
 
@@ -355,6 +413,111 @@ mod tests {
                 b.deformation,
                 naive
             );
+        }
+    }
+
+    /// The model with a shallow outer-race spall under ball 6 (at 270 degrees at
+    /// t = 0): the ball stays loaded but with less deformation.
+    fn with_spall(kind: ContactModel) -> RotorBearing {
+        let mut m = model(kind);
+        m.set_defect(&DefectParams {
+            kind: DefectKind::Outer,
+            depth_m: 1e-6,
+            width_rad: 4f64.to_radians(),
+            position_rad: 1.5 * PI,
+            slip_fraction: 0.0,
+            seed: 0,
+        })
+        .unwrap();
+        m
+    }
+
+    #[test]
+    fn force_is_minus_gradient_of_potential_with_a_defect() {
+        // The drop does not depend on q, so F = -grad V must survive it; same
+        // central-difference bound as without a defect. Ball 6 must be in the spall
+        // and still loaded for the test to test anything.
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let m = with_spall(kind);
+            let (t, q) = (1e-5, [1.0e-6, -1.2e-5]);
+            let b = m.ball_contacts(t, q)[6];
+            assert!(b.defect_drop > 0.0 && b.deformation > 0.0, "{b:?}");
+            let f = m.bearing_force(t, q);
+            let h = 1e-11;
+            for axis in 0..2 {
+                let (mut qp, mut qm) = (q, q);
+                qp[axis] += h;
+                qm[axis] -= h;
+                let grad = (m.potential_energy(t, qp) - m.potential_energy(t, qm)) / (2.0 * h);
+                assert!(
+                    (f[axis] + grad).abs() < 1e-5 * f[axis].abs().max(1.0),
+                    "{kind}: {} vs {}",
+                    f[axis],
+                    -grad
+                );
+            }
+            // The ball forces that ball_contacts reports add up to the bearing force
+            // (a second code path: powf and atan2 there), to rounding.
+            let sum = m
+                .ball_contacts(t, q)
+                .iter()
+                .fold([0.0, 0.0], |s, b| [s[0] + b.force[0], s[1] + b.force[1]]);
+            for axis in 0..2 {
+                assert!((sum[axis] - f[axis]).abs() < 1e-12 * f[axis].abs().max(1.0));
+            }
+        }
+    }
+
+    #[test]
+    fn a_zero_depth_defect_changes_no_bit_of_the_force() {
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let healthy = model(kind);
+            for dk in [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball] {
+                let mut m = model(kind);
+                m.set_defect(&DefectParams {
+                    kind: dk,
+                    depth_m: 0.0,
+                    width_rad: 0.7,
+                    position_rad: 4.0,
+                    slip_fraction: 0.1,
+                    seed: 3,
+                })
+                .unwrap();
+                assert!(m.defect.is_some());
+                for k in 0..200 {
+                    let t = k as f64 * 1.3e-4;
+                    let y = [1e-6 * (k as f64).sin(), -6e-6, 1e-3, -2e-3];
+                    let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+                    healthy.rhs(t, &y, &mut a);
+                    m.rhs(t, &y, &mut b);
+                    assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{dk} t {t}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn acceleration_is_newtons_second_law() {
+        // m a = sum of the ball forces (summed here from ball_contacts) + unbalance
+        // and load - c v - k q, with a defect in play; to rounding.
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let mut m = with_spall(kind);
+            m.stiffness = 1e5;
+            let (t, y) = (1e-5, [1.0e-6, -1.2e-5, 3e-3, -1e-3]);
+            let fb = m
+                .ball_contacts(t, [y[0], y[1]])
+                .iter()
+                .fold([0.0, 0.0], |s, b| [s[0] + b.force[0], s[1] + b.force[1]]);
+            let fe = m.external_force(t);
+            let a = m.acceleration(t, &y);
+            for axis in 0..2 {
+                let want = (fb[axis] + fe[axis] - m.damping * y[2 + axis] - m.stiffness * y[axis])
+                    / m.mass;
+                assert!(
+                    (a[axis] - want).abs() < 1e-12 * want.abs().max(1.0),
+                    "{a:?}"
+                );
+            }
         }
     }
 
