@@ -412,7 +412,10 @@ fn random_slip_smears_the_raw_harmonics_but_not_the_envelope_lines() {
         let clean = on_grid_share(&raws[0], lo, hi, f.f_r / 2.0, |_| 1.0);
         let predicted = on_grid_share(&raws[0], lo, hi, f.f_r / 2.0, sinc2);
         let slipped = on_grid_share(&raws[1], lo, hi, f.f_r / 2.0, |_| 1.0);
-        eprintln!("{lo:.0}-{hi:.0} Hz on the grid: no slip {clean:.4}, 1 % slip {slipped:.4}, predicted {predicted:.4}");
+        eprintln!(
+            "{lo:.0}-{hi:.0} Hz on the grid: no slip {clean:.4}, 1 % slip {slipped:.4}, \
+             predicted {predicted:.4}"
+        );
         assert!(clean > 0.999, "{clean}");
         assert!(
             (slipped - predicted).abs() < 0.05,

@@ -35,9 +35,10 @@
 //! spectrum's labeller names, `f_floor = L (f_vc + f_r)` with `L` =
 //! [`LABEL_MAX_ORDER`]: so it sits on the strongest resonance the impacts ring, not
 //! on the forcing lines (in this model the rotor's contact mode, ~1 kHz, or, when
-//! the floor lies above it, the impacts' own high-frequency content). `B = 2 f_top`, with `f_top` the highest envelope line that
-//! is labelled ([`envelope_top`]): a band narrower than twice a modulation frequency
-//! cuts that modulation's sidebands off.
+//! the floor lies above it, the impacts' own high-frequency content).
+//! `B = 2 f_top`, with `f_top` the highest envelope line that is labelled
+//! ([`envelope_top`]): a band narrower than twice a modulation frequency cuts that
+//! modulation's sidebands off.
 //!
 //! # Labels
 //!

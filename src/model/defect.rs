@@ -22,11 +22,11 @@
 //! of depth `h` and angular width `w` is centred at the angle `phi_0` on its surface,
 //! whose radius `R` turns angles into arc lengths (`s = w R`):
 //!
-//! | kind  | surface, R                     | angle of ball i to the spall centre, psi   | period P |
-//! |-------|--------------------------------|--------------------------------------------|----------|
-//! | outer | outer race, `r_mean + r_b`     | `theta_i - phi_0` (the outer ring is fixed) | `2 pi`   |
-//! | inner | inner race, `r_mean - r_b`     | `theta_i - phi_0 - w t` (turns with the shaft) | `2 pi` |
-//! | ball  | ball 0, `r_b`                  | `phi_0 + w_s t`, `w_s = 2 pi BSF`          | `pi`     |
+//! | kind  | surface, R             | psi, angle of ball i to the spall centre | P      |
+//! |-------|------------------------|------------------------------------------|--------|
+//! | outer | outer race, r_mean + r_b | `theta_i - phi_0` (outer ring fixed)   | `2 pi` |
+//! | inner | inner race, r_mean - r_b | `theta_i - phi_0 - w t` (with shaft)   | `2 pi` |
+//! | ball  | ball 0, r_b            | `phi_0 + w_s t`, `w_s = 2 pi BSF`        | `pi`   |
 //!
 //! For a ball spall `psi` is the spin angle of the spall in the cage frame (0: facing
 //! the outer race); the spall meets a race twice per spin revolution, the outer race
@@ -48,13 +48,24 @@
 //! ```
 //!
 //! `Delta_max` being how deep a ball can enter a spall of that width. (`x` is capped
-//! at `r_b`: a spall wider than the ball lets it in up to its equator, never further,
-//! so `Delta` never jumps.) `Delta` is continuous in time: the ball leaves the load on entering and is struck back at the
-//! far edge, where `Delta` falls to 0 at a rate `x/r_b` times the rolling speed, the
-//! impact of the field's models. (A drop by `Delta_max` over the whole span, the
-//! rectangular profile, would switch the force on and off discontinuously; the
-//! integrator then has to shrink its step to the discontinuity's tolerance at every
-//! edge.) The flat-race approximation neglects the race's curvature in the rolling
+//! at `r_b`: a spall wider than the ball lets it in up to its equator, never
+//! further, so `Delta` never jumps.) `Delta` is continuous in time: the ball leaves
+//! the load on entering and is struck back at the far edge, where `Delta` falls to
+//! 0 at a rate `x/r_b` times the rolling speed, the impact of the field's models.
+//! Because `Delta` is continuous, the integrator's
+//! step control handles the impacts with no event location: it shortens the step
+//! where the force turns fast (smallest steps ~2 µs with a 50 µm spall at 6000
+//! rpm). A drop by `Delta_max` over the whole span, the rectangular profile, would
+//! switch the force on and off at the edges; measured at 3000 rpm with a 50 µm,
+//! 2 degree outer-race spall it costs 1.73 times the healthy run's right-hand-side
+//! evaluations, against 1.43 times for the rolling edge.
+//!
+//! A ball over the spall carries nothing once `Delta` exceeds its deflection plus
+//! what the rotor drops meanwhile (about 1 µm under the paper's 5.9 N), so deeper
+//! spalls of the same width give the same response, to the bit: the ball never
+//! reaches their bottom. Width and speed, not depth, then set the impact.
+//!
+//! The flat-race approximation neglects the race's curvature in the rolling
 //! direction, which changes `r_b - sqrt(r_b^2 - x^2)` by the factor `1 -+ r_b / R`
 //! (-11 % on the concave outer race, +14 % on the convex inner race of the paper's
 //! bearing) where the width rather than the depth limits the drop.
