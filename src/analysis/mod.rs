@@ -25,6 +25,7 @@ macro_rules! try_completed {
 }
 
 pub mod classify;
+pub mod envelope;
 pub mod lyapunov;
 pub mod observe;
 pub mod poincare;
