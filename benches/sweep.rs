@@ -15,7 +15,7 @@ fn main() {
     let params = Params::paper().set("gap_um", "10").unwrap();
     for direction in [Direction::Up, Direction::Both] {
         let spec = SweepSpec {
-            parameter: SweepParameter::Speed,
+            parameter: SweepParameter::SPEED,
             from: 0.0,
             to: 6000.0,
             step: 50.0,

@@ -6,12 +6,16 @@ use anyhow::{Context, Result};
 use bearing_dynamics::analysis::poincare::SectionPeriod;
 use bearing_dynamics::analysis::steady::{self, SteadySpec};
 use bearing_dynamics::analysis::sweep::{self, Direction, SweepParameter, SweepSpec};
-use bearing_dynamics::config::{ContactModel, ParamError, Params};
+use bearing_dynamics::config::{table, ContactModel, Overrides, ParamError, Params};
 use clap::{Args, Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-const AFTER_HELP: &str = "\
+/// The text after `bearing --help`'s options; the key list comes from the
+/// parameter table, so a new key appears here by itself.
+fn after_help() -> String {
+    format!(
+        "\
 Examples:
   bearing simulate --set speed_rpm=280 --out run.csv --summary run.json
   bearing sweep speed --from 0 --to 6000 --step 50 --direction both --out sweep.csv
@@ -19,18 +23,37 @@ Examples:
   bearing tui
 
 Parameters come from a TOML file (--params; the paper's set, paper/params.toml, by
-default). Any of them can be overridden with --set KEY=VALUE using the flat key
-names: speed_rpm, radial_load_n, model, mass_kg, damping_ns_per_m,
-stiffness_n_per_m, eccentricity_um, balls, pitch_diameter_mm, ball_diameter_mm,
-gap_um, hertz_constant, rel_tol, abs_tol_nm. `bearing params` prints a full file.
+default). Any of them can be overridden with --set KEY=VALUE (each key at most once)
+using the flat key names, here with their allowed ranges:
+{}
+`bearing params` prints a full file.
 
 Exit codes: 0 success, 1 failure, 2 bad input (the message names the parameter,
-its value and the allowed range).";
+its value and the allowed range).",
+        table::key_list_text()
+    )
+}
+
+/// `bearing sweep NAME`: the sweepable parameters of the table, each with its key,
+/// unit and doc as clap's help for the possible values.
+fn sweep_parameter_parser() -> impl clap::builder::TypedValueParser<Value = SweepParameter> {
+    use clap::builder::TypedValueParser as _;
+    let names: Vec<clap::builder::PossibleValue> = SweepParameter::all()
+        .map(|s| {
+            let p = s.param();
+            clap::builder::PossibleValue::new(s.name()).help(format!("{}; {}", p.doc, p.allowed()))
+        })
+        .collect();
+    clap::builder::PossibleValuesParser::new(names).map(|name| {
+        name.parse::<SweepParameter>()
+            .expect("the possible values are the sweepable names")
+    })
+}
 
 /// Rotor on a ball bearing with clearance: simulate, sweep, reproduce the paper's
 /// figures, explore in a terminal dashboard.
 #[derive(Debug, Parser)]
-#[command(name = "bearing", version, about, after_help = AFTER_HELP)]
+#[command(name = "bearing", version, about, after_help = after_help())]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -65,12 +88,20 @@ pub struct ParamArgs {
 }
 
 impl ParamArgs {
-    pub fn resolve(&self) -> Result<Params, ParamError> {
-        let mut p = Params::load_or_paper(self.params.as_deref())?.with_overrides(&self.sets)?;
+    /// The `--set`s and `--model` as one set of overrides: a key given twice (also
+    /// `--model` beside `--set model=...`) is refused, whatever the values.
+    pub fn overrides(&self) -> Result<Overrides, ParamError> {
+        let mut o = Overrides::parse(&self.sets)?;
         if let Some(m) = self.model {
-            p = p.set("model", m.name())?;
+            o.push("model", m.name(), format!("--model {m}"))?;
         }
-        Ok(p)
+        Ok(o)
+    }
+
+    /// The parameter file with every override applied, validated once.
+    pub fn resolve(&self) -> Result<Params, ParamError> {
+        self.overrides()?
+            .apply(&Params::load_or_paper(self.params.as_deref())?)
     }
 }
 
@@ -98,9 +129,10 @@ pub struct SimulateArgs {
 
 #[derive(Debug, Args)]
 pub struct SweepArgs {
-    /// The swept parameter: speed (rpm), gap (µm, diametral), eccentricity (µm), mass (kg).
+    /// The swept parameter (its values in the unit of its key).
+    #[arg(value_parser = sweep_parameter_parser())]
     pub parameter: SweepParameter,
-    /// First value, in the parameter's unit (rpm, µm, µm, kg).
+    /// First value, in the parameter's unit.
     #[arg(long, allow_negative_numbers = true)]
     pub from: f64,
     /// Last value, in the parameter's unit.
@@ -329,8 +361,34 @@ fn sibling(path: &Path, suffix: &str, ext: &str) -> PathBuf {
     path.with_file_name(format!("{stem}{suffix}.{ext}"))
 }
 
+/// A sweep writes its key at every value (and the load too when it follows the
+/// weight): a `--set` of the same key would be silently overwritten, so it is refused.
+fn refuse_swept_overrides(a: &SweepArgs, overrides: &Overrides) -> Result<(), ParamError> {
+    let mut written = vec![a.parameter.key()];
+    if a.load_follows_weight {
+        written.push("radial_load_n");
+    }
+    for key in written {
+        if let Some(o) = overrides.get(key) {
+            let by = if key == a.parameter.key() {
+                format!("`bearing sweep {}`", a.parameter.name())
+            } else {
+                "--load-follows-weight".to_string()
+            };
+            return Err(ParamError::Contradiction {
+                first: o.origin.clone(),
+                second: by,
+                why: format!("the sweep sets `{key}` at every value; leave it out of --set"),
+            });
+        }
+    }
+    Ok(())
+}
+
 fn sweep_cmd(a: SweepArgs) -> Result<()> {
-    let params = a.params.resolve()?;
+    let overrides = a.params.overrides()?;
+    refuse_swept_overrides(&a, &overrides)?;
+    let params = overrides.apply(&Params::load_or_paper(a.params.params.as_deref())?)?;
     let spec = SweepSpec {
         parameter: a.parameter,
         from: a.from,

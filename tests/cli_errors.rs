@@ -65,7 +65,7 @@ fn missing_key_is_named() {
 #[test]
 fn non_finite_value_is_refused() {
     let toml = paper_toml().replace("gap_um = 10.0", "gap_um = nan");
-    refused_file("nan", &toml, &["gap_um", "NaN", "finite"]);
+    refused_file("nan", &toml, &["gap_um", "NaN", "not a number"]);
 }
 
 #[test]
@@ -80,7 +80,7 @@ fn damping_too_stiff_for_the_solver_is_refused() {
     refused_file(
         "stiff",
         &toml,
-        &["damping_ns_per_m", "1000000", "≤ 600000 N s/m"],
+        &["damping_ns_per_m", "= 1e6", "≤ 600000 N s/m"],
     );
 }
 

@@ -11,7 +11,7 @@ use bearing_dynamics::config::Params;
 
 fn small_speed_sweep() -> SweepSpec {
     SweepSpec {
-        parameter: SweepParameter::Speed,
+        parameter: SweepParameter::SPEED,
         from: 2800.0,
         to: 3200.0,
         step: 50.0,
@@ -171,7 +171,7 @@ fn a_mass_sweep_can_carry_the_weight_as_load() {
     // Other parameters refuse the flag.
     let params = Params::paper();
     let spec = SweepSpec {
-        parameter: SweepParameter::Mass,
+        parameter: SweepParameter::MASS,
         from: 0.4,
         to: 1.2,
         step: 0.4,

@@ -95,9 +95,10 @@ fn wide_screen_shows_every_range() {
     }
     for range in [
         "0–1e5 rpm",
+        "0–1000 µm",
         "0–1e4 µm",
         "0.001–1e4 kg",
-        "0–1e7 N s/m",
+        "0–1e6 N s/m",
         "0–1e6 N",
         "traditional | improved",
     ] {
@@ -110,7 +111,7 @@ fn selection_moves_the_range_line() {
     let mut app = app_with_run();
     press(&mut app, KeyCode::Down);
     let s = screen(&app, 80, 24);
-    assert!(s.contains("0–1e4 µm"), "{s}");
+    assert!(s.contains("0–1000 µm"), "{s}");
 }
 
 #[test]

@@ -22,7 +22,7 @@ use super::classify::Regime;
 use super::poincare::SectionPeriod;
 use super::run::{static_equilibrium, Simulation};
 use super::steady::{aligned_start, observe, Observation};
-use crate::config::{ParamError, Params};
+use crate::config::{fmt_num, table, ParamError, Params, Value};
 use crate::model::RotorBearing;
 use crate::solver::{SolverError, Stats};
 use rayon::prelude::*;
@@ -31,58 +31,78 @@ use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-/// The parameter a sweep varies, with the unit its values are given in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SweepParameter {
-    Speed,
-    Gap,
-    Eccentricity,
-    Mass,
+/// The parameter a sweep varies: a handle on a sweepable entry of the parameter
+/// table ([`table::sweepable`]), which gives its key, unit and short name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SweepParameter {
+    /// Index into [`table::PARAMS`].
+    index: usize,
 }
 
 impl SweepParameter {
-    /// The flat parameter key it sets.
+    /// The shaft speed (the dashboard's strip, most of the figures).
+    pub const SPEED: SweepParameter = SweepParameter::of_key("speed_rpm");
+    /// The rotor mass (`--load-follows-weight` applies to it).
+    pub const MASS: SweepParameter = SweepParameter::of_key("mass_kg");
+
+    /// The handle of a sweepable key; a key that is not in the table or not
+    /// sweepable does not build (const evaluation panics).
+    const fn of_key(key: &str) -> SweepParameter {
+        let index = table::index_of(key);
+        assert!(table::PARAMS[index].sweep.is_some(), "key is not sweepable");
+        SweepParameter { index }
+    }
+
+    /// Every sweepable parameter, in file order.
+    pub fn all() -> impl Iterator<Item = SweepParameter> {
+        table::PARAMS
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.sweep.is_some())
+            .map(|(index, _)| SweepParameter { index })
+    }
+
+    /// Its entry in the parameter table.
+    pub fn param(self) -> &'static table::Param {
+        &table::PARAMS[self.index]
+    }
+
+    /// The flat parameter key it sets (`speed_rpm`).
     pub fn key(self) -> &'static str {
-        match self {
-            SweepParameter::Speed => "speed_rpm",
-            SweepParameter::Gap => "gap_um",
-            SweepParameter::Eccentricity => "eccentricity_um",
-            SweepParameter::Mass => "mass_kg",
-        }
+        self.param().key
     }
 
     pub fn unit(self) -> &'static str {
-        match self {
-            SweepParameter::Speed => "rpm",
-            SweepParameter::Gap => "µm",
-            SweepParameter::Eccentricity => "µm",
-            SweepParameter::Mass => "kg",
-        }
+        self.param().unit
     }
 
+    /// The short name of `bearing sweep NAME` (`speed`).
     pub fn name(self) -> &'static str {
-        match self {
-            SweepParameter::Speed => "speed",
-            SweepParameter::Gap => "gap",
-            SweepParameter::Eccentricity => "eccentricity",
-            SweepParameter::Mass => "mass",
-        }
+        self.param().sweep.expect("a SweepParameter is sweepable")
+    }
+}
+
+impl Serialize for SweepParameter {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 
 impl std::str::FromStr for SweepParameter {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "speed" => Ok(SweepParameter::Speed),
-            "gap" => Ok(SweepParameter::Gap),
-            "eccentricity" => Ok(SweepParameter::Eccentricity),
-            "mass" => Ok(SweepParameter::Mass),
-            _ => Err(format!(
-                "`{s}` cannot be swept: allowed are speed (rpm), gap (µm), eccentricity (µm), mass (kg)"
-            )),
-        }
+        SweepParameter::all()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| {
+                let allowed: Vec<String> = SweepParameter::all()
+                    .map(|p| format!("{} ({})", p.name(), p.param().unit))
+                    .collect();
+                format!(
+                    "`{}` cannot be swept: allowed are {}",
+                    table::clip(s),
+                    allowed.join(", ")
+                )
+            })
     }
 }
 
@@ -147,11 +167,12 @@ pub enum SpecError {
         value: String,
         allowed: String,
     },
-    #[error("sweep value {value} {unit}: {source}")]
+    /// The parameter error is part of the message, not a `source`: printed once.
+    #[error("sweep value {} {unit}: {error}", fmt_num(*.value))]
     Value {
         value: f64,
         unit: &'static str,
-        source: ParamError,
+        error: ParamError,
     },
 }
 
@@ -172,14 +193,16 @@ pub const MIN_SAMPLES: usize = 16;
 pub const MAX_VALUES: usize = 100_000;
 
 impl SweepSpec {
-    /// The values of the sweep, in increasing order: `from + i step` up to `to`
-    /// (within a millionth of a step, so that 0..6000 step 50 ends at 6000).
-    /// Each value is rounded to 1e-12 so that 0.1-steps print as 0.3, not
-    /// 0.30000000000000004, in the output and in the parameter set.
+    /// The values of the sweep, in increasing order: `from + i step` up to `to`,
+    /// never past it. `to` itself is included when it lies within a billionth of a
+    /// step of the grid (0..0.3 step 0.1 ends at 0.3 although 0.3 / 0.1 is
+    /// 2.9999999999999996 in floating point). Each value is rounded to 1e-12 so that
+    /// 0.1-steps print as 0.3, not 0.30000000000000004, in the output and in the
+    /// parameter set, and clamped to `to` against that rounding.
     pub fn values(&self) -> Vec<f64> {
-        let n = ((self.to - self.from) / self.step + 1e-6).floor() as usize + 1;
+        let n = ((self.to - self.from) / self.step + 1e-9).floor() as usize + 1;
         (0..n)
-            .map(|i| ((self.from + i as f64 * self.step) * 1e12).round() / 1e12)
+            .map(|i| (((self.from + i as f64 * self.step) * 1e12).round() / 1e12).min(self.to))
             .collect()
     }
 
@@ -197,34 +220,12 @@ impl SweepSpec {
 
     /// Check the spec and every value as a parameter set, before any work starts.
     pub fn validate(&self, params: &Params) -> Result<(), SpecError> {
+        self.check_grid()?;
         let bad = |name, value: f64, allowed: &str| SpecError::Bad {
             name,
-            value: value.to_string(),
+            value: fmt_num(value),
             allowed: allowed.to_string(),
         };
-        if !self.from.is_finite() {
-            return Err(bad("from", self.from, "must be a finite number"));
-        }
-        if !(self.to.is_finite() && self.to >= self.from) {
-            return Err(bad(
-                "to",
-                self.to,
-                &format!("must be finite and ≥ --from = {}", self.from),
-            ));
-        }
-        if !(self.step.is_finite() && self.step > 0.0) {
-            return Err(bad("step", self.step, "must be a finite number > 0"));
-        }
-        if (self.to - self.from) / self.step > MAX_VALUES as f64 {
-            return Err(bad(
-                "step",
-                self.step,
-                &format!(
-                    "gives more than {MAX_VALUES} values from {} to {}",
-                    self.from, self.to
-                ),
-            ));
-        }
         if !(self.transient_s.is_finite() && self.transient_s >= 0.0) {
             return Err(bad(
                 "transient-s",
@@ -246,36 +247,75 @@ impl SweepSpec {
         if self.block_size == 0 {
             return Err(bad("block-size", 0.0, "must be at least 1"));
         }
-        if self.load_follows_weight && self.parameter != SweepParameter::Mass {
+        if self.load_follows_weight && self.parameter != SweepParameter::MASS {
             return Err(SpecError::Bad {
                 name: "load-follows-weight",
                 value: self.parameter.name().to_string(),
                 allowed: "only with a mass sweep".to_string(),
             });
         }
-        for v in [
-            self.from,
-            *self.values().last().expect("at least one value"),
-        ] {
+        // Every value, not only the ends: a cross-constraint need not be monotonic
+        // in the swept key, and a set is validated in microseconds.
+        for v in self.values() {
             self.params_at(params, v)?;
         }
         Ok(())
     }
 
-    /// The parameter set at one value of the sweep.
+    /// `--from`, `--to`, `--step`: finite, in order, not too many values.
+    fn check_grid(&self) -> Result<(), SpecError> {
+        let bad = |name, value: f64, allowed: String| SpecError::Bad {
+            name,
+            value: fmt_num(value),
+            allowed,
+        };
+        let (from, to) = (fmt_num(self.from), fmt_num(self.to));
+        if !self.from.is_finite() {
+            return Err(bad("from", self.from, "must be a finite number".into()));
+        }
+        if !self.to.is_finite() {
+            return Err(bad("to", self.to, "must be a finite number".into()));
+        }
+        if self.to < self.from {
+            return Err(bad(
+                "to",
+                self.to,
+                format!(
+                    "must be ≥ --from = {from} (values are given low to high); to sweep \
+                     from {from} down to {to}, give --from {to} --to {from} --direction down"
+                ),
+            ));
+        }
+        if !(self.step.is_finite() && self.step > 0.0) {
+            return Err(bad("step", self.step, "must be a finite number > 0".into()));
+        }
+        if (self.to - self.from) / self.step > MAX_VALUES as f64 {
+            return Err(bad(
+                "step",
+                self.step,
+                format!("gives more than {MAX_VALUES} values from {from} to {to}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The parameter set at one value of the sweep: the swept field written through
+    /// its table entry (typed, no text round trip), validated.
     pub fn params_at(&self, params: &Params, value: f64) -> Result<Params, SpecError> {
-        let err = |source| SpecError::Value {
+        let err = |error| SpecError::Value {
             value,
             unit: self.parameter.unit(),
-            source,
+            error,
         };
-        let p = params
-            .set(self.parameter.key(), &format!("{value:?}"))
+        let mut p = params.clone();
+        self.parameter
+            .param()
+            .set(&mut p, Value::Real(value))
             .map_err(err)?;
         if self.load_follows_weight {
-            let weight = value * crate::model::STANDARD_GRAVITY;
-            return p.set("radial_load_n", &format!("{weight:?}")).map_err(err);
+            p.operating.radial_load_n = value * crate::model::STANDARD_GRAVITY;
         }
+        p.validate().map_err(err)?;
         Ok(p)
     }
 }
@@ -436,12 +476,9 @@ pub fn run_sweep(
 }
 
 impl SweepResult {
+    /// The swept key with its unit (`speed_rpm`), the first column's name.
     fn param_header(&self) -> String {
-        format!(
-            "{}_{}",
-            self.spec.parameter.name(),
-            unit_ascii(self.spec.parameter)
-        )
+        self.spec.parameter.key().to_string()
     }
 
     /// Poincaré samples: parameter (its unit), direction, sample index, Y (m).
@@ -502,13 +539,5 @@ impl SweepResult {
             "threads": self.threads,
             "wall_s": self.wall.as_secs_f64(),
         })
-    }
-}
-
-fn unit_ascii(p: SweepParameter) -> &'static str {
-    match p {
-        SweepParameter::Speed => "rpm",
-        SweepParameter::Gap | SweepParameter::Eccentricity => "um",
-        SweepParameter::Mass => "kg",
     }
 }

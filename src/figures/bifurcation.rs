@@ -18,7 +18,7 @@ use crate::analysis::poincare::SectionPeriod;
 use crate::analysis::sweep::{
     run_sweep, Direction, PointResult, SweepParameter, SweepResult, SweepSpec,
 };
-use crate::config::Params;
+use crate::config::{table, Params};
 use anyhow::{ensure, Result};
 use plotters::prelude::*;
 use plotters::style::text_anchor::HPos;
@@ -72,16 +72,9 @@ fn gap_key() -> String {
     "gap_um".into()
 }
 
-/// Axis label of a regime map's second parameter.
+/// Axis label of a regime map's second parameter (a flat key), from the table.
 fn map_axis_label(key: &str) -> String {
-    match key {
-        "gap_um" => "gap c (µm)".into(),
-        "damping_ns_per_m" => "damping c (N s/m)".into(),
-        "eccentricity_um" => "eccentricity e (µm)".into(),
-        "mass_kg" => "rotor mass m (kg)".into(),
-        "stiffness_n_per_m" => "support stiffness k (N/m)".into(),
-        other => other.into(),
-    }
+    table::param(key).map_or_else(|| key.to_string(), |p| p.axis_label())
 }
 fn vc() -> SectionPeriod {
     SectionPeriod::Vc
@@ -108,14 +101,9 @@ impl SweepToml {
     }
 }
 
-/// Axis description of a swept parameter, with its unit.
+/// Axis description of a swept parameter, with its unit, from the table.
 fn x_desc(p: SweepParameter) -> String {
-    match p {
-        SweepParameter::Speed => "speed n (rpm)".into(),
-        SweepParameter::Gap => "gap c (µm)".into(),
-        SweepParameter::Eccentricity => "eccentricity e (µm)".into(),
-        SweepParameter::Mass => "rotor mass m (kg)".into(),
-    }
+    p.param().axis_label()
 }
 
 /// (value, Y in µm) for every section sample of the points in `dir` (any if None).
@@ -418,7 +406,7 @@ fn regime_map(ctx: &Ctx) -> Result<Rendered> {
         let axes = Axes {
             x,
             y,
-            x_desc: "speed n (rpm)".into(),
+            x_desc: x_desc(SweepParameter::SPEED),
             y_desc: map_axis_label(key),
         };
         let mut chart = plot::chart_with(root, &axes, None, plot::LEGEND_ROW)?;

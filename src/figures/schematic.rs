@@ -63,15 +63,12 @@ impl Scene {
         })
     }
 
-    /// The model at gap K c, for `model`.
+    /// The model at gap K c, for `model`. A drawing construct, not a bearing: K c
+    /// may be millimetres, beyond any real clearance, so it is not validated.
     fn exaggerated(&self, model: ContactModel) -> Result<RotorBearing> {
-        let p = self
-            .params
-            .set(
-                "gap_um",
-                &format!("{}", self.params.bearing.gap_um * self.k),
-            )?
-            .set("model", model.name())?;
+        let mut p = self.params.clone();
+        p.bearing.gap_um *= self.k;
+        p.operating.model = model;
         Ok(RotorBearing::from_params(&p))
     }
 

@@ -11,7 +11,7 @@ use super::event::{Event, Events};
 use super::ui;
 use super::worker::{strip_speeds, Report, RunJob, RunView, StripJob, StripValue, Workers};
 use crate::analysis::steady;
-use crate::config::{ranges, Params};
+use crate::config::{ranges, table, Params};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::backend::Backend;
 use ratatui::{Frame, Terminal};
@@ -19,7 +19,8 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// One row of the parameter panel: the `Params::set` key, its label, and the steps
-/// of ←/→ (fine) and Shift+←/→ (coarse) in the key's unit.
+/// of ←/→ (fine) and Shift+←/→ (coarse) in the key's unit. The rows are the
+/// parameter table's entries that have a panel ([`table::panel_params`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Field {
     pub key: &'static str,
@@ -30,50 +31,24 @@ pub struct Field {
 
 pub const MODEL_KEY: &str = "model";
 
-pub const FIELDS: [Field; 7] = [
-    Field {
-        key: "speed_rpm",
-        label: "speed",
-        fine: 10.0,
-        coarse: 100.0,
-    },
-    Field {
-        key: "gap_um",
-        label: "gap",
-        fine: 0.5,
-        coarse: 5.0,
-    },
-    Field {
-        key: "eccentricity_um",
-        label: "eccentr.",
-        fine: 0.5,
-        coarse: 5.0,
-    },
-    Field {
-        key: "mass_kg",
-        label: "mass",
-        fine: 0.05,
-        coarse: 0.5,
-    },
-    Field {
-        key: "damping_ns_per_m",
-        label: "damping",
-        fine: 10.0,
-        coarse: 100.0,
-    },
-    Field {
-        key: "radial_load_n",
-        label: "load",
-        fine: 0.5,
-        coarse: 5.0,
-    },
-    Field {
-        key: MODEL_KEY,
-        label: "model",
-        fine: 0.0,
-        coarse: 0.0,
-    },
-];
+/// The panel's rows, in order, derived once from the parameter table.
+pub fn fields() -> &'static [Field] {
+    static FIELDS: std::sync::OnceLock<Vec<Field>> = std::sync::OnceLock::new();
+    FIELDS.get_or_init(|| {
+        table::panel_params()
+            .into_iter()
+            .map(|p| {
+                let panel = p.panel.expect("panel_params have a panel");
+                Field {
+                    key: p.key,
+                    label: panel.label,
+                    fine: panel.fine,
+                    coarse: panel.coarse,
+                }
+            })
+            .collect()
+    })
+}
 
 /// The keys, for the help overlay and the hint line (kept beside [`App::on_key`]).
 pub const KEYS: &[(&str, &str)] = &[
@@ -107,7 +82,7 @@ pub enum Mode {
 /// What a line of typed text is for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum InputPurpose {
-    /// A value for `FIELDS[i]`.
+    /// A value for `fields()[i]`.
     Value(usize),
     SavePath,
     ExportPath,
@@ -250,7 +225,7 @@ impl App {
     }
 
     pub fn field(&self) -> Field {
-        FIELDS[self.selected]
+        fields()[self.selected]
     }
 
     // ---- the loop --------------------------------------------------------------
@@ -362,11 +337,11 @@ impl App {
     }
 
     pub fn next_param(&mut self) {
-        self.selected = (self.selected + 1) % FIELDS.len();
+        self.selected = (self.selected + 1) % fields().len();
     }
 
     pub fn prev_param(&mut self) {
-        self.selected = (self.selected + FIELDS.len() - 1) % FIELDS.len();
+        self.selected = (self.selected + fields().len() - 1) % fields().len();
     }
 
     pub fn increase(&mut self, coarse: bool, at: Instant) {
@@ -479,7 +454,7 @@ impl App {
             KeyCode::Enter => {
                 let (purpose, text) = (input.purpose, input.text.trim().to_string());
                 let outcome = match purpose {
-                    InputPurpose::Value(i) => self.try_set(FIELDS[i].key, &text, at),
+                    InputPurpose::Value(i) => self.try_set(fields()[i].key, &text, at),
                     InputPurpose::SavePath => self.save_to(Path::new(&text)),
                     InputPurpose::ExportPath => self.export_to(Path::new(&text)),
                 };
@@ -656,17 +631,11 @@ impl App {
     }
 }
 
-/// The value of one of the panel's numeric keys.
+/// The value of one of the panel's numeric keys, through the parameter table.
 pub fn value_of(p: &Params, key: &str) -> f64 {
-    match key {
-        "speed_rpm" => p.operating.speed_rpm,
-        "radial_load_n" => p.operating.radial_load_n,
-        "gap_um" => p.bearing.gap_um,
-        "eccentricity_um" => p.rotor.eccentricity_um,
-        "mass_kg" => p.rotor.mass_kg,
-        "damping_ns_per_m" => p.rotor.damping_ns_per_m,
-        other => unreachable!("`{other}` is not a panel field"),
-    }
+    table::param(key)
+        .and_then(|q| q.real(p))
+        .unwrap_or_else(|| unreachable!("`{key}` is not a numeric panel field"))
 }
 
 /// `280.000` → `280`, `0.550` → `0.55`.

@@ -14,8 +14,8 @@
 //! from 120 columns every row shows its range; below 22 rows the strip goes; below
 //! [`MIN_WIDTH`]×[`MIN_HEIGHT`] only a note asking for a bigger terminal.
 
+use super::app::{fields, App, InputPurpose, Mode, KEYS, MODEL_KEY};
 use super::app::{trim_number, value_of};
-use super::app::{App, InputPurpose, Mode, FIELDS, KEYS, MODEL_KEY};
 use crate::analysis::classify::Regime;
 use crate::config::ranges;
 use ratatui::layout::{Alignment, Constraint, Layout, Rect};
@@ -55,7 +55,7 @@ pub fn draw(frame: &mut Frame, app: &App) {
     let left_w = if wide { 50 } else { 26 };
     let [left, right] =
         Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(body);
-    let params_h = FIELDS.len() as u16 + 2 + u16::from(!wide);
+    let params_h = fields().len() as u16 + 2 + u16::from(!wide);
     let [params_area, peaks_area] =
         Layout::vertical([Constraint::Length(params_h), Constraint::Min(0)]).areas(left);
     let [top, bottom] =
@@ -169,7 +169,7 @@ fn unit_of(key: &str) -> &'static str {
 }
 
 fn draw_params(frame: &mut Frame, app: &App, area: Rect, wide: bool) {
-    let mut lines: Vec<Line> = FIELDS
+    let mut lines: Vec<Line> = fields()
         .iter()
         .enumerate()
         .map(|(i, f)| {
@@ -563,7 +563,7 @@ fn draw_input(frame: &mut Frame, app: &App, area: Rect) {
     };
     let title = match input.purpose {
         InputPurpose::Value(i) => {
-            let f = FIELDS[i];
+            let f = fields()[i];
             format!(" {} ({}) ", f.key, range_text(f.key))
         }
         InputPurpose::SavePath => " Save parameters (TOML) to ".into(),

@@ -55,7 +55,7 @@ pub fn dashboard_spec(params: &Params) -> SteadySpec {
 /// starts, the section once per VC period as in the paper's figures.
 pub fn strip_spec() -> SweepSpec {
     SweepSpec {
-        parameter: SweepParameter::Speed,
+        parameter: SweepParameter::SPEED,
         from: 50.0,
         to: 6000.0,
         step: 50.0,

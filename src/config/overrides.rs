@@ -1,0 +1,214 @@
+//! `--set KEY=VALUE` overrides: parsed into typed values through the parameter
+//! table, checked against each other, then applied together and validated once.
+//!
+//! Refused before anything is applied: text that is not `KEY=VALUE`, a control
+//! character (a line break) anywhere in it, an unknown key, a value that is not of
+//! the key's kind, the same key twice (also `--model` beside `--set model=...`), and
+//! `hertz_constant` beside a `[bearing.material]` key (C_b comes from one or the
+//! other). Applying is then independent of order: each override writes its own
+//! field, and [`Params::validate`] sees only the final set.
+
+use super::table::{self, clip, Param, Section, Value};
+use super::{ParamError, Params};
+
+/// One parsed override.
+#[derive(Debug, Clone)]
+pub struct Override {
+    pub param: &'static Param,
+    pub value: Value,
+    /// How the user gave it, for messages (`--set gap_um=20`, `--model improved`).
+    pub origin: String,
+}
+
+/// A command's overrides, in the order given.
+#[derive(Debug, Clone, Default)]
+pub struct Overrides {
+    items: Vec<Override>,
+}
+
+impl Overrides {
+    /// Parse `--set` assignments (`KEY=VALUE` each).
+    pub fn parse<S: AsRef<str>>(sets: &[S]) -> Result<Overrides, ParamError> {
+        let mut o = Overrides::default();
+        for s in sets {
+            o.push_assignment(s.as_ref())?;
+        }
+        Ok(o)
+    }
+
+    /// Add one `KEY=VALUE`.
+    pub fn push_assignment(&mut self, assignment: &str) -> Result<(), ParamError> {
+        let bad = |why: &str| ParamError::BadOverride {
+            shown: table::echo(assignment),
+            why: why.to_string(),
+        };
+        if assignment.chars().any(char::is_control) {
+            return Err(bad(
+                "contains a line break or another control character; give one value per --set",
+            ));
+        }
+        let Some((key, value)) = assignment.split_once('=') else {
+            return Err(bad("expected KEY=VALUE, e.g. --set gap_um=20"));
+        };
+        let (key, value) = (key.trim(), value.trim());
+        if key.is_empty() {
+            return Err(bad("expected KEY=VALUE, e.g. --set gap_um=20"));
+        }
+        self.push(key, value, format!("--set {}", clip(assignment)))
+    }
+
+    /// Add `key` = `value` (the text as typed), given by `origin`.
+    pub fn push(&mut self, key: &str, value: &str, origin: String) -> Result<(), ParamError> {
+        if key.chars().chain(value.chars()).any(char::is_control) {
+            return Err(ParamError::BadOverride {
+                shown: table::echo(&format!("{key}={value}")),
+                why: "contains a line break or another control character".into(),
+            });
+        }
+        let param = table::param(key).ok_or_else(|| ParamError::UnknownKey {
+            key: table::echo(key),
+            known: table::keys().join(", "),
+        })?;
+        let value = param.parse(value)?;
+        if let Some(first) = self.get(key) {
+            return Err(ParamError::Twice {
+                key: key.to_string(),
+                first: first.origin.clone(),
+                second: origin,
+            });
+        }
+        let is_material = |p: &Param| p.section == Section::Material;
+        let sources_clash = |a: &Param, b: &Param| {
+            (a.key == "hertz_constant" && is_material(b))
+                || (b.key == "hertz_constant" && is_material(a))
+        };
+        if let Some(other) = self.items.iter().find(|o| sources_clash(o.param, param)) {
+            return Err(ParamError::Contradiction {
+                first: origin,
+                second: other.origin.clone(),
+                why: "C_b is either given (`hertz_constant`) or computed from \
+                      [bearing.material], not both"
+                    .into(),
+            });
+        }
+        self.items.push(Override {
+            param,
+            value,
+            origin,
+        });
+        Ok(())
+    }
+
+    /// The override of `key`, if any.
+    pub fn get(&self, key: &str) -> Option<&Override> {
+        self.items.iter().find(|o| o.param.key == key)
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &Override> {
+        self.items.iter()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    /// `base` with every override written in, validated once.
+    pub fn apply(&self, base: &Params) -> Result<Params, ParamError> {
+        let mut p = base.clone();
+        for o in &self.items {
+            o.param.set(&mut p, o.value)?;
+        }
+        p.validate()?;
+        Ok(p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::ContactModel;
+
+    #[test]
+    fn keys_are_found_in_any_section() {
+        let p = Params::paper();
+        let q = Overrides::parse(&["gap_um=20", "model=traditional", "balls = 9 "])
+            .unwrap()
+            .apply(&p)
+            .unwrap();
+        assert_eq!(q.bearing.gap_um, 20.0);
+        assert_eq!(q.operating.model, ContactModel::Traditional);
+        assert_eq!(q.bearing.balls, 9);
+    }
+
+    #[test]
+    fn plain_messages_for_values_that_are_not_numbers() {
+        for (text, shown) in [
+            ("abc", "`abc`"),
+            ("NaN", "`NaN`"),
+            ("0,6", "`0,6`"),
+            ("", "nothing"),
+        ] {
+            let err = Params::paper()
+                .set("mass_kg", text)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                err.starts_with(&format!("`mass_kg` = {shown}: not a number"))
+                    && err.ends_with("allowed: 0.001 ≤ mass_kg ≤ 10000 kg"),
+                "{err}"
+            );
+        }
+        let err = Params::paper().set("balls", "8.5").unwrap_err().to_string();
+        assert!(err.contains("not a whole number"), "{err}");
+        let err = Params::paper()
+            .set("model", "fast")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("traditional or improved"), "{err}");
+    }
+
+    #[test]
+    fn contradictions_are_refused() {
+        let twice = Overrides::parse(&["gap_um=20", "gap_um=20"]).unwrap_err();
+        assert!(matches!(twice, ParamError::Twice { .. }), "{twice}");
+        let mut o = Overrides::parse(&["model=traditional"]).unwrap();
+        let err = o
+            .push("model", "improved", "--model improved".into())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("--set model=traditional") && err.contains("--model improved"),
+            "{err}"
+        );
+        let err = Overrides::parse(&["poisson_ratio=0.3", "hertz_constant=1e10"]).unwrap_err();
+        assert!(matches!(err, ParamError::Contradiction { .. }), "{err}");
+        let err = Overrides::parse(&["gap_um=1\n2"]).unwrap_err().to_string();
+        assert!(err.contains("line break") && err.contains("\\n"), "{err}");
+    }
+
+    #[test]
+    fn validation_does_not_depend_on_the_order() {
+        // Pitch 5 mm with the paper's 6.35 mm balls is refused on its own, but with
+        // 1 mm balls the pair is valid, in either order.
+        let p = Params::paper();
+        assert!(p.set("pitch_diameter_mm", "5").is_err());
+        let a = p
+            .with_overrides(&["pitch_diameter_mm=5", "ball_diameter_mm=1"])
+            .unwrap();
+        let b = p
+            .with_overrides(&["ball_diameter_mm=1", "pitch_diameter_mm=5"])
+            .unwrap();
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn a_long_value_is_echoed_short() {
+        let long = "9".repeat(100_000);
+        let err = Params::paper()
+            .set("gap_um", &long)
+            .unwrap_err()
+            .to_string();
+        assert!(err.len() < 300, "{} bytes", err.len());
+        assert!(err.contains("1e99999") || err.contains('…'), "{err}");
+    }
+}
