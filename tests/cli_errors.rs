@@ -242,3 +242,252 @@ fn an_unwritable_output_is_refused_before_the_run_and_nothing_is_written() {
     assert!(!csv.exists());
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Run `bearing params ARGS` (no work, no files): exit code and stderr.
+fn params_cmd(args: &[&str]) -> (Option<i32>, String, String) {
+    let mut all = vec!["params"];
+    all.extend(args);
+    let out = bearing(&all);
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_value_that_is_not_a_number_gets_a_plain_message() {
+    for (value, shown) in [
+        ("abc", "`abc`"),
+        ("NaN", "`NaN`"),
+        ("0,6", "`0,6`"),
+        ("", "nothing"),
+    ] {
+        let (code, _, err) = params_cmd(&["--set", &format!("mass_kg={value}")]);
+        assert_eq!(code, Some(2), "{value}: {err}");
+        let want = format!(
+            "error: `mass_kg` = {shown}: not a number{}; allowed: 0.001 ≤ mass_kg ≤ 10000 kg",
+            if value == "0,6" {
+                " (the decimal separator is `.`)"
+            } else {
+                ""
+            }
+        );
+        assert_eq!(err.trim_end(), want, "{value}");
+        assert!(!err.contains("line"), "no TOML parser detail: {err}");
+    }
+}
+
+#[test]
+fn huge_and_tiny_values_print_in_scientific_notation() {
+    let (code, _, err) = params_cmd(&["--set", "mass_kg=1e308"]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("`mass_kg` = 1e308: out of range"), "{err}");
+    assert!(err.len() < 120, "{err}");
+    let (code, _, err) = params_cmd(&["--set", "hertz_constant=1e-300"]);
+    assert_eq!(code, Some(2), "C_b must be physical, not > 0: {err}");
+    assert!(
+        err.contains("1e-300") && err.contains("1e8 ≤ hertz_constant ≤ 1e11 N/m^1.5"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_long_value_is_echoed_as_a_short_prefix() {
+    // 100 kB: one argument may be at most 128 KiB on Linux.
+    let long = format!("mass_kg={}", "x".repeat(100_000));
+    let (code, _, err) = params_cmd(&["--set", &long]);
+    assert_eq!(code, Some(2));
+    assert!(err.len() < 200, "{} bytes of stderr", err.len());
+    assert!(err.contains(&format!("`{}…`", "x".repeat(40))), "{err}");
+    let (code, _, err) = params_cmd(&["--set", &format!("{}=1", "k".repeat(100_000))]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.len() < 1000 && err.contains("no such parameter"),
+        "{err}"
+    );
+}
+
+#[test]
+fn contradictions_are_refused_naming_both() {
+    for (args, needles) in [
+        (
+            vec!["--model", "improved", "--set", "model=traditional"],
+            vec!["--model improved", "--set model=traditional", "twice"],
+        ),
+        (
+            vec!["--model", "improved", "--set", "model=improved"],
+            vec!["--model improved", "--set model=improved"],
+        ),
+        (
+            vec!["--set", "gap_um=20", "--set", "gap_um=30"],
+            vec!["`gap_um` is given twice", "gap_um=20", "gap_um=30"],
+        ),
+        (
+            vec!["--set", "gap_um=20\n30"],
+            vec!["gap_um=20\\n30", "line break"],
+        ),
+        (
+            vec!["--set", "hertz_constant=1e10", "--set", "poisson_ratio=0.3"],
+            vec!["hertz_constant", "poisson_ratio", "not both"],
+        ),
+    ] {
+        let (code, out, err) = params_cmd(&args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?}: printed a set");
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: `{n}` not in: {err}");
+        }
+    }
+}
+
+#[test]
+fn validation_does_not_depend_on_the_order_of_set() {
+    // Either override alone is refused (a 5 mm pitch circle cannot hold the
+    // paper's 6.35 mm balls); together they are valid whatever the order.
+    let (code, _, err) = params_cmd(&["--set", "pitch_diameter_mm=5"]);
+    assert_eq!(code, Some(2), "{err}");
+    let a = params_cmd(&[
+        "--set",
+        "pitch_diameter_mm=5",
+        "--set",
+        "ball_diameter_mm=1",
+    ]);
+    let b = params_cmd(&[
+        "--set",
+        "ball_diameter_mm=1",
+        "--set",
+        "pitch_diameter_mm=5",
+    ]);
+    assert_eq!(a.0, Some(0), "{}", a.2);
+    assert_eq!(a, b);
+    assert!(a.1.contains("pitch_diameter_mm = 5.0") && a.1.contains("ball_diameter_mm = 1.0"));
+}
+
+#[test]
+fn the_parameter_file_format_is_unchanged() {
+    // `bearing params` prints the paper's set in the file format; these are the
+    // bytes it printed before the parameter table (sections, order, number forms,
+    // as the serde structs and the toml crate write them).
+    let (code, out, err) = params_cmd(&[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(
+        out,
+        "[operating]\nspeed_rpm = 280.0\nradial_load_n = 5.886\nmodel = \"improved\"\n\n\
+         [rotor]\nmass_kg = 0.6\ndamping_ns_per_m = 250.0\nstiffness_n_per_m = 0.0\n\
+         eccentricity_um = 10.0\n\n[bearing]\nballs = 8\npitch_diameter_mm = 50.8\n\
+         ball_diameter_mm = 6.35\ngap_um = 10.0\nhertz_constant = 13340000000.0\n\n\
+         [solver]\nrel_tol = 0.000001\nabs_tol_nm = 0.001\n"
+    );
+}
+
+/// `sweep ARGS` into a scratch directory that must stay empty: exit code, stderr.
+fn sweep_refused(args: &[&str]) -> (Option<i32>, String) {
+    let dir = scratch(&format!("sw{}", args.join("").len()));
+    let csv = dir.join("s.csv");
+    let mut all = vec!["sweep"];
+    all.extend(args);
+    all.extend(["--out", csv.to_str().unwrap()]);
+    let out = bearing(&all);
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "{args:?} wrote"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn sweep_refuses_a_set_of_what_it_sweeps() {
+    let (code, err) = sweep_refused(&[
+        "speed",
+        "--from",
+        "100",
+        "--to",
+        "200",
+        "--step",
+        "50",
+        "--set",
+        "speed_rpm=500",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("--set speed_rpm=500") && err.contains("`bearing sweep speed`"),
+        "{err}"
+    );
+    let (code, err) = sweep_refused(&[
+        "mass",
+        "--from",
+        "0.5",
+        "--to",
+        "1",
+        "--step",
+        "0.5",
+        "--load-follows-weight",
+        "--set",
+        "radial_load_n=3",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--load-follows-weight"), "{err}");
+}
+
+#[test]
+fn a_down_sweep_given_high_to_low_suggests_direction_down() {
+    let (code, err) = sweep_refused(&["speed", "--from", "6000", "--to", "0", "--step", "50"]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("--from 0 --to 6000 --direction down"), "{err}");
+}
+
+#[test]
+fn a_sweep_value_error_is_printed_once() {
+    let (code, err) = sweep_refused(&["speed", "--from", "-10", "--to", "50", "--step", "10"]);
+    assert_eq!(code, Some(2));
+    assert_eq!(err.matches("out of range").count(), 1, "{err}");
+    assert!(
+        err.contains("sweep value -10 rpm: `speed_rpm` = -10"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_new_sweepable_parameters_run_and_name_their_key() {
+    // Two values each, 16 VC samples without transient: a second of rotor time.
+    let dir = scratch("newsweep");
+    for (name, key, from, to, step) in [
+        ("damping", "damping_ns_per_m", "200", "300", "100"),
+        ("load", "radial_load_n", "5", "10", "5"),
+        ("stiffness", "stiffness_n_per_m", "0", "1e5", "1e5"),
+        ("hertz", "hertz_constant", "1e10", "2e10", "1e10"),
+    ] {
+        let csv = dir.join(format!("{name}.csv"));
+        let out = bearing(&[
+            "sweep",
+            name,
+            "--from",
+            from,
+            "--to",
+            to,
+            "--step",
+            step,
+            "--samples",
+            "16",
+            "--transient-s",
+            "0",
+            "--out",
+            csv.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{name}: {err}");
+        let text = std::fs::read_to_string(&csv).unwrap();
+        assert!(
+            text.starts_with(&format!("{key},direction,sample,y_m\n")),
+            "{name}"
+        );
+        assert_eq!(text.lines().count(), 1 + 2 * 16, "{name}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
