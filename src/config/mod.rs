@@ -38,8 +38,10 @@
 //! a value set on the command line passes exactly the checks a value in a file does,
 //! whatever the order of the `--set`s.
 
+mod keys;
 mod overrides;
 pub mod table;
+mod text;
 
 pub use overrides::{Override, Overrides};
 pub use table::{fmt_num, Param, Value, PARAMS};

@@ -8,8 +8,8 @@
 //! checks of [`Params::validate`](super::Params::validate), the dashboard's
 //! parameter panel ([`panel_params`]), the parameters `bearing sweep` accepts
 //! ([`sweepable`]) and the axis labels of the figures ([`Param::axis_label`]).
-//! Adding a parameter is one entry here (and its field in the serde structs, which
-//! fix the file format).
+//! Adding a parameter is one entry in [`PARAMS`] (`src/config/keys.rs`), plus its
+//! field in the serde structs of `config`, which fix the file format.
 //!
 //! The ranges are physical: each says which real bearings or rotors bound it, with
 //! margin, so that a value outside cannot describe a ball bearing (a C_b of
@@ -17,7 +17,11 @@
 //! smaller than the pitch circle, damping resolvable by the solver) are checked by
 //! `Params::validate` after all values are in place.
 
-use super::{ContactModel, Material, ParamError, Params};
+pub use super::keys::PARAMS;
+pub use super::text::{clip, echo, fmt_num, ECHO_CHARS};
+
+use super::text::parse_number;
+use super::{ContactModel, ParamError, Params};
 use std::fmt::Write as _;
 
 /// The file section that holds a key.
@@ -141,7 +145,12 @@ impl std::fmt::Debug for Param {
 }
 
 impl Param {
-    const fn new(key: &'static str, section: Section, unit: &'static str, access: Access) -> Self {
+    pub(super) const fn new(
+        key: &'static str,
+        section: Section,
+        unit: &'static str,
+        access: Access,
+    ) -> Self {
         Param {
             key,
             section,
@@ -155,24 +164,30 @@ impl Param {
             access,
         }
     }
-    const fn range(mut self, min: f64, max: f64) -> Self {
+    pub(super) const fn range(mut self, min: f64, max: f64) -> Self {
         self.range = Some(Range { min, max });
         self
     }
-    const fn doc(mut self, doc: &'static str, source: &'static str) -> Self {
+    pub(super) const fn doc(mut self, doc: &'static str, source: &'static str) -> Self {
         self.doc = doc;
         self.source = source;
         self
     }
-    const fn axis(mut self, axis: &'static str) -> Self {
+    pub(super) const fn axis(mut self, axis: &'static str) -> Self {
         self.axis = axis;
         self
     }
-    const fn sweep(mut self, name: &'static str) -> Self {
+    pub(super) const fn sweep(mut self, name: &'static str) -> Self {
         self.sweep = Some(name);
         self
     }
-    const fn panel(mut self, row: u8, label: &'static str, fine: f64, coarse: f64) -> Self {
+    pub(super) const fn panel(
+        mut self,
+        row: u8,
+        label: &'static str,
+        fine: f64,
+        coarse: f64,
+    ) -> Self {
         self.panel = Some(Panel {
             row,
             label,
@@ -309,273 +324,6 @@ impl Param {
     }
 }
 
-/// A real field that is always present.
-macro_rules! real {
-    ($section:ident . $field:ident) => {
-        Access::Real {
-            get: |p| Some(p.$section.$field),
-            set: |p, v| {
-                p.$section.$field = v;
-                Ok(())
-            },
-        }
-    };
-}
-
-/// A field of `[bearing.material]`.
-macro_rules! material {
-    ($field:ident) => {
-        Access::Real {
-            get: |p| p.bearing.material.as_ref().map(|m: &Material| m.$field),
-            set: |p, v| match p.bearing.material.as_mut() {
-                Some(m) => {
-                    m.$field = v;
-                    Ok(())
-                }
-                None => Err(Absent),
-            },
-        }
-    };
-}
-
-use Section::{Bearing, Operating, Rotor, Solver};
-
-/// Every parameter, in file order.
-pub static PARAMS: &[Param] = &[
-    // ---- [operating]
-    Param::new("speed_rpm", Operating, "rpm", real!(operating.speed_rpm))
-        .range(0.0, 1.0e5)
-        .doc(
-            "shaft speed n",
-            "from standstill to the fastest ball-bearing spindles (machine-tool and \
-             turbocharger ball bearings run to ~1e5 rpm)",
-        )
-        .axis("speed n")
-        .sweep("speed")
-        .panel(0, "speed", 10.0, 100.0),
-    Param::new(
-        "radial_load_n",
-        Operating,
-        "N",
-        real!(operating.radial_load_n),
-    )
-    .range(0.0, 1.0e6)
-    .doc(
-        "constant radial load W, acting in -y",
-        "up to the static load rating of the largest deep-groove ball bearings \
-             (~1 MN at 1 m bore)",
-    )
-    .axis("radial load W")
-    .sweep("load")
-    .panel(5, "load", 0.5, 5.0),
-    Param::new(
-        "model",
-        Operating,
-        "",
-        Access::Model {
-            get: |p| p.operating.model,
-            set: |p, m| p.operating.model = m,
-        },
-    )
-    .doc(
-        "contact model: improved (eqs. 18-23) or traditional (collinear)",
-        "the two models the paper compares",
-    )
-    .axis("contact model")
-    .panel(6, "model", 0.0, 0.0),
-    // ---- [rotor]
-    Param::new("mass_kg", Rotor, "kg", real!(rotor.mass_kg))
-        .range(1.0e-3, 1.0e4)
-        .doc(
-            "rotor mass m carried by the bearing",
-            "a gram (lighter rotors make the contact mode too fast for an explicit \
-             solver: millions of steps per second of rotor time) to 10 t per bearing",
-        )
-        .axis("rotor mass m")
-        .sweep("mass")
-        .panel(3, "mass", 0.05, 0.5),
-    Param::new(
-        "damping_ns_per_m",
-        Rotor,
-        "N s/m",
-        real!(rotor.damping_ns_per_m),
-    )
-    .range(0.0, 1.0e6)
-    .doc(
-        "viscous damping c_x = c_y (eq. 4)",
-        "from none to squeeze-film dampers, the most strongly damped bearing \
-             supports (1e4-1e5 N s/m in aero engines), with ten times margin",
-    )
-    .axis("damping c")
-    .sweep("damping")
-    .panel(4, "damping", 10.0, 100.0),
-    Param::new(
-        "stiffness_n_per_m",
-        Rotor,
-        "N/m",
-        real!(rotor.stiffness_n_per_m),
-    )
-    .range(0.0, 1.0e10)
-    .doc(
-        "support stiffness k_x = k_y (eq. 5)",
-        "from none (the paper's model) to rigid machine-tool housings (~1e9 N/m), \
-             with ten times margin",
-    )
-    .axis("support stiffness k")
-    .sweep("stiffness"),
-    Param::new("eccentricity_um", Rotor, "µm", real!(rotor.eccentricity_um))
-        .range(0.0, 1.0e4)
-        .doc(
-            "mass eccentricity e of the unbalance (eq. 6)",
-            "up to the coarsest balance grade of ISO 21940-11, G 4000 (e ω = 4 m/s: \
-             10 mm at 4000 rpm)",
-        )
-        .axis("eccentricity e")
-        .sweep("eccentricity")
-        .panel(2, "eccentr.", 0.5, 5.0),
-    // ---- [bearing]
-    Param::new(
-        "balls",
-        Bearing,
-        "",
-        Access::Count {
-            get: |p| p.bearing.balls,
-            set: |p, n| p.bearing.balls = n,
-        },
-    )
-    .range(3.0, 64.0)
-    .doc(
-        "number of balls N",
-        "three balls locate a ring; thin-section and large bearings have up to ~60",
-    )
-    .axis("balls N"),
-    Param::new(
-        "pitch_diameter_mm",
-        Bearing,
-        "mm",
-        real!(bearing.pitch_diameter_mm),
-    )
-    .range(1.0, 1.0e4)
-    .doc(
-        "pitch diameter D_p",
-        "from miniature bearings (1 mm bore, ~2 mm pitch) to ball slewing rings \
-             of several metres",
-    )
-    .axis("pitch diameter D_p"),
-    Param::new(
-        "ball_diameter_mm",
-        Bearing,
-        "mm",
-        real!(bearing.ball_diameter_mm),
-    )
-    .range(0.1, 300.0)
-    .doc(
-        "ball diameter D_b; the balls must fit on the pitch circle",
-        "from the smallest bearing balls (0.1-0.3 mm) to the largest (~200 mm)",
-    )
-    .axis("ball diameter D_b"),
-    Param::new("gap_um", Bearing, "µm", real!(bearing.gap_um))
-        .range(0.0, 1.0e3)
-        .doc(
-            "diametral gap c: c/2 on every ball of the centred rotor (eq. 17)",
-            "from none to the loosest standard clearance, ISO 5753-1 group C5, which \
-             stays below ~1 mm even for the largest bores",
-        )
-        .axis("gap c")
-        .sweep("gap")
-        .panel(1, "gap", 0.5, 5.0),
-    Param::new(
-        "hertz_constant",
-        Bearing,
-        "N/m^1.5",
-        Access::Real {
-            get: |p| p.bearing.hertz_constant,
-            set: |p, v| {
-                p.bearing.hertz_constant = Some(v);
-                p.bearing.material = None;
-                Ok(())
-            },
-        },
-    )
-    .range(1.0e8, 1.0e11)
-    .doc(
-        "Hertz constant C_b (eq. 9), or give [bearing.material] instead",
-        "eqs. 10-12 give ~1e8 for all-plastic bearings (acetal, E = 3 GPa), 2e9 for \
-         steel miniature bearings (0.35 mm balls), 4e10 for 100 mm steel balls and \
-         9e10 for large ceramic ones in tight grooves",
-    )
-    .axis("Hertz constant C_b")
-    .sweep("hertz"),
-    // ---- [bearing.material]
-    Param::new(
-        "youngs_modulus_gpa",
-        Section::Material,
-        "GPa",
-        material!(youngs_modulus_gpa),
-    )
-    .range(1.0, 1.0e3)
-    .doc(
-        "Young's modulus E of balls and races (eqs. 11-12)",
-        "from plastic bearings (acetal, ~3 GPa) to tungsten carbide (~650 GPa)",
-    )
-    .axis("Young's modulus E"),
-    Param::new(
-        "poisson_ratio",
-        Section::Material,
-        "",
-        material!(poisson_ratio),
-    )
-    .range(0.0, 0.49)
-    .doc(
-        "Poisson's ratio ν of balls and races",
-        "bearing materials lie between 0.2 (ceramics) and 0.45 (polymers); 0.5, \
-             incompressible, is excluded",
-    )
-    .axis("Poisson's ratio ν"),
-    Param::new(
-        "inner_groove_curvature",
-        Section::Material,
-        "",
-        material!(inner_groove_curvature),
-    )
-    .range(0.505, 0.6)
-    .doc(
-        "inner groove radius over ball diameter f_i",
-        "real ball bearings have f between 0.505 and 0.6; f = 0.5 (a conforming \
-         groove) has an infinite contact ellipse",
-    )
-    .axis("inner groove curvature f_i"),
-    Param::new(
-        "outer_groove_curvature",
-        Section::Material,
-        "",
-        material!(outer_groove_curvature),
-    )
-    .range(0.505, 0.6)
-    .doc(
-        "outer groove radius over ball diameter f_o",
-        "as the inner groove",
-    )
-    .axis("outer groove curvature f_o"),
-    // ---- [solver]
-    Param::new("rel_tol", Solver, "", real!(solver.rel_tol))
-        .range(1.0e-13, 1.0e-2)
-        .doc(
-            "relative tolerance of the Dormand-Prince step control",
-            "numerical: below 1e-13 round-off (f64, 2e-16) stalls the step control; \
-             above 1e-2 the spectrum's lines are not resolved",
-        )
-        .axis("relative tolerance"),
-    Param::new("abs_tol_nm", Solver, "nm", real!(solver.abs_tol_nm))
-        .range(1.0e-9, 1.0e3)
-        .doc(
-            "absolute tolerance on the displacements",
-            "numerical: 1e-9 nm is round-off on micrometre motions; 1 µm is a tenth \
-             of the paper's gap",
-        )
-        .axis("absolute tolerance"),
-];
-
 /// The entry of `key`.
 pub fn param(key: &str) -> Option<&'static Param> {
     PARAMS.iter().find(|p| p.key == key)
@@ -642,121 +390,10 @@ pub fn key_list_text() -> String {
     s.trim_end().to_string()
 }
 
-/// A number for a message: plain when it is short, scientific when it is huge or
-/// tiny (1e308, not 309 digits).
-pub fn fmt_num(x: f64) -> String {
-    let a = x.abs();
-    if x == 0.0 || (1.0e-3..1.0e6).contains(&a) || !x.is_finite() {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
-}
-
-/// Most characters of a user's text echoed in a message.
-pub const ECHO_CHARS: usize = 40;
-
-/// A user's text for a message: in backticks, control characters escaped, cut to
-/// [`ECHO_CHARS`] with "…" (a 50 MB value must not flood the terminal).
-pub fn echo(text: &str) -> String {
-    if text.is_empty() {
-        return "nothing".into();
-    }
-    format!("`{}`", clip(text))
-}
-
-/// `text` with control characters escaped, cut to [`ECHO_CHARS`] characters.
-pub fn clip(text: &str) -> String {
-    let mut out = String::new();
-    for (i, c) in text.chars().enumerate() {
-        if i == ECHO_CHARS {
-            out.push('…');
-            break;
-        }
-        if c.is_control() {
-            out.extend(c.escape_debug());
-        } else {
-            out.push(c);
-        }
-    }
-    out
-}
-
-/// A finite decimal number as `--set` and the dashboard take it: `20`, `-1`,
-/// `1.5e-6`, `1_000`. The reason when it is not one.
-fn parse_number(text: &str) -> Result<f64, &'static str> {
-    let t = text.trim();
-    if t.is_empty() {
-        return Err("not a number");
-    }
-    // TOML's digit separators, accepted where they sit between digits.
-    let bytes = t.as_bytes();
-    let separators_ok = bytes.iter().enumerate().all(|(i, &b)| {
-        b != b'_'
-            || (i > 0
-                && i + 1 < bytes.len()
-                && bytes[i - 1].is_ascii_digit()
-                && bytes[i + 1].is_ascii_digit())
-    });
-    let plain = t.replace('_', "");
-    // Rust's parser also takes `inf` and `nan`: a parameter is never either.
-    let looks_numeric = plain
-        .bytes()
-        .all(|b| b.is_ascii_digit() || matches!(b, b'.' | b'e' | b'E' | b'+' | b'-'));
-    match plain.parse::<f64>() {
-        Ok(x) if separators_ok && looks_numeric && x.is_finite() => Ok(x),
-        Ok(_) if separators_ok && looks_numeric => Err("not a finite number"),
-        _ if t.contains(',') => Err("not a number (the decimal separator is `.`)"),
-        _ => Err("not a number"),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn numbers_parse_like_a_user_writes_them() {
-        assert_eq!(parse_number("20"), Ok(20.0));
-        assert_eq!(parse_number(" -1.5e-6 "), Ok(-1.5e-6));
-        assert_eq!(parse_number("1_000"), Ok(1000.0));
-        assert_eq!(parse_number("1e400"), Err("not a finite number"));
-        for bad in [
-            "",
-            "abc",
-            "NaN",
-            "nan",
-            "inf",
-            "-infinity",
-            "1__0",
-            "_1",
-            "0x10",
-        ] {
-            assert!(parse_number(bad).is_err(), "{bad}");
-        }
-        assert!(parse_number("0,6").unwrap_err().contains("separator"));
-    }
-
-    #[test]
-    fn huge_and_tiny_numbers_print_short() {
-        assert_eq!(fmt_num(1e308), "1e308");
-        assert_eq!(fmt_num(1e-300), "1e-300");
-        assert_eq!(fmt_num(0.001), "0.001");
-        assert_eq!(fmt_num(600000.0), "600000");
-        assert_eq!(fmt_num(13.34e9), "1.334e10");
-        assert_eq!(fmt_num(-3.0), "-3");
-        assert_eq!(fmt_num(0.0), "0");
-    }
-
-    #[test]
-    fn echoes_are_cut_and_escaped() {
-        let long = "x".repeat(1000);
-        let e = echo(&long);
-        assert_eq!(e.chars().count(), ECHO_CHARS + 3, "{e}");
-        assert!(e.ends_with("…`"));
-        assert_eq!(echo("a\nb"), "`a\\nb`");
-        assert_eq!(echo(""), "nothing");
-    }
+    use crate::config::Material;
 
     #[test]
     fn every_key_is_once_and_fully_described() {
