@@ -25,8 +25,14 @@ const FS: f64 = 25_600.0;
 const T_DROP: f64 = 0.32;
 const T_RECORD: f64 = 0.64;
 
+/// The paper's set at 6000 rpm with no gap, and `extra` overrides (which replace
+/// those two defaults: a key may be set once).
 fn params(extra: &[&str]) -> Params {
-    let mut sets = vec!["speed_rpm=6000", "gap_um=0"];
+    let key = |s: &&str| s.split('=').next().unwrap_or("").to_string();
+    let mut sets: Vec<&str> = ["speed_rpm=6000", "gap_um=0"]
+        .into_iter()
+        .filter(|d| !extra.iter().any(|e| key(e) == key(d)))
+        .collect();
     sets.extend_from_slice(extra);
     Params::paper().with_overrides(&sets).unwrap()
 }

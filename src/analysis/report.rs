@@ -9,7 +9,7 @@ use super::classify::Regime;
 use super::run::TimeSeries;
 use super::spectrum::Peak;
 use super::steady::{SteadyRun, SteadySpec};
-use super::sweep::{unit_ascii, SweepResult};
+use super::sweep::SweepResult;
 use crate::config::Params;
 use crate::model::RotorBearing;
 use std::fmt::Write as _;
@@ -86,12 +86,9 @@ pub fn summary_text(run: &SteadyRun) -> String {
 }
 
 impl SweepResult {
+    /// The swept key with its unit (`speed_rpm`), the first column's name.
     fn param_header(&self) -> String {
-        format!(
-            "{}_{}",
-            self.spec.parameter.name(),
-            unit_ascii(self.spec.parameter)
-        )
+        self.spec.parameter.key().to_string()
     }
 
     /// Poincaré samples: parameter (its unit), direction, sample index, Y (m).

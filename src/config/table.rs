@@ -1,0 +1,492 @@
+//! The parameter table: every key of a parameter file once, with its section, unit,
+//! allowed range (and where the range comes from), a one-line doc, whether and
+//! under which short name it can be swept, how the dashboard steps it, how a
+//! figure labels its axis, and typed access to its field of [`Params`].
+//!
+//! Everything that lists parameters is derived from [`PARAMS`]: the keys `--set`
+//! accepts and the key list of `bearing --help` ([`key_list_text`]), the range
+//! checks of [`Params::validate`](super::Params::validate), the dashboard's
+//! parameter panel ([`panel_params`]), the parameters `bearing sweep` accepts
+//! ([`sweepable`]) and the axis labels of the figures ([`Param::axis_label`]).
+//! Adding a parameter is one entry in [`PARAMS`] (`src/config/keys.rs`), plus its
+//! field in the serde structs of `config`, which fix the file format.
+//!
+//! The ranges are physical: each says which real bearings or rotors bound it, with
+//! margin, so that a value outside cannot describe a ball bearing (a C_b of
+//! 1e-300 N/m^1.5 is refused, not run). Cross-constraints between keys (a ball
+//! smaller than the pitch circle, damping resolvable by the solver) are checked by
+//! `Params::validate` after all values are in place.
+
+pub use super::keys::PARAMS;
+pub use super::text::{clip, echo, fmt_num, ECHO_CHARS};
+
+use super::text::parse_number;
+use super::{ContactModel, ParamError, Params};
+use std::fmt::Write as _;
+
+/// The file section that holds a key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Section {
+    Operating,
+    Rotor,
+    Bearing,
+    /// `[bearing.material]`, present only when C_b is computed from it.
+    Material,
+    Solver,
+}
+
+impl Section {
+    /// The TOML table name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Section::Operating => "operating",
+            Section::Rotor => "rotor",
+            Section::Bearing => "bearing",
+            Section::Material => "bearing.material",
+            Section::Solver => "solver",
+        }
+    }
+}
+
+/// A typed parameter value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Count(u32),
+    Model(ContactModel),
+}
+
+/// Typed access to one field of [`Params`]. `None` from a getter (and
+/// `Err(Absent)` from a setter) means the field's section is absent from this set:
+/// the material keys when C_b is given directly, `hertz_constant` when it comes
+/// from the material.
+#[derive(Clone, Copy)]
+pub enum Access {
+    Real {
+        get: fn(&Params) -> Option<f64>,
+        set: fn(&mut Params, f64) -> Result<(), Absent>,
+    },
+    Count {
+        get: fn(&Params) -> u32,
+        set: fn(&mut Params, u32),
+    },
+    Model {
+        get: fn(&Params) -> ContactModel,
+        set: fn(&mut Params, ContactModel),
+    },
+}
+
+/// The section a setter would write is not in this parameter set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Absent;
+
+/// A closed interval. (Physical bounds are never zero where zero is meaningless:
+/// the least pitch diameter is a millimetre, not "> 0".)
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Range {
+    pub fn contains(&self, x: f64) -> bool {
+        (self.min..=self.max).contains(&x)
+    }
+
+    /// `0.001 ≤ mass_kg ≤ 10000 kg`.
+    pub fn describe(&self, key: &str, unit: &str) -> String {
+        format!(
+            "{} ≤ {key} ≤ {} {unit}",
+            fmt_num(self.min),
+            fmt_num(self.max)
+        )
+        .trim_end()
+        .to_string()
+    }
+}
+
+/// How the dashboard's parameter panel shows a key: its row (panel order), a short
+/// label, and the steps of ←/→ (fine) and Shift+←/→ (coarse) in the key's unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Panel {
+    pub row: u8,
+    pub label: &'static str,
+    pub fine: f64,
+    pub coarse: f64,
+}
+
+/// One parameter: everything the program knows about a key.
+#[derive(Clone, Copy)]
+pub struct Param {
+    /// The flat key, as in the file and in `--set` (`gap_um`).
+    pub key: &'static str,
+    pub section: Section,
+    /// Display unit of the values (`µm`); empty for counts and ratios.
+    pub unit: &'static str,
+    /// Allowed values (`None`: a choice, see [`Access::Model`]).
+    pub range: Option<Range>,
+    /// What it is, one line.
+    pub doc: &'static str,
+    /// Where the range comes from.
+    pub source: &'static str,
+    /// Quantity and symbol for axis labels (`gap c`); the unit is appended.
+    pub axis: &'static str,
+    /// Short name for `bearing sweep NAME`, if the key can be swept.
+    pub sweep: Option<&'static str>,
+    /// Row in the dashboard's parameter panel, if shown there.
+    pub panel: Option<Panel>,
+    pub access: Access,
+}
+
+impl std::fmt::Debug for Param {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Param").field("key", &self.key).finish()
+    }
+}
+
+impl Param {
+    pub(super) const fn new(
+        key: &'static str,
+        section: Section,
+        unit: &'static str,
+        access: Access,
+    ) -> Self {
+        Param {
+            key,
+            section,
+            unit,
+            range: None,
+            doc: "",
+            source: "",
+            axis: key,
+            sweep: None,
+            panel: None,
+            access,
+        }
+    }
+    pub(super) const fn range(mut self, min: f64, max: f64) -> Self {
+        self.range = Some(Range { min, max });
+        self
+    }
+    pub(super) const fn doc(mut self, doc: &'static str, source: &'static str) -> Self {
+        self.doc = doc;
+        self.source = source;
+        self
+    }
+    pub(super) const fn axis(mut self, axis: &'static str) -> Self {
+        self.axis = axis;
+        self
+    }
+    pub(super) const fn sweep(mut self, name: &'static str) -> Self {
+        self.sweep = Some(name);
+        self
+    }
+    pub(super) const fn panel(
+        mut self,
+        row: u8,
+        label: &'static str,
+        fine: f64,
+        coarse: f64,
+    ) -> Self {
+        self.panel = Some(Panel {
+            row,
+            label,
+            fine,
+            coarse,
+        });
+        self
+    }
+
+    /// The value in `p` (`None` if its section is absent).
+    pub fn get(&self, p: &Params) -> Option<Value> {
+        match self.access {
+            Access::Real { get, .. } => get(p).map(Value::Real),
+            Access::Count { get, .. } => Some(Value::Count(get(p))),
+            Access::Model { get, .. } => Some(Value::Model(get(p))),
+        }
+    }
+
+    /// A numeric value as f64 (counts too); `None` for the model or an absent key.
+    pub fn real(&self, p: &Params) -> Option<f64> {
+        match self.get(p)? {
+            Value::Real(x) => Some(x),
+            Value::Count(n) => Some(f64::from(n)),
+            Value::Model(_) => None,
+        }
+    }
+
+    /// Whether the key takes a number (a sweep or a dashboard step can move it).
+    pub fn is_numeric(&self) -> bool {
+        !matches!(self.access, Access::Model { .. })
+    }
+
+    /// Write `v` into `p` without validating (see [`Params::validate`]). A whole
+    /// real is accepted for a count; any other kind mismatch is refused.
+    /// Setting `hertz_constant` on a set whose C_b comes from the material switches
+    /// the source to the given C_b.
+    pub fn set(&self, p: &mut Params, v: Value) -> Result<(), ParamError> {
+        match (self.access, v) {
+            (Access::Real { set, .. }, Value::Real(x)) => {
+                set(p, x).map_err(|Absent| ParamError::NoMaterial(self.key.to_string()))
+            }
+            (Access::Real { set, .. }, Value::Count(n)) => {
+                set(p, f64::from(n)).map_err(|Absent| ParamError::NoMaterial(self.key.to_string()))
+            }
+            (Access::Count { set, .. }, Value::Count(n)) => {
+                set(p, n);
+                Ok(())
+            }
+            (Access::Count { set, .. }, Value::Real(x)) => {
+                set(p, self.count_from(x, &fmt_num(x))?);
+                Ok(())
+            }
+            (Access::Model { set, .. }, Value::Model(m)) => {
+                set(p, m);
+                Ok(())
+            }
+            (_, v) => Err(self.bad(&format!("{v:?}"), "of the wrong kind")),
+        }
+    }
+
+    /// Read a `--set` value written for this key: a number (`20`, `1.5e-6`) or a
+    /// model name. Plain messages for what is not one, naming the allowed values.
+    pub fn parse(&self, text: &str) -> Result<Value, ParamError> {
+        let shown = echo(text);
+        match self.access {
+            Access::Model { .. } => {
+                let unquoted = text.trim_matches('"');
+                unquoted
+                    .parse::<ContactModel>()
+                    .map(Value::Model)
+                    .map_err(|_| self.bad(&shown, "not a contact model"))
+            }
+            Access::Real { .. } => parse_number(text)
+                .map(Value::Real)
+                .map_err(|why| self.bad(&shown, why)),
+            Access::Count { .. } => {
+                let x = parse_number(text).map_err(|why| self.bad(&shown, why))?;
+                self.count_from(x, &shown).map(Value::Count)
+            }
+        }
+    }
+
+    fn count_from(&self, x: f64, shown: &str) -> Result<u32, ParamError> {
+        if x.fract() != 0.0 {
+            return Err(self.bad(shown, "not a whole number"));
+        }
+        if !(0.0..=f64::from(u32::MAX)).contains(&x) {
+            return Err(self.bad(shown, "out of range"));
+        }
+        Ok(x as u32)
+    }
+
+    /// Check a value against the range (not the cross-constraints).
+    pub fn check(&self, x: f64) -> Result<(), ParamError> {
+        let Some(range) = self.range else {
+            return Ok(());
+        };
+        if x.is_nan() {
+            return Err(self.bad("NaN", "not a number"));
+        }
+        if !x.is_finite() {
+            return Err(self.bad(&fmt_num(x), "not a finite number"));
+        }
+        if !range.contains(x) {
+            return Err(self.bad(&fmt_num(x), "out of range"));
+        }
+        Ok(())
+    }
+
+    /// The allowed values, as error messages and `--help` state them.
+    pub fn allowed(&self) -> String {
+        match self.range {
+            Some(r) => r.describe(self.key, self.unit),
+            None => "traditional or improved".into(),
+        }
+    }
+
+    /// `gap c (µm)`.
+    pub fn axis_label(&self) -> String {
+        if self.unit.is_empty() {
+            self.axis.to_string()
+        } else {
+            format!("{} ({})", self.axis, self.unit)
+        }
+    }
+
+    fn bad(&self, value: &str, reason: &str) -> ParamError {
+        ParamError::OutOfRange {
+            key: self.key.to_string(),
+            value: value.to_string(),
+            reason: reason.to_string(),
+            allowed: self.allowed(),
+        }
+    }
+}
+
+/// The entry of `key`.
+pub fn param(key: &str) -> Option<&'static Param> {
+    PARAMS.iter().find(|p| p.key == key)
+}
+
+/// The flat keys, in file order.
+pub fn keys() -> Vec<&'static str> {
+    PARAMS.iter().map(|p| p.key).collect()
+}
+
+/// The parameters `bearing sweep` accepts, in file order.
+pub fn sweepable() -> impl Iterator<Item = &'static Param> {
+    PARAMS.iter().filter(|p| p.sweep.is_some())
+}
+
+/// The parameters of the dashboard's panel, in panel order.
+pub fn panel_params() -> Vec<&'static Param> {
+    let mut v: Vec<&'static Param> = PARAMS.iter().filter(|p| p.panel.is_some()).collect();
+    v.sort_by_key(|p| p.panel.map(|f| f.row));
+    v
+}
+
+/// Index of `key` in [`PARAMS`], at compile time (panics in const evaluation if
+/// the key is not in the table, so a typo cannot build).
+pub const fn index_of(key: &str) -> usize {
+    let mut i = 0;
+    while i < PARAMS.len() {
+        if const_str_eq(PARAMS[i].key, key) {
+            return i;
+        }
+        i += 1;
+    }
+    panic!("no such key in the parameter table")
+}
+
+const fn const_str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// The key list of `bearing --help`: one line per key with its unit, range and doc,
+/// grouped by section.
+pub fn key_list_text() -> String {
+    let mut s = String::new();
+    let mut section = None;
+    for p in PARAMS {
+        if section != Some(p.section) {
+            section = Some(p.section);
+            let _ = writeln!(s, "  [{}]", p.section.name());
+        }
+        let _ = writeln!(s, "    {:<23} {}", p.key, p.doc);
+        let _ = writeln!(s, "    {:<23} {}", "", p.allowed());
+    }
+    s.trim_end().to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Material;
+
+    #[test]
+    fn every_key_is_once_and_fully_described() {
+        for (i, p) in PARAMS.iter().enumerate() {
+            assert_eq!(index_of(p.key), i, "{} twice", p.key);
+            assert!(!p.doc.is_empty() && !p.source.is_empty(), "{}", p.key);
+            if let Some(r) = p.range {
+                assert!(r.min < r.max && r.min.is_finite() && r.max.is_finite());
+            }
+            if p.sweep.is_some() || p.panel.is_some_and(|f| f.fine > 0.0) {
+                assert!(p.is_numeric(), "{} is swept or stepped", p.key);
+            }
+        }
+        let mut rows: Vec<u8> = panel_params()
+            .iter()
+            .map(|p| p.panel.unwrap().row)
+            .collect();
+        rows.dedup();
+        assert_eq!(rows, (0..rows.len() as u8).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn typed_get_and_set_reach_their_field() {
+        // Each numeric key: a distinct value in range written, then read back from
+        // the named field (not through the table), so a getter or setter wired to
+        // the wrong field fails here.
+        let mut p = Params::paper();
+        p.bearing.hertz_constant = None;
+        p.bearing.material = Some(Material {
+            youngs_modulus_gpa: 200.0,
+            poisson_ratio: 0.3,
+            inner_groove_curvature: 0.52,
+            outer_groove_curvature: 0.53,
+        });
+        for q in PARAMS
+            .iter()
+            .filter(|q| q.is_numeric() && q.key != "hertz_constant")
+        {
+            let r = q.range.unwrap();
+            let v = if q.key == "balls" {
+                9.0
+            } else {
+                r.min + 0.37 * (r.max - r.min)
+            };
+            q.set(&mut p, Value::Real(v)).unwrap();
+            assert_eq!(q.real(&p), Some(v), "{}", q.key);
+        }
+        let m = p.bearing.material.clone().unwrap();
+        let fields = [
+            ("speed_rpm", p.operating.speed_rpm),
+            ("radial_load_n", p.operating.radial_load_n),
+            ("mass_kg", p.rotor.mass_kg),
+            ("damping_ns_per_m", p.rotor.damping_ns_per_m),
+            ("stiffness_n_per_m", p.rotor.stiffness_n_per_m),
+            ("eccentricity_um", p.rotor.eccentricity_um),
+            ("balls", f64::from(p.bearing.balls)),
+            ("pitch_diameter_mm", p.bearing.pitch_diameter_mm),
+            ("ball_diameter_mm", p.bearing.ball_diameter_mm),
+            ("gap_um", p.bearing.gap_um),
+            ("youngs_modulus_gpa", m.youngs_modulus_gpa),
+            ("poisson_ratio", m.poisson_ratio),
+            ("inner_groove_curvature", m.inner_groove_curvature),
+            ("outer_groove_curvature", m.outer_groove_curvature),
+            ("rel_tol", p.solver.rel_tol),
+            ("abs_tol_nm", p.solver.abs_tol_nm),
+        ];
+        for (key, got) in fields {
+            let r = param(key).unwrap().range.unwrap();
+            let want = if key == "balls" {
+                9.0
+            } else {
+                r.min + 0.37 * (r.max - r.min)
+            };
+            assert_eq!(got, want, "{key}");
+        }
+        // C_b switches the source; the model is a choice.
+        let hz = param("hertz_constant").unwrap();
+        hz.set(&mut p, Value::Real(2e9)).unwrap();
+        assert_eq!(
+            (p.bearing.hertz_constant, p.bearing.material.is_none()),
+            (Some(2e9), true)
+        );
+        assert!(matches!(
+            param("poisson_ratio")
+                .unwrap()
+                .set(&mut p, Value::Real(0.3)),
+            Err(ParamError::NoMaterial(_))
+        ));
+        let model = param("model").unwrap();
+        model
+            .set(&mut p, Value::Model(ContactModel::Traditional))
+            .unwrap();
+        assert_eq!(p.operating.model, ContactModel::Traditional);
+        assert!(model.set(&mut p, Value::Real(1.0)).is_err());
+    }
+}
