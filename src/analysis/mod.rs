@@ -2,6 +2,7 @@
 //! parameter sweeps and the classification of each response.
 
 pub mod classify;
+pub mod compare;
 pub mod lyapunov;
 pub mod poincare;
 pub mod run;

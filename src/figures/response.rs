@@ -7,6 +7,7 @@
 use super::plot::{self, Area, Axes, Line, PeakMark};
 use super::render::{self, padded_range, palette};
 use super::{csv_line, Ctx, Rendered};
+use crate::analysis::compare::{amplitude_at, best_lag, rms_difference};
 use crate::analysis::poincare::SectionPeriod;
 use crate::analysis::run::TimeSeries;
 use crate::analysis::spectrum::{find_peaks, Peak, Spectrum};
@@ -292,33 +293,6 @@ fn push_series(
 }
 
 const LONG_HEADER: &str = "panel,speed_rpm,x_name,x,y_name,y\n";
-
-/// Shift of `b` against `a` (same sampling) that best aligns them, within ±`max_lag`
-/// samples, by the cross-correlation of the mean-removed signals. Positive: `b` lags.
-fn best_lag(a: &[f64], b: &[f64], max_lag: usize) -> isize {
-    let n = a.len().min(b.len());
-    let ma = a[..n].iter().sum::<f64>() / n as f64;
-    let mb = b[..n].iter().sum::<f64>() / n as f64;
-    let mut best = (f64::NEG_INFINITY, 0isize);
-    for lag in -(max_lag as isize)..=(max_lag as isize) {
-        let mut acc = 0.0;
-        for (i, ai) in a.iter().enumerate().take(n) {
-            let j = i as isize + lag;
-            if j >= 0 && (j as usize) < n {
-                acc += (ai - ma) * (b[j as usize] - mb);
-            }
-        }
-        if acc > best.0 {
-            best = (acc, lag);
-        }
-    }
-    best.1
-}
-
-fn rms_difference(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len()).max(1);
-    (a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / n as f64).sqrt()
-}
 
 /// Fig. 3: the two contact models at one speed, (a) Y(t), (b) spectra.
 pub fn fig03(ctx: &Ctx) -> Result<Rendered> {
@@ -621,16 +595,6 @@ pub fn fig06(ctx: &Ctx) -> Result<Rendered> {
     })
 }
 
-/// The spectrum's amplitude at the bin nearest `f_hz` (signal units).
-fn amplitude_at(run: &SteadyRun, f_hz: f64) -> f64 {
-    let df = run.spectrum.df;
-    if df.is_nan() || df <= 0.0 || f_hz < 0.0 {
-        return f64::NAN;
-    }
-    let k = (f_hz / df).round() as usize;
-    run.spectrum.amp.get(k).copied().unwrap_or(f64::NAN)
-}
-
 /// A label's markup as plain text for captions (`f_vc−3f_r`).
 fn plain(label: &str) -> String {
     label.to_string()
@@ -664,7 +628,7 @@ fn spectrum_figure(ctx: &Ctx) -> Result<Rendered> {
     let dom = run.peaks.first();
     // The paper's "f_vc − 3f_r strongest at 1600-1800 rpm": read that line's bin.
     let combo = run.f_vc - 3.0 * run.f_r;
-    let combo_um = amplitude_at(&run, combo) * 1e6;
+    let combo_um = amplitude_at(&run.spectrum, combo) * 1e6;
     let strongest_um = dom.map(|p| p.amplitude * 1e6).unwrap_or(f64::NAN);
     prov.insert(
         "measured".into(),
