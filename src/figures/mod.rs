@@ -23,6 +23,7 @@ pub mod plot;
 pub mod render;
 pub mod response;
 pub mod schematic;
+pub mod sheet;
 pub mod spec;
 
 pub use render::{rasterize, rasterize_png};
