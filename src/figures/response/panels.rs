@@ -1,0 +1,125 @@
+//! The panels of the single-speed figures: time histories, spectra with labelled
+//! peaks, and Poincaré sections, each on one area of the canvas.
+
+use crate::figures::plot::{self, Area, Axes, Line, PeakMark};
+use crate::figures::render::{padded_range, palette};
+use anyhow::Result;
+use plotters::style::RGBColor;
+
+/// Margin of a time history's Y axis, as a share of the data's span.
+const HISTORY_Y_PAD: f64 = 0.08;
+/// Head room of a spectrum above its strongest line, for two rows of labels.
+const SPECTRUM_HEAD_ROOM: f64 = 1.32;
+/// Margin of a section's axes, as a share of the points' span.
+const SECTION_PAD: f64 = 0.1;
+/// Radius of a section point, px.
+const SECTION_DOT_PX: u32 = 2;
+
+/// A solid line, 1 px.
+pub fn solid<'s>(points: &'s [(f64, f64)], color: RGBColor, label: Option<&'s str>) -> Line<'s> {
+    Line {
+        points,
+        color,
+        dashed: false,
+        width: 1,
+        label,
+    }
+}
+
+/// A dashed line, drawn 2 px wide so that a dashed curve over a solid one stays
+/// visible.
+pub fn dashed<'s>(points: &'s [(f64, f64)], color: RGBColor, label: Option<&'s str>) -> Line<'s> {
+    Line {
+        points,
+        color,
+        dashed: true,
+        width: 2,
+        label,
+    }
+}
+
+/// A time-history panel: one or more series of Y(t) in µm.
+pub fn history(root: &Area, area: &Area, lines: &[Line], letter: char, note: &str) -> Result<()> {
+    time_panel(root, area, lines, "Y (µm)", letter, note)
+}
+
+/// Lines against t (s), labelled `y_desc`, with an optional note in the corner.
+pub fn time_panel(
+    root: &Area,
+    area: &Area,
+    lines: &[Line],
+    y_desc: &str,
+    letter: char,
+    note: &str,
+) -> Result<()> {
+    let x = padded_range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.0)), 0.0);
+    let y = padded_range(
+        lines.iter().flat_map(|l| l.points.iter().map(|p| p.1)),
+        HISTORY_Y_PAD,
+    );
+    let axes = Axes {
+        x,
+        y,
+        x_desc: "t (s)".into(),
+        y_desc: y_desc.into(),
+    };
+    let mut chart = plot::chart(area, &axes, Some(letter))?;
+    plot::draw_lines(&mut chart, lines)?;
+    if !note.is_empty() {
+        plot::corner_note(root, &chart, note)?;
+    }
+    Ok(())
+}
+
+/// A spectrum panel: amplitude (µm) against frequency (Hz) up to `f_max`, peaks
+/// labelled.
+pub fn spectrum(
+    root: &Area,
+    area: &Area,
+    lines: &[Line],
+    peaks: &[PeakMark],
+    f_max: f64,
+    letter: char,
+    note: &str,
+) -> Result<()> {
+    let top = lines
+        .iter()
+        .flat_map(|l| l.points.iter().map(|p| p.1))
+        .fold(0.0, f64::max)
+        .max(1e-9);
+    let axes = Axes {
+        x: (0.0, f_max),
+        y: (0.0, top * SPECTRUM_HEAD_ROOM),
+        x_desc: "f (Hz)".into(),
+        y_desc: "amplitude of Y (µm)".into(),
+    };
+    let mut chart = plot::chart(area, &axes, Some(letter))?;
+    plot::draw_lines(&mut chart, lines)?;
+    plot::label_peaks(root, &chart, peaks, &palette::RED)?;
+    if !note.is_empty() {
+        plot::corner_note(root, &chart, note)?;
+    }
+    Ok(())
+}
+
+/// A Poincaré panel: the section points (Y in µm, dY/dt in mm/s).
+pub fn section(
+    root: &Area,
+    area: &Area,
+    points: &[(f64, f64)],
+    letter: char,
+    note: &str,
+) -> Result<()> {
+    let axes = Axes {
+        x: padded_range(points.iter().map(|p| p.0), SECTION_PAD),
+        y: padded_range(points.iter().map(|p| p.1), SECTION_PAD),
+        x_desc: "Y (µm)".into(),
+        y_desc: "dY/dt (mm/s)".into(),
+    };
+    let mut chart = plot::chart(area, &axes, Some(letter))?;
+    plot::dots(&mut chart, points, &axes, &palette::BLACK, SECTION_DOT_PX)?;
+    if !note.is_empty() {
+        plot::corner_note(root, &chart, note)?;
+    }
+    Ok(())
+}
