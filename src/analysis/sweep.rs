@@ -26,13 +26,13 @@ use crate::config::{ParamError, Params};
 use crate::model::RotorBearing;
 use crate::solver::{SolverError, Stats};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// The parameter a sweep varies, with the unit its values are given in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SweepParameter {
     Speed,
@@ -87,9 +87,10 @@ impl std::str::FromStr for SweepParameter {
 }
 
 /// Which way a sweep runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Direction {
+    #[default]
     Up,
     Down,
     Both,
@@ -117,25 +118,33 @@ impl std::str::FromStr for Direction {
     }
 }
 
-/// What to sweep and how to sample each value.
-#[derive(Debug, Clone, Serialize)]
+/// What to sweep and how to sample each value. Deserialised from the figure specs
+/// (`figures/specs.toml`), with the CLI's defaults: up, the VC section, a fixed load.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SweepSpec {
     pub parameter: SweepParameter,
     /// First and last value and step, in the parameter's unit.
     pub from: f64,
     pub to: f64,
     pub step: f64,
+    #[serde(default)]
     pub direction: Direction,
     /// Time dropped at each value before sampling, s.
     pub transient_s: f64,
     /// Poincaré samples per value.
     pub samples: usize,
+    #[serde(default = "vc_section")]
     pub section: SectionPeriod,
     /// Values per parallel block.
     pub block_size: usize,
     /// Mass sweeps only: the radial load follows the rotor's weight, W = m g, at
     /// every mass (otherwise it stays at the parameter set's value).
+    #[serde(default)]
     pub load_follows_weight: bool,
+}
+
+fn vc_section() -> SectionPeriod {
+    SectionPeriod::Vc
 }
 
 /// A sweep specification that cannot run; bad input.
