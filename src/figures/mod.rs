@@ -17,9 +17,15 @@
 //! | fig03, fig05-fig10 | Figs. 3, 5-10 | [`response`] |
 //! | fig04, fig11-fig13 | Figs. 4, 11-13 | [`bifurcation`] |
 //! | fig14-fig19 | beyond the paper | [`bifurcation`] |
+//!
+//! The generators draw what [`crate::analysis`] measured; the drawing kits are
+//! [`render`] (canvas, font, text with subscripts, palette), [`plot`] (charts: axes,
+//! lines, labelled peaks, S/U shading, legends) and [`sheet`] (the schematics'
+//! model-coordinate drawing).
 
 pub mod bifurcation;
 pub mod plot;
+mod progress;
 pub mod render;
 pub mod response;
 pub mod schematic;
@@ -32,9 +38,7 @@ use crate::config::Params;
 use anyhow::{anyhow, Context, Result};
 use serde_json::{json, Map, Value};
 use std::fmt;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 /// How much work a figure gets: `quick` for tests (seconds for the whole set), `paper`
@@ -201,124 +205,122 @@ impl fmt::Display for Report {
     }
 }
 
+/// One registry entry.
+const fn fig(
+    id: &'static str,
+    paper: &'static str,
+    title: &'static str,
+    generate: fn(&Ctx) -> Result<Rendered>,
+) -> Figure {
+    Figure {
+        id,
+        paper,
+        title,
+        generate,
+    }
+}
+
+/// The registry: one id, one generator, in id order.
+static FIGURES: [Figure; 19] = [
+    fig(
+        "fig01",
+        "Fig. 1",
+        "Traditional vs improved contact geometry",
+        schematic::fig01,
+    ),
+    fig(
+        "fig02",
+        "Fig. 2",
+        "The non-collinear contact of one ball",
+        schematic::fig02,
+    ),
+    fig(
+        "fig03",
+        "Fig. 3",
+        "Improved vs traditional model: time history and spectrum",
+        response::fig03,
+    ),
+    fig(
+        "fig04",
+        "Fig. 4",
+        "Bifurcation diagram: Y vs speed",
+        bifurcation::fig04,
+    ),
+    fig(
+        "fig05",
+        "Fig. 5",
+        "Periodic, quasi-periodic and chaotic responses at 900, 1980, 4980 rpm",
+        response::fig05,
+    ),
+    fig(
+        "fig06",
+        "Fig. 6",
+        "Pure VC vibration at 280 rpm",
+        response::fig06,
+    ),
+    fig("fig07", "Fig. 7", "Spectrum at 1200 rpm", response::fig07),
+    fig("fig08", "Fig. 8", "Spectrum at 1600 rpm", response::fig08),
+    fig("fig09", "Fig. 9", "Spectrum at 1800 rpm", response::fig09),
+    fig("fig10", "Fig. 10", "Spectrum at 2000 rpm", response::fig10),
+    fig(
+        "fig11",
+        "Fig. 11",
+        "Bifurcation diagram: Y vs gap",
+        bifurcation::fig11,
+    ),
+    fig(
+        "fig12",
+        "Fig. 12",
+        "Bifurcation diagram: Y vs eccentricity",
+        bifurcation::fig12,
+    ),
+    fig(
+        "fig13",
+        "Fig. 13",
+        "Bifurcation diagram: Y vs rotor mass",
+        bifurcation::fig13,
+    ),
+    fig(
+        "fig14",
+        "beyond the paper",
+        "Regime map: speed x gap",
+        bifurcation::fig14,
+    ),
+    fig(
+        "fig15",
+        "beyond the paper",
+        "Up- and down-sweeps overlaid (hysteresis)",
+        bifurcation::fig15,
+    ),
+    fig(
+        "fig16",
+        "beyond the paper",
+        "Traditional vs improved model: bifurcation diagrams",
+        bifurcation::fig16,
+    ),
+    fig(
+        "fig17",
+        "beyond the paper (Fig. 11, alternative set)",
+        "Bifurcation diagram: Y vs gap with support stiffness 1e5 N/m",
+        bifurcation::fig17,
+    ),
+    fig(
+        "fig18",
+        "beyond the paper (Fig. 4, alternative set)",
+        "Bifurcation diagram: Y vs speed with support stiffness 1e5 N/m",
+        bifurcation::fig18,
+    ),
+    fig(
+        "fig19",
+        "beyond the paper",
+        "Regime map: speed x damping",
+        bifurcation::fig19,
+    ),
+];
+
 /// Every figure, in id order.
 pub fn figures() -> &'static [Figure] {
-    &[
-        Figure {
-            id: "fig01",
-            paper: "Fig. 1",
-            title: "Traditional vs improved contact geometry",
-            generate: schematic::fig01,
-        },
-        Figure {
-            id: "fig02",
-            paper: "Fig. 2",
-            title: "The non-collinear contact of one ball",
-            generate: schematic::fig02,
-        },
-        Figure {
-            id: "fig03",
-            paper: "Fig. 3",
-            title: "Improved vs traditional model: time history and spectrum",
-            generate: response::fig03,
-        },
-        Figure {
-            id: "fig04",
-            paper: "Fig. 4",
-            title: "Bifurcation diagram: Y vs speed",
-            generate: bifurcation::fig04,
-        },
-        Figure {
-            id: "fig05",
-            paper: "Fig. 5",
-            title: "Periodic, quasi-periodic and chaotic responses at 900, 1980, 4980 rpm",
-            generate: response::fig05,
-        },
-        Figure {
-            id: "fig06",
-            paper: "Fig. 6",
-            title: "Pure VC vibration at 280 rpm",
-            generate: response::fig06,
-        },
-        Figure {
-            id: "fig07",
-            paper: "Fig. 7",
-            title: "Spectrum at 1200 rpm",
-            generate: response::fig07,
-        },
-        Figure {
-            id: "fig08",
-            paper: "Fig. 8",
-            title: "Spectrum at 1600 rpm",
-            generate: response::fig08,
-        },
-        Figure {
-            id: "fig09",
-            paper: "Fig. 9",
-            title: "Spectrum at 1800 rpm",
-            generate: response::fig09,
-        },
-        Figure {
-            id: "fig10",
-            paper: "Fig. 10",
-            title: "Spectrum at 2000 rpm",
-            generate: response::fig10,
-        },
-        Figure {
-            id: "fig11",
-            paper: "Fig. 11",
-            title: "Bifurcation diagram: Y vs gap",
-            generate: bifurcation::fig11,
-        },
-        Figure {
-            id: "fig12",
-            paper: "Fig. 12",
-            title: "Bifurcation diagram: Y vs eccentricity",
-            generate: bifurcation::fig12,
-        },
-        Figure {
-            id: "fig13",
-            paper: "Fig. 13",
-            title: "Bifurcation diagram: Y vs rotor mass",
-            generate: bifurcation::fig13,
-        },
-        Figure {
-            id: "fig14",
-            paper: "beyond the paper",
-            title: "Regime map: speed x gap",
-            generate: bifurcation::fig14,
-        },
-        Figure {
-            id: "fig15",
-            paper: "beyond the paper",
-            title: "Up- and down-sweeps overlaid (hysteresis)",
-            generate: bifurcation::fig15,
-        },
-        Figure {
-            id: "fig16",
-            paper: "beyond the paper",
-            title: "Traditional vs improved model: bifurcation diagrams",
-            generate: bifurcation::fig16,
-        },
-        Figure {
-            id: "fig17",
-            paper: "beyond the paper (Fig. 11, alternative set)",
-            title: "Bifurcation diagram: Y vs gap with support stiffness 1e5 N/m",
-            generate: bifurcation::fig17,
-        },
-        Figure {
-            id: "fig18",
-            paper: "beyond the paper (Fig. 4, alternative set)",
-            title: "Bifurcation diagram: Y vs speed with support stiffness 1e5 N/m",
-            generate: bifurcation::fig18,
-        },
-        Figure {
-            id: "fig19",
-            paper: "beyond the paper",
-            title: "Regime map: speed x damping",
-            generate: bifurcation::fig19,
-        },
-    ]
+    &FIGURES
 }
 
 /// A figure id that is not one of [`figures`]: bad input (the CLI's exit code 2; find
@@ -384,7 +386,7 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
     let start = Instant::now();
     let specs = spec::Specs::embedded()?;
     let git = crate::provenance::git_revision();
-    let bars = Bars::new(figs.len());
+    let bars = progress::Bars::new(figs.len());
     // Figures are independent; run them in parallel (a sweep inside one also uses
     // rayon, and work stealing balances the two). Results come back in id order.
     let results: Vec<(Figure, Result<FigureReport>)> = figs
@@ -485,68 +487,6 @@ fn write_figure(
     ])
     .with_context(|| format!("writing {}", svg.display()))?;
     Ok(vec![svg, csv, json_path])
-}
-
-/// Progress bars on a terminal (stderr), nothing otherwise.
-struct Bars {
-    multi: Option<(indicatif::MultiProgress, indicatif::ProgressBar)>,
-    lock: Mutex<()>,
-}
-
-impl Bars {
-    fn new(n: usize) -> Bars {
-        let multi = std::io::stderr().is_terminal().then(|| {
-            let m = indicatif::MultiProgress::new();
-            let total = m.add(indicatif::ProgressBar::new(n as u64));
-            total.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "figures [{bar:30}] {pos}/{len} {elapsed_precise}",
-                )
-                .expect("valid template")
-                .progress_chars("=> "),
-            );
-            (m, total)
-        });
-        Bars {
-            multi,
-            lock: Mutex::new(()),
-        }
-    }
-
-    fn start(&self, id: &str) -> Option<indicatif::ProgressBar> {
-        let (m, _) = self.multi.as_ref()?;
-        let _g = self.lock.lock().ok();
-        let bar = m.add(indicatif::ProgressBar::new(1));
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("  {msg:6} [{bar:30}] {pos}/{len}")
-                .expect("valid template")
-                .progress_chars("=> "),
-        );
-        bar.set_message(id.to_string());
-        Some(bar)
-    }
-
-    fn set(&self, bar: &Option<indicatif::ProgressBar>, done: usize, total: usize) {
-        if let Some(b) = bar {
-            b.set_length(total as u64);
-            b.set_position(done as u64);
-        }
-    }
-
-    fn finish(&self, bar: Option<indicatif::ProgressBar>, _id: &str) {
-        if let (Some((m, total)), Some(b)) = (&self.multi, bar) {
-            let _g = self.lock.lock().ok();
-            b.finish_and_clear();
-            m.remove(&b);
-            total.inc(1);
-        }
-    }
-
-    fn done(&self) {
-        if let Some((_, total)) = &self.multi {
-            total.finish_and_clear();
-        }
-    }
 }
 
 /// A CSV line from already formatted fields.
