@@ -269,7 +269,7 @@ fn leftovers(dir: &Path) -> Vec<String> {
     std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with('.') || n.contains(".tmp"))
+        .filter(|n| n != figures::RUN_LOG && (n.starts_with('.') || n.contains(".tmp")))
         .collect()
 }
 
@@ -326,7 +326,7 @@ fn unknown_ids_are_refused_with_the_valid_list() {
 }
 
 #[test]
-fn provenance_names_the_program_spec_and_wall_time() {
+fn the_record_names_program_spec_and_params_and_the_run_log_the_rest() {
     let out = temp_out("provenance");
     let opts = Options {
         profile: Profile::Quick,
@@ -337,11 +337,32 @@ fn provenance_names_the_program_spec_and_wall_time() {
     let v: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("fig02.json")).unwrap()).unwrap();
     assert_eq!(v["program"]["version"], env!("CARGO_PKG_VERSION"));
-    assert!(v["program"]["git_revision"].is_string());
-    assert!(v["wall_s"].as_f64().unwrap() >= 0.0);
+    assert!(
+        v["program"].get("git_revision").is_none(),
+        "{}",
+        v["program"]
+    );
+    assert!(v.get("wall_s").is_none());
     assert_eq!(v["profile"], "quick");
     assert!(v["spec"]["exaggeration"].is_number());
     assert!(v["params"]["bearing"]["gap_um"].is_number());
+    // The run log has what the record leaves out, for this figure.
+    let log: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join(figures::RUN_LOG)).unwrap()).unwrap();
+    let entry = &log["figures"]["fig02"];
+    assert!(entry["wall_s"].as_f64().unwrap() >= 0.0, "{log}");
+    assert!(entry["git_revision"].is_string());
+    assert!(entry["threads"].as_u64().unwrap() >= 1);
+    assert_eq!(entry["profile"], "quick");
+    // A second run of another figure keeps fig02's entry.
+    let opts = Options {
+        only: vec!["fig01".into()],
+        ..opts
+    };
+    figures::run(&opts).unwrap();
+    let log: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join(figures::RUN_LOG)).unwrap()).unwrap();
+    assert!(log["figures"]["fig02"].is_object() && log["figures"]["fig01"].is_object());
     let csv = std::fs::read_to_string(out.join("fig02.csv")).unwrap();
     assert!(
         csv.lines().next().unwrap().contains("_mm"),

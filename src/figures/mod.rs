@@ -8,8 +8,9 @@
 //! fields. [`run`] writes the three files atomically ([`crate::io::write_atomic`]):
 //! a figure whose generator fails leaves its earlier files untouched.
 //!
-//! The SVG is deterministic (no time, no path, no machine in it): the same spec and
-//! program give it byte for byte. Wall time and the git revision go in the JSON only.
+//! All three are deterministic (no time, no path, no machine in them): the same spec
+//! and program give them byte for byte. Wall times, thread counts, the host and the
+//! git revision go to the run log beside them instead ([`record`]).
 //!
 //! | id | paper | generator |
 //! |---|---|---|
@@ -26,19 +27,23 @@
 pub mod bifurcation;
 pub mod plot;
 mod progress;
+pub mod record;
 pub mod render;
 pub mod response;
 pub mod schematic;
 pub mod sheet;
 pub mod spec;
 
+pub use record::{RUN_LOG, VOLATILE_KEYS};
 pub use render::{rasterize, rasterize_png};
+
+use record::LogEntry;
 
 use crate::config::Params;
 use anyhow::{anyhow, Context, Result};
-use serde_json::{json, Map, Value};
+use serde_json::{Map, Value};
 use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// How much work a figure gets: `quick` for tests (seconds for the whole set), `paper`
@@ -385,11 +390,12 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
     use rayon::prelude::*;
     let start = Instant::now();
     let specs = spec::Specs::embedded()?;
-    let git = crate::provenance::git_revision();
+    // Read once, before any output: the revision the run started from.
+    let _ = crate::provenance::git_revision();
     let bars = progress::Bars::new(figs.len());
     // Figures are independent; run them in parallel (a sweep inside one also uses
     // rayon, and work stealing balances the two). Results come back in id order.
-    let results: Vec<(Figure, Result<FigureReport>)> = figs
+    let results: Vec<(Figure, Result<(FigureReport, LogEntry)>)> = figs
         .par_iter()
         .map(|fig| {
             let bar = bars.start(fig.id);
@@ -397,12 +403,13 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
             let t0 = Instant::now();
             let out = render_with(fig, opts.profile, &specs, &hook).and_then(|r| {
                 let wall = t0.elapsed();
-                let files = write_figure(&opts.out, fig, opts.profile, &r, &specs, &git, wall)?;
-                Ok(FigureReport {
-                    id: fig.id,
-                    files,
-                    wall,
-                })
+                let (files, volatile) =
+                    record::write_figure(&opts.out, fig, opts.profile, &r, &specs)?;
+                let id = fig.id;
+                Ok((
+                    FigureReport { id, files, wall },
+                    LogEntry { id, wall, volatile },
+                ))
             });
             bars.finish(bar, fig.id);
             (*fig, out)
@@ -415,12 +422,18 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
         figures: Vec::new(),
         wall: Duration::ZERO,
     };
-    let mut failures = Vec::new();
+    let (mut log, mut failures) = (Vec::new(), Vec::new());
     for (fig, r) in results {
         match r {
-            Ok(fr) => report.figures.push(fr),
+            Ok((fr, entry)) => {
+                report.figures.push(fr);
+                log.push(entry);
+            }
             Err(e) => failures.push(format!("{}: {e:#}", fig.id)),
         }
+    }
+    if !log.is_empty() {
+        record::update_run_log(&opts.out, opts.profile, &log)?;
     }
     report.wall = start.elapsed();
     if !failures.is_empty() {
@@ -432,61 +445,6 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
         ));
     }
     Ok(report)
-}
-
-/// Write `<id>.svg`, `<id>.csv`, `<id>.json`, each atomically.
-fn write_figure(
-    out: &Path,
-    fig: &Figure,
-    profile: Profile,
-    r: &Rendered,
-    specs: &spec::Specs,
-    git: &str,
-    wall: Duration,
-) -> Result<Vec<PathBuf>> {
-    let svg = out.join(format!("{}.svg", fig.id));
-    let csv = out.join(format!("{}.csv", fig.id));
-    let json_path = out.join(format!("{}.json", fig.id));
-    let mut prov = Map::new();
-    prov.insert("id".into(), json!(fig.id));
-    prov.insert("paper".into(), json!(fig.paper));
-    prov.insert("title".into(), json!(fig.title));
-    prov.insert("caption".into(), json!(r.caption));
-    prov.insert("profile".into(), json!(profile.name()));
-    prov.insert(
-        "spec".into(),
-        serde_json::to_value(specs.merged(fig.id, profile)?)?,
-    );
-    prov.insert(
-        "program".into(),
-        json!({
-            "name": env!("CARGO_PKG_NAME"),
-            "version": env!("CARGO_PKG_VERSION"),
-            "git_revision": git,
-        }),
-    );
-    prov.insert("wall_s".into(), json!(wall.as_secs_f64()));
-    prov.insert(
-        "files".into(),
-        json!([
-            format!("{}.svg", fig.id),
-            format!("{}.csv", fig.id),
-            format!("{}.json", fig.id)
-        ]),
-    );
-    for (k, v) in &r.provenance {
-        prov.insert(k.clone(), v.clone());
-    }
-    let mut json_text = serde_json::to_string_pretty(&Value::Object(prov))?;
-    json_text.push('\n');
-    // The figure, its data and its provenance land together or not at all.
-    crate::io::write_all_atomic(&[
-        (svg.as_path(), r.svg.as_bytes()),
-        (csv.as_path(), r.csv.as_bytes()),
-        (json_path.as_path(), json_text.as_bytes()),
-    ])
-    .with_context(|| format!("writing {}", svg.display()))?;
-    Ok(vec![svg, csv, json_path])
 }
 
 /// A CSV line from already formatted fields.
