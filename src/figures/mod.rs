@@ -25,12 +25,14 @@
 //! model-coordinate drawing).
 
 pub mod bifurcation;
+pub mod labels;
 pub mod plot;
 mod progress;
 pub mod record;
 pub mod render;
 pub mod response;
 pub mod schematic;
+pub mod sections;
 pub mod sheet;
 pub mod spec;
 

@@ -2,6 +2,7 @@
 //! spectra with labelled peaks, Poincaré sections, bifurcation scatter with S/U
 //! shading. Everything in data units the paper uses (µm, Hz, rpm, s).
 
+use super::labels::{self, Rect};
 use super::render::{self, palette, plot_err, rich_text, rich_width, Band, TEXT, TEXT_SMALL};
 use anyhow::Result;
 use plotters::coord::types::RangedCoordf64;
@@ -190,50 +191,57 @@ pub struct PeakMark {
     pub label: String,
 }
 
-/// Label peaks above their tops; a label that would overlap one already placed is
-/// lifted by a line height until it fits. Placement is in peak order (strongest
-/// first), so the strongest lines keep the lowest labels.
-pub fn label_peaks(root: &Area, chart: &Chart, peaks: &[PeakMark], color: &RGBColor) -> Result<()> {
-    let mut placed: Vec<(i32, i32, i32)> = Vec::new(); // (x_left, x_right, y)
-    let line_h = 18;
-    let (y_top, _) = {
-        let r = chart.plotting_area().get_pixel_range();
-        (r.1.start, r.1.end)
+/// Label peaks by their markers without collisions ([`labels::place`]): in peak
+/// order (strongest first), so the strongest lines keep the spots straight above
+/// them; a label lifted or moved away gets a grey leader line to its marker. Labels
+/// stay inside the plot and out of `avoid` (a corner note, say); a label that finds
+/// no free spot is left out, its marker stays. Returns how many labels were drawn.
+pub fn label_peaks(
+    root: &Area,
+    chart: &Chart,
+    peaks: &[PeakMark],
+    color: &RGBColor,
+    avoid: &[Rect],
+) -> Result<usize> {
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let bounds = Rect {
+        left: xr.start,
+        top: yr.start,
+        right: xr.end,
+        bottom: yr.end,
     };
-    for p in peaks {
-        let (px, py) = chart.backend_coord(&(p.freq, p.amp));
-        root.draw(&Circle::new((px, py), 3, color.filled()))
-            .map_err(plot_err)?;
-        let w = rich_width(&p.label, TEXT_SMALL) + 6;
-        let mut y = py - 14;
-        loop {
-            let clash = placed
-                .iter()
-                .any(|&(l, r, yy)| px - w / 2 < r && px + w / 2 > l && (yy - y).abs() < line_h);
-            if !clash || y < y_top - 200 {
-                break;
-            }
-            y -= line_h;
+    let markers: Vec<(i32, i32)> = peaks
+        .iter()
+        .map(|p| chart.backend_coord(&(p.freq, p.amp)))
+        .collect();
+    let widths: Vec<i32> = peaks
+        .iter()
+        .map(|p| rich_width(&p.label, TEXT_SMALL) + 6)
+        .collect();
+    let spots = labels::place(&markers, &widths, bounds, avoid);
+    for s in spots.iter().flatten() {
+        if let Some((a, b)) = s.leader {
+            root.draw(&PathElement::new(vec![a, b], palette::GREY.stroke_width(1)))
+                .map_err(plot_err)?;
         }
-        let y = y.max(y_top + 8);
-        if py - y > 22 {
-            root.draw(&PathElement::new(
-                vec![(px, py - 4), (px, y + 8)],
-                palette::LIGHT_GREY.stroke_width(1),
-            ))
-            .map_err(plot_err)?;
-        }
-        rich_text(
-            root,
-            &p.label,
-            (px, y),
-            TEXT_SMALL,
-            &palette::BLACK,
-            HPos::Center,
-        )?;
-        placed.push((px - w / 2, px + w / 2, y));
     }
-    Ok(())
+    for &m in &markers {
+        root.draw(&Circle::new(m, labels::MARKER_PX as u32, color.filled()))
+            .map_err(plot_err)?;
+    }
+    for (p, s) in peaks.iter().zip(&spots) {
+        if let Some(s) = s {
+            rich_text(
+                root,
+                &p.label,
+                s.centre,
+                TEXT_SMALL,
+                &palette::BLACK,
+                HPos::Center,
+            )?;
+        }
+    }
+    Ok(spots.iter().flatten().count())
 }
 
 /// Shade S/U bands behind a bifurcation diagram (call before drawing the points)
@@ -370,17 +378,41 @@ pub fn legend_row(root: &Area, chart: &Chart, entries: &[(RGBColor, &str)]) -> R
     Ok(())
 }
 
-/// Text in the plot's top-left corner (below the panel letter), e.g. "900 rpm".
+/// Left edge and first baseline of a corner note inside the plot, and its line
+/// spacing, px.
+const NOTE_INSET_PX: (i32, i32) = (10, 14);
+const NOTE_LINE_PX: i32 = 20;
+
+/// Text in the plot's top-left corner (below the panel letter), e.g. "900 rpm";
+/// each further line in small type below it.
 pub fn corner_note(root: &Area, chart: &Chart, text: &str) -> Result<()> {
     let (xr, yr) = chart.plotting_area().get_pixel_range();
-    rich_text(
-        root,
-        text,
-        (xr.start + 10, yr.start + 14),
-        TEXT,
-        &palette::BLACK,
-        HPos::Left,
-    )
+    let (x, y) = (xr.start + NOTE_INSET_PX.0, yr.start + NOTE_INSET_PX.1);
+    for (k, line) in text.lines().enumerate() {
+        let size = if k == 0 { TEXT } else { TEXT_SMALL };
+        let y = y + NOTE_LINE_PX * k as i32;
+        rich_text(root, line, (x, y), size, &palette::BLACK, HPos::Left)?;
+    }
+    Ok(())
+}
+
+/// The box [`corner_note`] covers, to keep labels out of it.
+pub fn corner_note_rect(chart: &Chart, text: &str) -> Rect {
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let (x, y) = (xr.start + NOTE_INSET_PX.0, yr.start + NOTE_INSET_PX.1);
+    let lines: Vec<&str> = text.lines().collect();
+    let width = lines
+        .iter()
+        .enumerate()
+        .map(|(k, l)| rich_width(l, if k == 0 { TEXT } else { TEXT_SMALL }))
+        .max()
+        .unwrap_or(0);
+    Rect {
+        left: x,
+        top: y - NOTE_LINE_PX / 2,
+        right: x + width,
+        bottom: y + NOTE_LINE_PX * (lines.len().max(1) as i32 - 1) + NOTE_LINE_PX / 2,
+    }
 }
 
 #[cfg(test)]

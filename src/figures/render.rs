@@ -161,10 +161,35 @@ fn text_width(text: &str, size: f64) -> i32 {
         .unwrap_or(0)
 }
 
-/// SVG collapses leading and trailing spaces of a `<text>`; a run that starts or ends
-/// with a space (before a subscript, say) keeps it as a no-break space.
+/// SVG collapses runs of spaces inside a `<text>`: spaces inside a run are written
+/// as no-break spaces, so that two stay two.
 fn keep_spaces(s: &str) -> String {
     s.replace(' ', "\u{a0}")
+}
+
+/// Draw one run at `x`: its text without leading or trailing spaces, shifted right by
+/// the width of the leading ones. Renderers strip a `<text>`'s leading and trailing
+/// white space, and librsvg counts the no-break space as white space, so a space
+/// next to a subscript ("R_c taken") must be a position, never a character.
+fn draw_run<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    run: &str,
+    style: &TextStyle,
+    size: f64,
+    (x, y): (i32, i32),
+) -> Result<()> {
+    let body = run.trim_matches(' ');
+    if body.is_empty() {
+        return Ok(());
+    }
+    let lead = run.len() - run.trim_start_matches(' ').len();
+    let dx = if lead > 0 {
+        text_width(&run[..lead], size)
+    } else {
+        0
+    };
+    area.draw_text(&keep_spaces(body), style, (x + dx, y))
+        .map_err(plot_err)
 }
 
 /// Width in px of a label with sub/superscripts at `size`.
@@ -205,18 +230,15 @@ pub fn rich_text<DB: DrawingBackend>(
     for r in runs(text) {
         match r {
             Run::Normal(s) => {
-                area.draw_text(&keep_spaces(&s), &base, (x, pos.1))
-                    .map_err(plot_err)?;
+                draw_run(area, &s, &base, size, (x, pos.1))?;
                 x += text_width(&s, size);
             }
             Run::Sub(s) => {
-                area.draw_text(&s, &small, (x, pos.1 + lower))
-                    .map_err(plot_err)?;
+                draw_run(area, &s, &small, size * 0.72, (x, pos.1 + lower))?;
                 x += text_width(&s, size * 0.72);
             }
             Run::Sup(s) => {
-                area.draw_text(&s, &small, (x, pos.1 - upper))
-                    .map_err(plot_err)?;
+                draw_run(area, &s, &small, size * 0.72, (x, pos.1 - upper))?;
                 x += text_width(&s, size * 0.72);
             }
         }
@@ -373,6 +395,54 @@ mod tests {
                 Run::Normal(")".into())
             ]
         );
+    }
+
+    /// The `(x, text)` of every `<text>` element of an SVG, in order.
+    fn texts(svg: &str) -> Vec<(i32, String)> {
+        svg.split("<text ")
+            .skip(1)
+            .map(|t| {
+                let x = t["x=\"".len()..]
+                    .split('"')
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap();
+                let body = t.split('>').nth(1).unwrap().split('<').next().unwrap();
+                (x, body.trim_matches('\n').to_string())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_space_after_a_subscript_is_a_position_not_a_stripped_character() {
+        // "R_c taken": runs "R", sub "c", " taken". Renderers strip white space
+        // (librsvg: the no-break space too) at a <text>'s ends, which ate the space;
+        // the run must start after it instead, one space's width after the "c".
+        let svg = svg((300, 40), |root| {
+            rich_text(
+                root,
+                "R_c taken (O, I)",
+                (5, 20),
+                TEXT,
+                &palette::BLACK,
+                HPos::Left,
+            )
+        })
+        .unwrap();
+        let t = texts(&svg);
+        assert_eq!(t.len(), 3, "{t:?}");
+        for (_, body) in &t {
+            let ends = [body.chars().next(), body.chars().last()];
+            assert!(
+                ends.iter().all(|c| !c.is_some_and(char::is_whitespace)),
+                "{body:?} starts or ends with white space"
+            );
+        }
+        assert_eq!(t[2].1, "taken\u{a0}(O,\u{a0}I)");
+        let after_c = t[1].0 + text_width("c", TEXT * 0.72);
+        assert_eq!(t[2].0, after_c + text_width(" ", TEXT));
+        assert!(text_width(" ", TEXT) >= 4, "a space is visible");
     }
 
     #[test]

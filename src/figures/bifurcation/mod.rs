@@ -17,7 +17,7 @@ pub use regime_map::{fig14, fig19};
 
 use super::plot::{self, Area, Axes, Chart};
 use super::render::{self, bands, padded_range, palette, rich_text, TEXT_SMALL};
-use super::{Ctx, Rendered};
+use super::{sections, Ctx, Rendered};
 use crate::analysis::poincare::SectionPeriod;
 use crate::analysis::sweep::{
     run_sweep, Direction, PointResult, SweepParameter, SweepResult, SweepSpec,
@@ -128,12 +128,19 @@ struct Diagram<'a> {
     letter: Option<char>,
     /// The Y range; by default the dots' with a margin.
     y: Option<(f64, f64)>,
+    /// The legend's S entry, with what period-k looks like in this section.
+    stable_label: String,
 }
 
 impl<'a> Diagram<'a> {
     /// A single-panel diagram of `layers` over the range and marks of `t`.
-    fn of(t: &'a SweepToml, layers: &'a [Layer<'a>]) -> Diagram<'a> {
+    fn of(t: &'a SweepToml, params: &Params, layers: &'a [Layer<'a>]) -> Diagram<'a> {
+        let stable_label = match sections::dots_per_period_k(params, t.sweep.section) {
+            Some(d) => format!("S: equilibrium or period-k ({d})"),
+            None => "S: equilibrium or period-k".into(),
+        };
         Diagram {
+            stable_label,
             x: t.x_range(),
             parameter: t.sweep.parameter,
             layers,
@@ -178,7 +185,7 @@ impl<'a> Diagram<'a> {
     }
 
     /// The legend: labelled layers, the reference lines, the shading.
-    fn legend(&self) -> Vec<(RGBColor, &'a str)> {
+    fn legend(&self) -> Vec<(RGBColor, &str)> {
         let mut entries: Vec<(RGBColor, &str)> = self
             .layers
             .iter()
@@ -189,7 +196,7 @@ impl<'a> Diagram<'a> {
             entries.push((palette::GREY, self.marks_label));
         }
         if self.shade_from.is_some() {
-            entries.push((palette::STABLE_BG, "S: equilibrium or period-k"));
+            entries.push((palette::STABLE_BG, self.stable_label.as_str()));
             entries.push((palette::UNSTABLE_BG, "U: quasi-periodic or chaotic"));
         }
         entries
@@ -314,7 +321,7 @@ fn paper_diagram(ctx: &Ctx, what: &str) -> Result<Rendered> {
     let layers = [(scatter(&result.points, None), palette::BLACK, "")];
     let diagram = Diagram {
         shade_from: Some(&result.points),
-        ..Diagram::of(&t, &layers)
+        ..Diagram::of(&t, &params, &layers)
     };
     let mut n = 0;
     let svg = render::svg(DIAGRAM_SIZE, |root| {
@@ -397,7 +404,7 @@ pub fn fig15(ctx: &Ctx) -> Result<Rendered> {
         ),
     ];
     let svg = render::svg(DIAGRAM_SIZE, |root| {
-        Diagram::of(&t, &layers).draw(root, root)?;
+        Diagram::of(&t, &params, &layers).draw(root, root)?;
         Ok(())
     })?;
     let differ = up_down_differ(&result.points);
@@ -465,7 +472,7 @@ pub fn fig16(ctx: &Ctx) -> Result<Rendered> {
                 shade_from: Some(points),
                 letter: Some(letter),
                 y,
-                ..Diagram::of(&t, layers)
+                ..Diagram::of(&t, &base, layers)
             };
             diagram.draw(root, panel)?;
         }

@@ -108,9 +108,11 @@ fn svg(p: &Plotted, speed: f64, f_max: f64) -> Result<String> {
             dashed(&p.history_imp, palette::RED, Some("improved")),
         ];
         panels::history(root, &row[0], &histories, 'a', &format!("{speed} rpm"))?;
+        // The same style for a model in both panels: traditional solid blue under
+        // improved dashed orange (the two nearly coincide).
         let spectra = [
-            solid(&p.spectrum_imp, palette::BLACK, Some("improved")),
-            dashed(&p.spectrum_trad, palette::RED, Some("traditional")),
+            solid(&p.spectrum_trad, palette::BLUE, Some("traditional")),
+            dashed(&p.spectrum_imp, palette::RED, Some("improved")),
         ];
         panels::spectrum(root, &row[1], &spectra, &p.peaks, f_max, 'b', "")?;
         let difference = [solid(&p.difference_nm, palette::BLACK, None)];
@@ -121,33 +123,19 @@ fn svg(p: &Plotted, speed: f64, f_max: f64) -> Result<String> {
 
 fn csv(p: &Plotted, speed: f64) -> String {
     let mut csv = String::from(LONG_HEADER);
-    push_series(
-        &mut csv,
-        "a_traditional",
-        speed,
-        "t_s",
-        "Y_um",
-        &p.history_trad,
-    );
-    push_series(&mut csv, "a_improved", speed, "t_s", "Y_um", &p.history_imp);
-    let amp = "amplitude_um";
-    push_series(&mut csv, "b_improved", speed, "f_hz", amp, &p.spectrum_imp);
-    push_series(
-        &mut csv,
-        "b_traditional",
-        speed,
-        "f_hz",
-        amp,
-        &p.spectrum_trad,
-    );
+    let (t, y, f, amp) = ("t_s", "Y_um", "f_hz", "amplitude_um");
+    push_series(&mut csv, "a_traditional", speed, t, y, &p.history_trad);
+    push_series(&mut csv, "a_improved", speed, t, y, &p.history_imp);
+    push_series(&mut csv, "b_traditional", speed, f, amp, &p.spectrum_trad);
+    push_series(&mut csv, "b_improved", speed, f, amp, &p.spectrum_imp);
     csv
 }
 
 fn caption(speed: f64, imp: &SteadyRun, m: &Measured) -> String {
     format!(
         "Improved vs traditional model at {speed} rpm, the speed at which f_vc = {:.1} Hz, \
-         the paper's dominant 49 Hz. (a) steady-state Y(t): traditional solid blue, improved \
-         dashed red; (b) spectra: improved black, traditional dashed red; (c) their difference in nm. Measured: dominant \
+         the paper's dominant 49 Hz. (a) steady-state Y(t) and (b) spectra, in both: traditional \
+         solid blue, improved dashed orange; (c) their difference in nm. Measured: dominant \
          {:.2} Hz vs {:.2} Hz, improved lags by {:.3} ms ({:.2}° at the dominant line), RMS \
          difference {:.4} µm.",
         imp.f_vc,

@@ -14,6 +14,15 @@ const SPECTRUM_HEAD_ROOM: f64 = 1.32;
 const SECTION_PAD: f64 = 0.1;
 /// Radius of a section point, px.
 const SECTION_DOT_PX: u32 = 2;
+/// Room added above the data for each line of a corner note, as a share of the
+/// axis span: the note (and a legend beside it) sits above the data, not on it.
+const NOTE_ROOM_PER_LINE: f64 = 0.12;
+
+/// The range `y` raised at the top by the room `note` needs.
+fn with_note_room(y: (f64, f64), note: &str) -> (f64, f64) {
+    let lines = note.lines().count() as f64;
+    (y.0, y.1 + lines * NOTE_ROOM_PER_LINE * (y.1 - y.0))
+}
 
 /// A solid line, 1 px.
 pub fn solid<'s>(points: &'s [(f64, f64)], color: RGBColor, label: Option<&'s str>) -> Line<'s> {
@@ -57,6 +66,7 @@ pub fn time_panel(
         lines.iter().flat_map(|l| l.points.iter().map(|p| p.1)),
         HISTORY_Y_PAD,
     );
+    let y = with_note_room(y, note);
     let axes = Axes {
         x,
         y,
@@ -95,7 +105,11 @@ pub fn spectrum(
     };
     let mut chart = plot::chart(area, &axes, Some(letter))?;
     plot::draw_lines(&mut chart, lines)?;
-    plot::label_peaks(root, &chart, peaks, &palette::RED)?;
+    let mut avoid = Vec::new();
+    if !note.is_empty() {
+        avoid.push(plot::corner_note_rect(&chart, note));
+    }
+    plot::label_peaks(root, &chart, peaks, &palette::RED, &avoid)?;
     if !note.is_empty() {
         plot::corner_note(root, &chart, note)?;
     }
@@ -112,7 +126,7 @@ pub fn section(
 ) -> Result<()> {
     let axes = Axes {
         x: padded_range(points.iter().map(|p| p.0), SECTION_PAD),
-        y: padded_range(points.iter().map(|p| p.1), SECTION_PAD),
+        y: with_note_room(padded_range(points.iter().map(|p| p.1), SECTION_PAD), note),
         x_desc: "Y (µm)".into(),
         y_desc: "dY/dt (mm/s)".into(),
     };

@@ -7,10 +7,11 @@ use super::{
     black, decimated, marks, push_series, run_json, section_points, spectrum_points, tail,
     ResponseSpec, LONG_HEADER,
 };
+use crate::analysis::poincare::SectionPeriod;
 use crate::analysis::steady::SteadyRun;
 use crate::config::Params;
 use crate::figures::plot::{Area, PeakMark};
-use crate::figures::render;
+use crate::figures::{render, sections};
 use crate::figures::{Ctx, Rendered};
 use anyhow::{ensure, Result};
 use serde_json::{json, Map, Value};
@@ -37,8 +38,9 @@ struct Column {
     /// Spectrum up to `f_max_hz`, and its labelled lines.
     spectrum: Vec<(f64, f64)>,
     peaks: Vec<PeakMark>,
-    /// Poincaré points (µm, mm/s).
+    /// Poincaré points (µm, mm/s), and the period they are taken at.
     section: Vec<(f64, f64)>,
+    section_period: SectionPeriod,
 }
 
 impl Column {
@@ -50,6 +52,7 @@ impl Column {
             spectrum: spectrum_points(&run, s.f_max_hz),
             peaks: marks(&run, s),
             section: section_points(&run),
+            section_period: s.section,
             speed,
             params,
             run,
@@ -104,8 +107,23 @@ impl Column {
             letter(2, col),
             "",
         )?;
-        let label = format!("{note}, {}", self.run.regime);
-        panels::section(root, at(3), &self.section, letter(3, col), &label)
+        panels::section(
+            root,
+            at(3),
+            &self.section,
+            letter(3, col),
+            &self.section_note(),
+        )
+    }
+
+    /// "900 rpm, period-1" and, below it, how many points one forcing period puts
+    /// in this section, so that seven points do not read as period-7.
+    fn section_note(&self) -> String {
+        let head = format!("{} rpm, {}", self.speed, self.run.regime);
+        match sections::reading(&self.params, self.section_period) {
+            Some(r) => format!("{head}\n{r}"),
+            None => head,
+        }
     }
 }
 
@@ -144,9 +162,14 @@ fn caption(columns: &[Column]) -> String {
         .iter()
         .map(|c| format!("{} rpm {}", c.speed, c.run.regime))
         .collect();
+    let reading = columns
+        .first()
+        .and_then(|c| sections::reading(&c.params, c.section_period))
+        .map(|r| format!(" ({r})"))
+        .unwrap_or_default();
     format!(
         "Responses at {} rpm: (a-c) Y from rest, (d-f) the steady state, (g-i) its spectrum, \
-         (j-l) the Poincaré section once per VC period. Classified: {}.",
+         (j-l) the Poincaré section once per VC period{reading}. Classified: {}.",
         speeds.join(", "),
         regimes.join("; ")
     )
