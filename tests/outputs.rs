@@ -412,8 +412,11 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
         );
         interrupted += usize::from(code == Some(130));
         let left = names(&dir.join("out"));
+        // The run log (figures/.run-log.json, git-ignored) is the one dot-file a
+        // finished run leaves; temporaries and locks are not.
         assert!(
-            left.iter().all(|n| !n.starts_with('.')),
+            left.iter()
+                .all(|n| !n.starts_with('.') || n == bearing_dynamics::figures::record::RUN_LOG),
             "after {delay_ms} ms: {left:?}"
         );
         for svg in left.iter().filter(|n| n.ends_with(".svg")) {
@@ -425,7 +428,8 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
                 );
             }
         }
-        assert_eq!(left.len() % 3, 0, "{left:?}");
+        let figure_files = left.iter().filter(|n| !n.starts_with('.')).count();
+        assert_eq!(figure_files % 3, 0, "{left:?}");
         fs::remove_dir_all(dir).unwrap();
     }
     // The whole quick set takes about a second: the signal at 0 ms always lands.
@@ -622,7 +626,7 @@ fn a_missing_output_directory_is_refused_and_not_made() {
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(
         names(&dir.join("new/figs")),
-        ["fig01.csv", "fig01.json", "fig01.svg"]
+        [".run-log.json", "fig01.csv", "fig01.json", "fig01.svg"]
     );
     fs::remove_dir_all(dir).unwrap();
 }

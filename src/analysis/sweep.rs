@@ -32,7 +32,7 @@ use crate::config::{fmt_num, table, ParamError, Params, Value};
 use crate::model::RotorBearing;
 use crate::solver::{SolverError, Stats};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
@@ -95,6 +95,14 @@ impl Serialize for SweepParameter {
     }
 }
 
+impl<'de> Deserialize<'de> for SweepParameter {
+    /// From its short name (`"speed"`), as written in spec files.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map_err(serde::de::Error::custom)
+    }
+}
+
 impl std::str::FromStr for SweepParameter {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -114,9 +122,10 @@ impl std::str::FromStr for SweepParameter {
 }
 
 /// Which way a sweep runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Direction {
+    #[default]
     Up,
     Down,
     Both,
@@ -144,25 +153,33 @@ impl std::str::FromStr for Direction {
     }
 }
 
-/// What to sweep and how to sample each value.
-#[derive(Debug, Clone, Serialize)]
+/// What to sweep and how to sample each value. Deserialised from the figure specs
+/// (`figures/specs.toml`), with the CLI's defaults: up, the VC section, a fixed load.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SweepSpec {
     pub parameter: SweepParameter,
     /// First and last value and step, in the parameter's unit.
     pub from: f64,
     pub to: f64,
     pub step: f64,
+    #[serde(default)]
     pub direction: Direction,
     /// Time dropped at each value before sampling, s.
     pub transient_s: f64,
     /// Poincaré samples per value.
     pub samples: usize,
+    #[serde(default = "vc_section")]
     pub section: SectionPeriod,
     /// Values per parallel block.
     pub block_size: usize,
     /// Mass sweeps only: the radial load follows the rotor's weight, W = m g, at
     /// every mass (otherwise it stays at the parameter set's value).
+    #[serde(default)]
     pub load_follows_weight: bool,
+}
+
+fn vc_section() -> SectionPeriod {
+    SectionPeriod::Vc
 }
 
 /// A sweep specification that cannot run; bad input.

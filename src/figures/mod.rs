@@ -5,12 +5,12 @@
 //! spec (ranges, steps, transients, samples) from `figures/specs.toml` under the
 //! chosen [`Profile`], calls the model and the analysis, and returns a [`Rendered`]:
 //! the SVG, the CSV and what the provenance record should say beyond the common
-//! fields. [`run`] checks and locks every figure's three files before computing any,
-//! and writes each figure's three as one set ([`crate::io::OutputSet`]): a figure
-//! whose generator fails leaves its earlier files untouched.
+//! fields. [`run`] writes the three files atomically ([`crate::io::write_atomic`]):
+//! a figure whose generator fails leaves its earlier files untouched.
 //!
-//! The SVG is deterministic (no time, no path, no machine in it): the same spec and
-//! program give it byte for byte. Wall time and the git revision go in the JSON only.
+//! All three are deterministic (no time, no path, no machine in them): the same spec
+//! and program give them byte for byte. Wall times, thread counts, the host and the
+//! git revision go to the run log beside them instead ([`record`]).
 //!
 //! | id | paper | generator |
 //! |---|---|---|
@@ -18,23 +18,34 @@
 //! | fig03, fig05-fig10 | Figs. 3, 5-10 | [`response`] |
 //! | fig04, fig11-fig13 | Figs. 4, 11-13 | [`bifurcation`] |
 //! | fig14-fig19 | beyond the paper | [`bifurcation`] |
+//!
+//! The generators draw what [`crate::analysis`] measured; the drawing kits are
+//! [`render`] (canvas, font, text with subscripts, palette), [`plot`] (charts: axes,
+//! lines, labelled peaks, S/U shading, legends) and [`sheet`] (the schematics'
+//! model-coordinate drawing).
 
 pub mod bifurcation;
+pub mod labels;
 pub mod plot;
+mod progress;
+pub mod record;
 pub mod render;
 pub mod response;
 pub mod schematic;
+pub mod sections;
+pub mod sheet;
 pub mod spec;
 
+pub use record::{RUN_LOG, VOLATILE_KEYS};
 pub use render::{rasterize, rasterize_png};
+
+use record::LogEntry;
 
 use crate::config::Params;
 use anyhow::{anyhow, Context, Result};
-use serde_json::{json, Map, Value};
+use serde_json::{Map, Value};
 use std::fmt;
-use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// How much work a figure gets: `quick` for tests (seconds for the whole set), `paper`
@@ -201,124 +212,122 @@ impl fmt::Display for Report {
     }
 }
 
+/// One registry entry.
+const fn fig(
+    id: &'static str,
+    paper: &'static str,
+    title: &'static str,
+    generate: fn(&Ctx) -> Result<Rendered>,
+) -> Figure {
+    Figure {
+        id,
+        paper,
+        title,
+        generate,
+    }
+}
+
+/// The registry: one id, one generator, in id order.
+static FIGURES: [Figure; 19] = [
+    fig(
+        "fig01",
+        "Fig. 1",
+        "Traditional vs improved contact geometry",
+        schematic::fig01,
+    ),
+    fig(
+        "fig02",
+        "Fig. 2",
+        "The non-collinear contact of one ball",
+        schematic::fig02,
+    ),
+    fig(
+        "fig03",
+        "Fig. 3",
+        "Improved vs traditional model: time history and spectrum",
+        response::fig03,
+    ),
+    fig(
+        "fig04",
+        "Fig. 4",
+        "Bifurcation diagram: Y vs speed",
+        bifurcation::fig04,
+    ),
+    fig(
+        "fig05",
+        "Fig. 5",
+        "Periodic, quasi-periodic and chaotic responses at 900, 1980, 4980 rpm",
+        response::fig05,
+    ),
+    fig(
+        "fig06",
+        "Fig. 6",
+        "Pure VC vibration at 280 rpm",
+        response::fig06,
+    ),
+    fig("fig07", "Fig. 7", "Spectrum at 1200 rpm", response::fig07),
+    fig("fig08", "Fig. 8", "Spectrum at 1600 rpm", response::fig08),
+    fig("fig09", "Fig. 9", "Spectrum at 1800 rpm", response::fig09),
+    fig("fig10", "Fig. 10", "Spectrum at 2000 rpm", response::fig10),
+    fig(
+        "fig11",
+        "Fig. 11",
+        "Bifurcation diagram: Y vs gap",
+        bifurcation::fig11,
+    ),
+    fig(
+        "fig12",
+        "Fig. 12",
+        "Bifurcation diagram: Y vs eccentricity",
+        bifurcation::fig12,
+    ),
+    fig(
+        "fig13",
+        "Fig. 13",
+        "Bifurcation diagram: Y vs rotor mass",
+        bifurcation::fig13,
+    ),
+    fig(
+        "fig14",
+        "beyond the paper",
+        "Regime map: speed x gap",
+        bifurcation::fig14,
+    ),
+    fig(
+        "fig15",
+        "beyond the paper",
+        "Up- and down-sweeps overlaid (hysteresis)",
+        bifurcation::fig15,
+    ),
+    fig(
+        "fig16",
+        "beyond the paper",
+        "Traditional vs improved model: bifurcation diagrams",
+        bifurcation::fig16,
+    ),
+    fig(
+        "fig17",
+        "beyond the paper (Fig. 11, alternative set)",
+        "Bifurcation diagram: Y vs gap with support stiffness 1e5 N/m",
+        bifurcation::fig17,
+    ),
+    fig(
+        "fig18",
+        "beyond the paper (Fig. 4, alternative set)",
+        "Bifurcation diagram: Y vs speed with support stiffness 1e5 N/m",
+        bifurcation::fig18,
+    ),
+    fig(
+        "fig19",
+        "beyond the paper",
+        "Regime map: speed x damping",
+        bifurcation::fig19,
+    ),
+];
+
 /// Every figure, in id order.
 pub fn figures() -> &'static [Figure] {
-    &[
-        Figure {
-            id: "fig01",
-            paper: "Fig. 1",
-            title: "Traditional vs improved contact geometry",
-            generate: schematic::fig01,
-        },
-        Figure {
-            id: "fig02",
-            paper: "Fig. 2",
-            title: "The non-collinear contact of one ball",
-            generate: schematic::fig02,
-        },
-        Figure {
-            id: "fig03",
-            paper: "Fig. 3",
-            title: "Improved vs traditional model: time history and spectrum",
-            generate: response::fig03,
-        },
-        Figure {
-            id: "fig04",
-            paper: "Fig. 4",
-            title: "Bifurcation diagram: Y vs speed",
-            generate: bifurcation::fig04,
-        },
-        Figure {
-            id: "fig05",
-            paper: "Fig. 5",
-            title: "Periodic, quasi-periodic and chaotic responses at 900, 1980, 4980 rpm",
-            generate: response::fig05,
-        },
-        Figure {
-            id: "fig06",
-            paper: "Fig. 6",
-            title: "Pure VC vibration at 280 rpm",
-            generate: response::fig06,
-        },
-        Figure {
-            id: "fig07",
-            paper: "Fig. 7",
-            title: "Spectrum at 1200 rpm",
-            generate: response::fig07,
-        },
-        Figure {
-            id: "fig08",
-            paper: "Fig. 8",
-            title: "Spectrum at 1600 rpm",
-            generate: response::fig08,
-        },
-        Figure {
-            id: "fig09",
-            paper: "Fig. 9",
-            title: "Spectrum at 1800 rpm",
-            generate: response::fig09,
-        },
-        Figure {
-            id: "fig10",
-            paper: "Fig. 10",
-            title: "Spectrum at 2000 rpm",
-            generate: response::fig10,
-        },
-        Figure {
-            id: "fig11",
-            paper: "Fig. 11",
-            title: "Bifurcation diagram: Y vs gap",
-            generate: bifurcation::fig11,
-        },
-        Figure {
-            id: "fig12",
-            paper: "Fig. 12",
-            title: "Bifurcation diagram: Y vs eccentricity",
-            generate: bifurcation::fig12,
-        },
-        Figure {
-            id: "fig13",
-            paper: "Fig. 13",
-            title: "Bifurcation diagram: Y vs rotor mass",
-            generate: bifurcation::fig13,
-        },
-        Figure {
-            id: "fig14",
-            paper: "beyond the paper",
-            title: "Regime map: speed x gap",
-            generate: bifurcation::fig14,
-        },
-        Figure {
-            id: "fig15",
-            paper: "beyond the paper",
-            title: "Up- and down-sweeps overlaid (hysteresis)",
-            generate: bifurcation::fig15,
-        },
-        Figure {
-            id: "fig16",
-            paper: "beyond the paper",
-            title: "Traditional vs improved model: bifurcation diagrams",
-            generate: bifurcation::fig16,
-        },
-        Figure {
-            id: "fig17",
-            paper: "beyond the paper (Fig. 11, alternative set)",
-            title: "Bifurcation diagram: Y vs gap with support stiffness 1e5 N/m",
-            generate: bifurcation::fig17,
-        },
-        Figure {
-            id: "fig18",
-            paper: "beyond the paper (Fig. 4, alternative set)",
-            title: "Bifurcation diagram: Y vs speed with support stiffness 1e5 N/m",
-            generate: bifurcation::fig18,
-        },
-        Figure {
-            id: "fig19",
-            paper: "beyond the paper",
-            title: "Regime map: speed x damping",
-            generate: bifurcation::fig19,
-        },
-    ]
+    &FIGURES
 }
 
 /// A figure id that is not one of [`figures`]: bad input (the CLI's exit code 2; find
@@ -383,13 +392,14 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
     use rayon::prelude::*;
     let start = Instant::now();
     let specs = spec::Specs::embedded()?;
-    let git = crate::provenance::git_revision();
+    // Read once, before any output: the revision the run started from.
+    let _ = crate::provenance::git_revision();
     // Every figure's files are checked and locked before any is computed.
-    let outputs = prepare_outputs(&opts.out, figs)?;
-    let bars = Bars::new(figs.len());
+    let outputs = record::prepare_outputs(&opts.out, figs)?;
+    let bars = progress::Bars::new(figs.len());
     // Figures are independent; run them in parallel (a sweep inside one also uses
     // rayon, and work stealing balances the two). Results come back in id order.
-    let results: Vec<(Figure, Result<FigureReport>)> = figs
+    let results: Vec<(Figure, Result<(FigureReport, LogEntry)>)> = figs
         .par_iter()
         .zip(outputs.into_par_iter())
         .map(|(fig, files)| {
@@ -398,12 +408,12 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
             let t0 = Instant::now();
             let out = render_with(fig, opts.profile, &specs, &hook).and_then(|r| {
                 let wall = t0.elapsed();
-                let files = write_figure(files, fig, opts.profile, &r, &specs, &git, wall)?;
-                Ok(FigureReport {
-                    id: fig.id,
-                    files,
-                    wall,
-                })
+                let (files, volatile) = record::write_figure(files, fig, opts.profile, &r, &specs)?;
+                let id = fig.id;
+                Ok((
+                    FigureReport { id, files, wall },
+                    LogEntry { id, wall, volatile },
+                ))
             });
             bars.finish(bar, fig.id);
             (*fig, out)
@@ -416,12 +426,18 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
         figures: Vec::new(),
         wall: Duration::ZERO,
     };
-    let mut failures = Vec::new();
+    let (mut log, mut failures) = (Vec::new(), Vec::new());
     for (fig, r) in results {
         match r {
-            Ok(fr) => report.figures.push(fr),
+            Ok((fr, entry)) => {
+                report.figures.push(fr);
+                log.push(entry);
+            }
             Err(e) => failures.push(format!("{}: {e:#}", fig.id)),
         }
+    }
+    if !log.is_empty() {
+        record::update_run_log(&opts.out, opts.profile, &log)?;
     }
     report.wall = start.elapsed();
     if !failures.is_empty() {
@@ -433,148 +449,6 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
         ));
     }
     Ok(report)
-}
-
-/// One figure's `<id>.svg`, `<id>.csv`, `<id>.json`, checked and locked.
-struct FigureFiles {
-    set: crate::io::OutputSet,
-    ids: [crate::io::OutputId; 3],
-    paths: [PathBuf; 3],
-}
-
-/// The preflight of every figure's files (see [`crate::io`]); the output directory
-/// is made if missing.
-fn prepare_outputs(out: &Path, figs: &[Figure]) -> Result<Vec<FigureFiles>> {
-    crate::io::create_output_dir(out)?;
-    let mut plans = Vec::with_capacity(figs.len());
-    let mut declared = Vec::with_capacity(figs.len());
-    for fig in figs {
-        let mut plan = crate::io::OutputPlan::new();
-        let paths = ["svg", "csv", "json"].map(|ext| out.join(format!("{}.{ext}", fig.id)));
-        declared.push((paths.each_ref().map(|p| plan.output("", p)), paths));
-        plans.push(plan);
-    }
-    let wait = crate::io::Contention::Wait(crate::io::tell_on_stderr);
-    let sets = crate::io::prepare_all(plans, wait)?;
-    Ok(sets
-        .into_iter()
-        .zip(declared)
-        .map(|(set, (ids, paths))| FigureFiles { set, ids, paths })
-        .collect())
-}
-
-/// Write `<id>.svg`, `<id>.csv`, `<id>.json` as one set.
-fn write_figure(
-    files: FigureFiles,
-    fig: &Figure,
-    profile: Profile,
-    r: &Rendered,
-    specs: &spec::Specs,
-    git: &str,
-    wall: Duration,
-) -> Result<Vec<PathBuf>> {
-    let mut prov = Map::new();
-    prov.insert("id".into(), json!(fig.id));
-    prov.insert("paper".into(), json!(fig.paper));
-    prov.insert("title".into(), json!(fig.title));
-    prov.insert("caption".into(), json!(r.caption));
-    prov.insert("profile".into(), json!(profile.name()));
-    prov.insert(
-        "spec".into(),
-        serde_json::to_value(specs.merged(fig.id, profile)?)?,
-    );
-    prov.insert(
-        "program".into(),
-        json!({
-            "name": env!("CARGO_PKG_NAME"),
-            "version": env!("CARGO_PKG_VERSION"),
-            "git_revision": git,
-        }),
-    );
-    prov.insert("wall_s".into(), json!(wall.as_secs_f64()));
-    prov.insert(
-        "files".into(),
-        json!([
-            format!("{}.svg", fig.id),
-            format!("{}.csv", fig.id),
-            format!("{}.json", fig.id)
-        ]),
-    );
-    for (k, v) in &r.provenance {
-        prov.insert(k.clone(), v.clone());
-    }
-    let mut json_text = serde_json::to_string_pretty(&Value::Object(prov))?;
-    json_text.push('\n');
-    // The figure, its data and its provenance land together or not at all.
-    let [svg, csv, json] = files.ids;
-    files.set.commit(&[
-        (svg, r.svg.as_bytes()),
-        (csv, r.csv.as_bytes()),
-        (json, json_text.as_bytes()),
-    ])?;
-    Ok(files.paths.into())
-}
-
-/// Progress bars on a terminal (stderr), nothing otherwise.
-struct Bars {
-    multi: Option<(indicatif::MultiProgress, indicatif::ProgressBar)>,
-    lock: Mutex<()>,
-}
-
-impl Bars {
-    fn new(n: usize) -> Bars {
-        let multi = std::io::stderr().is_terminal().then(|| {
-            let m = indicatif::MultiProgress::new();
-            let total = m.add(indicatif::ProgressBar::new(n as u64));
-            total.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "figures [{bar:30}] {pos}/{len} {elapsed_precise}",
-                )
-                .expect("valid template")
-                .progress_chars("=> "),
-            );
-            (m, total)
-        });
-        Bars {
-            multi,
-            lock: Mutex::new(()),
-        }
-    }
-
-    fn start(&self, id: &str) -> Option<indicatif::ProgressBar> {
-        let (m, _) = self.multi.as_ref()?;
-        let _g = self.lock.lock().ok();
-        let bar = m.add(indicatif::ProgressBar::new(1));
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("  {msg:6} [{bar:30}] {pos}/{len}")
-                .expect("valid template")
-                .progress_chars("=> "),
-        );
-        bar.set_message(id.to_string());
-        Some(bar)
-    }
-
-    fn set(&self, bar: &Option<indicatif::ProgressBar>, done: usize, total: usize) {
-        if let Some(b) = bar {
-            b.set_length(total as u64);
-            b.set_position(done as u64);
-        }
-    }
-
-    fn finish(&self, bar: Option<indicatif::ProgressBar>, _id: &str) {
-        if let (Some((m, total)), Some(b)) = (&self.multi, bar) {
-            let _g = self.lock.lock().ok();
-            b.finish_and_clear();
-            m.remove(&b);
-            total.inc(1);
-        }
-    }
-
-    fn done(&self) {
-        if let Some((_, total)) = &self.multi {
-            total.finish_and_clear();
-        }
-    }
 }
 
 /// A CSV line from already formatted fields.
