@@ -48,6 +48,8 @@ pub enum Command {
     Tui(TuiArgs),
     /// Print a parameter file (the paper's set with any --set applied).
     Params(ParamsArgs),
+    /// Check the paper's claims (paper/claims.toml): measure each, say whether it holds.
+    Claims(ClaimsArgs),
 }
 
 /// Where the parameters come from; shared by every subcommand that simulates.
@@ -173,6 +175,44 @@ pub struct TuiArgs {
 }
 
 #[derive(Debug, Args)]
+#[command(after_help = "\
+Every claim of the paper is an entry of paper/claims.toml: the run that measures it, the
+statistic, the target and its tolerance. Each run is made once and shared by the claims
+that need it. A failing claim is a measurement, not an error: the exit code is 0 unless
+the input is bad (2) or a run fails (1).
+
+The distance column is 0 for a claim that holds and grows with the miss, in units of
+the claim's own tolerance (about 1 = missed by its tolerance), so near-misses rank.
+
+Examples:
+  bearing claims --profile quick
+  bearing claims --only fig06-vc-strongest,fig04-chaos-onset --set damping_ns_per_m=200
+  bearing claims --reading regime=visual --out claims.json
+  bearing claims --profile paper --out paper/claims.json --update-report paper/REPRODUCTION.md")]
+pub struct ClaimsArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// quick (seconds; tests and calibration) or paper (the committed report).
+    #[arg(long, default_value = "paper")]
+    pub profile: String,
+    /// Only these claim ids, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// A reading of the paper's words, NAME=VALUE (repeatable): regime=strict (the
+    /// classifier's classes) or regime=visual (what the bifurcation diagram shows).
+    #[arg(long = "reading", value_name = "NAME=VALUE")]
+    pub readings: Vec<String>,
+    /// JSON of the evaluation: every claim with its measurement, verdict and distance,
+    /// the parameters and the readings.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Rewrite the generated claims table of this Markdown report (between its
+    /// markers) from this evaluation.
+    #[arg(long, value_name = "FILE")]
+    pub update_report: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
 pub struct ParamsArgs {
     #[command(flatten)]
     pub params: ParamArgs,
@@ -190,6 +230,8 @@ pub fn is_bad_input(err: &anyhow::Error) -> bool {
             || e.is::<BadInput>()
             || e.is::<bearing_dynamics::analysis::sweep::SpecError>()
             || e.is::<bearing_dynamics::figures::UnknownFigure>()
+            || e.downcast_ref::<bearing_dynamics::claims::ClaimsError>()
+                .is_some_and(|c| c.is_bad_input())
     })
 }
 
@@ -215,7 +257,76 @@ pub fn run(cli: Cli) -> Result<()> {
             print!("{}", a.params.resolve()?.to_toml_string());
             Ok(())
         }
+        Command::Claims(a) => claims_cmd(a),
     }
+}
+
+fn claims_cmd(a: ClaimsArgs) -> Result<()> {
+    use bearing_dynamics::claims::{self, report, ClaimSet, Readings};
+    let params = a.params.resolve()?;
+    let profile: claims::Profile = a.profile.parse().map_err(BadInput)?;
+    let mut readings = Readings::default();
+    for r in &a.readings {
+        readings.set(r)?;
+    }
+    let set = ClaimSet::embedded().select(&a.only)?;
+    let report_text = match &a.update_report {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| BadInput(format!("cannot read {}: {e}", path.display())))?;
+            if report::replace_table(&text, "").is_none() {
+                return Err(BadInput(format!(
+                    "{} has no generated claims table (the markers `{}` and `{}`)",
+                    path.display(),
+                    report::TABLE_BEGIN,
+                    report::TABLE_END
+                ))
+                .into());
+            }
+            Some((path.clone(), text))
+        }
+        None => None,
+    };
+    check_outputs(
+        a.out
+            .iter()
+            .chain(report_text.iter().map(|(p, _)| p))
+            .map(PathBuf::as_path),
+    )?;
+    let progress = Progress::spinner(&format!(
+        "evaluating {} claims ({} runs, {} profile)",
+        set.claims.len(),
+        set.runs_needed().len(),
+        profile
+    ));
+    let started = std::time::Instant::now();
+    let evaluation = claims::evaluate(&set, &params, profile, readings)?;
+    progress.finish();
+    let json = report::json(&evaluation, &params);
+    let json_text = serde_json::to_string_pretty(&json)? + "\n";
+    let table = report::markdown_table(&json);
+    let updated = report_text.map(|(path, text)| {
+        let new = report::replace_table(&text, &table).expect("markers checked above");
+        (path, new)
+    });
+    let mut files: Vec<(&Path, &[u8])> = vec![];
+    if let Some(p) = &a.out {
+        files.push((p.as_path(), json_text.as_bytes()));
+    }
+    if let Some((p, text)) = &updated {
+        files.push((p.as_path(), text.as_bytes()));
+    }
+    write_outputs(&files)?;
+    println!("{}", report::text_table(&evaluation));
+    eprintln!(
+        "evaluated in {:.2} s wall{}",
+        started.elapsed().as_secs_f64(),
+        files
+            .iter()
+            .map(|(p, _)| format!("; wrote {}", p.display()))
+            .collect::<String>()
+    );
+    Ok(())
 }
 
 fn positive(name: &str, value: f64, unit: &str) -> Result<(), BadInput> {
@@ -406,6 +517,17 @@ impl Progress {
             .progress_chars("=> "),
         );
         bar.set_message(what.to_string());
+        Progress(Some(bar))
+    }
+
+    /// An indeterminate spinner with a message, for work without a count.
+    pub fn spinner(what: &str) -> Progress {
+        if !std::io::stderr().is_terminal() {
+            return Progress(None);
+        }
+        let bar = indicatif::ProgressBar::new_spinner();
+        bar.set_message(what.to_string());
+        bar.enable_steady_tick(std::time::Duration::from_millis(120));
         Progress(Some(bar))
     }
 

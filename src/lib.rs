@@ -10,6 +10,7 @@
 //! - `figures` and `tui`: the paper's figures and the dashboard, both on `analysis`.
 
 pub mod analysis;
+pub mod claims;
 pub mod config;
 pub mod figures;
 pub mod io;

@@ -269,6 +269,54 @@ fn parabolic_offset(l: f64, c: f64, r: f64) -> f64 {
     (0.5 * (ll - lr) / denom).clamp(-0.5, 0.5)
 }
 
+impl std::str::FromStr for Label {
+    type Err = String;
+    /// Read the spelling [`Label::ascii`] writes: `f_vc`, `2f_vc`, `f_r`, `f_vc-3f_r`,
+    /// `-f_vc+4f_r` (terms in either order, each at most once).
+    fn from_str(s: &str) -> Result<Label, String> {
+        let bad =
+            || format!("line `{s}` is not a f_vc + b f_r (e.g. `f_vc`, `2f_vc`, `f_vc-3f_r`)");
+        let text: String = s.chars().filter(|c| !c.is_whitespace()).collect();
+        let text = text.replace('\u{2212}', "-");
+        let (mut a, mut b) = (None, None);
+        let mut rest = text.as_str();
+        while !rest.is_empty() {
+            let (sign, body) = match rest.as_bytes()[0] {
+                b'-' => (-1, &rest[1..]),
+                b'+' => (1, &rest[1..]),
+                _ => (1, rest),
+            };
+            if body.is_empty() {
+                return Err(bad());
+            }
+            let end = body[1..].find(['+', '-']).map_or(body.len(), |i| i + 1);
+            let (term, tail) = body.split_at(end);
+            let digits = term.find('f').ok_or_else(bad)?;
+            let k: i32 = match &term[..digits] {
+                "" => 1,
+                d => d.parse().map_err(|_| bad())?,
+            };
+            let slot = match &term[digits..] {
+                "f_vc" => &mut a,
+                "f_r" => &mut b,
+                _ => return Err(bad()),
+            };
+            if slot.replace(sign * k).is_some() {
+                return Err(bad());
+            }
+            rest = tail;
+        }
+        let label = Label {
+            a: a.unwrap_or(0),
+            b: b.unwrap_or(0),
+        };
+        if label == (Label { a: 0, b: 0 }) {
+            return Err(bad());
+        }
+        Ok(label)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     //! References: a naive O(N^2) DFT with the same window, and sines of known
@@ -500,5 +548,21 @@ mod tests {
         let s = amplitude_spectrum(&[1.0], 10.0);
         assert!(s.amp.is_empty() && s.df.is_nan());
         assert!(find_peaks(&s, 1.0, 1.0, 5, 0.0).is_empty());
+    }
+
+    #[test]
+    fn labels_read_back_what_ascii_writes() {
+        for a in -5..=5 {
+            for b in -5..=5 {
+                let l = Label { a, b };
+                if (a, b) != (0, 0) {
+                    assert_eq!(l.ascii().parse::<Label>(), Ok(l), "{}", l.ascii());
+                }
+            }
+        }
+        assert_eq!("f_r - 2 f_vc".parse(), Ok(Label { a: -2, b: 1 }));
+        for bad in ["", "f_x", "2", "f_vc+f_vc", "DC", "f_vc-", "xf_r"] {
+            assert!(bad.parse::<Label>().is_err(), "{bad}");
+        }
     }
 }

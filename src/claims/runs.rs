@@ -1,0 +1,174 @@
+//! The runs that claims share: their specs (a `[runs.NAME]` table of
+//! `paper/claims.toml`, merged for one profile) and their outputs.
+//!
+//! - `point`: one speed, the steady state of [`crate::analysis::steady::analyse`]
+//!   (time series, spectrum with labelled peaks, Poincaré section, regime).
+//! - `compare`: the same at one speed for both contact models.
+//! - `sweep`: one parameter, [`crate::analysis::sweep::run_sweep`] (warm-started, the
+//!   section at the VC period, every value classified).
+
+use super::ClaimsError;
+use crate::analysis::poincare::SectionPeriod;
+use crate::analysis::steady::{self, SteadyRun, SteadySpec};
+use crate::analysis::sweep::{self, Direction, SweepParameter, SweepResult, SweepSpec};
+use crate::config::Params;
+use serde::Deserialize;
+
+/// One steady operating point (`kind = "point"` or `"compare"`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointRun {
+    pub speed_rpm: f64,
+    pub transient_s: f64,
+    pub duration_s: f64,
+    pub sample_rate_hz: f64,
+    #[serde(default = "default_section_samples")]
+    pub section_samples: usize,
+    /// Overrides of the parameter set for this run only.
+    #[serde(default)]
+    pub set: Vec<String>,
+}
+
+fn default_section_samples() -> usize {
+    SteadySpec::default().section_samples
+}
+
+/// One sweep (`kind = "sweep"`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepRun {
+    pub parameter: String,
+    pub from: f64,
+    pub to: f64,
+    pub step: f64,
+    pub direction: String,
+    pub transient_s: f64,
+    pub samples: usize,
+    #[serde(default)]
+    pub set: Vec<String>,
+}
+
+/// A run's spec for one profile.
+#[derive(Debug, Clone)]
+pub enum RunSpec {
+    Point(PointRun),
+    Compare(PointRun),
+    Sweep(SweepRun),
+}
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub enum RunOutput {
+    Point(Box<SteadyRun>),
+    Compare {
+        improved: Box<SteadyRun>,
+        traditional: Box<SteadyRun>,
+    },
+    Sweep(Box<SweepResult>),
+}
+
+impl RunSpec {
+    /// Read a merged `[runs.NAME]` table; `kind` selects the variant.
+    pub fn from_table(mut table: toml::Table) -> Result<RunSpec, String> {
+        let kind = match table.remove("kind") {
+            Some(toml::Value::String(s)) => s,
+            Some(other) => return Err(format!("`kind` = {other}: must be a string")),
+            None => return Err("`kind` is missing (point, compare or sweep)".into()),
+        };
+        let value = toml::Value::Table(table);
+        match kind.as_str() {
+            "point" => value.try_into().map(RunSpec::Point),
+            "compare" => value.try_into().map(RunSpec::Compare),
+            "sweep" => {
+                let s: SweepRun = value.try_into().map_err(|e| e.to_string())?;
+                s.parameter
+                    .parse::<SweepParameter>()
+                    .and(s.direction.parse::<Direction>())?;
+                return Ok(RunSpec::Sweep(s));
+            }
+            other => {
+                return Err(format!(
+                    "`kind` = `{other}`: allowed are point, compare and sweep"
+                ))
+            }
+        }
+        .map_err(|e| e.to_string())
+    }
+
+    /// Make the run with `params` (and the run's own `set`).
+    pub fn execute(&self, name: &str, params: &Params) -> Result<RunOutput, ClaimsError> {
+        let param_err = |source| ClaimsError::Param {
+            run: name.to_string(),
+            source,
+        };
+        let run_err = |e: &dyn std::fmt::Display| ClaimsError::Run {
+            run: name.to_string(),
+            message: e.to_string(),
+        };
+        match self {
+            RunSpec::Point(p) => {
+                let params = point_params(p, params, None).map_err(param_err)?;
+                let run = steady::analyse(&params, &steady_spec(p)).map_err(|e| run_err(&e))?;
+                Ok(RunOutput::Point(Box::new(run)))
+            }
+            RunSpec::Compare(p) => {
+                let run_model = |model: &str| -> Result<SteadyRun, ClaimsError> {
+                    let params = point_params(p, params, Some(model)).map_err(param_err)?;
+                    steady::analyse(&params, &steady_spec(p)).map_err(|e| run_err(&e))
+                };
+                let (improved, traditional) =
+                    rayon::join(|| run_model("improved"), || run_model("traditional"));
+                Ok(RunOutput::Compare {
+                    improved: Box::new(improved?),
+                    traditional: Box::new(traditional?),
+                })
+            }
+            RunSpec::Sweep(s) => {
+                let params = params.with_overrides(&s.set).map_err(param_err)?;
+                let spec = sweep_spec(s);
+                let result =
+                    sweep::run_sweep(&params, &spec, &|_, _| {}).map_err(|e| run_err(&e))?;
+                Ok(RunOutput::Sweep(Box::new(result)))
+            }
+        }
+    }
+}
+
+fn point_params(
+    p: &PointRun,
+    params: &Params,
+    model: Option<&str>,
+) -> Result<Params, crate::config::ParamError> {
+    let mut sets = p.set.clone();
+    sets.push(format!("speed_rpm={:?}", p.speed_rpm));
+    if let Some(m) = model {
+        sets.push(format!("model={m}"));
+    }
+    params.with_overrides(&sets)
+}
+
+fn steady_spec(p: &PointRun) -> SteadySpec {
+    SteadySpec {
+        transient_s: p.transient_s,
+        duration_s: p.duration_s,
+        sample_rate_hz: p.sample_rate_hz,
+        section: SectionPeriod::Vc,
+        section_samples: p.section_samples,
+        full_points: 2,
+    }
+}
+
+fn sweep_spec(s: &SweepRun) -> SweepSpec {
+    SweepSpec {
+        parameter: s.parameter.parse().expect("checked when the file was read"),
+        from: s.from,
+        to: s.to,
+        step: s.step,
+        direction: s.direction.parse().expect("checked when the file was read"),
+        transient_s: s.transient_s,
+        samples: s.samples,
+        section: SectionPeriod::Vc,
+        block_size: sweep::DEFAULT_BLOCK_SIZE,
+        load_follows_weight: false,
+    }
+}
