@@ -245,6 +245,19 @@ impl ClaimSet {
                 set.run_spec(name, profile)?;
             }
         }
+        for c in &set.claims {
+            for run in c.check.runs(&c.run) {
+                let kind = set.run_spec(run, Profile::Quick)?.kind();
+                if kind != c.check.kind() {
+                    return Err(file_err(format!(
+                        "claim `{}`: {} reads a {:?} run, but run `{run}` is a {kind:?} run",
+                        c.id,
+                        c.check.name(),
+                        c.check.kind()
+                    )));
+                }
+            }
+        }
         Ok(set)
     }
 
@@ -361,14 +374,12 @@ impl Evaluation {
     }
 }
 
-/// Evaluate every claim of `set` with `params`: each needed run once (in parallel),
-/// then each claim. The result depends only on the inputs, never on the thread count.
-pub fn evaluate(
-    set: &ClaimSet,
-    params: &Params,
-    profile: Profile,
-    readings: Readings,
-) -> Result<Evaluation, ClaimsError> {
+/// The outputs of a claim set's runs, by run name.
+pub type Outputs = BTreeMap<String, RunOutput>;
+
+/// Make every run the claims of `set` need, once each and in parallel. The outputs
+/// depend only on the inputs, never on the thread count.
+pub fn run_all(set: &ClaimSet, params: &Params, profile: Profile) -> Result<Outputs, ClaimsError> {
     let names = set.runs_needed();
     let outputs: Vec<(String, RunOutput)> = names
         .par_iter()
@@ -378,7 +389,16 @@ pub fn evaluate(
             Ok((name.clone(), out))
         })
         .collect::<Result<_, ClaimsError>>()?;
-    let outputs: BTreeMap<String, RunOutput> = outputs.into_iter().collect();
+    Ok(outputs.into_iter().collect())
+}
+
+/// Judge every claim of `set` on runs already made ([`run_all`]) under `readings`.
+pub fn judge_all(
+    set: &ClaimSet,
+    outputs: &Outputs,
+    profile: Profile,
+    readings: Readings,
+) -> Evaluation {
     let claims = set
         .claims
         .iter()
@@ -389,12 +409,24 @@ pub fn evaluate(
             paper: c.paper.clone(),
             run: c.run.clone(),
             measure: c.check.name(),
-            outcome: c.check.judge(&c.run, &outputs, readings),
+            outcome: c.check.judge(&c.run, outputs, readings),
         })
         .collect();
-    Ok(Evaluation {
+    Evaluation {
         profile,
         readings,
         claims,
-    })
+    }
+}
+
+/// Evaluate every claim of `set` with `params`: each needed run once (in parallel),
+/// then each claim. The result depends only on the inputs, never on the thread count.
+pub fn evaluate(
+    set: &ClaimSet,
+    params: &Params,
+    profile: Profile,
+    readings: Readings,
+) -> Result<Evaluation, ClaimsError> {
+    let outputs = run_all(set, params, profile)?;
+    Ok(judge_all(set, &outputs, profile, readings))
 }

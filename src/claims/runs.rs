@@ -7,6 +7,7 @@
 //! - `sweep`: one parameter, [`crate::analysis::sweep::run_sweep`] (warm-started, the
 //!   section at the VC period, every value classified).
 
+use super::check::RunKind;
 use super::ClaimsError;
 use crate::analysis::poincare::SectionPeriod;
 use crate::analysis::steady::{self, SteadyRun, SteadySpec};
@@ -68,6 +69,15 @@ pub enum RunOutput {
 }
 
 impl RunSpec {
+    /// The kind of run, as the checks name it.
+    pub fn kind(&self) -> RunKind {
+        match self {
+            RunSpec::Point(_) => RunKind::Point,
+            RunSpec::Compare(_) => RunKind::Compare,
+            RunSpec::Sweep(_) => RunKind::Sweep,
+        }
+    }
+
     /// Read a merged `[runs.NAME]` table; `kind` selects the variant.
     pub fn from_table(mut table: toml::Table) -> Result<RunSpec, String> {
         let kind = match table.remove("kind") {
