@@ -1,0 +1,76 @@
+//! Speed goals of the claims evaluation (issue 10), run with `cargo bench --bench
+//! claims`: one evaluation of every claim of `paper/claims.toml` with the paper's
+//! parameter set, at the quick profile (goal ≤ 3 s wall on 2 cores; the calibration
+//! search runs this once per candidate) and at the paper profile (goal ≤ 30 s). Each is
+//! timed whole (its runs in parallel on all cores), the best of `REPEATS`; then each
+//! run alone on one thread, to say where the time goes. An evaluation is seconds
+//! long, so criterion's repetitions would add nothing but minutes. Beside the wall
+//! time, the process's CPU time (user + system, from /proc/self/stat on Linux): on a
+//! machine shared with other work the wall time says little, the CPU time is what an
+//! evaluation costs.
+
+use bearing_dynamics::claims::{self, ClaimSet, Profile, Readings};
+use bearing_dynamics::config::Params;
+use std::time::Instant;
+
+const REPEATS: usize = 3;
+
+/// CPU seconds (user + system) this process has used; NaN where /proc is missing.
+fn cpu_s() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    // Fields after the command name (which is in parentheses and may hold spaces):
+    // utime and stime are the 12th and 13th, in clock ticks (100 per second on Linux).
+    let rest = &stat[stat.rfind(')').map_or(0, |i| i + 1)..];
+    let f: Vec<f64> = rest
+        .split_whitespace()
+        .skip(11)
+        .take(2)
+        .filter_map(|x| x.parse().ok())
+        .collect();
+    f.iter().sum::<f64>() / 100.0
+}
+
+fn main() {
+    let params = Params::paper();
+    let set = ClaimSet::embedded();
+    for profile in [Profile::Quick, Profile::Paper] {
+        let (mut best, mut best_cpu) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..REPEATS {
+            let (t, c) = (Instant::now(), cpu_s());
+            let e = claims::evaluate(&set, &params, profile, Readings::default()).unwrap();
+            best = best.min(t.elapsed().as_secs_f64());
+            best_cpu = best_cpu.min(cpu_s() - c);
+            assert_eq!(e.claims.len(), set.claims.len());
+        }
+        println!(
+            "claims, {profile} profile: {} claims, {} runs, best wall {best:.2} s, best CPU {best_cpu:.2} s over {REPEATS} evaluations, {} threads",
+            set.claims.len(),
+            set.runs_needed().len(),
+            rayon::current_num_threads()
+        );
+        // Where the time goes: each run alone, on one thread.
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let mut times: Vec<(String, f64)> = pool.install(|| {
+            set.runs_needed()
+                .into_iter()
+                .map(|name| {
+                    let spec = set.run_spec(&name, profile).unwrap();
+                    let c = cpu_s();
+                    spec.execute(&name, &params).unwrap();
+                    (name, cpu_s() - c)
+                })
+                .collect()
+        });
+        let total: f64 = times.iter().map(|(_, t)| t).sum();
+        times.sort_by(|a, b| b.1.total_cmp(&a.1));
+        println!("  one thread, CPU time: {total:.2} s in all");
+        for (name, t) in times {
+            println!("  {name:<22} {t:6.2} s  {:4.1} %", 100.0 * t / total);
+        }
+    }
+}
