@@ -50,6 +50,8 @@ pub enum Command {
     Params(ParamsArgs),
     /// Check the paper's claims (paper/claims.toml): measure each, say whether it holds.
     Claims(ClaimsArgs),
+    /// Search free parameters for the set that reproduces most of the paper's claims.
+    Calibrate(CalibrateArgs),
 }
 
 /// Where the parameters come from; shared by every subcommand that simulates.
@@ -213,6 +215,69 @@ pub struct ClaimsArgs {
 }
 
 #[derive(Debug, Args)]
+#[command(after_help = "\
+The search minimises the number of failed claims, then their summed distance (as for
+`bearing claims`). Every free dimension maps to the unit interval: KEY=LO..HI
+(linear), KEY=log:LO..HI (logarithmic, LO > 0), KEY=a|b (a choice, e.g.
+model=improved|traditional). A Sobol design comes first (--design points), then CMA-ES
+refines. The result depends on --seed, never on --threads.
+
+Keys the claims runs set themselves: speed_rpm (every run: it cannot be free); model
+(the compare run of Fig. 3 runs both models); gap_um (the gap sweep of Fig. 11),
+eccentricity_um (the eccentricity sweep of Fig. 12), mass_kg (the mass sweep of Fig.
+13): free values of these hold for every other run.
+
+Every evaluation is appended to DIR/checkpoint.log as it finishes; after an interruption
+the same command with --resume ends exactly where an uninterrupted search would.
+Outputs in DIR: evaluations.csv, best.toml, pareto.csv, conflicts.csv, search.json.
+
+Examples:
+  bearing calibrate --free damping_ns_per_m=log:50..800,eccentricity_um=2..30 --budget 200 --seed 1 --out cal
+  bearing calibrate --free gap_um=5..25,model=improved|traditional --reading regime=strict|visual --budget 400 --seed 2 --out cal2
+  bearing calibrate --free damping_ns_per_m=log:50..800 --budget 200 --seed 1 --out cal --resume")]
+pub struct CalibrateArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Free parameters, comma-separated or repeated: KEY=LO..HI, KEY=log:LO..HI, KEY=a|b.
+    #[arg(long, value_delimiter = ',', value_name = "KEY=RANGE")]
+    pub free: Vec<String>,
+    /// A reading of the paper's words: fixed (regime=visual) or searched (regime=strict|visual).
+    #[arg(long = "reading", value_name = "NAME=VALUES")]
+    pub readings: Vec<String>,
+    /// Evaluations in all (the design included).
+    #[arg(long)]
+    pub budget: usize,
+    /// Seed of the Sobol scramble and of CMA-ES.
+    #[arg(long)]
+    pub seed: u32,
+    /// Points of the Sobol design; a quarter of the budget, rounded down to a power of
+    /// two, by default.
+    #[arg(long)]
+    pub design: Option<usize>,
+    /// Refinement method: cmaes (default), sobol (the design continued), pso, nelder-mead.
+    #[arg(long, default_value = "cmaes")]
+    pub method: String,
+    /// quick (the default: ~1-2 s of CPU per evaluation) or paper.
+    #[arg(long, default_value = "quick")]
+    pub profile: String,
+    /// Only these claim ids, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// Worker threads (default: all cores). The result does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Continue the search in DIR (same free keys, ranges, seed, budget, profile).
+    #[arg(long)]
+    pub resume: bool,
+    /// Stop after this many new evaluations, as if killed (tests of --resume).
+    #[arg(long, hide = true)]
+    pub stop_after: Option<usize>,
+}
+
+#[derive(Debug, Args)]
 pub struct ParamsArgs {
     #[command(flatten)]
     pub params: ParamArgs,
@@ -230,6 +295,8 @@ pub fn is_bad_input(err: &anyhow::Error) -> bool {
             || e.is::<BadInput>()
             || e.is::<bearing_dynamics::analysis::sweep::SpecError>()
             || e.is::<bearing_dynamics::figures::UnknownFigure>()
+            || e.is::<bearing_dynamics::calibrate::CalibrateError>()
+            || e.is::<bearing_dynamics::calibrate::space::SpaceError>()
             || e.downcast_ref::<bearing_dynamics::claims::ClaimsError>()
                 .is_some_and(|c| c.is_bad_input())
     })
@@ -258,7 +325,140 @@ pub fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Claims(a) => claims_cmd(a),
+        Command::Calibrate(a) => calibrate_cmd(a),
     }
+}
+
+fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
+    use bearing_dynamics::calibrate::{self, methods::Method, outputs, space::Space, Search};
+    use bearing_dynamics::claims::ClaimSet;
+    let params = a.params.resolve()?;
+    let profile: bearing_dynamics::claims::Profile = a.profile.parse().map_err(BadInput)?;
+    let method: Method = a.method.parse().map_err(BadInput)?;
+    let set = ClaimSet::embedded().select(&a.only)?;
+    let space = Space::parse(&a.free, &a.readings, &params, &set)?;
+    if a.budget == 0 {
+        return Err(calibrate::CalibrateError::Budget.into());
+    }
+    let design = a.design.unwrap_or(calibrate::default_design(a.budget));
+    if design == 0 || design > a.budget {
+        return Err(calibrate::CalibrateError::Design {
+            design,
+            budget: a.budget,
+        }
+        .into());
+    }
+    if let Some(0) = a.threads {
+        return Err(BadInput("--threads = 0: need at least 1 thread".into()).into());
+    }
+    let search = Search {
+        space,
+        claims: set.claims.iter().map(|c| c.id.clone()).collect(),
+        seed: a.seed,
+        budget: a.budget,
+        design,
+        method,
+        profile,
+        params,
+    };
+    let known = calibrate::prepare(&a.out, &search, a.resume)?;
+    let mut paths = calibrate::output_paths(&a.out);
+    paths.push(a.out.join(calibrate::CHECKPOINT));
+    check_outputs(paths.iter().map(PathBuf::as_path))?;
+    if !a.resume {
+        let start = outputs::search_json(&search, &set, &[], false);
+        write_outputs(&[(
+            a.out.join(calibrate::SEARCH_JSON).as_path(),
+            (serde_json::to_string_pretty(&start)? + "\n").as_bytes(),
+        )])?;
+    }
+    let bar = calibrate_bar(a.budget);
+    let best = std::sync::Mutex::new(None::<(usize, f64)>);
+    let progress = |e: &calibrate::evaluator::Entry, done: usize| {
+        let r = e.record.rank();
+        let mut b = best.lock().unwrap();
+        if b.is_none_or(|(f, d)| r.0 < f || (r.0 == f && r.1 < d)) {
+            *b = Some(r);
+        }
+        if let (Some(bar), Some((f, d))) = (&bar, *b) {
+            bar.set_message(format!("best: {f} failed, distance {d:.2}"));
+            bar.set_position(done as u64);
+        }
+    };
+    let started = std::time::Instant::now();
+    let job = || calibrate::run(&a.out, &search, &set, known, a.stop_after, &progress);
+    let finished = match a.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .context("building the thread pool")?
+            .install(job),
+        None => job(),
+    }
+    .with_context(|| format!("writing {}", a.out.join(calibrate::CHECKPOINT).display()))?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let rate = |n: usize| 3600.0 * n as f64 / wall.max(1e-9);
+    if finished.interrupted {
+        eprintln!(
+            "stopped after {} new evaluations ({:.0} per hour); continue with --resume",
+            finished.fresh,
+            rate(finished.fresh)
+        );
+        return Ok(());
+    }
+    let texts = outputs::render(&search, &set, &finished.entries);
+    let checkpoint = calibrate::evaluator::canonical_checkpoint(&finished.entries);
+    let mut files: Vec<(PathBuf, &[u8])> = paths
+        .iter()
+        .zip(
+            texts
+                .iter()
+                .map(|t| t.as_bytes())
+                .chain([checkpoint.as_bytes()]),
+        )
+        .map(|(p, t)| (p.clone(), t))
+        .collect();
+    files.sort_by(|x, y| x.0.cmp(&y.0));
+    let refs: Vec<(&Path, &[u8])> = files.iter().map(|(p, t)| (p.as_path(), *t)).collect();
+    write_outputs(&refs)?;
+    let entries = &finished.entries;
+    if let Some(b) = outputs::best(entries) {
+        let r = &entries[b].record;
+        println!(
+            "best: evaluation {b} of {}: {} of {} claims fail, summed distance {:.3}; wrote {}",
+            entries.len(),
+            r.failed(),
+            r.claims.len(),
+            r.distance(),
+            a.out.display()
+        );
+    }
+    eprintln!(
+        "{} evaluations ({} new) in {wall:.1} s wall: {:.0} new evaluations per hour",
+        entries.len(),
+        finished.fresh,
+        rate(finished.fresh)
+    );
+    Ok(())
+}
+
+/// The calibration's progress bar with the best score so far; none off a terminal.
+fn calibrate_bar(budget: usize) -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(budget as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "calibrating [{bar:30}] {pos}/{len} evaluations, {msg}, {elapsed} elapsed, eta {eta}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    Some(bar)
 }
 
 fn claims_cmd(a: ClaimsArgs) -> Result<()> {

@@ -7,9 +7,12 @@
 //! - [`model`]: the equations of motion (traditional and improved contact);
 //! - [`solver`]: Dormand-Prince 5(4) with dense output, RK4;
 //! - [`analysis`]: runs, spectra, Poincaré sections, sweeps, regime classification;
-//! - `figures` and `tui`: the paper's figures and the dashboard, both on `analysis`.
+//! - `figures` and `tui`: the paper's figures and the dashboard, both on `analysis`;
+//! - [`claims`]: the paper's claims as checks, and [`calibrate`]: a search for the
+//!   parameter set that reproduces most of them.
 
 pub mod analysis;
+pub mod calibrate;
 pub mod claims;
 pub mod config;
 pub mod figures;

@@ -105,6 +105,32 @@ impl RunSpec {
         .map_err(|e| e.to_string())
     }
 
+    /// The parameter keys the run sets itself, whatever the parameter set says: the
+    /// speed of a point, the model of a compare run, the swept parameter, and the
+    /// run's own `set`.
+    pub fn overridden_keys(&self) -> Vec<String> {
+        let (own, sets): (Vec<&str>, &[String]) = match self {
+            RunSpec::Point(p) => (vec!["speed_rpm"], &p.set),
+            RunSpec::Compare(p) => (vec!["speed_rpm", "model"], &p.set),
+            RunSpec::Sweep(s) => {
+                let key = s
+                    .parameter
+                    .parse::<SweepParameter>()
+                    .expect("checked when the file was read")
+                    .key();
+                (vec![key], &s.set)
+            }
+        };
+        let mut keys: Vec<String> = own.into_iter().map(str::to_string).collect();
+        for a in sets {
+            let key = a.split_once('=').map_or(a.as_str(), |(k, _)| k).trim();
+            if !keys.iter().any(|k| k == key) {
+                keys.push(key.to_string());
+            }
+        }
+        keys
+    }
+
     /// Make the run with `params` (and the run's own `set`).
     pub fn execute(&self, name: &str, params: &Params) -> Result<RunOutput, ClaimsError> {
         let param_err = |source| ClaimsError::Param {
