@@ -19,6 +19,7 @@
 //! | fig14-fig19 | beyond the paper | [`bifurcation`] |
 
 pub mod bifurcation;
+pub mod conflicts;
 pub mod plot;
 pub mod render;
 pub mod response;
@@ -316,6 +317,12 @@ pub fn figures() -> &'static [Figure] {
             paper: "beyond the paper",
             title: "Regime map: speed x damping",
             generate: bifurcation::fig19,
+        },
+        Figure {
+            id: "fig20",
+            paper: "beyond the paper (calibration)",
+            title: "Conflict matrix of the claims over a calibration search",
+            generate: conflicts::fig20,
         },
     ]
 }
