@@ -219,8 +219,8 @@ pub struct ClaimsArgs {
 The search minimises the number of failed claims, then their summed distance (as for
 `bearing claims`). Every free dimension maps to the unit interval: KEY=LO..HI
 (linear), KEY=log:LO..HI (logarithmic, LO > 0), KEY=a|b (a choice, e.g.
-model=improved|traditional). A Sobol design comes first (--design points), then CMA-ES
-refines. The result depends on --seed, never on --threads.
+model=improved|traditional). A Sobol design comes first (--design points), then
+Nelder-Mead refines (--method). The result depends on --seed, never on --threads.
 
 Keys the claims runs set themselves: speed_rpm (every run: it cannot be free); model
 (the compare run of Fig. 3 runs both models); gap_um (the gap sweep of Fig. 11),
@@ -254,8 +254,9 @@ pub struct CalibrateArgs {
     /// two, by default.
     #[arg(long)]
     pub design: Option<usize>,
-    /// Refinement method: cmaes (default), sobol (the design continued), pso, nelder-mead.
-    #[arg(long, default_value = "cmaes")]
+    /// Refinement method: nelder-mead (the default: best in the measured comparison,
+    /// paper/CALIBRATION.md), cmaes, pso, or sobol (the design continued).
+    #[arg(long, default_value = "nelder-mead")]
     pub method: String,
     /// quick (the default: ~1-2 s of CPU per evaluation) or paper.
     #[arg(long, default_value = "quick")]

@@ -53,6 +53,10 @@ fn search(dir: &Path, extra: &[&str]) -> Output {
         "4",
         "--seed",
         "3",
+        // CMA-ES evaluates a generation in parallel and in any order: the hardest case
+        // for thread-independence and resuming.
+        "--method",
+        "cmaes",
         "--out",
         dir.to_str().unwrap(),
     ];
@@ -203,7 +207,9 @@ fn bad_input_is_named_and_leaves_the_directory_alone() {
     assert!(!dir.exists() || contents(&dir).is_empty());
     // A finished search, then a different one into the same DIR.
     search(&dir, &[]);
-    let common = ["--only", ONLY, "--design", "4", "--budget", "14"];
+    let common = [
+        "--only", ONLY, "--design", "4", "--budget", "14", "--method", "cmaes",
+    ];
     let mut other_seed: Vec<&str> = common.to_vec();
     other_seed.extend_from_slice(&["--free", FREE, "--seed", "4", "--resume"]);
     refused(&dir, &other_seed, &["different search", "seed"]);

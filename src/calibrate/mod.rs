@@ -18,9 +18,23 @@
 //!
 //! The free parameters (and a searchable reading) map to the unit cube
 //! ([`space`]). The search evaluates a space-filling design first (the first points of
-//! an Owen-scrambled Sobol sequence, scrambled with the seed), then refines with
-//! CMA-ES (crate `cmaes`) from the best design point ([`methods`]). See
-//! `paper/CALIBRATION.md` for the measured comparison that chose CMA-ES.
+//! an Owen-scrambled Sobol sequence, scrambled with the seed), then refines from the
+//! best design point with Nelder-Mead (argmin) by default, or CMA-ES (crate `cmaes`),
+//! particle swarm (argmin) or the Sobol sequence continued ([`methods`]).
+//!
+//! The measured comparison (`paper/CALIBRATION.md`; 28 claims, quick profile, three
+//! free parameters, a 16-point design then 48 evaluations, best failed / distance):
+//!
+//! | method | seed 1 | seed 2 |
+//! |---|---|---|
+//! | design alone (16) | 10 / 27.63 | 13 / 26.55 |
+//! | Sobol continued | 10 / 27.63 | 11 / 28.44 |
+//! | CMA-ES | 10 / 27.63 | 11 / 29.42 |
+//! | particle swarm | 10 / 27.63 | 10 / 31.74 |
+//! | Nelder-Mead | **9 / 28.14** | **10 / 26.56** |
+//!
+//! Nelder-Mead was best on both seeds (and reached its seed-2 result after 12 of the
+//! 48 evaluations), so it is the default.
 //!
 //! # Determinism, parallelism, checkpoints
 //!
