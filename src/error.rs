@@ -6,6 +6,8 @@
 
 use crate::analysis::sweep::{SpecError, SweepError};
 use crate::analysis::AnalysisError;
+use crate::calibrate::{space::SpaceError, CalibrateError};
+use crate::claims::ClaimsError;
 use crate::config::ParamError;
 use crate::figures::UnknownFigure;
 use crate::io::{OutputError, PreflightError, WriteError};
@@ -98,6 +100,35 @@ impl HasExitKind for OutputError {
         match self {
             OutputError::Preflight(e) => e.exit_kind(),
             OutputError::Write(e) => e.exit_kind(),
+        }
+    }
+}
+
+impl HasExitKind for ClaimsError {
+    fn exit_kind(&self) -> ExitKind {
+        if self.is_bad_input() {
+            ExitKind::BadInput
+        } else {
+            ExitKind::Failure
+        }
+    }
+}
+
+impl HasExitKind for SpaceError {
+    /// A search space is what `--free` and `--reading` said.
+    fn exit_kind(&self) -> ExitKind {
+        ExitKind::BadInput
+    }
+}
+
+impl HasExitKind for CalibrateError {
+    /// Everything but a corrupt checkpoint is the command line's (a budget of 0, a
+    /// directory holding another search); a checkpoint that cannot be read is a
+    /// failure.
+    fn exit_kind(&self) -> ExitKind {
+        match self {
+            CalibrateError::Checkpoint(_) => ExitKind::Failure,
+            _ => ExitKind::BadInput,
         }
     }
 }

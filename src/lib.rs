@@ -27,6 +27,8 @@
 //! - [`solver`]: Dormand-Prince 5(4) with dense output, RK4;
 //! - [`analysis`]: runs, spectra, Poincaré sections, sweeps, regime classification;
 //! - `figures` and `tui`: the paper's figures and the dashboard, both on `analysis`;
+//! - [`claims`]: the paper's claims as checks, and [`calibrate`]: a search for the
+//!   parameter set that reproduces most of them.
 //! - [`io`] and [`signal`]: every output written whole or not at all, also when a
 //!   signal ends the run.
 //!
@@ -34,6 +36,8 @@
 //! of the `bearing` binary).
 
 pub mod analysis;
+pub mod calibrate;
+pub mod claims;
 pub mod config;
 pub mod error;
 pub mod figures;

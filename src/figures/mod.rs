@@ -18,6 +18,7 @@
 //! | fig03, fig05-fig10 | Figs. 3, 5-10 | [`response`] |
 //! | fig04, fig11-fig13 | Figs. 4, 11-13 | [`bifurcation`] |
 //! | fig14-fig19 | beyond the paper | [`bifurcation`] |
+//! | fig20 | beyond the paper: the calibration's conflict matrix | [`conflicts`] |
 //!
 //! The generators draw what [`crate::analysis`] measured; the drawing kits are
 //! [`render`] (canvas, font, text with subscripts, palette), [`plot`] (charts: axes,
@@ -25,6 +26,7 @@
 //! model-coordinate drawing).
 
 pub mod bifurcation;
+pub mod conflicts;
 pub mod labels;
 pub mod plot;
 mod progress;
@@ -228,7 +230,7 @@ const fn fig(
 }
 
 /// The registry: one id, one generator, in id order.
-static FIGURES: [Figure; 19] = [
+static FIGURES: [Figure; 20] = [
     fig(
         "fig01",
         "Fig. 1",
@@ -322,6 +324,12 @@ static FIGURES: [Figure; 19] = [
         "beyond the paper",
         "Regime map: speed x damping",
         bifurcation::fig19,
+    ),
+    fig(
+        "fig20",
+        "beyond the paper (calibration)",
+        "Conflict matrix of the claims over a calibration search",
+        conflicts::fig20,
     ),
 ];
 

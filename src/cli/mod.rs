@@ -2,6 +2,8 @@
 //! ([`Params`], [`SweepSpec`], ...) before anything runs or any file is written,
 //! then handed to the library.
 
+mod paper;
+
 use anyhow::Context;
 use bearing_dynamics::analysis::poincare::SectionPeriod;
 use bearing_dynamics::analysis::steady::{self, SteadySpec};
@@ -78,6 +80,10 @@ pub enum Command {
     Tui(TuiArgs),
     /// Print a parameter file (the paper's set with any --set applied).
     Params(ParamsArgs),
+    /// Check the paper's claims (paper/claims.toml): measure each, say whether it holds.
+    Claims(paper::ClaimsArgs),
+    /// Search free parameters for the set that reproduces most of the paper's claims.
+    Calibrate(paper::CalibrateArgs),
 }
 
 /// Where the parameters come from; shared by every subcommand that simulates.
@@ -307,7 +313,10 @@ typed_failures!(
     UnknownFigure,
     io::PreflightError,
     io::WriteError,
-    io::OutputError
+    io::OutputError,
+    bearing_dynamics::claims::ClaimsError,
+    bearing_dynamics::calibrate::CalibrateError,
+    bearing_dynamics::calibrate::space::SpaceError
 );
 
 pub type Result<T, E = Failure> = std::result::Result<T, E>;
@@ -327,6 +336,8 @@ pub fn run(cli: Cli) -> Result<()> {
             print!("{}", a.params.resolve()?.to_toml_string());
             Ok(())
         }
+        Command::Claims(a) => paper::claims_cmd(a),
+        Command::Calibrate(a) => paper::calibrate_cmd(a),
     }
 }
 
@@ -569,6 +580,17 @@ impl Progress {
             .progress_chars("=> "),
         );
         bar.set_message(what.to_string());
+        Progress(Some(bar))
+    }
+
+    /// An indeterminate spinner with a message, for work without a count.
+    pub fn spinner(what: &str) -> Progress {
+        if !std::io::stderr().is_terminal() {
+            return Progress(None);
+        }
+        let bar = indicatif::ProgressBar::new_spinner();
+        bar.set_message(what.to_string());
+        bar.enable_steady_tick(std::time::Duration::from_millis(120));
         Progress(Some(bar))
     }
 

@@ -1,0 +1,327 @@
+//! The reproduction's commands: `bearing claims` (the paper's claims, measured) and
+//! `bearing calibrate` (a search of the unknown parameters against them).
+
+use super::{BadInput, ParamArgs, Progress, Result};
+use anyhow::Context;
+use bearing_dynamics::io::{self, Contention, OutputId, OutputPlan};
+use clap::Args;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Args)]
+#[command(after_help = "\
+Every claim of the paper is an entry of paper/claims.toml: the run that measures it, the
+statistic, the target and its tolerance. Each run is made once and shared by the claims
+that need it. A failing claim is a measurement, not an error: the exit code is 0 unless
+the input is bad (2) or a run fails (1).
+
+The distance column is 0 for a claim that holds and grows with the miss, in units of
+the claim's own tolerance (about 1 = missed by its tolerance), so near-misses rank.
+
+Examples:
+  bearing claims --profile quick
+  bearing claims --only fig06-vc-strongest,fig04-chaos-onset --set damping_ns_per_m=200
+  bearing claims --reading regime=visual --out claims.json
+  bearing claims --profile paper --out paper/claims.json --update-report paper/REPRODUCTION.md")]
+pub struct ClaimsArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// quick (seconds; tests and calibration) or paper (the committed report).
+    #[arg(long, default_value = "paper")]
+    pub profile: String,
+    /// Only these claim ids, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// A reading of the paper's words, NAME=VALUE (repeatable): regime=strict (the
+    /// classifier's classes) or regime=visual (what the bifurcation diagram shows).
+    #[arg(long = "reading", value_name = "NAME=VALUE")]
+    pub readings: Vec<String>,
+    /// JSON of the evaluation: every claim with its measurement, verdict and distance,
+    /// the parameters and the readings.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Rewrite the generated claims table of this Markdown report (between its
+    /// markers) from this evaluation.
+    #[arg(long, value_name = "FILE")]
+    pub update_report: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+#[command(after_help = "\
+The search minimises the number of failed claims, then their summed distance (as for
+`bearing claims`). Every free dimension maps to the unit interval: KEY=LO..HI
+(linear), KEY=log:LO..HI (logarithmic, LO > 0), KEY=a|b (a choice, e.g.
+model=improved|traditional). A Sobol design comes first (--design points), then
+Nelder-Mead refines (--method). The result depends on --seed, never on --threads.
+
+Keys the claims runs set themselves: speed_rpm (every run: it cannot be free); model
+(the compare run of Fig. 3 runs both models); gap_um (the gap sweep of Fig. 11),
+eccentricity_um (the eccentricity sweep of Fig. 12), mass_kg (the mass sweep of Fig.
+13): free values of these hold for every other run.
+
+Every evaluation is appended to DIR/checkpoint.log as it finishes; after an interruption
+the same command with --resume ends exactly where an uninterrupted search would.
+Outputs in DIR: evaluations.csv, best.toml, pareto.csv, conflicts.csv, search.json.
+
+Examples:
+  bearing calibrate --free damping_ns_per_m=log:50..800,eccentricity_um=2..30 --budget 200 --seed 1 --out cal
+  bearing calibrate --free gap_um=5..25,model=improved|traditional --reading regime=strict|visual --budget 400 --seed 2 --out cal2
+  bearing calibrate --free damping_ns_per_m=log:50..800 --budget 200 --seed 1 --out cal --resume")]
+pub struct CalibrateArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Free parameters, comma-separated or repeated: KEY=LO..HI, KEY=log:LO..HI, KEY=a|b.
+    #[arg(long, value_delimiter = ',', value_name = "KEY=RANGE")]
+    pub free: Vec<String>,
+    /// A reading of the paper's words: fixed (regime=visual) or searched (regime=strict|visual).
+    #[arg(long = "reading", value_name = "NAME=VALUES")]
+    pub readings: Vec<String>,
+    /// Evaluations in all (the design included).
+    #[arg(long)]
+    pub budget: usize,
+    /// Seed of the Sobol scramble and of CMA-ES.
+    #[arg(long)]
+    pub seed: u32,
+    /// Points of the Sobol design; a quarter of the budget, rounded down to a power of
+    /// two, by default.
+    #[arg(long)]
+    pub design: Option<usize>,
+    /// Refinement method: nelder-mead (the default: best in the measured comparison,
+    /// paper/CALIBRATION.md), cmaes, pso, or sobol (the design continued).
+    #[arg(long, default_value = "nelder-mead")]
+    pub method: String,
+    /// quick (the default: ~1-2 s of CPU per evaluation) or paper.
+    #[arg(long, default_value = "quick")]
+    pub profile: String,
+    /// Only these claim ids, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// Worker threads (default: all cores). The result does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Continue the search in DIR (same free keys, ranges, seed, budget, profile).
+    #[arg(long)]
+    pub resume: bool,
+    /// Stop after this many new evaluations, as if killed (tests of --resume).
+    #[arg(long, hide = true)]
+    pub stop_after: Option<usize>,
+}
+
+pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
+    use bearing_dynamics::calibrate::{self, methods::Method, outputs, space::Space, Search};
+    use bearing_dynamics::claims::ClaimSet;
+    let params = a.params.resolve()?;
+    let profile: bearing_dynamics::claims::Profile = a.profile.parse().map_err(BadInput)?;
+    let method: Method = a.method.parse().map_err(BadInput)?;
+    let set = ClaimSet::embedded().select(&a.only)?;
+    let space = Space::parse(&a.free, &a.readings, &params, &set)?;
+    if a.budget == 0 {
+        return Err(calibrate::CalibrateError::Budget.into());
+    }
+    let design = a.design.unwrap_or(calibrate::default_design(a.budget));
+    if design == 0 || design > a.budget {
+        return Err(calibrate::CalibrateError::Design {
+            design,
+            budget: a.budget,
+        }
+        .into());
+    }
+    if let Some(0) = a.threads {
+        return Err(BadInput("--threads = 0: need at least 1 thread".into()).into());
+    }
+    let search = Search {
+        space,
+        claims: set.claims.iter().map(|c| c.id.clone()).collect(),
+        seed: a.seed,
+        budget: a.budget,
+        design,
+        method,
+        profile,
+        params,
+    };
+    let known = calibrate::prepare(&a.out, &search, a.resume)?;
+    // DIR is an output directory: made when missing (its files are checked below).
+    io::create_output_dir(&a.out)?;
+    if !a.resume {
+        // The search's identity first, so that an interrupted search can be resumed.
+        let start = outputs::search_json(&search, &set, &[], false);
+        let text = serde_json::to_string_pretty(&start)? + "\n";
+        io::write_atomic(&a.out.join(calibrate::SEARCH_JSON), text.as_bytes())?;
+    }
+    // Every output of the search, checked and locked for the whole run (the
+    // checkpoint is appended to directly as evaluations finish, a journal; at the
+    // end it is replaced by its canonical form with the other files).
+    let mut paths = calibrate::output_paths(&a.out);
+    paths.push(a.out.join(calibrate::CHECKPOINT));
+    let mut plan = OutputPlan::new();
+    if let Some(p) = &a.params.params {
+        plan.input("--params", p);
+    }
+    let ids: Vec<OutputId> = paths.iter().map(|p| plan.output("--out", p)).collect();
+    let set_out = plan.prepare(Contention::Wait(io::tell_on_stderr))?;
+    let bar = calibrate_bar(a.budget);
+    let best = std::sync::Mutex::new(None::<(usize, f64)>);
+    let progress = |e: &calibrate::evaluator::Entry, done: usize| {
+        let r = e.record.rank();
+        let mut b = best.lock().unwrap();
+        if b.is_none_or(|(f, d)| r.0 < f || (r.0 == f && r.1 < d)) {
+            *b = Some(r);
+        }
+        if let (Some(bar), Some((f, d))) = (&bar, *b) {
+            bar.set_message(format!("best: {f} failed, distance {d:.2}"));
+            bar.set_position(done as u64);
+        }
+    };
+    let started = std::time::Instant::now();
+    let job = || calibrate::run(&a.out, &search, &set, known, a.stop_after, &progress);
+    let finished = match a.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .context("building the thread pool")?
+            .install(job),
+        None => job(),
+    }
+    .with_context(|| format!("writing {}", a.out.join(calibrate::CHECKPOINT).display()))?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let rate = |n: usize| 3600.0 * n as f64 / wall.max(1e-9);
+    if finished.interrupted {
+        eprintln!(
+            "stopped after {} new evaluations ({:.0} per hour); continue with --resume",
+            finished.fresh,
+            rate(finished.fresh)
+        );
+        return Ok(());
+    }
+    let texts = outputs::render(&search, &set, &finished.entries);
+    let checkpoint = calibrate::evaluator::canonical_checkpoint(&finished.entries);
+    let contents: Vec<(OutputId, &[u8])> = ids
+        .iter()
+        .copied()
+        .zip(
+            texts
+                .iter()
+                .map(|t| t.as_bytes())
+                .chain([checkpoint.as_bytes()]),
+        )
+        .collect();
+    set_out.commit(&contents)?;
+    let entries = &finished.entries;
+    if let Some(b) = outputs::best(entries) {
+        let r = &entries[b].record;
+        println!(
+            "best: evaluation {b} of {}: {} of {} claims fail, summed distance {:.3}; wrote {}",
+            entries.len(),
+            r.failed(),
+            r.claims.len(),
+            r.distance(),
+            a.out.display()
+        );
+    }
+    eprintln!(
+        "{} evaluations ({} new) in {wall:.1} s wall: {:.0} new evaluations per hour",
+        entries.len(),
+        finished.fresh,
+        rate(finished.fresh)
+    );
+    Ok(())
+}
+
+/// The calibration's progress bar with the best score so far; none off a terminal.
+fn calibrate_bar(budget: usize) -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(budget as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "calibrating [{bar:30}] {pos}/{len} evaluations, {msg}, {elapsed} elapsed, eta {eta}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    Some(bar)
+}
+
+pub fn claims_cmd(a: ClaimsArgs) -> Result<()> {
+    use bearing_dynamics::claims::{self, report, ClaimSet, Readings};
+    let params = a.params.resolve()?;
+    let profile: claims::Profile = a.profile.parse().map_err(BadInput)?;
+    let mut readings = Readings::default();
+    for r in &a.readings {
+        readings.set(r)?;
+    }
+    let set = ClaimSet::embedded().select(&a.only)?;
+    let report_text = match &a.update_report {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| BadInput(format!("cannot read {}: {e}", path.display())))?;
+            if report::replace_table(&text, "").is_none() {
+                return Err(BadInput(format!(
+                    "{} has no generated claims table (the markers `{}` and `{}`)",
+                    path.display(),
+                    report::TABLE_BEGIN,
+                    report::TABLE_END
+                ))
+                .into());
+            }
+            Some((path.clone(), text))
+        }
+        None => None,
+    };
+    let mut plan = OutputPlan::new();
+    if let Some(p) = &a.params.params {
+        plan.input("--params", p);
+    }
+    let out_id = a.out.as_deref().map(|p| plan.output("--out", p));
+    let report_id = report_text
+        .as_ref()
+        .map(|(p, _)| plan.output("--update-report", p));
+    let outputs = plan.prepare(Contention::Wait(io::tell_on_stderr))?;
+    let progress = Progress::spinner(&format!(
+        "evaluating {} claims ({} runs, {} profile)",
+        set.claims.len(),
+        set.runs_needed().len(),
+        profile
+    ));
+    let started = std::time::Instant::now();
+    let evaluation = claims::evaluate(&set, &params, profile, readings)?;
+    progress.finish();
+    let json = report::json(&evaluation, &params);
+    let json_text = serde_json::to_string_pretty(&json)? + "\n";
+    let table = report::markdown_table(&json);
+    let updated = report_text.map(|(path, text)| {
+        let new = report::replace_table(&text, &table).expect("markers checked above");
+        (path, new)
+    });
+    let mut contents: Vec<(OutputId, &[u8])> = vec![];
+    if let Some(id) = out_id {
+        contents.push((id, json_text.as_bytes()));
+    }
+    if let (Some(id), Some((_, text))) = (report_id, &updated) {
+        contents.push((id, text.as_bytes()));
+    }
+    outputs.commit(&contents)?;
+    let written: Vec<&Path> = a
+        .out
+        .iter()
+        .chain(updated.iter().map(|(p, _)| p))
+        .map(PathBuf::as_path)
+        .collect();
+    println!("{}", report::text_table(&evaluation));
+    eprintln!(
+        "evaluated in {:.2} s wall{}",
+        started.elapsed().as_secs_f64(),
+        written
+            .iter()
+            .map(|p| format!("; wrote {}", p.display()))
+            .collect::<String>()
+    );
+    Ok(())
+}
