@@ -6,6 +6,7 @@
 //! or a key shown that the table lacks, fails here.
 
 use bearing_dynamics::analysis::sweep::SweepParameter;
+use bearing_dynamics::config::table::Value;
 use bearing_dynamics::config::{ranges, table, Params, PARAMS};
 use bearing_dynamics::tui::app::fields;
 use std::collections::BTreeSet;
@@ -67,10 +68,11 @@ fn set_accepts_exactly_the_table_keys() {
     );
     let p = Params::paper();
     for q in PARAMS {
-        let text = match q.real(&p) {
-            Some(x) => format!("{x}"),
-            None if q.is_numeric() => continue, // a material key on a C_b set
-            None => "improved".to_string(),
+        let text = match q.get(&p) {
+            Some(Value::Real(x)) => format!("{x}"),
+            Some(Value::Count(n)) => format!("{n}"),
+            Some(Value::Choice(name)) => name.to_string(),
+            None => continue, // a material key on a C_b set
         };
         let again = p.set(q.key, &text).unwrap();
         assert_eq!(again, p, "{} = {text} changed the set", q.key);

@@ -3,7 +3,7 @@
 //! range's source is stated beside it.
 
 use super::table::{Absent, Access, Param, Section};
-use super::Material;
+use super::{ContactModel, GapReading, LoadReading, Material};
 use Section::{Bearing, Operating, Rotor, Solver};
 
 /// A real field that is always present.
@@ -30,6 +30,21 @@ macro_rules! material {
                     Ok(())
                 }
                 None => Err(Absent),
+            },
+        }
+    };
+}
+
+/// A field holding one of a choice type's named options (`NAMES`, `name`, `FromStr`).
+macro_rules! choice {
+    ($section:ident . $field:ident : $ty:ty) => {
+        Access::Choice {
+            options: <$ty>::NAMES,
+            get: |p| p.$section.$field.name(),
+            set: |p, name| {
+                p.$section.$field = name
+                    .parse()
+                    .expect("the table offers only the type's own names")
             },
         }
     };
@@ -64,13 +79,21 @@ pub static PARAMS: &[Param] = &[
     .sweep("load")
     .panel(5, "load", 0.5, 5.0),
     Param::new(
+        "load_reading",
+        Operating,
+        "",
+        choice!(operating.load_reading: LoadReading),
+    )
+    .doc(
+        "where W comes from: given (radial_load_n) or weight (W = m g at every mass;          radial_load_n unused)",
+        "the paper's eq. 1 has no load; these are its two readings (none is given = 0)",
+    )
+    .axis("load reading"),
+    Param::new(
         "model",
         Operating,
         "",
-        Access::Model {
-            get: |p| p.operating.model,
-            set: |p, m| p.operating.model = m,
-        },
+        choice!(operating.model: ContactModel),
     )
     .doc(
         "contact model: improved (eqs. 18-23) or traditional (collinear)",
@@ -172,13 +195,24 @@ pub static PARAMS: &[Param] = &[
     Param::new("gap_um", Bearing, "µm", real!(bearing.gap_um))
         .range(0.0, 1.0e3)
         .doc(
-            "diametral gap c: c/2 on every ball of the centred rotor (eq. 17)",
+            "the gap as stated: diametral c (c/2 on every ball of the centred rotor, eq. 17) or radial, as gap_reading says",
             "from none to the loosest standard clearance, ISO 5753-1 group C5, which \
              stays below ~1 mm even for the largest bores",
         )
         .axis("gap c")
         .sweep("gap")
         .panel(1, "gap", 0.5, 5.0),
+    Param::new(
+        "gap_reading",
+        Bearing,
+        "",
+        choice!(bearing.gap_reading: GapReading),
+    )
+    .doc(
+        "how gap_um is read: diametral (the model's c, eq. 17) or radial (the          clearance c/2, so c = 2 gap_um)",
+        "the paper states \"the gap\" (10 µm in Fig. 4) without saying which",
+    )
+    .axis("gap reading"),
     Param::new(
         "hertz_constant",
         Bearing,

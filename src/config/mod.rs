@@ -66,6 +66,9 @@ pub enum ContactModel {
 }
 
 impl ContactModel {
+    /// The names a parameter file and `--set` use, in the order messages list them.
+    pub const NAMES: &'static [&'static str] = &["traditional", "improved"];
+
     pub fn name(self) -> &'static str {
         match self {
             ContactModel::Traditional => "traditional",
@@ -100,6 +103,89 @@ impl std::str::FromStr for ContactModel {
     }
 }
 
+/// How the paper's stated gap is read (docs/DESIGN.md §1, "Reading notes"): eq. 17
+/// adds c/2 to the outer radius, so c is diametral; but "a gap of 10 µm" may also
+/// mean the radial clearance, which is c/2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum GapReading {
+    /// `gap_um` is c: the centred rotor has `gap_um / 2` of clearance on every ball.
+    #[default]
+    Diametral,
+    /// `gap_um` is the radial clearance c/2: the model's c is `2 gap_um`.
+    Radial,
+}
+
+impl GapReading {
+    /// The names a parameter file and `--set` use.
+    pub const NAMES: &'static [&'static str] = &["diametral", "radial"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            GapReading::Diametral => "diametral",
+            GapReading::Radial => "radial",
+        }
+    }
+
+    /// The model's diametral gap c per unit of `gap_um`.
+    pub fn diametral_factor(self) -> f64 {
+        match self {
+            GapReading::Diametral => 1.0,
+            GapReading::Radial => 2.0,
+        }
+    }
+}
+
+impl std::str::FromStr for GapReading {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "diametral" => Ok(GapReading::Diametral),
+            "radial" => Ok(GapReading::Radial),
+            other => Err(format!(
+                "gap reading `{other}` is not known: allowed are `diametral` and `radial`"
+            )),
+        }
+    }
+}
+
+/// Where the radial load W comes from. The paper's eq. (1) has none; a rotor needs
+/// one to stay in contact at low speed (docs/DESIGN.md §1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum LoadReading {
+    /// W = `radial_load_n` (0 for none).
+    #[default]
+    Given,
+    /// W = m g, the rotor's weight at whatever mass (`radial_load_n` is not used).
+    Weight,
+}
+
+impl LoadReading {
+    /// The names a parameter file and `--set` use.
+    pub const NAMES: &'static [&'static str] = &["given", "weight"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            LoadReading::Given => "given",
+            LoadReading::Weight => "weight",
+        }
+    }
+}
+
+impl std::str::FromStr for LoadReading {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "given" => Ok(LoadReading::Given),
+            "weight" => Ok(LoadReading::Weight),
+            other => Err(format!(
+                "load reading `{other}` is not known: allowed are `given` and `weight`"
+            )),
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Operating {
@@ -107,6 +193,9 @@ pub struct Operating {
     pub speed_rpm: f64,
     /// Constant radial load W acting in -y (the rotor's weight by default).
     pub radial_load_n: f64,
+    /// Whether W is `radial_load_n` or the rotor's weight (absent: given).
+    #[serde(default)]
+    pub load_reading: LoadReading,
     pub model: ContactModel,
 }
 
@@ -140,8 +229,12 @@ pub struct Bearing {
     pub balls: u32,
     pub pitch_diameter_mm: f64,
     pub ball_diameter_mm: f64,
-    /// Diametral gap c: the centred rotor has radial clearance c/2 on every ball (eq. 17).
+    /// The gap as stated: the diametral gap c (eq. 17), or the radial clearance c/2,
+    /// as `gap_reading` says.
     pub gap_um: f64,
+    /// How `gap_um` is read (absent: diametral).
+    #[serde(default)]
+    pub gap_reading: GapReading,
     /// Hertz constant C_b in N/m^1.5, given directly (eq. 9) ...
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hertz_constant: Option<f64>,

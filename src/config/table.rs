@@ -21,7 +21,7 @@ pub use super::keys::PARAMS;
 pub use super::text::{clip, echo, fmt_num, ECHO_CHARS};
 
 use super::text::parse_number;
-use super::{ContactModel, ParamError, Params};
+use super::{ParamError, Params};
 use std::fmt::Write as _;
 
 /// The file section that holds a key.
@@ -53,7 +53,8 @@ impl Section {
 pub enum Value {
     Real(f64),
     Count(u32),
-    Model(ContactModel),
+    /// One of a key's named options (`improved`, `radial`).
+    Choice(&'static str),
 }
 
 /// Typed access to one field of [`Params`]. `None` from a getter (and
@@ -70,9 +71,11 @@ pub enum Access {
         get: fn(&Params) -> u32,
         set: fn(&mut Params, u32),
     },
-    Model {
-        get: fn(&Params) -> ContactModel,
-        set: fn(&mut Params, ContactModel),
+    /// One of `options`, by name (the contact model, the readings).
+    Choice {
+        options: &'static [&'static str],
+        get: fn(&Params) -> &'static str,
+        set: fn(&mut Params, &'static str),
     },
 }
 
@@ -123,7 +126,7 @@ pub struct Param {
     pub section: Section,
     /// Display unit of the values (`µm`); empty for counts and ratios.
     pub unit: &'static str,
-    /// Allowed values (`None`: a choice, see [`Access::Model`]).
+    /// Allowed values (`None`: a choice, see [`Access::Choice`]).
     pub range: Option<Range>,
     /// What it is, one line.
     pub doc: &'static str,
@@ -202,22 +205,22 @@ impl Param {
         match self.access {
             Access::Real { get, .. } => get(p).map(Value::Real),
             Access::Count { get, .. } => Some(Value::Count(get(p))),
-            Access::Model { get, .. } => Some(Value::Model(get(p))),
+            Access::Choice { get, .. } => Some(Value::Choice(get(p))),
         }
     }
 
-    /// A numeric value as f64 (counts too); `None` for the model or an absent key.
+    /// A numeric value as f64 (counts too); `None` for a choice or an absent key.
     pub fn real(&self, p: &Params) -> Option<f64> {
         match self.get(p)? {
             Value::Real(x) => Some(x),
             Value::Count(n) => Some(f64::from(n)),
-            Value::Model(_) => None,
+            Value::Choice(_) => None,
         }
     }
 
     /// Whether the key takes a number (a sweep or a dashboard step can move it).
     pub fn is_numeric(&self) -> bool {
-        !matches!(self.access, Access::Model { .. })
+        !matches!(self.access, Access::Choice { .. })
     }
 
     /// Write `v` into `p` without validating (see [`Params::validate`]). A whole
@@ -240,9 +243,14 @@ impl Param {
                 set(p, self.count_from(x, &fmt_num(x))?);
                 Ok(())
             }
-            (Access::Model { set, .. }, Value::Model(m)) => {
-                set(p, m);
-                Ok(())
+            (Access::Choice { set, options, .. }, Value::Choice(name)) => {
+                match options.iter().find(|o| **o == name) {
+                    Some(o) => {
+                        set(p, o);
+                        Ok(())
+                    }
+                    None => Err(self.bad(name, "not one of the allowed names")),
+                }
             }
             (_, v) => Err(self.bad(&format!("{v:?}"), "of the wrong kind")),
         }
@@ -253,12 +261,13 @@ impl Param {
     pub fn parse(&self, text: &str) -> Result<Value, ParamError> {
         let shown = echo(text);
         match self.access {
-            Access::Model { .. } => {
-                let unquoted = text.trim_matches('"');
-                unquoted
-                    .parse::<ContactModel>()
-                    .map(Value::Model)
-                    .map_err(|_| self.bad(&shown, "not a contact model"))
+            Access::Choice { options, .. } => {
+                let unquoted = text.trim().trim_matches('"');
+                options
+                    .iter()
+                    .find(|o| **o == unquoted)
+                    .map(|o| Value::Choice(o))
+                    .ok_or_else(|| self.bad(&shown, "not one of the allowed names"))
             }
             Access::Real { .. } => parse_number(text)
                 .map(Value::Real)
@@ -301,7 +310,10 @@ impl Param {
     pub fn allowed(&self) -> String {
         match self.range {
             Some(r) => r.describe(self.key, self.unit),
-            None => "traditional or improved".into(),
+            None => match self.access {
+                Access::Choice { options, .. } => options.join(" or "),
+                _ => String::new(),
+            },
         }
     }
 
@@ -393,7 +405,7 @@ pub fn key_list_text() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::Material;
+    use crate::config::{ContactModel, Material};
 
     #[test]
     fn every_key_is_once_and_fully_described() {
@@ -483,9 +495,7 @@ mod tests {
             Err(ParamError::NoMaterial(_))
         ));
         let model = param("model").unwrap();
-        model
-            .set(&mut p, Value::Model(ContactModel::Traditional))
-            .unwrap();
+        model.set(&mut p, Value::Choice("traditional")).unwrap();
         assert_eq!(p.operating.model, ContactModel::Traditional);
         assert!(model.set(&mut p, Value::Real(1.0)).is_err());
     }

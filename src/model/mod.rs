@@ -28,7 +28,7 @@ pub mod hertz;
 pub mod kinematics;
 
 pub use crate::config::ContactModel;
-use crate::config::Params;
+use crate::config::{LoadReading, Params};
 use crate::solver::System;
 pub use defect::{DefectError, DefectKind, DefectModel, DefectParams};
 pub use kinematics::CharacteristicFrequencies;
@@ -151,7 +151,8 @@ impl RotorBearing {
                 n_balls: n,
                 r_mean: d_p / 2.0,
                 r_ball: d_b / 2.0,
-                gap: p.bearing.gap_um * 1e-6,
+                // The stated gap, read as diametral or radial (the reading key).
+                gap: p.bearing.gap_um * 1e-6 * p.bearing.gap_reading.diametral_factor(),
                 c_b,
                 cage_ratio: 0.5 * (1.0 - d_b / d_p),
                 base,
@@ -162,7 +163,10 @@ impl RotorBearing {
             stiffness: p.rotor.stiffness_n_per_m,
             eccentricity: p.rotor.eccentricity_um * 1e-6,
             omega: 2.0 * PI * p.operating.speed_rpm / 60.0,
-            load: p.operating.radial_load_n,
+            load: match p.operating.load_reading {
+                LoadReading::Given => p.operating.radial_load_n,
+                LoadReading::Weight => p.rotor.mass_kg * STANDARD_GRAVITY,
+            },
             defect: None,
         }
     }
@@ -372,6 +376,22 @@ mod tests {
         let mut m = RotorBearing::from_params(&Params::paper());
         m.model = kind;
         m
+    }
+
+    #[test]
+    fn the_readings_change_the_gap_and_the_load_as_documented() {
+        let mut p = Params::paper();
+        p.bearing.gap_reading = crate::config::GapReading::Radial;
+        p.operating.load_reading = LoadReading::Weight;
+        p.rotor.mass_kg = 2.0;
+        let m = RotorBearing::from_params(&p);
+        // A radial clearance of 10 um is a diametral gap of 20 um.
+        assert_eq!(m.bearing.gap, 2.0 * p.bearing.gap_um * 1e-6);
+        // The weight reading ignores radial_load_n and follows the mass.
+        assert_eq!(m.load, 2.0 * STANDARD_GRAVITY);
+        let paper = RotorBearing::from_params(&Params::paper());
+        assert_eq!(paper.bearing.gap, Params::paper().bearing.gap_um * 1e-6);
+        assert_eq!(paper.load, Params::paper().operating.radial_load_n);
     }
 
     #[test]
