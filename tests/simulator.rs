@@ -11,7 +11,7 @@ fn paper() -> Params {
 }
 
 /// Vertical bearing force on a rotor at (0, v) with the cage standing at angle 0,
-/// written here from DESIGN.md section 1 independently of `src/model`: ball i at
+/// written here from docs/DESIGN.md §1 independently of `src/model`: ball i at
 /// theta_i = 2 pi i / N; traditional delta = v sin(theta) - c/2 along e_i; improved
 /// delta = |R_c| - r_mean - c/2 along R_c / |R_c|, R_c = (0, v) + r_mean e_i.
 fn reference_vertical_force(p: &Params, kind: ContactModel, v: f64) -> f64 {

@@ -54,7 +54,7 @@ use std::path::Path;
 /// in so that `--params` can default to it from any working directory.
 pub const PAPER_PARAMS_TOML: &str = include_str!("../../paper/params.toml");
 
-/// Which contact geometry computes the ball deformations (DESIGN.md §1).
+/// Which contact geometry computes the ball deformations (docs/DESIGN.md §1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum ContactModel {
