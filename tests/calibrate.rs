@@ -81,6 +81,7 @@ fn one_and_two_threads_give_the_same_bytes() {
         "best.toml",
         "pareto.csv",
         "conflicts.csv",
+        "groups.csv",
         "search.json",
         "checkpoint.log",
     ] {

@@ -10,6 +10,10 @@
 //!   evaluations passed exactly it and the best of them;
 //! - `conflicts.csv`: for every pair of claims, how many evaluated sets passed both
 //!   (0: a conflict no evaluated set resolved); the diagonal counts each claim alone;
+//! - `groups.csv`: for every group of claims (a figure or phenomenon of the paper; it
+//!   holds when all its claims pass), how many evaluated sets pass it and the best of
+//!   them; then the cover: the fewest sets, chosen greedily, that between them pass
+//!   every group some evaluated set passes (which set reproduces which figures);
 //! - `search.json`: the search's identity, the program revision, and the result.
 
 use super::evaluator::Entry;
@@ -20,11 +24,12 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 /// The output files, in the order [`render`] returns them.
-pub const FILES: [&str; 5] = [
+pub const FILES: [&str; 6] = [
     "evaluations.csv",
     "best.toml",
     "pareto.csv",
     "conflicts.csv",
+    "groups.csv",
     "search.json",
 ];
 
@@ -170,6 +175,116 @@ pub fn conflicts_csv(set: &ClaimSet, entries: &[Entry]) -> String {
     s
 }
 
+/// The claim groups in the claims' order, each with the indices of its claims.
+fn claim_groups(set: &ClaimSet) -> Vec<(&str, Vec<usize>)> {
+    let mut groups: Vec<(&str, Vec<usize>)> = Vec::new();
+    for (i, c) in set.claims.iter().enumerate() {
+        match groups.iter_mut().find(|(g, _)| *g == c.group) {
+            Some((_, members)) => members.push(i),
+            None => groups.push((&c.group, vec![i])),
+        }
+    }
+    groups
+}
+
+/// For every entry, which groups it passes (all of the group's claims pass).
+fn group_passes(groups: &[(&str, Vec<usize>)], entries: &[Entry]) -> Vec<Vec<bool>> {
+    entries
+        .iter()
+        .map(|e| {
+            groups
+                .iter()
+                .map(|(_, members)| members.iter().all(|&i| e.record.claims[i].pass))
+                .collect()
+        })
+        .collect()
+}
+
+/// The better of two entries: fewest failed claims, then smallest distance, then
+/// the earlier index.
+fn better(entries: &[Entry], a: usize, b: usize) -> std::cmp::Ordering {
+    let (fa, da) = entries[a].record.rank();
+    let (fb, db) = entries[b].record.rank();
+    fa.cmp(&fb).then(da.total_cmp(&db)).then(a.cmp(&b))
+}
+
+/// A greedy cover of the groups: repeatedly the entry that passes the most groups
+/// not yet covered (ties: the better entry). Greedy is within a factor ln(groups) of
+/// the smallest cover; with ten groups it is what a reader would pick by hand.
+pub fn group_cover(set: &ClaimSet, entries: &[Entry]) -> Vec<(usize, Vec<usize>)> {
+    let groups = claim_groups(set);
+    let passes = group_passes(&groups, entries);
+    let mut covered = vec![false; groups.len()];
+    let mut cover = Vec::new();
+    loop {
+        let gain = |i: usize| {
+            (0..groups.len())
+                .filter(|&g| passes[i][g] && !covered[g])
+                .count()
+        };
+        let pick = (0..entries.len())
+            .filter(|&i| gain(i) > 0)
+            .min_by(|&a, &b| gain(b).cmp(&gain(a)).then(better(entries, a, b)));
+        let Some(i) = pick else { break };
+        let new: Vec<usize> = (0..groups.len())
+            .filter(|&g| passes[i][g] && !covered[g])
+            .collect();
+        for &g in &new {
+            covered[g] = true;
+        }
+        cover.push((i, new));
+    }
+    cover
+}
+
+/// `groups.csv`: one row per group, then one row per set of the cover.
+pub fn groups_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
+    let groups = claim_groups(set);
+    let passes = group_passes(&groups, entries);
+    let mut s = String::from("row,group,claims,evaluations_passing,index,failed,distance");
+    for d in &search.space.dims {
+        let _ = write!(s, ",{}", d.key);
+    }
+    s.push_str(",groups_passed\n");
+    let row = |s: &mut String, kind: &str, name: &str, claims: usize, count: usize, i: usize| {
+        let e = &entries[i];
+        let _ = write!(
+            s,
+            "{kind},{name},{claims},{count},{i},{},{:?}",
+            e.record.failed(),
+            e.record.distance()
+        );
+        for v in value_cells(search, e) {
+            let _ = write!(s, ",{}", csv_field(&v));
+        }
+        let names: Vec<&str> = (0..groups.len())
+            .filter(|&g| passes[i][g])
+            .map(|g| groups[g].0)
+            .collect();
+        let _ = writeln!(s, ",{}", names.join(" "));
+    };
+    for (g, (name, members)) in groups.iter().enumerate() {
+        let passing: Vec<usize> = (0..entries.len()).filter(|&i| passes[i][g]).collect();
+        match passing
+            .iter()
+            .copied()
+            .min_by(|&a, &b| better(entries, a, b))
+        {
+            Some(i) => row(&mut s, "group", name, members.len(), passing.len(), i),
+            None => {
+                let _ = write!(s, "group,{name},{},0,,,", members.len());
+                s.push_str(&",".repeat(search.space.dims.len()));
+                s.push('\n');
+            }
+        }
+    }
+    for (i, new) in group_cover(set, entries) {
+        let names: Vec<&str> = new.iter().map(|&g| groups[g].0).collect();
+        row(&mut s, "cover", &names.join(" "), new.len(), 1, i);
+    }
+    s
+}
+
 pub fn best_toml(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
     let Some(b) = best(entries) else {
         return "# no evaluation\n".into();
@@ -245,6 +360,20 @@ pub fn search_json(
             "passes": set.claims.iter().zip(&e.record.claims).filter(|(_, r)| r.pass).map(|(c, _)| c.id.as_str()).collect::<Vec<_>>(),
         })
     });
+    let groups = claim_groups(set);
+    let passes = group_passes(&groups, entries);
+    let most_groups = passes
+        .iter()
+        .map(|p| p.iter().filter(|&&x| x).count())
+        .max()
+        .unwrap_or(0);
+    let cover: Vec<serde_json::Value> = group_cover(set, entries)
+        .into_iter()
+        .map(|(i, new)| {
+            let names: Vec<&str> = new.iter().map(|&g| groups[g].0).collect();
+            serde_json::json!({"index": i, "adds": names})
+        })
+        .collect();
     // The best score after each improvement: how the search converged.
     let mut trace = vec![];
     let mut best_so_far: Option<(usize, f64)> = None;
@@ -277,6 +406,10 @@ pub fn search_json(
             "best": best,
             "improvements": trace,
         },
+        "groups": {
+            "most_in_one_set": most_groups,
+            "cover": cover,
+        },
     })
 }
 
@@ -290,6 +423,96 @@ pub fn render(search: &Search, set: &ClaimSet, entries: &[Entry]) -> Vec<String>
         best_toml(search, set, entries),
         pareto_csv(search, set, entries),
         conflicts_csv(set, entries),
+        groups_csv(search, set, entries),
         json,
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::calibrate::evaluator::{ClaimResult, Record};
+    use crate::calibrate::Phase;
+
+    /// An entry passing exactly the claims whose ids are in `pass`; every failed
+    /// claim at `distance`.
+    fn entry(set: &ClaimSet, pass: &[String], distance: f64) -> Entry {
+        let claims = set
+            .claims
+            .iter()
+            .map(|c| {
+                let ok = pass.contains(&c.id);
+                ClaimResult {
+                    pass: ok,
+                    distance: if ok { 0.0 } else { distance },
+                    value: 0.0,
+                }
+            })
+            .collect();
+        Entry {
+            batch: 0,
+            order: 0,
+            phase: Phase::Design,
+            record: Record {
+                u: vec![],
+                claims,
+                error: None,
+            },
+        }
+    }
+
+    fn ids_of(set: &ClaimSet, groups: &[&str]) -> Vec<String> {
+        set.claims
+            .iter()
+            .filter(|c| groups.contains(&c.group.as_str()))
+            .map(|c| c.id.clone())
+            .collect()
+    }
+
+    /// A search without free dimensions (no value columns).
+    fn bare_search() -> Search {
+        Search {
+            space: crate::calibrate::space::Space {
+                dims: vec![],
+                fixed_readings: vec![],
+            },
+            claims: vec![],
+            seed: 1,
+            budget: 1,
+            design: 1,
+            method: crate::calibrate::Method::NelderMead,
+            profile: crate::claims::Profile::Quick,
+            params: crate::config::Params::paper(),
+        }
+    }
+
+    #[test]
+    fn the_cover_takes_the_set_with_most_new_groups_first_and_stops_when_done() {
+        let set = ClaimSet::embedded();
+        let g6 = ids_of(&set, &["fig06"]);
+        let entries = vec![
+            entry(&set, &g6, 1.0),
+            // Part of fig11 only: passes no group.
+            entry(&set, &ids_of(&set, &["fig11"])[..1], 1.0),
+            entry(&set, &ids_of(&set, &["fig06", "fig07"]), 1.0),
+            entry(&set, &ids_of(&set, &["fig11"]), 1.0),
+        ];
+        let groups = claim_groups(&set);
+        let named: Vec<(usize, Vec<&str>)> = group_cover(&set, &entries)
+            .into_iter()
+            .map(|(i, g)| (i, g.iter().map(|&k| groups[k].0).collect()))
+            .collect();
+        assert_eq!(named, [(2, vec!["fig06", "fig07"]), (3, vec!["fig11"])]);
+        let csv = groups_csv(&bare_search(), &set, &entries);
+        // fig06 is passed by entries 0 and 2; the better (fewer failed) is 2.
+        let row = csv.lines().find(|l| l.starts_with("group,fig06,")).unwrap();
+        assert!(
+            row.starts_with(&format!("group,fig06,{},2,2,", g6.len())),
+            "{row}"
+        );
+        assert!(row.ends_with(",fig06 fig07"), "{row}");
+        let none = csv.lines().find(|l| l.starts_with("group,fig04,")).unwrap();
+        assert!(none.contains(",0,,"), "no set passes fig04: {none}");
+        assert_eq!(csv.lines().filter(|l| l.starts_with("cover,")).count(), 2);
+    }
 }

@@ -61,7 +61,8 @@ eccentricity_um (the eccentricity sweep of Fig. 12), mass_kg (the mass sweep of 
 
 Every evaluation is appended to DIR/checkpoint.log as it finishes; after an interruption
 the same command with --resume ends exactly where an uninterrupted search would.
-Outputs in DIR: evaluations.csv, best.toml, pareto.csv, conflicts.csv, search.json.
+Outputs in DIR: evaluations.csv, best.toml, pareto.csv, conflicts.csv, groups.csv (which
+sets pass which figure groups, and the fewest sets that pass them all), search.json.
 
 Examples:
   bearing calibrate --free damping_ns_per_m=log:50..800,eccentricity_um=2..30 --budget 200 --seed 1 --out cal
