@@ -40,6 +40,7 @@
 
 mod keys;
 mod overrides;
+pub mod sets;
 pub mod table;
 mod text;
 
@@ -282,6 +283,8 @@ pub enum ParamError {
     },
     #[error("--set {shown}: {why}")]
     BadOverride { shown: String, why: String },
+    #[error("no parameter set named `{name}`; known sets: {known}")]
+    UnknownSet { name: String, known: String },
     #[error("--set {key}: no such parameter; known keys: {known}")]
     UnknownKey { key: String, known: String },
     #[error("`{key}` is given twice, by {first} and by {second}: give it once")]

@@ -44,7 +44,7 @@ pub use render::{rasterize, rasterize_png};
 use record::LogEntry;
 
 use crate::config::Params;
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use serde_json::{Map, Value};
 use std::fmt;
 use std::path::PathBuf;
@@ -379,14 +379,38 @@ fn render_with(
     specs: &spec::Specs,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Rendered> {
+    let mut table = specs.merged(fig.id, profile)?;
+    // `params = "NAME"`: the figure is drawn with a named set (paper/sets/), not the
+    // paper's; the provenance says which.
+    let set_name = match table.remove("params") {
+        Some(toml::Value::String(name)) => Some(name),
+        Some(other) => bail!(
+            "figures/specs.toml [{}]: params = {other}: expected a set name",
+            fig.id
+        ),
+        None => None,
+    };
+    let params = match &set_name {
+        Some(name) => crate::config::sets::named(name)
+            .with_context(|| format!("figures/specs.toml [{}]", fig.id))?,
+        None => Params::paper(),
+    };
     let ctx = Ctx {
         id: fig.id,
         profile,
-        table: specs.merged(fig.id, profile)?,
-        params: Params::paper(),
+        table,
+        params,
         progress,
     };
-    (fig.generate)(&ctx).with_context(|| format!("{} ({})", fig.id, fig.title))
+    let mut rendered =
+        (fig.generate)(&ctx).with_context(|| format!("{} ({})", fig.id, fig.title))?;
+    if let Some(name) = set_name {
+        rendered.provenance.insert(
+            "parameter_set".into(),
+            Value::String(format!("paper/sets/{name}.toml")),
+        );
+    }
+    Ok(rendered)
 }
 
 /// Make the figures `opts` asks for and write them under `opts.out`.
