@@ -3,7 +3,7 @@
 //!
 //! The scan looks for repository paths (`docs/DESIGN.md`, `src/model/defect.rs`,
 //! `paper/claims.toml`, ...) in the sources, tests, benches and Markdown files. A path
-//! with a placeholder (`figNN`, `<name>`, `*`) names a family of files, not one file,
+//! with a placeholder (`figNN`, `NAME`, `<name>`, `*`) names a family of files, not one file,
 //! and is skipped; so are the outputs a run creates (listed in `GENERATED`).
 
 use std::path::{Path, PathBuf};
@@ -65,7 +65,8 @@ fn cited(text: &str) -> Vec<String> {
                     Some("rs" | "md" | "toml" | "csv" | "json" | "svg" | "sh" | "png")
                 )
             });
-            if has_ext && !placeholder && !path.contains("NN") {
+            let named_family = ["NN", "NAME"].iter().any(|p| path.contains(p));
+            if has_ext && !placeholder && !named_family {
                 found.push(path.to_string());
             }
         }

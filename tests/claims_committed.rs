@@ -72,3 +72,67 @@ fn a_fresh_paper_evaluation_is_the_committed_json() {
         );
     }
 }
+
+/// `paper/sets/NAME.claims.json` for every named set (src/config/sets.rs).
+fn set_json_path(name: &str) -> String {
+    format!("paper/sets/{name}.claims.json")
+}
+
+#[test]
+fn every_named_sets_committed_claims_are_current() {
+    use bearing_dynamics::config::sets;
+    use rayon::prelude::*;
+    let stale: Vec<String> = sets::SETS
+        .par_iter()
+        .filter_map(|s| {
+            let params = sets::named(s.name).unwrap();
+            let mut readings = Readings::default();
+            readings
+                .set(&format!("regime={}", s.regime_reading))
+                .unwrap();
+            let evaluation =
+                claims::evaluate(&ClaimSet::embedded(), &params, Profile::Paper, readings)
+                    .unwrap();
+            let fresh =
+                serde_json::to_string_pretty(&report::json(&evaluation, &params)).unwrap() + "\n";
+            (fresh != read(&set_json_path(s.name))).then(|| {
+                format!(
+                    "{}: regenerate with `cargo run --release -- claims --params paper/sets/{0}.toml \
+                     --reading regime={} --profile paper --out {}`",
+                    s.name,
+                    s.regime_reading,
+                    set_json_path(s.name)
+                )
+            })
+        })
+        .collect();
+    assert!(stale.is_empty(), "stale: {stale:#?}");
+}
+
+#[test]
+fn the_calibration_reports_sets_table_is_the_committed_json() {
+    use bearing_dynamics::config::sets;
+    let parse = |rel: &str| -> serde_json::Value { serde_json::from_str(&read(rel)).unwrap() };
+    let mut columns = vec![("paper", parse("paper/claims.json"))];
+    for s in sets::SETS {
+        columns.push((s.name, parse(&set_json_path(s.name))));
+    }
+    let text = read("paper/CALIBRATION.md");
+    let regenerated = report::replace_between(
+        &text,
+        report::SETS_BEGIN,
+        report::SETS_END,
+        &report::sets_table(&columns),
+    )
+    .expect("paper/CALIBRATION.md has the sets table markers");
+    if std::env::var_os("BLESS").is_some() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("paper/CALIBRATION.md");
+        std::fs::write(path, &regenerated).unwrap();
+        return;
+    }
+    assert!(
+        regenerated == text,
+        "the sets table in paper/CALIBRATION.md is stale; regenerate it with \
+         `BLESS=1 cargo test --release --test claims_committed`"
+    );
+}

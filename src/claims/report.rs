@@ -131,6 +131,73 @@ pub fn markdown_table(evaluation: &serde_json::Value) -> String {
     s
 }
 
+/// The groups of claims against several evaluations (the paper's set and the named
+/// sets, `paper/sets/`): one row per group, one column per evaluation; a cell says
+/// whether the group holds and how many of its claims pass. `columns` are
+/// `(name, evaluation JSON)` as `bearing claims --out` writes it.
+pub fn sets_table(columns: &[(&str, serde_json::Value)]) -> String {
+    let mut s = String::from("| group |");
+    for (name, _) in columns {
+        let _ = write!(s, " `{name}` |");
+    }
+    s.push_str("\n|---|");
+    s.push_str(&"---|".repeat(columns.len()));
+    s.push('\n');
+    let groups: Vec<String> = columns
+        .first()
+        .and_then(|(_, e)| e["claims"].as_array())
+        .into_iter()
+        .flatten()
+        .filter_map(|c| c["group"].as_str().map(str::to_string))
+        .fold(Vec::new(), |mut v, g| {
+            if !v.contains(&g) {
+                v.push(g);
+            }
+            v
+        });
+    for g in &groups {
+        let _ = write!(s, "| {g} |");
+        for (_, e) in columns {
+            let of_group: Vec<&serde_json::Value> = e["claims"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter(|c| c["group"].as_str() == Some(g))
+                .collect();
+            let pass = of_group
+                .iter()
+                .filter(|c| c["pass"].as_bool() == Some(true))
+                .count();
+            let verdict = if pass == of_group.len() {
+                "**holds**"
+            } else {
+                "no"
+            };
+            let _ = write!(s, " {verdict} ({pass}/{}) |", of_group.len());
+        }
+        s.push('\n');
+    }
+    s.push_str("| claims / groups |");
+    for (_, e) in columns {
+        let sum = &e["summary"];
+        let _ = write!(
+            s,
+            " {}/{} claims, {}/{} groups |",
+            sum["passed"], sum["claims"], sum["groups_passed"], sum["groups"]
+        );
+    }
+    s.push_str("\n| regime reading |");
+    for (_, e) in columns {
+        let _ = write!(s, " {} |", e["readings"]["regime"].as_str().unwrap_or("?"));
+    }
+    s.push('\n');
+    s
+}
+
+/// Markers around the generated sets table in `paper/CALIBRATION.md`.
+pub const SETS_BEGIN: &str = "<!-- sets table: generated from paper/claims.json and paper/sets/*.claims.json; do not edit -->";
+pub const SETS_END: &str = "<!-- end of sets table -->";
+
 /// Markers around the generated table in `paper/REPRODUCTION.md`.
 pub const TABLE_BEGIN: &str = "<!-- claims table: generated from paper/claims.json by `bearing claims --update-report`; do not edit -->";
 pub const TABLE_END: &str = "<!-- end of claims table -->";
@@ -138,7 +205,12 @@ pub const TABLE_END: &str = "<!-- end of claims table -->";
 /// `report` with the text between the markers replaced by `table`; `None` when the
 /// markers are missing.
 pub fn replace_table(report: &str, table: &str) -> Option<String> {
-    let start = report.find(TABLE_BEGIN)? + TABLE_BEGIN.len();
-    let end = report[start..].find(TABLE_END)? + start;
-    Some(format!("{}\n{}{}", &report[..start], table, &report[end..]))
+    replace_between(report, TABLE_BEGIN, TABLE_END, table)
+}
+
+/// `text` with what lies between the markers `begin` and `end` replaced by `table`.
+pub fn replace_between(text: &str, begin: &str, end: &str, table: &str) -> Option<String> {
+    let start = text.find(begin)? + begin.len();
+    let stop = text[start..].find(end)? + start;
+    Some(format!("{}\n{}{}", &text[..start], table, &text[stop..]))
 }

@@ -9,12 +9,38 @@
 
 use super::{ParamError, Params};
 
-/// `(name, file text)` of every named set.
-pub const SETS: &[(&str, &str)] = &[];
+/// A named set: its file, and the regime reading its claims were judged with.
+#[derive(Debug, Clone, Copy)]
+pub struct NamedSet {
+    pub name: &'static str,
+    /// The text of `paper/sets/NAME.toml`.
+    pub text: &'static str,
+    /// `strict` or `visual` (`bearing claims --reading regime=...`): the reading
+    /// under which the calibration found this set.
+    pub regime_reading: &'static str,
+}
+
+macro_rules! set {
+    ($name:literal, $reading:literal) => {
+        NamedSet {
+            name: $name,
+            text: include_str!(concat!("../../paper/sets/", $name, ".toml")),
+            regime_reading: $reading,
+        }
+    };
+}
+
+/// Every named set.
+pub const SETS: &[NamedSet] = &[
+    set!("speed-sweep", "visual"),
+    set!("vc-spectra", "visual"),
+    set!("responses", "strict"),
+    set!("gap-sweep", "visual"),
+];
 
 /// The names of the sets, in [`SETS`] order.
 pub fn names() -> Vec<&'static str> {
-    SETS.iter().map(|(n, _)| *n).collect()
+    SETS.iter().map(|s| s.name).collect()
 }
 
 /// The set `name` (`paper` is the paper's set), parsed and validated.
@@ -22,17 +48,17 @@ pub fn named(name: &str) -> Result<Params, ParamError> {
     if name == "paper" {
         return Ok(Params::paper());
     }
-    let (_, text) =
-        SETS.iter()
-            .find(|(n, _)| *n == name)
-            .ok_or_else(|| ParamError::UnknownSet {
-                name: name.to_string(),
-                known: std::iter::once("paper")
-                    .chain(names())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            })?;
-    Params::from_toml_str(text, &format!("paper/sets/{name}.toml"))
+    let set = SETS
+        .iter()
+        .find(|s| s.name == name)
+        .ok_or_else(|| ParamError::UnknownSet {
+            name: name.to_string(),
+            known: std::iter::once("paper")
+                .chain(names())
+                .collect::<Vec<_>>()
+                .join(", "),
+        })?;
+    Params::from_toml_str(set.text, &format!("paper/sets/{name}.toml"))
 }
 
 #[cfg(test)]
