@@ -40,8 +40,8 @@ fn wait_for_run(app: &mut App, rx: &mpsc::Receiver<Report>) -> Duration {
             .recv_timeout(Duration::from_secs(10))
             .expect("the worker answers");
         app.on_report(r);
-        if app.shown_generation == app.generation {
-            assert!(app.run_error.is_none(), "{:?}", app.run_error);
+        if app.up_to_date() {
+            assert!(app.run_error().is_none(), "{:?}", app.run_error());
             return start.elapsed();
         }
     }
@@ -63,7 +63,7 @@ fn key_to_frame() {
                 }),
                 at,
             );
-            terminal.draw(|f| app.draw(f)).unwrap();
+            terminal.draw(|f| f.render_widget(&app, f.area())).unwrap();
             times.push(at.elapsed());
         }
         let (med, max) = summary(times);
@@ -94,7 +94,7 @@ fn key_to_new_run() {
             );
             wait_for_run(&mut app, &rx);
             times.push(at.elapsed());
-            compute.push(app.run.as_ref().unwrap().compute);
+            compute.push(app.run_view().unwrap().compute);
         }
         let (med, max) = summary(times);
         let (cmed, _) = summary(compute);
@@ -116,7 +116,7 @@ fn burst_of_keys() {
         app.on_key_at(key(KeyCode::Right), at);
     }
     let waited = wait_for_run(&mut app, &rx);
-    assert_eq!(app.run.as_ref().unwrap().speed_rpm, 380.0);
+    assert_eq!(app.run_view().unwrap().speed_rpm, 380.0);
     println!("10 keys → last run: {:.1} ms", waited.as_secs_f64() * 1e3);
 }
 

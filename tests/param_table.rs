@@ -7,7 +7,7 @@
 
 use bearing_dynamics::analysis::sweep::SweepParameter;
 use bearing_dynamics::config::{ranges, table, Params, PARAMS};
-use bearing_dynamics::tui::app::fields;
+use bearing_dynamics::tui::fields::fields;
 use std::collections::BTreeSet;
 use std::process::Command;
 

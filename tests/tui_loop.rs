@@ -29,25 +29,25 @@ fn scripted_session_changes_speed_and_model_then_quits() {
         tx.send(key(KeyCode::Char('q'))).unwrap();
     });
     let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
-    app.run(&mut terminal, &events).unwrap();
+    bearing_dynamics::tui::event_loop(&mut app, &mut terminal, &events).unwrap();
     script.join().unwrap();
 
-    assert!(app.should_quit);
-    assert_eq!(app.params.operating.speed_rpm, 300.0);
-    assert_eq!(app.params.operating.model, ContactModel::Traditional);
+    assert!(app.should_quit());
+    assert_eq!(app.params().operating.speed_rpm, 300.0);
+    assert_eq!(app.params().operating.model, ContactModel::Traditional);
     // On a loaded machine the last run may still be on its way when `q` arrives:
     // take the queued reports until it is in (the worker must answer, not in time).
-    while app.shown_generation != app.generation {
+    while !app.up_to_date() {
         match events.next(Duration::from_secs(30)) {
             Some(Event::Report(r)) => app.on_report(r),
             Some(_) => {}
             None => panic!("the worker never delivered the last run"),
         }
     }
-    let run = app.run.as_ref().unwrap();
+    let run = app.run_view().unwrap();
     assert_eq!(run.speed_rpm, 300.0);
     // measured (its budget is checked in benches/tui_latency.rs, not here)
-    assert!(app.timing.key_to_draw.is_some());
+    assert!(app.timing().key_to_draw.is_some());
     let screen: String = terminal
         .backend()
         .buffer()

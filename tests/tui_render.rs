@@ -7,7 +7,8 @@
 use bearing_dynamics::analysis::classify::Regime;
 use bearing_dynamics::config::Params;
 use bearing_dynamics::tui::app::{App, Mode};
-use bearing_dynamics::tui::worker::{analyse_run, dashboard_spec, Report, StripValue, Workers};
+use bearing_dynamics::tui::view::analyse_run;
+use bearing_dynamics::tui::worker::{dashboard_spec, Report, StripValue, Workers};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::backend::TestBackend;
 use ratatui::Terminal;
@@ -16,14 +17,14 @@ fn app_with_run() -> App {
     let (workers, _runs, _strips) = Workers::detached();
     let mut app = App::new(Params::paper(), None, workers);
     let view =
-        analyse_run(&app.params, &dashboard_spec(&app.params)).expect("the paper's run succeeds");
+        analyse_run(app.params(), &dashboard_spec(app.params())).expect("the paper's run succeeds");
     app.on_report(Report::Run {
-        generation: app.generation,
+        generation: app.run_generation(),
         result: Ok(Box::new(view)),
     });
     for i in 0..10 {
         app.on_report(Report::StripPoint {
-            generation: app.strip.generation,
+            generation: app.strip().generation(),
             index: i,
             result: Ok(StripValue {
                 y_um: vec![-5.0, -5.1],
@@ -37,7 +38,7 @@ fn app_with_run() -> App {
 
 fn screen(app: &App, w: u16, h: u16) -> String {
     let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
-    terminal.draw(|f| app.draw(f)).unwrap();
+    terminal.draw(|f| f.render_widget(app, f.area())).unwrap();
     let buf = terminal.backend().buffer().clone();
     let mut out = String::new();
     for y in 0..h {
@@ -132,7 +133,7 @@ fn short_terminal_drops_the_strip_and_tiny_one_gets_a_note() {
 fn help_overlay_lists_the_keys() {
     let mut app = app_with_run();
     press(&mut app, KeyCode::Char('?'));
-    assert_eq!(app.mode, Mode::Help);
+    assert_eq!(app.mode(), &Mode::Help);
     let s = screen(&app, 80, 24);
     for want in [
         "Keys",
@@ -161,5 +162,5 @@ fn refused_value_shows_the_allowed_range() {
         s.contains("out of range") && s.contains("100000 rpm"),
         "{s}"
     );
-    assert_eq!(app.params.operating.speed_rpm, 280.0);
+    assert_eq!(app.params().operating.speed_rpm, 280.0);
 }

@@ -11,7 +11,8 @@ use bearing_dynamics::analysis::classify::Regime;
 use bearing_dynamics::config::Params;
 use bearing_dynamics::solver::Stats;
 use bearing_dynamics::tui::app::App;
-use bearing_dynamics::tui::worker::{PeakView, Report, RunView, StripValue, Workers};
+use bearing_dynamics::tui::view::{PeakView, RunView};
+use bearing_dynamics::tui::worker::{Report, StripValue, Workers};
 use ratatui::backend::TestBackend;
 use ratatui::Terminal;
 use std::f64::consts::PI;
@@ -83,7 +84,7 @@ fn screen() -> String {
     let (workers, _runs, _strips) = Workers::detached();
     let mut app = App::new(Params::paper(), None, workers);
     app.on_report(Report::Run {
-        generation: app.generation,
+        generation: app.run_generation(),
         result: Ok(Box::new(synthetic_run())),
     });
     for i in 0..60 {
@@ -95,7 +96,7 @@ fn screen() -> String {
             (vec![-5.5 - spread, -5.5 + spread], Regime::QuasiPeriodic)
         };
         app.on_report(Report::StripPoint {
-            generation: app.strip.generation,
+            generation: app.strip().generation(),
             index: i,
             result: Ok(StripValue {
                 y_um,
@@ -105,9 +106,9 @@ fn screen() -> String {
         });
     }
     // The measured latencies are the one thing that varies between runs.
-    app.timing = Default::default();
+    app.clear_timing();
     let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
-    terminal.draw(|f| app.draw(f)).unwrap();
+    terminal.draw(|f| f.render_widget(&app, f.area())).unwrap();
     let buf = terminal.backend().buffer();
     let mut out = String::new();
     for y in 0..24 {

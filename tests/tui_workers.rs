@@ -23,8 +23,8 @@ fn wait_for_run(app: &mut App, rx: &mpsc::Receiver<Report>) {
             .recv_timeout(Duration::from_secs(30))
             .expect("the worker answers");
         app.on_report(r);
-        if app.shown_generation == app.generation {
-            assert!(app.run_error.is_none(), "{:?}", app.run_error);
+        if app.up_to_date() {
+            assert!(app.run_error().is_none(), "{:?}", app.run_error());
             return;
         }
     }
@@ -40,5 +40,5 @@ fn burst_of_keys_is_answered_by_the_last_run() {
     }
     wait_for_run(&mut app, &rx);
     // ten steps of 10 rpm from the paper's 280 rpm
-    assert_eq!(app.run.as_ref().unwrap().speed_rpm, 380.0);
+    assert_eq!(app.run_view().unwrap().speed_rpm, 380.0);
 }

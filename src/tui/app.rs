@@ -1,54 +1,22 @@
 //! The dashboard's state and its update: one [`App`] owns everything on screen, each
 //! key maps to a small named method, and worker reports are folded in by
-//! [`App::on_report`]. Nothing here draws; [`super::ui`] only reads an `App`.
+//! [`App::on_report`]. Nothing here draws: [`super::ui`] renders an `&App` (it
+//! implements ratatui's `Widget`) and only reads it.
 //!
 //! Parameters change only through [`Params::set`], so a value from the keyboard
 //! passes exactly the validation a value from a file does, and a refused value
 //! leaves the parameters as they were, with the error (naming the allowed range)
 //! on screen.
 
-use super::event::{Event, Events};
-use super::ui;
-use super::worker::{strip_speeds, Report, RunJob, RunView, StripJob, StripValue, Workers};
-use crate::analysis::report;
-use crate::config::{ranges, table, Params};
+use super::fields::{self, fields, Field, MODEL_KEY};
+use super::files::{self, DEFAULT_EXPORT_PATH, DEFAULT_SAVE_PATH};
+use super::strip::Strip;
+use super::view::RunView;
+use super::worker::{Report, RunJob, Workers};
+use crate::config::Params;
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-use ratatui::backend::Backend;
-use ratatui::{Frame, Terminal};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-
-/// One row of the parameter panel: the `Params::set` key, its label, and the steps
-/// of ←/→ (fine) and Shift+←/→ (coarse) in the key's unit. The rows are the
-/// parameter table's entries that have a panel ([`table::panel_params`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Field {
-    pub key: &'static str,
-    pub label: &'static str,
-    pub fine: f64,
-    pub coarse: f64,
-}
-
-pub const MODEL_KEY: &str = "model";
-
-/// The panel's rows, in order, derived once from the parameter table.
-pub fn fields() -> &'static [Field] {
-    static FIELDS: std::sync::OnceLock<Vec<Field>> = std::sync::OnceLock::new();
-    FIELDS.get_or_init(|| {
-        table::panel_params()
-            .into_iter()
-            .map(|p| {
-                let panel = p.panel.expect("panel_params have a panel");
-                Field {
-                    key: p.key,
-                    label: panel.label,
-                    fine: panel.fine,
-                    coarse: panel.coarse,
-                }
-            })
-            .collect()
-    })
-}
 
 /// The keys, for the help overlay and the hint line (kept beside [`App::on_key`]).
 pub const KEYS: &[(&str, &str)] = &[
@@ -67,10 +35,6 @@ pub const KEYS: &[(&str, &str)] = &[
     ("?", "this help"),
     ("q  Ctrl-C", "quit"),
 ];
-
-/// The file `s` proposes when no `--params` file was given.
-pub const DEFAULT_SAVE_PATH: &str = "bearing-params.toml";
-pub const DEFAULT_EXPORT_PATH: &str = "bearing-run.csv";
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Mode {
@@ -102,66 +66,6 @@ pub struct Message {
     pub is_error: bool,
 }
 
-/// The speed-bifurcation strip: Poincaré values of Y at each speed, for the current
-/// parameters other than the speed, filled in as the strip worker reports.
-#[derive(Debug, Clone)]
-pub struct Strip {
-    pub speeds_rpm: Vec<f64>,
-    /// `None`: not computed yet; `Some(Err)`: the point failed, and why.
-    pub points: Vec<Option<Result<StripValue, String>>>,
-    pub cursor: usize,
-    pub generation: u64,
-    /// The parameters the points belong to, with the speed zeroed.
-    basis: Params,
-}
-
-impl Strip {
-    fn new(params: &Params) -> Strip {
-        let speeds_rpm = strip_speeds();
-        let mut s = Strip {
-            points: vec![None; speeds_rpm.len()],
-            speeds_rpm,
-            cursor: 0,
-            generation: 0,
-            basis: strip_basis(params),
-        };
-        s.cursor = s.nearest(params.operating.speed_rpm);
-        s
-    }
-
-    pub fn done(&self) -> usize {
-        self.points.iter().filter(|p| p.is_some()).count()
-    }
-
-    pub fn cursor_rpm(&self) -> f64 {
-        self.speeds_rpm[self.cursor]
-    }
-
-    pub fn max_rpm(&self) -> f64 {
-        self.speeds_rpm.last().copied().unwrap_or(0.0)
-    }
-
-    fn nearest(&self, speed_rpm: f64) -> usize {
-        let mut best = 0;
-        for (i, s) in self.speeds_rpm.iter().enumerate() {
-            if (s - speed_rpm).abs() < (self.speeds_rpm[best] - speed_rpm).abs() {
-                best = i;
-            }
-        }
-        best
-    }
-
-    fn first_missing(&self) -> Option<usize> {
-        self.points.iter().position(|p| p.is_none())
-    }
-}
-
-fn strip_basis(p: &Params) -> Params {
-    let mut b = p.clone();
-    b.operating.speed_rpm = 0.0;
-    b
-}
-
 /// Measured latencies, shown in the status line.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Timing {
@@ -174,23 +78,23 @@ pub struct Timing {
 }
 
 pub struct App {
-    pub params: Params,
-    pub params_path: Option<PathBuf>,
-    pub selected: usize,
-    pub mode: Mode,
-    pub paused: bool,
-    pub should_quit: bool,
+    pub(super) params: Params,
+    pub(super) params_path: Option<PathBuf>,
+    pub(super) selected: usize,
+    pub(super) mode: Mode,
+    pub(super) paused: bool,
+    should_quit: bool,
     /// The last run received (it may be older than `params` while a run is pending).
-    pub run: Option<Box<RunView>>,
-    pub run_error: Option<String>,
+    pub(super) run: Option<Box<RunView>>,
+    pub(super) run_error: Option<String>,
     /// Generation of the newest run asked for, and of the one on screen.
-    pub generation: u64,
-    pub shown_generation: u64,
+    generation: u64,
+    shown_generation: u64,
     /// Parameters changed while paused: run them on resume.
     stale: bool,
-    pub strip: Strip,
-    pub message: Option<Message>,
-    pub timing: Timing,
+    pub(super) strip: Strip,
+    pub(super) message: Option<Message>,
+    pub(super) timing: Timing,
     workers: Workers,
 }
 
@@ -219,6 +123,57 @@ impl App {
         app
     }
 
+    // ---- what the loop, the tests and the drawing read ---------------------------
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn mode(&self) -> &Mode {
+        &self.mode
+    }
+
+    pub fn should_quit(&self) -> bool {
+        self.should_quit
+    }
+
+    /// The run on screen, if one has arrived.
+    pub fn run_view(&self) -> Option<&RunView> {
+        self.run.as_deref()
+    }
+
+    pub fn run_error(&self) -> Option<&str> {
+        self.run_error.as_deref()
+    }
+
+    /// The generation of the newest run asked for (a report must carry it).
+    pub fn run_generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// The run of the current parameters has arrived (or failed).
+    pub fn up_to_date(&self) -> bool {
+        self.shown_generation == self.generation
+    }
+
+    pub fn strip(&self) -> &Strip {
+        &self.strip
+    }
+
+    pub fn timing(&self) -> Timing {
+        self.timing
+    }
+
+    /// Forget the measured latencies (they vary from run to run: snapshots).
+    pub fn clear_timing(&mut self) {
+        self.timing = Timing::default();
+    }
+
+    /// A frame was drawn for the key read at `at`.
+    pub fn drawn_after_key(&mut self, at: Instant) {
+        self.timing.key_to_draw = Some(at.elapsed());
+    }
+
     /// Waiting for the run of the current parameters.
     pub fn running(&self) -> bool {
         !self.paused && self.shown_generation < self.generation
@@ -226,56 +181,6 @@ impl App {
 
     pub fn field(&self) -> Field {
         fields()[self.selected]
-    }
-
-    // ---- the loop --------------------------------------------------------------
-
-    /// Draw, then wait for and handle events, until quit.
-    pub fn run<B: Backend>(
-        &mut self,
-        terminal: &mut Terminal<B>,
-        events: &Events,
-    ) -> anyhow::Result<()>
-    where
-        B::Error: Send + Sync + 'static,
-    {
-        let mut key_at = None;
-        while !self.should_quit {
-            terminal.draw(|frame| self.draw(frame))?;
-            if let Some(at) = key_at.take() {
-                let at: Instant = at;
-                self.timing.key_to_draw = Some(at.elapsed());
-            }
-            key_at = self.handle_events(events)?;
-        }
-        Ok(())
-    }
-
-    pub fn draw(&self, frame: &mut Frame) {
-        ui::draw(frame, self);
-    }
-
-    /// Wait for one event, then take everything else already queued (a burst of
-    /// strip points is one redraw). Returns when the first key of the batch arrived.
-    fn handle_events(&mut self, events: &Events) -> anyhow::Result<Option<Instant>> {
-        let mut next = events.next(Duration::from_secs(1));
-        let mut key_at = None;
-        while let Some(event) = next {
-            match event {
-                Event::Key(key, at) => {
-                    self.on_key_at(key, at);
-                    key_at.get_or_insert(at);
-                }
-                Event::Resize => {}
-                Event::Report(r) => self.on_report(r),
-                Event::InputError(e) => anyhow::bail!("reading the terminal: {e}"),
-            }
-            if self.should_quit {
-                break;
-            }
-            next = events.try_next();
-        }
-        Ok(key_at)
     }
 
     // ---- keys ------------------------------------------------------------------
@@ -290,7 +195,6 @@ impl App {
         if ctrl && matches!(key.code, KeyCode::Char('c')) {
             return self.quit();
         }
-        let shift = key.modifiers.contains(KeyModifiers::SHIFT);
         match &self.mode {
             Mode::Input(_) => self.input_key(key, at),
             Mode::Help => match key.code {
@@ -299,28 +203,33 @@ impl App {
             },
             Mode::Normal => {
                 self.message = None;
-                match key.code {
-                    KeyCode::Char('q') => self.quit(),
-                    KeyCode::Char('?') => self.open_help(),
-                    KeyCode::Down | KeyCode::Tab => self.next_param(),
-                    KeyCode::Up | KeyCode::BackTab => self.prev_param(),
-                    KeyCode::Right => self.increase(shift, at),
-                    KeyCode::Left => self.decrease(shift, at),
-                    KeyCode::Char('>') => self.increase(true, at),
-                    KeyCode::Char('<') => self.decrease(true, at),
-                    KeyCode::Enter | KeyCode::Char('e') => self.start_edit(at),
-                    KeyCode::Char('m') => self.toggle_model(at),
-                    KeyCode::Char(' ') => self.toggle_pause(at),
-                    KeyCode::Char('s') => self.start_save(),
-                    KeyCode::Char('x') => self.start_export(),
-                    KeyCode::Char(']') => self.move_cursor(1),
-                    KeyCode::Char('[') => self.move_cursor(-1),
-                    KeyCode::Char('}') => self.move_cursor(10),
-                    KeyCode::Char('{') => self.move_cursor(-10),
-                    KeyCode::Char('g') => self.jump_to_cursor(at),
-                    _ => {}
-                }
+                self.normal_key(key, at);
             }
+        }
+    }
+
+    fn normal_key(&mut self, key: KeyEvent, at: Instant) {
+        let shift = key.modifiers.contains(KeyModifiers::SHIFT);
+        match key.code {
+            KeyCode::Char('q') => self.quit(),
+            KeyCode::Char('?') => self.open_help(),
+            KeyCode::Down | KeyCode::Tab => self.next_param(),
+            KeyCode::Up | KeyCode::BackTab => self.prev_param(),
+            KeyCode::Right => self.increase(shift, at),
+            KeyCode::Left => self.decrease(shift, at),
+            KeyCode::Char('>') => self.increase(true, at),
+            KeyCode::Char('<') => self.decrease(true, at),
+            KeyCode::Enter | KeyCode::Char('e') => self.start_edit(at),
+            KeyCode::Char('m') => self.toggle_model(at),
+            KeyCode::Char(' ') => self.toggle_pause(at),
+            KeyCode::Char('s') => self.start_save(),
+            KeyCode::Char('x') => self.start_export(),
+            KeyCode::Char(']') => self.move_cursor(1),
+            KeyCode::Char('[') => self.move_cursor(-1),
+            KeyCode::Char('}') => self.move_cursor(10),
+            KeyCode::Char('{') => self.move_cursor(-10),
+            KeyCode::Char('g') => self.jump_to_cursor(at),
+            _ => {}
         }
     }
 
@@ -358,15 +267,7 @@ impl App {
         if f.key == MODEL_KEY {
             return self.toggle_model(at);
         }
-        let step = if coarse { f.coarse } else { f.fine };
-        let mut v = value_of(&self.params, f.key) + sign * step;
-        if let Some((lo, hi, _)) = ranges::of(f.key) {
-            v = v.clamp(lo, hi);
-        }
-        // Print with the step's precision so repeated steps stay on clean decimals
-        // (0.6 - 0.05 is 0.55, not 0.5499999999999999).
-        let decimals = (-step.log10().floor()).max(0.0) as usize + 2;
-        let text = trim_number(&format!("{v:.decimals$}"));
+        let text = fields::stepped(&self.params, f, sign, coarse);
         self.set_value(f.key, &text, at);
     }
 
@@ -390,12 +291,11 @@ impl App {
     }
 
     pub fn move_cursor(&mut self, by: isize) {
-        let n = self.strip.speeds_rpm.len() as isize;
-        self.strip.cursor = (self.strip.cursor as isize + by).clamp(0, n - 1) as usize;
+        self.strip.move_cursor(by);
     }
 
     pub fn jump_to_cursor(&mut self, at: Instant) {
-        let rpm = trim_number(&format!("{:.3}", self.strip.cursor_rpm()));
+        let rpm = fields::trim_number(&format!("{:.3}", self.strip.cursor_rpm()));
         self.set_value("speed_rpm", &rpm, at);
     }
 
@@ -404,7 +304,7 @@ impl App {
         if f.key == MODEL_KEY {
             return self.toggle_model(at);
         }
-        let text = trim_number(&format!("{:.6}", value_of(&self.params, f.key)));
+        let text = fields::trim_number(&format!("{:.6}", fields::value_of(&self.params, f.key)));
         self.mode = Mode::Input(Input {
             purpose: InputPurpose::Value(self.selected),
             text,
@@ -453,21 +353,27 @@ impl App {
             }
             KeyCode::Enter => {
                 let (purpose, text) = (input.purpose, input.text.trim().to_string());
-                let outcome = match purpose {
-                    InputPurpose::Value(i) => self.try_set(fields()[i].key, &text, at),
-                    InputPurpose::SavePath => self.save_to(Path::new(&text)),
-                    InputPurpose::ExportPath => self.export_to(Path::new(&text)),
-                };
-                match outcome {
-                    Ok(()) => self.mode = Mode::Normal,
-                    Err(e) => {
-                        if let Mode::Input(input) = &mut self.mode {
-                            input.error = Some(e);
-                        }
-                    }
-                }
+                self.submit_input(purpose, &text, at);
             }
             _ => {}
+        }
+    }
+
+    /// Enter in the prompt: apply the value or write the file; on a refusal the
+    /// prompt stays open with the reason.
+    fn submit_input(&mut self, purpose: InputPurpose, text: &str, at: Instant) {
+        let outcome = match purpose {
+            InputPurpose::Value(i) => self.try_set(fields()[i].key, text, at),
+            InputPurpose::SavePath => self.save_to(Path::new(text)),
+            InputPurpose::ExportPath => self.export_to(Path::new(text)),
+        };
+        match outcome {
+            Ok(()) => self.mode = Mode::Normal,
+            Err(e) => {
+                if let Mode::Input(input) = &mut self.mode {
+                    input.error = Some(e);
+                }
+            }
         }
     }
 
@@ -502,7 +408,7 @@ impl App {
         } else {
             self.submit_run(at);
         }
-        if strip_basis(&self.params) != self.strip.basis {
+        if !self.strip.belongs_to(&self.params) {
             self.restart_strip();
         }
     }
@@ -518,11 +424,7 @@ impl App {
 
     /// Throw the strip away and compute it again for the current parameters.
     fn restart_strip(&mut self) {
-        let cursor = self.strip.cursor;
-        self.strip.generation += 1;
-        self.strip.basis = strip_basis(&self.params);
-        self.strip.points.iter_mut().for_each(|p| *p = None);
-        self.strip.cursor = cursor;
+        self.strip.reset(&self.params);
         if self.paused {
             self.workers.cancel_strip(self.strip.generation);
         } else {
@@ -532,20 +434,8 @@ impl App {
 
     /// Ask for the points still missing (after a resume, or at the start).
     fn continue_strip(&mut self) {
-        if let Some(start) = self.strip.first_missing() {
-            self.strip.generation += 1;
-            let warm = start
-                .checked_sub(1)
-                .and_then(|i| self.strip.points[i].as_ref())
-                .and_then(|p| p.as_ref().ok())
-                .map(|p| p.handover);
-            self.workers.submit_strip(StripJob {
-                generation: self.strip.generation,
-                params: self.params.clone(),
-                speeds_rpm: self.strip.speeds_rpm.clone(),
-                start,
-                warm,
-            });
+        if let Some(job) = self.strip.next_job(&self.params) {
+            self.workers.submit_strip(job);
         }
     }
 
@@ -574,10 +464,7 @@ impl App {
                 index,
                 result,
             } => {
-                if generation != self.strip.generation || index >= self.strip.points.len() {
-                    return;
-                }
-                self.strip.points[index] = Some(result);
+                self.strip.take(generation, index, result);
             }
         }
     }
@@ -586,31 +473,18 @@ impl App {
 
     /// Write the parameters as TOML that `--params` loads.
     pub fn save_to(&mut self, path: &Path) -> Result<(), String> {
-        if path.as_os_str().is_empty() {
-            return Err("give a file name".into());
-        }
-        write_file(path, self.params.to_toml_string().as_bytes())?;
-        self.info(format!(
-            "saved parameters to {} (bearing tui --params {})",
-            path.display(),
-            path.display()
-        ));
+        let message = files::save_params(path, &self.params)?;
+        self.info(message);
         Ok(())
     }
 
-    /// Write the steady state of the run on screen as CSV, SI units: the format of
-    /// `bearing simulate --out` ([`report::time_series_csv`]).
+    /// Write the steady state of the run on screen as CSV, SI units.
     pub fn export_to(&mut self, path: &Path) -> Result<(), String> {
-        if path.as_os_str().is_empty() {
-            return Err("give a file name".into());
-        }
         let Some(run) = &self.run else {
             return Err("no run to export yet".into());
         };
-        let csv = report::time_series_csv(&run.steady);
-        write_file(path, csv.as_bytes())?;
-        let rows = run.steady.t.len();
-        self.info(format!("exported {rows} samples to {}", path.display()));
+        let message = files::export_run(path, run)?;
+        self.info(message);
         Ok(())
     }
 
@@ -629,40 +503,12 @@ impl App {
     }
 }
 
-/// Write one file for save or export: whole or not at all, refused at once when
-/// another process is writing it (the dashboard must not freeze waiting for it).
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    let mut plan = crate::io::OutputPlan::new();
-    let id = plan.output("", path);
-    let set = plan
-        .prepare(crate::io::Contention::Refuse)
-        .map_err(|e| e.to_string())?;
-    set.commit(&[(id, bytes)]).map_err(|e| e.to_string())?;
-    Ok(())
-}
-
-/// The value of one of the panel's numeric keys, through the parameter table.
-pub fn value_of(p: &Params, key: &str) -> f64 {
-    table::param(key)
-        .and_then(|q| q.real(p))
-        .unwrap_or_else(|| unreachable!("`{key}` is not a numeric panel field"))
-}
-
-/// `280.000` → `280`, `0.550` → `0.55`.
-pub fn trim_number(s: &str) -> String {
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s.to_string()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::report;
     use crate::config::ContactModel;
-    use crate::tui::worker::RunView;
-    use crossterm::event::KeyEvent;
+    use crate::tui::worker::{StripJob, StripValue};
     use std::sync::mpsc::Receiver;
 
     fn app() -> (App, Receiver<RunJob>, Receiver<StripJob>) {

@@ -3,18 +3,31 @@
 //! a speed-bifurcation strip (the paper's Fig. 4 for the current gap, eccentricity
 //! and mass) change as they do.
 //!
+//! - this module: the loop ([`event_loop`]: draw, wait for events, dispatch) and
+//!   the terminal's setup and restoration;
 //! - [`app`]: the state and its update (keys → named methods, worker reports);
-//! - [`ui`]: drawing, which only reads the state;
+//! - [`fields`]: the parameter panel's rows, from the parameter table;
+//! - [`strip`]: the speed-bifurcation strip's grid, points and cursor;
+//! - [`files`]: save and export, through the output-set API;
+//! - [`ui`]: drawing (`impl Widget for &App`), which only reads the state;
 //! - [`event`]: one queue of key presses, resizes and worker reports;
 //! - [`worker`]: the run and the strip, computed on their own threads through
-//!   `crate::analysis`, stale work dropped by generation.
+//!   `crate::analysis`, stale work dropped by generation; [`view`]: what the
+//!   panels show of one run.
+//!
+//! Dependencies run one way: `ui` reads `app`, `app` never draws; `worker` and
+//! `view` know nothing of the screen.
 //!
 //! The dashboard derives no physics: every number it shows comes from the analysis
 //! layer, so it shows what `bearing simulate` and the figures would.
 
 pub mod app;
 pub mod event;
+pub mod fields;
+pub mod files;
+pub mod strip;
 pub mod ui;
+pub mod view;
 pub mod worker;
 
 pub use app::App;
@@ -24,12 +37,14 @@ use crossterm::execute;
 use crossterm::terminal::{
     disable_raw_mode, enable_raw_mode, EnterAlternateScreen, LeaveAlternateScreen,
 };
-use ratatui::backend::CrosstermBackend;
+use event::{Event, Events};
+use ratatui::backend::{Backend, CrosstermBackend};
 use ratatui::Terminal;
 use std::io::stdout;
 use std::panic::{self, PanicHookInfo};
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 /// Run the dashboard until `q` or Ctrl-C, starting from `params` (loaded from
 /// `params_path`, which is only shown, never overwritten unless asked to).
@@ -39,7 +54,7 @@ use std::sync::Arc;
 /// SIGQUIT: a [`crate::signal`] hook); a panic on a worker thread becomes an error
 /// on screen instead.
 pub fn run(params: Params, params_path: Option<PathBuf>) -> anyhow::Result<()> {
-    let mut events = event::Events::new();
+    let mut events = Events::new();
     let workers = worker::Workers::spawn(events.report_sink())?;
     let mut app = App::new(params, params_path, workers);
 
@@ -51,13 +66,56 @@ pub fn run(params: Params, params_path: Option<PathBuf>) -> anyhow::Result<()> {
         execute!(stdout(), EnterAlternateScreen)?;
         let mut terminal = Terminal::new(CrosstermBackend::new(stdout()))?;
         events.start_input()?;
-        app.run(&mut terminal, &events)
+        event_loop(&mut app, &mut terminal, &events)
     })();
     restore_terminal();
     drop(events);
     let _ = panic::take_hook();
     panic::set_hook(Box::new(move |info| previous(info)));
     result
+}
+
+/// Draw, then wait for and handle events, until quit.
+pub fn event_loop<B: Backend>(
+    app: &mut App,
+    terminal: &mut Terminal<B>,
+    events: &Events,
+) -> anyhow::Result<()>
+where
+    B::Error: Send + Sync + 'static,
+{
+    let mut key_at = None;
+    while !app.should_quit() {
+        terminal.draw(|frame| frame.render_widget(&*app, frame.area()))?;
+        if let Some(at) = key_at.take() {
+            app.drawn_after_key(at);
+        }
+        key_at = handle_events(app, events)?;
+    }
+    Ok(())
+}
+
+/// Wait for one event, then take everything else already queued (a burst of strip
+/// points is one redraw). Returns when the first key of the batch arrived.
+fn handle_events(app: &mut App, events: &Events) -> anyhow::Result<Option<Instant>> {
+    let mut next = events.next(Duration::from_secs(1));
+    let mut key_at = None;
+    while let Some(event) = next {
+        match event {
+            Event::Key(key, at) => {
+                app.on_key_at(key, at);
+                key_at.get_or_insert(at);
+            }
+            Event::Resize => {}
+            Event::Report(r) => app.on_report(r),
+            Event::InputError(e) => anyhow::bail!("reading the terminal: {e}"),
+        }
+        if app.should_quit() {
+            break;
+        }
+        next = events.try_next();
+    }
+    Ok(key_at)
 }
 
 type Hook = Box<dyn Fn(&PanicHookInfo<'_>) + Sync + Send + 'static>;

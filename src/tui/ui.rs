@@ -14,17 +14,18 @@
 //! from 120 columns every row shows its range; below 22 rows the strip goes; below
 //! [`MIN_WIDTH`]×[`MIN_HEIGHT`] only a note asking for a bigger terminal.
 
-use super::app::{fields, App, InputPurpose, Mode, KEYS, MODEL_KEY};
-use super::app::{trim_number, value_of};
+use super::app::{App, InputPurpose, Mode, KEYS};
+use super::fields::{fields, trim_number, value_of, MODEL_KEY};
 use crate::analysis::classify::Regime;
 use crate::config::ranges;
+use ratatui::buffer::Buffer;
 use ratatui::layout::{Alignment, Constraint, Layout, Rect};
 use ratatui::style::{Color, Modifier, Style, Stylize};
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::canvas::{Canvas, Context, Line as CanvasLine, Points};
+use ratatui::widgets::Widget;
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
-use ratatui::Frame;
 
 pub const MIN_WIDTH: u16 = 60;
 pub const MIN_HEIGHT: u16 = 16;
@@ -33,10 +34,15 @@ const STRIP_MIN_HEIGHT: u16 = 22;
 /// From this many columns the parameter panel shows every range.
 const WIDE: u16 = 120;
 
-pub fn draw(frame: &mut Frame, app: &App) {
-    let area = frame.area();
+impl Widget for &App {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        draw(buf, self, area);
+    }
+}
+
+fn draw(buf: &mut Buffer, app: &App, area: Rect) {
     if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
-        return draw_too_small(frame, area);
+        return draw_too_small(buf, area);
     }
     let strip_h = match area.height {
         h if h >= 36 => 10,
@@ -65,29 +71,29 @@ pub fn draw(frame: &mut Frame, app: &App) {
     let [spectrum, section] =
         Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(bottom);
 
-    draw_title(frame, app, title);
-    draw_params(frame, app, params_area, wide);
+    draw_title(buf, app, title);
+    draw_params(buf, app, params_area, wide);
     if peaks_area.height >= 3 {
-        draw_peaks(frame, app, peaks_area);
+        draw_peaks(buf, app, peaks_area);
     }
-    draw_orbit(frame, app, orbit);
-    draw_history(frame, app, history);
-    draw_spectrum(frame, app, spectrum);
-    draw_section(frame, app, section);
+    draw_orbit(buf, app, orbit);
+    draw_history(buf, app, history);
+    draw_spectrum(buf, app, spectrum);
+    draw_section(buf, app, section);
     if strip.height > 0 {
-        draw_strip(frame, app, strip);
+        draw_strip(buf, app, strip);
     }
-    draw_status(frame, app, status);
-    draw_hint(frame, app, hint);
+    draw_status(buf, app, status);
+    draw_hint(buf, app, hint);
 
     match &app.mode {
-        Mode::Help => draw_help(frame, area),
-        Mode::Input(_) => draw_input(frame, app, area),
+        Mode::Help => draw_help(buf, area),
+        Mode::Input(_) => draw_input(buf, app, area),
         Mode::Normal => {}
     }
 }
 
-fn draw_too_small(frame: &mut Frame, area: Rect) {
+fn draw_too_small(buf: &mut Buffer, area: Rect) {
     let text = vec![
         Line::from("terminal too small"),
         Line::from(format!(
@@ -98,15 +104,13 @@ fn draw_too_small(frame: &mut Frame, area: Rect) {
     ];
     let y = area.height.saturating_sub(3) / 2;
     let inner = Rect::new(area.x, area.y + y, area.width, area.height.min(3));
-    frame.render_widget(
-        Paragraph::new(text)
-            .alignment(Alignment::Center)
-            .wrap(Wrap { trim: true }),
-        inner,
-    );
+    Paragraph::new(text)
+        .alignment(Alignment::Center)
+        .wrap(Wrap { trim: true })
+        .render(inner, buf);
 }
 
-fn draw_title(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_title(buf: &mut Buffer, app: &App, area: Rect) {
     let p = &app.params;
     let state = if app.paused {
         Span::styled(" ‖ paused ", Style::new().black().on_yellow())
@@ -134,7 +138,7 @@ fn draw_title(frame: &mut Frame, app: &App, area: Rect) {
     if let Some(path) = &app.params_path {
         spans.push(Span::raw(format!(" {}", path.display())).dark_gray());
     }
-    frame.render_widget(Line::from(spans), area);
+    Line::from(spans).render(area, buf);
 }
 
 /// `0–1e5 rpm` for the panel.
@@ -168,7 +172,7 @@ fn unit_of(key: &str) -> &'static str {
     ranges::of(key).map(|(_, _, u)| u).unwrap_or("")
 }
 
-fn draw_params(frame: &mut Frame, app: &App, area: Rect, wide: bool) {
+fn draw_params(buf: &mut Buffer, app: &App, area: Rect, wide: bool) {
     let mut lines: Vec<Line> = fields()
         .iter()
         .enumerate()
@@ -210,10 +214,10 @@ fn draw_params(frame: &mut Frame, app: &App, area: Rect, wide: bool) {
         lines.push(Line::from(format!(" {}", range_text(app.field().key))).dark_gray());
     }
     let block = Block::bordered().title(" Parameters ");
-    frame.render_widget(Paragraph::new(lines).block(block), area);
+    Paragraph::new(lines).block(block).render(area, buf);
 }
 
-fn draw_peaks(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_peaks(buf: &mut Buffer, app: &App, area: Rect) {
     let block = Block::bordered().title(" Peaks Hz · µm ");
     let lines: Vec<Line> = match &app.run {
         Some(run) => run
@@ -232,7 +236,7 @@ fn draw_peaks(frame: &mut Frame, app: &App, area: Rect) {
             .collect(),
         None => vec![],
     };
-    frame.render_widget(Paragraph::new(lines).block(block), area);
+    Paragraph::new(lines).block(block).render(area, buf);
 }
 
 /// x and y bounds around `pts`, padded by 5 %, never empty.
@@ -283,23 +287,21 @@ fn plot<'a>(
         })
 }
 
-fn empty_panel(frame: &mut Frame, app: &App, title: &str, area: Rect) {
+fn empty_panel(buf: &mut Buffer, app: &App, title: &str, area: Rect) {
     let note = match &app.run_error {
         Some(e) => Line::from(e.clone()).red(),
         None => Line::from("computing…").dark_gray(),
     };
-    frame.render_widget(
-        Paragraph::new(note)
-            .wrap(Wrap { trim: true })
-            .block(Block::bordered().title(title.to_string())),
-        area,
-    );
+    Paragraph::new(note)
+        .wrap(Wrap { trim: true })
+        .block(Block::bordered().title(title.to_string()))
+        .render(area, buf);
 }
 
-fn draw_orbit(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_orbit(buf: &mut Buffer, app: &App, area: Rect) {
     let title = " Orbit v(u) µm ";
     let Some(run) = app.run.as_ref().filter(|r| !r.orbit_um.is_empty()) else {
-        return empty_panel(frame, app, title, area);
+        return empty_panel(buf, app, title, area);
     };
     let (xb, yb) = bounds(&run.orbit_um);
     let block = Block::bordered().title(title).title_bottom(format!(
@@ -307,13 +309,13 @@ fn draw_orbit(frame: &mut Frame, app: &App, area: Rect) {
         range_label("u", xb),
         range_label("v", yb)
     ));
-    frame.render_widget(plot(block, &run.orbit_um, xb, yb, Color::Cyan, true), area);
+    plot(block, &run.orbit_um, xb, yb, Color::Cyan, true).render(area, buf);
 }
 
-fn draw_history(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_history(buf: &mut Buffer, app: &App, area: Rect) {
     let title = " Time history Y(t) µm ";
     let Some(run) = app.run.as_ref().filter(|r| !r.y_history_um.is_empty()) else {
-        return empty_panel(frame, app, title, area);
+        return empty_panel(buf, app, title, area);
     };
     let (xb, yb) = bounds(&run.y_history_um);
     let block = Block::bordered().title(title).title_bottom(format!(
@@ -322,16 +324,13 @@ fn draw_history(frame: &mut Frame, app: &App, area: Rect) {
         xb[1],
         range_label("Y", yb)
     ));
-    frame.render_widget(
-        plot(block, &run.y_history_um, xb, yb, Color::Green, true),
-        area,
-    );
+    plot(block, &run.y_history_um, xb, yb, Color::Green, true).render(area, buf);
 }
 
-fn draw_spectrum(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_spectrum(buf: &mut Buffer, app: &App, area: Rect) {
     let title = " Spectrum of Y ";
     let Some(run) = app.run.as_ref().filter(|r| !r.spectrum_um.is_empty()) else {
-        return empty_panel(frame, app, title, area);
+        return empty_panel(buf, app, title, area);
     };
     let f_max = run.spectrum_um.last().map(|p| p.0).unwrap_or(1.0).max(1e-9);
     let a_max = run
@@ -366,25 +365,22 @@ fn draw_spectrum(frame: &mut Frame, app: &App, area: Rect) {
                 ctx.print(*f, *a * 1.2, Line::from(l.clone()).white().bold());
             }
         });
-    frame.render_widget(canvas, area);
+    canvas.render(area, buf);
 }
 
-fn draw_section(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_section(buf: &mut Buffer, app: &App, area: Rect) {
     let title = " Poincaré (VC) v(u) µm ";
     let Some(run) = app.run.as_ref().filter(|r| !r.section_um.is_empty()) else {
-        return empty_panel(frame, app, title, area);
+        return empty_panel(buf, app, title, area);
     };
     let (xb, yb) = bounds(&run.section_um);
     let block = Block::bordered()
         .title(title)
         .title_bottom(format!(" {} pts ", run.section_um.len()));
-    frame.render_widget(
-        plot(block, &run.section_um, xb, yb, Color::Magenta, false),
-        area,
-    );
+    plot(block, &run.section_um, xb, yb, Color::Magenta, false).render(area, buf);
 }
 
-fn draw_strip(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_strip(buf: &mut Buffer, app: &App, area: Rect) {
     let s = &app.strip;
     let p = &app.params;
     let title = format!(
@@ -446,10 +442,10 @@ fn draw_strip(frame: &mut Frame, app: &App, area: Rect) {
             ));
             ctx.draw(&CanvasLine::new(speed, yb[0], speed, yb[1], Color::Red));
         });
-    frame.render_widget(canvas, area);
+    canvas.render(area, buf);
 }
 
-fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_status(buf: &mut Buffer, app: &App, area: Rect) {
     let sep = || Span::raw(" │ ").dark_gray();
     let wide = area.width >= WIDE;
     let mut spans = vec![];
@@ -506,7 +502,7 @@ fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
             d.as_secs_f64() * 1e3
         )));
     }
-    frame.render_widget(Line::from(spans), area);
+    Line::from(spans).render(area, buf);
 }
 
 /// Regular responses in green, quasi-periodic yellow, chaos red (as in the figures'
@@ -519,7 +515,7 @@ fn regime_color(r: Regime) -> Color {
     }
 }
 
-fn draw_hint(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_hint(buf: &mut Buffer, app: &App, area: Rect) {
     let line = match (&app.message, &app.run_error) {
         (Some(m), _) if m.is_error => Line::from(m.text.clone()).red(),
         (Some(m), _) => Line::from(m.text.clone()).green(),
@@ -529,7 +525,7 @@ fn draw_hint(frame: &mut Frame, app: &App, area: Rect) {
         )
         .dark_gray(),
     };
-    frame.render_widget(line, area);
+    line.render(area, buf);
 }
 
 fn popup(area: Rect, width: u16, height: u16) -> Rect {
@@ -539,7 +535,7 @@ fn popup(area: Rect, width: u16, height: u16) -> Rect {
     )
 }
 
-fn draw_help(frame: &mut Frame, area: Rect) {
+fn draw_help(buf: &mut Buffer, area: Rect) {
     let lines: Vec<Line> = KEYS
         .iter()
         .map(|(k, what)| {
@@ -550,14 +546,13 @@ fn draw_help(frame: &mut Frame, area: Rect) {
         })
         .collect();
     let rect = popup(area, 58, lines.len() as u16 + 2);
-    frame.render_widget(Clear, rect);
-    frame.render_widget(
-        Paragraph::new(lines).block(Block::bordered().title(" Keys (any key closes) ")),
-        rect,
-    );
+    Clear.render(rect, buf);
+    Paragraph::new(lines)
+        .block(Block::bordered().title(" Keys (any key closes) "))
+        .render(rect, buf);
 }
 
-fn draw_input(frame: &mut Frame, app: &App, area: Rect) {
+fn draw_input(buf: &mut Buffer, app: &App, area: Rect) {
     let Mode::Input(input) = &app.mode else {
         return;
     };
@@ -579,13 +574,11 @@ fn draw_input(frame: &mut Frame, app: &App, area: Rect) {
         None => lines.push(Line::from("Enter applies · Esc cancels").dark_gray()),
     }
     let rect = popup(area, 70, 6);
-    frame.render_widget(Clear, rect);
-    frame.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
-            .block(Block::bordered().title(title)),
-        rect,
-    );
+    Clear.render(rect, buf);
+    Paragraph::new(lines)
+        .wrap(Wrap { trim: false })
+        .block(Block::bordered().title(title))
+        .render(rect, buf);
 }
 
 #[cfg(test)]
