@@ -1,5 +1,6 @@
 //! A `TestBackend` snapshot of the whole 80×24 screen for a synthetic run (a circular
-//! orbit, a sine history, three spectral lines, a period-7 section and a made-up
+//! orbit, a sine history, three spectral lines, a period-1 VC section (7 points,
+//! the forcing-period one marked) and a made-up
 //! strip), so that the layout, the labels and the number formats are guarded
 //! independently of the physics: a change to the analysis must not move it, a
 //! change to the dashboard's look must update it on purpose.
@@ -11,7 +12,7 @@ use bearing_dynamics::analysis::classify::Regime;
 use bearing_dynamics::config::Params;
 use bearing_dynamics::solver::Stats;
 use bearing_dynamics::tui::app::App;
-use bearing_dynamics::tui::view::{PeakView, RunView};
+use bearing_dynamics::tui::view::{Channel, PeakView, RunView};
 use bearing_dynamics::tui::worker::{Report, StripValue, Workers};
 use ratatui::backend::TestBackend;
 use ratatui::Terminal;
@@ -48,16 +49,25 @@ fn synthetic_run() -> RunView {
         amplitude_um: a,
         label: Some(l.to_string()),
     };
-    RunView {
-        speed_rpm: 280.0,
-        orbit_um,
-        y_history_um,
-        spectrum_um,
+    let mut channels: [Channel; 4] = Default::default();
+    channels[1] = Channel {
+        history: y_history_um,
+        spectrum: spectrum_um,
         peaks: vec![
             peak(16.3, 0.1, "f_vc"),
             peak(32.7, 0.03, "2f_vc"),
             peak(49.0, 0.017, "3f_vc"),
         ],
+        ..Channel::default()
+    };
+    RunView {
+        speed_rpm: 280.0,
+        orbit_um,
+        clearance_um: 5.0,
+        channels,
+        section_name: "vc",
+        forcing_every: Some(7),
+        bn: 3.5,
         section_um: (0..7)
             .map(|k| {
                 let a = 2.0 * PI * k as f64 / 7.0;
@@ -121,28 +131,28 @@ fn screen() -> String {
 
 const EXPECTED: &str = r#" bearing tui  improved · 280 rpm · f_r 4.67 Hz · f_vc 16.33 Hz  ● live
 ┌ Parameters ────────────┐┌ Orbit v(u) µm ───────┐┌ Time history Y(t) µm ──────┐
-│▸speed         280 rpm  ││    ⢀⣀⡤⠤⠖⠒⠒⠒⠒⠲⠤⢤⣀⡀    ││ ⢠⡀             ⢀⡤⠖⠒⢤⡀      │
-│ gap            10 µm   ││ ⢀⡤⠚⠉            ⠉⠓⢤⡀ ││  ⠱⡄           ⢠⠎    ⠙⣄     │
-│ eccentr.       10 µm   ││ ⡞                  ⢳ ││   ⠘⣆         ⣰⠃      ⠘⢦    │
-│ mass          0.6 kg   ││ ⢧                  ⡼ ││    ⠈⢦       ⡴⠁        ⠈⢧⡀  │
-│ damping       250 N s/m││ ⠈⠓⢤⣀            ⣀⡤⠚⠁ ││     ⠈⢳⡀   ⢀⡞⠁           ⠳⣄ │
-│ load        5.886 N    ││    ⠈⠉⠓⠒⠦⠤⠤⠤⠤⠴⠒⠚⠉⠁    ││       ⠙⠲⠤⠖⠋                │
-│ model          improved│└ u -1.65…1.65 v -5.83…┘└ t 0.996…1.084 s  Y -5.61…-5┘
-│ 0–1e5 rpm              │┌ Spectrum of Y ───────────────┐┌ Poincaré (VC) v(u) ┐
-└────────────────────────┘│      f_vc                    ││       ⠂       ⡀    │
+│▸speed         280 rpm  ││       ⢀⡤⠔⠒⠒⠢⢤⡀       ││ ⢠⡀             ⢀⡤⠖⠒⢤⡀      │
+│ gap            10 µm   ││      ⣰⠋      ⠙⣆      ││  ⠱⡄           ⢠⠎    ⠙⣄     │
+│ eccentr.       10 µm   ││      ⡇        ⢸      ││   ⠘⣆         ⣰⠃      ⠘⢦    │
+│ mass          0.6 kg   ││      ⣇        ⣸      ││    ⠈⢦       ⡴⠁        ⠈⢧⡀  │
+│ damping       250 N s/m││      ⠈⠣⣄    ⣠⠜⠁      ││     ⠈⢳⡀   ⢀⡞⠁           ⠳⣄ │
+│ load        5.886 N    ││○ clearance 5 µm      ││Y -5.61…-5.39 µm            │
+│ model          improved│└ u -11…11 v -6…6 µm ──┘└ t 0.996…1.084 s ───────────┘
+│ 0–1e5 rpm              │┌ Spectrum of Y ───────────────┐┌ Poincaré (VC) ─────┐
+└────────────────────────┘│    f_vc                      ││       ⠂       ⡀    │
 ┌ Peaks Hz · µm ─────────┐│      ⢸                       ││ ⠄                  │
-│  16.3 f_vc       0.100 ││      ⢸     2f_vc             ││                  ⠠ │
-│  32.7 2f_vc      0.030 ││      ⢸      ⢠     3f_vc      ││ ⠂                  │
-│  49.0 3f_vc      0.017 ││⣀⣀⣀⣀⣀⣀⣸⣀⣀⣀⣀⣀⣀⣸⣀⣀⣀⣀⣀⣀⣇⣀⣀⣀⣀⣀⣀⣀⣀⣀││       ⠄       ⠁    │
-└────────────────────────┘└ 0…73 Hz  peak 0.102 µm ──────┘└ 7 pts ─────────────┘
-┌ Speed bifurcation 60/120 · Y at VC section, µm · gap 10 µm, e 10 µm, m 0.6 kg┐
+│  16.3 f_vc       0.100 ││      ⢸    2f_vc              ││                  ● │
+│  32.7 2f_vc      0.030 ││      ⢸      ⢠   3f_vc        ││● forcing period    │
+│  49.0 3f_vc      0.017 ││⣀⣀⣀⣀⣀⣀⣸⣀⣀⣀⣀⣀⣀⣸⣀⣀⣀⣀⣀⣀⣇⣀⣀⣀⣀⣀⣀⣀⣀⣀││v -5.71…-5.29 µm    │
+└────────────────────────┘└ 0…73 Hz peak 0.102 µm ───────┘└ u -1.2…1.3 7 pts ──┘
+┌ Speed bifurcation 60/120 · Y at VC section µm ───────────────────────────────┐
 │   ⢸⡇                         ⢀⣀⢀⡠⠄⠤⠄⠒⠂⠂                                      │
 │   ⢸⡇             ⢀⢀⣀⠠⠤⠠⠔⠂⠒⠂⠉⠉                                                │
 │⠈⠈⠉⢸⡇⠁⠑⠂⠒⠒⠐⠒⠠⠤⠄⠤⠄⠤⠉⠈⠉⠐⠒⠐⠢⠄⠤⠄⣀⣀                                                │
-│   ⢸⡇                         ⠈⠉⠈⠑⠂⠒⠂⠤⠄⠄                                      │
-└ 0…6000 rpm · cursor 300 rpm ([ ] move, g go) · speed 280 rpm ────────────────┘
-period-1 │ λ -161.6/s │ peak 16.3 Hz │ 37439 steps 23 ms
-↑↓ select ←→ change ⏎ type m model []g strip ␣ pause s save x csv ? help q quit
+│■ chaotic Y -5.85…-5.15 µm [ ] move, g go                                     │
+└ 0…6000 rpm cursor 300 rpm speed 280 rpm ■ periodic ■ quasi-periodic ─────────┘
+period-1 │ VC: 7 pts/forcing period │ λ -161.6/s │ peak 16.3 Hz
+↑↓ select ←→ change ⏎ type m model v var d dB n env []g strip ␣ pause s x ? q
 "#;
 
 #[test]

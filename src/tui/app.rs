@@ -11,7 +11,7 @@
 use super::fields::{self, fields, Field, MODEL_KEY};
 use super::files::{self, DEFAULT_EXPORT_PATH, DEFAULT_SAVE_PATH};
 use super::strip::Strip;
-use super::view::RunView;
+use super::view::{RunView, Variable};
 use super::worker::{Report, RunJob, Workers};
 use crate::config::Params;
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
@@ -20,18 +20,20 @@ use std::time::{Duration, Instant};
 
 /// The keys, for the help overlay and the hint line (kept beside [`App::on_key`]).
 pub const KEYS: &[(&str, &str)] = &[
-    ("↑ ↓  Tab", "select parameter"),
+    ("↑ ↓", "select parameter"),
+    ("Tab Shift-Tab", "next / previous parameter"),
     ("← →", "change it (Shift or < >: coarse)"),
-    (
-        "Enter  e",
-        "type an exact value (Ctrl-U clears, Esc cancels)",
-    ),
+    ("Enter  e", "type a value (replaces it; Esc cancels)"),
     ("m", "toggle model traditional / improved"),
+    ("v", "plotted variable: X, Y, X', Y'"),
+    ("d", "spectrum amplitude: linear / dB"),
+    ("+ -", "spectrum frequency range: wider / narrower"),
+    ("n", "envelope spectrum instead of the spectrum"),
     ("[ ]", "move the strip cursor ({ }: coarse)"),
     ("g", "set the speed to the strip cursor"),
     ("space", "pause / resume computing"),
     ("s", "save parameters as TOML (--params)"),
-    ("x", "export the run as CSV"),
+    ("x", "export run, spectrum, Poincaré, strip (CSV)"),
     ("?", "this help"),
     ("q  Ctrl-C", "quit"),
 ];
@@ -41,6 +43,44 @@ pub enum Mode {
     Normal,
     Help,
     Input(Input),
+    /// The files of a save or export exist: overwrite them?
+    Confirm(Confirm),
+}
+
+/// A write waiting for `y`: what it is for, the text typed, the files that exist.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Confirm {
+    pub purpose: InputPurpose,
+    pub text: String,
+    pub existing: Vec<PathBuf>,
+}
+
+/// How the plots show the run: which variable, the spectrum's scale and range,
+/// and whether the envelope spectrum replaces the spectrum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlotOptions {
+    pub variable: Variable,
+    /// Amplitudes in dB (re 1 µm or 1 mm/s) instead of linear.
+    pub db: bool,
+    /// Top of the spectrum's frequency axis in multiples of f_vc.
+    pub f_max_vc: f64,
+    pub envelope: bool,
+}
+
+/// The spectrum shows up to 4.5 f_vc at first: f_vc and its first multiples, as
+/// the paper's spectra; `+`/`-` double or halve it within these bounds.
+pub const F_MAX_VC: f64 = 4.5;
+pub const F_MAX_VC_RANGE: (f64, f64) = (F_MAX_VC / 8.0, F_MAX_VC * 64.0);
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        PlotOptions {
+            variable: Variable::Y,
+            db: false,
+            f_max_vc: F_MAX_VC,
+            envelope: false,
+        }
+    }
 }
 
 /// What a line of typed text is for.
@@ -56,8 +96,22 @@ pub enum InputPurpose {
 pub struct Input {
     pub purpose: InputPurpose,
     pub text: String,
+    /// The text is the pre-filled value, selected: typing replaces it, Backspace
+    /// clears it, ← → keep it for editing.
+    pub selected: bool,
     /// Why the last Enter was refused (stays until the text changes).
     pub error: Option<String>,
+}
+
+impl Input {
+    fn new(purpose: InputPurpose, text: String) -> Input {
+        Input {
+            purpose,
+            text,
+            selected: true,
+            error: None,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -95,6 +149,7 @@ pub struct App {
     pub(super) strip: Strip,
     pub(super) message: Option<Message>,
     pub(super) timing: Timing,
+    pub(super) plot: PlotOptions,
     workers: Workers,
 }
 
@@ -116,6 +171,7 @@ impl App {
             stale: false,
             message: None,
             timing: Timing::default(),
+            plot: PlotOptions::default(),
             workers,
         };
         app.submit_run(Instant::now());
@@ -183,6 +239,17 @@ impl App {
         fields()[self.selected]
     }
 
+    pub fn plot_options(&self) -> PlotOptions {
+        self.plot
+    }
+
+    /// f_r and f_vc of the parameters on screen (not of the last run: they are
+    /// current while paused or computing), Hz.
+    pub fn frequencies(&self) -> (f64, f64) {
+        let model = crate::model::RotorBearing::from_params(&self.params);
+        (model.f_r(), model.f_vc())
+    }
+
     // ---- keys ------------------------------------------------------------------
 
     pub fn on_key(&mut self, key: KeyEvent) {
@@ -197,6 +264,7 @@ impl App {
         }
         match &self.mode {
             Mode::Input(_) => self.input_key(key, at),
+            Mode::Confirm(_) => self.confirm_key(key, at),
             Mode::Help => match key.code {
                 KeyCode::Char('q') => self.quit(),
                 _ => self.close_help(),
@@ -229,6 +297,11 @@ impl App {
             KeyCode::Char('}') => self.move_cursor(10),
             KeyCode::Char('{') => self.move_cursor(-10),
             KeyCode::Char('g') => self.jump_to_cursor(at),
+            KeyCode::Char('v') => self.plot.variable = self.plot.variable.next(),
+            KeyCode::Char('d') => self.plot.db = !self.plot.db,
+            KeyCode::Char('n') => self.plot.envelope = !self.plot.envelope,
+            KeyCode::Char('+' | '=') => self.zoom_spectrum(2.0),
+            KeyCode::Char('-') => self.zoom_spectrum(0.5),
             _ => {}
         }
     }
@@ -261,14 +334,19 @@ impl App {
         self.step(-1.0, coarse, at);
     }
 
-    /// Move the selected parameter by one step, clamped into its allowed range.
+    /// Move the selected parameter by one step, clamped into its allowed range (a
+    /// choice: to its next or previous option).
     fn step(&mut self, sign: f64, coarse: bool, at: Instant) {
         let f = self.field();
-        if f.key == MODEL_KEY {
-            return self.toggle_model(at);
-        }
         let text = fields::stepped(&self.params, f, sign, coarse);
         self.set_value(f.key, &text, at);
+    }
+
+    /// Multiply the spectrum's frequency range by `factor`, within
+    /// [`F_MAX_VC_RANGE`].
+    pub fn zoom_spectrum(&mut self, factor: f64) {
+        let (lo, hi) = F_MAX_VC_RANGE;
+        self.plot.f_max_vc = (self.plot.f_max_vc * factor).clamp(lo, hi);
     }
 
     pub fn toggle_model(&mut self, at: Instant) {
@@ -301,52 +379,54 @@ impl App {
 
     pub fn start_edit(&mut self, at: Instant) {
         let f = self.field();
-        if f.key == MODEL_KEY {
-            return self.toggle_model(at);
+        if f.is_choice() {
+            return self.step(1.0, false, at);
         }
-        let text = fields::trim_number(&format!("{:.6}", fields::value_of(&self.params, f.key)));
-        self.mode = Mode::Input(Input {
-            purpose: InputPurpose::Value(self.selected),
-            text,
-            error: None,
-        });
+        let text = fields::shown_value(&self.params, &f);
+        self.mode = Mode::Input(Input::new(InputPurpose::Value(self.selected), text));
     }
 
     pub fn start_save(&mut self) {
         // Never the `--params` file by default: saving must not overwrite its comments.
-        self.mode = Mode::Input(Input {
-            purpose: InputPurpose::SavePath,
-            text: DEFAULT_SAVE_PATH.into(),
-            error: None,
-        });
+        self.mode = Mode::Input(Input::new(InputPurpose::SavePath, DEFAULT_SAVE_PATH.into()));
     }
 
     pub fn start_export(&mut self) {
         if self.run.is_none() {
             return self.info_error("no run to export yet".into());
         }
-        self.mode = Mode::Input(Input {
-            purpose: InputPurpose::ExportPath,
-            text: DEFAULT_EXPORT_PATH.into(),
-            error: None,
-        });
+        self.mode = Mode::Input(Input::new(
+            InputPurpose::ExportPath,
+            DEFAULT_EXPORT_PATH.into(),
+        ));
     }
 
     fn input_key(&mut self, key: KeyEvent, at: Instant) {
         let Mode::Input(input) = &mut self.mode else {
             return;
         };
+        let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
+        // A key that edits replaces the selected pre-filled text; one that moves
+        // keeps it for editing.
+        let edits = matches!(key.code, KeyCode::Backspace | KeyCode::Delete)
+            || matches!(key.code, KeyCode::Char(_) if !ctrl);
+        if input.selected && edits {
+            input.text.clear();
+        }
+        if !matches!(key.code, KeyCode::Enter) {
+            input.selected = false;
+        }
         match key.code {
             KeyCode::Esc => self.mode = Mode::Normal,
             KeyCode::Backspace => {
                 input.text.pop();
                 input.error = None;
             }
-            KeyCode::Char('u') if key.modifiers.contains(KeyModifiers::CONTROL) => {
+            KeyCode::Char('u') if ctrl => {
                 input.text.clear();
                 input.error = None;
             }
-            KeyCode::Char(_) if key.modifiers.contains(KeyModifiers::CONTROL) => {}
+            KeyCode::Char(_) if ctrl => {}
             KeyCode::Char(c) => {
                 input.text.push(c);
                 input.error = None;
@@ -359,21 +439,75 @@ impl App {
         }
     }
 
-    /// Enter in the prompt: apply the value or write the file; on a refusal the
-    /// prompt stays open with the reason.
+    /// Enter in the prompt: apply the value, or write the files (asking first when
+    /// they exist); on a refusal the prompt stays open with the reason.
     fn submit_input(&mut self, purpose: InputPurpose, text: &str, at: Instant) {
         let outcome = match purpose {
             InputPurpose::Value(i) => self.try_set(fields()[i].key, text, at),
-            InputPurpose::SavePath => self.save_to(Path::new(text)),
-            InputPurpose::ExportPath => self.export_to(Path::new(text)),
+            InputPurpose::SavePath | InputPurpose::ExportPath => {
+                match self.existing_targets(purpose, text) {
+                    Ok(existing) if !existing.is_empty() => {
+                        self.mode = Mode::Confirm(Confirm {
+                            purpose,
+                            text: text.to_string(),
+                            existing,
+                        });
+                        return;
+                    }
+                    Ok(_) => self.write(purpose, text),
+                    Err(e) => Err(e),
+                }
+            }
         };
+        self.after_input(outcome, purpose, text);
+    }
+
+    fn after_input(&mut self, outcome: Result<(), String>, purpose: InputPurpose, text: &str) {
         match outcome {
             Ok(()) => self.mode = Mode::Normal,
             Err(e) => {
-                if let Mode::Input(input) = &mut self.mode {
-                    input.error = Some(e);
-                }
+                let mut input = match &self.mode {
+                    Mode::Input(i) => i.clone(),
+                    _ => Input::new(purpose, text.to_string()),
+                };
+                input.selected = false;
+                input.error = Some(e);
+                self.mode = Mode::Input(input);
             }
+        }
+    }
+
+    /// `y` writes over the existing files; any other key goes back to the prompt.
+    fn confirm_key(&mut self, key: KeyEvent, _at: Instant) {
+        let Mode::Confirm(c) = &self.mode else {
+            return;
+        };
+        let (purpose, text) = (c.purpose, c.text.clone());
+        if matches!(key.code, KeyCode::Char('y' | 'Y')) {
+            let outcome = self.write(purpose, &text);
+            self.after_input(outcome, purpose, &text);
+        } else {
+            let mut input = Input::new(purpose, text);
+            input.selected = false;
+            self.mode = Mode::Input(input);
+        }
+    }
+
+    /// The files a save or export to `text` would write that exist already.
+    fn existing_targets(&self, purpose: InputPurpose, text: &str) -> Result<Vec<PathBuf>, String> {
+        let path = files::absolute(Path::new(text))?;
+        let targets = match purpose {
+            InputPurpose::ExportPath => files::export_targets(&path).to_vec(),
+            _ => vec![path],
+        };
+        Ok(targets.into_iter().filter(|p| p.exists()).collect())
+    }
+
+    fn write(&mut self, purpose: InputPurpose, text: &str) -> Result<(), String> {
+        match purpose {
+            InputPurpose::SavePath => self.save_to(Path::new(text)),
+            InputPurpose::ExportPath => self.export_to(Path::new(text)),
+            InputPurpose::Value(_) => Ok(()),
         }
     }
 
@@ -478,12 +612,13 @@ impl App {
         Ok(())
     }
 
-    /// Write the steady state of the run on screen as CSV, SI units.
+    /// Write the run on screen as CSV, SI units: its steady state, its spectra, its
+    /// Poincaré points and the strip (see [`files::export_run`]).
     pub fn export_to(&mut self, path: &Path) -> Result<(), String> {
         let Some(run) = &self.run else {
             return Err("no run to export yet".into());
         };
-        let message = files::export_run(path, run)?;
+        let message = files::export_run(path, &self.params, run, &self.strip)?;
         self.info(message);
         Ok(())
     }

@@ -1,22 +1,33 @@
 //! The parameter panel's rows and how ←/→ steps them. The rows are the parameter
 //! table's entries that have a `panel` ([`table::panel_params`]): adding a row is
-//! data in `src/config/keys.rs`, never code here. Values change only through
-//! [`Params::set`], so a step from the keyboard passes exactly the validation a
-//! value from a file does.
+//! data in `src/config/keys.rs`, never code here. A numeric row steps by its
+//! panel steps; a choice row (the contact model, and any other named-option key
+//! the table gives a panel row) steps through its options. Values change only
+//! through [`Params::set`], so a step from the keyboard passes exactly the
+//! validation a value from a file does.
 
-use crate::config::{ranges, table, Params};
+use crate::config::table::{self, Access, Value};
+use crate::config::{ranges, Params};
 
 /// One row of the parameter panel: the `Params::set` key, its label, and the steps
-/// of ←/→ (fine) and Shift+←/→ (coarse) in the key's unit.
+/// of ←/→ (fine) and Shift+←/→ (coarse) in the key's unit; `options` for a choice.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Field {
     pub key: &'static str,
     pub label: &'static str,
     pub fine: f64,
     pub coarse: f64,
+    /// The named options of a choice key, `None` for a number.
+    pub options: Option<&'static [&'static str]>,
 }
 
-/// The one panel row that is a choice, not a number.
+impl Field {
+    pub fn is_choice(&self) -> bool {
+        self.options.is_some()
+    }
+}
+
+/// The contact model's key (the `m` key toggles it from anywhere).
 pub const MODEL_KEY: &str = "model";
 
 /// The panel's rows, in order, derived once from the parameter table.
@@ -27,27 +38,54 @@ pub fn fields() -> &'static [Field] {
             .into_iter()
             .map(|p| {
                 let panel = p.panel.expect("panel_params have a panel");
+                let options = match p.access {
+                    Access::Choice { options, .. } => Some(options),
+                    _ => None,
+                };
                 Field {
                     key: p.key,
                     label: panel.label,
                     fine: panel.fine,
                     coarse: panel.coarse,
+                    options,
                 }
             })
             .collect()
     })
 }
 
-/// The value of one of the panel's numeric keys, through the parameter table.
+/// The value of one of the panel's numeric keys, through the parameter table
+/// (NaN for a key whose section is absent from this set).
 pub fn value_of(p: &Params, key: &str) -> f64 {
     table::param(key)
         .and_then(|q| q.real(p))
-        .unwrap_or_else(|| unreachable!("`{key}` is not a numeric panel field"))
+        .unwrap_or(f64::NAN)
+}
+
+/// The value of any panel key as shown: a choice by name, a number trimmed.
+pub fn shown_value(p: &Params, field: &Field) -> String {
+    match table::param(field.key).and_then(|q| q.get(p)) {
+        Some(Value::Choice(name)) => name.to_string(),
+        Some(_) => exact_text(value_of(p, field.key)),
+        None => "–".into(),
+    }
 }
 
 /// The text `Params::set` is given for one step of `field` from its value in `p`
-/// (`sign` +1 or -1), clamped into the key's allowed range.
+/// (`sign` +1 or -1): clamped into a number's allowed range, or the next (previous)
+/// option of a choice, wrapping.
 pub fn stepped(p: &Params, field: Field, sign: f64, coarse: bool) -> String {
+    if let Some(options) = field.options {
+        let now = shown_value(p, &field);
+        let i = options.iter().position(|o| *o == now).unwrap_or(0);
+        let n = options.len();
+        let j = if sign > 0.0 {
+            (i + 1) % n
+        } else {
+            (i + n - 1) % n
+        };
+        return options[j].to_string();
+    }
     let step = if coarse { field.coarse } else { field.fine };
     let mut v = value_of(p, field.key) + sign * step;
     if let Some((lo, hi, _)) = ranges::of(field.key) {
@@ -57,6 +95,21 @@ pub fn stepped(p: &Params, field: Field, sign: f64, coarse: bool) -> String {
     // (0.6 - 0.05 is 0.55, not 0.5499999999999999).
     let decimals = (-step.log10().floor()).max(0.0) as usize + 2;
     trim_number(&format!("{v:.decimals$}"))
+}
+
+/// A value as the entry prompt pre-fills it and the panel shows it: plain decimals
+/// for ordinary magnitudes, an exponent outside 1e-3..1e6 (so that 1e308 is
+/// `1e308`, never 309 digits, and 1e-9 is not `0`).
+pub fn exact_text(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() {
+        format!("{x}")
+    } else if x == 0.0 || (1e-3..1e6).contains(&a) {
+        trim_number(&format!("{x:.6}"))
+    } else {
+        // Shortest round-trip mantissa: `1.5e-6`, `1e308`.
+        format!("{x:e}")
+    }
 }
 
 /// `280.000` → `280`, `0.550` → `0.55`.
@@ -82,5 +135,33 @@ mod tests {
         assert_eq!(stepped(&p, speed, 1.0, true), "380");
         let slow = p.set("speed_rpm", "5").unwrap();
         assert_eq!(stepped(&slow, speed, -1.0, false), "0");
+    }
+
+    #[test]
+    fn choice_rows_step_through_their_options_and_wrap() {
+        let p = Params::paper();
+        let model = *fields().iter().find(|f| f.key == MODEL_KEY).unwrap();
+        assert!(model.is_choice());
+        assert_eq!(shown_value(&p, &model), "improved");
+        let next = stepped(&p, model, 1.0, false);
+        assert_ne!(next, "improved");
+        let q = p.set(MODEL_KEY, &next).unwrap();
+        // Two options: one more step in either direction is back at the start.
+        assert_eq!(stepped(&q, model, 1.0, false), "improved");
+        assert_eq!(stepped(&q, model, -1.0, true), "improved");
+    }
+
+    #[test]
+    fn exact_text_never_spells_out_huge_or_tiny_numbers() {
+        assert_eq!(exact_text(280.0), "280");
+        assert_eq!(exact_text(0.55), "0.55");
+        assert_eq!(exact_text(1e308), "1e308");
+        assert_eq!(exact_text(1.5e-6), "1.5e-6");
+        assert_eq!(exact_text(2.5e6), "2.5e6");
+        assert_eq!(exact_text(0.0), "0");
+        // What is shown parses back to the value.
+        for x in [1e308, 1.5e-6, 123456.789, 0.001] {
+            assert_eq!(exact_text(x).parse::<f64>().unwrap(), x);
+        }
     }
 }

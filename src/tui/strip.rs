@@ -5,7 +5,7 @@
 //! [`super::worker`]); a strip continued after a pause resumes it from the last
 //! point done.
 
-use super::worker::{strip_speeds, StripJob, StripValue};
+use super::worker::{strip_speeds, strip_top_rpm, StripJob, StripValue};
 use crate::config::Params;
 
 #[derive(Debug, Clone)]
@@ -21,7 +21,7 @@ pub struct Strip {
 
 impl Strip {
     pub(super) fn new(params: &Params) -> Strip {
-        let speeds_rpm = strip_speeds();
+        let speeds_rpm = strip_speeds(strip_top_rpm(params.operating.speed_rpm));
         let mut s = Strip {
             points: vec![None; speeds_rpm.len()],
             speeds_rpm,
@@ -54,6 +54,11 @@ impl Strip {
         &self.speeds_rpm
     }
 
+    /// One per speed: `None` not computed yet, `Some(Err)` failed and why.
+    pub fn points(&self) -> &[Option<Result<StripValue, String>>] {
+        &self.points
+    }
+
     pub fn cursor_rpm(&self) -> f64 {
         self.speeds_rpm[self.cursor]
     }
@@ -79,16 +84,23 @@ impl Strip {
         self.cursor = (self.cursor as isize + by).clamp(0, n - 1) as usize;
     }
 
-    /// Whether the points were computed for `params` (the speed aside).
+    /// Whether the points were computed for `params` (the speed aside) and the
+    /// strip's range holds its speed.
     pub(super) fn belongs_to(&self, params: &Params) -> bool {
-        basis(params) == self.basis
+        basis(params) == self.basis && strip_top_rpm(params.operating.speed_rpm) == self.max_rpm()
     }
 
-    /// Forget every point: they are for other parameters now.
+    /// Forget every point: they are for other parameters (or another speed range)
+    /// now.
     pub(super) fn reset(&mut self, params: &Params) {
         self.generation += 1;
         self.basis = basis(params);
-        self.points.iter_mut().for_each(|p| *p = None);
+        let top = strip_top_rpm(params.operating.speed_rpm);
+        if top != self.max_rpm() {
+            self.speeds_rpm = strip_speeds(top);
+        }
+        self.points = vec![None; self.speeds_rpm.len()];
+        self.cursor = self.nearest(params.operating.speed_rpm);
     }
 
     /// The job that computes the points still missing, from the first missing one,

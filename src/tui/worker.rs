@@ -48,15 +48,34 @@ pub fn dashboard_spec(params: &Params) -> SteadySpec {
     }
 }
 
-/// The speed-bifurcation strip: the paper's Fig. 4 grid (0-6000 rpm in 50 rpm steps,
-/// without the standstill point, where there is no VC period), swept up with warm
-/// starts, the section once per VC period as in the paper's figures.
-pub fn strip_spec() -> SweepSpec {
+/// The tops the strip's speed range snaps to: the paper's Fig. 4 range first, then
+/// round numbers up to the top of `speed_rpm`'s range.
+pub const STRIP_TOPS_RPM: [f64; 6] = [6000.0, 12_000.0, 24_000.0, 50_000.0, 75_000.0, 100_000.0];
+
+/// Points of the strip, whatever its range (the paper's Fig. 4 grid has 120).
+pub const STRIP_POINTS: usize = 120;
+
+/// The top of the strip's speed range for a dashboard at `speed_rpm`: the paper's
+/// 6000 rpm, or the first of [`STRIP_TOPS_RPM`] that holds the speed, so that the
+/// cursor and the speed marker are always on the strip.
+pub fn strip_top_rpm(speed_rpm: f64) -> f64 {
+    STRIP_TOPS_RPM
+        .into_iter()
+        .find(|top| speed_rpm <= *top)
+        .unwrap_or(STRIP_TOPS_RPM[STRIP_TOPS_RPM.len() - 1])
+}
+
+/// The speed-bifurcation strip up to `top_rpm`: [`STRIP_POINTS`] speeds in equal
+/// steps without the standstill point, where there is no VC period (at 6000 rpm the
+/// paper's Fig. 4 grid, 50 rpm steps), swept up with warm starts, the section once
+/// per VC period as in the paper's figures.
+pub fn strip_spec(top_rpm: f64) -> SweepSpec {
+    let step = top_rpm / STRIP_POINTS as f64;
     SweepSpec {
         parameter: SweepParameter::SPEED,
-        from: 50.0,
-        to: 6000.0,
-        step: 50.0,
+        from: step,
+        to: top_rpm,
+        step,
         direction: Direction::Up,
         transient_s: sweep::DEFAULT_TRANSIENT_S,
         samples: 32,
@@ -76,9 +95,9 @@ pub struct StripValue {
     pub handover: [f64; 4],
 }
 
-/// The speeds of the strip, rpm.
-pub fn strip_speeds() -> Vec<f64> {
-    strip_spec().values()
+/// The strip's speeds up to `top_rpm`.
+pub fn strip_speeds(top_rpm: f64) -> Vec<f64> {
+    strip_spec(top_rpm).values()
 }
 
 /// Run `params` (speed ignored) at each of `speeds_rpm[start..]`.
@@ -259,7 +278,7 @@ fn strip_loop(rx: &Receiver<StripJob>, latest: &AtomicU64, sink: &impl Fn(Report
         while let Ok(newer) = rx.try_recv() {
             job = newer;
         }
-        let spec = strip_spec();
+        let spec = strip_spec(job.speeds_rpm.last().copied().unwrap_or(STRIP_TOPS_RPM[0]));
         // The sweep's own warm-start chain, resumed where the strip stopped: from
         // the hand-over of speed `start - 1` when that one is done, else cold (as
         // after a failed point).
@@ -343,7 +362,7 @@ mod tests {
             from: 1000.0,
             to: 1100.0,
             block_size: 8,
-            ..strip_spec()
+            ..strip_spec(6000.0)
         };
         let swept = sweep::run_sweep(&Params::paper(), &spec, &|_, _| {}).unwrap();
         for (s, p) in strip.iter().zip(&swept.points) {
@@ -364,7 +383,7 @@ mod tests {
         w.submit_strip(StripJob {
             generation: 1,
             params: Params::paper(),
-            speeds_rpm: strip_speeds(),
+            speeds_rpm: strip_speeds(6000.0),
             start: 0,
             warm: None,
         });
