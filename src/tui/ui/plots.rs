@@ -200,7 +200,8 @@ pub struct SpectrumData<'a> {
     pub points: Vec<(f64, f64)>,
     pub peaks: Vec<&'a PeakView>,
     pub f_max: f64,
-    pub note: Option<String>,
+    /// Extra footer pieces (the envelope's band and diagnosis).
+    pub notes: Vec<String>,
 }
 
 /// The spectrum panel's data for `app` (also the peak list's).
@@ -222,14 +223,16 @@ pub fn spectrum_data<'a>(app: &App, run: &'a RunView) -> Result<SpectrumData<'a>
             points: env.spectrum.clone(),
             peaks: env.peaks.iter().collect(),
             f_max,
-            note: Some(format!(
-                "band {}–{} Hz{}",
-                fmt_value(env.band_hz.0),
-                fmt_value(env.band_hz.1),
+            notes: vec![
+                format!(
+                    "band {}–{} Hz",
+                    fmt_value(env.band_hz.0),
+                    fmt_value(env.band_hz.1)
+                ),
                 env.diagnosis
                     .as_ref()
-                    .map_or(String::new(), |d| format!(" · points to {d}"))
-            )),
+                    .map_or(String::new(), |d| format!("points to {d}")),
+            ],
         });
     }
     let nyquist = ch.spectrum.last().map_or(1.0, |p| p.0);
@@ -252,7 +255,7 @@ pub fn spectrum_data<'a>(app: &App, run: &'a RunView) -> Result<SpectrumData<'a>
             .collect(),
         peaks: ch.peaks.iter().filter(|p| p.freq_hz <= f_max).collect(),
         f_max,
-        note: None,
+        notes: vec![],
     })
 }
 
@@ -302,7 +305,7 @@ pub fn draw_spectrum(buf: &mut Buffer, app: &App, area: Rect) {
             format!("peak {} {unit}", fmt_value(a_max))
         }),
     ];
-    if let Some(n) = &data.note {
+    for n in data.notes.iter().filter(|n| !n.is_empty()) {
         pieces.push(Span::raw(n.clone()).dark_gray());
     }
     let f = framed(&data.titles, pieces, area);
