@@ -141,6 +141,12 @@ wait_for "out of range" "100000 rpm"
 keys Escape
 wait_for "traditional · 410 rpm"
 
+# 4b. Typing replaces the pre-filled value (selected): 420, not 410420.
+keys Enter
+keys -l -- "420"
+keys Enter
+wait_for "traditional · 420 rpm" "● live"
+
 # Let the strip fill a little, then capture the screen for the README.
 sleep 2
 screen >"$screen_out"
@@ -150,18 +156,19 @@ echo "screen captured to $screen_out"
 keys s
 wait_for "Save parameters"
 keys Enter
-wait_for "saved parameters to bearing-params.toml"
+# The message names the absolute path written.
+wait_for "saved parameters to $(cd "$work" && pwd -P)/bearing-params.toml"
 keys q
 wait_exit
 
 saved="$work/bearing-params.toml"
 [[ -f "$saved" ]] || fail "no $saved"
-grep -qx 'speed_rpm = 410.0' "$saved" || fail "speed not saved: $(cat "$saved")"
+grep -qx 'speed_rpm = 420.0' "$saved" || fail "speed not saved: $(cat "$saved")"
 grep -qx 'model = "traditional"' "$saved" || fail "model not saved"
 
 # 6. The saved file loads again: the dashboard starts from it. Ctrl-C quits.
 start "$BEARING --params '$saved'"
-wait_for "traditional · 410 rpm" "● live"
+wait_for "traditional · 420 rpm" "● live"
 keys C-c
 wait_exit
 check_usable
@@ -170,7 +177,7 @@ check_usable
 #    the exit status says which signal (128 + its number).
 for sig in TERM:143 HUP:129 INT:130; do
     start "$BEARING --params '$saved'"
-    wait_for "traditional · 410 rpm" "● live"
+    wait_for "traditional · 420 rpm" "● live"
     wait_file "$work/pid" || fail "no pid"
     kill -"${sig%%:*}" "$(cat "$work/pid")"
     wait_exit "${sig##*:}"

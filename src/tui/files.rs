@@ -61,7 +61,7 @@ pub fn save_params(path: &Path, params: &Params) -> Result<String, String> {
     let path = absolute(path)?;
     write_files(&[(path.clone(), params.to_toml_string())])?;
     Ok(format!(
-        "saved {} (bearing tui --params {})",
+        "saved parameters to {} (bearing tui --params {})",
         path.display(),
         path.display()
     ))
