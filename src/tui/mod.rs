@@ -5,7 +5,8 @@
 //!
 //! - this module: the loop ([`event_loop`]: draw, wait for events, dispatch) and
 //!   the terminal's setup and restoration;
-//! - [`app`]: the state and its update (keys → named methods, worker reports);
+//! - [`app`]: the state and its update (keys → named methods, worker reports),
+//!   the plain-data parts of the state in [`state`];
 //! - [`fields`]: the parameter panel's rows, from the parameter table;
 //! - [`strip`]: the speed-bifurcation strip's grid, points and cursor;
 //! - [`files`]: save and export, through the output-set API;
@@ -25,6 +26,7 @@ pub mod app;
 pub mod event;
 pub mod fields;
 pub mod files;
+pub mod state;
 pub mod strip;
 pub mod ui;
 pub mod view;
