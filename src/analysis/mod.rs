@@ -24,14 +24,17 @@ macro_rules! try_completed {
     };
 }
 
+pub mod campaign;
 pub mod classify;
 pub mod compare;
 pub mod envelope;
 pub mod lyapunov;
+pub mod map;
 pub mod observe;
 pub mod poincare;
 pub mod report;
 pub mod run;
+pub mod shard;
 pub mod spectrum;
 pub mod steady;
 pub mod sweep;

@@ -9,7 +9,7 @@ use super::classify::Regime;
 use super::run::TimeSeries;
 use super::spectrum::Peak;
 use super::steady::{SteadyRun, SteadySpec};
-use super::sweep::SweepResult;
+use super::sweep::{PointResult, SweepResult, SweepSpec};
 use crate::config::Params;
 use crate::model::RotorBearing;
 use std::fmt::Write as _;
@@ -86,68 +86,92 @@ pub fn summary_text(run: &SteadyRun) -> String {
 }
 
 impl SweepResult {
-    /// The swept key with its unit (`speed_rpm`), the first column's name.
-    fn param_header(&self) -> String {
-        self.spec.parameter.key().to_string()
-    }
-
     /// Poincaré samples: parameter (its unit), direction, sample index, Y (m).
     pub fn samples_csv(&self) -> String {
-        let mut s = format!("{},direction,sample,y_m\n", self.param_header());
-        for p in &self.points {
-            for (k, y) in p.obs.section_y().enumerate() {
-                let _ = writeln!(s, "{},{},{},{:e}", p.value, p.direction.name(), k, y);
-            }
-        }
-        s
+        samples_header(&self.spec) + &samples_rows(&self.points)
     }
 
     /// One row per value and direction.
     pub fn table_csv(&self) -> String {
-        let mut s = format!(
-            "{},direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m\n",
-            self.param_header()
-        );
-        for p in &self.points {
-            let period = match p.obs.regime {
-                Regime::Periodic { period } => period.to_string(),
-                _ => String::new(),
-            };
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{:.4},{:.4e},{:e},{:e}",
-                p.value,
-                p.direction.name(),
-                p.obs.regime.short_name(),
-                period,
-                p.obs.k01,
-                p.obs.lyapunov,
-                p.obs.y_min,
-                p.obs.y_max
-            );
-        }
-        s
+        table_header(&self.spec) + &table_rows(&self.points)
     }
 
     /// Parameters, spec, solver settings and statistics, version, revision, timing.
-    /// Everything but `wall_s` and `threads` is deterministic.
+    /// Everything but `wall_s`, `threads` and the statistics' `wall` is
+    /// deterministic: [`sweep_identity`] and the summed statistics.
     pub fn provenance_json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "program": "bearing-dynamics",
-            "version": env!("CARGO_PKG_VERSION"),
-            "git_revision": crate::provenance::git_revision(),
-            "params": self.params,
-            "sweep": self.spec,
-            "section_note": "Y sampled at t_k = t_0 + k T, t_0 a whole number of forcing periods after the transient",
-            "solver": {
-                "method": "Dormand-Prince 5(4), PI step control, dense output",
-                "rel_tol": self.params.solver.rel_tol,
-                "abs_tol_nm": self.params.solver.abs_tol_nm,
-                "statistics": self.stats,
-            },
-            "points": self.points.len(),
-            "threads": self.threads,
-            "wall_s": self.wall.as_secs_f64(),
-        })
+        let mut v = sweep_identity(&self.params, &self.spec);
+        v["solver"]["statistics"] = serde_json::json!(self.stats);
+        v["points"] = serde_json::json!(self.points.len());
+        v["threads"] = serde_json::json!(self.threads);
+        v["wall_s"] = serde_json::json!(self.wall.as_secs_f64());
+        v
     }
+}
+
+/// The header of [`SweepResult::samples_csv`]: the swept key with its unit
+/// (`speed_rpm`) first.
+pub fn samples_header(spec: &SweepSpec) -> String {
+    format!("{},direction,sample,y_m\n", spec.parameter.key())
+}
+
+/// The rows of [`SweepResult::samples_csv`] for `points`.
+pub fn samples_rows(points: &[PointResult]) -> String {
+    let mut s = String::new();
+    for p in points {
+        for (k, y) in p.obs.section_y().enumerate() {
+            let _ = writeln!(s, "{},{},{},{:e}", p.value, p.direction.name(), k, y);
+        }
+    }
+    s
+}
+
+/// The header of [`SweepResult::table_csv`].
+pub fn table_header(spec: &SweepSpec) -> String {
+    format!(
+        "{},direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m\n",
+        spec.parameter.key()
+    )
+}
+
+/// The rows of [`SweepResult::table_csv`] for `points`.
+pub fn table_rows(points: &[PointResult]) -> String {
+    let mut s = String::new();
+    for p in points {
+        let period = match p.obs.regime {
+            Regime::Periodic { period } => period.to_string(),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{:.4},{:.4e},{:e},{:e}",
+            p.value,
+            p.direction.name(),
+            p.obs.regime.short_name(),
+            period,
+            p.obs.k01,
+            p.obs.lyapunov,
+            p.obs.y_min,
+            p.obs.y_max
+        );
+    }
+    s
+}
+
+/// What determines a sweep's result: program, version, revision, parameters, spec
+/// and solver settings (the provenance without the statistics and timing).
+pub fn sweep_identity(params: &Params, spec: &SweepSpec) -> serde_json::Value {
+    serde_json::json!({
+        "program": "bearing-dynamics",
+        "version": env!("CARGO_PKG_VERSION"),
+        "git_revision": crate::provenance::git_revision(),
+        "params": params,
+        "sweep": spec,
+        "section_note": "Y sampled at t_k = t_0 + k T, t_0 a whole number of forcing periods after the transient",
+        "solver": {
+            "method": "Dormand-Prince 5(4), PI step control, dense output",
+            "rel_tol": params.solver.rel_tol,
+            "abs_tol_nm": params.solver.abs_tol_nm,
+        },
+    })
 }

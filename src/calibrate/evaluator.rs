@@ -65,7 +65,8 @@ impl Record {
         (self.failed(), self.distance())
     }
 
-    fn to_line(&self) -> String {
+    /// The record as a checkpoint line (ending in a newline).
+    pub fn to_line(&self) -> String {
         let u: Vec<String> = self.u.iter().map(|x| format!("{x:?}")).collect();
         let c: Vec<String> = self
             .claims
@@ -269,38 +270,7 @@ impl<'a> Evaluator<'a> {
     }
 
     fn evaluate(&self, u: &[f64]) -> Record {
-        let failed = |why: String| Record {
-            u: u.to_vec(),
-            claims: vec![
-                ClaimResult {
-                    pass: false,
-                    distance: MAX_DISTANCE,
-                    value: f64::NAN,
-                };
-                self.set.claims.len()
-            ],
-            error: Some(why),
-        };
-        let (params, readings) = match self.space.at(self.base, u) {
-            Ok(x) => x,
-            Err(e) => return failed(e.to_string()),
-        };
-        match claims::evaluate(self.set, &params, self.profile, readings) {
-            Ok(e) => Record {
-                u: u.to_vec(),
-                claims: e
-                    .claims
-                    .iter()
-                    .map(|c| ClaimResult {
-                        pass: c.outcome.pass,
-                        distance: c.outcome.distance,
-                        value: c.outcome.value,
-                    })
-                    .collect(),
-                error: None,
-            },
-            Err(e) => failed(e.to_string()),
-        }
+        evaluate_point(self.space, self.base, self.set, self.profile, u)
     }
 
     /// Every evaluation of this search in index order.
@@ -312,6 +282,49 @@ impl<'a> Evaluator<'a> {
                 .then_with(|| key(&a.record.u).cmp(&key(&b.record.u)))
         });
         v
+    }
+}
+
+/// Evaluate the claims `set` at `u`, a point of the unit cube of `space` over
+/// `base`; a set that cannot be evaluated fails every claim at [`MAX_DISTANCE`].
+pub fn evaluate_point(
+    space: &Space,
+    base: &Params,
+    set: &ClaimSet,
+    profile: Profile,
+    u: &[f64],
+) -> Record {
+    let failed = |why: String| Record {
+        u: u.to_vec(),
+        claims: vec![
+            ClaimResult {
+                pass: false,
+                distance: MAX_DISTANCE,
+                value: f64::NAN,
+            };
+            set.claims.len()
+        ],
+        error: Some(why),
+    };
+    let (params, readings) = match space.at(base, u) {
+        Ok(x) => x,
+        Err(e) => return failed(e.to_string()),
+    };
+    match claims::evaluate(set, &params, profile, readings) {
+        Ok(e) => Record {
+            u: u.to_vec(),
+            claims: e
+                .claims
+                .iter()
+                .map(|c| ClaimResult {
+                    pass: c.outcome.pass,
+                    distance: c.outcome.distance,
+                    value: c.outcome.value,
+                })
+                .collect(),
+            error: None,
+        },
+        Err(e) => failed(e.to_string()),
     }
 }
 

@@ -53,6 +53,7 @@
 pub mod evaluator;
 pub mod methods;
 pub mod outputs;
+pub mod shard;
 pub mod space;
 
 use crate::claims::{ClaimSet, Profile};

@@ -2,6 +2,9 @@
 //! ([`Params`], [`SweepSpec`], ...) before anything runs or any file is written,
 //! then handed to the library.
 
+mod campaign;
+mod map;
+mod merge;
 mod paper;
 
 use anyhow::Context;
@@ -45,7 +48,8 @@ its value and the allowed range).",
 
 /// `bearing sweep NAME`: the sweepable parameters of the table, each with its key,
 /// unit and doc as clap's help for the possible values.
-fn sweep_parameter_parser() -> impl clap::builder::TypedValueParser<Value = SweepParameter> {
+pub(crate) fn sweep_parameter_parser(
+) -> impl clap::builder::TypedValueParser<Value = SweepParameter> {
     use clap::builder::TypedValueParser as _;
     let names: Vec<clap::builder::PossibleValue> = SweepParameter::all()
         .map(|s| {
@@ -84,6 +88,12 @@ pub enum Command {
     Claims(paper::ClaimsArgs),
     /// Search free parameters for the set that reproduces most of the paper's claims.
     Calibrate(paper::CalibrateArgs),
+    /// Regime map over two parameters: every cell classified, rows warm-started along X.
+    Map(map::MapArgs),
+    /// Merge the part files of a sharded sweep, map or calibration design (--shard).
+    Merge(merge::MergeArgs),
+    /// Write the scripts that run a sharded command on a batch scheduler (Slurm).
+    Campaign(campaign::CampaignArgs),
 }
 
 /// Where the parameters come from; shared by every subcommand that simulates.
@@ -192,9 +202,15 @@ pub struct SweepArgs {
     /// Defaults to OUT with `-table` before the extension.
     #[arg(long, value_name = "FILE")]
     pub table: Option<PathBuf>,
-    /// Provenance JSON; defaults to OUT with `.json` as extension.
+    /// Provenance JSON (deterministic: parameters, spec, revision, solver
+    /// statistics); defaults to OUT with `.json` as extension.
     #[arg(long, value_name = "FILE")]
     pub provenance: Option<PathBuf>,
+    /// Run log JSON (wall time, threads, host); defaults to OUT with `.run.json`.
+    #[arg(long, value_name = "FILE")]
+    pub run_log: Option<PathBuf>,
+    #[command(flatten)]
+    pub shard: merge::ShardArgs,
 }
 
 #[derive(Debug, Args)]
@@ -316,7 +332,10 @@ typed_failures!(
     io::OutputError,
     bearing_dynamics::claims::ClaimsError,
     bearing_dynamics::calibrate::CalibrateError,
-    bearing_dynamics::calibrate::space::SpaceError
+    bearing_dynamics::calibrate::space::SpaceError,
+    bearing_dynamics::analysis::map::MapError,
+    bearing_dynamics::analysis::shard::ShardError,
+    bearing_dynamics::analysis::shard::MergeError
 );
 
 pub type Result<T, E = Failure> = std::result::Result<T, E>;
@@ -338,6 +357,9 @@ pub fn run(cli: Cli) -> Result<()> {
         }
         Command::Claims(a) => paper::claims_cmd(a),
         Command::Calibrate(a) => paper::calibrate_cmd(a),
+        Command::Map(a) => map::map_cmd(a),
+        Command::Merge(a) => merge::merge_cmd(a),
+        Command::Campaign(a) => campaign::campaign_cmd(a),
     }
 }
 
@@ -496,9 +518,10 @@ fn refuse_swept_overrides(a: &SweepArgs, overrides: &Overrides) -> Result<(), Pa
     Ok(())
 }
 
-fn sweep_cmd(a: SweepArgs) -> Result<()> {
+/// The sweep's parameter set and spec, validated (every value) before any work.
+pub(crate) fn sweep_setup(a: &SweepArgs) -> Result<(Params, SweepSpec)> {
     let overrides = a.params.overrides()?;
-    refuse_swept_overrides(&a, &overrides)?;
+    refuse_swept_overrides(a, &overrides)?;
     let params = overrides.apply(&Params::load_or_paper(a.params.params.as_deref())?)?;
     let spec = SweepSpec {
         parameter: a.parameter,
@@ -512,55 +535,40 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         block_size: a.block_size,
         load_follows_weight: a.load_follows_weight,
     };
-    // Every value is validated (as a parameter set) before any work starts.
     spec.validate(&params)?;
-    if let Some(0) = a.threads {
-        return Err(BadInput("--threads = 0: need at least 1 thread".into()).into());
-    }
-    let table = a
-        .table
-        .clone()
-        .unwrap_or_else(|| sibling(&a.out, "-table", "csv"));
-    let provenance = a
-        .provenance
-        .clone()
-        .unwrap_or_else(|| a.out.with_extension("json"));
-    let (outputs, ids) = prepare_outputs(
-        &a.params,
-        &[
-            ("--out", Some(&a.out)),
-            ("--table", Some(&table)),
-            ("--provenance", Some(&provenance)),
-        ],
-    )?;
-    let total = spec.total_points();
-    let progress = Progress::bar(total as u64, "sweeping", "values");
-    let job = || sweep::run_sweep(&params, &spec, &|done, _| progress.set(done as u64));
-    let result = match a.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .context("building the thread pool")?
-            .install(job),
-        None => job(),
-    }
-    .map_err(|e| Failure::context(e, "sweep failed"))?;
-    progress.finish();
-    let prov = serde_json::to_string_pretty(&result.provenance_json())? + "\n";
-    let (samples, rows) = (result.samples_csv(), result.table_csv());
-    let contents = [samples.as_bytes(), rows.as_bytes(), prov.as_bytes()];
-    let contents: Vec<(OutputId, &[u8])> = ids.into_iter().flatten().zip(contents).collect();
-    outputs.commit(&contents)?;
-    eprintln!(
-        "{} values in {:.2} s ({}); wrote {}, {}, {}",
-        result.points.len(),
-        result.wall.as_secs_f64(),
-        result.stats,
-        a.out.display(),
-        table.display(),
-        provenance.display()
+    Ok((params, spec))
+}
+
+/// A sweep is a campaign of its warm-start blocks ([`sweep::SweepSpec::blocks`]):
+/// run whole, it assembles them as `bearing merge` would.
+fn sweep_cmd(a: SweepArgs) -> Result<()> {
+    use bearing_dynamics::analysis::campaign::{sweep_campaign, sweep_pieces};
+    let (params, spec) = sweep_setup(&a)?;
+    let outputs = merge::default_outputs(
+        "sweep",
+        &a.out,
+        a.table.as_deref(),
+        a.provenance.as_deref(),
+        a.run_log.as_deref(),
     );
-    Ok(())
+    let blocks = spec.blocks();
+    let job = merge::Job {
+        campaign: sweep_campaign(&params, &spec),
+        shard: &a.shard,
+        params: &a.params,
+        out: &a.out,
+        outputs,
+        threads: a.threads,
+        counting: "values",
+    };
+    merge::run_job(
+        job,
+        &|units| units.iter().map(|&u| blocks[u].values.len()).sum(),
+        &|units, progress| {
+            sweep_pieces(&params, &spec, units, progress)
+                .map_err(|e| Failure::context(e, "sweep failed"))
+        },
+    )
 }
 
 /// A progress indicator on a terminal; nothing when stderr is not one.

@@ -108,10 +108,21 @@ pub struct CalibrateArgs {
     /// Stop after this many new evaluations, as if killed (tests of --resume).
     #[arg(long, hide = true)]
     pub stop_after: Option<usize>,
+    /// With --shard: evaluate only these design points, into a part file (the
+    /// refinement, which needs every design point, runs on one machine after
+    /// `bearing merge DIR PARTS...`, with --resume).
+    #[command(flatten)]
+    pub shard: super::merge::ShardArgs,
 }
 
-pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
-    use bearing_dynamics::calibrate::{self, methods::Method, outputs, space::Space, Search};
+/// The search the arguments describe, and its claims, checked before any work.
+pub fn calibrate_setup(
+    a: &CalibrateArgs,
+) -> Result<(
+    bearing_dynamics::calibrate::Search,
+    bearing_dynamics::claims::ClaimSet,
+)> {
+    use bearing_dynamics::calibrate::{self, methods::Method, space::Space, Search};
     use bearing_dynamics::claims::ClaimSet;
     let params = a.params.resolve()?;
     let profile: bearing_dynamics::claims::Profile = a.profile.parse().map_err(BadInput)?;
@@ -142,6 +153,64 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
         profile,
         params,
     };
+    Ok((search, set))
+}
+
+/// `calibrate --shard I/N`: evaluate the shard's design points into a part file.
+fn calibrate_shard(
+    a: &CalibrateArgs,
+    search: &bearing_dynamics::calibrate::Search,
+    set: &bearing_dynamics::claims::ClaimSet,
+) -> Result<()> {
+    use bearing_dynamics::calibrate::shard;
+    if a.resume || a.stop_after.is_some() {
+        return Err(BadInput(
+            "--shard evaluates design points into a part file: --resume and --stop-after \
+             belong to the search run on one machine"
+                .into(),
+        )
+        .into());
+    }
+    let job = super::merge::Job {
+        campaign: shard::campaign(search, set),
+        shard: &a.shard,
+        params: &a.params,
+        out: &a.out,
+        outputs: vec![],
+        threads: a.threads,
+        counting: "evaluations",
+    };
+    super::merge::run_job(job, &|units| units.len(), &|units, progress| {
+        Ok(shard::design_pieces(search, set, units, progress))
+    })
+}
+
+/// Where `bearing merge` writes a calibration's design: DIR's search.json and
+/// checkpoint.log, in a DIR that holds no search yet (made when missing).
+pub fn design_outputs(dir: &Path) -> Result<Vec<(&'static str, PathBuf)>> {
+    use bearing_dynamics::calibrate::{CalibrateError, CHECKPOINT, SEARCH_JSON};
+    for f in [SEARCH_JSON, CHECKPOINT] {
+        if dir.join(f).exists() {
+            return Err(CalibrateError::Exists {
+                dir: dir.display().to_string(),
+                file: f.to_string(),
+            }
+            .into());
+        }
+    }
+    io::create_output_dir(dir)?;
+    Ok(vec![
+        ("OUT", dir.join(SEARCH_JSON)),
+        ("OUT", dir.join(CHECKPOINT)),
+    ])
+}
+
+pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
+    use bearing_dynamics::calibrate::{self, outputs};
+    let (search, set) = calibrate_setup(&a)?;
+    if a.shard.shard.is_some() {
+        return calibrate_shard(&a, &search, &set);
+    }
     let known = calibrate::prepare(&a.out, &search, a.resume)?;
     // DIR is an output directory: made when missing (its files are checked below).
     io::create_output_dir(&a.out)?;
