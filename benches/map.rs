@@ -1,1 +1,166 @@
-fn main() {}
+//! Speed goals of regime maps and shards (issue 11), run with `cargo bench --bench
+//! map`:
+//!
+//! 1. The 121 × 61 map (50 rpm × 1 µm over 0-6000 rpm × 0-60 µm) at the quick
+//!    profile (the figures' quick maps: 0.1 s transient, 20 samples per cell), in
+//!    process on all cores: goal ≤ 90 s wall on 2 cores. Prints the wall and CPU time
+//!    and the CPU time per cell.
+//! 2. Shards through the binary, as a job array runs them: a 121 × 13 map (0-60 µm by
+//!    5 µm) at the same profile run whole on one thread, then as N = 1, 2, 4 shards
+//!    started together (one thread each) and merged. Prints each campaign's wall
+//!    time and speed-up over the one-thread run, and the sharding overhead: the CPU
+//!    time of the shards and the merge beyond the one-thread run's, as a share of it
+//!    (goal ≤ 5 % at N = 4).
+//!
+//! A map is tens of seconds, so criterion's repetitions would add nothing but
+//! minutes. CPU times come from /proc (this process's and its waited-for
+//! children's): on a machine shared with other work the wall time says little, the
+//! CPU time is what the work costs. `MAP_BENCH_SKIP_BIG=1` skips part 1.
+
+use bearing_dynamics::analysis::map::{run_map, Axis, MapSpec};
+use bearing_dynamics::analysis::poincare::SectionPeriod;
+use bearing_dynamics::analysis::sweep::{Direction, SweepParameter};
+use bearing_dynamics::config::Params;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::Instant;
+
+/// CPU seconds (user + system) of this process and of its waited-for children;
+/// NaN where /proc is missing.
+fn cpu_s() -> (f64, f64) {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return (f64::NAN, f64::NAN);
+    };
+    // Fields after the command name (in parentheses, may hold spaces): utime, stime,
+    // cutime, cstime are the 12th to 15th, in clock ticks (100 per second on Linux).
+    let rest = &stat[stat.rfind(')').map_or(0, |i| i + 1)..];
+    let f: Vec<f64> = rest
+        .split_whitespace()
+        .skip(11)
+        .take(4)
+        .filter_map(|x| x.parse().ok())
+        .collect();
+    ((f[0] + f[1]) / 100.0, (f[2] + f[3]) / 100.0)
+}
+
+const TRANSIENT_S: &str = "0.1";
+const SAMPLES: &str = "20";
+
+fn big_map() {
+    let spec = MapSpec {
+        x: Axis::grid(SweepParameter::SPEED, (0.0, 6000.0, 50.0), "x").unwrap(),
+        y: Axis::grid(SweepParameter::GAP, (0.0, 60.0, 1.0), "y").unwrap(),
+        direction: Direction::Up,
+        transient_s: TRANSIENT_S.parse().unwrap(),
+        samples: SAMPLES.parse().unwrap(),
+        section: SectionPeriod::Vc,
+    };
+    let (t, (c, _)) = (Instant::now(), cpu_s());
+    let m = run_map(&Params::paper(), &spec, &|_, _| {}).unwrap();
+    let (wall, cpu) = (t.elapsed().as_secs_f64(), cpu_s().0 - c);
+    let cells = spec.cells();
+    assert_eq!(m.rows.iter().map(|r| r.cells.len()).sum::<usize>(), cells);
+    println!(
+        "map 121 x 61, quick profile: {cells} cells, wall {wall:.1} s (goal <= 90 s on 2 cores), \
+         CPU {cpu:.1} s, {:.2} ms CPU per cell, {} threads",
+        1e3 * cpu / cells as f64,
+        rayon::current_num_threads()
+    );
+}
+
+/// `bearing map` of the shard experiment, with extra arguments.
+fn map_cmd(extra: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_bearing"));
+    c.args([
+        "map",
+        "speed",
+        "gap",
+        "--x-from",
+        "0",
+        "--x-to",
+        "6000",
+        "--x-step",
+        "50",
+        "--y-from",
+        "0",
+        "--y-to",
+        "60",
+        "--y-step",
+        "5",
+        "--transient-s",
+        TRANSIENT_S,
+        "--samples",
+        SAMPLES,
+    ])
+    .args(extra)
+    .stderr(Stdio::null());
+    c
+}
+
+fn shards(dir: &Path) {
+    let out = |n: &str| dir.join(n).to_str().unwrap().to_string();
+    let (t, (_, c)) = (Instant::now(), cpu_s());
+    assert!(map_cmd(&["--threads", "1", "--out", &out("whole.csv")])
+        .status()
+        .unwrap()
+        .success());
+    let (wall1, cpu1) = (t.elapsed().as_secs_f64(), cpu_s().1 - c);
+    println!("shards: 121 x 13 map, one process on one thread: wall {wall1:.1} s, CPU {cpu1:.1} s");
+    for n in [1usize, 2, 4] {
+        let (t, (_, c)) = (Instant::now(), cpu_s());
+        let parts: Vec<String> = (0..n).map(|i| out(&format!("p{i}-of-{n}.json"))).collect();
+        let children: Vec<_> = (0..n)
+            .map(|i| {
+                map_cmd(&[
+                    "--threads",
+                    "1",
+                    "--shard",
+                    &format!("{i}/{n}"),
+                    "--part",
+                    &parts[i],
+                    "--out",
+                    &out("unused.csv"),
+                ])
+                .spawn()
+                .unwrap()
+            })
+            .collect();
+        for mut ch in children {
+            assert!(ch.wait().unwrap().success());
+        }
+        let shards_wall = t.elapsed().as_secs_f64();
+        let (tm, (_, cm)) = (Instant::now(), cpu_s());
+        let merged = out(&format!("merged-{n}.csv"));
+        let st = Command::new(env!("CARGO_BIN_EXE_bearing"))
+            .arg("merge")
+            .arg(&merged)
+            .args(&parts)
+            .stderr(Stdio::null())
+            .status()
+            .unwrap();
+        assert!(st.success());
+        let (merge_wall, merge_cpu) = (tm.elapsed().as_secs_f64(), cpu_s().1 - cm);
+        let (wall, cpu) = (t.elapsed().as_secs_f64(), cpu_s().1 - c);
+        assert!(
+            std::fs::read(&merged).unwrap() == std::fs::read(out("whole.csv")).unwrap(),
+            "N = {n}: the merge differs from the whole run"
+        );
+        println!(
+            "shards: N = {n}: shards {shards_wall:.1} s + merge {merge_wall:.3} s = wall {wall:.1} s, \
+             speed-up {:.2}; CPU {cpu:.1} s (merge {merge_cpu:.2} s), overhead {:+.1} % of the \
+             one-thread run's CPU",
+            wall1 / wall,
+            100.0 * (cpu - cpu1) / cpu1
+        );
+    }
+}
+
+fn main() {
+    if std::env::var_os("MAP_BENCH_SKIP_BIG").is_none() {
+        big_map();
+    }
+    let dir = std::env::temp_dir().join(format!("bd-map-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    shards(&dir);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

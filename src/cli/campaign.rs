@@ -343,7 +343,13 @@ pub fn campaign_cmd(a: CampaignArgs) -> Result<()> {
         }
     }
     let mut args = s.command.clone();
-    let given_program = (!SHARDABLE.contains(&args[0].as_str())).then(|| args.remove(0));
+    // The first word is the program unless it is one of bearing's subcommands.
+    let is_subcommand = |w: &str| {
+        <Cli as clap::CommandFactory>::command()
+            .get_subcommands()
+            .any(|c| c.get_name() == w)
+    };
+    let given_program = (!is_subcommand(&args[0])).then(|| args.remove(0));
     if args.is_empty() {
         return Err(BadInput(
             "the command after --: no subcommand (sweep, map or calibrate)".into(),

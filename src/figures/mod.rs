@@ -19,6 +19,7 @@
 //! | fig04, fig11-fig13 | Figs. 4, 11-13 | [`bifurcation`] |
 //! | fig14-fig19 | beyond the paper | [`bifurcation`] |
 //! | fig20 | beyond the paper: the calibration's conflict matrix | [`conflicts`] |
+//! | fig24 | beyond the paper: the paper-profile regime map (committed data) | [`bifurcation`] |
 //!
 //! The generators draw what [`crate::analysis`] measured; the drawing kits are
 //! [`render`] (canvas, font, text with subscripts, palette), [`plot`] (charts: axes,
@@ -230,7 +231,7 @@ const fn fig(
 }
 
 /// The registry: one id, one generator, in id order.
-static FIGURES: [Figure; 20] = [
+static FIGURES: [Figure; 21] = [
     fig(
         "fig01",
         "Fig. 1",
@@ -330,6 +331,12 @@ static FIGURES: [Figure; 20] = [
         "beyond the paper (calibration)",
         "Conflict matrix of the claims over a calibration search",
         conflicts::fig20,
+    ),
+    fig(
+        "fig24",
+        "beyond the paper",
+        "Regime map: speed x gap, 50 rpm x 1 um (committed map)",
+        bifurcation::fig24,
     ),
 ];
 

@@ -1,7 +1,7 @@
 //! Figs. 4 and 11-13, the paper's bifurcation diagrams, and four beyond the paper:
 //! up- and down-sweeps overlaid (fig15), the traditional vs the improved model
 //! (fig16), and fig11 and fig04 with the alternative parameter set of support
-//! stiffness 1e5 N/m (fig17, fig18). The regime maps (fig14, fig19) are in
+//! stiffness 1e5 N/m (fig17, fig18). The regime maps (fig14, fig19, fig24) are in
 //! [`regime_map`].
 //!
 //! Every diagram is one [`run_sweep`] (warm-started, parallel over blocks, identical
@@ -13,7 +13,7 @@
 
 mod regime_map;
 
-pub use regime_map::{fig14, fig19};
+pub use regime_map::{fig14, fig19, fig24};
 
 use super::plot::{self, Area, Axes, Chart};
 use super::render::{self, bands, padded_range, palette, rich_text, TEXT_SMALL};
@@ -48,12 +48,6 @@ struct SweepToml {
     /// Overrides of the paper's parameter set, `KEY=VALUE`.
     #[serde(default)]
     set: Vec<String>,
-    /// Regime maps (fig14, fig19): the parameter of the second axis (a flat key,
-    /// `gap_um` by default) and its values, one speed sweep each.
-    #[serde(default = "gap_key")]
-    map_key: String,
-    #[serde(default)]
-    map_values: Vec<f64>,
     /// Reference lines (parameter values) marked on the diagram, e.g. the paper's
     /// regime boundaries.
     #[serde(default)]
@@ -65,10 +59,6 @@ struct SweepToml {
     /// is an error, as in every other spec.
     #[serde(flatten)]
     unknown: BTreeMap<String, toml::Value>,
-}
-
-fn gap_key() -> String {
-    "gap_um".into()
 }
 
 impl SweepToml {
@@ -532,7 +522,6 @@ mod tests {
         assert_eq!(t.sweep.section, SectionPeriod::Vc);
         assert!(!t.sweep.load_follows_weight);
         assert_eq!(t.marks, vec![40.0]);
-        assert_eq!(t.map_key, "gap_um");
     }
 
     #[test]

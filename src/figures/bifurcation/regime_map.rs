@@ -1,18 +1,31 @@
-//! Regime maps (fig14: speed × gap, fig19: speed × damping): one warm-started speed
-//! sweep per value of a second parameter, each (speed, value) cell coloured by the
-//! classifier's verdict.
+//! Regime maps, drawn from [`crate::analysis::map`] (`bearing map`): fig14 (speed ×
+//! gap) and fig19 (speed × damping) computed here from their specs, and fig24, the
+//! paper-profile map (50 rpm × 1 µm over 0-6000 rpm × 0-60 µm, 7381 cells), drawn
+//! from the committed map `figures/data/fig24-map.csv`: it takes minutes on two
+//! cores, too long for `bearing figures`, so it is made once by the command its
+//! spec names (and `tests/map.rs` recomputes one of its rows to show it is this
+//! code's). Each cell is coloured by the classifier's verdict; the rows of each map
+//! are warm-started chains along speed, as `bearing map` runs them.
 
-use super::{SweepToml, DIAGRAM_SIZE};
 use crate::analysis::classify::Regime;
-use crate::analysis::sweep::{run_sweep, PointResult, SweepParameter, SweepResult};
+use crate::analysis::map::{self, Axis, MapSpec};
+use crate::analysis::poincare::SectionPeriod;
+use crate::analysis::sweep::{Direction, SweepParameter};
 use crate::config::table;
-use crate::config::Params;
 use crate::figures::plot::{self, Chart};
 use crate::figures::render::{self, palette};
 use crate::figures::{csv_line, Ctx, Rendered};
-use anyhow::{ensure, Result};
+use anyhow::{anyhow, ensure, Result};
 use plotters::prelude::*;
+use serde::Deserialize;
 use serde_json::{json, Map, Value};
+
+use super::DIAGRAM_SIZE;
+
+/// The committed paper-profile map of fig24 and its provenance record (`bearing
+/// map`'s), compiled in like the specs.
+pub const FIG24_MAP_CSV: &str = include_str!("../../../figures/data/fig24-map.csv");
+pub const FIG24_MAP_JSON: &str = include_str!("../../../figures/data/fig24-map.json");
 
 /// The classes of the map, their colours and legend labels, in count order.
 const CLASSES: [(RGBColor, &str); 4] = [
@@ -32,24 +45,177 @@ fn class(r: &Regime) -> usize {
     }
 }
 
-/// Axis label of a regime map's second parameter.
-fn map_axis_label(key: &str) -> String {
-    table::param(key).map_or_else(|| key.to_string(), |p| p.axis_label())
+/// A map figure's spec in `figures/specs.toml`: `bearing map X Y` with Y's values
+/// listed.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MapToml {
+    x: SweepParameter,
+    from: f64,
+    to: f64,
+    step: f64,
+    y: SweepParameter,
+    y_values: Vec<f64>,
+    #[serde(default)]
+    direction: Direction,
+    transient_s: f64,
+    samples: usize,
+    #[serde(default = "vc")]
+    section: SectionPeriod,
+    /// Overrides of the paper's parameter set, `KEY=VALUE`.
+    #[serde(default)]
+    set: Vec<String>,
 }
 
-/// Fig. 14: one speed sweep per gap, each point coloured by its class.
+fn vc() -> SectionPeriod {
+    SectionPeriod::Vc
+}
+
+/// A classified grid: X and Y values (increasing) and each cell's class, by row.
+struct Grid {
+    x_key: String,
+    y_key: String,
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    /// `classes[row][col]`, an index into [`CLASSES`].
+    classes: Vec<Vec<usize>>,
+}
+
+impl Grid {
+    /// Cells per class.
+    fn counts(&self) -> [usize; 4] {
+        let mut n = [0; 4];
+        self.classes.iter().flatten().for_each(|&c| n[c] += 1);
+        n
+    }
+}
+
+/// Fig. 14: the regime map over speed and gap.
 pub fn fig14(ctx: &Ctx) -> Result<Rendered> {
-    regime_map(ctx)
+    computed_map(ctx)
 }
 
 /// Fig. 19: the regime map over speed and damping, the parameter calibrated to the
 /// paper's onset of chaos.
 pub fn fig19(ctx: &Ctx) -> Result<Rendered> {
-    regime_map(ctx)
+    computed_map(ctx)
 }
 
-/// One row of the map: the second parameter's value and the speed sweep at it.
-type Row = (f64, SweepResult);
+/// A map computed from its spec: the CSV is `bearing map`'s, the provenance its
+/// record (parameters, map spec, solver statistics).
+fn computed_map(ctx: &Ctx) -> Result<Rendered> {
+    let t: MapToml = ctx.spec()?;
+    let base = ctx.params_with(&t.set)?;
+    let spec = MapSpec {
+        x: Axis::grid(t.x, (t.from, t.to, t.step), "x")?,
+        y: Axis::list(t.y, t.y_values.clone(), "y")?,
+        direction: t.direction,
+        transient_s: t.transient_s,
+        samples: t.samples,
+        section: t.section,
+    };
+    let result = map::run_map(&base, &spec, ctx.progress_hook())?;
+    let grid = Grid {
+        x_key: t.x.key().into(),
+        y_key: t.y.key().into(),
+        xs: spec.x.values.clone(),
+        ys: spec.y.values.clone(),
+        classes: result
+            .rows
+            .iter()
+            .map(|r| r.cells.iter().map(|c| class(&c.regime)).collect())
+            .collect(),
+    };
+    let record = result.provenance();
+    let mut prov = Map::new();
+    for k in ["params", "map", "start", "section_note", "solver", "cells"] {
+        prov.insert(k.into(), record[k].clone());
+    }
+    draw(&grid, result.csv(), prov, "")
+}
+
+/// Fig. 24: the committed paper-profile map (see the module docs).
+pub fn fig24(ctx: &Ctx) -> Result<Rendered> {
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Fig24Toml {
+        /// The command that made `figures/data/fig24-map.csv`.
+        command: String,
+    }
+    let t: Fig24Toml = ctx.spec()?;
+    let grid = committed_grid(FIG24_MAP_CSV)?;
+    let record: Value = serde_json::from_str(FIG24_MAP_JSON)?;
+    let mut csv = format!("{},{},regime\n", grid.x_key, grid.y_key);
+    for (y, row) in grid.ys.iter().zip(&grid.classes) {
+        for (x, &c) in grid.xs.iter().zip(row) {
+            csv_line(
+                &mut csv,
+                &[format!("{x}"), format!("{y}"), CLASSES[c].1.into()],
+            );
+        }
+    }
+    let mut prov = Map::new();
+    prov.insert(
+        "data".into(),
+        json!({
+            "file": "figures/data/fig24-map.csv",
+            "record": "figures/data/fig24-map.json",
+            "command": t.command,
+        }),
+    );
+    for k in ["params", "map", "start", "section_note", "solver", "cells"] {
+        prov.insert(k.into(), record[k].clone());
+    }
+    let note = " Drawn from the committed map figures/data/fig24-map.csv (`bearing map`, \
+                minutes on two cores; its command is in this record).";
+    draw(&grid, csv, prov, note)
+}
+
+/// A committed map CSV as a full grid (every row has every X, rows by increasing Y,
+/// cells by increasing X, as `bearing map` writes them).
+fn committed_grid(text: &str) -> Result<Grid> {
+    let (x_key, y_key, cells) = map::read_csv(text).map_err(|e| anyhow!(e))?;
+    let mut xs: Vec<f64> = vec![];
+    for c in cells.iter().take_while(|c| c.y == cells[0].y) {
+        xs.push(c.x);
+    }
+    ensure!(!xs.is_empty(), "the committed map has no cells");
+    ensure!(
+        cells.len() % xs.len() == 0,
+        "the committed map has {} cells, not whole rows of {}",
+        cells.len(),
+        xs.len()
+    );
+    let mut ys = vec![];
+    let mut classes = vec![];
+    for row in cells.chunks(xs.len()) {
+        ensure!(
+            row.iter()
+                .zip(&xs)
+                .all(|(c, &x)| c.x == x && c.y == row[0].y),
+            "the committed map's row at {y_key} = {} is not a full row of X",
+            row[0].y
+        );
+        ys.push(row[0].y);
+        classes.push(row.iter().map(|c| class(&c.regime)).collect());
+    }
+    ensure!(
+        ys.windows(2).all(|w| w[0] < w[1]),
+        "the committed map's rows are not by increasing {y_key}"
+    );
+    Ok(Grid {
+        x_key,
+        y_key,
+        xs,
+        ys,
+        classes,
+    })
+}
+
+/// Axis label of a map's key, from the table.
+fn axis_label(key: &str) -> String {
+    table::param(key).map_or_else(|| key.to_string(), |p| p.axis_label())
+}
 
 /// The cell of value `v[i]` in a sorted list: from midway to the previous value to
 /// midway to the next; the end cells as wide as their neighbours (1 for a single
@@ -68,122 +234,89 @@ fn cell(v: &[f64], i: usize) -> (f64, f64) {
     (lo, hi)
 }
 
-/// A regime map: one speed sweep per value of the spec's `map_key`, each point
-/// coloured by its class.
-fn regime_map(ctx: &Ctx) -> Result<Rendered> {
-    let t = SweepToml::read(ctx)?;
-    ensure!(
-        t.sweep.parameter == SweepParameter::SPEED,
-        "a regime map sweeps speed (one sweep per entry of map_values)"
-    );
-    ensure!(!t.map_values.is_empty(), "a regime map needs map_values");
-    let base = ctx.params_with(&t.set)?;
-    let rows = sweep_rows(ctx, &t, &base)?;
-    let mut counts = [0usize; CLASSES.len()];
+/// The picture, caption and files of a map; `note` ends the caption.
+fn draw(grid: &Grid, csv: String, provenance: Map<String, Value>, note: &str) -> Result<Rendered> {
+    let counts = grid.counts();
     let svg = render::svg(DIAGRAM_SIZE, |root| {
-        let axes = map_axes(&t);
+        let axes = plot::Axes {
+            x: (cell(&grid.xs, 0).0, cell(&grid.xs, grid.xs.len() - 1).1),
+            y: (cell(&grid.ys, 0).0, cell(&grid.ys, grid.ys.len() - 1).1),
+            x_desc: axis_label(&grid.x_key),
+            y_desc: axis_label(&grid.y_key),
+        };
         let mut chart = plot::chart_with(root, &axes, None, plot::LEGEND_ROW)?;
-        counts = draw_cells(&mut chart, &rows, &t.map_values)?;
+        draw_cells(&mut chart, grid)?;
         plot::legend_row(root, &chart, &CLASSES)
     })?;
-    let key = t.map_key.as_str();
     Ok(Rendered {
         svg,
-        csv: map_csv(key, &rows),
+        csv,
         caption: format!(
-            "Regime map over speed and {}, each cell classified from its Poincaré section, \
-             the 0-1 test and the largest Lyapunov exponent ({} equilibrium, {} periodic, {} \
-             quasi-periodic, {} chaotic cells).",
-            map_axis_label(key),
+            "Regime map over {} and {}, {} × {} cells, each row one warm-started chain \
+             along the horizontal axis from a cold start at its left end; each cell \
+             classified from its Poincaré section, the 0-1 test and the largest Lyapunov \
+             exponent ({} equilibrium, {} periodic, {} quasi-periodic, {} chaotic \
+             cells).{note}",
+            axis_label(&grid.x_key),
+            axis_label(&grid.y_key),
+            grid.xs.len(),
+            grid.ys.len(),
             counts[0],
             counts[1],
             counts[2],
             counts[3]
         ),
-        provenance: map_provenance(key, &base, &rows),
+        provenance,
     })
 }
 
-/// One speed sweep per entry of `map_values`, in order.
-fn sweep_rows(ctx: &Ctx, t: &SweepToml, base: &Params) -> Result<Vec<Row>> {
-    let mut rows = Vec::new();
-    for (k, &v) in t.map_values.iter().enumerate() {
-        let p = base.set(&t.map_key, &format!("{v:?}"))?;
-        let r = run_sweep(&p, &t.sweep, &|_, _| {})?;
-        ctx.progress(k + 1, t.map_values.len());
-        rows.push((v, r));
-    }
-    Ok(rows)
-}
-
-/// Speed across (half a step beyond the ends), the second parameter up (the cells'
-/// outer edges).
-fn map_axes(t: &SweepToml) -> plot::Axes {
-    let (values, s) = (&t.map_values, &t.sweep);
-    plot::Axes {
-        x: (
-            s.from.min(s.to) - 0.5 * s.step,
-            s.from.max(s.to) + 0.5 * s.step,
-        ),
-        y: (cell(values, 0).0, cell(values, values.len() - 1).1),
-        x_desc: SweepParameter::SPEED.param().axis_label(),
-        y_desc: map_axis_label(&t.map_key),
-    }
-}
-
-/// Fill each (speed, value) cell with its class colour; returns the class counts.
-fn draw_cells(chart: &mut Chart, rows: &[Row], values: &[f64]) -> Result<[usize; 4]> {
-    let mut counts = [0usize; CLASSES.len()];
-    for (gi, (_, r)) in rows.iter().enumerate() {
-        let (g0, g1) = cell(values, gi);
-        let mut pts: Vec<&PointResult> = r.points.iter().collect();
-        pts.sort_by(|a, b| a.value.total_cmp(&b.value));
-        let speeds: Vec<f64> = pts.iter().map(|p| p.value).collect();
-        for (k, p) in pts.iter().enumerate() {
-            let (s0, s1) = cell(&speeds, k);
-            let c = class(&p.obs.regime);
-            counts[c] += 1;
+/// Fill the cells with their class colours, a run of equal cells along a row as one
+/// rectangle (the same picture, a fraction of the SVG).
+fn draw_cells(chart: &mut Chart, grid: &Grid) -> Result<()> {
+    for (r, row) in grid.classes.iter().enumerate() {
+        let (y0, y1) = cell(&grid.ys, r);
+        let mut start = 0;
+        for k in 1..=row.len() {
+            if k < row.len() && row[k] == row[start] {
+                continue;
+            }
+            let (x0, x1) = (cell(&grid.xs, start).0, cell(&grid.xs, k - 1).1);
             chart
                 .draw_series(std::iter::once(Rectangle::new(
-                    [(s0, g0), (s1, g1)],
-                    CLASSES[c].0.filled(),
+                    [(x0, y0), (x1, y1)],
+                    CLASSES[row[start]].0.filled(),
                 )))
                 .map_err(render::plot_err)?;
+            start = k;
         }
     }
-    Ok(counts)
+    Ok(())
 }
 
-/// Every cell: the second parameter's value, the speed, the class and its evidence.
-fn map_csv(key: &str, rows: &[Row]) -> String {
-    let mut csv = format!("{key},speed_rpm,regime,k01,lyapunov_per_s\n");
-    for (v, r) in rows {
-        for p in &r.points {
-            csv_line(
-                &mut csv,
-                &[
-                    format!("{v}"),
-                    format!("{}", p.value),
-                    p.obs.regime.to_string(),
-                    format!("{}", p.obs.k01),
-                    format!("{}", p.obs.lyapunov),
-                ],
-            );
-        }
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_committed_map_is_a_full_grid_of_the_spec_s_size() {
+        // 0-6000 rpm by 50, 0-60 µm by 1: 121 × 61.
+        let g = committed_grid(FIG24_MAP_CSV).unwrap();
+        assert_eq!((g.xs.len(), g.ys.len()), (121, 61));
+        assert_eq!(
+            (g.xs[0], g.xs[120], g.ys[0], g.ys[60]),
+            (0.0, 6000.0, 0.0, 60.0)
+        );
+        assert_eq!(g.counts().iter().sum::<usize>(), 121 * 61);
+        let record: Value = serde_json::from_str(FIG24_MAP_JSON).unwrap();
+        assert_eq!(record["cells"], 121 * 61);
     }
-    csv
-}
 
-fn map_provenance(key: &str, base: &Params, rows: &[Row]) -> Map<String, Value> {
-    let mut prov = Map::new();
-    prov.insert("params".into(), json!(base));
-    prov.insert(
-        "sweeps".into(),
-        Value::Array(
-            rows.iter()
-                .map(|(g, r)| json!({ key: g, "sweep": r.provenance_json() }))
-                .collect(),
-        ),
-    );
-    prov
+    #[test]
+    fn a_grid_with_a_hole_is_refused() {
+        let csv = "speed_rpm,gap_um,class,period,k01,lyapunov_per_s,y_min_m,y_max_m\n\
+                   0,0,E,,0,0,0,0\n50,0,E,,0,0,0,0\n0,1,E,,0,0,0,0\n";
+        assert!(committed_grid(csv).is_err());
+        let csv = csv.to_string() + "100,1,E,,0,0,0,0\n";
+        assert!(committed_grid(&csv).is_err(), "a row of other X");
+    }
 }
