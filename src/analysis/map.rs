@@ -66,7 +66,7 @@ pub enum MapError {
         x: f64,
         y_key: &'static str,
         y: f64,
-        error: ParamError,
+        error: Box<ParamError>,
     },
     /// The run of a cell failed.
     #[error("map cell {x_key} = {}, {y_key} = {}: {error}", fmt_num(*.x), fmt_num(*.y))]
@@ -75,7 +75,7 @@ pub enum MapError {
         x: f64,
         y_key: &'static str,
         y: f64,
-        error: SweepError,
+        error: Box<SweepError>,
     },
 }
 
@@ -162,7 +162,10 @@ impl Axis {
                 allowed: "a map axis needs at least one value".into(),
             });
         }
-        if let Some(w) = values.windows(2).find(|w| !(w[0] < w[1])) {
+        if let Some(w) = values
+            .windows(2)
+            .find(|w| w[0].partial_cmp(&w[1]) != Some(std::cmp::Ordering::Less))
+        {
             return Err(bad(
                 format!("{axis}-values"),
                 w[1],
@@ -260,7 +263,7 @@ impl MapSpec {
             x,
             y_key: self.y.parameter.key(),
             y,
-            error,
+            error: Box::new(error),
         }
     }
 
@@ -406,7 +409,7 @@ pub fn run_row(
             x,
             y_key: spec.y.parameter.key(),
             y,
-            error,
+            error: Box::new(error),
         })?;
         cells.push(Cell::from(&point));
         progress();
