@@ -1,6 +1,6 @@
 //! Shards through the real binary: `--shard I/N` on `sweep`, `map` and `calibrate`,
 //! `bearing merge`, and the scripts of `bearing campaign slurm` run by a plain shell
-//! loop (the Slurm end-to-end run is `scripts/slurm_e2e.sh`, `tests/slurm_e2e.rs`).
+//! loop (the Slurm end-to-end run is `scripts/slurm_e2e.sh`, run by `.ci/run`).
 //!
 //! The reference of every merge is the same command run whole in one process: the
 //! merged files must be its bytes, for N = 1 to 4 and parts given in any order. Bad
