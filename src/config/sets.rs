@@ -1,4 +1,4 @@
-//! Named parameter sets beside the paper's: `paper/sets/NAME.toml`, compiled in.
+//! Named parameter sets beside the paper's: `paper/sets/<name>.toml`, compiled in.
 //!
 //! The calibration (`paper/CALIBRATION.md`) found no single set that reproduces
 //! every figure group of the paper; the sets that reproduce a group each are
