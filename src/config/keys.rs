@@ -4,7 +4,7 @@
 
 use super::table::{Absent, Access, Param, Section};
 use super::Material;
-use Section::{Bearing, Operating, Rotor, Solver};
+use Section::{Bearing, Defect, Operating, Rotor, Solver};
 
 /// A real field that is always present.
 macro_rules! real {
@@ -269,4 +269,91 @@ pub static PARAMS: &[Param] = &[
              of the paper's gap",
         )
         .axis("absolute tolerance"),
+    // ---- [defect] (optional; beyond the paper)
+    Param::new(
+        "defect_kind",
+        Defect,
+        "",
+        Access::Kind {
+            get: |p| p.defect.defect_kind,
+            set: |p, k| p.defect.defect_kind = k,
+        },
+    )
+    .doc(
+        "localized defect (spall): none, outer race, inner race or ball 0",
+        "the three places a rolling bearing spalls (Randall & Antoni 2011, MSSP 25)",
+    )
+    .axis("defect")
+    .panel(7, "defect", 0.0, 0.0),
+    Param::new(
+        "defect_depth_um",
+        Defect,
+        "µm",
+        real!(defect.defect_depth_um),
+    )
+    .range(0.0, 2.0e3)
+    .doc(
+        "spall depth h; a ball enters at most r_b - sqrt(r_b^2 - (s/2)^2) of it",
+        "from none to the deepest seeded faults of the bearing data the field tests \
+         on (Case Western Reserve University: pits 0.28 and 1.27 mm deep), with margin",
+    )
+    .axis("defect depth h")
+    .sweep("depth")
+    .panel(8, "depth", 1.0, 10.0),
+    Param::new(
+        "defect_width_deg",
+        Defect,
+        "°",
+        real!(defect.defect_width_deg),
+    )
+    .range(0.0, 120.0)
+    .doc(
+        "angular width of the spall, about the bearing centre (race) or the ball \
+         centre (ball); at most the ball spacing 360° / balls",
+        "from none to the ball spacing: a wider spall would hold two balls at once \
+         (120° for the fewest balls, three; checked against `balls`)",
+    )
+    .axis("defect width w"),
+    Param::new(
+        "defect_position_deg",
+        Defect,
+        "°",
+        real!(defect.defect_position_deg),
+    )
+    .range(0.0, 360.0)
+    .doc(
+        "spall centre: angle on the outer race (270: the bottom, in the load zone); \
+         on the inner race or the ball, its angle at t = 0",
+        "one turn",
+    )
+    .axis("defect position"),
+    Param::new(
+        "defect_slip_percent",
+        Defect,
+        "%",
+        real!(defect.defect_slip_percent),
+    )
+    .range(0.0, 10.0)
+    .doc(
+        "random slip of each impact, per cent of the impact spacing (uniform, seeded)",
+        "the phenomenological fault models use 1-2 % (Antoni & Randall 2003); at 10 % \
+         the impacts are no longer periodic enough to have a defect frequency",
+    )
+    .axis("slip")
+    .panel(9, "slip", 0.5, 2.0),
+    Param::new(
+        "defect_seed",
+        Defect,
+        "",
+        Access::Count {
+            get: |p| p.defect.defect_seed,
+            set: |p, n| p.defect.defect_seed = n,
+        },
+    )
+    .range(0.0, 4_294_967_295.0)
+    .doc(
+        "seed of the random slip: the same seed gives the same run, to the bit",
+        "any 32-bit number",
+    )
+    .axis("slip seed"),
 ];

@@ -25,7 +25,13 @@
 //! [solver]
 //! rel_tol = 1e-6
 //! abs_tol_nm = 1e-3
+//!
+//! [defect]                    # optional: a localized spall, none by default
+//! defect_kind = "none"        # or "outer", "inner", "ball"
 //! ```
+//!
+//! The `[defect]` table (beyond the paper, [`defect`]) may be left out, and so may
+//! any of its keys; a set without a defect is written without it.
 //!
 //! Every key is described once, in the parameter table ([`table::PARAMS`]): its
 //! section, unit, physical range and where that comes from, typed access to its
@@ -38,11 +44,13 @@
 //! a value set on the command line passes exactly the checks a value in a file does,
 //! whatever the order of the `--set`s.
 
+pub mod defect;
 mod keys;
 mod overrides;
 pub mod table;
 mod text;
 
+pub use defect::{Defect, DefectKind};
 pub use overrides::{Override, Overrides};
 pub use table::{fmt_num, Param, Value, PARAMS};
 
@@ -169,6 +177,9 @@ pub struct Params {
     pub rotor: Rotor,
     pub bearing: Bearing,
     pub solver: Solver,
+    /// A localized defect (beyond the paper); none when the file has no `[defect]`.
+    #[serde(default, skip_serializing_if = "Defect::is_default")]
+    pub defect: Defect,
 }
 
 /// Everything that can be wrong with a parameter set. All of these are bad input
@@ -308,7 +319,27 @@ impl Params {
             }
         }
         self.check_damping_rate()?;
-        self.check_balls_fit()
+        self.check_balls_fit()?;
+        self.check_defect_width()
+    }
+
+    /// A spall wider than the ball spacing would hold two balls at once; the
+    /// model's check, in radians, with the message in degrees.
+    fn check_defect_width(&self) -> Result<(), ParamError> {
+        let d = &self.defect;
+        if d.width_rad() <= defect::ball_spacing_rad(self.bearing.balls) {
+            return Ok(());
+        }
+        Err(ParamError::OutOfRange {
+            key: "defect_width_deg".into(),
+            value: fmt_num(d.defect_width_deg),
+            reason: format!("wider than the spacing of {} balls", self.bearing.balls),
+            allowed: format!(
+                "0 ≤ defect_width_deg ≤ 360° / balls = 360° / {} = {}°",
+                self.bearing.balls,
+                fmt_num(360.0 / f64::from(self.bearing.balls))
+            ),
+        })
     }
 
     /// The damping's own time scale m/c must stay resolvable by the explicit

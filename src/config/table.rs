@@ -21,7 +21,7 @@ pub use super::keys::PARAMS;
 pub use super::text::{clip, echo, fmt_num, ECHO_CHARS};
 
 use super::text::parse_number;
-use super::{ContactModel, ParamError, Params};
+use super::{ContactModel, DefectKind, ParamError, Params};
 use std::fmt::Write as _;
 
 /// The file section that holds a key.
@@ -33,6 +33,8 @@ pub enum Section {
     /// `[bearing.material]`, present only when C_b is computed from it.
     Material,
     Solver,
+    /// `[defect]`, optional: a localized spall (beyond the paper).
+    Defect,
 }
 
 impl Section {
@@ -44,6 +46,7 @@ impl Section {
             Section::Bearing => "bearing",
             Section::Material => "bearing.material",
             Section::Solver => "solver",
+            Section::Defect => "defect",
         }
     }
 }
@@ -54,6 +57,7 @@ pub enum Value {
     Real(f64),
     Count(u32),
     Model(ContactModel),
+    Kind(DefectKind),
 }
 
 /// Typed access to one field of [`Params`]. `None` from a getter (and
@@ -73,6 +77,10 @@ pub enum Access {
     Model {
         get: fn(&Params) -> ContactModel,
         set: fn(&mut Params, ContactModel),
+    },
+    Kind {
+        get: fn(&Params) -> DefectKind,
+        set: fn(&mut Params, DefectKind),
     },
 }
 
@@ -123,7 +131,7 @@ pub struct Param {
     pub section: Section,
     /// Display unit of the values (`µm`); empty for counts and ratios.
     pub unit: &'static str,
-    /// Allowed values (`None`: a choice, see [`Access::Model`]).
+    /// Allowed values (`None`: a choice, see [`Param::choices`]).
     pub range: Option<Range>,
     /// What it is, one line.
     pub doc: &'static str,
@@ -203,21 +211,53 @@ impl Param {
             Access::Real { get, .. } => get(p).map(Value::Real),
             Access::Count { get, .. } => Some(Value::Count(get(p))),
             Access::Model { get, .. } => Some(Value::Model(get(p))),
+            Access::Kind { get, .. } => Some(Value::Kind(get(p))),
         }
     }
 
-    /// A numeric value as f64 (counts too); `None` for the model or an absent key.
+    /// A numeric value as f64 (counts too); `None` for a choice or an absent key.
     pub fn real(&self, p: &Params) -> Option<f64> {
         match self.get(p)? {
             Value::Real(x) => Some(x),
             Value::Count(n) => Some(f64::from(n)),
-            Value::Model(_) => None,
+            Value::Model(_) | Value::Kind(_) => None,
         }
     }
 
     /// Whether the key takes a number (a sweep or a dashboard step can move it).
     pub fn is_numeric(&self) -> bool {
-        !matches!(self.access, Access::Model { .. })
+        self.choices().is_none()
+    }
+
+    /// The names a choice key takes, in order (`None` for a numeric key).
+    pub fn choices(&self) -> Option<&'static [&'static str]> {
+        match self.access {
+            Access::Model { .. } => Some(&["traditional", "improved"]),
+            Access::Kind { .. } => Some(&DefectKind::NAMES),
+            Access::Real { .. } | Access::Count { .. } => None,
+        }
+    }
+
+    /// The value in `p` as `--set` takes it back: the number ([`fmt_num`]) or the
+    /// choice's name; `None` if its section is absent.
+    pub fn text(&self, p: &Params) -> Option<String> {
+        Some(match self.get(p)? {
+            Value::Real(x) => fmt_num(x),
+            Value::Count(n) => n.to_string(),
+            Value::Model(m) => m.name().to_string(),
+            Value::Kind(k) => k.name().to_string(),
+        })
+    }
+
+    /// For a choice key: the name `steps` places after the current one (before it
+    /// for negative `steps`), cyclically, for a dashboard's ←/→. `None` for a
+    /// numeric key.
+    pub fn cycled(&self, p: &Params, steps: i32) -> Option<&'static str> {
+        let names = self.choices()?;
+        let now = self.text(p)?;
+        let i = names.iter().position(|n| *n == now)? as i64;
+        let n = names.len() as i64;
+        Some(names[(i + i64::from(steps)).rem_euclid(n) as usize])
     }
 
     /// Write `v` into `p` without validating (see [`Params::validate`]). A whole
@@ -244,12 +284,16 @@ impl Param {
                 set(p, m);
                 Ok(())
             }
+            (Access::Kind { set, .. }, Value::Kind(k)) => {
+                set(p, k);
+                Ok(())
+            }
             (_, v) => Err(self.bad(&format!("{v:?}"), "of the wrong kind")),
         }
     }
 
-    /// Read a `--set` value written for this key: a number (`20`, `1.5e-6`) or a
-    /// model name. Plain messages for what is not one, naming the allowed values.
+    /// Read a `--set` value written for this key: a number (`20`, `1.5e-6`), a
+    /// model name or a defect kind. Plain messages for what is not one, naming the allowed values.
     pub fn parse(&self, text: &str) -> Result<Value, ParamError> {
         let shown = echo(text);
         match self.access {
@@ -260,6 +304,11 @@ impl Param {
                     .map(Value::Model)
                     .map_err(|_| self.bad(&shown, "not a contact model"))
             }
+            Access::Kind { .. } => text
+                .trim_matches('"')
+                .parse::<DefectKind>()
+                .map(Value::Kind)
+                .map_err(|_| self.bad(&shown, "not a defect kind")),
             Access::Real { .. } => parse_number(text)
                 .map(Value::Real)
                 .map_err(|why| self.bad(&shown, why)),
@@ -301,7 +350,11 @@ impl Param {
     pub fn allowed(&self) -> String {
         match self.range {
             Some(r) => r.describe(self.key, self.unit),
-            None => "traditional or improved".into(),
+            None => match self.choices().unwrap_or(&[]) {
+                [] => String::new(),
+                [one] => one.to_string(),
+                [init @ .., last] => format!("{} or {last}", init.join(", ")),
+            },
         }
     }
 
@@ -393,7 +446,7 @@ pub fn key_list_text() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::Material;
+    use crate::config::{DefectKind, Material};
 
     #[test]
     fn every_key_is_once_and_fully_described() {
@@ -432,12 +485,7 @@ mod tests {
             .iter()
             .filter(|q| q.is_numeric() && q.key != "hertz_constant")
         {
-            let r = q.range.unwrap();
-            let v = if q.key == "balls" {
-                9.0
-            } else {
-                r.min + 0.37 * (r.max - r.min)
-            };
+            let v = value_for(q);
             q.set(&mut p, Value::Real(v)).unwrap();
             assert_eq!(q.real(&p), Some(v), "{}", q.key);
         }
@@ -459,15 +507,19 @@ mod tests {
             ("outer_groove_curvature", m.outer_groove_curvature),
             ("rel_tol", p.solver.rel_tol),
             ("abs_tol_nm", p.solver.abs_tol_nm),
+            ("defect_depth_um", p.defect.defect_depth_um),
+            ("defect_width_deg", p.defect.defect_width_deg),
+            ("defect_position_deg", p.defect.defect_position_deg),
+            ("defect_slip_percent", p.defect.defect_slip_percent),
+            ("defect_seed", f64::from(p.defect.defect_seed)),
         ];
+        assert_eq!(
+            fields.len() + 1,
+            PARAMS.iter().filter(|q| q.is_numeric()).count(),
+            "every numeric key but hertz_constant is listed"
+        );
         for (key, got) in fields {
-            let r = param(key).unwrap().range.unwrap();
-            let want = if key == "balls" {
-                9.0
-            } else {
-                r.min + 0.37 * (r.max - r.min)
-            };
-            assert_eq!(got, want, "{key}");
+            assert_eq!(got, value_for(param(key).unwrap()), "{key}");
         }
         // C_b switches the source; the model is a choice.
         let hz = param("hertz_constant").unwrap();
@@ -488,5 +540,45 @@ mod tests {
             .unwrap();
         assert_eq!(p.operating.model, ContactModel::Traditional);
         assert!(model.set(&mut p, Value::Real(1.0)).is_err());
+        let kind = param("defect_kind").unwrap();
+        kind.set(&mut p, Value::Kind(DefectKind::Ball)).unwrap();
+        assert_eq!(p.defect.defect_kind, DefectKind::Ball);
+        assert!(kind.set(&mut p, Value::Model(ContactModel::Improved)).is_err());
+        assert!(model.set(&mut p, Value::Kind(DefectKind::Ball)).is_err());
+    }
+
+    /// A distinct in-range value for a numeric key: 37 % of its range, whole for
+    /// a count (9 balls: the paper's 8 and the range's 3 would hide a mix-up).
+    fn value_for(q: &Param) -> f64 {
+        let r = q.range.unwrap();
+        match (q.key, q.access) {
+            ("balls", _) => 9.0,
+            (_, Access::Count { .. }) => (r.min + 0.37 * (r.max - r.min)).round(),
+            _ => r.min + 0.37 * (r.max - r.min),
+        }
+    }
+
+    #[test]
+    fn choices_are_named_shown_and_cycled() {
+        let p = Params::paper();
+        let kind = param("defect_kind").unwrap();
+        assert_eq!(kind.choices(), Some(&["none", "outer", "inner", "ball"][..]));
+        assert_eq!(kind.allowed(), "none, outer, inner or ball");
+        assert_eq!(param("model").unwrap().allowed(), "traditional or improved");
+        assert_eq!(kind.text(&p).as_deref(), Some("none"));
+        assert_eq!(kind.cycled(&p, 1), Some("outer"));
+        assert_eq!(kind.cycled(&p, -1), Some("ball"));
+        assert_eq!(kind.cycled(&p, 4), Some("none"));
+        assert_eq!(param("model").unwrap().cycled(&p, 1), Some("traditional"));
+        assert_eq!(param("gap_um").unwrap().cycled(&p, 1), None);
+        assert_eq!(param("gap_um").unwrap().text(&p).as_deref(), Some("10"));
+        assert!(!kind.is_numeric() && param("defect_seed").unwrap().is_numeric());
+        // A typed name, quoted or not, and a refusal naming the allowed names.
+        assert_eq!(kind.parse("\"inner\"").unwrap(), Value::Kind(DefectKind::Inner));
+        let e = kind.parse("cracked").unwrap_err().to_string();
+        assert!(
+            e.contains("defect_kind") && e.contains("cracked") && e.contains("none, outer"),
+            "{e}"
+        );
     }
 }

@@ -88,56 +88,8 @@
 
 use super::Bearing;
 use std::f64::consts::PI;
-use std::fmt;
 
-/// Where the spall is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum DefectKind {
-    /// A healthy bearing.
-    #[default]
-    None,
-    /// On the outer race, fixed in space.
-    Outer,
-    /// On the inner race, turning with the shaft.
-    Inner,
-    /// On ball 0, turning with its spin and with the cage.
-    Ball,
-}
-
-impl DefectKind {
-    pub const ALL: [DefectKind; 4] = [
-        DefectKind::None,
-        DefectKind::Outer,
-        DefectKind::Inner,
-        DefectKind::Ball,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            DefectKind::None => "none",
-            DefectKind::Outer => "outer",
-            DefectKind::Inner => "inner",
-            DefectKind::Ball => "ball",
-        }
-    }
-}
-
-impl fmt::Display for DefectKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for DefectKind {
-    type Err = DefectError;
-    fn from_str(s: &str) -> Result<Self, DefectError> {
-        DefectKind::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| DefectError::UnknownKind(s.to_string()))
-    }
-}
+pub use crate::config::DefectKind;
 
 /// A defect as given, in SI; [`DefectModel::new`] validates it against a bearing.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -157,14 +109,27 @@ pub struct DefectParams {
     pub seed: u64,
 }
 
+impl DefectParams {
+    /// The `[defect]` table of a parameter set, in SI (the angles converted as
+    /// [`crate::config::Params::validate`] checks them).
+    pub fn from_config(d: &crate::config::Defect) -> DefectParams {
+        DefectParams {
+            kind: d.defect_kind,
+            depth_m: d.defect_depth_um * 1e-6,
+            width_rad: d.width_rad(),
+            position_rad: d.position_rad(),
+            slip_fraction: d.defect_slip_percent / 100.0,
+            seed: u64::from(d.defect_seed),
+        }
+    }
+}
+
 /// Largest random slip accepted, as a fraction of the impact spacing.
 pub const MAX_SLIP_FRACTION: f64 = 0.1;
 
 /// Why a [`DefectParams`] is refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DefectError {
-    #[error("defect kind `{0}` is not known: allowed are `none`, `outer`, `inner` and `ball`")]
-    UnknownKind(String),
     #[error("defect {name} = {value} is not a finite number")]
     NotFinite { name: &'static str, value: f64 },
     #[error("defect depth {depth_um} µm is negative; allowed: depth ≥ 0")]

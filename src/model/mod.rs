@@ -120,7 +120,8 @@ pub struct RotorBearing {
 }
 
 impl RotorBearing {
-    /// Build the model from a validated parameter set (units converted to SI here).
+    /// Build the model from a validated parameter set (units converted to SI here),
+    /// with the set's `[defect]` if it has one.
     pub fn from_params(p: &Params) -> RotorBearing {
         let d_b = p.bearing.ball_diameter_mm * 1e-3;
         let d_p = p.bearing.pitch_diameter_mm * 1e-3;
@@ -146,7 +147,7 @@ impl RotorBearing {
                 [a.cos(), a.sin()]
             })
             .collect();
-        RotorBearing {
+        let mut model = RotorBearing {
             bearing: Bearing {
                 n_balls: n,
                 r_mean: d_p / 2.0,
@@ -164,7 +165,11 @@ impl RotorBearing {
             omega: 2.0 * PI * p.operating.speed_rpm / 60.0,
             load: p.operating.radial_load_n,
             defect: None,
-        }
+        };
+        model
+            .set_defect(&DefectParams::from_config(&p.defect))
+            .expect("Params::validate checks the defect against the bearing");
+        model
     }
 
     /// Give the bearing a defect (validated against its geometry); kind `none`

@@ -358,6 +358,9 @@ impl App {
         if f.key == MODEL_KEY {
             return self.toggle_model(at);
         }
+        if let Some(name) = table::param(f.key).and_then(|q| q.cycled(&self.params, sign as i32)) {
+            return self.set_value(f.key, name, at);
+        }
         let step = if coarse { f.coarse } else { f.fine };
         let mut v = value_of(&self.params, f.key) + sign * step;
         if let Some((lo, hi, _)) = ranges::of(f.key) {
@@ -403,6 +406,9 @@ impl App {
         let f = self.field();
         if f.key == MODEL_KEY {
             return self.toggle_model(at);
+        }
+        if let Some(name) = table::param(f.key).and_then(|q| q.cycled(&self.params, 1)) {
+            return self.set_value(f.key, name, at);
         }
         let text = trim_number(&format!("{:.6}", value_of(&self.params, f.key)));
         self.mode = Mode::Input(Input {

@@ -14,10 +14,10 @@
 //! from 120 columns every row shows its range; below 22 rows the strip goes; below
 //! [`MIN_WIDTH`]×[`MIN_HEIGHT`] only a note asking for a bigger terminal.
 
-use super::app::{fields, App, InputPurpose, Mode, KEYS, MODEL_KEY};
+use super::app::{fields, App, InputPurpose, Mode, KEYS};
 use super::app::{trim_number, value_of};
 use crate::analysis::classify::Regime;
-use crate::config::ranges;
+use crate::config::{ranges, table};
 use ratatui::layout::{Alignment, Constraint, Layout, Rect};
 use ratatui::style::{Color, Modifier, Style, Stylize};
 use ratatui::symbols::Marker;
@@ -139,8 +139,8 @@ fn draw_title(frame: &mut Frame, app: &App, area: Rect) {
 
 /// `0–1e5 rpm` for the panel.
 fn range_text(key: &str) -> String {
-    if key == MODEL_KEY {
-        return "traditional | improved".into();
+    if let Some(names) = table::param(key).and_then(|q| q.choices()) {
+        return names.join(" | ");
     }
     match ranges::of(key) {
         Some((lo, hi, unit)) => format!("{}–{} {unit}", fmt_bound(lo), fmt_bound(hi)),
@@ -174,10 +174,10 @@ fn draw_params(frame: &mut Frame, app: &App, area: Rect, wide: bool) {
         .enumerate()
         .map(|(i, f)| {
             let selected = i == app.selected;
-            let value = if f.key == MODEL_KEY {
-                app.params.operating.model.name().to_string()
-            } else {
-                fmt_value(value_of(&app.params, f.key))
+            let choice = table::param(f.key).filter(|q| !q.is_numeric());
+            let value = match choice.and_then(|q| q.text(&app.params)) {
+                Some(name) => name,
+                None => fmt_value(value_of(&app.params, f.key)),
             };
             let mut text = format!(
                 "{}{:<8}{:>9} {:<5}",
@@ -186,7 +186,7 @@ fn draw_params(frame: &mut Frame, app: &App, area: Rect, wide: bool) {
                 value,
                 unit_of(f.key)
             );
-            if f.key == MODEL_KEY {
+            if choice.is_some() {
                 text = format!(
                     "{}{:<8}{:>15}",
                     if selected { "▸" } else { " " },
