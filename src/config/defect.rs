@@ -51,7 +51,7 @@ impl DefectKind {
     ];
 
     /// The names, in [`DefectKind::ALL`]'s order.
-    pub const NAMES: [&'static str; 4] = ["none", "outer", "inner", "ball"];
+    pub const NAMES: &'static [&'static str] = &["none", "outer", "inner", "ball"];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -162,7 +162,10 @@ mod tests {
         assert_eq!(degrees_to_radians(0.0), 0.0);
         // And it is the ordinary conversion elsewhere (to rounding, 1 ulp of 2π).
         for d in [1.0, 2.0, 17.3, 270.0] {
-            assert!((degrees_to_radians(d) - d.to_radians()).abs() < 1e-15, "{d}");
+            assert!(
+                (degrees_to_radians(d) - d.to_radians()).abs() < 1e-15,
+                "{d}"
+            );
         }
     }
 

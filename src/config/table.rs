@@ -21,7 +21,7 @@ pub use super::keys::PARAMS;
 pub use super::text::{clip, echo, fmt_num, ECHO_CHARS};
 
 use super::text::parse_number;
-use super::{ContactModel, DefectKind, ParamError, Params};
+use super::{ParamError, Params};
 use std::fmt::Write as _;
 
 /// The file section that holds a key.
@@ -56,8 +56,8 @@ impl Section {
 pub enum Value {
     Real(f64),
     Count(u32),
-    Model(ContactModel),
-    Kind(DefectKind),
+    /// One of a key's named options (`improved`, `radial`).
+    Choice(&'static str),
 }
 
 /// Typed access to one field of [`Params`]. `None` from a getter (and
@@ -74,13 +74,11 @@ pub enum Access {
         get: fn(&Params) -> u32,
         set: fn(&mut Params, u32),
     },
-    Model {
-        get: fn(&Params) -> ContactModel,
-        set: fn(&mut Params, ContactModel),
-    },
-    Kind {
-        get: fn(&Params) -> DefectKind,
-        set: fn(&mut Params, DefectKind),
+    /// One of `options`, by name (the contact model, the readings).
+    Choice {
+        options: &'static [&'static str],
+        get: fn(&Params) -> &'static str,
+        set: fn(&mut Params, &'static str),
     },
 }
 
@@ -131,7 +129,7 @@ pub struct Param {
     pub section: Section,
     /// Display unit of the values (`µm`); empty for counts and ratios.
     pub unit: &'static str,
-    /// Allowed values (`None`: a choice, see [`Param::choices`]).
+    /// Allowed values (`None`: a choice, see [`Access::Choice`]).
     pub range: Option<Range>,
     /// What it is, one line.
     pub doc: &'static str,
@@ -210,8 +208,7 @@ impl Param {
         match self.access {
             Access::Real { get, .. } => get(p).map(Value::Real),
             Access::Count { get, .. } => Some(Value::Count(get(p))),
-            Access::Model { get, .. } => Some(Value::Model(get(p))),
-            Access::Kind { get, .. } => Some(Value::Kind(get(p))),
+            Access::Choice { get, .. } => Some(Value::Choice(get(p))),
         }
     }
 
@@ -220,44 +217,13 @@ impl Param {
         match self.get(p)? {
             Value::Real(x) => Some(x),
             Value::Count(n) => Some(f64::from(n)),
-            Value::Model(_) | Value::Kind(_) => None,
+            Value::Choice(_) => None,
         }
     }
 
     /// Whether the key takes a number (a sweep or a dashboard step can move it).
     pub fn is_numeric(&self) -> bool {
-        self.choices().is_none()
-    }
-
-    /// The names a choice key takes, in order (`None` for a numeric key).
-    pub fn choices(&self) -> Option<&'static [&'static str]> {
-        match self.access {
-            Access::Model { .. } => Some(&["traditional", "improved"]),
-            Access::Kind { .. } => Some(&DefectKind::NAMES),
-            Access::Real { .. } | Access::Count { .. } => None,
-        }
-    }
-
-    /// The value in `p` as `--set` takes it back: the number ([`fmt_num`]) or the
-    /// choice's name; `None` if its section is absent.
-    pub fn text(&self, p: &Params) -> Option<String> {
-        Some(match self.get(p)? {
-            Value::Real(x) => fmt_num(x),
-            Value::Count(n) => n.to_string(),
-            Value::Model(m) => m.name().to_string(),
-            Value::Kind(k) => k.name().to_string(),
-        })
-    }
-
-    /// For a choice key: the name `steps` places after the current one (before it
-    /// for negative `steps`), cyclically, for a dashboard's ←/→. `None` for a
-    /// numeric key.
-    pub fn cycled(&self, p: &Params, steps: i32) -> Option<&'static str> {
-        let names = self.choices()?;
-        let now = self.text(p)?;
-        let i = names.iter().position(|n| *n == now)? as i64;
-        let n = names.len() as i64;
-        Some(names[(i + i64::from(steps)).rem_euclid(n) as usize])
+        !matches!(self.access, Access::Choice { .. })
     }
 
     /// Write `v` into `p` without validating (see [`Params::validate`]). A whole
@@ -280,35 +246,32 @@ impl Param {
                 set(p, self.count_from(x, &fmt_num(x))?);
                 Ok(())
             }
-            (Access::Model { set, .. }, Value::Model(m)) => {
-                set(p, m);
-                Ok(())
-            }
-            (Access::Kind { set, .. }, Value::Kind(k)) => {
-                set(p, k);
-                Ok(())
+            (Access::Choice { set, options, .. }, Value::Choice(name)) => {
+                match options.iter().find(|o| **o == name) {
+                    Some(o) => {
+                        set(p, o);
+                        Ok(())
+                    }
+                    None => Err(self.bad(name, "not one of the allowed names")),
+                }
             }
             (_, v) => Err(self.bad(&format!("{v:?}"), "of the wrong kind")),
         }
     }
 
-    /// Read a `--set` value written for this key: a number (`20`, `1.5e-6`), a
-    /// model name or a defect kind. Plain messages for what is not one, naming the allowed values.
+    /// Read a `--set` value written for this key: a number (`20`, `1.5e-6`) or a
+    /// model name. Plain messages for what is not one, naming the allowed values.
     pub fn parse(&self, text: &str) -> Result<Value, ParamError> {
         let shown = echo(text);
         match self.access {
-            Access::Model { .. } => {
-                let unquoted = text.trim_matches('"');
-                unquoted
-                    .parse::<ContactModel>()
-                    .map(Value::Model)
-                    .map_err(|_| self.bad(&shown, "not a contact model"))
+            Access::Choice { options, .. } => {
+                let unquoted = text.trim().trim_matches('"');
+                options
+                    .iter()
+                    .find(|o| **o == unquoted)
+                    .map(|o| Value::Choice(o))
+                    .ok_or_else(|| self.bad(&shown, "not one of the allowed names"))
             }
-            Access::Kind { .. } => text
-                .trim_matches('"')
-                .parse::<DefectKind>()
-                .map(Value::Kind)
-                .map_err(|_| self.bad(&shown, "not a defect kind")),
             Access::Real { .. } => parse_number(text)
                 .map(Value::Real)
                 .map_err(|why| self.bad(&shown, why)),
@@ -350,10 +313,9 @@ impl Param {
     pub fn allowed(&self) -> String {
         match self.range {
             Some(r) => r.describe(self.key, self.unit),
-            None => match self.choices().unwrap_or(&[]) {
-                [] => String::new(),
-                [one] => one.to_string(),
-                [init @ .., last] => format!("{} or {last}", init.join(", ")),
+            None => match self.access {
+                Access::Choice { options, .. } => options.join(" or "),
+                _ => String::new(),
             },
         }
     }
@@ -446,7 +408,7 @@ pub fn key_list_text() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::{DefectKind, Material};
+    use crate::config::{ContactModel, DefectKind, Material};
 
     #[test]
     fn every_key_is_once_and_fully_described() {
@@ -535,16 +497,20 @@ mod tests {
             Err(ParamError::NoMaterial(_))
         ));
         let model = param("model").unwrap();
-        model
-            .set(&mut p, Value::Model(ContactModel::Traditional))
-            .unwrap();
+        model.set(&mut p, Value::Choice("traditional")).unwrap();
         assert_eq!(p.operating.model, ContactModel::Traditional);
         assert!(model.set(&mut p, Value::Real(1.0)).is_err());
         let kind = param("defect_kind").unwrap();
-        kind.set(&mut p, Value::Kind(DefectKind::Ball)).unwrap();
+        kind.set(&mut p, Value::Choice("ball")).unwrap();
         assert_eq!(p.defect.defect_kind, DefectKind::Ball);
-        assert!(kind.set(&mut p, Value::Model(ContactModel::Improved)).is_err());
-        assert!(model.set(&mut p, Value::Kind(DefectKind::Ball)).is_err());
+        assert!(kind.set(&mut p, Value::Choice("improved")).is_err());
+        assert!(model.set(&mut p, Value::Choice("ball")).is_err());
+        assert_eq!(kind.parse("\"inner\"").unwrap(), Value::Choice("inner"));
+        let e = kind.parse("cracked").unwrap_err().to_string();
+        assert!(
+            e.contains("defect_kind") && e.contains("cracked") && e.contains("none or outer"),
+            "{e}"
+        );
     }
 
     /// A distinct in-range value for a numeric key: 37 % of its range, whole for
@@ -556,29 +522,5 @@ mod tests {
             (_, Access::Count { .. }) => (r.min + 0.37 * (r.max - r.min)).round(),
             _ => r.min + 0.37 * (r.max - r.min),
         }
-    }
-
-    #[test]
-    fn choices_are_named_shown_and_cycled() {
-        let p = Params::paper();
-        let kind = param("defect_kind").unwrap();
-        assert_eq!(kind.choices(), Some(&["none", "outer", "inner", "ball"][..]));
-        assert_eq!(kind.allowed(), "none, outer, inner or ball");
-        assert_eq!(param("model").unwrap().allowed(), "traditional or improved");
-        assert_eq!(kind.text(&p).as_deref(), Some("none"));
-        assert_eq!(kind.cycled(&p, 1), Some("outer"));
-        assert_eq!(kind.cycled(&p, -1), Some("ball"));
-        assert_eq!(kind.cycled(&p, 4), Some("none"));
-        assert_eq!(param("model").unwrap().cycled(&p, 1), Some("traditional"));
-        assert_eq!(param("gap_um").unwrap().cycled(&p, 1), None);
-        assert_eq!(param("gap_um").unwrap().text(&p).as_deref(), Some("10"));
-        assert!(!kind.is_numeric() && param("defect_seed").unwrap().is_numeric());
-        // A typed name, quoted or not, and a refusal naming the allowed names.
-        assert_eq!(kind.parse("\"inner\"").unwrap(), Value::Kind(DefectKind::Inner));
-        let e = kind.parse("cracked").unwrap_err().to_string();
-        assert!(
-            e.contains("defect_kind") && e.contains("cracked") && e.contains("none, outer"),
-            "{e}"
-        );
     }
 }
