@@ -175,13 +175,18 @@ fn simulate_writes_csv_and_summary() {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = std::fs::read_to_string(&csv).unwrap();
-    assert!(text.starts_with("t_s,u_m,v_m,du_m_per_s,dv_m_per_s\n"));
+    assert!(text.starts_with("t_s,u_m,v_m,du_m_per_s,dv_m_per_s,ddu_m_per_s2,ddv_m_per_s2\n"));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert!((summary["f_r_hz"].as_f64().unwrap() - 20.0).abs() < 1e-9);
     assert!((summary["f_vc_hz"].as_f64().unwrap() - 70.0).abs() < 1e-9);
     assert!(summary["peaks"].as_array().unwrap().len() >= 2);
     assert!(summary["solver"]["rhs_evals"].as_u64().unwrap() > 0);
+    // The defect frequencies at 20 Hz: BPFO is f_vc (the outer ring is fixed).
+    let f = &summary["characteristic_frequencies"];
+    assert_eq!(f["bpfo_hz"].as_f64(), summary["f_vc_hz"].as_f64());
+    assert!(f["bpfi_hz"].as_f64().unwrap() > f["bpfo_hz"].as_f64().unwrap());
+    assert!(summary["envelope_ddv"].is_object());
     std::fs::remove_dir_all(dir).unwrap();
 }
 

@@ -26,6 +26,7 @@ macro_rules! try_completed {
 
 pub mod classify;
 pub mod compare;
+pub mod defect_report;
 pub mod envelope;
 pub mod lyapunov;
 pub mod observe;

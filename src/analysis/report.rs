@@ -24,6 +24,23 @@ pub fn time_series_csv(ts: &TimeSeries) -> String {
     s
 }
 
+/// CSV of a time series with the rotor's accelerations from the equations of
+/// motion of `model`: `t_s,u_m,v_m,du_m_per_s,dv_m_per_s,ddu_m_per_s2,ddv_m_per_s2`
+/// (`bearing simulate --out`; accelerometers are what engineers have).
+pub fn time_series_with_acceleration_csv(ts: &TimeSeries, model: &RotorBearing) -> String {
+    let mut s = String::with_capacity(ts.t.len() * 110);
+    s.push_str("t_s,u_m,v_m,du_m_per_s,dv_m_per_s,ddu_m_per_s2,ddv_m_per_s2\n");
+    for (&t, y) in ts.t.iter().zip(&ts.states) {
+        let a = model.acceleration(t, y);
+        let _ = writeln!(
+            s,
+            "{t:.9},{:e},{:e},{:e},{:e},{:e},{:e}",
+            y[0], y[1], y[2], y[3], a[0], a[1]
+        );
+    }
+    s
+}
+
 /// Spectral lines as JSON, SI: `[{"freq_hz", "amplitude_m", "label"}, ...]`.
 pub fn peaks_json(peaks: &[Peak]) -> serde_json::Value {
     peaks

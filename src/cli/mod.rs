@@ -2,6 +2,7 @@
 //! ([`Params`], [`SweepSpec`], ...) before anything runs or any file is written,
 //! then handed to the library.
 
+mod envelope;
 mod paper;
 
 use anyhow::Context;
@@ -78,6 +79,9 @@ pub enum Command {
     Figures(FiguresArgs),
     /// Terminal dashboard: scrub parameters, watch orbit, spectrum and Poincaré section.
     Tui(TuiArgs),
+    /// Envelope analysis of a CSV time series (simulated or measured): band-pass,
+    /// Hilbert envelope, its spectrum with lines named after the defect frequencies.
+    Envelope(envelope::EnvelopeArgs),
     /// Print a parameter file (the paper's set with any --set applied).
     Params(ParamsArgs),
     /// Check the paper's claims (paper/claims.toml): measure each, say whether it holds.
@@ -132,10 +136,11 @@ pub struct SimulateArgs {
     /// Sampling rate of the CSV and the spectrum, Hz.
     #[arg(long, default_value_t = 5000.0, value_name = "HZ")]
     pub sample_rate_hz: f64,
-    /// CSV time series: t, u, v, u', v' in SI units.
+    /// CSV time series: t, u, v, u', v' and the accelerations u'', v'' in SI units.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// JSON summary: f_r, f_vc, spectral peaks, min/max Y, regime, solver statistics.
+    /// JSON summary: f_r, f_vc, spectral peaks, min/max Y, regime, solver statistics,
+    /// the defect frequencies FTF, BPFO, BPFI, BSF and the envelope analysis of v''.
     #[arg(long, value_name = "FILE")]
     pub summary: Option<PathBuf>,
 }
@@ -336,6 +341,7 @@ pub fn run(cli: Cli) -> Result<()> {
             print!("{}", a.params.resolve()?.to_toml_string());
             Ok(())
         }
+        Command::Envelope(a) => envelope::envelope_cmd(a),
         Command::Claims(a) => paper::claims_cmd(a),
         Command::Calibrate(a) => paper::calibrate_cmd(a),
     }
@@ -401,9 +407,15 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     .completed()
     .expect("the progress bar never stops the run");
     progress.finish();
-    let csv = ids[0].map(|_| report::time_series_csv(&run.steady));
+    let model = bearing_dynamics::model::RotorBearing::from_params(&params);
+    let csv = ids[0].map(|_| report::time_series_with_acceleration_csv(&run.steady, &model));
+    let defects = envelope::SimulateReport::of(&model, &run);
     let summary = ids[1]
-        .map(|_| serde_json::to_string_pretty(&report::summary_json(&params, &spec, &run)))
+        .map(|_| {
+            let mut j = report::summary_json(&params, &spec, &run);
+            defects.add_to(&mut j);
+            serde_json::to_string_pretty(&j)
+        })
         .transpose()?
         .map(|t| t + "\n");
     let contents: Vec<(OutputId, &[u8])> = [(ids[0], &csv), (ids[1], &summary)]
@@ -412,6 +424,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         .collect();
     outputs.commit(&contents)?;
     eprintln!("{}", report::summary_text(&run));
+    eprintln!("{}", defects.text());
     Ok(())
 }
 
