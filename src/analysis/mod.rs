@@ -27,6 +27,7 @@ macro_rules! try_completed {
 pub mod classify;
 pub mod compare;
 pub mod defect_report;
+pub mod defect_scan;
 pub mod envelope;
 pub mod lyapunov;
 pub mod observe;

@@ -176,7 +176,9 @@ fn uniform_rate(t: &[f64]) -> Result<f64, String> {
     }
     for (k, w) in t.windows(2).enumerate() {
         let step = w[1] - w[0];
-        if !((step - dt).abs() <= UNIFORM_TOL * dt) {
+        // NaN steps fail too: `<=` is false for them.
+        let uniform = (step - dt).abs() <= UNIFORM_TOL * dt;
+        if !uniform {
             return Err(format!(
                 "step {} (row {}, t = {} s) is {step:e} s against the mean {dt:e} s: not \
                  uniformly sampled (allowed: within {} % of the mean)",

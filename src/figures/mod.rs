@@ -19,6 +19,7 @@
 //! | fig04, fig11-fig13 | Figs. 4, 11-13 | [`bifurcation`] |
 //! | fig14-fig19 | beyond the paper | [`bifurcation`] |
 //! | fig20 | beyond the paper: the calibration's conflict matrix | [`conflicts`] |
+//! | fig21-fig23 | beyond the paper: localized defects, envelope analysis | [`defects`] |
 //!
 //! The generators draw what [`crate::analysis`] measured; the drawing kits are
 //! [`render`] (canvas, font, text with subscripts, palette), [`plot`] (charts: axes,
@@ -27,6 +28,7 @@
 
 pub mod bifurcation;
 pub mod conflicts;
+pub mod defects;
 pub mod labels;
 pub mod plot;
 mod progress;
@@ -230,7 +232,7 @@ const fn fig(
 }
 
 /// The registry: one id, one generator, in id order.
-static FIGURES: [Figure; 20] = [
+static FIGURES: [Figure; 23] = [
     fig(
         "fig01",
         "Fig. 1",
@@ -330,6 +332,24 @@ static FIGURES: [Figure; 20] = [
         "beyond the paper (calibration)",
         "Conflict matrix of the claims over a calibration search",
         conflicts::fig20,
+    ),
+    fig(
+        "fig21",
+        "beyond the paper (defects)",
+        "Healthy vs outer, inner, ball spall: acceleration and its spectrum",
+        defects::fig21,
+    ),
+    fig(
+        "fig22",
+        "beyond the paper (defects)",
+        "Healthy vs outer, inner, ball spall: envelope spectra, lines labelled",
+        defects::fig22,
+    ),
+    fig(
+        "fig23",
+        "beyond the paper (defects)",
+        "The envelope's defect line against speed",
+        defects::fig23,
     ),
 ];
 
