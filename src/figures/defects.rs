@@ -379,83 +379,101 @@ fn kind_of(p: &Params) -> DefectKind {
     p.defect.defect_kind
 }
 
-/// fig23: the envelope's defect line against speed, each defect beside a healthy
-/// bearing's envelope at the same frequency.
-pub fn fig23(ctx: &Ctx) -> Result<Rendered> {
-    let s: ScanSpec = ctx.spec()?;
-    let healthy = ctx.params_with(&s.set)?;
-    let mut curves: Vec<(Case, DefectKind, Vec<LinePoint>, Vec<LinePoint>)> = vec![];
+/// One defect of fig23: its line against speed, and the healthy bearing's there.
+struct Curve {
+    case: Case,
+    kind: DefectKind,
+    sick: Vec<LinePoint>,
+    healthy: Vec<LinePoint>,
+}
+
+/// The scans of fig23, one per case (each scan parallel over the speeds).
+fn scans(ctx: &Ctx, s: &ScanSpec, healthy: &Params) -> Result<Vec<Curve>> {
+    let mut curves = vec![];
     for (i, c) in s.cases.iter().enumerate() {
         let p = case_params(ctx, &s.set, c)?;
         let kind = kind_of(&p);
         let sick = defect_scan::line_vs_speed(&p, kind, &s.speeds_rpm, &s.record)?;
-        let base = defect_scan::line_vs_speed(&healthy, kind, &s.speeds_rpm, &s.record)?;
+        let base = defect_scan::line_vs_speed(healthy, kind, &s.speeds_rpm, &s.record)?;
         ctx.progress(i + 1, s.cases.len());
-        curves.push((c.clone(), kind, sick, base));
+        curves.push(Curve {
+            case: c.clone(),
+            kind,
+            sick,
+            healthy: base,
+        });
     }
-    // Below the floor is no line but rounding (a healthy bearing has none at 2 BSF,
-    // which is off the shaft's harmonics): drawn at the floor, as the caption says.
-    let lg = |pts: &[LinePoint]| -> Vec<(f64, f64)> {
-        pts.iter()
-            .filter(|q| !q.amplitude.is_nan())
-            .map(|q| (q.speed_rpm, q.amplitude.max(LINE_FLOOR).log10()))
-            .collect()
-    };
+    Ok(curves)
+}
+
+/// A scan as (speed, log10 amplitude). Below the floor is no line but rounding (a
+/// healthy bearing has none at 2 BSF, which is off the shaft's harmonics): drawn
+/// at the floor, as the caption says.
+fn log_points(pts: &[LinePoint]) -> Vec<(f64, f64)> {
+    pts.iter()
+        .filter(|q| !q.amplitude.is_nan())
+        .map(|q| (q.speed_rpm, q.amplitude.max(LINE_FLOOR).log10()))
+        .collect()
+}
+
+fn fig23_svg(s: &ScanSpec, curves: &[Curve]) -> Result<String> {
     type Points = Vec<(f64, f64)>;
-    let drawn: Vec<(Points, Points)> = curves.iter().map(|(_, _, a, b)| (lg(a), lg(b))).collect();
+    let drawn: Vec<(Points, Points)> = curves
+        .iter()
+        .map(|c| (log_points(&c.sick), log_points(&c.healthy)))
+        .collect();
     let y = padded_range(
         drawn
             .iter()
             .flat_map(|(a, b)| a.iter().chain(b).map(|p| p.1)),
         0.08,
     );
-    let x = padded_range(s.speeds_rpm.iter().copied(), 0.03);
-    let svg = render::svg(FIG23_SIZE, |root| {
+    let axes = Axes {
+        x: padded_range(s.speeds_rpm.iter().copied(), 0.03),
+        y: (y.0, y.1 + 0.2 * (y.1 - y.0)),
+        x_desc: "speed (rpm)".into(),
+        y_desc: "log10 of the envelope line (m/s²)".into(),
+    };
+    render::svg(FIG23_SIZE, |root| {
         let cells = root.split_evenly((1, curves.len().max(1)));
-        for (i, ((c, kind, _, _), (a, b))) in curves.iter().zip(&drawn).enumerate() {
-            let axes = Axes {
-                x,
-                y: (y.0, y.1 + 0.2 * (y.1 - y.0)),
-                x_desc: "speed (rpm)".into(),
-                y_desc: "log10 of the envelope line (m/s²)".into(),
-            };
+        for (i, (c, (a, b))) in curves.iter().zip(&drawn).enumerate() {
             let mut chart = plot::chart(&cells[i], &axes, Some((b'a' + i as u8) as char))?;
-            let line = symbol(*kind);
-            let sick_label = format!("{}: line at {line}", c.name);
+            let line = symbol(c.kind);
+            let sick_label = format!("{}: line at {line}", c.case.name);
             let base_label = format!("healthy at {line}");
+            let color = COLORS[(i + 1) % COLORS.len()];
+            let style = |points, color, dashed, label| Line {
+                points,
+                color,
+                dashed,
+                width: 2,
+                label: Some(label),
+            };
             plot::draw_lines(
                 &mut chart,
                 &[
-                    Line {
-                        points: a,
-                        color: COLORS[(i + 1) % COLORS.len()],
-                        dashed: false,
-                        width: 2,
-                        label: Some(&sick_label),
-                    },
-                    Line {
-                        points: b,
-                        color: palette::BLACK,
-                        dashed: true,
-                        width: 2,
-                        label: Some(&base_label),
-                    },
+                    style(a, color, false, &sick_label),
+                    style(b, palette::BLACK, true, &base_label),
                 ],
             )?;
-            plot::dots(&mut chart, a, &axes, &COLORS[(i + 1) % COLORS.len()], 3)?;
+            plot::dots(&mut chart, a, &axes, &color, 3)?;
         }
         Ok(())
-    })?;
+    })
+}
+
+/// fig23's data, and what it measured per case.
+fn fig23_data(curves: &[Curve]) -> (String, Vec<Value>) {
     let mut csv = String::from(
         "case,speed_rpm,impact_rate_hz,envelope_line_m_per_s2,healthy_line_m_per_s2,points_to\n",
     );
     let mut measured = vec![];
-    for (c, kind, sick, base) in &curves {
-        for (q, h) in sick.iter().zip(base) {
+    for c in curves {
+        for (q, h) in c.sick.iter().zip(&c.healthy) {
             csv_line(
                 &mut csv,
                 &[
-                    c.name.clone(),
+                    c.case.name.clone(),
                     format!("{}", q.speed_rpm),
                     format!("{:.6}", q.impact_rate_hz),
                     format!("{:e}", q.amplitude),
@@ -464,36 +482,53 @@ pub fn fig23(ctx: &Ctx) -> Result<Rendered> {
                 ],
             );
         }
-        let right = sick.iter().filter(|q| q.points_to == Some(*kind)).count();
+        let right = c
+            .sick
+            .iter()
+            .filter(|q| q.points_to == Some(c.kind))
+            .count();
+        let min_ratio = c
+            .sick
+            .iter()
+            .zip(&c.healthy)
+            .map(|(q, h)| q.amplitude / h.amplitude)
+            .fold(f64::INFINITY, f64::min);
         measured.push(json!({
-            "case": c.name,
-            "kind": kind.name(),
+            "case": c.case.name,
+            "kind": c.kind.name(),
             "diagnosed_right": right,
-            "speeds": sick.len(),
-            "min_ratio_to_healthy": sick.iter().zip(base)
-                .map(|(q, h)| q.amplitude / h.amplitude).fold(f64::INFINITY, f64::min),
+            "speeds": c.sick.len(),
+            "min_ratio_to_healthy": min_ratio,
         }));
     }
+    (csv, measured)
+}
+
+/// fig23: the envelope's defect line against speed, each defect beside a healthy
+/// bearing's envelope at the same frequency.
+pub fn fig23(ctx: &Ctx) -> Result<Rendered> {
+    let s: ScanSpec = ctx.spec()?;
+    let healthy = ctx.params_with(&s.set)?;
+    let curves = scans(ctx, &s, &healthy)?;
+    let svg = fig23_svg(&s, &curves)?;
+    let (csv, measured) = fig23_data(&curves);
     let mut prov = Map::new();
     prov.insert("params".into(), json!(healthy));
     prov.insert("record".into(), json!(s.record));
-    prov.insert(
-        "cases".into(),
-        json!(s
-            .cases
-            .iter()
-            .map(|c| json!({"name": c.name, "set": c.set}))
-            .collect::<Vec<_>>()),
-    );
-    prov.insert("measured".into(), json!(measured));
-    let summary: Vec<String> = measured
+    let cases: Vec<Value> = s
+        .cases
         .iter()
-        .map(|m| {
+        .map(|c| json!({"name": c.name, "set": c.set}))
+        .collect();
+    prov.insert("cases".into(), json!(cases));
+    prov.insert("measured".into(), json!(measured));
+    let summary: Vec<String> = curves
+        .iter()
+        .zip(&measured)
+        .map(|(c, m)| {
             format!(
                 "{} named right at {} of {} speeds",
-                m["case"].as_str().unwrap_or(""),
-                m["diagnosed_right"],
-                m["speeds"]
+                c.case.name, m["diagnosed_right"], m["speeds"]
             )
         })
         .collect();
