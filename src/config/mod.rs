@@ -47,6 +47,7 @@
 pub mod defect;
 mod keys;
 mod overrides;
+pub mod sets;
 pub mod table;
 mod text;
 
@@ -62,7 +63,7 @@ use std::path::Path;
 /// in so that `--params` can default to it from any working directory.
 pub const PAPER_PARAMS_TOML: &str = include_str!("../../paper/params.toml");
 
-/// Which contact geometry computes the ball deformations (DESIGN.md §1).
+/// Which contact geometry computes the ball deformations (docs/DESIGN.md §1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum ContactModel {
@@ -293,6 +294,8 @@ pub enum ParamError {
     },
     #[error("--set {shown}: {why}")]
     BadOverride { shown: String, why: String },
+    #[error("no parameter set named `{name}`; known sets: {known}")]
+    UnknownSet { name: String, known: String },
     #[error("--set {key}: no such parameter; known keys: {known}")]
     UnknownKey { key: String, known: String },
     #[error("`{key}` is given twice, by {first} and by {second}: give it once")]
