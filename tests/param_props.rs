@@ -5,6 +5,7 @@
 //! a model with a finite, positive C_b. Overrides are order-independent: reversed,
 //! the same list is accepted or refused alike, with the same result.
 
+use bearing_dynamics::config::table::Access;
 use bearing_dynamics::config::{Params, PARAMS};
 use bearing_dynamics::model::RotorBearing;
 use proptest::prelude::*;
@@ -154,13 +155,14 @@ proptest! {
         index in 0..PARAMS.len(),
         t in 0.0f64..=1.0,
     ) {
-        // Any value inside a key's range is accepted on the paper's set, unless a
-        // cross-constraint refuses it (ball size, damping rate), and then the
-        // message names the constraint.
+        // Any value inside a key's range (whole for a count) is accepted on the
+        // paper's set, unless a cross-constraint refuses it (ball size, damping
+        // rate, a spall wider than the ball spacing), and then the message names
+        // the constraint.
         let q = &PARAMS[index];
         let Some(r) = q.range else { return Ok(()) };
         let mut x = r.min + t * (r.max - r.min);
-        if q.key == "balls" {
+        if matches!(q.access, Access::Count { .. }) {
             x = x.round();
         }
         let base = if q.section.name() == "bearing.material" { material_set() } else { Params::paper() };
@@ -170,7 +172,7 @@ proptest! {
                 let m = e.to_string();
                 prop_assert!(
                     m.contains("pitch circle") || m.contains("pitch diameter")
-                        || m.contains("too stiff"),
+                        || m.contains("too stiff") || m.contains("spacing of"),
                     "{} = {x} refused: {m}", q.key
                 );
             }
