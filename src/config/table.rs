@@ -33,6 +33,8 @@ pub enum Section {
     /// `[bearing.material]`, present only when C_b is computed from it.
     Material,
     Solver,
+    /// `[defect]`, optional: a localized spall (beyond the paper).
+    Defect,
 }
 
 impl Section {
@@ -44,6 +46,7 @@ impl Section {
             Section::Bearing => "bearing",
             Section::Material => "bearing.material",
             Section::Solver => "solver",
+            Section::Defect => "defect",
         }
     }
 }
@@ -405,7 +408,7 @@ pub fn key_list_text() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::{ContactModel, Material};
+    use crate::config::{ContactModel, DefectKind, Material};
 
     #[test]
     fn every_key_is_once_and_fully_described() {
@@ -444,12 +447,7 @@ mod tests {
             .iter()
             .filter(|q| q.is_numeric() && q.key != "hertz_constant")
         {
-            let r = q.range.unwrap();
-            let v = if q.key == "balls" {
-                9.0
-            } else {
-                r.min + 0.37 * (r.max - r.min)
-            };
+            let v = value_for(q);
             q.set(&mut p, Value::Real(v)).unwrap();
             assert_eq!(q.real(&p), Some(v), "{}", q.key);
         }
@@ -471,15 +469,19 @@ mod tests {
             ("outer_groove_curvature", m.outer_groove_curvature),
             ("rel_tol", p.solver.rel_tol),
             ("abs_tol_nm", p.solver.abs_tol_nm),
+            ("defect_depth_um", p.defect.defect_depth_um),
+            ("defect_width_deg", p.defect.defect_width_deg),
+            ("defect_position_deg", p.defect.defect_position_deg),
+            ("defect_slip_percent", p.defect.defect_slip_percent),
+            ("defect_seed", f64::from(p.defect.defect_seed)),
         ];
+        assert_eq!(
+            fields.len() + 1,
+            PARAMS.iter().filter(|q| q.is_numeric()).count(),
+            "every numeric key but hertz_constant is listed"
+        );
         for (key, got) in fields {
-            let r = param(key).unwrap().range.unwrap();
-            let want = if key == "balls" {
-                9.0
-            } else {
-                r.min + 0.37 * (r.max - r.min)
-            };
-            assert_eq!(got, want, "{key}");
+            assert_eq!(got, value_for(param(key).unwrap()), "{key}");
         }
         // C_b switches the source; the model is a choice.
         let hz = param("hertz_constant").unwrap();
@@ -498,5 +500,27 @@ mod tests {
         model.set(&mut p, Value::Choice("traditional")).unwrap();
         assert_eq!(p.operating.model, ContactModel::Traditional);
         assert!(model.set(&mut p, Value::Real(1.0)).is_err());
+        let kind = param("defect_kind").unwrap();
+        kind.set(&mut p, Value::Choice("ball")).unwrap();
+        assert_eq!(p.defect.defect_kind, DefectKind::Ball);
+        assert!(kind.set(&mut p, Value::Choice("improved")).is_err());
+        assert!(model.set(&mut p, Value::Choice("ball")).is_err());
+        assert_eq!(kind.parse("\"inner\"").unwrap(), Value::Choice("inner"));
+        let e = kind.parse("cracked").unwrap_err().to_string();
+        assert!(
+            e.contains("defect_kind") && e.contains("cracked") && e.contains("none or outer"),
+            "{e}"
+        );
+    }
+
+    /// A distinct in-range value for a numeric key: 37 % of its range, whole for
+    /// a count (9 balls: the paper's 8 and the range's 3 would hide a mix-up).
+    fn value_for(q: &Param) -> f64 {
+        let r = q.range.unwrap();
+        match (q.key, q.access) {
+            ("balls", _) => 9.0,
+            (_, Access::Count { .. }) => (r.min + 0.37 * (r.max - r.min)).round(),
+            _ => r.min + 0.37 * (r.max - r.min),
+        }
     }
 }
