@@ -1,11 +1,16 @@
-//! What kind of response a run shows: equilibrium, period-k, quasi-periodic or
-//! chaotic. The paper judges by eye; we measure.
+//! What kind of response a run shows: escape (free flight), equilibrium, period-k,
+//! quasi-periodic or chaotic. The paper judges by eye; we measure.
 //!
 //! The evidence is the steady-state peak-to-peak range of Y, the Poincaré section of
 //! Y at the forcing period `T_F` ([`super::poincare::SectionPeriod::Forcing`]), the
-//! largest Lyapunov exponent `lambda` ([`super::lyapunov`]) and the 0-1 test's `K`
-//! ([`super::zero_one`]). In this order:
+//! largest Lyapunov exponent `lambda` ([`super::lyapunov`]), the 0-1 test's `K`
+//! ([`super::zero_one`]), and where the rotor was: its largest displacement `|q|`
+//! and the longest stretch without a ball in contact. In this order:
 //!
+//! 0. **escape / free flight** when the rotor has left the bearing: `|q|` beyond
+//!    [`escape_radius`] (`c/2 + ESCAPE_DEFORMATION_OF_BALL * D_b`, a deformation no
+//!    real bearing survives, where the Hertz law no longer holds), or no ball in
+//!    contact for a whole forcing period (the bearing does not carry the rotor);
 //! 1. **equilibrium** when the range is below [`EQUILIBRIUM_RANGE_M`];
 //! 2. **period-k** when the section repeats with period `k <= MAX_PERIOD`
 //!    ([`poincare_period`]): at the forcing period a periodic response is a finite
@@ -22,6 +27,13 @@
 //!
 //! When `Bn` is irrational the forcing section is the shaft period and never
 //! repeats exactly; then steps 3-4 decide.
+//!
+//! A regular verdict (equilibrium or period-k) beside an exponent above the chaos
+//! threshold is a contradiction: a periodic orbit's exponent is <= 0. [`check`]
+//! reports it as an [`Inconsistency`] instead of letting the verdict stand without
+//! comment: either the section's tolerance is coarser than the chaos (a thin
+//! strange attractor on a large orbit), or the exponent measures the solver's
+//! noise rather than the dynamics (then a tighter `rel_tol` changes it).
 
 use std::fmt;
 
@@ -59,9 +71,28 @@ pub const LYAPUNOV_CHAOS_PER_PERIOD: f64 = 0.01;
 /// the test's two limits 0 and 1 (Gottwald & Melbourne's own cut).
 pub const K_CHAOS: f64 = 0.5;
 
+/// Ball deformation, as a fraction of the ball diameter `D_b`, beyond which the
+/// rotor has left the bearing. The elastic deformation at a steel ball bearing's
+/// static load rating (4.2 GPa contact stress, ISO 76, where the permanent dent is
+/// already 1e-4 D_b) is about 0.6 % of D_b (the paper's bearing: 37 µm for a 3 kN
+/// ball load); 1 % is more than twice that load. No real bearing runs there, and
+/// the Hertz law of eq. (9), for contacts small beside the ball, no longer
+/// describes it. The paper's bearing: 64 µm, six gaps.
+pub const ESCAPE_DEFORMATION_OF_BALL: f64 = 0.01;
+
+/// The largest `|q|` at which the bearing still holds the rotor, m: the clearance
+/// `c/2` plus [`ESCAPE_DEFORMATION_OF_BALL`] of the ball diameter `D_b` (both m).
+pub fn escape_radius(gap: f64, ball_diameter: f64) -> f64 {
+    0.5 * gap + ESCAPE_DEFORMATION_OF_BALL * ball_diameter
+}
+
 /// The kind of response.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub enum Regime {
+    /// The rotor left the bearing (deformed the balls beyond
+    /// [`ESCAPE_DEFORMATION_OF_BALL`]) or flew free of every ball for a whole
+    /// forcing period: not a state of the bearing the model describes.
+    Escape,
     Equilibrium,
     /// Period `period` forcing periods.
     Periodic {
@@ -72,9 +103,11 @@ pub enum Regime {
 }
 
 impl Regime {
-    /// Short name for CSV columns: `E`, `P1`, `P2`, ..., `QP`, `C`.
+    /// Short name for CSV columns: `ESC`, `E`, `P1`, `P2`, ..., `QP`, `C`
+    /// ([`CLASS_CODES`] says what each means).
     pub fn short_name(&self) -> String {
         match self {
+            Regime::Escape => "ESC".into(),
             Regime::Equilibrium => "E".into(),
             Regime::Periodic { period } => format!("P{period}"),
             Regime::QuasiPeriodic => "QP".into(),
@@ -83,16 +116,36 @@ impl Regime {
     }
 
     /// Periodic or at rest: the paper's "S" (relatively stable) regions; "U"
-    /// (quasi-periodic or chaotic) otherwise.
+    /// (quasi-periodic or chaotic, and an escape) otherwise.
     pub fn is_stable(&self) -> bool {
         matches!(self, Regime::Equilibrium | Regime::Periodic { .. })
     }
 }
 
+/// The class codes of [`Regime::short_name`] and what each means, for the help
+/// texts and the outputs that use the codes.
+pub const CLASS_CODES: &[(&str, &str)] = &[
+    ("ESC", "escape / free flight: the rotor left the bearing (ball deformation beyond 1 % of the ball diameter) or touched no ball for a whole forcing period"),
+    ("E", "equilibrium: at rest (peak-to-peak Y below 1e-11 m)"),
+    ("Pk", "period-k: the section at the forcing period repeats every k forcing periods (P1, P2, ..., P32)"),
+    ("QP", "quasi-periodic: the section does not repeat, nearby trajectories do not separate"),
+    ("C", "chaotic: nearby trajectories separate (Lyapunov exponent above 0.01 per forcing period, or the 0-1 test's K above 0.5)"),
+];
+
+/// [`CLASS_CODES`] on one line: `ESC = escape / ...; E = ...`.
+pub fn class_codes_text() -> String {
+    CLASS_CODES
+        .iter()
+        .map(|(code, what)| format!("{code} = {what}"))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 impl fmt::Display for Regime {
-    /// `equilibrium`, `period-2`, `quasi-periodic`, `chaotic`.
+    /// `escape / free flight`, `equilibrium`, `period-2`, `quasi-periodic`, `chaotic`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            Regime::Escape => f.write_str("escape / free flight"),
             Regime::Equilibrium => f.write_str("equilibrium"),
             Regime::Periodic { period } => write!(f, "period-{period}"),
             Regime::QuasiPeriodic => f.write_str("quasi-periodic"),
@@ -154,6 +207,39 @@ pub struct Evidence {
     /// not separate nearby trajectories is an equilibrium still being approached,
     /// not a torus.
     pub forced: bool,
+    /// Where the rotor was (see [`Whereabouts`]).
+    pub whereabouts: Whereabouts,
+}
+
+/// Where the rotor went during an observation, sampled at its instants: what tells
+/// a rotor the bearing carries from one that left it.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Whereabouts {
+    /// Largest `|q|` seen, m.
+    pub displacement_max_m: f64,
+    /// [`escape_radius`] of the bearing, m.
+    pub escape_radius_m: f64,
+    /// Longest stretch between two instants with a ball in contact (from the start
+    /// or to the end of the observation when the first or last had none), s: the
+    /// whole observation when no instant had one.
+    pub contact_free_s: f64,
+}
+
+impl Whereabouts {
+    /// A rotor in the bearing: always in contact, never beyond the escape radius.
+    pub const HELD: Whereabouts = Whereabouts {
+        displacement_max_m: 0.0,
+        escape_radius_m: f64::INFINITY,
+        contact_free_s: 0.0,
+    };
+
+    /// Whether the rotor left the bearing, or flew free of it for `forcing_period`
+    /// (s) or longer.
+    pub fn escaped(&self, forcing_period: f64) -> bool {
+        self.displacement_max_m > self.escape_radius_m
+            || !self.displacement_max_m.is_finite()
+            || self.contact_free_s >= forcing_period
+    }
 }
 
 /// The clustering tolerance for a response of peak-to-peak range `range`, m.
@@ -163,6 +249,9 @@ pub fn cluster_tolerance(range: f64) -> f64 {
 
 /// The regime the evidence shows (see the module docs for the rules).
 pub fn classify(e: &Evidence) -> Regime {
+    if e.whereabouts.escaped(1.0 / e.forcing_frequency_hz) {
+        return Regime::Escape;
+    }
     if e.signal_range < EQUILIBRIUM_RANGE_M {
         return Regime::Equilibrium;
     }
@@ -183,6 +272,86 @@ pub fn classify(e: &Evidence) -> Regime {
         return Regime::Chaotic;
     }
     Regime::QuasiPeriodic
+}
+
+/// Lyapunov exponent per forcing period (nats) above which a regular verdict is
+/// contradicted: ten times the chaos threshold [`LYAPUNOV_CHAOS_PER_PERIOD`], far
+/// beyond what a finite average does to an exponent that is <= 0 (at a bifurcation,
+/// where the exponent crosses 0, the estimate stays within about the threshold),
+/// yet below any real chaos of the rotor (1.4 per period at 3000 rpm).
+pub const INCONSISTENT_PER_PERIOD: f64 = 10.0 * LYAPUNOV_CHAOS_PER_PERIOD;
+
+/// [`Inconsistency::solver_noise_ratio`] above which the exponent may be the
+/// solver's noise: the errors the step control allows, 1/100 of the shadow's
+/// separation, no longer negligible beside it ([`super::lyapunov`]).
+pub const NOISE_RATIO_SUSPECT: f64 = 0.01;
+
+/// A regular verdict that the exponent contradicts (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Inconsistency {
+    /// The largest Lyapunov exponent over the forcing frequency, nats per forcing
+    /// period.
+    pub lyapunov_per_forcing_period: f64,
+    /// The error the solver's step control allows on this orbit (its relative
+    /// tolerance times the largest state component in the shadow's norm,
+    /// [`super::lyapunov::rotor_scale`]), over the shadow's separation `d0`
+    /// (dimensionless). Above [`NOISE_RATIO_SUSPECT`] the exponent may be noise.
+    pub solver_noise_ratio: f64,
+    /// The run's relative tolerance (dimensionless).
+    pub rel_tol: f64,
+}
+
+impl Inconsistency {
+    /// The code of the flag in a CSV column.
+    pub const CODE: &'static str = "regular-but-lambda-positive";
+
+    /// Whether the solver's noise may explain the exponent.
+    pub fn noise_suspected(&self) -> bool {
+        self.solver_noise_ratio > NOISE_RATIO_SUSPECT
+    }
+}
+
+impl fmt::Display for Inconsistency {
+    /// Why the verdict is in doubt and what to try.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "inconsistent: the section repeats, yet nearby trajectories separate by {:+.2} \
+             per forcing period (above {INCONSISTENT_PER_PERIOD}; a periodic orbit has <= 0); ",
+            self.lyapunov_per_forcing_period
+        )?;
+        if self.noise_suspected() {
+            write!(
+                f,
+                "the solver's allowed error here is {:.2} of the exponent's separation, so the \
+                 exponent may be solver noise: rerun with a smaller rel_tol (about {:.0e})",
+                self.solver_noise_ratio,
+                self.rel_tol * NOISE_RATIO_SUSPECT / self.solver_noise_ratio
+            )
+        } else {
+            f.write_str(
+                "the chaos may be finer than the section's tolerance (1e-3 of the range of Y): \
+                 try --section forcing and more samples, or a sweep around this point",
+            )
+        }
+    }
+}
+
+/// The contradiction between a regular `regime` and the evidence's exponent, if
+/// there is one; `solver_noise_ratio` and `rel_tol` as in [`Inconsistency`].
+pub fn check(
+    e: &Evidence,
+    regime: Regime,
+    (solver_noise_ratio, rel_tol): (f64, f64),
+) -> Option<Inconsistency> {
+    let per_period = e.lyapunov / e.forcing_frequency_hz;
+    let regular = matches!(regime, Regime::Equilibrium | Regime::Periodic { .. });
+    // NaN compares false: a missing exponent contradicts nothing.
+    (regular && per_period > INCONSISTENT_PER_PERIOD).then_some(Inconsistency {
+        lyapunov_per_forcing_period: per_period,
+        solver_noise_ratio,
+        rel_tol,
+    })
 }
 
 #[cfg(test)]
@@ -280,6 +449,7 @@ mod tests {
             lyapunov: lyap.exponent,
             forcing_frequency_hz: 1.0 / period,
             forced: !osc.forcing.is_empty(),
+            whereabouts: Whereabouts::HELD,
         }
     }
 
@@ -377,6 +547,7 @@ mod tests {
             lyapunov,
             forcing_frequency_hz: 1.0,
             forced: true,
+            whereabouts: Whereabouts::HELD,
         };
         eprintln!("logistic r = 4: K = {}", e.k01);
         assert_eq!(classify(&e), Regime::Chaotic);
@@ -419,5 +590,131 @@ mod tests {
         assert!(Regime::Periodic { period: 4 }.is_stable());
         assert!(!Regime::QuasiPeriodic.is_stable());
         assert!(!Regime::Chaotic.is_stable());
+        assert!(!Regime::Escape.is_stable());
+    }
+
+    #[test]
+    fn escape_has_its_names_and_every_code_is_documented() {
+        assert_eq!(Regime::Escape.to_string(), "escape / free flight");
+        assert_eq!(Regime::Escape.short_name(), "ESC");
+        let codes: Vec<&str> = CLASS_CODES.iter().map(|(c, _)| *c).collect();
+        for r in [
+            Regime::Escape,
+            Regime::Equilibrium,
+            Regime::QuasiPeriodic,
+            Regime::Chaotic,
+        ] {
+            assert!(codes.contains(&r.short_name().as_str()), "{r}");
+        }
+        assert!(codes.contains(&"Pk") && Regime::Periodic { period: 7 }.short_name() == "P7");
+        assert!(class_codes_text().starts_with("ESC = escape / free flight"));
+    }
+
+    #[test]
+    fn the_escape_radius_is_the_clearance_and_a_hundredth_of_the_ball() {
+        // The paper's bearing by hand: c/2 = 5 µm, D_b / 100 = 63.5 µm.
+        assert!((escape_radius(10e-6, 6.35e-3) - 68.5e-6).abs() < 1e-15);
+        assert!((escape_radius(0.0, 1e-3) - 1e-5).abs() < 1e-18);
+    }
+
+    /// A periodic section (period 1 at T_F = 0.1 s) over a 10 µm range,
+    /// contracting: what a held rotor at 1200 rpm shows; `w` says where it was.
+    fn held_periodic(w: Whereabouts) -> Evidence {
+        Evidence {
+            section: vec![-5e-6; 40],
+            signal_range: 1e-5,
+            k01: 0.0,
+            lyapunov: -170.0,
+            forcing_frequency_hz: 10.0,
+            forced: true,
+            whereabouts: w,
+        }
+    }
+
+    #[test]
+    fn a_rotor_beyond_the_escape_radius_or_free_for_a_forcing_period_escaped() {
+        let inside = Whereabouts {
+            displacement_max_m: 60e-6,
+            escape_radius_m: 68.5e-6,
+            contact_free_s: 0.099,
+        };
+        assert_eq!(
+            classify(&held_periodic(inside)),
+            Regime::Periodic { period: 1 }
+        );
+        // Beyond the radius, whatever else the evidence says (here a clean period-1,
+        // and below at rest).
+        let out = Whereabouts {
+            displacement_max_m: 70e-6,
+            ..inside
+        };
+        assert_eq!(classify(&held_periodic(out)), Regime::Escape);
+        let at_rest = Evidence {
+            signal_range: 0.0,
+            ..held_periodic(out)
+        };
+        assert_eq!(classify(&at_rest), Regime::Escape);
+        // No ball in contact for a whole forcing period (0.1 s), at rest or not.
+        let free = Whereabouts {
+            contact_free_s: 0.1,
+            ..inside
+        };
+        assert_eq!(classify(&held_periodic(free)), Regime::Escape);
+        assert_eq!(
+            classify(&Evidence {
+                signal_range: 0.0,
+                ..held_periodic(free)
+            }),
+            Regime::Escape
+        );
+        // A state that is no longer a number has left too.
+        let lost = Whereabouts {
+            displacement_max_m: f64::NAN,
+            ..inside
+        };
+        assert_eq!(classify(&held_periodic(lost)), Regime::Escape);
+        assert!(!Whereabouts::HELD.escaped(1e-9));
+    }
+
+    #[test]
+    fn a_regular_verdict_with_a_growing_exponent_is_inconsistent() {
+        let noise = (0.5, 1e-4);
+        // lambda = 2 1/s at f_F = 10 Hz: 0.2 per forcing period, above the 0.1 line.
+        let e = Evidence {
+            lyapunov: 2.0,
+            ..held_periodic(Whereabouts::HELD)
+        };
+        let p1 = classify(&e);
+        assert_eq!(p1, Regime::Periodic { period: 1 });
+        let i = check(&e, p1, noise).expect("period-1 with 0.2 per period");
+        assert!((i.lyapunov_per_forcing_period - 0.2).abs() < 1e-12);
+        assert!(i.noise_suspected());
+        let text = i.to_string();
+        // The suggested tolerance: 1e-4 x 0.01 / 0.5 = 2e-6.
+        assert!(
+            text.contains("+0.20 per forcing period") && text.contains("rel_tol (about 2e-6)"),
+            "{text}"
+        );
+        // Without noise the other explanation.
+        let quiet = check(&e, p1, (1e-3, 1e-6)).unwrap();
+        assert!(!quiet.noise_suspected());
+        assert!(quiet
+            .to_string()
+            .contains("finer than the section's tolerance"));
+        assert_eq!(check(&e, Regime::Equilibrium, noise).is_some(), true);
+        // Below the line (0.05 per period), in a non-regular regime, or without an
+        // exponent: nothing to say.
+        let weak = Evidence {
+            lyapunov: 0.5,
+            ..e.clone()
+        };
+        assert_eq!(check(&weak, p1, noise), None);
+        assert_eq!(check(&e, Regime::Chaotic, noise), None);
+        assert_eq!(check(&e, Regime::Escape, noise), None);
+        let none = Evidence {
+            lyapunov: f64::NAN,
+            ..e
+        };
+        assert_eq!(check(&none, p1, noise), None);
     }
 }

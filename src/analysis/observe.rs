@@ -12,12 +12,20 @@
 //!   the classifier compares with sees the whole orbit, not only the section;
 //! - optionally a uniform time series (for the spectrum of [`super::steady`]).
 //!
+//! At the section instants and their sub-samples it also notes where the rotor is:
+//! its largest `|q|` and whether any ball touches ([`RotorBearing::balls_in_contact`],
+//! the model's own deformations), for telling a rotor that left the bearing
+//! ([`super::classify::Whereabouts`]).
+//!
 //! Then the response is classified ([`super::classify`]) from the section at the
 //! forcing period ([`forcing_subsection`]), the range of Y, the 0-1 test of the
-//! section ([`super::zero_one`]) and the Lyapunov exponent.
+//! section ([`super::zero_one`]), the Lyapunov exponent and the whereabouts, and a
+//! regular verdict the exponent contradicts is flagged ([`super::classify::check`]).
 
-use super::classify::{classify, Evidence, Regime};
-use super::lyapunov::{warmup_for, LyapunovTracker, ROTOR_D0};
+use super::classify::{
+    self, classify, escape_radius, Evidence, Inconsistency, Regime, Whereabouts,
+};
+use super::lyapunov::{rotor_scale, warmup_for, LyapunovTracker, ROTOR_D0};
 use super::poincare::{forcing_subsection, SectionPeriod, Strobe};
 use super::run::{Simulation, TimeSeries};
 use super::zero_one::zero_one_test;
@@ -46,6 +54,8 @@ pub struct Observation {
     pub section_period_s: f64,
     /// `t_0`, s.
     pub t0: f64,
+    /// `T_F`, the forcing period the regime is judged at, s.
+    pub forcing_period_s: f64,
     pub regime: Regime,
     /// 0-1 test K of the section's Y.
     pub k01: f64,
@@ -55,6 +65,12 @@ pub struct Observation {
     /// too).
     pub y_min: f64,
     pub y_max: f64,
+    /// Where the rotor went: largest `|q|`, escape radius, longest stretch without
+    /// a ball in contact (what an escape is decided by).
+    pub whereabouts: Whereabouts,
+    /// A regular regime that the exponent contradicts, and why (None when they
+    /// agree).
+    pub inconsistency: Option<Inconsistency>,
     /// Cost of the observation: the main trajectory's steps from `t_0` on plus the
     /// Lyapunov shadow's.
     pub stats: Stats,
@@ -136,10 +152,13 @@ pub fn observe_from(
         if !progress(t) {
             return Ok(Outcome::Interrupted { t_s: t });
         }
-        rec.record(kind, t, &y)?;
+        rec.record(&sim.model, kind, t, &y)?;
     }
     let main = stats_between(main_before, sim.stats());
-    Ok(Outcome::Completed(rec.finish(&sim.model, &strobe, main)))
+    let rel_tol = params.solver.rel_tol;
+    Ok(Outcome::Completed(
+        rec.finish(&sim.model, &strobe, main, rel_tol),
+    ))
 }
 
 /// The result of a run that was never asked to stop (its progress callback always
@@ -207,6 +226,76 @@ struct Recorder {
     y_min: f64,
     y_max: f64,
     series: TimeSeries,
+    /// The rotor's path at the section instants and sub-samples.
+    path: Path,
+}
+
+/// Where the rotor went, at the section instants and their sub-samples.
+struct Path {
+    /// Largest |q|, m.
+    q_max: f64,
+    /// Largest |y_i| of every state component, SI.
+    state_max: [f64; 4],
+    /// The first and the last instant with a ball in contact, s.
+    contact: Option<(f64, f64)>,
+    /// Longest stretch between two instants in contact, s.
+    contact_free: f64,
+    /// The last instant seen, s.
+    t_last: f64,
+}
+
+impl Path {
+    fn new(t0: f64) -> Path {
+        Path {
+            q_max: 0.0,
+            state_max: [0.0; 4],
+            contact: None,
+            contact_free: 0.0,
+            t_last: t0,
+        }
+    }
+
+    fn visit(&mut self, model: &RotorBearing, t: f64, y: &[f64; 4]) {
+        // NaN would be lost by max: keep it, the classifier treats it as escape.
+        let q = y[0].hypot(y[1]);
+        self.q_max = if q.is_nan() { q } else { self.q_max.max(q) };
+        for (m, v) in self.state_max.iter_mut().zip(y) {
+            *m = m.max(v.abs());
+        }
+        if model.balls_in_contact(t, [y[0], y[1]]) > 0 {
+            self.contact = Some(match self.contact {
+                None => (t, t),
+                Some((first, last)) => {
+                    self.contact_free = self.contact_free.max(t - last);
+                    (first, t)
+                }
+            });
+        }
+        self.t_last = t;
+    }
+
+    fn whereabouts(&self, model: &RotorBearing, t0: f64) -> Whereabouts {
+        let contact_free = match self.contact {
+            None => self.t_last - t0,
+            Some((first, last)) => self.contact_free.max(first - t0).max(self.t_last - last),
+        };
+        Whereabouts {
+            displacement_max_m: self.q_max,
+            escape_radius_m: escape_radius(model.bearing.gap, 2.0 * model.bearing.r_ball),
+            contact_free_s: contact_free,
+        }
+    }
+
+    /// The solver's allowed error on this path over the Lyapunov shadow's
+    /// separation: `rel_tol max_i(|y_i| / scale_i) / d0` (see
+    /// [`Inconsistency::solver_noise_ratio`]).
+    fn noise_ratio(&self, model: &RotorBearing, rel_tol: f64) -> f64 {
+        let scale = rotor_scale(model);
+        let largest = (0..4)
+            .map(|i| self.state_max[i] / scale[i])
+            .fold(0.0, f64::max);
+        rel_tol * largest / ROTOR_D0
+    }
 }
 
 impl Recorder {
@@ -223,10 +312,17 @@ impl Recorder {
             y_min: f64::INFINITY,
             y_max: f64::NEG_INFINITY,
             series,
+            path: Path::new(t0),
         }
     }
 
-    fn record(&mut self, kind: Sample, t: f64, y: &[f64; 4]) -> Result<(), AnalysisError> {
+    fn record(
+        &mut self,
+        model: &RotorBearing,
+        kind: Sample,
+        t: f64,
+        y: &[f64; 4],
+    ) -> Result<(), AnalysisError> {
         match kind {
             Sample::Section => {
                 // The shadow starts at t_0; every later instant closes an interval.
@@ -235,8 +331,12 @@ impl Recorder {
                 }
                 self.section.push(*y);
                 self.widen(y[1]);
+                self.path.visit(model, t, y);
             }
-            Sample::Range => self.widen(y[1]),
+            Sample::Range => {
+                self.widen(y[1]);
+                self.path.visit(model, t, y);
+            }
             Sample::Uniform => {
                 self.series.t.push(t);
                 self.series.states.push(*y);
@@ -250,34 +350,44 @@ impl Recorder {
         self.y_max = self.y_max.max(y);
     }
 
-    /// Classify what was seen; `main` is the main trajectory's cost of the pass.
+    /// Classify what was seen; `main` is the main trajectory's cost of the pass,
+    /// `rel_tol` the solver's relative tolerance.
     fn finish(
         self,
         model: &RotorBearing,
         strobe: &Strobe,
         main: Stats,
+        rel_tol: f64,
     ) -> (Observation, TimeSeries) {
         let section_y: Vec<f64> = self.section.iter().map(|s| s[1]).collect();
         let k01 = zero_one_test(&section_y);
         let lyapunov = self.tracker.exponent();
         let tf = forcing_period(model);
-        let regime = classify(&Evidence {
+        let whereabouts = self.path.whereabouts(model, self.t0);
+        let evidence = Evidence {
             section: forcing_subsection(&section_y, strobe.period(), tf),
             signal_range: self.y_max - self.y_min,
             k01,
             lyapunov,
             forcing_frequency_hz: 1.0 / tf,
             forced: model.omega != 0.0,
-        });
+            whereabouts,
+        };
+        let regime = classify(&evidence);
+        let noise = (self.path.noise_ratio(model, rel_tol), rel_tol);
+        let inconsistency = classify::check(&evidence, regime, noise);
         let obs = Observation {
             section: self.section,
             section_period_s: strobe.period(),
             t0: self.t0,
+            forcing_period_s: tf,
             regime,
             k01,
             lyapunov,
             y_min: self.y_min,
             y_max: self.y_max,
+            whereabouts,
+            inconsistency,
             stats: main.merged(self.tracker.stats()),
         };
         (obs, self.series)

@@ -5,7 +5,8 @@
 //! ([`super::sweep::SweepResult`], as methods). Units are SI unless a column's
 //! name says otherwise.
 
-use super::classify::Regime;
+use super::classify::{Inconsistency, Regime};
+use super::observe::Observation;
 use super::run::TimeSeries;
 use super::spectrum::Peak;
 use super::steady::{SteadyRun, SteadySpec};
@@ -51,6 +52,8 @@ pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serd
         "y_min_m": run.obs.y_min,
         "y_max_m": run.obs.y_max,
         "regime": run.obs.regime.to_string(),
+        "whereabouts": run.obs.whereabouts,
+        "inconsistency": inconsistency_json(run.obs.inconsistency.as_ref()),
         "k01": run.obs.k01,
         "lyapunov_per_s": run.obs.lyapunov,
         "section_period_s": run.obs.section_period_s,
@@ -60,7 +63,44 @@ pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serd
     })
 }
 
-/// Two lines for a terminal.
+/// A regime the exponent contradicts, for JSON: its numbers, the code of the
+/// table's `flag` column and why, in words; null when they agree.
+pub fn inconsistency_json(i: Option<&Inconsistency>) -> serde_json::Value {
+    match i {
+        None => serde_json::Value::Null,
+        Some(i) => serde_json::json!({
+            "code": Inconsistency::CODE,
+            "lyapunov_per_forcing_period": i.lyapunov_per_forcing_period,
+            "solver_noise_ratio": i.solver_noise_ratio,
+            "why": i.to_string(),
+        }),
+    }
+}
+
+/// The regime in words, with what made it an escape: how far the rotor went or
+/// how long it flew free.
+pub fn regime_text(obs: &Observation) -> String {
+    let (w, forcing_period_s) = (&obs.whereabouts, obs.forcing_period_s);
+    if obs.regime != Regime::Escape {
+        return obs.regime.to_string();
+    }
+    if w.contact_free_s >= forcing_period_s {
+        format!(
+            "{} (no ball in contact for {:.4} s; a forcing period is {:.4} s)",
+            obs.regime, w.contact_free_s, forcing_period_s
+        )
+    } else {
+        format!(
+            "{} (|q| reached {:.4} µm, beyond the {:.4} µm at which the balls would be \
+             deformed by 1 % of their diameter)",
+            obs.regime,
+            w.displacement_max_m * 1e6,
+            w.escape_radius_m * 1e6
+        )
+    }
+}
+
+/// Two lines for a terminal (three when the regime and the exponent disagree).
 pub fn summary_text(run: &SteadyRun) -> String {
     let dom = run
         .dominant()
@@ -72,17 +112,21 @@ pub fn summary_text(run: &SteadyRun) -> String {
             )
         })
         .unwrap_or_else(|| "none".into());
-    format!(
+    let mut text = format!(
         "f_r = {:.3} Hz, f_vc = {:.3} Hz, dominant {dom}, Y in [{:.4}, {:.4}] µm, {} (K = {:.2}, λ = {:.3} 1/s)\nsolver: {}",
         run.f_r,
         run.f_vc,
         run.obs.y_min * 1e6,
         run.obs.y_max * 1e6,
-        run.obs.regime,
+        regime_text(&run.obs),
         run.obs.k01,
         run.obs.lyapunov,
         run.stats
-    )
+    );
+    if let Some(i) = &run.obs.inconsistency {
+        let _ = write!(text, "\nnote: {} is {i}", run.obs.regime);
+    }
+    text
 }
 
 impl SweepResult {
@@ -102,10 +146,13 @@ impl SweepResult {
         s
     }
 
-    /// One row per value and direction.
+    /// One row per value and direction: the class code
+    /// ([`super::classify::CLASS_CODES`]), the period, the 0-1 test's K, the
+    /// exponent, the range of Y, the largest |q|, and `flag`: empty, or
+    /// [`Inconsistency::CODE`] when the class and the exponent disagree.
     pub fn table_csv(&self) -> String {
         let mut s = format!(
-            "{},direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m\n",
+            "{},direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m,q_max_m,flag\n",
             self.param_header()
         );
         for p in &self.points {
@@ -113,9 +160,10 @@ impl SweepResult {
                 Regime::Periodic { period } => period.to_string(),
                 _ => String::new(),
             };
+            let flag = p.obs.inconsistency.map_or("", |_| Inconsistency::CODE);
             let _ = writeln!(
                 s,
-                "{},{},{},{},{:.4},{:.4e},{:e},{:e}",
+                "{},{},{},{},{:.4},{:.4e},{:e},{:e},{:e},{flag}",
                 p.value,
                 p.direction.name(),
                 p.obs.regime.short_name(),
@@ -123,7 +171,8 @@ impl SweepResult {
                 p.obs.k01,
                 p.obs.lyapunov,
                 p.obs.y_min,
-                p.obs.y_max
+                p.obs.y_max,
+                p.obs.whereabouts.displacement_max_m,
             );
         }
         s

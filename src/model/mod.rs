@@ -278,6 +278,22 @@ impl RotorBearing {
         v
     }
 
+    /// How many balls touch both rings at time `t` and position `q` (deformation
+    /// `delta_i >= 0`, the defect's drop included): the same deformations as the
+    /// force, counted rather than summed, for telling a rotor the bearing carries
+    /// from one in free flight ([`crate::analysis::classify`]).
+    pub fn balls_in_contact(&self, t: f64, q: [f64; 2]) -> usize {
+        let (cp, sp) = self.cage_phase(t);
+        let phase = self.defect_phase(t);
+        (0..self.bearing.n_balls)
+            .filter(|&i| {
+                let e = self.bearing.ball_direction(i, cp, sp);
+                let (delta, _) = self.deformation(q, e);
+                delta - phase.as_ref().map_or(0.0, |ph| ph.drop(i)) >= 0.0
+            })
+            .count()
+    }
+
     /// Every ball's geometry and force at time `t` and position `q`.
     pub fn ball_contacts(&self, t: f64, q: [f64; 2]) -> Vec<BallContact> {
         let (cp, sp) = self.cage_phase(t);
@@ -394,6 +410,36 @@ mod tests {
                 // R_t lies on r_outer(c) - c/2 = r_mean + r_ball from O (eqs. 17, 21-23)
                 let rt = (b.outer_point[0].powi(2) + b.outer_point[1].powi(2)).sqrt();
                 assert!((rt - (m.bearing.r_outer() - m.bearing.gap / 2.0)).abs() < 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn balls_in_contact_counts_what_the_geometry_says() {
+        // Centred with clearance: none. Pushed straight down by c/2 + 1 µm in the
+        // traditional model, ball i touches when q.e_i = (c/2 + 1 µm)(-sin theta_i)
+        // >= c/2, i.e. sin theta_i <= -c / (c + 2 µm) = -5/6 for the 10 µm gap: at
+        // t = 0 (theta_i = 2 pi i / 8) only ball 6 (theta = 270°), checked by hand.
+        let m = model(ContactModel::Traditional);
+        let c = m.bearing.gap;
+        assert_eq!(m.balls_in_contact(0.0, [0.0, 0.0]), 0);
+        assert_eq!(m.balls_in_contact(0.0, [0.0, -(c / 2.0 + 1e-6)]), 1);
+        // Far beyond the gap every ball with a downward direction touches (3 of 8
+        // have sin theta < -0.5 ... here all with q.e_i >= c/2: 225°, 270°, 315°).
+        assert_eq!(m.balls_in_contact(0.0, [0.0, -10.0 * c]), 3);
+        // Against the per-ball geometry of ball_contacts, both models, many states.
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let m = model(kind);
+            for k in 0..200 {
+                let (t, a) = (1e-3 * k as f64, 0.37 * k as f64);
+                let r = c * (0.3 + 0.02 * k as f64);
+                let q = [r * a.cos(), r * a.sin()];
+                let by_geometry = m
+                    .ball_contacts(t, q)
+                    .iter()
+                    .filter(|b| b.deformation >= 0.0)
+                    .count();
+                assert_eq!(m.balls_in_contact(t, q), by_geometry, "{kind:?} {k}");
             }
         }
     }

@@ -510,12 +510,13 @@ fn draw_status(frame: &mut Frame, app: &App, area: Rect) {
 }
 
 /// Regular responses in green, quasi-periodic yellow, chaos red (as in the figures'
-/// S/U shading).
+/// S/U shading); a rotor that left the bearing magenta.
 fn regime_color(r: Regime) -> Color {
     match r {
         Regime::Equilibrium | Regime::Periodic { .. } => Color::Green,
         Regime::QuasiPeriodic => Color::Yellow,
         Regime::Chaotic => Color::Red,
+        Regime::Escape => Color::Magenta,
     }
 }
 

@@ -69,6 +69,8 @@ pub enum Class {
     Periodic,
     QuasiPeriodic,
     Chaotic,
+    /// The rotor left the bearing ([`Regime::Escape`]); no claim of the paper wants it.
+    Escape,
 }
 
 impl Class {
@@ -78,6 +80,7 @@ impl Class {
             Regime::Periodic { .. } => Class::Periodic,
             Regime::QuasiPeriodic => Class::QuasiPeriodic,
             Regime::Chaotic => Class::Chaotic,
+            Regime::Escape => Class::Escape,
         }
     }
 
@@ -91,6 +94,7 @@ impl Class {
             Class::Periodic => "periodic",
             Class::QuasiPeriodic => "quasi-periodic",
             Class::Chaotic => "chaotic",
+            Class::Escape => "escape",
         }
     }
 }

@@ -45,6 +45,8 @@ pub fn class_outcome(p: &SteadyRun, classes: &[Class]) -> Outcome {
 pub fn class_distance(want: Class, class: Class, residual: f64, per_period: f64) -> f64 {
     match (want, class) {
         (w, c) if w == c => 0.0,
+        // A rotor out of its bearing is no nearer any class than another.
+        (_, Class::Escape) | (Class::Escape, _) => crate::claims::MAX_DISTANCE,
         (Class::Equilibrium | Class::Periodic, _) => residual.ln().max(0.0),
         (Class::Chaotic, _) => (LYAPUNOV_CHAOS_PER_PERIOD - per_period).max(0.0),
         (Class::QuasiPeriodic, Class::Chaotic) => (per_period - LYAPUNOV_CHAOS_PER_PERIOD).max(0.0),

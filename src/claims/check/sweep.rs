@@ -271,6 +271,7 @@ pub fn census(classes: &[Class]) -> String {
         Class::Periodic,
         Class::QuasiPeriodic,
         Class::Chaotic,
+        Class::Escape,
     ];
     let parts: Vec<String> = order
         .iter()
@@ -289,7 +290,7 @@ pub fn census(classes: &[Class]) -> String {
 /// What the bifurcation diagram shows at one value (see [`crate::claims::RegimeReading`]).
 pub fn visual_class(p: &PointResult, plot_range: f64) -> Class {
     match Class::of(p.obs.regime) {
-        c @ (Class::Equilibrium | Class::Chaotic) => c,
+        c @ (Class::Equilibrium | Class::Chaotic | Class::Escape) => c,
         _ => {
             let (lo, hi) = span(p.obs.section_y());
             if hi - lo <= VISUAL_LINE_FRACTION * plot_range {

@@ -7,7 +7,7 @@ use super::regime::{class_distance, forcing_period, section_residual};
 use super::spectral::{line_amplitude, line_grows};
 use super::sweep::{census, visual_class};
 use super::*;
-use crate::analysis::classify::{Regime, LYAPUNOV_CHAOS_PER_PERIOD};
+use crate::analysis::classify::{Regime, Whereabouts, LYAPUNOV_CHAOS_PER_PERIOD};
 use crate::analysis::observe::Observation;
 use crate::analysis::run::TimeSeries;
 use crate::analysis::spectrum::{amplitude_spectrum, find_peaks};
@@ -64,11 +64,14 @@ fn point(lines: &[(&str, f64, f64)], regime: Regime, lyapunov: f64) -> SteadyRun
             section,
             section_period_s: 1.0 / F_VC,
             t0: 0.0,
+            forcing_period_s: 2.0 / F_R,
             regime,
             k01: f64::NAN,
             lyapunov,
             y_min,
             y_max,
+            whereabouts: Whereabouts::HELD,
+            inconsistency: None,
             stats: Default::default(),
         },
         stats: Default::default(),
@@ -299,11 +302,14 @@ fn value(v: f64, dir: Direction, regime: Regime, section: &[f64], ptp: f64) -> P
             section: section.iter().map(|y| [0.0, *y, 0.0, 0.0]).collect(),
             section_period_s: 1.0 / F_VC,
             t0: 0.0,
+            forcing_period_s: 2.0 / F_R,
             regime,
             k01: f64::NAN,
             lyapunov: 0.0,
             y_min: 0.0,
             y_max: ptp,
+            whereabouts: Whereabouts::HELD,
+            inconsistency: None,
             stats: Default::default(),
         },
         handover: [0.0; 4],

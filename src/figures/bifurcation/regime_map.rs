@@ -14,12 +14,14 @@ use anyhow::{ensure, Result};
 use plotters::prelude::*;
 use serde_json::{json, Map, Value};
 
-/// The classes of the map, their colours and legend labels, in count order.
-const CLASSES: [(RGBColor, &str); 4] = [
+/// The classes of the map, their colours and legend labels, in count order; the
+/// last, an escape from the bearing, is in the legend only when a cell has it.
+const CLASSES: [(RGBColor, &str); 5] = [
     (palette::LIGHT_GREY, "equilibrium"),
     (palette::SKY, "periodic"),
     (palette::ORANGE, "quasi-periodic"),
     (palette::RED, "chaotic"),
+    (palette::BLACK, "escape"),
 ];
 
 /// The index of a regime's class in [`CLASSES`].
@@ -29,6 +31,7 @@ fn class(r: &Regime) -> usize {
         Regime::Periodic { .. } => 1,
         Regime::QuasiPeriodic => 2,
         Regime::Chaotic => 3,
+        Regime::Escape => 4,
     }
 }
 
@@ -84,7 +87,8 @@ fn regime_map(ctx: &Ctx) -> Result<Rendered> {
         let axes = map_axes(&t);
         let mut chart = plot::chart_with(root, &axes, None, plot::LEGEND_ROW)?;
         counts = draw_cells(&mut chart, &rows, &t.map_values)?;
-        plot::legend_row(root, &chart, &CLASSES)
+        let shown = if counts[4] > 0 { 5 } else { 4 };
+        plot::legend_row(root, &chart, &CLASSES[..shown])
     })?;
     let key = t.map_key.as_str();
     Ok(Rendered {
@@ -93,12 +97,17 @@ fn regime_map(ctx: &Ctx) -> Result<Rendered> {
         caption: format!(
             "Regime map over speed and {}, each cell classified from its Poincaré section, \
              the 0-1 test and the largest Lyapunov exponent ({} equilibrium, {} periodic, {} \
-             quasi-periodic, {} chaotic cells).",
+             quasi-periodic, {} chaotic cells{}).",
             map_axis_label(key),
             counts[0],
             counts[1],
             counts[2],
-            counts[3]
+            counts[3],
+            if counts[4] > 0 {
+                format!(", {} escaped from the bearing", counts[4])
+            } else {
+                String::new()
+            }
         ),
         provenance: map_provenance(key, &base, &rows),
     })
@@ -132,7 +141,7 @@ fn map_axes(t: &SweepToml) -> plot::Axes {
 }
 
 /// Fill each (speed, value) cell with its class colour; returns the class counts.
-fn draw_cells(chart: &mut Chart, rows: &[Row], values: &[f64]) -> Result<[usize; 4]> {
+fn draw_cells(chart: &mut Chart, rows: &[Row], values: &[f64]) -> Result<[usize; 5]> {
     let mut counts = [0usize; CLASSES.len()];
     for (gi, (_, r)) in rows.iter().enumerate() {
         let (g0, g1) = cell(values, gi);
