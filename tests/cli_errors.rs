@@ -491,3 +491,294 @@ fn the_new_sweepable_parameters_run_and_name_their_key() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+// ---- Limits of what a run may ask for (issue 9 items 10, 11) and what the
+// outputs say (issue 9 item 8, issue 13 items 3-5), through the real binary.
+
+/// Every key path of a JSON value (`a.b`, arrays as `a[].b`), objects only.
+fn key_paths(v: &serde_json::Value, prefix: &str, out: &mut Vec<String>) {
+    match v {
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                let path = format!("{prefix}{k}");
+                key_paths(x, &format!("{path}."), out);
+                out.push(path);
+            }
+        }
+        serde_json::Value::Array(a) => {
+            if let Some(x) = a.first() {
+                key_paths(x, &format!("{}[].", prefix.trim_end_matches('.')), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The keys of `v` that docs/OUTPUTS.md does not name in backquotes (the
+/// parameter file's own keys, under `params`, are `bearing --help`'s, and the
+/// legend's are its own explanation).
+fn undocumented(v: &serde_json::Value) -> Vec<String> {
+    let doc =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/OUTPUTS.md"))
+            .unwrap();
+    let mut paths = Vec::new();
+    key_paths(v, "", &mut paths);
+    paths
+        .into_iter()
+        .filter(|p| !p.starts_with("params.") && !p.starts_with("table_legend."))
+        .filter(|p| {
+            let leaf = p.rsplit('.').next().unwrap();
+            !doc.contains(&format!("`{p}`"))
+                && !(p.starts_with("solver.statistics.") && doc.contains(&format!("`{leaf}`")))
+        })
+        .collect()
+}
+
+#[test]
+fn a_rate_that_would_alias_is_refused_and_a_low_default_raised() {
+    // 10 Hz at 280 rpm would show f_vc = 16.33 Hz folded to 3.67 Hz.
+    let (code, err) = {
+        let out = bearing(&["simulate", "--sample-rate-hz", "10"]);
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("--sample-rate-hz = 10") && err.contains("≥ 82 Hz"),
+        "{err}"
+    );
+    // At 100 000 rpm the default 5 kHz would show f_vc = 5833 Hz as a false 833 Hz
+    // line: the default is raised, and the summary has no such image.
+    let dir = scratch("alias");
+    let json = dir.join("s.json");
+    let out = bearing(&[
+        "simulate",
+        "--set",
+        "speed_rpm=100000",
+        "--duration-s",
+        "0.05",
+        "--summary",
+        json.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("raised from the default 5000 Hz to 29167 Hz"),
+        "{err}"
+    );
+    let s: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(s["run"]["sample_rate_hz"], 29167.0);
+    let freqs: Vec<f64> = s["peaks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["freq_hz"].as_f64().unwrap())
+        .collect();
+    assert!(freqs.iter().all(|f| (f - 833.3).abs() > 50.0), "{freqs:?}");
+    assert!(
+        freqs.iter().any(|f| (f - 1666.7).abs() < 1.0),
+        "f_r: {freqs:?}"
+    );
+    // Given explicitly, the same 5 kHz is refused.
+    let out = bearing(&[
+        "simulate",
+        "--set",
+        "speed_rpm=100000",
+        "--sample-rate-hz",
+        "5000",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn unbounded_work_is_refused_at_once() {
+    let started = std::time::Instant::now();
+    let speeds = ["speed", "--from", "0", "--to", "100000"];
+    for (args, needle) in [
+        (
+            [&speeds[..], &["--step", "1", "--samples", "1000000"]].concat(),
+            "beyond the budget of 1e8",
+        ),
+        (
+            [&speeds[..], &["--step", "50000", "--threads", "10000"]].concat(),
+            "--threads = 10000: allowed: 1 ≤ threads ≤",
+        ),
+        (
+            [&speeds[..], &["--step", "50000", "--transient-s", "1e9"]].concat(),
+            "beyond the budget",
+        ),
+        (
+            [&speeds[..], &["--step", "50000", "--max-steps", "1"]].concat(),
+            "raise it with --max-steps",
+        ),
+    ] {
+        let (code, err) = sweep_refused(&args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    let out = bearing(&["simulate", "--transient-s", "1e6"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("beyond the budget of 1e7"), "{err}");
+    // Refused before any work: the five together in well under the days they ask.
+    assert!(
+        started.elapsed().as_secs_f64() < 10.0,
+        "{:?}",
+        started.elapsed()
+    );
+}
+
+#[test]
+fn a_rotor_that_left_the_bearing_is_an_escape_everywhere() {
+    // The issue's case: 1 cm of eccentricity at 100 000 rpm throws the rotor a
+    // millimetre out (λ = +6634/s); it was "period-1".
+    let dir = scratch("escape");
+    let json = dir.join("s.json");
+    let out = bearing(&[
+        "simulate",
+        "--model",
+        "traditional",
+        "--set",
+        "speed_rpm=100000",
+        "--set",
+        "eccentricity_um=10000",
+        "--duration-s",
+        "0.05",
+        "--summary",
+        json.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("escape / free flight (|q| reached"), "{err}");
+    assert!(!err.contains("period-1"), "{err}");
+    let s: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(s["regime"], "escape / free flight");
+    let w = &s["whereabouts"];
+    assert!(w["displacement_max_m"].as_f64().unwrap() > w["escape_radius_m"].as_f64().unwrap());
+    // A sweep's table has its code.
+    let csv = dir.join("w.csv");
+    let out = bearing(&[
+        "sweep",
+        "speed",
+        "--from",
+        "90000",
+        "--to",
+        "100000",
+        "--step",
+        "10000",
+        "--samples",
+        "16",
+        "--set",
+        "eccentricity_um=10000",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = std::fs::read_to_string(dir.join("w-table.csv")).unwrap();
+    for row in table.lines().skip(1) {
+        assert_eq!(row.split(',').nth(2), Some("ESC"), "{table}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn help_and_outputs_explain_their_words_and_keys() {
+    let help = String::from_utf8_lossy(&bearing(&["--help"]).stdout).into_owned();
+    assert!(help.contains("VC is varying"), "{help}");
+    let sweep_help = String::from_utf8_lossy(&bearing(&["sweep", "--help"]).stdout).into_owned();
+    for code in ["ESC", "E ", "Pk", "QP", "C "] {
+        assert!(
+            sweep_help.contains(&format!("\n  {code}")),
+            "{code}: {sweep_help}"
+        );
+    }
+    assert!(
+        sweep_help.contains("regular-but-lambda-positive"),
+        "{sweep_help}"
+    );
+    let sim_help = String::from_utf8_lossy(&bearing(&["simulate", "--help"]).stdout).into_owned();
+    assert!(
+        sim_help.contains("csv_window") && sim_help.contains("0.857 s"),
+        "{sim_help}"
+    );
+
+    // The summary records the window the CSV covers: 0.5 s at 280 rpm rounds up to
+    // two forcing periods of 0.4286 s.
+    let dir = scratch("keys");
+    let (csv, json) = (dir.join("s.csv"), dir.join("s.json"));
+    let out = bearing(&[
+        "simulate",
+        "--out",
+        csv.to_str().unwrap(),
+        "--summary",
+        json.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    let t = |row: &str| row.split(',').next().unwrap().parse::<f64>().unwrap();
+    let w = &s["csv_window"];
+    assert!(
+        (w["t_first_s"].as_f64().unwrap() - 6.0 / 7.0).abs() < 1e-12,
+        "{w}"
+    );
+    assert!((w["t_first_s"].as_f64().unwrap() - t(rows[0])).abs() < 1e-9);
+    assert!((w["t_last_s"].as_f64().unwrap() - t(rows[rows.len() - 1])).abs() < 1e-9);
+    assert_eq!(w["samples"].as_u64().unwrap() as usize, rows.len());
+    assert_eq!(w["forcing_periods"], 2.0);
+    assert_eq!(undocumented(&s), Vec::<String>::new());
+
+    // A sweep: the closing line says which time is which, the provenance keeps
+    // the swept key out of the fixed parameters, and every key is documented.
+    let csv = dir.join("w.csv");
+    let out = bearing(&[
+        "sweep",
+        "speed",
+        "--from",
+        "1000",
+        "--to",
+        "1100",
+        "--step",
+        "100",
+        "--samples",
+        "16",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("s of wall-clock time; the solver, summed over the threads:"),
+        "{err}"
+    );
+    let p: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("w.json")).unwrap()).unwrap();
+    assert!(
+        p["params"]["operating"].get("speed_rpm").is_none(),
+        "{}",
+        p["params"]
+    );
+    assert!(p["params"]["operating"]["radial_load_n"].is_number());
+    assert_eq!(
+        p["table_legend"]["class_codes"]["ESC"]
+            .as_str()
+            .map(|s| s.starts_with("escape")),
+        Some(true)
+    );
+    assert_eq!(undocumented(&p), Vec::<String>::new());
+    let table = std::fs::read_to_string(dir.join("w-table.csv")).unwrap();
+    assert!(!table.contains('#'), "plain CSV: {table}");
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -43,7 +43,7 @@ fn sweep_output_is_byte_identical_for_one_and_two_threads() {
     let strip = |mut v: serde_json::Value| {
         v["wall_s"] = serde_json::Value::Null;
         v["threads"] = serde_json::Value::Null;
-        v["solver"]["statistics"]["wall"] = serde_json::Value::Null;
+        v["solver"]["statistics"]["wall_s"] = serde_json::Value::Null;
         v
     };
     assert_eq!(strip(one.provenance_json()), strip(two.provenance_json()));

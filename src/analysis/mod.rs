@@ -27,6 +27,7 @@ macro_rules! try_completed {
 pub mod classify;
 pub mod compare;
 pub mod envelope;
+pub mod limits;
 pub mod lyapunov;
 pub mod observe;
 pub mod poincare;

@@ -46,7 +46,8 @@ pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serd
         "hertz_constant_n_per_m1_5": RotorBearing::from_params(params).bearing.c_b,
         "f_r_hz": run.f_r,
         "f_vc_hz": run.f_vc,
-        "bn": if run.f_r > 0.0 { run.f_vc / run.f_r } else { f64::NAN },
+        // Bn = f_vc / f_r: VC (varying-compliance) cycles per shaft turn
+        "bn_vc_cycles_per_shaft_turn": if run.f_r > 0.0 { run.f_vc / run.f_r } else { f64::NAN },
         "peaks": peaks_json(&run.peaks),
         "spectrum_resolution_hz": run.spectrum.df,
         "y_min_m": run.obs.y_min,
@@ -57,9 +58,28 @@ pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serd
         "k01": run.obs.k01,
         "lyapunov_per_s": run.obs.lyapunov,
         "section_period_s": run.obs.section_period_s,
+        "csv_window": csv_window_json(run),
         "solver": run.stats,
         "run": spec,
         "params": params,
+    })
+}
+
+/// The window the CSV covers, as run: the transient rounded up to the next whole
+/// forcing period `T_F`, the duration down to whole forcing periods (at least one),
+/// so that the spectrum's lines fall on bins ([`super::steady::RunPlan`]).
+pub fn csv_window_json(run: &SteadyRun) -> serde_json::Value {
+    let t = &run.steady.t;
+    let dt = if t.len() > 1 { t[1] - t[0] } else { f64::NAN };
+    let duration = dt * t.len() as f64;
+    serde_json::json!({
+        "t_first_s": t.first(),
+        "t_last_s": t.last(),
+        "samples": t.len(),
+        "sample_interval_s": dt,
+        "duration_s": duration,
+        "forcing_period_s": run.obs.forcing_period_s,
+        "forcing_periods": (duration / run.obs.forcing_period_s).round(),
     })
 }
 
@@ -129,6 +149,31 @@ pub fn summary_text(run: &SteadyRun) -> String {
     text
 }
 
+/// What the columns and class codes of [`SweepResult::table_csv`] mean, for the
+/// provenance JSON beside the CSV: the CSV itself stays plain (one header row, no
+/// comment lines), so that every CSV reader takes it as it is.
+pub fn table_legend_json() -> serde_json::Value {
+    let codes: serde_json::Map<String, serde_json::Value> = super::classify::CLASS_CODES
+        .iter()
+        .map(|(c, what)| (c.to_string(), what.to_string().into()))
+        .collect();
+    serde_json::json!({
+        "columns": {
+            "first column": "the swept value, in the unit its name ends with (speed_rpm: rpm)",
+            "direction": "up or down: the order in which the warm-started values ran",
+            "class": "class code, see class_codes",
+            "period": "forcing periods after which the section repeats (Pk classes only), count",
+            "k01": "the 0-1 test's K of the section's Y, dimensionless: near 0 regular, near 1 chaotic; NaN below 100 samples",
+            "lyapunov_per_s": "largest Lyapunov exponent, 1/s",
+            "y_min_m": "lowest Y over the observation, m",
+            "y_max_m": "highest Y over the observation, m",
+            "q_max_m": "largest displacement |q| = sqrt(X^2 + Y^2) over the observation, m",
+            "flag": format!("empty, or {}: the class is periodic or equilibrium, yet the Lyapunov exponent is above 0.1 per forcing period", Inconsistency::CODE),
+        },
+        "class_codes": codes,
+    })
+}
+
 impl SweepResult {
     /// The swept key with its unit (`speed_rpm`), the first column's name.
     fn param_header(&self) -> String {
@@ -178,6 +223,22 @@ impl SweepResult {
         s
     }
 
+    /// The parameter set without what the sweep sets at every value (its key, and
+    /// the load when it follows the weight): those are no fixed parameter of it.
+    fn fixed_params_json(&self) -> serde_json::Value {
+        let mut v = serde_json::to_value(&self.params).unwrap_or_default();
+        let mut swept = vec![self.spec.parameter.key()];
+        if self.spec.load_follows_weight {
+            swept.push("radial_load_n");
+        }
+        for section in v.as_object_mut().into_iter().flat_map(|m| m.values_mut()) {
+            if let Some(fields) = section.as_object_mut() {
+                swept.iter().for_each(|k| drop(fields.remove(*k)));
+            }
+        }
+        v
+    }
+
     /// Parameters, spec, solver settings and statistics, version, revision, timing.
     /// Everything but `wall_s` and `threads` is deterministic.
     pub fn provenance_json(&self) -> serde_json::Value {
@@ -185,7 +246,7 @@ impl SweepResult {
             "program": "bearing-dynamics",
             "version": env!("CARGO_PKG_VERSION"),
             "git_revision": crate::provenance::git_revision(),
-            "params": self.params,
+            "params": self.fixed_params_json(),
             "sweep": self.spec,
             "section_note": "Y sampled at t_k = t_0 + k T, t_0 a whole number of forcing periods after the transient",
             "solver": {

@@ -10,7 +10,7 @@ use bearing_dynamics::analysis::steady::{self, SteadySpec};
 use bearing_dynamics::analysis::sweep::{
     self, Direction, SpecError, SweepError, SweepParameter, SweepSpec,
 };
-use bearing_dynamics::analysis::{report, AnalysisError};
+use bearing_dynamics::analysis::{classify, limits, report, AnalysisError};
 use bearing_dynamics::config::{table, ContactModel, Overrides, ParamError, Params};
 use bearing_dynamics::error::{ExitKind, HasExitKind};
 use bearing_dynamics::figures::UnknownFigure;
@@ -36,6 +36,12 @@ default). Any of them can be overridden with --set KEY=VALUE (each key at most o
 using the flat key names, here with their allowed ranges:
 {}
 `bearing params` prints a full file.
+
+Terms: f_r is the shaft's rotation frequency (speed_rpm / 60). VC is varying
+compliance: the bearing's stiffness changes as the balls roll past the load
+direction, at f_vc = balls x cage frequency, the ball-passing frequency of the outer
+race (Bn = f_vc / f_r = 3.5 for the paper's bearing). The forcing period T_F is the
+common period of the shaft and VC forcing (2 shaft turns when Bn = 3.5).
 
 Exit codes: 0 success, 1 failure, 2 bad input (the message names the parameter,
 its value and the allowed range).",
@@ -122,16 +128,27 @@ impl ParamArgs {
 pub struct SimulateArgs {
     #[command(flatten)]
     pub params: ParamArgs,
-    /// Time dropped before recording, s (starts at the static rest position).
+    /// Time dropped before recording, s (starts at the static rest position). The
+    /// CSV starts at the first whole forcing period T_F at or after it (T_F: the
+    /// common period of the shaft and VC forcing, 2 shaft turns for the paper's
+    /// bearing; at 280 rpm 0.5 s becomes 0.857 s); the summary's `csv_window` records
+    /// the actual start and end.
     #[arg(long, default_value_t = 0.5, value_name = "S")]
     pub transient_s: f64,
     /// Length of the recorded steady state, s: rounded down to whole forcing periods
     /// (at least one). The run also covers 100 VC periods for the Poincaré section.
     #[arg(long, default_value_t = 1.0, value_name = "S")]
     pub duration_s: f64,
-    /// Sampling rate of the CSV and the spectrum, Hz.
-    #[arg(long, default_value_t = 5000.0, value_name = "HZ")]
-    pub sample_rate_hz: f64,
+    /// Sampling rate of the CSV and the spectrum, Hz [default: 5000, raised to
+    /// 2.5 x 2 f_vc when that is higher]. A given rate below 2.5 x 2 f_vc
+    /// (f_vc: the varying-compliance frequency) is refused: the lines the summary
+    /// labels would fold onto false frequencies.
+    #[arg(long, value_name = "HZ")]
+    pub sample_rate_hz: Option<f64>,
+    /// Most solver steps the run may need, estimated before it starts from its rotor
+    /// time (default 1e7, about a minute of one core).
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<f64>,
     /// CSV time series: t, u, v, u', v' in SI units.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -140,7 +157,24 @@ pub struct SimulateArgs {
     pub summary: Option<PathBuf>,
 }
 
+/// `bearing sweep --help`'s closing text: what the table's class codes mean.
+fn sweep_after_help() -> String {
+    let codes: String = classify::CLASS_CODES
+        .iter()
+        .map(|(code, what)| format!("  {code:<4}{what}\n"))
+        .collect();
+    format!(
+        "Class codes of the table's `class` column:\n{codes}\
+         A class the Lyapunov exponent contradicts (periodic, yet nearby trajectories \
+         separate) is kept and marked `{}` in the `flag` column. The CSV files are plain \
+         (one header row, no comment lines); the provenance JSON's `table_legend` repeats \
+         these codes and gives every column's unit.",
+        classify::Inconsistency::CODE
+    )
+}
+
 #[derive(Debug, Args)]
+#[command(after_help = sweep_after_help())]
 pub struct SweepArgs {
     /// The swept parameter (its values in the unit of its key).
     #[arg(value_parser = sweep_parameter_parser())]
@@ -180,16 +214,22 @@ pub struct SweepArgs {
     /// it stays at the parameter set's radial_load_n for every mass).
     #[arg(long)]
     pub load_follows_weight: bool,
-    /// Worker threads (default: all cores). The output does not depend on it.
+    /// Worker threads (default: all cores; at most 4 per core). The output does not
+    /// depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Most solver steps the sweep may need, estimated before it starts from the
+    /// values, transient and samples (default 1e8, about ten minutes of one core).
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<f64>,
     #[command(flatten)]
     pub params: ParamArgs,
     /// CSV of the Poincaré samples: parameter, direction, sample, Y.
     #[arg(long, value_name = "FILE", default_value = "sweep.csv")]
     pub out: PathBuf,
-    /// CSV table per value: class, period, 0-1 test K, Lyapunov exponent, min/max Y.
-    /// Defaults to OUT with `-table` before the extension.
+    /// CSV table per value: class (codes below), period, 0-1 test K, Lyapunov
+    /// exponent, min/max Y, largest |q|, flag. Defaults to OUT with `-table` before
+    /// the extension.
     #[arg(long, value_name = "FILE")]
     pub table: Option<PathBuf>,
     /// Provenance JSON; defaults to OUT with `.json` as extension.
@@ -310,6 +350,7 @@ typed_failures!(
     SpecError,
     SweepError,
     AnalysisError,
+    limits::LimitError,
     UnknownFigure,
     io::PreflightError,
     io::WriteError,
@@ -377,14 +418,23 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         .into());
     }
     positive("duration-s", a.duration_s, "s")?;
-    positive("sample-rate-hz", a.sample_rate_hz, "Hz")?;
+    if let Some(rate) = a.sample_rate_hz {
+        positive("sample-rate-hz", rate, "Hz")?;
+    }
+    let model = bearing_dynamics::model::RotorBearing::from_params(&params);
+    let default_rate = SteadySpec::default().sample_rate_hz;
+    let (sample_rate_hz, raised) = limits::sample_rate_hz(&model, a.sample_rate_hz, default_rate)?;
     let spec = SteadySpec {
         transient_s: a.transient_s,
         duration_s: a.duration_s,
-        sample_rate_hz: a.sample_rate_hz,
+        sample_rate_hz,
         ..SteadySpec::default()
     };
-    check_run_size(&params, &spec)?;
+    check_run_size(
+        &params,
+        &spec,
+        a.max_steps.unwrap_or(limits::SIMULATE_MAX_STEPS),
+    )?;
     let (outputs, ids) = prepare_outputs(
         &a.params,
         &[
@@ -401,6 +451,9 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     .completed()
     .expect("the progress bar never stops the run");
     progress.finish();
+    if let Some(note) = raised {
+        eprintln!("note: {note}");
+    }
     let csv = ids[0].map(|_| report::time_series_csv(&run.steady));
     let summary = ids[1]
         .map(|_| serde_json::to_string_pretty(&report::summary_json(&params, &spec, &run)))
@@ -417,12 +470,8 @@ fn simulate(a: SimulateArgs) -> Result<()> {
 
 /// Most uniform samples one `simulate` keeps (40 bytes each in memory, ~80 in CSV).
 const MAX_SAMPLES: usize = 5_000_000;
-/// Most solver steps one `simulate` may need: about a minute (a step is 6 RHS
-/// evaluations of ~70 ns, plus the Lyapunov shadow's).
-const MAX_STEPS: f64 = 1.0e8;
-
-/// Refuse, before any work, a run that would not fit in memory or time.
-fn check_run_size(params: &Params, spec: &SteadySpec) -> Result<(), BadInput> {
+/// Refuse, before any work, a run that would not fit in memory or in `max_steps`.
+fn check_run_size(params: &Params, spec: &SteadySpec, max_steps: f64) -> Result<()> {
     let model = bearing_dynamics::model::RotorBearing::from_params(params);
     let plan = steady::RunPlan::new(&model, spec);
     if plan.samples > MAX_SAMPLES {
@@ -431,18 +480,18 @@ fn check_run_size(params: &Params, spec: &SteadySpec) -> Result<(), BadInput> {
              at least one) and at --sample-rate-hz {} that is {} samples; at most \
              {MAX_SAMPLES}: shorten the window, lower the rate, or raise the speed",
             plan.window, spec.duration_s, spec.sample_rate_hz, plan.samples
-        )));
+        ))
+        .into());
     }
-    let steps = plan.min_steps(&model);
-    if steps > MAX_STEPS {
-        return Err(BadInput(format!(
-            "this run covers {:.4} s of rotor time (transient, window and {} section periods) \
-             and needs at least {steps:.1e} solver steps; at most {MAX_STEPS:e}: \
-             shorten --transient-s or --duration-s, or raise the speed",
-            plan.t_end, spec.section_samples
-        )));
-    }
-    Ok(())
+    let what = format!(
+        "this run covers {:.4} s of rotor time (transient, window and {} section periods) and",
+        plan.t_end, spec.section_samples
+    );
+    Ok(limits::check_budget(
+        plan.min_steps(&model),
+        max_steps,
+        &what,
+    )?)
 }
 
 /// Declare a command's outputs (flag, path when given) and the parameter file it
@@ -514,9 +563,20 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
     };
     // Every value is validated (as a parameter set) before any work starts.
     spec.validate(&params)?;
-    if let Some(0) = a.threads {
-        return Err(BadInput("--threads = 0: need at least 1 thread".into()).into());
+    if let Some(n) = a.threads {
+        limits::check_threads(n)?;
     }
+    let work = limits::sweep_min_steps(&params, &spec)?;
+    let what = format!(
+        "this sweep covers {:.4e} s of rotor time ({} values) and",
+        work.rotor_time_s,
+        spec.total_points()
+    );
+    limits::check_budget(
+        work.steps,
+        a.max_steps.unwrap_or(limits::SWEEP_MAX_STEPS),
+        &what,
+    )?;
     let table = a
         .table
         .clone()
@@ -546,13 +606,16 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
     }
     .map_err(|e| Failure::context(e, "sweep failed"))?;
     progress.finish();
-    let prov = serde_json::to_string_pretty(&result.provenance_json())? + "\n";
+    let mut prov = result.provenance_json();
+    prov["table_legend"] = report::table_legend_json();
+    let prov = serde_json::to_string_pretty(&prov)? + "\n";
     let (samples, rows) = (result.samples_csv(), result.table_csv());
     let contents = [samples.as_bytes(), rows.as_bytes(), prov.as_bytes()];
     let contents: Vec<(OutputId, &[u8])> = ids.into_iter().flatten().zip(contents).collect();
     outputs.commit(&contents)?;
     eprintln!(
-        "{} values in {:.2} s ({}); wrote {}, {}, {}",
+        "{} values in {:.2} s of wall-clock time; the solver, summed over the threads: {}; \
+         wrote {}, {}, {}",
         result.points.len(),
         result.wall.as_secs_f64(),
         result.stats,

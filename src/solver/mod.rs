@@ -36,7 +36,8 @@ pub struct Stats {
     pub accepted_steps: u64,
     pub rejected_steps: u64,
     pub rhs_evals: u64,
-    #[serde(serialize_with = "as_seconds")]
+    /// Time spent in the solver, serialised as `wall_s` (seconds).
+    #[serde(serialize_with = "as_seconds", rename = "wall_s")]
     pub wall: Duration,
 }
 
