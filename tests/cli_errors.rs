@@ -527,9 +527,14 @@ fn undocumented(v: &serde_json::Value) -> Vec<String> {
         .into_iter()
         .filter(|p| !p.starts_with("params.") && !p.starts_with("table_legend."))
         .filter(|p| {
+            // The statistics' own keys are listed once, by their leaf name.
             let leaf = p.rsplit('.').next().unwrap();
-            !doc.contains(&format!("`{p}`"))
-                && !(p.starts_with("solver.statistics.") && doc.contains(&format!("`{leaf}`")))
+            let named = if p.starts_with("solver.statistics.") {
+                format!("`{leaf}`")
+            } else {
+                format!("`{p}`")
+            };
+            !doc.contains(&named)
         })
         .collect()
 }

@@ -701,7 +701,7 @@ mod tests {
         assert!(quiet
             .to_string()
             .contains("finer than the section's tolerance"));
-        assert_eq!(check(&e, Regime::Equilibrium, noise).is_some(), true);
+        assert!(check(&e, Regime::Equilibrium, noise).is_some());
         // Below the line (0.05 per period), in a non-regular regime, or without an
         // exponent: nothing to say.
         let weak = Evidence {

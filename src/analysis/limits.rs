@@ -28,6 +28,7 @@
 //! about [`SECONDS_PER_ESTIMATED_STEP`] of one core, which turns the budgets below
 //! into times.
 
+use super::steady::{RunPlan, SteadySpec};
 use super::sweep::{Direction, SpecError, SweepSpec};
 use crate::config::Params;
 use crate::error::{ExitKind, HasExitKind};
@@ -101,6 +102,32 @@ pub fn min_steps(m: &RotorBearing, rotor_time_s: f64) -> f64 {
     rotor_time_s * m.contact_mode_omega() / super::run::MAX_STEP_CONTACT_RADIANS
 }
 
+/// Most uniform samples one steady run keeps (40 bytes each in memory, ~80 in CSV).
+pub const MAX_SAMPLES: usize = 5_000_000;
+
+/// Refuse, before any work, a steady run ([`super::steady::analyse`]) that would
+/// not fit in memory or in `max_steps`.
+pub fn check_steady_run(
+    model: &RotorBearing,
+    spec: &SteadySpec,
+    max_steps: f64,
+) -> Result<(), LimitError> {
+    let plan = RunPlan::new(model, spec);
+    if plan.samples > MAX_SAMPLES {
+        return Err(LimitError::TooManySamples {
+            window_s: plan.window,
+            duration_s: spec.duration_s,
+            rate_hz: spec.sample_rate_hz,
+            samples: plan.samples,
+        });
+    }
+    let what = format!(
+        "this run covers {:.4} s of rotor time (transient, window and {} section periods) and",
+        plan.t_end, spec.section_samples
+    );
+    check_budget(plan.min_steps(model), max_steps, &what)
+}
+
 /// What a sweep covers, known before it starts: rotor time and the fewest steps.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepWork {
@@ -143,7 +170,7 @@ pub fn check_budget(steps: f64, budget: f64, what: &str) -> Result<(), LimitErro
     if !(budget.is_finite() && budget > 0.0) {
         return Err(LimitError::BadBudget { budget });
     }
-    if !(steps <= budget) {
+    if steps.is_nan() || steps > budget {
         return Err(LimitError::OverBudget {
             what: what.to_string(),
             steps,
@@ -199,6 +226,17 @@ pub enum LimitError {
         what: String,
         steps: f64,
         budget: f64,
+    },
+    #[error(
+        "the steady window is {window_s:.6} s (--duration-s {duration_s} rounded to whole \
+         forcing periods, at least one) and at --sample-rate-hz {rate_hz} that is {samples} \
+         samples; at most {MAX_SAMPLES}: shorten the window, lower the rate, or raise the speed"
+    )]
+    TooManySamples {
+        window_s: f64,
+        duration_s: f64,
+        rate_hz: f64,
+        samples: usize,
     },
     #[error("--max-steps = {budget}: must be a finite number > 0")]
     BadBudget { budget: f64 },
@@ -317,6 +355,28 @@ mod tests {
             Err(LimitError::BadBudget { .. })
         ));
         assert!(check_budget(1.0, f64::INFINITY, "x").is_err());
+    }
+
+    #[test]
+    fn a_steady_run_is_checked_for_memory_and_steps() {
+        let m = model("280");
+        let spec = SteadySpec::default();
+        let plan = RunPlan::new(&m, &spec);
+        assert!(check_steady_run(&m, &spec, plan.min_steps(&m) * 1.01).is_ok());
+        assert!(matches!(
+            check_steady_run(&m, &spec, plan.min_steps(&m) * 0.99),
+            Err(LimitError::OverBudget { .. })
+        ));
+        // 1000 s at 10 kHz: 1e7 samples (the window rounds to whole 0.43 s periods).
+        let long = SteadySpec {
+            duration_s: 1000.0,
+            sample_rate_hz: 1e4,
+            ..spec
+        };
+        assert!(matches!(
+            check_steady_run(&m, &long, f64::MAX),
+            Err(LimitError::TooManySamples { .. })
+        ));
     }
 
     #[test]

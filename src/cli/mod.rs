@@ -2,6 +2,7 @@
 //! ([`Params`], [`SweepSpec`], ...) before anything runs or any file is written,
 //! then handed to the library.
 
+mod help;
 mod paper;
 
 use anyhow::Context;
@@ -10,7 +11,7 @@ use bearing_dynamics::analysis::steady::{self, SteadySpec};
 use bearing_dynamics::analysis::sweep::{
     self, Direction, SpecError, SweepError, SweepParameter, SweepSpec,
 };
-use bearing_dynamics::analysis::{classify, limits, report, AnalysisError};
+use bearing_dynamics::analysis::{limits, report, AnalysisError};
 use bearing_dynamics::config::{table, ContactModel, Overrides, ParamError, Params};
 use bearing_dynamics::error::{ExitKind, HasExitKind};
 use bearing_dynamics::figures::UnknownFigure;
@@ -157,24 +158,8 @@ pub struct SimulateArgs {
     pub summary: Option<PathBuf>,
 }
 
-/// `bearing sweep --help`'s closing text: what the table's class codes mean.
-fn sweep_after_help() -> String {
-    let codes: String = classify::CLASS_CODES
-        .iter()
-        .map(|(code, what)| format!("  {code:<4}{what}\n"))
-        .collect();
-    format!(
-        "Class codes of the table's `class` column:\n{codes}\
-         A class the Lyapunov exponent contradicts (periodic, yet nearby trajectories \
-         separate) is kept and marked `{}` in the `flag` column. The CSV files are plain \
-         (one header row, no comment lines); the provenance JSON's `table_legend` repeats \
-         these codes and gives every column's unit.",
-        classify::Inconsistency::CODE
-    )
-}
-
 #[derive(Debug, Args)]
-#[command(after_help = sweep_after_help())]
+#[command(after_help = help::sweep_after_help())]
 pub struct SweepArgs {
     /// The swept parameter (its values in the unit of its key).
     #[arg(value_parser = sweep_parameter_parser())]
@@ -430,11 +415,8 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         sample_rate_hz,
         ..SteadySpec::default()
     };
-    check_run_size(
-        &params,
-        &spec,
-        a.max_steps.unwrap_or(limits::SIMULATE_MAX_STEPS),
-    )?;
+    let max_steps = a.max_steps.unwrap_or(limits::SIMULATE_MAX_STEPS);
+    limits::check_steady_run(&model, &spec, max_steps)?;
     let (outputs, ids) = prepare_outputs(
         &a.params,
         &[
@@ -466,32 +448,6 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     outputs.commit(&contents)?;
     eprintln!("{}", report::summary_text(&run));
     Ok(())
-}
-
-/// Most uniform samples one `simulate` keeps (40 bytes each in memory, ~80 in CSV).
-const MAX_SAMPLES: usize = 5_000_000;
-/// Refuse, before any work, a run that would not fit in memory or in `max_steps`.
-fn check_run_size(params: &Params, spec: &SteadySpec, max_steps: f64) -> Result<()> {
-    let model = bearing_dynamics::model::RotorBearing::from_params(params);
-    let plan = steady::RunPlan::new(&model, spec);
-    if plan.samples > MAX_SAMPLES {
-        return Err(BadInput(format!(
-            "the steady window is {:.6} s (--duration-s {} rounded to whole forcing periods, \
-             at least one) and at --sample-rate-hz {} that is {} samples; at most \
-             {MAX_SAMPLES}: shorten the window, lower the rate, or raise the speed",
-            plan.window, spec.duration_s, spec.sample_rate_hz, plan.samples
-        ))
-        .into());
-    }
-    let what = format!(
-        "this run covers {:.4} s of rotor time (transient, window and {} section periods) and",
-        plan.t_end, spec.section_samples
-    );
-    Ok(limits::check_budget(
-        plan.min_steps(&model),
-        max_steps,
-        &what,
-    )?)
 }
 
 /// Declare a command's outputs (flag, path when given) and the parameter file it
