@@ -64,7 +64,10 @@ fn sweep_csv_headers_state_units_and_rows_are_complete() {
     assert_eq!(samples.lines().count(), 1 + 3 * 100);
     let table = r.table_csv();
     assert!(
-        table.starts_with("speed_rpm,direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m\n")
+        table.starts_with(
+            "speed_rpm,direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m,q_max_m,flag\n"
+        ),
+        "{table}"
     );
     // 900-1000 rpm at gap 10 µm is periodic (the paper's Fig. 5j, 900 rpm): one
     // point per forcing period, seven per VC section.
