@@ -717,4 +717,89 @@ mod tests {
         };
         assert_eq!(check(&none, p1, noise), None);
     }
+
+    /// A run's report from an observation by hand: what the terminal and the
+    /// summary say about an escape and about a verdict the exponent contradicts.
+    fn reported(regime: Regime, w: Whereabouts, i: Option<Inconsistency>) -> String {
+        use crate::analysis::observe::Observation;
+        use crate::analysis::run::TimeSeries;
+        use crate::analysis::spectrum::Spectrum;
+        use crate::analysis::steady::{SteadyRun, SteadySpec};
+        let run = SteadyRun {
+            full: TimeSeries::default(),
+            steady: TimeSeries {
+                t: vec![0.3, 0.4],
+                states: vec![[0.0; 4]; 2],
+            },
+            spectrum: Spectrum {
+                freq: vec![],
+                amp: vec![],
+                df: 1.0,
+            },
+            peaks: vec![],
+            f_r: 20.0,
+            f_vc: 70.0,
+            obs: Observation {
+                section: vec![],
+                section_period_s: 1.0 / 70.0,
+                t0: 0.3,
+                forcing_period_s: 0.1,
+                regime,
+                k01: 0.0,
+                lyapunov: 2.0,
+                y_min: -6e-6,
+                y_max: -5e-6,
+                whereabouts: w,
+                inconsistency: i,
+                stats: Default::default(),
+            },
+            stats: Default::default(),
+        };
+        let params = crate::config::Params::paper();
+        let json = crate::analysis::report::summary_json(&params, &SteadySpec::default(), &run);
+        assert_eq!(json["regime"], regime.to_string());
+        match i {
+            Some(_) => assert_eq!(json["inconsistency"]["code"], Inconsistency::CODE),
+            None => assert!(json["inconsistency"].is_null()),
+        }
+        crate::analysis::report::summary_text(&run)
+    }
+
+    #[test]
+    fn the_reports_say_why_a_rotor_escaped_and_when_a_verdict_is_in_doubt() {
+        let out = Whereabouts {
+            displacement_max_m: 1e-3,
+            escape_radius_m: 68.5e-6,
+            contact_free_s: 0.0,
+        };
+        let text = reported(Regime::Escape, out, None);
+        assert!(
+            text.contains("escape / free flight (|q| reached 1000.0000 µm, beyond the 68.5000 µm"),
+            "{text}"
+        );
+        let free = Whereabouts {
+            displacement_max_m: 1e-6,
+            contact_free_s: 0.25,
+            ..out
+        };
+        let text = reported(Regime::Escape, free, None);
+        assert!(
+            text.contains("no ball in contact for 0.2500 s; a forcing period is 0.1000 s"),
+            "{text}"
+        );
+        // Period-1 with 0.2 per forcing period: printed with the note, not alone.
+        let e = Evidence {
+            lyapunov: 2.0,
+            ..held_periodic(Whereabouts::HELD)
+        };
+        let i = check(&e, Regime::Periodic { period: 1 }, (1e-3, 1e-6));
+        let text = reported(Regime::Periodic { period: 1 }, Whereabouts::HELD, i);
+        let note = text.lines().last().unwrap();
+        assert!(
+            note.starts_with("note: period-1 is inconsistent: the section repeats"),
+            "{text}"
+        );
+        let text = reported(Regime::Periodic { period: 1 }, Whereabouts::HELD, None);
+        assert_eq!(text.lines().count(), 2, "{text}");
+    }
 }
