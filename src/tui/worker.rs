@@ -8,25 +8,22 @@
 //! last); the strip thread checks the counter between speed points and stops as
 //! soon as its job is stale.
 //!
-//! The physics and the analysis are not here: a run is [`analyse_run`] (which calls
-//! `crate::analysis`) turned into a [`RunView`], the few screen-ready vectors the
-//! panels plot.
+//! The physics and the analysis are not here: a run is
+//! [`super::view::analyse_run_until`] (which calls `crate::analysis`), the strip
+//! the sweep's own warm-start chain ([`Chain`]).
 
+use super::view::{analyse_run_until, RunView};
 use crate::analysis::classify::Regime;
 use crate::analysis::poincare::SectionPeriod;
-use crate::analysis::run::TimeSeries;
-use crate::analysis::spectrum::Peak;
-use crate::analysis::steady::{self, SteadyRun, SteadySpec};
+use crate::analysis::steady::SteadySpec;
 use crate::analysis::sweep::{self, Chain, Direction, Start, SweepParameter, SweepSpec};
 use crate::analysis::Outcome;
 use crate::config::Params;
 use crate::model::RotorBearing;
-use crate::solver::Stats;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::Arc;
 use std::thread;
-use std::time::{Duration, Instant};
 
 /// How long the dashboard's runs at `params` are. Chosen so one run stays well
 /// under the 150 ms budget (about 20-40 ms at the paper's speeds, Lyapunov shadow
@@ -51,157 +48,40 @@ pub fn dashboard_spec(params: &Params) -> SteadySpec {
     }
 }
 
-/// The speed-bifurcation strip: the paper's Fig. 4 grid (0-6000 rpm in 50 rpm steps,
-/// without the standstill point, where there is no VC period), swept up with warm
-/// starts, the section once per VC period as in the paper's figures.
-pub fn strip_spec() -> SweepSpec {
+/// The tops the strip's speed range snaps to: the paper's Fig. 4 range first, then
+/// round numbers up to the top of `speed_rpm`'s range.
+pub const STRIP_TOPS_RPM: [f64; 6] = [6000.0, 12_000.0, 24_000.0, 50_000.0, 75_000.0, 100_000.0];
+
+/// Points of the strip, whatever its range (the paper's Fig. 4 grid has 120).
+pub const STRIP_POINTS: usize = 120;
+
+/// The top of the strip's speed range for a dashboard at `speed_rpm`: the paper's
+/// 6000 rpm, or the first of [`STRIP_TOPS_RPM`] that holds the speed, so that the
+/// cursor and the speed marker are always on the strip.
+pub fn strip_top_rpm(speed_rpm: f64) -> f64 {
+    STRIP_TOPS_RPM
+        .into_iter()
+        .find(|top| speed_rpm <= *top)
+        .unwrap_or(STRIP_TOPS_RPM[STRIP_TOPS_RPM.len() - 1])
+}
+
+/// The speed-bifurcation strip up to `top_rpm`: [`STRIP_POINTS`] speeds in equal
+/// steps without the standstill point, where there is no VC period (at 6000 rpm the
+/// paper's Fig. 4 grid, 50 rpm steps), swept up with warm starts, the section once
+/// per VC period as in the paper's figures.
+pub fn strip_spec(top_rpm: f64) -> SweepSpec {
+    let step = top_rpm / STRIP_POINTS as f64;
     SweepSpec {
         parameter: SweepParameter::SPEED,
-        from: 50.0,
-        to: 6000.0,
-        step: 50.0,
+        from: step,
+        to: top_rpm,
+        step,
         direction: Direction::Up,
         transient_s: sweep::DEFAULT_TRANSIENT_S,
         samples: 32,
         section: SectionPeriod::Vc,
         block_size: 1,
         load_follows_weight: false,
-    }
-}
-
-/// Everything the panels show of one run, in display units (µm, Hz), computed off
-/// the UI thread so that drawing only reads.
-#[derive(Debug, Clone, Default)]
-pub struct RunView {
-    /// The speed this run was made at.
-    pub speed_rpm: f64,
-    /// Steady-state samples (SI), kept for the CSV export.
-    pub steady: TimeSeries,
-    /// (u, v) in µm.
-    pub orbit_um: Vec<(f64, f64)>,
-    /// (t in s, Y = v in µm), the last few shaft periods of the steady state.
-    pub y_history_um: Vec<(f64, f64)>,
-    /// (f in Hz, amplitude of Y in µm), up to a few times f_vc.
-    pub spectrum_um: Vec<(f64, f64)>,
-    /// The strongest lines, strongest first.
-    pub peaks: Vec<PeakView>,
-    /// Poincaré section (u, v) in µm.
-    pub section_um: Vec<(f64, f64)>,
-    pub regime: Option<Regime>,
-    /// Largest Lyapunov exponent, 1/s.
-    pub lyapunov: f64,
-    pub dominant_hz: Option<f64>,
-    pub f_r: f64,
-    pub f_vc: f64,
-    pub stats: Stats,
-    /// Wall time of the analysis on the worker.
-    pub compute: Duration,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct PeakView {
-    pub freq_hz: f64,
-    pub amplitude_um: f64,
-    pub label: Option<String>,
-}
-
-impl From<&Peak> for PeakView {
-    fn from(p: &Peak) -> Self {
-        PeakView {
-            freq_hz: p.freq_hz,
-            amplitude_um: p.amplitude * 1e6,
-            label: p.label.map(|l| l.to_string()),
-        }
-    }
-}
-
-/// One run of the model at `params`, analysed by [`steady::analyse`].
-pub fn analyse_run(params: &Params, spec: &SteadySpec) -> Result<RunView, String> {
-    let started = Instant::now();
-    let run = steady::analyse(params, spec).map_err(|e| e.to_string())?;
-    let mut view = RunView::from_run(params, run);
-    view.compute = started.elapsed();
-    Ok(view)
-}
-
-/// [`analyse_run`], stopped early ([`Outcome::Interrupted`]) as soon as `wanted`
-/// says the run is stale: checked every few hundred samples, so a slow run (a very
-/// low speed has long section periods) never holds back the run that replaced it.
-pub fn analyse_run_until(
-    params: &Params,
-    spec: &SteadySpec,
-    wanted: &dyn Fn() -> bool,
-) -> Result<Outcome<RunView>, String> {
-    let started = Instant::now();
-    let outcome =
-        steady::analyse_with_progress(params, spec, &|_| wanted()).map_err(|e| e.to_string())?;
-    Ok(outcome.map(|run| {
-        let mut view = RunView::from_run(params, run);
-        view.compute = started.elapsed();
-        view
-    }))
-}
-
-impl RunView {
-    /// The display vectors of an analysed run.
-    pub fn from_run(params: &Params, run: SteadyRun) -> RunView {
-        let orbit_um = run
-            .steady
-            .states
-            .iter()
-            .map(|s| (s[0] * 1e6, s[1] * 1e6))
-            .collect();
-        // Six shaft periods (at least 50 ms) show the shape of the response; the whole
-        // window would be a solid band at high speed.
-        let t_end = run.steady.t.last().copied().unwrap_or(0.0);
-        let window = if run.f_r > 0.0 {
-            (6.0 / run.f_r).max(0.05)
-        } else {
-            f64::INFINITY
-        };
-        let y_history_um = run
-            .steady
-            .t
-            .iter()
-            .zip(&run.steady.states)
-            .filter(|(t, _)| **t >= t_end - window)
-            .map(|(t, s)| (*t, s[1] * 1e6))
-            .collect();
-        // Up to 4.5 f_vc shows f_vc and its first multiples (the paper's spectra).
-        let f_max = if run.f_vc > 0.0 {
-            4.5 * run.f_vc
-        } else {
-            f64::INFINITY
-        };
-        let spectrum_um = run
-            .spectrum
-            .freq
-            .iter()
-            .zip(&run.spectrum.amp)
-            .filter(|(f, _)| **f <= f_max)
-            .map(|(f, a)| (*f, a * 1e6))
-            .collect();
-        RunView {
-            speed_rpm: params.operating.speed_rpm,
-            orbit_um,
-            y_history_um,
-            spectrum_um,
-            peaks: run.peaks.iter().map(PeakView::from).collect(),
-            section_um: run
-                .obs
-                .section
-                .iter()
-                .map(|s| (s[0] * 1e6, s[1] * 1e6))
-                .collect(),
-            regime: Some(run.obs.regime),
-            lyapunov: run.obs.lyapunov,
-            dominant_hz: run.dominant().map(|p| p.freq_hz),
-            f_r: run.f_r,
-            f_vc: run.f_vc,
-            stats: run.stats,
-            compute: Duration::ZERO,
-            steady: run.steady,
-        }
     }
 }
 
@@ -215,9 +95,9 @@ pub struct StripValue {
     pub handover: [f64; 4],
 }
 
-/// The speeds of the strip, rpm.
-pub fn strip_speeds() -> Vec<f64> {
-    strip_spec().values()
+/// The strip's speeds up to `top_rpm`.
+pub fn strip_speeds(top_rpm: f64) -> Vec<f64> {
+    strip_spec(top_rpm).values()
 }
 
 /// Run `params` (speed ignored) at each of `speeds_rpm[start..]`.
@@ -398,7 +278,7 @@ fn strip_loop(rx: &Receiver<StripJob>, latest: &AtomicU64, sink: &impl Fn(Report
         while let Ok(newer) = rx.try_recv() {
             job = newer;
         }
-        let spec = strip_spec();
+        let spec = strip_spec(job.speeds_rpm.last().copied().unwrap_or(STRIP_TOPS_RPM[0]));
         // The sweep's own warm-start chain, resumed where the strip stopped: from
         // the hand-over of speed `start - 1` when that one is done, else cold (as
         // after a failed point).
@@ -439,39 +319,7 @@ fn strip_loop(rx: &Receiver<StripJob>, latest: &AtomicU64, sink: &impl Fn(Report
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn dashboard_run_has_orbit_section_and_spectrum() {
-        let spec = dashboard_spec(&Params::paper());
-        let view = analyse_run(&Params::paper(), &spec).unwrap();
-        // The window is whole forcing periods (2 shaft turns, 0.43 s) within 1 s.
-        assert!(view.orbit_um.len() > 4000, "{}", view.orbit_um.len());
-        assert_eq!(view.section_um.len(), spec.section_samples);
-        assert!(view.regime.is_some() && view.lyapunov.is_finite());
-        assert!(!view.spectrum_um.is_empty());
-        // 280 rpm: the paper's pure-VC case, the strongest line is f_vc = 16.3 Hz.
-        let f = view.dominant_hz.unwrap();
-        assert!((f - 16.3).abs() < 1.0, "dominant {f} Hz");
-    }
-
-    #[test]
-    fn standstill_and_top_speed_runs_are_bounded() {
-        for rpm in ["0", "100000"] {
-            let p = Params::paper().set("speed_rpm", rpm).unwrap();
-            let spec = dashboard_spec(&p);
-            let view = analyse_run(&p, &spec).unwrap();
-            assert!(
-                view.orbit_um.len() <= 5001,
-                "{rpm} rpm: {}",
-                view.orbit_um.len()
-            );
-            assert!(
-                view.compute < Duration::from_millis(150),
-                "{rpm} rpm: {:?}",
-                view.compute
-            );
-        }
-    }
+    use std::time::Duration;
 
     #[test]
     fn worker_panic_becomes_an_error_report() {
@@ -514,7 +362,7 @@ mod tests {
             from: 1000.0,
             to: 1100.0,
             block_size: 8,
-            ..strip_spec()
+            ..strip_spec(6000.0)
         };
         let swept = sweep::run_sweep(&Params::paper(), &spec, &|_, _| {}).unwrap();
         for (s, p) in strip.iter().zip(&swept.points) {
@@ -535,7 +383,7 @@ mod tests {
         w.submit_strip(StripJob {
             generation: 1,
             params: Params::paper(),
-            speeds_rpm: strip_speeds(),
+            speeds_rpm: strip_speeds(6000.0),
             start: 0,
             warm: None,
         });
