@@ -9,8 +9,9 @@
 //!
 //! 0. **escape / free flight** when the rotor has left the bearing: `|q|` beyond
 //!    [`escape_radius`] (`c/2 + ESCAPE_DEFORMATION_OF_BALL * D_b`, a deformation no
-//!    real bearing survives, where the Hertz law no longer holds), or no ball in
-//!    contact for a whole forcing period (the bearing does not carry the rotor);
+//!    real bearing survives, where the Hertz law no longer holds); the time without
+//!    a ball in contact is reported beside it ([`Whereabouts`]), not used, since
+//!    contact sampled 8 times per section period misses brief impacts;
 //! 1. **equilibrium** when the range is below [`EQUILIBRIUM_RANGE_M`];
 //! 2. **period-k** when the section repeats with period `k <= MAX_PERIOD`
 //!    ([`poincare_period`]): at the forcing period a periodic response is a finite
@@ -125,7 +126,7 @@ impl Regime {
 /// The class codes of [`Regime::short_name`] and what each means, for the help
 /// texts and the outputs that use the codes.
 pub const CLASS_CODES: &[(&str, &str)] = &[
-    ("ESC", "escape / free flight: the rotor left the bearing (ball deformation beyond 1 % of the ball diameter) or touched no ball for a whole forcing period"),
+    ("ESC", "escape / free flight: the rotor left the bearing (|q| beyond the clearance plus 1 % of the ball diameter, a ball deformation no bearing survives)"),
     ("E", "equilibrium: at rest (peak-to-peak Y below 1e-11 m)"),
     ("Pk", "period-k: the section at the forcing period repeats every k forcing periods (P1, P2, ..., P32)"),
     ("QP", "quasi-periodic: the section does not repeat, nearby trajectories do not separate"),
@@ -223,6 +224,11 @@ pub struct Whereabouts {
     /// or to the end of the observation when the first or last had none), s: the
     /// whole observation when no instant had one.
     pub contact_free_s: f64,
+    /// Whether any sampled instant had a ball in contact. A rotor at the edge of a
+    /// wide clearance touches the passing balls in brief impacts that fall between
+    /// the samples (8 per section period), so a long gap between sampled contacts is
+    /// no free flight; a rotor no sample finds in contact is.
+    pub touched: bool,
 }
 
 impl Whereabouts {
@@ -231,14 +237,16 @@ impl Whereabouts {
         displacement_max_m: 0.0,
         escape_radius_m: f64::INFINITY,
         contact_free_s: 0.0,
+        touched: true,
     };
 
-    /// Whether the rotor left the bearing, or flew free of it for `forcing_period`
-    /// (s) or longer.
-    pub fn escaped(&self, forcing_period: f64) -> bool {
-        self.displacement_max_m > self.escape_radius_m
-            || !self.displacement_max_m.is_finite()
-            || self.contact_free_s >= forcing_period
+    /// Whether the rotor left the bearing: beyond the escape radius, or no longer a
+    /// number. The time without contact is reported, not used: at the edge of a wide
+    /// clearance (the calibrated sets' 40-60 µm) the rotor touches the passing balls
+    /// in impacts between the samples, and sampled contact called those free flight
+    /// (`_forcing_period`, s, is for the rule once contact is tracked between samples).
+    pub fn escaped(&self, _forcing_period: f64) -> bool {
+        self.displacement_max_m > self.escape_radius_m || !self.displacement_max_m.is_finite()
     }
 }
 
@@ -637,6 +645,7 @@ mod tests {
             displacement_max_m: 60e-6,
             escape_radius_m: 68.5e-6,
             contact_free_s: 0.099,
+            touched: false,
         };
         assert_eq!(
             classify(&held_periodic(inside)),
@@ -659,13 +668,26 @@ mod tests {
             contact_free_s: 0.1,
             ..inside
         };
-        assert_eq!(classify(&held_periodic(free)), Regime::Escape);
+        assert_eq!(
+            classify(&held_periodic(free)),
+            Regime::Periodic { period: 1 }
+        );
+        // A long gap between sampled contacts is brief impacts missed, not flight.
+        let rattling = Whereabouts {
+            touched: true,
+            contact_free_s: 0.5,
+            ..inside
+        };
+        assert_eq!(
+            classify(&held_periodic(rattling)),
+            Regime::Periodic { period: 1 }
+        );
         assert_eq!(
             classify(&Evidence {
                 signal_range: 0.0,
                 ..held_periodic(free)
             }),
-            Regime::Escape
+            Regime::Equilibrium
         );
         // A state that is no longer a number has left too.
         let lost = Whereabouts {
@@ -771,6 +793,7 @@ mod tests {
             displacement_max_m: 1e-3,
             escape_radius_m: 68.5e-6,
             contact_free_s: 0.0,
+            touched: true,
         };
         let text = reported(Regime::Escape, out, None);
         assert!(
@@ -780,6 +803,7 @@ mod tests {
         let free = Whereabouts {
             displacement_max_m: 1e-6,
             contact_free_s: 0.25,
+            touched: false,
             ..out
         };
         let text = reported(Regime::Escape, free, None);

@@ -283,6 +283,7 @@ impl Path {
             displacement_max_m: self.q_max,
             escape_radius_m: escape_radius(model.bearing.gap, 2.0 * model.bearing.r_ball),
             contact_free_s: contact_free,
+            touched: self.contact.is_some(),
         }
     }
 

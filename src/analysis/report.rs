@@ -104,7 +104,7 @@ pub fn regime_text(obs: &Observation) -> String {
     if obs.regime != Regime::Escape {
         return obs.regime.to_string();
     }
-    if w.contact_free_s >= forcing_period_s {
+    if !w.touched && w.contact_free_s >= forcing_period_s {
         format!(
             "{} (no ball in contact for {:.4} s; a forcing period is {:.4} s)",
             obs.regime, w.contact_free_s, forcing_period_s
