@@ -30,6 +30,7 @@ pub mod compare;
 pub mod defect_report;
 pub mod defect_scan;
 pub mod envelope;
+pub mod limits;
 pub mod lyapunov;
 pub mod map;
 pub mod observe;

@@ -5,7 +5,8 @@
 //! ([`super::sweep::SweepResult`], as methods). Units are SI unless a column's
 //! name says otherwise.
 
-use super::classify::Regime;
+use super::classify::{Inconsistency, Regime};
+use super::observe::Observation;
 use super::run::TimeSeries;
 use super::spectrum::Peak;
 use super::steady::{SteadyRun, SteadySpec};
@@ -62,22 +63,81 @@ pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serd
         "hertz_constant_n_per_m1_5": RotorBearing::from_params(params).bearing.c_b,
         "f_r_hz": run.f_r,
         "f_vc_hz": run.f_vc,
-        "bn": if run.f_r > 0.0 { run.f_vc / run.f_r } else { f64::NAN },
+        // Bn = f_vc / f_r: VC (varying-compliance) cycles per shaft turn
+        "bn_vc_cycles_per_shaft_turn": if run.f_r > 0.0 { run.f_vc / run.f_r } else { f64::NAN },
         "peaks": peaks_json(&run.peaks),
         "spectrum_resolution_hz": run.spectrum.df,
         "y_min_m": run.obs.y_min,
         "y_max_m": run.obs.y_max,
         "regime": run.obs.regime.to_string(),
+        "whereabouts": run.obs.whereabouts,
+        "inconsistency": inconsistency_json(run.obs.inconsistency.as_ref()),
         "k01": run.obs.k01,
         "lyapunov_per_s": run.obs.lyapunov,
         "section_period_s": run.obs.section_period_s,
+        "csv_window": csv_window_json(run),
         "solver": run.stats,
         "run": spec,
         "params": params,
     })
 }
 
-/// Two lines for a terminal.
+/// The window the CSV covers, as run: the transient rounded up to the next whole
+/// forcing period `T_F`, the duration down to whole forcing periods (at least one),
+/// so that the spectrum's lines fall on bins ([`super::steady::RunPlan`]).
+pub fn csv_window_json(run: &SteadyRun) -> serde_json::Value {
+    let t = &run.steady.t;
+    let dt = if t.len() > 1 { t[1] - t[0] } else { f64::NAN };
+    let duration = dt * t.len() as f64;
+    serde_json::json!({
+        "t_first_s": t.first(),
+        "t_last_s": t.last(),
+        "samples": t.len(),
+        "sample_interval_s": dt,
+        "duration_s": duration,
+        "forcing_period_s": run.obs.forcing_period_s,
+        "forcing_periods": (duration / run.obs.forcing_period_s).round(),
+    })
+}
+
+/// A regime the exponent contradicts, for JSON: its numbers, the code of the
+/// table's `flag` column and why, in words; null when they agree.
+pub fn inconsistency_json(i: Option<&Inconsistency>) -> serde_json::Value {
+    match i {
+        None => serde_json::Value::Null,
+        Some(i) => serde_json::json!({
+            "code": Inconsistency::CODE,
+            "lyapunov_per_forcing_period": i.lyapunov_per_forcing_period,
+            "solver_noise_ratio": i.solver_noise_ratio,
+            "why": i.to_string(),
+        }),
+    }
+}
+
+/// The regime in words, with what made it an escape: how far the rotor went or
+/// how long it flew free.
+pub fn regime_text(obs: &Observation) -> String {
+    let (w, forcing_period_s) = (&obs.whereabouts, obs.forcing_period_s);
+    if obs.regime != Regime::Escape {
+        return obs.regime.to_string();
+    }
+    if !w.touched && w.contact_free_s >= forcing_period_s {
+        format!(
+            "{} (no ball in contact for {:.4} s; a forcing period is {:.4} s)",
+            obs.regime, w.contact_free_s, forcing_period_s
+        )
+    } else {
+        format!(
+            "{} (|q| reached {:.4} µm, beyond the {:.4} µm at which the balls would be \
+             deformed by 1 % of their diameter)",
+            obs.regime,
+            w.displacement_max_m * 1e6,
+            w.escape_radius_m * 1e6
+        )
+    }
+}
+
+/// Two lines for a terminal (three when the regime and the exponent disagree).
 pub fn summary_text(run: &SteadyRun) -> String {
     let dom = run
         .dominant()
@@ -89,17 +149,46 @@ pub fn summary_text(run: &SteadyRun) -> String {
             )
         })
         .unwrap_or_else(|| "none".into());
-    format!(
+    let mut text = format!(
         "f_r = {:.3} Hz, f_vc = {:.3} Hz, dominant {dom}, Y in [{:.4}, {:.4}] µm, {} (K = {:.2}, λ = {:.3} 1/s)\nsolver: {}",
         run.f_r,
         run.f_vc,
         run.obs.y_min * 1e6,
         run.obs.y_max * 1e6,
-        run.obs.regime,
+        regime_text(&run.obs),
         run.obs.k01,
         run.obs.lyapunov,
         run.stats
-    )
+    );
+    if let Some(i) = &run.obs.inconsistency {
+        let _ = write!(text, "\nnote: {} is {i}", run.obs.regime);
+    }
+    text
+}
+
+/// What the columns and class codes of [`SweepResult::table_csv`] mean, for the
+/// provenance JSON beside the CSV: the CSV itself stays plain (one header row, no
+/// comment lines), so that every CSV reader takes it as it is.
+pub fn table_legend_json() -> serde_json::Value {
+    let codes: serde_json::Map<String, serde_json::Value> = super::classify::CLASS_CODES
+        .iter()
+        .map(|(c, what)| (c.to_string(), what.to_string().into()))
+        .collect();
+    serde_json::json!({
+        "columns": {
+            "first column": "the swept value, in the unit its name ends with (speed_rpm: rpm)",
+            "direction": "up or down: the order in which the warm-started values ran",
+            "class": "class code, see class_codes",
+            "period": "forcing periods after which the section repeats (Pk classes only), count",
+            "k01": "the 0-1 test's K of the section's Y, dimensionless: near 0 regular, near 1 chaotic; NaN below 100 samples",
+            "lyapunov_per_s": "largest Lyapunov exponent, 1/s",
+            "y_min_m": "lowest Y over the observation, m",
+            "y_max_m": "highest Y over the observation, m",
+            "q_max_m": "largest displacement |q| = sqrt(X^2 + Y^2) over the observation, m",
+            "flag": format!("empty, or {}: the class is periodic or equilibrium, yet the Lyapunov exponent is above 0.1 per forcing period", Inconsistency::CODE),
+        },
+        "class_codes": codes,
+    })
 }
 
 impl SweepResult {
@@ -108,10 +197,16 @@ impl SweepResult {
         samples_header(&self.spec) + &samples_rows(&self.points)
     }
 
-    /// One row per value and direction.
+    /// One row per value and direction: the class code
+    /// ([`super::classify::CLASS_CODES`]), the period, the 0-1 test's K, the
+    /// exponent, the range of Y, the largest |q|, and `flag`: empty, or
+    /// [`Inconsistency::CODE`] when the class and the exponent disagree.
     pub fn table_csv(&self) -> String {
         table_header(&self.spec) + &table_rows(&self.points)
     }
+
+    /// The parameter set without what the sweep sets at every value (its key, and
+    /// the load when it follows the weight): those are no fixed parameter of it.
 
     /// Parameters, spec, solver settings and statistics, version, revision, timing.
     /// Everything but `wall_s`, `threads` and the statistics' `wall` is
@@ -146,7 +241,7 @@ pub fn samples_rows(points: &[PointResult]) -> String {
 /// The header of [`SweepResult::table_csv`].
 pub fn table_header(spec: &SweepSpec) -> String {
     format!(
-        "{},direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m\n",
+        "{},direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m,q_max_m,flag\n",
         spec.parameter.key()
     )
 }
@@ -159,9 +254,10 @@ pub fn table_rows(points: &[PointResult]) -> String {
             Regime::Periodic { period } => period.to_string(),
             _ => String::new(),
         };
+        let flag = p.obs.inconsistency.map_or("", |_| Inconsistency::CODE);
         let _ = writeln!(
             s,
-            "{},{},{},{},{:.4},{:.4e},{:e},{:e}",
+            "{},{},{},{},{:.4},{:.4e},{:e},{:e},{:e},{flag}",
             p.value,
             p.direction.name(),
             p.obs.regime.short_name(),
@@ -169,10 +265,28 @@ pub fn table_rows(points: &[PointResult]) -> String {
             p.obs.k01,
             p.obs.lyapunov,
             p.obs.y_min,
-            p.obs.y_max
+            p.obs.y_max,
+            p.obs.whereabouts.displacement_max_m,
         );
     }
     s
+}
+
+/// The parameters a sweep holds fixed: its set without the swept key (and without
+/// `radial_load_n` when the load follows the weight), so that the record does not
+/// state a value the sweep never used.
+fn fixed_params_json(params: &Params, spec: &SweepSpec) -> serde_json::Value {
+    let mut v = serde_json::to_value(params).unwrap_or_default();
+    let mut swept = vec![spec.parameter.key()];
+    if spec.load_follows_weight {
+        swept.push("radial_load_n");
+    }
+    for section in v.as_object_mut().into_iter().flat_map(|m| m.values_mut()) {
+        if let Some(fields) = section.as_object_mut() {
+            swept.iter().for_each(|k| drop(fields.remove(*k)));
+        }
+    }
+    v
 }
 
 /// What determines a sweep's result: program, version, revision, parameters, spec
@@ -182,8 +296,9 @@ pub fn sweep_identity(params: &Params, spec: &SweepSpec) -> serde_json::Value {
         "program": "bearing-dynamics",
         "version": env!("CARGO_PKG_VERSION"),
         "git_revision": crate::provenance::git_revision(),
-        "params": params,
+        "params": fixed_params_json(params, spec),
         "sweep": spec,
+        "table_legend": table_legend_json(),
         "section_note": "Y sampled at t_k = t_0 + k T, t_0 a whole number of forcing periods after the transient",
         "solver": {
             "method": "Dormand-Prince 5(4), PI step control, dense output",

@@ -154,7 +154,7 @@ pub fn run_job(job: Job, units_work: &dyn Fn(&[usize]) -> usize, compute: &Compu
         .map(|(_, p)| p.display().to_string())
         .collect();
     eprintln!(
-        "{what}, {total} {} in {:.2} s; wrote {}",
+        "{what}, {total} {} in {:.2} s of wall-clock time; wrote {}",
         job.counting,
         wall.as_secs_f64(),
         written.join(", ")

@@ -4,6 +4,7 @@
 
 mod campaign;
 mod envelope;
+mod help;
 mod map;
 mod merge;
 mod paper;
@@ -14,7 +15,7 @@ use bearing_dynamics::analysis::steady::{self, SteadySpec};
 use bearing_dynamics::analysis::sweep::{
     self, Direction, SpecError, SweepError, SweepParameter, SweepSpec,
 };
-use bearing_dynamics::analysis::{report, AnalysisError};
+use bearing_dynamics::analysis::{limits, report, AnalysisError};
 use bearing_dynamics::config::{table, ContactModel, Overrides, ParamError, Params};
 use bearing_dynamics::error::{ExitKind, HasExitKind};
 use bearing_dynamics::figures::UnknownFigure;
@@ -40,6 +41,12 @@ default). Any of them can be overridden with --set KEY=VALUE (each key at most o
 using the flat key names, here with their allowed ranges:
 {}
 `bearing params` prints a full file.
+
+Terms: f_r is the shaft's rotation frequency (speed_rpm / 60). VC is varying
+compliance: the bearing's stiffness changes as the balls roll past the load
+direction, at f_vc = balls x cage frequency, the ball-passing frequency of the outer
+race (Bn = f_vc / f_r = 3.5 for the paper's bearing). The forcing period T_F is the
+common period of the shaft and VC forcing (2 shaft turns when Bn = 3.5).
 
 Exit codes: 0 success, 1 failure, 2 bad input (the message names the parameter,
 its value and the allowed range).",
@@ -136,16 +143,27 @@ impl ParamArgs {
 pub struct SimulateArgs {
     #[command(flatten)]
     pub params: ParamArgs,
-    /// Time dropped before recording, s (starts at the static rest position).
+    /// Time dropped before recording, s (starts at the static rest position). The
+    /// CSV starts at the first whole forcing period T_F at or after it (T_F: the
+    /// common period of the shaft and VC forcing, 2 shaft turns for the paper's
+    /// bearing; at 280 rpm 0.5 s becomes 0.857 s); the summary's `csv_window` records
+    /// the actual start and end.
     #[arg(long, default_value_t = 0.5, value_name = "S")]
     pub transient_s: f64,
     /// Length of the recorded steady state, s: rounded down to whole forcing periods
     /// (at least one). The run also covers 100 VC periods for the Poincaré section.
     #[arg(long, default_value_t = 1.0, value_name = "S")]
     pub duration_s: f64,
-    /// Sampling rate of the CSV and the spectrum, Hz.
-    #[arg(long, default_value_t = 5000.0, value_name = "HZ")]
-    pub sample_rate_hz: f64,
+    /// Sampling rate of the CSV and the spectrum, Hz [default: 5000, raised to
+    /// 2.5 x 2 f_vc when that is higher]. A given rate below 2.5 x 2 f_vc
+    /// (f_vc: the varying-compliance frequency) is refused: the lines the summary
+    /// labels would fold onto false frequencies.
+    #[arg(long, value_name = "HZ")]
+    pub sample_rate_hz: Option<f64>,
+    /// Most solver steps the run may need, estimated before it starts from its rotor
+    /// time (default 1e7, about a minute of one core).
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<f64>,
     /// CSV time series: t, u, v, u', v' and the accelerations u'', v'' in SI units.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -156,6 +174,7 @@ pub struct SimulateArgs {
 }
 
 #[derive(Debug, Args)]
+#[command(after_help = help::sweep_after_help())]
 pub struct SweepArgs {
     /// The swept parameter (its values in the unit of its key).
     #[arg(value_parser = sweep_parameter_parser())]
@@ -195,16 +214,22 @@ pub struct SweepArgs {
     /// it stays at the parameter set's radial_load_n for every mass).
     #[arg(long)]
     pub load_follows_weight: bool,
-    /// Worker threads (default: all cores). The output does not depend on it.
+    /// Worker threads (default: all cores; at most 4 per core). The output does not
+    /// depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Most solver steps the sweep may need, estimated before it starts from the
+    /// values, transient and samples (default 1e8, about ten minutes of one core).
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<f64>,
     #[command(flatten)]
     pub params: ParamArgs,
     /// CSV of the Poincaré samples: parameter, direction, sample, Y.
     #[arg(long, value_name = "FILE", default_value = "sweep.csv")]
     pub out: PathBuf,
-    /// CSV table per value: class, period, 0-1 test K, Lyapunov exponent, min/max Y.
-    /// Defaults to OUT with `-table` before the extension.
+    /// CSV table per value: class (codes below), period, 0-1 test K, Lyapunov
+    /// exponent, min/max Y, largest |q|, flag. Defaults to OUT with `-table` before
+    /// the extension.
     #[arg(long, value_name = "FILE")]
     pub table: Option<PathBuf>,
     /// Provenance JSON (deterministic: parameters, spec, revision, solver
@@ -331,6 +356,7 @@ typed_failures!(
     SpecError,
     SweepError,
     AnalysisError,
+    limits::LimitError,
     UnknownFigure,
     io::PreflightError,
     io::WriteError,
@@ -405,14 +431,20 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         .into());
     }
     positive("duration-s", a.duration_s, "s")?;
-    positive("sample-rate-hz", a.sample_rate_hz, "Hz")?;
+    if let Some(rate) = a.sample_rate_hz {
+        positive("sample-rate-hz", rate, "Hz")?;
+    }
+    let model = bearing_dynamics::model::RotorBearing::from_params(&params);
+    let default_rate = SteadySpec::default().sample_rate_hz;
+    let (sample_rate_hz, raised) = limits::sample_rate_hz(&model, a.sample_rate_hz, default_rate)?;
     let spec = SteadySpec {
         transient_s: a.transient_s,
         duration_s: a.duration_s,
-        sample_rate_hz: a.sample_rate_hz,
+        sample_rate_hz,
         ..SteadySpec::default()
     };
-    check_run_size(&params, &spec)?;
+    let max_steps = a.max_steps.unwrap_or(limits::SIMULATE_MAX_STEPS);
+    limits::check_steady_run(&model, &spec, max_steps)?;
     let (outputs, ids) = prepare_outputs(
         &a.params,
         &[
@@ -429,7 +461,9 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     .completed()
     .expect("the progress bar never stops the run");
     progress.finish();
-    let model = bearing_dynamics::model::RotorBearing::from_params(&params);
+    if let Some(note) = raised {
+        eprintln!("note: {note}");
+    }
     let csv = ids[0].map(|_| report::time_series_with_acceleration_csv(&run.steady, &model));
     let defects = envelope::SimulateReport::of(&model, &run);
     let summary = ids[1]
@@ -447,36 +481,6 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     outputs.commit(&contents)?;
     eprintln!("{}", report::summary_text(&run));
     eprintln!("{}", defects.text());
-    Ok(())
-}
-
-/// Most uniform samples one `simulate` keeps (40 bytes each in memory, ~80 in CSV).
-const MAX_SAMPLES: usize = 5_000_000;
-/// Most solver steps one `simulate` may need: about a minute (a step is 6 RHS
-/// evaluations of ~70 ns, plus the Lyapunov shadow's).
-const MAX_STEPS: f64 = 1.0e8;
-
-/// Refuse, before any work, a run that would not fit in memory or time.
-fn check_run_size(params: &Params, spec: &SteadySpec) -> Result<(), BadInput> {
-    let model = bearing_dynamics::model::RotorBearing::from_params(params);
-    let plan = steady::RunPlan::new(&model, spec);
-    if plan.samples > MAX_SAMPLES {
-        return Err(BadInput(format!(
-            "the steady window is {:.6} s (--duration-s {} rounded to whole forcing periods, \
-             at least one) and at --sample-rate-hz {} that is {} samples; at most \
-             {MAX_SAMPLES}: shorten the window, lower the rate, or raise the speed",
-            plan.window, spec.duration_s, spec.sample_rate_hz, plan.samples
-        )));
-    }
-    let steps = plan.min_steps(&model);
-    if steps > MAX_STEPS {
-        return Err(BadInput(format!(
-            "this run covers {:.4} s of rotor time (transient, window and {} section periods) \
-             and needs at least {steps:.1e} solver steps; at most {MAX_STEPS:e}: \
-             shorten --transient-s or --duration-s, or raise the speed",
-            plan.t_end, spec.section_samples
-        )));
-    }
     Ok(())
 }
 
@@ -549,6 +553,20 @@ pub(crate) fn sweep_setup(a: &SweepArgs) -> Result<(Params, SweepSpec)> {
         load_follows_weight: a.load_follows_weight,
     };
     spec.validate(&params)?;
+    if let Some(n) = a.threads {
+        limits::check_threads(n)?;
+    }
+    let work = limits::sweep_min_steps(&params, &spec)?;
+    let what = format!(
+        "this sweep covers {:.4e} s of rotor time ({} values) and",
+        work.rotor_time_s,
+        spec.total_points()
+    );
+    limits::check_budget(
+        work.steps,
+        a.max_steps.unwrap_or(limits::SWEEP_MAX_STEPS),
+        &what,
+    )?;
     Ok((params, spec))
 }
 

@@ -27,12 +27,14 @@ use super::DIAGRAM_SIZE;
 pub const FIG24_MAP_CSV: &str = include_str!("../../../figures/data/fig24-map.csv");
 pub const FIG24_MAP_JSON: &str = include_str!("../../../figures/data/fig24-map.json");
 
-/// The classes of the map, their colours and legend labels, in count order.
-const CLASSES: [(RGBColor, &str); 4] = [
+/// The classes of the map, their colours and legend labels, in count order; the
+/// last, an escape from the bearing, is in the legend only when a cell has it.
+const CLASSES: [(RGBColor, &str); 5] = [
     (palette::LIGHT_GREY, "equilibrium"),
     (palette::SKY, "periodic"),
     (palette::ORANGE, "quasi-periodic"),
     (palette::RED, "chaotic"),
+    (palette::BLACK, "escape"),
 ];
 
 /// The index of a regime's class in [`CLASSES`].
@@ -42,6 +44,7 @@ fn class(r: &Regime) -> usize {
         Regime::Periodic { .. } => 1,
         Regime::QuasiPeriodic => 2,
         Regime::Chaotic => 3,
+        Regime::Escape => 4,
     }
 }
 
@@ -83,8 +86,8 @@ struct Grid {
 
 impl Grid {
     /// Cells per class.
-    fn counts(&self) -> [usize; 4] {
-        let mut n = [0; 4];
+    fn counts(&self) -> [usize; 5] {
+        let mut n = [0; 5];
         self.classes.iter().flatten().for_each(|&c| n[c] += 1);
         n
     }
@@ -246,7 +249,8 @@ fn draw(grid: &Grid, csv: String, provenance: Map<String, Value>, note: &str) ->
         };
         let mut chart = plot::chart_with(root, &axes, None, plot::LEGEND_ROW)?;
         draw_cells(&mut chart, grid)?;
-        plot::legend_row(root, &chart, &CLASSES)
+        let shown = if counts[4] > 0 { 5 } else { 4 };
+        plot::legend_row(root, &chart, &CLASSES[..shown])
     })?;
     Ok(Rendered {
         svg,
@@ -256,7 +260,7 @@ fn draw(grid: &Grid, csv: String, provenance: Map<String, Value>, note: &str) ->
              along the horizontal axis from a cold start at its left end; each cell \
              classified from its Poincaré section, the 0-1 test and the largest Lyapunov \
              exponent ({} equilibrium, {} periodic, {} quasi-periodic, {} chaotic \
-             cells).{note}",
+             cells{}).{note}",
             axis_label(&grid.x_key),
             axis_label(&grid.y_key),
             grid.xs.len(),
@@ -264,7 +268,12 @@ fn draw(grid: &Grid, csv: String, provenance: Map<String, Value>, note: &str) ->
             counts[0],
             counts[1],
             counts[2],
-            counts[3]
+            counts[3],
+            if counts[4] > 0 {
+                format!(", {} escaped from the bearing", counts[4])
+            } else {
+                String::new()
+            }
         ),
         provenance,
     })
