@@ -96,8 +96,7 @@ fn dashboard_ranges_and_fields_are_the_table() {
             (panel.label, panel.fine, panel.coarse)
         );
     }
-    // The panel as it was before the table (same rows, same order), then the defect
-    // rows (issue 12: kind, depth and slip in the dashboard).
+    // The panel as it was before the table: same rows, same order.
     assert_eq!(
         shown,
         [
@@ -107,10 +106,7 @@ fn dashboard_ranges_and_fields_are_the_table() {
             "mass_kg",
             "damping_ns_per_m",
             "radial_load_n",
-            "model",
-            "defect_kind",
-            "defect_depth_um",
-            "defect_slip_percent"
+            "model"
         ]
     );
 }

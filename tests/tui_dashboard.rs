@@ -498,13 +498,9 @@ fn the_help_lists_shift_tab_and_the_new_keys() {
         assert!(s.contains(want), "`{want}`:\n{s}");
     }
     press(&mut app, KeyCode::Esc);
-    // Shift-Tab does what the help says: from the first field back to the last.
+    // Shift-Tab does what the help says.
     press(&mut app, KeyCode::BackTab);
-    let last = bearing_dynamics::config::table::panel_params()
-        .last()
-        .unwrap()
-        .key;
-    assert_eq!(app.field().key, last);
+    assert_eq!(app.field().key, "model");
 }
 
 // ---- issue 12 item 5: the envelope spectrum ------------------------------------------

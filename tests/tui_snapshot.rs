@@ -138,13 +138,13 @@ const EXPECTED: &str = r#" bearing tui  improved · 280 rpm · f_r 4.67 Hz · f_
 │ damping       250 N s/m││      ⠈⠣⣄    ⣠⠜⠁      ││     ⠈⢳⡀   ⢀⡞⠁           ⠳⣄ │
 │ load        5.886 N    ││○ clearance 5 µm      ││Y -5.61…-5.39 µm            │
 │ model          improved│└ u -11…11 v -6…6 µm ──┘└ t 0.996…1.084 s ───────────┘
-│ defect             none│┌ Spectrum of Y ───────────────┐┌ Poincaré (VC) ─────┐
-│ depth           0 µm   ││    f_vc                      ││       ⠂       ⡀    │
-│ slip            0 %    ││      ⢸                       ││ ⠄                  │
-│ 0–1e5 rpm              ││      ⢸    2f_vc              ││                  ● │
-└────────────────────────┘│      ⢸      ⢠   3f_vc        ││● forcing period    │
-                          │⣀⣀⣀⣀⣀⣀⣸⣀⣀⣀⣀⣀⣀⣸⣀⣀⣀⣀⣀⣀⣇⣀⣀⣀⣀⣀⣀⣀⣀⣀││v -5.71…-5.29 µm    │
-                          └ 0…73 Hz peak 0.102 µm ───────┘└ u -1.2…1.3 7 pts ──┘
+│ 0–1e5 rpm              │┌ Spectrum of Y ───────────────┐┌ Poincaré (VC) ─────┐
+└────────────────────────┘│    f_vc                      ││       ⠂       ⡀    │
+┌ Peaks Hz · µm ─────────┐│      ⢸                       ││ ⠄                  │
+│  16.3 f_vc       0.100 ││      ⢸    2f_vc              ││                  ● │
+│  32.7 2f_vc      0.030 ││      ⢸      ⢠   3f_vc        ││● forcing period    │
+│  49.0 3f_vc      0.017 ││⣀⣀⣀⣀⣀⣀⣸⣀⣀⣀⣀⣀⣀⣸⣀⣀⣀⣀⣀⣀⣇⣀⣀⣀⣀⣀⣀⣀⣀⣀││v -5.71…-5.29 µm    │
+└────────────────────────┘└ 0…73 Hz peak 0.102 µm ───────┘└ u -1.2…1.3 7 pts ──┘
 ┌ Speed bifurcation 60/120 · Y at VC section µm ───────────────────────────────┐
 │   ⢸⡇                         ⢀⣀⢀⡠⠄⠤⠄⠒⠂⠂                                      │
 │   ⢸⡇             ⢀⢀⣀⠠⠤⠠⠔⠂⠒⠂⠉⠉                                                │

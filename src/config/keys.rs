@@ -314,8 +314,7 @@ pub static PARAMS: &[Param] = &[
         "localized defect (spall): none, outer race, inner race or ball 0",
         "the three places a rolling bearing spalls (Randall & Antoni 2011, MSSP 25)",
     )
-    .axis("defect")
-    .panel(7, "defect", 0.0, 0.0),
+    .axis("defect"),
     Param::new(
         "defect_depth_um",
         Defect,
@@ -329,8 +328,7 @@ pub static PARAMS: &[Param] = &[
          on (Case Western Reserve University: pits 0.28 and 1.27 mm deep), with margin",
     )
     .axis("defect depth h")
-    .sweep("depth")
-    .panel(8, "depth", 1.0, 10.0),
+    .sweep("depth"),
     Param::new(
         "defect_width_deg",
         Defect,
@@ -370,8 +368,7 @@ pub static PARAMS: &[Param] = &[
         "the phenomenological fault models use 1-2 % (Antoni & Randall 2003); at 10 % \
          the impacts are no longer periodic enough to have a defect frequency",
     )
-    .axis("slip")
-    .panel(9, "slip", 0.5, 2.0),
+    .axis("slip"),
     Param::new(
         "defect_seed",
         Defect,
