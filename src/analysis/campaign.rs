@@ -135,7 +135,7 @@ mod tests {
         want["solver"]["statistics"]
             .as_object_mut()
             .unwrap()
-            .remove("wall");
+            .remove("wall_s");
         for k in ["threads", "wall_s"] {
             want.as_object_mut().unwrap().remove(k);
         }

@@ -617,7 +617,8 @@ mod tests {
     fn selection_wraps_and_tab_moves_down() {
         let (mut app, _, _) = app();
         press(&mut app, KeyCode::Up);
-        assert_eq!(app.field().key, MODEL_KEY);
+        let last = crate::config::table::panel_params().last().unwrap().key;
+        assert_eq!(app.field().key, last);
         press(&mut app, KeyCode::Tab);
         assert_eq!(app.field().key, "speed_rpm");
         press(&mut app, KeyCode::Down);

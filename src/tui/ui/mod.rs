@@ -237,19 +237,30 @@ fn draw_peaks(buf: &mut Buffer, app: &App, area: Rect) {
             .peaks
             .iter()
             .map(|p| {
-                // A long label (`4f_vc+5f_r`) pushes the amplitude right rather
-                // than being cut: the name is the point of the list.
-                let label = p.label.as_deref().unwrap_or("·");
+                // Frequency and amplitude are never cut; a label longer than the
+                // room between them (`2 BPFO = 2 f_vc` in a narrow panel) is
+                // shortened with an ellipsis instead.
+                let room = (area.width as usize).saturating_sub(2 + 7 + 7).max(1);
+                let label = fit_label(p.label.as_deref().unwrap_or("·"), room);
                 Line::from(vec![
                     Span::raw(format!("{:>6.1} ", p.freq_hz)),
-                    Span::styled(format!("{label:<10}"), Style::new().yellow()),
-                    Span::raw(format!("{:>6.3}", p.amplitude_um)),
+                    Span::styled(format!("{label:<room$}"), Style::new().yellow()),
+                    Span::raw(format!(" {:>6.3}", p.amplitude_um)),
                 ])
             })
             .collect(),
         _ => vec![],
     };
     Paragraph::new(lines).block(block).render(area, buf);
+}
+
+/// `label` in at most `room` characters: whole, or cut with a trailing ellipsis.
+fn fit_label(label: &str, room: usize) -> String {
+    if label.chars().count() <= room {
+        return label.to_string();
+    }
+    let kept: String = label.chars().take(room.saturating_sub(1)).collect();
+    format!("{kept}…")
 }
 
 /// Regime, λ, dominant line, timings and solver statistics; the least important
@@ -430,6 +441,13 @@ fn draw_confirm(buf: &mut Buffer, app: &App, area: Rect) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_long_peak_label_is_shortened_never_the_numbers() {
+        assert_eq!(fit_label("f_vc", 10), "f_vc");
+        assert_eq!(fit_label("2 BPFO = 2 f_vc", 8), "2 BPFO …");
+        assert_eq!(fit_label("2 BPFO = 2 f_vc", 8).chars().count(), 8);
+    }
 
     #[test]
     fn ranges_are_short() {
