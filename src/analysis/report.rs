@@ -205,11 +205,8 @@ impl SweepResult {
         table_header(&self.spec) + &table_rows(&self.points)
     }
 
-    /// The parameter set without what the sweep sets at every value (its key, and
-    /// the load when it follows the weight): those are no fixed parameter of it.
-
     /// Parameters, spec, solver settings and statistics, version, revision, timing.
-    /// Everything but `wall_s`, `threads` and the statistics' `wall` is
+    /// Everything but `wall_s`, `threads` and the statistics' `wall_s` is
     /// deterministic: [`sweep_identity`] and the summed statistics.
     pub fn provenance_json(&self) -> serde_json::Value {
         let mut v = sweep_identity(&self.params, &self.spec);
