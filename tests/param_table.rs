@@ -96,7 +96,8 @@ fn dashboard_ranges_and_fields_are_the_table() {
             (panel.label, panel.fine, panel.coarse)
         );
     }
-    // The panel as it was before the table: same rows, same order.
+    // The panel as it was before the table (same rows, same order), then the defect
+    // rows (issue 12: kind, depth and slip in the dashboard).
     assert_eq!(
         shown,
         [
@@ -106,7 +107,10 @@ fn dashboard_ranges_and_fields_are_the_table() {
             "mass_kg",
             "damping_ns_per_m",
             "radial_load_n",
-            "model"
+            "model",
+            "defect_kind",
+            "defect_depth_um",
+            "defect_slip_percent"
         ]
     );
 }

@@ -498,12 +498,36 @@ fn the_help_lists_shift_tab_and_the_new_keys() {
         assert!(s.contains(want), "`{want}`:\n{s}");
     }
     press(&mut app, KeyCode::Esc);
-    // Shift-Tab does what the help says.
+    // Shift-Tab does what the help says: from the first field back to the last.
     press(&mut app, KeyCode::BackTab);
-    assert_eq!(app.field().key, "model");
+    let last = bearing_dynamics::config::table::panel_params()
+        .last()
+        .unwrap()
+        .key;
+    assert_eq!(app.field().key, last);
 }
 
 // ---- issue 12 item 5: the envelope spectrum ------------------------------------------
+
+#[test]
+fn the_defect_rows_scroll_into_view_at_80x24_and_the_peak_list_stays() {
+    let mut app = app_with(paper_run());
+    let first = text(&screen(&app, 80, 24));
+    assert!(
+        first.contains("Parameters 1/10") && first.contains("Peaks"),
+        "{first}"
+    );
+    assert!(!first.contains("slip"), "{first}");
+    // Up from the first row selects the last: the defect slip, scrolled into view.
+    press(&mut app, KeyCode::Up);
+    let last = text(&screen(&app, 80, 24));
+    assert!(last.contains("slip") && last.contains("defect"), "{last}");
+    assert!(last.contains("Peaks"), "{last}");
+    // A tall terminal shows every row without scrolling.
+    let tall = text(&screen(&app, 120, 40));
+    assert!(tall.contains("slip") && tall.contains("speed"), "{tall}");
+    assert!(!tall.contains("1/10"), "{tall}");
+}
 
 #[test]
 fn n_replaces_the_spectrum_by_the_envelope_spectrum() {

@@ -130,7 +130,7 @@ fn screen() -> String {
 }
 
 const EXPECTED: &str = r#" bearing tui  improved · 280 rpm · f_r 4.67 Hz · f_vc 16.33 Hz  ● live
-┌ Parameters ────────────┐┌ Orbit v(u) µm ───────┐┌ Time history Y(t) µm ──────┐
+┌ Parameters 1/10 ↕ ─────┐┌ Orbit v(u) µm ───────┐┌ Time history Y(t) µm ──────┐
 │▸speed         280 rpm  ││       ⢀⡤⠔⠒⠒⠢⢤⡀       ││ ⢠⡀             ⢀⡤⠖⠒⢤⡀      │
 │ gap            10 µm   ││      ⣰⠋      ⠙⣆      ││  ⠱⡄           ⢠⠎    ⠙⣄     │
 │ eccentr.       10 µm   ││      ⡇        ⢸      ││   ⠘⣆         ⣰⠃      ⠘⢦    │

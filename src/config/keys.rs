@@ -314,7 +314,8 @@ pub static PARAMS: &[Param] = &[
         "localized defect (spall): none, outer race, inner race or ball 0",
         "the three places a rolling bearing spalls (Randall & Antoni 2011, MSSP 25)",
     )
-    .axis("defect"),
+    .axis("defect")
+    .panel(7, "defect", 0.0, 0.0),
     Param::new(
         "defect_depth_um",
         Defect,
@@ -328,7 +329,8 @@ pub static PARAMS: &[Param] = &[
          on (Case Western Reserve University: pits 0.28 and 1.27 mm deep), with margin",
     )
     .axis("defect depth h")
-    .sweep("depth"),
+    .sweep("depth")
+    .panel(8, "depth", 1.0, 10.0),
     Param::new(
         "defect_width_deg",
         Defect,
@@ -368,7 +370,8 @@ pub static PARAMS: &[Param] = &[
         "the phenomenological fault models use 1-2 % (Antoni & Randall 2003); at 10 % \
          the impacts are no longer periodic enough to have a defect frequency",
     )
-    .axis("slip"),
+    .axis("slip")
+    .panel(9, "slip", 0.5, 2.0),
     Param::new(
         "defect_seed",
         Defect,

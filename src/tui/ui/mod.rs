@@ -69,7 +69,11 @@ fn draw(buf: &mut Buffer, app: &App, area: Rect) {
     let left_w = if wide { 50 } else { 26 };
     let [left, right] =
         Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(body);
-    let params_h = fields().len() as u16 + 2 + u16::from(!wide);
+    // Every parameter row when there is room; otherwise as many as leave the peak
+    // list PEAKS_MIN_H rows, the panel scrolling with the selection.
+    let extra = 2 + u16::from(!wide);
+    let rows = (fields().len() as u16).min(left.height.saturating_sub(PEAKS_MIN_H + extra).max(1));
+    let params_h = rows + extra;
     let [params_area, peaks_area] =
         Layout::vertical([Constraint::Length(params_h), Constraint::Min(0)]).areas(left);
     let [top, bottom] =
@@ -191,9 +195,14 @@ fn unit_of(key: &str) -> &'static str {
 }
 
 fn draw_params(buf: &mut Buffer, app: &App, area: Rect, wide: bool) {
+    let visible = (area.height.saturating_sub(2 + u16::from(!wide)) as usize).max(1);
+    let start = (app.selected + 1).saturating_sub(visible);
+    let scrolled = visible < fields().len();
     let mut lines: Vec<Line> = fields()
         .iter()
         .enumerate()
+        .skip(start)
+        .take(visible)
         .map(|(i, f)| {
             let selected = i == app.selected;
             let mark = if selected { "▸" } else { " " };
@@ -218,7 +227,12 @@ fn draw_params(buf: &mut Buffer, app: &App, area: Rect, wide: bool) {
     if !wide {
         lines.push(Line::from(format!(" {}", range_text(app.field().key))).dark_gray());
     }
-    let block = Block::bordered().title(" Parameters ");
+    let title = if scrolled {
+        format!(" Parameters {}/{} ↕ ", app.selected + 1, fields().len())
+    } else {
+        " Parameters ".to_string()
+    };
+    let block = Block::bordered().title(title);
     Paragraph::new(lines).block(block).render(area, buf);
 }
 
@@ -253,6 +267,10 @@ fn draw_peaks(buf: &mut Buffer, app: &App, area: Rect) {
     };
     Paragraph::new(lines).block(block).render(area, buf);
 }
+
+/// Rows the peak list keeps when the parameter panel must scroll (border and three
+/// lines).
+const PEAKS_MIN_H: u16 = 5;
 
 /// `label` in at most `room` characters: whole, or cut with a trailing ellipsis.
 fn fit_label(label: &str, room: usize) -> String {
