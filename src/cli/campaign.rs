@@ -139,6 +139,28 @@ struct Plan {
     then_resume: bool,
 }
 
+impl Plan {
+    /// The plan of a campaign whose merge is its result (a sweep's, a map's).
+    fn merged(
+        c: bearing_dynamics::analysis::shard::Campaign,
+        args: Vec<String>,
+        has_threads: bool,
+        merge_flags: Vec<String>,
+        out: PathBuf,
+    ) -> Plan {
+        Plan {
+            command: c.command,
+            unit: c.unit,
+            units: c.units,
+            args,
+            has_threads,
+            merge_flags,
+            out,
+            then_resume: false,
+        }
+    }
+}
+
 fn refuse_shard(shard: &ShardArgs) -> Result<(), BadInput> {
     if shard.shard.is_some() || shard.part.is_some() {
         return Err(BadInput(
@@ -172,16 +194,13 @@ fn plan(args: Vec<String>) -> Result<Plan> {
             let mut merge_flags = flag("--table", &a.table);
             merge_flags.extend(flag("--provenance", &a.provenance));
             merge_flags.extend(flag("--run-log", &a.run_log));
-            Ok(Plan {
-                command: c.command,
-                unit: c.unit,
-                units: c.units,
+            Ok(Plan::merged(
+                c,
                 args,
-                has_threads: a.threads.is_some(),
+                a.threads.is_some(),
                 merge_flags,
-                out: a.out,
-                then_resume: false,
-            })
+                a.out,
+            ))
         }
         Command::Map(a) => {
             refuse_shard(&a.shard)?;
@@ -189,16 +208,13 @@ fn plan(args: Vec<String>) -> Result<Plan> {
             let c = bearing_dynamics::analysis::map::campaign(&params, &spec);
             let mut merge_flags = flag("--provenance", &a.provenance);
             merge_flags.extend(flag("--run-log", &a.run_log));
-            Ok(Plan {
-                command: c.command,
-                unit: c.unit,
-                units: c.units,
+            Ok(Plan::merged(
+                c,
                 args,
-                has_threads: a.threads.is_some(),
+                a.threads.is_some(),
                 merge_flags,
-                out: a.out,
-                then_resume: false,
-            })
+                a.out,
+            ))
         }
         Command::Calibrate(a) => {
             refuse_shard(&a.shard)?;
