@@ -184,4 +184,13 @@ for sig in TERM:143 HUP:129 INT:130; do
     check_usable
 done
 
-echo "PASS: tui end-to-end (start, speed, model, refused value, save, quit, reload, Ctrl-C, SIGTERM, SIGHUP, SIGINT)"
+# 8. Under timeout(1), which runs it in a process group of its own (the terminal's
+#    background): the dashboard draws, says it reads no keys, and the SIGTERM that
+#    timeout sends ends it (143) with the terminal restored; it must never stop on
+#    SIGTTOU while setting or restoring the terminal.
+start "timeout --preserve-status 4 $BEARING --params '$saved'"
+wait_for "traditional · 420 rpm" "keys are not read"
+wait_exit 143
+check_usable
+
+echo "PASS: tui end-to-end (start, speed, model, refused value, save, quit, reload, Ctrl-C, SIGTERM, SIGHUP, SIGINT, under timeout)"

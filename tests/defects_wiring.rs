@@ -257,7 +257,7 @@ fn simulate_reports_the_frequencies_and_the_envelope_and_envelope_reads_its_csv(
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let text = String::from_utf8_lossy(&o.stdout);
+    let text = String::from_utf8_lossy(&o.stderr);
     assert!(
         text.contains("column `ddv_m_per_s2` against `t_s`"),
         "{text}"
@@ -312,7 +312,7 @@ fn envelope_reads_a_measured_style_csv_by_its_column_names() {
         "--band",
         "2500:3500",
     ]);
-    let out = String::from_utf8_lossy(&o.stdout);
+    let out = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(out.contains("column `acc_g` against `time`"), "{out}");
     assert!(

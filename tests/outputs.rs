@@ -202,6 +202,56 @@ fn dev_stdout_appends_to_what_the_shell_opened() {
     fs::remove_dir_all(dir).unwrap();
 }
 
+/// `bearing COMMAND ... --out /dev/stdout > f`, the shell's `>` (no O_APPEND on the
+/// descriptor): the data lands whole, and the human report goes to stderr, where it
+/// cannot be written over the data at offset 0 (issue 17, item 4).
+fn data_on_stdout_is_intact(dir: &Path, args: &[&str], starts: &str) {
+    let captured = dir.join("captured.out");
+    let file = fs::File::create(&captured).unwrap();
+    let out = bearing()
+        .current_dir(dir)
+        .args(args)
+        .stdout(file)
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = fs::read_to_string(&captured).unwrap();
+    assert!(
+        text.starts_with(starts),
+        "{args:?}: stdout starts {:?}",
+        &text[..text.len().min(120)]
+    );
+    assert!(
+        !stderr(&out).is_empty(),
+        "{args:?}: the report went nowhere"
+    );
+}
+
+#[test]
+fn data_written_to_dev_stdout_is_not_overwritten_by_the_report() {
+    let dir = scratch("stdout-data");
+    let mut args = vec!["simulate"];
+    args.extend(SHORT);
+    args.extend(["--sample-rate-hz", "5000", "--out", "run.csv"]);
+    assert!(run_in(&dir, &args).status.success());
+    data_on_stdout_is_intact(
+        &dir,
+        &["envelope", "--in", "run.csv", "--out", "/dev/stdout"],
+        "freq_hz,",
+    );
+    data_on_stdout_is_intact(
+        &dir,
+        &["envelope", "--in", "run.csv", "--summary", "/dev/stdout"],
+        "{",
+    );
+    let mut args = vec!["simulate"];
+    args.extend(SHORT);
+    args.extend(["--out", "/dev/stdout"]);
+    data_on_stdout_is_intact(&dir, &args, "t_s,");
+    fs::remove_dir_all(dir).unwrap();
+}
+
 // ---- 2. an output that is an input, or another output ----------------------------
 
 /// Run `args` in a directory holding p.toml (with a symlink and a hard link to it);

@@ -369,7 +369,7 @@ fn the_slurm_scripts_run_by_a_shell_loop_give_the_whole_map() {
     a.extend(MAP.iter().map(|x| x.to_string()));
     a.extend(["--out".to_string(), map_out.clone()]);
     let out = run(&a);
-    let said = String::from_utf8_lossy(&out.stdout);
+    let said = String::from_utf8_lossy(&out.stderr);
     assert!(said.contains("submit.sh"), "{said}");
     let array = std::fs::read_to_string(camp.join("array.sbatch")).unwrap();
     for line in [

@@ -1,7 +1,8 @@
 //! The dashboard end to end in a real terminal: `scripts/tui_e2e.sh` drives
 //! `bearing tui` in tmux at 80x24 (start, change speed, toggle model, a refused
 //! value, save, quit, reload the saved file with --params, Ctrl-C; then SIGTERM,
-//! SIGHUP and SIGINT sent by kill) and checks the terminal is restored each time:
+//! SIGHUP and SIGINT sent by kill; then under `timeout`, in the terminal's
+//! background) and checks the terminal is restored each time:
 //! alternate screen left, cursor shown, not raw, a typed line read by the shell.
 //! Needs tmux; `.ci/run` installs it, so CI always
 //! runs this. Without tmux the test says so and does nothing.
@@ -37,4 +38,22 @@ fn dashboard_end_to_end_in_tmux() {
     );
     assert!(out.status.success(), "{text}");
     assert!(text.contains("PASS: tui end-to-end"), "{text}");
+}
+
+/// Without a terminal the dashboard refuses before it writes anything: exit 2, a
+/// message on stderr, and not one byte (no escape sequence) on stdout.
+#[test]
+fn without_a_terminal_the_dashboard_refuses_and_writes_nothing() {
+    let out = Command::new(env!("CARGO_BIN_EXE_bearing"))
+        .arg("tui")
+        .stdin(std::process::Stdio::null())
+        .output()
+        .expect("run bearing tui");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("bearing tui needs an interactive terminal (stdin and stdout)"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty(), "wrote {:?} to stdout", out.stdout);
 }

@@ -411,7 +411,7 @@ pub fn campaign_cmd(a: CampaignArgs) -> Result<()> {
         .collect();
     set.commit(&contents)?;
     let merged = default_outputs(&plan.command, &plan.out, None, None, None);
-    println!(
+    eprintln!(
         "wrote {dir}/array.sbatch (a job array of {} shards of {} {}s), {dir}/merge.sbatch, {dir}/submit.sh\n\
          On the cluster, from {cwd}:\n  \
          sh {dir}/submit.sh     # sbatch --parsable {dir}/array.sbatch, then sbatch --dependency=afterok:<its id> {dir}/merge.sbatch\n  \

@@ -141,7 +141,7 @@ pub fn envelope_cmd(a: EnvelopeArgs) -> Result<()> {
         .filter_map(|(id, t)| Some((id?, t.as_deref()?.as_bytes())))
         .collect();
     outputs.commit(&contents)?;
-    println!(
+    eprintln!(
         "{shown}: column `{name}` against `{time_name}`, {} samples at {fs:.6} Hz\n{}\n{}",
         x.len(),
         dr::frequencies_text(&freqs),

@@ -345,6 +345,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Sweep(a) => sweep_cmd(a),
         Command::Figures(a) => figures_cmd(a),
         Command::Tui(a) => {
+            bearing_dynamics::tui::check_terminal().map_err(|e| BadInput(e.to_string()))?;
             let params = Params::load_or_paper(a.params.as_deref())?;
             Ok(bearing_dynamics::tui::run(params, a.params)?)
         }

@@ -285,7 +285,7 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
     let entries = &finished.entries;
     if let Some(b) = outputs::best(entries) {
         let r = &entries[b].record;
-        println!(
+        eprintln!(
             "best: evaluation {b} of {}: {} of {} claims fail, summed distance {:.3}; wrote {}",
             entries.len(),
             r.failed(),
@@ -384,7 +384,7 @@ pub fn claims_cmd(a: ClaimsArgs) -> Result<()> {
         .chain(updated.iter().map(|(p, _)| p))
         .map(PathBuf::as_path)
         .collect();
-    println!("{}", report::text_table(&evaluation));
+    eprintln!("{}", report::text_table(&evaluation));
     eprintln!(
         "evaluated in {:.2} s wall{}",
         started.elapsed().as_secs_f64(),

@@ -533,7 +533,7 @@ impl App {
         Ok(())
     }
 
-    fn info(&mut self, text: String) {
+    pub(super) fn info(&mut self, text: String) {
         self.message = Some(Message {
             text,
             is_error: false,

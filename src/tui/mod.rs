@@ -55,19 +55,37 @@ use std::time::{Duration, Instant};
 /// panic hook) and on a signal that ends the process (SIGTERM, SIGHUP, SIGINT,
 /// SIGQUIT: a [`crate::signal`] hook); a panic on a worker thread becomes an error
 /// on screen instead.
+///
+/// Started in the background of its terminal (`timeout 5 bearing tui` runs it in a
+/// process group of its own), the dashboard draws but reads no keys, since reading
+/// would stop the process (SIGTTIN); it says so on screen, and a signal ends it.
+/// SIGTTOU is ignored, so that setting and restoring the terminal's mode from the
+/// background never stops the process either (it did, and only SIGKILL ended it).
 pub fn run(params: Params, params_path: Option<PathBuf>) -> anyhow::Result<()> {
     let mut events = Events::new();
     let workers = worker::Workers::spawn(events.report_sink())?;
     let mut app = App::new(params, params_path, workers);
 
     crate::signal::install()?;
+    // SAFETY: setting a signal's disposition to SIG_IGN has no handler to be unsafe.
+    unsafe { libc::signal(libc::SIGTTOU, libc::SIG_IGN) };
+    let foreground = in_foreground();
+    if !foreground {
+        app.info(
+            "keys are not read: bearing tui is not in the foreground of its terminal \
+             (`timeout --foreground` runs it there); SIGTERM or SIGINT ends it"
+                .into(),
+        );
+    }
     let _on_signal = crate::signal::on_signal(restore_terminal_for_exit);
     let previous = install_panic_hook();
     let result = (|| -> anyhow::Result<()> {
         enable_raw_mode()?;
         execute!(stdout(), EnterAlternateScreen)?;
         let mut terminal = Terminal::new(CrosstermBackend::new(stdout()))?;
-        events.start_input()?;
+        if foreground {
+            events.start_input()?;
+        }
         event_loop(&mut app, &mut terminal, &events)
     })();
     restore_terminal();
@@ -75,6 +93,36 @@ pub fn run(params: Params, params_path: Option<PathBuf>) -> anyhow::Result<()> {
     let _ = panic::take_hook();
     panic::set_hook(Box::new(move |info| previous(info)));
     result
+}
+
+/// The dashboard cannot run here: standard input or output is not a terminal.
+#[derive(Debug, thiserror::Error)]
+#[error("bearing tui needs an interactive terminal (stdin and stdout); {which} is not one")]
+pub struct NoTerminal {
+    /// "standard input", "standard output" or both.
+    pub which: &'static str,
+}
+
+/// Check, before anything is written, that the dashboard has a terminal to draw on
+/// and to read keys from.
+///
+/// # Errors
+/// [`NoTerminal`] when standard input or standard output is not a terminal.
+pub fn check_terminal() -> Result<(), NoTerminal> {
+    use std::io::IsTerminal;
+    let which = match (std::io::stdin().is_terminal(), stdout().is_terminal()) {
+        (true, true) => return Ok(()),
+        (false, true) => "standard input",
+        (true, false) => "standard output",
+        (false, false) => "standard input and standard output",
+    };
+    Err(NoTerminal { which })
+}
+
+/// Whether this process is in the foreground process group of its terminal.
+fn in_foreground() -> bool {
+    // SAFETY: both calls only read the process's and the terminal's group ids.
+    unsafe { libc::tcgetpgrp(libc::STDIN_FILENO) == libc::getpgrp() }
 }
 
 /// Draw, then wait for and handle events, until quit.
