@@ -15,7 +15,7 @@ figures-quick:
 
 # Rewrite the golden images after an intended change to a figure
 bless:
-    BLESS=1 cargo test --release --test figures_golden
+    BLESS=1 cargo test --release --test it figures_golden
 
 # The terminal dashboard
 tui:

@@ -9,8 +9,8 @@
 //! machine shared with other work the wall time says little, the CPU time is what an
 //! evaluation costs.
 
-use bearing_dynamics::claims::{self, ClaimSet, Profile, Readings};
-use bearing_dynamics::config::Params;
+use bearing_core::config::Params;
+use bearing_paper::claims::{self, ClaimSet, Profile, Readings};
 use std::time::Instant;
 
 const REPEATS: usize = 3;

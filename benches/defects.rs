@@ -11,10 +11,10 @@
 //! directly; here they come from `--set`-style keys, so the bench also covers the
 //! wiring (`RotorBearing::from_params`).
 
-use bearing_dynamics::analysis::run::Simulation;
-use bearing_dynamics::config::Params;
-use bearing_dynamics::model::RotorBearing;
-use bearing_dynamics::solver::System;
+use bearing_core::config::Params;
+use bearing_core::dynamics::run::Simulation;
+use bearing_core::model::RotorBearing;
+use bearing_core::solver::System;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::time::Duration;
@@ -82,7 +82,7 @@ fn rhs(c: &mut Criterion) {
                 t += 1e-6;
                 m.rhs(black_box(t), black_box(&y), &mut dy);
                 black_box(dy)
-            })
+            });
         });
     }
     g.finish();
@@ -98,7 +98,7 @@ fn one_second(c: &mut Criterion) {
             b.iter(|| {
                 let mut sim = Simulation::new(&p);
                 black_box(sim.advance_to(1.0).unwrap())
-            })
+            });
         });
         let mut sim = Simulation::new(&p);
         sim.advance_to(1.0).unwrap();

@@ -17,10 +17,10 @@
 //! children's): on a machine shared with other work the wall time says little, the
 //! CPU time is what the work costs. `MAP_BENCH_SKIP_BIG=1` skips part 1.
 
-use bearing_dynamics::analysis::map::{run_map, Axis, MapSpec};
-use bearing_dynamics::analysis::poincare::SectionPeriod;
-use bearing_dynamics::analysis::sweep::{Direction, SweepParameter};
-use bearing_dynamics::config::Params;
+use bearing_campaign::map::{run_map, Axis, MapSpec};
+use bearing_core::config::Params;
+use bearing_core::dynamics::poincare::SectionPeriod;
+use bearing_core::dynamics::sweep::{Direction, SweepParameter};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Instant;

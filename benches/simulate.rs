@@ -9,10 +9,10 @@
 //! ball), beside the healthy ones run the same way: goals ≤ 2 x the healthy second,
 //! ≤ 1.3 x the healthy right-hand side.
 
-use bearing_dynamics::analysis::run::{solver_params, static_equilibrium, Simulation};
-use bearing_dynamics::config::Params;
-use bearing_dynamics::model::{DefectKind, DefectParams, RotorBearing};
-use bearing_dynamics::solver::{Dopri5, System};
+use bearing_core::config::Params;
+use bearing_core::dynamics::run::{solver_params, static_equilibrium, Simulation};
+use bearing_core::model::{DefectKind, DefectParams, RotorBearing};
+use bearing_core::solver::{Dopri5, System};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
@@ -34,7 +34,7 @@ fn one_second(c: &mut Criterion) {
             b.iter(|| {
                 let mut sim = Simulation::new(&p);
                 black_box(sim.advance_to(1.0).unwrap())
-            })
+            });
         });
         let mut sim = Simulation::new(&p);
         sim.advance_to(1.0).unwrap();
@@ -89,7 +89,7 @@ fn rhs(c: &mut Criterion) {
                 t += 1e-6;
                 m.rhs(black_box(t), black_box(&y), &mut dy);
                 black_box(dy)
-            })
+            });
         });
     }
     // The rotor sits low (v = -5.5 µm, three balls loaded), the spall at the bottom:
@@ -111,7 +111,7 @@ fn rhs(c: &mut Criterion) {
                 t += 1e-6;
                 m.rhs(black_box(t), black_box(&y), &mut dy);
                 black_box(dy)
-            })
+            });
         });
     }
 }

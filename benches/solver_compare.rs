@@ -1,5 +1,5 @@
 //! The measurement issue 2 asks for: our hand-written Dormand-Prince 5(4)
-//! (`bearing_dynamics::solver::Dopri5`) against the `ode_solvers` crate's `Dopri5` on
+//! (`bearing_core::solver::Dopri5`) against the `ode_solvers` crate's `Dopri5` on
 //! the speed-goal problem. Run with `cargo bench --bench solver_compare`.
 //!
 //! Problem: improved model, paper set, gap 10 um, from the static rest position at
@@ -15,10 +15,10 @@
 //! evaluations are counted by a `Cell` in a wrapper around the model; heap use by a
 //! counting global allocator (bytes live at the end of a run, allocations made).
 
-use bearing_dynamics::analysis::run::{solver_params, static_equilibrium};
-use bearing_dynamics::config::Params;
-use bearing_dynamics::model::RotorBearing;
-use bearing_dynamics::solver::{Dopri5, Dopri5Params, System};
+use bearing_core::config::Params;
+use bearing_core::dynamics::run::{solver_params, static_equilibrium};
+use bearing_core::model::RotorBearing;
+use bearing_core::solver::{Dopri5, Dopri5Params, System};
 use ode_solvers::continuous_output_model::ContinuousOutputModel;
 use ode_solvers::{OutputType, Vector4};
 use std::alloc::{GlobalAlloc, Layout};
@@ -103,7 +103,7 @@ fn setup(rpm: u32, extra: &[&str]) -> Setup {
         "gap_um=10".into(),
         "model=improved".into(),
     ];
-    sets.extend(extra.iter().map(|s| s.to_string()));
+    sets.extend(extra.iter().map(std::string::ToString::to_string));
     let params = Params::paper().with_overrides(&sets).unwrap();
     let model = RotorBearing::from_params(&params);
     let sp = solver_params(&model, &params);

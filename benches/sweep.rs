@@ -4,9 +4,9 @@
 //! goal ≤ 10 s wall. Timed once per direction setting (a sweep is seconds long, so
 //! criterion's repetitions would add nothing but minutes); the best of `REPEATS`.
 
-use bearing_dynamics::analysis::poincare::SectionPeriod;
-use bearing_dynamics::analysis::sweep::{run_sweep, Direction, SweepParameter, SweepSpec};
-use bearing_dynamics::config::Params;
+use bearing_core::config::Params;
+use bearing_core::dynamics::poincare::SectionPeriod;
+use bearing_core::dynamics::sweep::{run_sweep, Direction, SweepParameter, SweepSpec};
 
 const REPEATS: usize = 2;
 
@@ -20,10 +20,10 @@ fn main() {
             to: 6000.0,
             step: 50.0,
             direction,
-            transient_s: bearing_dynamics::analysis::sweep::DEFAULT_TRANSIENT_S,
+            transient_s: bearing_core::dynamics::sweep::DEFAULT_TRANSIENT_S,
             samples: 100,
             section: SectionPeriod::Vc,
-            block_size: bearing_dynamics::analysis::sweep::DEFAULT_BLOCK_SIZE,
+            block_size: bearing_core::dynamics::sweep::DEFAULT_BLOCK_SIZE,
             load_follows_weight: false,
         };
         let mut best = f64::INFINITY;

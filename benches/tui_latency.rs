@@ -5,9 +5,9 @@
 //! the new orbit and spectrum; the bench prints each number beside its budget (a
 //! benchmark, not a timed test, so a loaded machine cannot fail the suite).
 
-use bearing_dynamics::config::Params;
-use bearing_dynamics::tui::app::App;
-use bearing_dynamics::tui::worker::{Report, Workers};
+use bearing_core::config::Params;
+use bearing_tui::app::App;
+use bearing_tui::worker::{Report, Workers};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::backend::TestBackend;
 use ratatui::Terminal;

@@ -3,9 +3,9 @@
 //! same budget from that design; best score after every evaluation.
 //! `cargo run --release --example calibrate_compare -- DESIGN REFINE SEED...`
 
-use bearing_dynamics::calibrate::{self, evaluator, methods::Method, space::Space, Search};
-use bearing_dynamics::claims::{ClaimSet, Profile};
-use bearing_dynamics::config::Params;
+use bearing_core::config::Params;
+use bearing_paper::calibrate::{self, evaluator, methods::Method, space::Space, Search};
+use bearing_paper::claims::{ClaimSet, Profile};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -20,7 +20,7 @@ fn main() {
         "hertz_constant=log:5e9..2e10",
     ]
     .iter()
-    .map(|s| s.to_string())
+    .map(std::string::ToString::to_string)
     .collect();
     let space = Space::parse(&free, &[], &params, &set).unwrap();
     let root = std::env::temp_dir().join("bd-calibrate-compare");

@@ -2,7 +2,7 @@
 //! `cargo run --release --example figures_dev -- [quick|paper] [fig01,fig02] [OUT]`.
 //! Writes the figures to OUT (default `target/figures-dev/<profile>`) and a PNG
 //! preview of each SVG beside it.
-use bearing_dynamics::figures::{self, Options, Profile};
+use bearing_paper::figures::{self, Options, Profile};
 use std::path::PathBuf;
 
 fn main() -> anyhow::Result<()> {
@@ -33,7 +33,7 @@ fn main() -> anyhow::Result<()> {
         let svg = out.join(format!("{}.svg", f.id));
         if let Ok(text) = std::fs::read_to_string(&svg) {
             let png = figures::rasterize_png(&text, 1.0)?;
-            bearing_dynamics::io::write_atomic(&svg.with_extension("png"), &png)?;
+            bearing_campaign::io::write_atomic(&svg.with_extension("png"), &png)?;
         }
     }
     println!("{}", result?);

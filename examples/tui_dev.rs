@@ -1,6 +1,6 @@
 //! The dashboard without the CLI:
 //! `cargo run --release --example tui_dev [-- --params PARAMS.toml]`.
-use bearing_dynamics::config::Params;
+use bearing_core::config::Params;
 use std::path::PathBuf;
 
 fn main() -> anyhow::Result<()> {
@@ -12,5 +12,5 @@ fn main() -> anyhow::Result<()> {
         _ => anyhow::bail!("usage: tui_dev [--params FILE]"),
     };
     let params = Params::load_or_paper(path.as_deref())?;
-    bearing_dynamics::tui::run(params, path)
+    bearing_tui::run(params, path)
 }

@@ -2,6 +2,7 @@
 //! as the error's type says).
 
 mod cli;
+mod exit;
 
 use clap::Parser;
 use std::process::ExitCode;

@@ -2,7 +2,7 @@
 //!
 //! Input: UTF-8 text (invalid bytes replaced). Lines that start with `--set ` are
 //! overrides (the rest of the line is the assignment); all other lines are a TOML
-//! parameter document. Checked, as tests/param_props.rs does:
+//! parameter document. Checked, as tests/it/param_props.rs does:
 //! - neither `Params::from_toml_str` nor `with_overrides` panics;
 //! - every accepted set validates, lies in the table's ranges, round-trips through
 //!   the file format and builds a model with a finite, positive C_b;
@@ -12,8 +12,8 @@
 
 #![no_main]
 
-use bearing_dynamics::config::{Params, PARAMS};
-use bearing_dynamics::model::RotorBearing;
+use bearing_core::config::{Params, PARAMS};
+use bearing_core::model::RotorBearing;
 use libfuzzer_sys::fuzz_target;
 
 fn check_accepted(p: &Params) {

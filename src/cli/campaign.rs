@@ -11,8 +11,8 @@
 
 use super::merge::{default_outputs, ShardArgs};
 use super::{BadInput, Cli, Command, Result};
-use bearing_dynamics::analysis::shard::Shard;
-use bearing_dynamics::io::{self, Contention, OutputId, OutputPlan};
+use bearing_campaign::io::{self, Contention, OutputId, OutputPlan};
+use bearing_campaign::shard::Shard;
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 
@@ -116,7 +116,7 @@ fn check_time(t: &str) -> Result<(), BadInput> {
     } else {
         Err(BadInput(format!(
             "--time = {}: must be HH:MM:SS or D-HH:MM:SS (minutes and seconds below 60)",
-            bearing_dynamics::config::table::clip(t)
+            bearing_core::config::table::clip(t)
         )))
     }
 }
@@ -142,7 +142,7 @@ struct Plan {
 impl Plan {
     /// The plan of a campaign whose merge is its result (a sweep's, a map's).
     fn merged(
-        c: bearing_dynamics::analysis::shard::Campaign,
+        c: bearing_campaign::shard::Campaign,
         args: Vec<String>,
         has_threads: bool,
         merge_flags: Vec<String>,
@@ -190,7 +190,7 @@ fn plan(args: Vec<String>) -> Result<Plan> {
         Command::Sweep(a) => {
             refuse_shard(&a.shard)?;
             let (params, spec) = super::sweep_setup(&a)?;
-            let c = bearing_dynamics::analysis::campaign::sweep_campaign(&params, &spec);
+            let c = bearing_campaign::campaign::sweep_campaign(&params, &spec);
             let mut merge_flags = flag("--table", &a.table);
             merge_flags.extend(flag("--provenance", &a.provenance));
             merge_flags.extend(flag("--run-log", &a.run_log));
@@ -205,7 +205,7 @@ fn plan(args: Vec<String>) -> Result<Plan> {
         Command::Map(a) => {
             refuse_shard(&a.shard)?;
             let (params, spec) = super::map::map_setup(&a)?;
-            let c = bearing_dynamics::analysis::map::campaign(&params, &spec);
+            let c = bearing_campaign::map::campaign(&params, &spec);
             let mut merge_flags = flag("--provenance", &a.provenance);
             merge_flags.extend(flag("--run-log", &a.run_log));
             Ok(Plan::merged(
@@ -229,7 +229,7 @@ fn plan(args: Vec<String>) -> Result<Plan> {
             Ok(Plan {
                 command: "calibrate".into(),
                 unit: "design point".into(),
-                units: bearing_dynamics::calibrate::shard::design_points(&search),
+                units: bearing_paper::calibrate::shard::design_points(&search),
                 args,
                 has_threads: a.threads.is_some(),
                 merge_flags: vec![],
@@ -353,7 +353,7 @@ pub fn campaign_cmd(a: CampaignArgs) -> Result<()> {
         {
             return Err(BadInput(format!(
                 "--partition = {}: a Slurm partition name (letters, digits, _ . , -)",
-                bearing_dynamics::config::table::clip(p)
+                bearing_core::config::table::clip(p)
             ))
             .into());
         }
@@ -407,7 +407,7 @@ pub fn campaign_cmd(a: CampaignArgs) -> Result<()> {
     let set = out_plan.prepare(Contention::Wait(io::tell_on_stderr))?;
     let contents: Vec<(OutputId, &[u8])> = ids
         .into_iter()
-        .zip(texts.iter().map(|t| t.as_bytes()))
+        .zip(texts.iter().map(String::as_bytes))
         .collect();
     set.commit(&contents)?;
     let merged = default_outputs(&plan.command, &plan.out, None, None, None);

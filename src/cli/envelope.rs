@@ -13,12 +13,12 @@
 //! speed_rpm=...`), as for every command.
 
 use super::{BadInput, ParamArgs, Result};
-use bearing_dynamics::analysis::defect_report::{self as dr, envelope_spectrum_csv};
-use bearing_dynamics::analysis::envelope::{analyse, Band, EnvelopeAnalysis, EnvelopeError};
-use bearing_dynamics::analysis::steady::SteadyRun;
-use bearing_dynamics::config::table::echo;
-use bearing_dynamics::io::{self, Contention, OutputId, OutputPlan};
-use bearing_dynamics::model::{CharacteristicFrequencies, RotorBearing};
+use bearing_campaign::defect_report::{self as dr, envelope_spectrum_csv};
+use bearing_campaign::io::{self, Contention, OutputId, OutputPlan};
+use bearing_core::config::table::echo;
+use bearing_core::dynamics::steady::SteadyRun;
+use bearing_core::model::{CharacteristicFrequencies, RotorBearing};
+use bearing_core::signal::envelope::{analyse, Band, EnvelopeAnalysis, EnvelopeError};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -319,7 +319,7 @@ mod tests {
 
     #[test]
     fn sampling_must_be_uniform_to_a_percent() {
-        let t: Vec<f64> = (0..100).map(|k| k as f64 * 1e-3).collect();
+        let t: Vec<f64> = (0..100).map(|k| f64::from(k) * 1e-3).collect();
         assert!((uniform_rate(&t).unwrap() - 1000.0).abs() < 1e-9);
         let mut gap = t.clone();
         gap[50] += 2e-5; // 2 % of a step

@@ -1,6 +1,6 @@
 //! Help texts too long for the options' doc comments.
 
-use bearing_dynamics::analysis::classify;
+use bearing_core::dynamics::classify;
 
 /// `bearing sweep --help`'s closing text: what the table's class codes mean.
 pub fn sweep_after_help() -> String {

@@ -1,12 +1,12 @@
 //! `bearing map X Y`: a regime map over two sweepable parameters
-//! ([`bearing_dynamics::analysis::map`]), whole or one shard of it.
+//! ([`bearing_campaign::map`]), whole or one shard of it.
 
 use super::merge::{default_outputs, run_job, Job, ShardArgs};
 use super::{sweep_parameter_parser, ParamArgs, Result};
-use bearing_dynamics::analysis::map::{self, Axis, MapSpec};
-use bearing_dynamics::analysis::poincare::SectionPeriod;
-use bearing_dynamics::analysis::sweep::{self, Direction, SweepParameter};
-use bearing_dynamics::config::{ParamError, Params};
+use bearing_campaign::map::{self, Axis, MapSpec};
+use bearing_core::config::{ParamError, Params};
+use bearing_core::dynamics::poincare::SectionPeriod;
+use bearing_core::dynamics::sweep::{self, Direction, SweepParameter};
 use clap::Args;
 use std::path::PathBuf;
 

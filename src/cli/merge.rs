@@ -9,11 +9,9 @@
 
 use super::{sibling, BadInput, ParamArgs, Progress, Result};
 use anyhow::Context;
-use bearing_dynamics::analysis::campaign::with_totals;
-use bearing_dynamics::analysis::shard::{
-    self, assemble, Campaign, MergeError, Part, Piece, Shard, FORMAT,
-};
-use bearing_dynamics::io::{self, Contention, OutputId, OutputPlan};
+use bearing_campaign::campaign::with_totals;
+use bearing_campaign::io::{self, Contention, OutputId, OutputPlan};
+use bearing_campaign::shard::{self, assemble, Campaign, MergeError, Part, Piece, Shard, FORMAT};
 use clap::Args;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -81,7 +79,7 @@ fn run_log_text(command: &str, facts: Value) -> Result<String> {
         "about": "Not part of the result: the volatile facts of the run that wrote the \
                   files beside this one (the provenance record says what determines them).",
         "command": command,
-        "git_revision": bearing_dynamics::provenance::git_revision(),
+        "git_revision": bearing_campaign::provenance::git_revision(),
         "run": facts,
     });
     Ok(serde_json::to_string_pretty(&log)? + "\n")
@@ -142,7 +140,7 @@ pub fn run_job(job: Job, units_work: &dyn Fn(&[usize]) -> usize, compute: &Compu
     let contents: Vec<(OutputId, &[u8])> = ids
         .iter()
         .copied()
-        .zip(texts.iter().map(|t| t.as_bytes()))
+        .zip(texts.iter().map(String::as_bytes))
         .collect();
     set.commit(&contents)?;
     let what = match job.shard.shard {
@@ -260,7 +258,7 @@ pub fn merge_cmd(a: MergeArgs) -> Result<()> {
                 )
                 .into());
             }
-            super::paper::design_outputs(&a.out)?
+            design_outputs(&a.out)?
         }
         other => {
             return Err(MergeError::NotAPart {
@@ -289,7 +287,7 @@ pub fn merge_cmd(a: MergeArgs) -> Result<()> {
     let contents: Vec<(OutputId, &[u8])> = ids
         .iter()
         .copied()
-        .zip(texts.iter().map(|t| t.as_bytes()))
+        .zip(texts.iter().map(String::as_bytes))
         .collect();
     set.commit(&contents)?;
     let written: Vec<String> = outputs
@@ -306,4 +304,24 @@ pub fn merge_cmd(a: MergeArgs) -> Result<()> {
         written.join(", ")
     );
     Ok(())
+}
+
+/// Where `bearing merge` writes a calibration's design: DIR's search.json and
+/// checkpoint.log, in a DIR that holds no search yet (made when missing).
+pub fn design_outputs(dir: &Path) -> Result<Vec<(&'static str, PathBuf)>> {
+    use bearing_paper::calibrate::{CalibrateError, CHECKPOINT, SEARCH_JSON};
+    for f in [SEARCH_JSON, CHECKPOINT] {
+        if dir.join(f).exists() {
+            return Err(CalibrateError::Exists {
+                dir: dir.display().to_string(),
+                file: f.to_string(),
+            }
+            .into());
+        }
+    }
+    io::create_output_dir(dir)?;
+    Ok(vec![
+        ("OUT", dir.join(SEARCH_JSON)),
+        ("OUT", dir.join(CHECKPOINT)),
+    ])
 }

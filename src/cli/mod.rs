@@ -10,16 +10,17 @@ mod merge;
 mod paper;
 mod simulate;
 
+use crate::exit::{ExitKind, HasExitKind};
 use anyhow::Context;
-use bearing_dynamics::analysis::poincare::SectionPeriod;
-use bearing_dynamics::analysis::sweep::{
+use bearing_campaign::io::{self, Contention, OutputId, OutputPlan, OutputSet};
+use bearing_campaign::limits;
+use bearing_core::config::{table, ContactModel, Overrides, ParamError, Params};
+use bearing_core::dynamics::poincare::SectionPeriod;
+use bearing_core::dynamics::sweep::{
     self, Direction, SpecError, SweepError, SweepParameter, SweepSpec,
 };
-use bearing_dynamics::analysis::{limits, AnalysisError};
-use bearing_dynamics::config::{table, ContactModel, Overrides, ParamError, Params};
-use bearing_dynamics::error::{ExitKind, HasExitKind};
-use bearing_dynamics::figures::UnknownFigure;
-use bearing_dynamics::io::{self, Contention, OutputId, OutputPlan, OutputSet};
+use bearing_core::dynamics::AnalysisError;
+use bearing_paper::figures::UnknownFigure;
 use clap::{Args, Parser, Subcommand};
 use std::fmt;
 use std::io::IsTerminal;
@@ -327,27 +328,27 @@ typed_failures!(
     io::PreflightError,
     io::WriteError,
     io::OutputError,
-    bearing_dynamics::claims::ClaimsError,
-    bearing_dynamics::calibrate::CalibrateError,
-    bearing_dynamics::calibrate::space::SpaceError,
-    bearing_dynamics::analysis::map::MapError,
-    bearing_dynamics::analysis::shard::ShardError,
-    bearing_dynamics::analysis::shard::MergeError
+    bearing_paper::claims::ClaimsError,
+    bearing_paper::calibrate::CalibrateError,
+    bearing_paper::calibrate::space::SpaceError,
+    bearing_campaign::map::MapError,
+    bearing_campaign::shard::ShardError,
+    bearing_campaign::shard::MergeError
 );
 
 pub type Result<T, E = Failure> = std::result::Result<T, E>;
 
 pub fn run(cli: Cli) -> Result<()> {
     // From here on SIGINT, SIGTERM and SIGHUP remove this run's temporaries first.
-    bearing_dynamics::signal::install().context("installing the signal handlers")?;
+    bearing_campaign::interrupt::install().context("installing the signal handlers")?;
     match cli.command {
         Command::Simulate(a) => simulate::simulate(a),
         Command::Sweep(a) => sweep_cmd(a),
         Command::Figures(a) => figures_cmd(a),
         Command::Tui(a) => {
-            bearing_dynamics::tui::check_terminal().map_err(|e| BadInput(e.to_string()))?;
+            bearing_tui::check_terminal().map_err(|e| BadInput(e.to_string()))?;
             let params = Params::load_or_paper(a.params.as_deref())?;
-            Ok(bearing_dynamics::tui::run(params, a.params)?)
+            Ok(bearing_tui::run(params, a.params)?)
         }
         Command::Params(a) => {
             print!("{}", a.params.resolve()?.to_toml_string());
@@ -364,13 +365,13 @@ pub fn run(cli: Cli) -> Result<()> {
 
 fn figures_cmd(a: FiguresArgs) -> Result<()> {
     let profile = a.profile.parse().map_err(BadInput)?;
-    let options = bearing_dynamics::figures::Options {
+    let options = bearing_paper::figures::Options {
         profile,
         only: a.only,
         out: a.out,
     };
     // The figures speak anyhow; an unknown id is the one bad input among their errors.
-    let report = bearing_dynamics::figures::run(&options).map_err(|e| {
+    let report = bearing_paper::figures::run(&options).map_err(|e| {
         e.downcast::<UnknownFigure>()
             .map_or_else(Failure::from, Failure::from)
     })?;
@@ -391,7 +392,7 @@ fn positive(name: &str, value: f64, unit: &str) -> Result<(), BadInput> {
 /// Declare a command's outputs (flag, path when given) and the parameter file it
 /// reads, and check them all before any work: a typo in a directory must not cost a
 /// long run, and no output may overwrite the input or another output (see
-/// [`bearing_dynamics::io`]). The ids follow `outputs`.
+/// [`bearing_campaign::io`]). The ids follow `outputs`.
 fn prepare_outputs(
     params: &ParamArgs,
     outputs: &[(&str, Option<&Path>)],
@@ -477,7 +478,7 @@ pub(crate) fn sweep_setup(a: &SweepArgs) -> Result<(Params, SweepSpec)> {
 /// A sweep is a campaign of its warm-start blocks ([`sweep::SweepSpec::blocks`]):
 /// run whole, it assembles them as `bearing merge` would.
 fn sweep_cmd(a: SweepArgs) -> Result<()> {
-    use bearing_dynamics::analysis::campaign::{sweep_campaign, sweep_pieces};
+    use bearing_campaign::campaign::{sweep_campaign, sweep_pieces};
     let (params, spec) = sweep_setup(&a)?;
     let outputs = merge::default_outputs(
         "sweep",
@@ -571,7 +572,7 @@ mod tests {
             text.starts_with("sweep failed: ") && text.contains("--step"),
             "{text}"
         );
-        let solver = bearing_dynamics::solver::SolverError::NonFinite(0.5);
+        let solver = bearing_core::solver::SolverError::NonFinite(0.5);
         assert_eq!(
             Failure::context(SweepError::from(solver), "sweep failed").exit_code(),
             1

@@ -3,7 +3,7 @@
 
 use super::{BadInput, ParamArgs, Progress, Result};
 use anyhow::Context;
-use bearing_dynamics::io::{self, Contention, OutputId, OutputPlan};
+use bearing_campaign::io::{self, Contention, OutputId, OutputPlan};
 use clap::Args;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -120,13 +120,13 @@ pub struct CalibrateArgs {
 pub fn calibrate_setup(
     a: &CalibrateArgs,
 ) -> Result<(
-    bearing_dynamics::calibrate::Search,
-    bearing_dynamics::claims::ClaimSet,
+    bearing_paper::calibrate::Search,
+    bearing_paper::claims::ClaimSet,
 )> {
-    use bearing_dynamics::calibrate::{self, methods::Method, space::Space, Search};
-    use bearing_dynamics::claims::ClaimSet;
+    use bearing_paper::calibrate::{self, methods::Method, space::Space, Search};
+    use bearing_paper::claims::ClaimSet;
     let params = a.params.resolve()?;
-    let profile: bearing_dynamics::claims::Profile = a.profile.parse().map_err(BadInput)?;
+    let profile: bearing_paper::claims::Profile = a.profile.parse().map_err(BadInput)?;
     let method: Method = a.method.parse().map_err(BadInput)?;
     let set = ClaimSet::embedded().select(&a.only)?;
     let space = Space::parse(&a.free, &a.readings, &params, &set)?;
@@ -160,10 +160,10 @@ pub fn calibrate_setup(
 /// `calibrate --shard I/N`: evaluate the shard's design points into a part file.
 fn calibrate_shard(
     a: &CalibrateArgs,
-    search: &bearing_dynamics::calibrate::Search,
-    set: &bearing_dynamics::claims::ClaimSet,
+    search: &bearing_paper::calibrate::Search,
+    set: &bearing_paper::claims::ClaimSet,
 ) -> Result<()> {
-    use bearing_dynamics::calibrate::shard;
+    use bearing_paper::calibrate::shard;
     if a.resume || a.stop_after.is_some() {
         return Err(BadInput(
             "--shard evaluates design points into a part file: --resume and --stop-after \
@@ -186,28 +186,8 @@ fn calibrate_shard(
     })
 }
 
-/// Where `bearing merge` writes a calibration's design: DIR's search.json and
-/// checkpoint.log, in a DIR that holds no search yet (made when missing).
-pub fn design_outputs(dir: &Path) -> Result<Vec<(&'static str, PathBuf)>> {
-    use bearing_dynamics::calibrate::{CalibrateError, CHECKPOINT, SEARCH_JSON};
-    for f in [SEARCH_JSON, CHECKPOINT] {
-        if dir.join(f).exists() {
-            return Err(CalibrateError::Exists {
-                dir: dir.display().to_string(),
-                file: f.to_string(),
-            }
-            .into());
-        }
-    }
-    io::create_output_dir(dir)?;
-    Ok(vec![
-        ("OUT", dir.join(SEARCH_JSON)),
-        ("OUT", dir.join(CHECKPOINT)),
-    ])
-}
-
 pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
-    use bearing_dynamics::calibrate::{self, outputs};
+    use bearing_paper::calibrate::{self, outputs};
     let (search, set) = calibrate_setup(&a)?;
     if a.shard.shard.is_some() {
         return calibrate_shard(&a, &search, &set);
@@ -277,7 +257,7 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
         .zip(
             texts
                 .iter()
-                .map(|t| t.as_bytes())
+                .map(String::as_bytes)
                 .chain([checkpoint.as_bytes()]),
         )
         .collect();
@@ -320,7 +300,7 @@ fn calibrate_bar(budget: usize) -> Option<indicatif::ProgressBar> {
 }
 
 pub fn claims_cmd(a: ClaimsArgs) -> Result<()> {
-    use bearing_dynamics::claims::{self, report, ClaimSet, Readings};
+    use bearing_paper::claims::{self, report, ClaimSet, Readings};
     let params = a.params.resolve()?;
     let profile: claims::Profile = a.profile.parse().map_err(BadInput)?;
     let mut readings = Readings::default();

@@ -2,8 +2,8 @@
 //! bearing's defect frequencies and the envelope analysis of the acceleration.
 
 use super::*;
-use bearing_dynamics::analysis::report;
-use bearing_dynamics::analysis::steady::{self, SteadySpec};
+use bearing_campaign::report;
+use bearing_core::dynamics::steady::{self, SteadySpec};
 
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -52,7 +52,7 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
     if let Some(rate) = a.sample_rate_hz {
         positive("sample-rate-hz", rate, "Hz")?;
     }
-    let model = bearing_dynamics::model::RotorBearing::from_params(&params);
+    let model = bearing_core::model::RotorBearing::from_params(&params);
     let default_rate = SteadySpec::default().sample_rate_hz;
     let (sample_rate_hz, raised) = limits::sample_rate_hz(&model, a.sample_rate_hz, default_rate)?;
     let spec = SteadySpec {

@@ -16,7 +16,7 @@ pub use super::state::{
 use super::strip::Strip;
 use super::view::RunView;
 use super::worker::{Report, RunJob, Workers};
-use crate::config::Params;
+use bearing_core::config::Params;
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -156,7 +156,7 @@ impl App {
     /// f_r and f_vc of the parameters on screen (not of the last run: they are
     /// current while paused or computing), Hz.
     pub fn frequencies(&self) -> (f64, f64) {
-        let model = crate::model::RotorBearing::from_params(&self.params);
+        let model = bearing_core::model::RotorBearing::from_params(&self.params);
         (model.f_r(), model.f_vc())
     }
 
@@ -551,9 +551,9 @@ impl App {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::report;
-    use crate::config::ContactModel;
-    use crate::tui::worker::{StripJob, StripValue};
+    use crate::worker::{StripJob, StripValue};
+    use bearing_campaign::report;
+    use bearing_core::config::ContactModel;
     use std::sync::mpsc::Receiver;
 
     fn app() -> (App, Receiver<RunJob>, Receiver<StripJob>) {
@@ -578,7 +578,7 @@ mod tests {
     fn point() -> StripValue {
         StripValue {
             y_um: vec![1.0],
-            regime: crate::analysis::classify::Regime::Chaotic,
+            regime: bearing_core::dynamics::classify::Regime::Chaotic,
             handover: [0.0; 4],
         }
     }
@@ -617,7 +617,10 @@ mod tests {
     fn selection_wraps_and_tab_moves_down() {
         let (mut app, _, _) = app();
         press(&mut app, KeyCode::Up);
-        let last = crate::config::table::panel_params().last().unwrap().key;
+        let last = bearing_core::config::table::panel_params()
+            .last()
+            .unwrap()
+            .key;
         assert_eq!(app.field().key, last);
         press(&mut app, KeyCode::Tab);
         assert_eq!(app.field().key, "speed_rpm");
@@ -860,9 +863,11 @@ mod tests {
         // must not freeze waiting).
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("p.toml");
-        let mut plan = crate::io::OutputPlan::new();
+        let mut plan = bearing_campaign::io::OutputPlan::new();
         plan.output("", &path);
-        let held = plan.prepare(crate::io::Contention::Refuse).unwrap();
+        let held = plan
+            .prepare(bearing_campaign::io::Contention::Refuse)
+            .unwrap();
         let e = app.save_to(&path).unwrap_err();
         assert!(e.contains(&format!("pid {}", std::process::id())), "{e}");
         drop(held);

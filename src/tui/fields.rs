@@ -1,13 +1,13 @@
 //! The parameter panel's rows and how ←/→ steps them. The rows are the parameter
 //! table's entries that have a `panel` ([`table::panel_params`]): adding a row is
-//! data in `src/config/keys.rs`, never code here. A numeric row steps by its
+//! data in `crates/bearing-core/src/config/keys.rs`, never code here. A numeric row steps by its
 //! panel steps; a choice row (the contact model, and any other named-option key
 //! the table gives a panel row) steps through its options. Values change only
 //! through [`Params::set`], so a step from the keyboard passes exactly the
 //! validation a value from a file does.
 
-use crate::config::table::{self, Access, Value};
-use crate::config::{ranges, Params};
+use bearing_core::config::table::{self, Access, Value};
+use bearing_core::config::{ranges, Params};
 
 /// One row of the parameter panel: the `Params::set` key, its label, and the steps
 /// of ←/→ (fine) and Shift+←/→ (coarse) in the key's unit; `options` for a choice.

@@ -1,6 +1,6 @@
 //! Save and export: the parameters as TOML that `--params` loads again, and the
 //! run on screen as CSV files. Every file goes through the output-set API
-//! ([`crate::io`]): a set is written whole or not at all, a missing directory is
+//! ([`bearing_campaign::io`]): a set is written whole or not at all, a missing directory is
 //! refused (never made), and a file another process is writing is refused at once
 //! (the dashboard must not freeze waiting for it). The dashboard asks before
 //! overwriting (see [`super::app`]); the messages name the absolute paths written.
@@ -19,8 +19,8 @@
 
 use super::strip::Strip;
 use super::view::{RunView, Variable};
-use crate::analysis::report;
-use crate::config::{table::Value, Params, PARAMS};
+use bearing_campaign::report;
+use bearing_core::config::{table::Value, Params, PARAMS};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -104,7 +104,7 @@ pub fn parameter_header(what: &str, params: &Params) -> String {
     let mut out = format!("# {what}\n# parameters (bearing --set KEY=VALUE):\n");
     for p in PARAMS {
         let value = match p.get(params) {
-            Some(Value::Real(x)) => crate::config::fmt_num(x),
+            Some(Value::Real(x)) => bearing_core::config::fmt_num(x),
             Some(Value::Count(n)) => n.to_string(),
             Some(Value::Choice(name)) => name.to_string(),
             None => continue, // a section this set does not have
@@ -181,10 +181,10 @@ fn strip_csv(params: &Params, strip: &Strip) -> String {
 /// Write a set of files: all or none, refused at once when another process is
 /// writing one of them.
 fn write_files(files: &[(PathBuf, String)]) -> Result<(), String> {
-    let mut plan = crate::io::OutputPlan::new();
+    let mut plan = bearing_campaign::io::OutputPlan::new();
     let ids: Vec<_> = files.iter().map(|(p, _)| plan.output("", p)).collect();
     let set = plan
-        .prepare(crate::io::Contention::Refuse)
+        .prepare(bearing_campaign::io::Contention::Refuse)
         .map_err(|e| e.to_string())?;
     let contents: Vec<_> = ids
         .into_iter()

@@ -34,7 +34,7 @@ pub mod worker;
 
 pub use app::App;
 
-use crate::config::Params;
+use bearing_core::config::Params;
 use crossterm::execute;
 use crossterm::terminal::{
     disable_raw_mode, enable_raw_mode, EnterAlternateScreen, LeaveAlternateScreen,
@@ -53,7 +53,7 @@ use std::time::{Duration, Instant};
 ///
 /// The terminal is restored on quit, on error, on a panic of the UI thread (a
 /// panic hook) and on a signal that ends the process (SIGTERM, SIGHUP, SIGINT,
-/// SIGQUIT: a [`crate::signal`] hook); a panic on a worker thread becomes an error
+/// SIGQUIT: a [`bearing_campaign::interrupt`] hook); a panic on a worker thread becomes an error
 /// on screen instead.
 ///
 /// Started in the background of its terminal (`timeout 5 bearing tui` runs it in a
@@ -66,7 +66,7 @@ pub fn run(params: Params, params_path: Option<PathBuf>) -> anyhow::Result<()> {
     let workers = worker::Workers::spawn(events.report_sink())?;
     let mut app = App::new(params, params_path, workers);
 
-    crate::signal::install()?;
+    bearing_campaign::interrupt::install()?;
     // SAFETY: setting a signal's disposition to SIG_IGN has no handler to be unsafe.
     unsafe { libc::signal(libc::SIGTTOU, libc::SIG_IGN) };
     let foreground = in_foreground();
@@ -77,7 +77,7 @@ pub fn run(params: Params, params_path: Option<PathBuf>) -> anyhow::Result<()> {
                 .into(),
         );
     }
-    let _on_signal = crate::signal::on_signal(restore_terminal_for_exit);
+    let _on_signal = bearing_campaign::interrupt::on_signal(restore_terminal_for_exit);
     let previous = install_panic_hook();
     let result = (|| -> anyhow::Result<()> {
         enable_raw_mode()?;

@@ -6,7 +6,7 @@
 //! point done.
 
 use super::worker::{strip_speeds, strip_top_rpm, StripJob, StripValue};
-use crate::config::Params;
+use bearing_core::config::Params;
 
 #[derive(Debug, Clone)]
 pub struct Strip {
@@ -107,7 +107,7 @@ impl Strip {
     /// warm-started from the hand-over of the point before it when that one is
     /// done; `None` when the strip is complete. Bumps the generation.
     pub(super) fn next_job(&mut self, params: &Params) -> Option<StripJob> {
-        let start = self.points.iter().position(|p| p.is_none())?;
+        let start = self.points.iter().position(Option::is_none)?;
         self.generation += 1;
         let warm = start
             .checked_sub(1)

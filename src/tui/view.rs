@@ -1,22 +1,22 @@
 //! What the panels show of one run: [`RunView`], the few screen-ready vectors
 //! (display units: µm, mm/s, Hz) made from an analysed run off the UI thread, so
 //! that drawing only reads. The physics and the analysis are not here: a run is
-//! [`crate::analysis::steady::analyse`], its spectra
-//! [`crate::analysis::spectrum`], its envelope spectra
-//! [`crate::analysis::envelope::analyse`], each turned into a view.
+//! [`bearing_core::dynamics::steady::analyse`], its spectra
+//! [`bearing_core::signal::spectrum`], its envelope spectra
+//! [`bearing_core::signal::envelope::analyse`], each turned into a view.
 //!
 //! Every plotted variable (X, Y, their velocities) gets its own [`Channel`] so that
 //! switching the variable on screen is a redraw, not a rerun.
 
-use crate::analysis::classify::Regime;
-use crate::analysis::envelope;
-use crate::analysis::run::TimeSeries;
-use crate::analysis::spectrum::{amplitude_spectrum, find_peaks, Peak, Spectrum};
-use crate::analysis::steady::{self, SteadyRun, SteadySpec, MAX_PEAKS, MIN_RELATIVE_PEAK};
-use crate::analysis::Outcome;
-use crate::config::Params;
-use crate::model::RotorBearing;
-use crate::solver::Stats;
+use bearing_core::config::Params;
+use bearing_core::dynamics::classify::Regime;
+use bearing_core::dynamics::run::TimeSeries;
+use bearing_core::dynamics::steady::{self, SteadyRun, SteadySpec, MAX_PEAKS, MIN_RELATIVE_PEAK};
+use bearing_core::dynamics::Outcome;
+use bearing_core::model::RotorBearing;
+use bearing_core::signal::envelope;
+use bearing_core::signal::spectrum::{amplitude_spectrum, find_peaks, Peak, Spectrum};
+use bearing_core::solver::Stats;
 use std::time::{Duration, Instant};
 
 /// A plotted variable: a component of the state `[u, v, u', v']`.
@@ -214,7 +214,7 @@ impl RunView {
             .collect();
         let channels = Variable::ALL.map(|v| channel(&run, &model, v));
         let period = run.obs.section_period_s;
-        let forcing = crate::analysis::observe::forcing_period(&model);
+        let forcing = bearing_core::dynamics::observe::forcing_period(&model);
         let ratio = forcing / period;
         let forcing_every =
             (ratio.is_finite() && ratio >= 1.5 && (ratio - ratio.round()).abs() < 1e-6)
@@ -251,7 +251,7 @@ impl RunView {
 
 /// The name of the section whose period is `period`.
 fn section_name(period: f64, model: &RotorBearing) -> &'static str {
-    use crate::analysis::poincare::SectionPeriod;
+    use bearing_core::dynamics::poincare::SectionPeriod;
     SectionPeriod::ALL
         .into_iter()
         .find(|s| (s.seconds(model) - period).abs() <= 1e-9 * period.abs())
@@ -354,7 +354,7 @@ fn envelope_view(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tui::worker::dashboard_spec;
+    use crate::worker::dashboard_spec;
 
     #[test]
     fn dashboard_run_has_orbit_section_and_spectrum() {
@@ -384,6 +384,8 @@ mod tests {
 
     #[test]
     fn standstill_and_top_speed_runs_are_bounded() {
+        // 131 839 evaluations at 100 000 rpm, 37 315 at rest, when this was written.
+        const MAX_RHS_EVALS: u64 = 200_000;
         for rpm in ["0", "100000"] {
             let p = Params::paper().set("speed_rpm", rpm).unwrap();
             let spec = dashboard_spec(&p);
@@ -393,11 +395,12 @@ mod tests {
                 "{rpm} rpm: {}",
                 view.orbit_um.len()
             );
-            assert!(
-                view.compute < Duration::from_millis(150),
-                "{rpm} rpm: {:?}",
-                view.compute
-            );
+            // The work is bounded in solver steps (what the 150 ms budget of the
+            // dashboard buys on one core; the time itself is measured by
+            // `cargo bench --bench tui_latency`, not asserted by a test that a
+            // loaded machine could fail).
+            let evals = view.stats.rhs_evals;
+            assert!(evals < MAX_RHS_EVALS, "{rpm} rpm: {evals} evaluations");
         }
     }
 }

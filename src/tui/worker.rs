@@ -13,13 +13,13 @@
 //! the sweep's own warm-start chain ([`Chain`]).
 
 use super::view::{analyse_run_until, RunView};
-use crate::analysis::classify::Regime;
-use crate::analysis::poincare::SectionPeriod;
-use crate::analysis::steady::SteadySpec;
-use crate::analysis::sweep::{self, Chain, Direction, Start, SweepParameter, SweepSpec};
-use crate::analysis::Outcome;
-use crate::config::Params;
-use crate::model::RotorBearing;
+use bearing_core::config::Params;
+use bearing_core::dynamics::classify::Regime;
+use bearing_core::dynamics::poincare::SectionPeriod;
+use bearing_core::dynamics::steady::SteadySpec;
+use bearing_core::dynamics::sweep::{self, Chain, Direction, Start, SweepParameter, SweepSpec};
+use bearing_core::dynamics::Outcome;
+use bearing_core::model::RotorBearing;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::Arc;
@@ -233,7 +233,7 @@ fn guarded<T>(what: &str, f: impl FnOnce() -> Result<T, String>) -> Result<T, St
         Err(payload) => {
             let msg = payload
                 .downcast_ref::<&str>()
-                .map(|s| s.to_string())
+                .map(ToString::to_string)
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".into());
             Err(format!("{what} failed: {msg}"))

@@ -20,8 +20,8 @@ mod plots;
 
 use super::app::{App, InputPurpose, Mode, KEYS};
 use super::fields::{fields, shown_value, trim_number, value_of};
-use crate::analysis::classify::Regime;
-use crate::config::ranges;
+use bearing_core::config::ranges;
+use bearing_core::dynamics::classify::Regime;
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Alignment, Constraint, Layout, Rect};
 use ratatui::style::{Color, Modifier, Style, Stylize};
@@ -150,7 +150,7 @@ fn draw_title(buf: &mut Buffer, app: &App, area: Rect) {
         state,
     ];
     if let Some(path) = &app.params_path {
-        let used: usize = spans.iter().map(|s| s.width()).sum();
+        let used: usize = spans.iter().map(Span::width).sum();
         let room = usize::from(area.width).saturating_sub(used + 1);
         let shown = fit::elide_left(&path.display().to_string(), room);
         spans.push(Span::raw(format!(" {shown}")).dark_gray());
@@ -421,7 +421,7 @@ fn draw_input(buf: &mut Buffer, app: &App, area: Rect) {
     match &input.error {
         Some(e) => lines.push(Line::from(e.clone()).red()),
         None if input.selected => {
-            lines.push(Line::from("type to replace · ← → to edit · Enter · Esc").dark_gray())
+            lines.push(Line::from("type to replace · ← → to edit · Enter · Esc").dark_gray());
         }
         None => lines.push(Line::from("Enter applies · Esc cancels").dark_gray()),
     }

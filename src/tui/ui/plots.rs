@@ -5,8 +5,8 @@
 
 use super::fit;
 use super::{fmt_value, regime_color};
-use crate::tui::app::App;
-use crate::tui::view::{PeakView, RunView};
+use crate::app::App;
+use crate::view::{PeakView, RunView};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style, Stylize};

@@ -1,0 +1,542 @@
+//! Writing outputs so that no run ever loses a user's file or leaves a half-written
+//! one. Every writer of the program (simulate, sweep, figures, the dashboard's save
+//! and export) goes through one type, the output set:
+//!
+//! 1. **Declare** ([`OutputPlan`]): the files a run will write, with the flag that
+//!    named each (`--out`), and the files it reads (`--params`).
+//! 2. **Preflight** ([`OutputPlan::prepare`], before any work): each output is
+//!    resolved (symlinks followed to the file they name) and refused, with exit code
+//!    2 at the command line ([`PreflightError`]), when its directory is missing or
+//!    not a directory (a file's directory is never made; only output directories
+//!    proper are, [`create_output_dir`]), when it is a directory itself, when it is
+//!    the same file as an input or as another output (by device and inode, which
+//!    also catches hard links, or by canonical directory and name for a file not
+//!    made yet), or when its directory is not writable. Stale temporaries of killed
+//!    runs in the output directories are removed. Each regular output gets an
+//!    advisory lock (a `.<name>.lock` file beside it), taken in one global order so
+//!    two runs cannot deadlock, and held until the set is written or dropped: a
+//!    second run writing the same file waits for the whole first run, saying for
+//!    whom, and its files land after the first's, never mixed with them.
+//! 3. **Write** ([`OutputSet::commit`]): every regular file goes into a temporary
+//!    of its own beside it (`.<name>.tmp-<pid>-<n>`, synced to disk); then devices,
+//!    FIFOs and descriptors (`/dev/null`, `/dev/stdout`) are written into, as a
+//!    shell's `>` would (`>>` for a descriptor); they cannot be replaced, and must
+//!    not be: renaming a file over `/dev/null` breaks the machine. Only when all of
+//!    that succeeded are the temporaries renamed over their targets. A replaced file
+//!    keeps its permissions (and, when run as root, its owner).
+//! 4. **Clean up**: on any error, and when an [`OutputSet`] is dropped uncommitted,
+//!    every temporary is removed and no file of the set changes; a rename that fails
+//!    halfway puts back the files already renamed (from hard-link backups). Once
+//!    [`crate::interrupt::install`] has run (the binary and the dashboard call it),
+//!    SIGINT, SIGTERM, SIGHUP and SIGQUIT remove the temporaries and held lock files
+//!    through the process-wide registry ([`end_of_process`]) before the exit.
+//!
+//! What this cannot promise: a set written into several devices or FIFOs is not
+//! atomic (a stream cannot be taken back); after a SIGKILL during the renames the set
+//! may be mixed (the renames of one set take microseconds); replacing a file by
+//! rename gives it a new inode, so other hard links to it keep the old content; a
+//! stale temporary is recognised by its writer's pid being dead, which a process in
+//! another pid namespace writing into the same directory would defeat.
+
+mod lock;
+mod resolve;
+mod temp;
+
+pub use temp::end_of_process;
+
+use resolve::{Identity, Kind, Problem, Resolved};
+use std::fmt;
+use std::fs::{self, File};
+use std::io::{self, Write};
+use std::os::unix::fs::{MetadataExt, PermissionsExt};
+use std::path::{Path, PathBuf};
+
+/// Which declared output a piece of content is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OutputId(usize);
+
+/// What to do when another process holds the lock on an output.
+#[derive(Clone, Copy, Debug)]
+pub enum Contention {
+    /// Wait for it, telling the function once ("waiting for pid N, which is
+    /// writing X").
+    Wait(fn(&str)),
+    /// Give up at once with [`PreflightError::Busy`] (the dashboard, which must not
+    /// freeze).
+    Refuse,
+}
+
+/// Tell the user on stderr (the command line's [`Contention::Wait`]).
+pub fn tell_on_stderr(message: &str) {
+    eprintln!("{message}");
+}
+
+/// A path and the flag that named it, as the user wrote both.
+#[derive(Clone, Debug)]
+struct Named {
+    label: String,
+    path: PathBuf,
+}
+
+impl fmt::Display for Named {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.label.is_empty() {
+            write!(f, "{}", self.path.display())
+        } else {
+            write!(f, "{} {}", self.label, self.path.display())
+        }
+    }
+}
+
+/// The files one run reads and writes, declared before it starts.
+#[derive(Debug, Default)]
+pub struct OutputPlan {
+    inputs: Vec<Named>,
+    outputs: Vec<Named>,
+}
+
+impl OutputPlan {
+    pub fn new() -> OutputPlan {
+        OutputPlan::default()
+    }
+
+    /// A file the run reads, which no output may overwrite; `label` is the flag that
+    /// named it (`--params`), or "".
+    pub fn input(&mut self, label: &str, path: &Path) -> &mut Self {
+        self.inputs.push(Named {
+            label: label.into(),
+            path: path.into(),
+        });
+        self
+    }
+
+    /// A file the run writes.
+    pub fn output(&mut self, label: &str, path: &Path) -> OutputId {
+        self.outputs.push(Named {
+            label: label.into(),
+            path: path.into(),
+        });
+        OutputId(self.outputs.len() - 1)
+    }
+
+    /// Preflight (see the module docs): check and lock every output.
+    pub fn prepare(self, contention: Contention) -> Result<OutputSet, PreflightError> {
+        let mut sets = prepare_all(vec![self], contention)?;
+        Ok(sets.pop().expect("one plan, one set"))
+    }
+}
+
+/// Why a run's outputs were refused before it started (bad input: exit code 2).
+#[derive(Debug, thiserror::Error)]
+pub enum PreflightError {
+    #[error("cannot write {output}: directory {} does not exist (outputs are not put in new directories: make it first)", dir.display())]
+    MissingDirectory { output: String, dir: PathBuf },
+    #[error("cannot write {output}: {} is not a directory", dir.display())]
+    NotADirectory { output: String, dir: PathBuf },
+    #[error("cannot write {output}: it is a directory")]
+    IsDirectory { output: String },
+    #[error("cannot write {output}: it is a socket")]
+    Socket { output: String },
+    #[error("cannot write {output}: it names no file")]
+    NoFileName { output: String },
+    #[error("cannot write {output}: too many levels of symbolic links")]
+    TooManyLinks { output: String },
+    #[error("cannot write {output}: cannot create files in {}: {error}", dir.display())]
+    NotWritable {
+        output: String,
+        dir: PathBuf,
+        error: io::Error,
+    },
+    #[error("cannot write {output}: {error}")]
+    Io { output: String, error: io::Error },
+    #[error("{output} is the same file as {input}: refusing to overwrite an input")]
+    SameAsInput { output: String, input: String },
+    #[error("{first} and {second} are the same file: one run cannot write it twice")]
+    SameOutput { first: String, second: String },
+    #[error("cannot write {output} now: {holder}")]
+    Busy { output: String, holder: String },
+    #[error("cannot make the output directory {}: {error}", dir.display())]
+    OutputDirectory { dir: PathBuf, error: io::Error },
+}
+
+/// A write that failed after the preflight (a full disk, a device that refuses):
+/// nothing of the set was changed, except devices and FIFOs already written into.
+#[derive(Debug, thiserror::Error)]
+#[error("writing {}: {error}", path.display())]
+pub struct WriteError {
+    pub path: PathBuf,
+    pub error: io::Error,
+}
+
+/// Either failure of a one-call write ([`write_atomic`]).
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error(transparent)]
+    Preflight(#[from] PreflightError),
+    #[error(transparent)]
+    Write(#[from] WriteError),
+}
+
+/// Make an output directory (and its parents) if missing: for outputs that are
+/// directories by nature (`figures --out DIR`), unlike a file's directory.
+pub fn create_output_dir(dir: &Path) -> Result<(), PreflightError> {
+    fs::create_dir_all(dir).map_err(|error| PreflightError::OutputDirectory {
+        dir: dir.to_path_buf(),
+        error,
+    })
+}
+
+/// One output, checked.
+#[derive(Debug)]
+struct Prepared {
+    named: Named,
+    resolved: Resolved,
+}
+
+/// A run's outputs after the preflight: checked, locked, not yet written. Dropping
+/// it uncommitted removes whatever it made and releases the locks.
+#[derive(Debug)]
+pub struct OutputSet {
+    outputs: Vec<Prepared>,
+    /// Temporaries made and not yet renamed (removed on drop).
+    temps: Vec<PathBuf>,
+    _locks: Vec<lock::Lock>,
+}
+
+/// Preflight several plans at once (the figures: one set per figure), so that no
+/// two of them write the same file and their locks are taken in one order.
+pub fn prepare_all(
+    plans: Vec<OutputPlan>,
+    contention: Contention,
+) -> Result<Vec<OutputSet>, PreflightError> {
+    let mut resolved: Vec<Vec<Prepared>> = Vec::with_capacity(plans.len());
+    for plan in &plans {
+        resolved.push(check_plan(plan)?);
+    }
+    check_distinct(resolved.iter().flatten())?;
+    let mut dirs: Vec<&Path> = resolved
+        .iter()
+        .flatten()
+        .filter_map(|p| match &p.resolved.kind {
+            Kind::Replace { dir, .. } => Some(dir.as_path()),
+            Kind::Through { .. } => None,
+        })
+        .collect();
+    dirs.sort();
+    dirs.dedup();
+    for dir in dirs {
+        temp::remove_stale(dir);
+    }
+    let mut locks = take_locks(&resolved, contention)?;
+    Ok(resolved
+        .into_iter()
+        .zip(locks.iter_mut())
+        .map(|(outputs, l)| OutputSet {
+            outputs,
+            temps: Vec::new(),
+            _locks: std::mem::take(l),
+        })
+        .collect())
+}
+
+/// Resolve one plan's outputs and refuse any that is an input or cannot be written.
+fn check_plan(plan: &OutputPlan) -> Result<Vec<Prepared>, PreflightError> {
+    let inputs: Vec<(&Named, Identity)> = plan
+        .inputs
+        .iter()
+        .filter_map(|n| Some((n, resolve::input(&n.path)?)))
+        .collect();
+    let mut out = Vec::with_capacity(plan.outputs.len());
+    for named in &plan.outputs {
+        let output = named.to_string();
+        let resolved = resolve::output(&named.path).map_err(|p| refused(&output, p))?;
+        if let Some((input, _)) = inputs.iter().find(|(_, id)| *id == resolved.identity) {
+            return Err(PreflightError::SameAsInput {
+                output,
+                input: input.to_string(),
+            });
+        }
+        if let Kind::Through { path, .. } = &resolved.kind {
+            writable(path).map_err(|error| PreflightError::Io { output, error })?;
+        }
+        out.push(Prepared {
+            named: named.clone(),
+            resolved,
+        });
+    }
+    Ok(out)
+}
+
+fn refused(output: &str, problem: Problem) -> PreflightError {
+    let output = output.to_string();
+    match problem {
+        Problem::NoFileName => PreflightError::NoFileName { output },
+        Problem::MissingDirectory(dir) => PreflightError::MissingDirectory { output, dir },
+        Problem::NotADirectory(dir) => PreflightError::NotADirectory { output, dir },
+        Problem::IsDirectory => PreflightError::IsDirectory { output },
+        Problem::Socket => PreflightError::Socket { output },
+        Problem::TooManyLinks => PreflightError::TooManyLinks { output },
+        Problem::Io(error) => PreflightError::Io { output, error },
+    }
+}
+
+/// `access(W_OK)` for a device or FIFO (opening a FIFO to test it would block).
+fn writable(path: &Path) -> io::Result<()> {
+    use std::os::unix::ffi::OsStrExt;
+    let c = std::ffi::CString::new(path.as_os_str().as_bytes()).map_err(io::Error::other)?;
+    // SAFETY: `c` is a valid NUL-terminated string for the duration of the call.
+    if unsafe { libc::access(c.as_ptr(), libc::W_OK) } == 0 {
+        Ok(())
+    } else {
+        Err(io::Error::last_os_error())
+    }
+}
+
+/// No two outputs may be one file. Character devices are the exception: writing
+/// `--out /dev/null --summary /dev/null` loses nothing.
+fn check_distinct<'a>(all: impl Iterator<Item = &'a Prepared>) -> Result<(), PreflightError> {
+    let all: Vec<&Prepared> = all.collect();
+    for (i, a) in all.iter().enumerate() {
+        for b in &all[..i] {
+            let devices = [a, b].iter().all(|p| {
+                matches!(
+                    p.resolved.kind,
+                    Kind::Through {
+                        char_device: true,
+                        ..
+                    }
+                )
+            });
+            if a.resolved.identity == b.resolved.identity && !devices {
+                return Err(PreflightError::SameOutput {
+                    first: b.named.to_string(),
+                    second: a.named.to_string(),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Lock every regular output of every plan, in the order of the lock files' paths
+/// (the same order in every process, so two runs cannot each hold what the other
+/// waits for). Returns the locks of each plan.
+fn take_locks(
+    plans: &[Vec<Prepared>],
+    contention: Contention,
+) -> Result<Vec<Vec<lock::Lock>>, PreflightError> {
+    let mut wanted: Vec<(PathBuf, usize, &Prepared)> = Vec::new();
+    for (i, outputs) in plans.iter().enumerate() {
+        for p in outputs {
+            if let Kind::Replace { dir, name, .. } = &p.resolved.kind {
+                wanted.push((lock::path_for(dir, name), i, p));
+            }
+        }
+    }
+    wanted.sort_by(|a, b| a.0.cmp(&b.0));
+    let writing: Vec<String> = plans
+        .iter()
+        .map(|outputs| {
+            let names: Vec<String> = outputs
+                .iter()
+                .map(|p| p.resolved.target().display().to_string())
+                .collect();
+            names.join(", ")
+        })
+        .collect();
+    let mut locks: Vec<Vec<lock::Lock>> = plans.iter().map(|_| Vec::new()).collect();
+    let mut told = false;
+    for (path, i, p) in wanted {
+        let mut holder = None;
+        let mut busy = |who: &str| match contention {
+            Contention::Refuse => {
+                holder = Some(who.to_string());
+                false
+            }
+            Contention::Wait(tell) => {
+                if !std::mem::replace(&mut told, true) {
+                    tell(&format!("waiting for {who}"));
+                }
+                true
+            }
+        };
+        let output = p.named.to_string();
+        match lock::acquire(&path, &writing[i], &mut busy) {
+            Ok(Some(l)) => locks[i].push(l),
+            Ok(None) => {
+                return Err(PreflightError::Busy {
+                    output,
+                    holder: holder.unwrap_or_default(),
+                })
+            }
+            Err(error) => {
+                let Kind::Replace { dir, .. } = &p.resolved.kind else {
+                    unreachable!("only regular files are locked")
+                };
+                return Err(PreflightError::NotWritable {
+                    output,
+                    dir: dir.clone(),
+                    error,
+                });
+            }
+        }
+    }
+    Ok(locks)
+}
+
+impl OutputSet {
+    /// Write the set: `contents` gives the bytes of every declared output (in any
+    /// order). On an error
+    /// nothing of the set has changed, except devices and FIFOs already written.
+    ///
+    /// # Panics
+    /// If an output is given twice, or one is missing: the caller declared it.
+    pub fn commit(mut self, contents: &[(OutputId, &[u8])]) -> Result<(), WriteError> {
+        let mut bytes: Vec<Option<&[u8]>> = vec![None; self.outputs.len()];
+        for (OutputId(i), b) in contents {
+            assert!(bytes[*i].replace(b).is_none(), "output {i} given twice");
+        }
+        let bytes: Vec<&[u8]> = bytes
+            .into_iter()
+            .enumerate()
+            .map(|(i, b)| b.unwrap_or_else(|| panic!("no content for {}", self.outputs[i].named)))
+            .collect();
+        let mut plan = Vec::new();
+        for (p, b) in self.outputs.iter().zip(&bytes) {
+            if let Kind::Replace {
+                dir,
+                name,
+                existing,
+            } = &p.resolved.kind
+            {
+                let (tmp, file) = temp::create(dir, name).map_err(|e| fail(p, e))?;
+                self.temps.push(tmp.clone());
+                fill(file, existing.as_ref(), b).map_err(|e| fail(p, e))?;
+                plan.push(Rename {
+                    tmp,
+                    target: p.resolved.target(),
+                    existed: existing.is_some(),
+                    dir,
+                    name,
+                });
+            }
+        }
+        for (p, b) in self.outputs.iter().zip(&bytes) {
+            if let Kind::Through { path, append, .. } = &p.resolved.kind {
+                write_through(path, *append, b).map_err(|e| fail(p, e))?;
+            }
+        }
+        rename_all(&plan)?;
+        self.temps.clear();
+        let mut dirs: Vec<&Path> = plan.iter().map(|r| r.dir).collect();
+        dirs.sort();
+        dirs.dedup();
+        for d in dirs {
+            // The renames themselves reach the disk (best effort: not every
+            // filesystem can sync a directory).
+            let _ = File::open(d).and_then(|f| f.sync_all());
+        }
+        Ok(())
+    }
+}
+
+impl Drop for OutputSet {
+    fn drop(&mut self) {
+        for t in &self.temps {
+            temp::discard(t);
+        }
+    }
+}
+
+fn fail(p: &Prepared, error: io::Error) -> WriteError {
+    WriteError {
+        path: p.named.path.clone(),
+        error,
+    }
+}
+
+/// Fill a new temporary: the replaced file's permissions (and owner, where allowed),
+/// the bytes, synced to disk.
+fn fill(mut file: File, existing: Option<&fs::Metadata>, bytes: &[u8]) -> io::Result<()> {
+    if let Some(m) = existing {
+        file.set_permissions(fs::Permissions::from_mode(m.mode() & 0o7777))?;
+        // Only root may give a file away; for anyone else the owner is already them.
+        let _ = std::os::unix::fs::fchown(&file, Some(m.uid()), Some(m.gid()));
+    }
+    file.write_all(bytes)?;
+    file.sync_all()
+}
+
+/// Write into a device, FIFO or descriptor, as `>` (or `>>`, for a descriptor) would.
+fn write_through(path: &Path, append: bool, bytes: &[u8]) -> io::Result<()> {
+    let mut f = fs::OpenOptions::new()
+        .write(!append)
+        .append(append)
+        .open(path)?;
+    f.write_all(bytes)?;
+    f.flush()
+}
+
+struct Rename<'a> {
+    tmp: PathBuf,
+    target: PathBuf,
+    existed: bool,
+    dir: &'a Path,
+    name: &'a std::ffi::OsStr,
+}
+
+/// Rename every temporary over its target, under the registry's mutex (a signal
+/// waits for the whole set). A failure halfway puts the earlier targets back: each
+/// replaced file was hard-linked to a backup first (where the filesystem allows;
+/// without one, the new file is left rather than losing the file altogether).
+fn rename_all(plan: &[Rename]) -> Result<(), WriteError> {
+    let mut reg = temp::registry();
+    let backups: Vec<Option<PathBuf>> = plan
+        .iter()
+        .map(|r| {
+            r.existed
+                .then(|| temp::backup(&mut reg, &r.target, r.dir, r.name).ok())
+                .flatten()
+        })
+        .collect();
+    for (i, r) in plan.iter().enumerate() {
+        if let Err(error) = fs::rename(&r.tmp, &r.target) {
+            for (done, backup) in plan[..i].iter().zip(&backups) {
+                match backup {
+                    Some(b) => {
+                        let _ = fs::rename(b, &done.target);
+                    }
+                    None if !done.existed => {
+                        let _ = fs::remove_file(&done.target);
+                    }
+                    None => {}
+                }
+            }
+            for b in backups.iter().flatten() {
+                temp::discard_held(&mut reg, b);
+            }
+            return Err(WriteError {
+                path: r.target.clone(),
+                error,
+            });
+        }
+        temp::forget(&mut reg, &r.tmp);
+    }
+    for b in backups.iter().flatten() {
+        temp::discard_held(&mut reg, b);
+    }
+    Ok(())
+}
+
+/// Write one file atomically: [`OutputPlan`] with one output, waiting for a lock
+/// if another process holds it.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let mut plan = OutputPlan::new();
+    let id = plan.output("", path);
+    plan.prepare(Contention::Wait(tell_on_stderr))?
+        .commit(&[(id, bytes)])?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,690 @@
+//! Regime maps: the response classified over two parameters at once (speed × gap,
+//! speed × damping, ...), the picture of where the rotor is periodic,
+//! quasi-periodic or chaotic.
+//!
+//! A map over X (across) and Y (up) is one warm-started [`Chain`] per Y row: the
+//! row's parameter set holds Y at the row's value, and the chain runs along X in the
+//! map's direction (up: low to high X; down: high to low), each cell starting from
+//! the previous cell's hand-over state (phase-continuous, as in a sweep: see
+//! [`super::sweep`]), the row's first cell from the static rest position (a cold
+//! start). So each row is the bifurcation sweep a test rig would run at that Y, and
+//! the hysteresis along X (up and down maps differ where several attractors
+//! coexist) is kept over the whole row. Each cell reports what a sweep point does
+//! ([`super::observe`]): the class, the 0-1 test's K, the largest Lyapunov exponent
+//! and the range of Y at the section.
+//!
+//! Rows are independent, so rayon runs them in parallel, and a shard
+//! ([`super::shard`]) computes whole rows: the output is the same for any thread
+//! count and any shard count. (A sweep instead cuts its one chain into blocks with
+//! lead-ins to have parallel work; a map has its rows.)
+//!
+//! Output: one CSV line per cell, rows by increasing Y, cells by increasing X
+//! whatever the direction (`speed_rpm,gap_um,class,period,k01,lyapunov_per_s,
+//! y_min_m,y_max_m`, formatted as a sweep's table), and a provenance record (the
+//! map's identity and its summed solver statistics, [`MapResult::provenance`]).
+
+use crate::campaign::{counts, with_totals};
+use crate::shard::{assemble, Campaign, Piece};
+use bearing_core::config::{fmt_num, table, ParamError, Params, Value as ParamValue};
+use bearing_core::dynamics::classify::Regime;
+use bearing_core::dynamics::poincare::SectionPeriod;
+use bearing_core::dynamics::sweep::{
+    Chain, Direction, PointResult, Start, SweepError, SweepParameter, SweepSpec, MAX_VALUES,
+    MIN_SAMPLES,
+};
+use bearing_core::solver::Stats;
+use rayon::prelude::*;
+use serde::Serialize;
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Most cells one map may have (a guard against a mistyped step): 1000 × 1000.
+pub const MAX_CELLS: usize = 1_000_000;
+
+/// One axis of a map: a sweepable parameter and its values, increasing.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Axis {
+    pub parameter: SweepParameter,
+    pub values: Vec<f64>,
+}
+
+/// Why a map cannot run (bad input) or stopped (a cell failed).
+#[derive(Debug, thiserror::Error)]
+pub enum MapError {
+    #[error("map: --{name} = {value}: {allowed}")]
+    Bad {
+        name: String,
+        value: String,
+        allowed: String,
+    },
+    /// A cell's parameter set is not valid (the message names both coordinates).
+    #[error("map cell {x_key} = {}, {y_key} = {}: {error}", fmt_num(*.x), fmt_num(*.y))]
+    Cell {
+        x_key: &'static str,
+        x: f64,
+        y_key: &'static str,
+        y: f64,
+        error: Box<ParamError>,
+    },
+    /// The run of a cell failed.
+    #[error("map cell {x_key} = {}, {y_key} = {}: {error}", fmt_num(*.x), fmt_num(*.y))]
+    Failed {
+        x_key: &'static str,
+        x: f64,
+        y_key: &'static str,
+        y: f64,
+        error: Box<SweepError>,
+    },
+}
+
+fn bad(name: String, value: f64, allowed: impl Into<String>) -> MapError {
+    MapError::Bad {
+        name,
+        value: fmt_num(value),
+        allowed: allowed.into(),
+    }
+}
+
+impl Axis {
+    /// The grid `from, from + step, ...` up to `to`, as a sweep has it
+    /// ([`SweepSpec::values`]: `to` included within a billionth of a step, values
+    /// rounded to 1e-12). `axis` (`x`, `y`) names the flags in messages.
+    pub fn grid(
+        parameter: SweepParameter,
+        (from, to, step): (f64, f64, f64),
+        axis: &str,
+    ) -> Result<Axis, MapError> {
+        let flag = |f: &str| format!("{axis}-{f}");
+        if !from.is_finite() {
+            return Err(bad(flag("from"), from, "must be a finite number"));
+        }
+        if !to.is_finite() {
+            return Err(bad(flag("to"), to, "must be a finite number"));
+        }
+        if to < from {
+            return Err(bad(
+                flag("to"),
+                to,
+                format!(
+                    "must be ≥ --{} = {} (values are given low to high; --direction down \
+                     runs each row from high to low)",
+                    flag("from"),
+                    fmt_num(from)
+                ),
+            ));
+        }
+        if !(step.is_finite() && step > 0.0) {
+            return Err(bad(flag("step"), step, "must be a finite number > 0"));
+        }
+        if (to - from) / step > MAX_VALUES as f64 {
+            return Err(bad(
+                flag("step"),
+                step,
+                format!(
+                    "gives more than {MAX_VALUES} values from {} to {}",
+                    fmt_num(from),
+                    fmt_num(to)
+                ),
+            ));
+        }
+        let grid = SweepSpec {
+            parameter,
+            from,
+            to,
+            step,
+            direction: Direction::Up,
+            transient_s: 0.0,
+            samples: MIN_SAMPLES,
+            section: SectionPeriod::Vc,
+            block_size: 1,
+            load_follows_weight: false,
+        };
+        Axis::list(parameter, grid.values(), axis)
+    }
+
+    /// Explicit values: at least one, finite, strictly increasing.
+    pub fn list(parameter: SweepParameter, values: Vec<f64>, axis: &str) -> Result<Axis, MapError> {
+        if values.is_empty() {
+            return Err(MapError::Bad {
+                name: format!("{axis}-values"),
+                value: "none".into(),
+                allowed: "a map axis needs at least one value".into(),
+            });
+        }
+        if let Some(w) = values
+            .windows(2)
+            .find(|w| w[0].partial_cmp(&w[1]) != Some(std::cmp::Ordering::Less))
+        {
+            return Err(bad(
+                format!("{axis}-values"),
+                w[1],
+                format!("must be above the value before it ({})", fmt_num(w[0])),
+            ));
+        }
+        if let Some(&v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(bad(format!("{axis}-values"), v, "must be a finite number"));
+        }
+        Ok(Axis { parameter, values })
+    }
+}
+
+/// What to map and how to sample each cell.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapSpec {
+    /// Across: the warm-started chain of each row runs along it.
+    pub x: Axis,
+    /// Up: one row per value.
+    pub y: Axis,
+    /// Up (low to high X) or down; not both (two maps).
+    pub direction: Direction,
+    /// Time dropped at each cell before sampling, s.
+    pub transient_s: f64,
+    /// Poincaré samples per cell.
+    pub samples: usize,
+    pub section: SectionPeriod,
+}
+
+impl MapSpec {
+    /// Number of cells.
+    pub fn cells(&self) -> usize {
+        self.x.values.len() * self.y.values.len()
+    }
+
+    /// Check the spec and every cell's parameter set, before any work starts.
+    pub fn validate(&self, params: &Params) -> Result<(), MapError> {
+        let name = |s: &str| s.to_string();
+        if self.x.parameter == self.y.parameter {
+            return Err(MapError::Bad {
+                name: name("y"),
+                value: self.y.parameter.name().into(),
+                allowed: "must differ from X (a map is over two parameters)".into(),
+            });
+        }
+        if self.direction == Direction::Both {
+            return Err(MapError::Bad {
+                name: name("direction"),
+                value: "both".into(),
+                allowed: "a map runs one way along X: up or down (make two maps to compare)".into(),
+            });
+        }
+        if !(self.transient_s.is_finite() && self.transient_s >= 0.0) {
+            return Err(bad(
+                name("transient-s"),
+                self.transient_s,
+                "must be a finite number ≥ 0 s",
+            ));
+        }
+        if !(MIN_SAMPLES..=1_000_000).contains(&self.samples) {
+            return Err(bad(
+                name("samples"),
+                self.samples as f64,
+                format!("must be between {MIN_SAMPLES} and 1000000"),
+            ));
+        }
+        if self.cells() > MAX_CELLS {
+            return Err(MapError::Bad {
+                name: name("x-step/--y-step"),
+                value: format!("{} × {}", self.x.values.len(), self.y.values.len()),
+                allowed: format!("at most {MAX_CELLS} cells"),
+            });
+        }
+        // Every cell, not only the corners: a cross-constraint need not be monotonic.
+        for (row, &y) in self.y.values.iter().enumerate() {
+            let base = self
+                .row_params(params, row)
+                .map_err(|error| self.cell_error(self.x.values[0], y, error))?;
+            for &x in &self.x.values {
+                let mut p = base.clone();
+                self.x
+                    .parameter
+                    .param()
+                    .set(&mut p, ParamValue::Real(x))
+                    .and_then(|()| p.validate())
+                    .map_err(|error| self.cell_error(x, y, error))?;
+            }
+        }
+        Ok(())
+    }
+
+    fn cell_error(&self, x: f64, y: f64, error: ParamError) -> MapError {
+        MapError::Cell {
+            x_key: self.x.parameter.key(),
+            x,
+            y_key: self.y.parameter.key(),
+            y,
+            error: Box::new(error),
+        }
+    }
+
+    /// The parameter set of row `row`: `params` with Y at the row's value (X is set
+    /// by the chain at each cell, and the whole set validated there).
+    fn row_params(&self, params: &Params, row: usize) -> Result<Params, ParamError> {
+        let mut p = params.clone();
+        self.y
+            .parameter
+            .param()
+            .set(&mut p, ParamValue::Real(self.y.values[row]))?;
+        Ok(p)
+    }
+
+    /// The sampling of every cell, as the chain of a row takes it (its range is
+    /// not used: the chain is given the row's X values).
+    fn chain_spec(&self) -> SweepSpec {
+        let xs = &self.x.values;
+        SweepSpec {
+            parameter: self.x.parameter,
+            from: xs[0],
+            to: xs[xs.len() - 1],
+            step: 1.0,
+            direction: self.direction,
+            transient_s: self.transient_s,
+            samples: self.samples,
+            section: self.section,
+            block_size: xs.len(),
+            load_follows_weight: false,
+        }
+    }
+
+    /// The X values in the chain's order.
+    fn chain_values(&self) -> Vec<f64> {
+        match self.direction {
+            Direction::Down => self.x.values.iter().rev().copied().collect(),
+            _ => self.x.values.clone(),
+        }
+    }
+}
+
+/// One cell of a map: what its observation measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    pub x: f64,
+    pub regime: Regime,
+    pub k01: f64,
+    /// Largest Lyapunov exponent, 1/s.
+    pub lyapunov: f64,
+    /// Range of Y at the section, m.
+    pub y_min: f64,
+    pub y_max: f64,
+    pub stats: Stats,
+}
+
+impl From<&PointResult> for Cell {
+    fn from(p: &PointResult) -> Cell {
+        Cell {
+            x: p.value,
+            regime: p.obs.regime,
+            k01: p.obs.k01,
+            lyapunov: p.obs.lyapunov,
+            y_min: p.obs.y_min,
+            y_max: p.obs.y_max,
+            stats: p.obs.stats,
+        }
+    }
+}
+
+/// One row of a map: its Y and its cells by increasing X.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapRow {
+    pub y: f64,
+    pub cells: Vec<Cell>,
+}
+
+/// The CSV header of a map.
+pub fn csv_header(spec: &MapSpec) -> String {
+    format!(
+        "{},{},class,period,k01,lyapunov_per_s,y_min_m,y_max_m\n",
+        spec.x.parameter.key(),
+        spec.y.parameter.key()
+    )
+}
+
+impl MapRow {
+    /// The row's CSV lines (see the module docs).
+    pub fn csv_rows(&self) -> String {
+        let mut s = String::new();
+        for c in &self.cells {
+            let period = match c.regime {
+                Regime::Periodic { period } => period.to_string(),
+                _ => String::new(),
+            };
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{:.4},{:.4e},{:e},{:e}",
+                c.x,
+                self.y,
+                c.regime.short_name(),
+                period,
+                c.k01,
+                c.lyapunov,
+                c.y_min,
+                c.y_max
+            );
+        }
+        s
+    }
+
+    /// The row as the piece of unit `unit` of the map's campaign.
+    pub fn piece(&self, unit: usize) -> Piece {
+        let stats = self
+            .cells
+            .iter()
+            .fold(Stats::default(), |acc, c| acc.merged(c.stats));
+        Piece {
+            unit,
+            texts: vec![self.csv_rows()],
+            counts: counts(stats, "cells", self.cells.len()),
+        }
+    }
+}
+
+/// Run row `row` of the map: one chain along X. `progress()` after each cell.
+pub fn run_row(
+    params: &Params,
+    spec: &MapSpec,
+    row: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<MapRow, MapError> {
+    let y = spec.y.values[row];
+    let xs = spec.chain_values();
+    let p = spec
+        .row_params(params, row)
+        .map_err(|e| spec.cell_error(xs[0], y, e))?;
+    let chain_spec = spec.chain_spec();
+    let chain = Chain::new(&p, &chain_spec, spec.direction, xs.clone(), Start::Cold);
+    let mut cells = Vec::with_capacity(xs.len());
+    for (&x, point) in xs.iter().zip(chain) {
+        let point = point.map_err(|error| MapError::Failed {
+            x_key: spec.x.parameter.key(),
+            x,
+            y_key: spec.y.parameter.key(),
+            y,
+            error: Box::new(error),
+        })?;
+        cells.push(Cell::from(&point));
+        progress();
+    }
+    if spec.direction == Direction::Down {
+        cells.reverse();
+    }
+    Ok(MapRow { y, cells })
+}
+
+/// Run the rows `rows` (increasing) in parallel on the current rayon pool;
+/// `progress(done, total)` as cells finish, `total` the cells of these rows. The
+/// spec must have been validated.
+pub fn run_rows(
+    params: &Params,
+    spec: &MapSpec,
+    rows: &[usize],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<MapRow>, MapError> {
+    let total = rows.len() * spec.x.values.len();
+    let done = AtomicUsize::new(0);
+    let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+    rows.par_iter()
+        .map(|&r| run_row(params, spec, r, &tick))
+        .collect()
+}
+
+/// What determines a map's result: program, version, revision, parameters, spec,
+/// solver settings.
+pub fn identity(params: &Params, spec: &MapSpec) -> Value {
+    json!({
+        "program": "bearing-dynamics",
+        "version": env!("CARGO_PKG_VERSION"),
+        "git_revision": crate::provenance::git_revision(),
+        "params": params,
+        "map": spec,
+        "start": "each row: a cold start (the static rest position) at its first X, then each cell warm-started from the one before",
+        "section_note": "Y sampled at t_k = t_0 + k T, t_0 a whole number of forcing periods after the transient",
+        "solver": {
+            "method": "Dormand-Prince 5(4), PI step control, dense output",
+            "rel_tol": params.solver.rel_tol,
+            "abs_tol_nm": params.solver.abs_tol_nm,
+        },
+    })
+}
+
+/// The map's campaign: rows as units, the CSV as its one output.
+pub fn campaign(params: &Params, spec: &MapSpec) -> Campaign {
+    Campaign {
+        command: "map".into(),
+        unit: "row".into(),
+        units: spec.y.values.len(),
+        headers: vec![csv_header(spec)],
+        identity: identity(params, spec),
+    }
+}
+
+/// The provenance record of a whole map from its campaign and pieces: the identity
+/// with the summed solver statistics and the number of cells.
+pub fn provenance(campaign: &Campaign, pieces: &[Piece]) -> Value {
+    with_totals(&campaign.identity, &assemble(campaign, pieces).totals)
+}
+
+/// A whole map, computed in one process.
+#[derive(Debug, Clone)]
+pub struct MapResult {
+    pub spec: MapSpec,
+    pub rows: Vec<MapRow>,
+    pub campaign: Campaign,
+}
+
+impl MapResult {
+    fn pieces(&self) -> Vec<Piece> {
+        self.rows
+            .iter()
+            .enumerate()
+            .map(|(k, r)| r.piece(k))
+            .collect()
+    }
+
+    /// The CSV, byte for byte what `bearing map` (or a merge of its shards) writes.
+    pub fn csv(&self) -> String {
+        assemble(&self.campaign, &self.pieces()).texts.remove(0)
+    }
+
+    /// The provenance record `bearing map` writes.
+    pub fn provenance(&self) -> Value {
+        provenance(&self.campaign, &self.pieces())
+    }
+}
+
+/// Validate and run the whole map.
+pub fn run_map(
+    params: &Params,
+    spec: &MapSpec,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<MapResult, MapError> {
+    spec.validate(params)?;
+    let all: Vec<usize> = (0..spec.y.values.len()).collect();
+    Ok(MapResult {
+        spec: spec.clone(),
+        rows: run_rows(params, spec, &all, progress)?,
+        campaign: campaign(params, spec),
+    })
+}
+
+/// One line of a map CSV read back (a figure drawn from a committed map).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CsvCell {
+    pub x: f64,
+    pub y: f64,
+    pub regime: Regime,
+    pub lyapunov: f64,
+}
+
+/// A map CSV read back: its X and Y keys and its cells. Messages name the line.
+pub fn read_csv(text: &str) -> Result<(String, String, Vec<CsvCell>), String> {
+    let mut lines = text.lines();
+    let header = lines.next().ok_or("the map CSV is empty")?;
+    let cols: Vec<&str> = header.split(',').collect();
+    if cols.len() != 8
+        || cols[2..]
+            != [
+                "class",
+                "period",
+                "k01",
+                "lyapunov_per_s",
+                "y_min_m",
+                "y_max_m",
+            ]
+    {
+        return Err(format!("not a map CSV header: `{}`", table::clip(header)));
+    }
+    let mut cells = vec![];
+    for (i, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let num = |k: usize| -> Result<f64, String> {
+            f.get(k)
+                .and_then(|s| s.parse().ok())
+                .ok_or_else(|| format!("map CSV line {}: column {} is not a number", i + 2, k + 1))
+        };
+        let regime = match f.get(2).copied() {
+            Some("E") => Regime::Equilibrium,
+            Some("QP") => Regime::QuasiPeriodic,
+            Some("C") => Regime::Chaotic,
+            Some(p) if p.starts_with('P') => Regime::Periodic {
+                period: p[1..]
+                    .parse()
+                    .map_err(|_| format!("map CSV line {}: class `{p}`", i + 2))?,
+            },
+            other => return Err(format!("map CSV line {}: class {other:?}", i + 2)),
+        };
+        if f.len() != 8 {
+            return Err(format!(
+                "map CSV line {}: {} columns, not 8",
+                i + 2,
+                f.len()
+            ));
+        }
+        cells.push(CsvCell {
+            x: num(0)?,
+            y: num(1)?,
+            regime,
+            lyapunov: num(5)?,
+        });
+    }
+    Ok((cols[0].to_string(), cols[1].to_string(), cells))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bearing_core::dynamics::sweep::{run_sweep, DEFAULT_TRANSIENT_S};
+
+    fn small(direction: Direction) -> MapSpec {
+        MapSpec {
+            x: Axis::grid(SweepParameter::SPEED, (2500.0, 3500.0, 250.0), "x").unwrap(),
+            y: Axis::list(SweepParameter::GAP, vec![10.0, 40.0], "y").unwrap(),
+            direction,
+            transient_s: DEFAULT_TRANSIENT_S,
+            samples: 100,
+            section: SectionPeriod::Vc,
+        }
+    }
+
+    #[test]
+    fn a_row_is_the_sweep_at_its_y_in_one_block() {
+        // Reference: `bearing sweep` at the row's gap with one block over the whole
+        // row (one warm-start chain from a cold start), the naive way to get a row;
+        // 2500-3500 rpm includes chaotic cells, where any difference in the starts
+        // would show in every digit. Both directions.
+        let params = Params::paper();
+        for direction in [Direction::Up, Direction::Down] {
+            let spec = small(direction);
+            let map = run_map(&params, &spec, &|_, _| {}).unwrap();
+            for (row, &gap) in map.rows.iter().zip(&spec.y.values) {
+                let sweep = SweepSpec {
+                    parameter: SweepParameter::SPEED,
+                    from: 2500.0,
+                    to: 3500.0,
+                    step: 250.0,
+                    direction,
+                    transient_s: DEFAULT_TRANSIENT_S,
+                    samples: 100,
+                    section: SectionPeriod::Vc,
+                    block_size: 100,
+                    load_follows_weight: false,
+                };
+                let p = params.set("gap_um", &gap.to_string()).unwrap();
+                let mut want: Vec<Cell> = run_sweep(&p, &sweep, &|_, _| {})
+                    .unwrap()
+                    .points
+                    .iter()
+                    .map(Cell::from)
+                    .collect();
+                want.sort_by(|a, b| a.x.total_cmp(&b.x));
+                let strip = |c: &[Cell]| -> Vec<(f64, Regime, u64, u64)> {
+                    c.iter()
+                        .map(|c| (c.x, c.regime, c.lyapunov.to_bits(), c.y_max.to_bits()))
+                        .collect()
+                };
+                assert_eq!(strip(&row.cells), strip(&want), "{direction:?}, gap {gap}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_csv_reads_back_and_the_thread_count_does_not_matter() {
+        let params = Params::paper();
+        let spec = small(Direction::Up);
+        let run = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| run_map(&params, &spec, &|_, _| {}).unwrap())
+        };
+        let (one, two) = (run(1), run(2));
+        assert_eq!(one.csv(), two.csv());
+        assert_eq!(one.provenance(), two.provenance());
+        let csv = one.csv();
+        assert!(csv.starts_with("speed_rpm,gap_um,class,"), "{csv}");
+        let (xk, yk, cells) = read_csv(&csv).unwrap();
+        assert_eq!(
+            (xk.as_str(), yk.as_str(), cells.len()),
+            ("speed_rpm", "gap_um", 10)
+        );
+        for (c, (row, cell)) in cells.iter().zip(
+            one.rows
+                .iter()
+                .flat_map(|r| r.cells.iter().map(move |c| (r, c))),
+        ) {
+            assert_eq!((c.x, c.y, c.regime), (cell.x, row.y, cell.regime));
+        }
+        let prov = one.provenance();
+        assert_eq!(prov["cells"], 10);
+        assert!(prov["solver"]["statistics"]["rhs_evals"].as_u64().unwrap() > 0);
+    }
+
+    #[test]
+    fn bad_maps_are_refused_naming_the_flag() {
+        let params = Params::paper();
+        let e = Axis::grid(SweepParameter::SPEED, (100.0, 50.0, 10.0), "x").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("map: --x-to = 50: must be ≥ --x-from = 100"),
+            "{e}"
+        );
+        let e = Axis::grid(SweepParameter::GAP, (0.0, 10.0, 0.0), "y").unwrap_err();
+        assert!(e.to_string().contains("--y-step = 0"), "{e}");
+        let mut spec = small(Direction::Both);
+        assert!(spec
+            .validate(&params)
+            .unwrap_err()
+            .to_string()
+            .contains("--direction = both"));
+        spec.direction = Direction::Up;
+        spec.y = Axis::list(SweepParameter::SPEED, vec![1.0], "y").unwrap();
+        assert!(spec
+            .validate(&params)
+            .unwrap_err()
+            .to_string()
+            .contains("must differ from X"));
+        spec.y = Axis::list(SweepParameter::GAP, vec![10.0, 2000.0], "y").unwrap();
+        let e = spec.validate(&params).unwrap_err();
+        assert!(e.to_string().contains("gap_um = 2000"), "{e}");
+    }
+}

@@ -1,0 +1,550 @@
+//! Parameter files: TOML read with serde into [`Params`], validated once.
+//!
+//! A parameter file has four sections; every key carries its unit in its name
+//! (`gap_um`, `mass_kg`), and the library converts to SI when it builds the model.
+//!
+//! ```toml
+//! [operating]
+//! speed_rpm = 280.0
+//! radial_load_n = 5.886
+//! model = "improved"          # or "traditional"
+//!
+//! [rotor]
+//! mass_kg = 0.6
+//! damping_ns_per_m = 250.0
+//! stiffness_n_per_m = 0.0
+//! eccentricity_um = 10.0
+//!
+//! [bearing]
+//! balls = 8
+//! pitch_diameter_mm = 50.8
+//! ball_diameter_mm = 6.35
+//! gap_um = 10.0
+//! hertz_constant = 13.34e9    # C_b in N/m^1.5; or give [bearing.material] instead
+//!
+//! [solver]
+//! rel_tol = 1e-6
+//! abs_tol_nm = 1e-3
+//!
+//! [defect]                    # optional: a localized spall, none by default
+//! defect_kind = "none"        # or "outer", "inner", "ball"
+//! ```
+//!
+//! The `[defect]` table (beyond the paper, [`defect`]) may be left out, and so may
+//! any of its keys; a set without a defect is written without it.
+//!
+//! Every key is described once, in the parameter table ([`table::PARAMS`]): its
+//! section, unit, physical range and where that comes from, typed access to its
+//! field. Validation, `--set`, `--help`, the dashboard's panel, the sweepable
+//! parameters and the figures' axis labels all read that table.
+//!
+//! Overrides (`--set gap_um=20`, [`Overrides`]) use the flat key names. All of a
+//! command's overrides are parsed first (a key given twice, or two that contradict
+//! each other, are refused), then applied, then the whole set is validated once, so
+//! a value set on the command line passes exactly the checks a value in a file does,
+//! whatever the order of the `--set`s.
+
+pub mod defect;
+mod keys;
+mod overrides;
+mod param;
+pub mod sets;
+pub mod table;
+mod text;
+
+pub use defect::{Defect, DefectKind};
+pub use overrides::{Override, Overrides};
+pub use table::{fmt_num, Param, Value, PARAMS};
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+
+/// The parameter set the paper is reproduced with (`paper/params.toml`), compiled
+/// in so that `--params` can default to it from any working directory.
+pub const PAPER_PARAMS_TOML: &str = include_str!("../../../../paper/params.toml");
+
+/// Which contact geometry computes the ball deformations (docs/DESIGN.md §1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ContactModel {
+    /// Ring centres and contact collinear: `delta = u cos(theta) + v sin(theta) - c/2`.
+    Traditional,
+    /// Exact distance from the outer-ring centre to the ball (eqs. 18-23).
+    #[default]
+    Improved,
+}
+
+impl ContactModel {
+    /// The names a parameter file and `--set` use, in the order messages list them.
+    pub const NAMES: &'static [&'static str] = &["traditional", "improved"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactModel::Traditional => "traditional",
+            ContactModel::Improved => "improved",
+        }
+    }
+
+    pub fn toggled(self) -> Self {
+        match self {
+            ContactModel::Traditional => ContactModel::Improved,
+            ContactModel::Improved => ContactModel::Traditional,
+        }
+    }
+}
+
+impl fmt::Display for ContactModel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ContactModel {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "traditional" => Ok(ContactModel::Traditional),
+            "improved" => Ok(ContactModel::Improved),
+            other => Err(format!(
+                "model `{other}` is not known: allowed are `traditional` and `improved`"
+            )),
+        }
+    }
+}
+
+/// How the paper's stated gap is read (docs/DESIGN.md §1, "Reading notes"): eq. 17
+/// adds c/2 to the outer radius, so c is diametral; but "a gap of 10 µm" may also
+/// mean the radial clearance, which is c/2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum GapReading {
+    /// `gap_um` is c: the centred rotor has `gap_um / 2` of clearance on every ball.
+    #[default]
+    Diametral,
+    /// `gap_um` is the radial clearance c/2: the model's c is `2 gap_um`.
+    Radial,
+}
+
+impl GapReading {
+    /// The names a parameter file and `--set` use.
+    pub const NAMES: &'static [&'static str] = &["diametral", "radial"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            GapReading::Diametral => "diametral",
+            GapReading::Radial => "radial",
+        }
+    }
+
+    /// The model's diametral gap c per unit of `gap_um`.
+    pub fn diametral_factor(self) -> f64 {
+        match self {
+            GapReading::Diametral => 1.0,
+            GapReading::Radial => 2.0,
+        }
+    }
+}
+
+impl std::str::FromStr for GapReading {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "diametral" => Ok(GapReading::Diametral),
+            "radial" => Ok(GapReading::Radial),
+            other => Err(format!(
+                "gap reading `{other}` is not known: allowed are `diametral` and `radial`"
+            )),
+        }
+    }
+}
+
+/// Where the radial load W comes from. The paper's eq. (1) has none; a rotor needs
+/// one to stay in contact at low speed (docs/DESIGN.md §1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum LoadReading {
+    /// W = `radial_load_n` (0 for none).
+    #[default]
+    Given,
+    /// W = m g, the rotor's weight at whatever mass (`radial_load_n` is not used).
+    Weight,
+}
+
+impl LoadReading {
+    /// The names a parameter file and `--set` use.
+    pub const NAMES: &'static [&'static str] = &["given", "weight"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            LoadReading::Given => "given",
+            LoadReading::Weight => "weight",
+        }
+    }
+}
+
+impl std::str::FromStr for LoadReading {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "given" => Ok(LoadReading::Given),
+            "weight" => Ok(LoadReading::Weight),
+            other => Err(format!(
+                "load reading `{other}` is not known: allowed are `given` and `weight`"
+            )),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Operating {
+    /// Shaft speed n.
+    pub speed_rpm: f64,
+    /// Constant radial load W acting in -y (the rotor's weight by default).
+    pub radial_load_n: f64,
+    /// Whether W is `radial_load_n` or the rotor's weight (absent: given).
+    #[serde(default)]
+    pub load_reading: LoadReading,
+    pub model: ContactModel,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rotor {
+    pub mass_kg: f64,
+    /// c_x = c_y (eq. 4).
+    pub damping_ns_per_m: f64,
+    /// k_x = k_y (eq. 5).
+    pub stiffness_n_per_m: f64,
+    /// Mass eccentricity e (eq. 6).
+    pub eccentricity_um: f64,
+}
+
+/// Bearing material and groove shape, from which C_b follows (eqs. 10-12).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    pub youngs_modulus_gpa: f64,
+    pub poisson_ratio: f64,
+    /// Groove radius over ball diameter, inner race (f_i, typically 0.51-0.53).
+    pub inner_groove_curvature: f64,
+    /// Groove radius over ball diameter, outer race (f_o).
+    pub outer_groove_curvature: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bearing {
+    pub balls: u32,
+    pub pitch_diameter_mm: f64,
+    pub ball_diameter_mm: f64,
+    /// The gap as stated: the diametral gap c (eq. 17), or the radial clearance c/2,
+    /// as `gap_reading` says.
+    pub gap_um: f64,
+    /// How `gap_um` is read (absent: diametral).
+    #[serde(default)]
+    pub gap_reading: GapReading,
+    /// Hertz constant C_b in N/m^1.5, given directly (eq. 9) ...
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hertz_constant: Option<f64>,
+    /// ... or computed from the material and groove shape (eqs. 10-12).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<Material>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Solver {
+    /// Relative tolerance of the Dormand-Prince step control.
+    pub rel_tol: f64,
+    /// Absolute tolerance on the displacements, in nanometres; the velocities get
+    /// this times the contact-mode angular frequency.
+    pub abs_tol_nm: f64,
+}
+
+/// A validated parameter set. Build it with [`Params::from_toml_str`],
+/// [`Params::load`] or [`Params::paper`]; change it with [`Params::set`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    pub operating: Operating,
+    pub rotor: Rotor,
+    pub bearing: Bearing,
+    pub solver: Solver,
+    /// A localized defect (beyond the paper); none when the file has no `[defect]`.
+    #[serde(default, skip_serializing_if = "Defect::is_default")]
+    pub defect: Defect,
+}
+
+/// Everything that can be wrong with a parameter set. All of these are bad input
+/// (exit code 2). Values the user typed are echoed cut short ([`table::echo`]).
+#[derive(Debug, thiserror::Error)]
+pub enum ParamError {
+    #[error("cannot read parameter file {path}: {reason}")]
+    Read { path: String, reason: String },
+    #[error("parameter file {origin}: {message}")]
+    Parse { origin: String, message: String },
+    /// `value` is already formatted: a number ([`fmt_num`]) or the echoed text.
+    #[error("`{key}` = {value}: {reason}; allowed: {allowed}")]
+    OutOfRange {
+        key: String,
+        value: String,
+        reason: String,
+        allowed: String,
+    },
+    #[error("--set {shown}: {why}")]
+    BadOverride { shown: String, why: String },
+    #[error("no parameter set named `{name}`; known sets: {known}")]
+    UnknownSet { name: String, known: String },
+    #[error("--set {key}: no such parameter; known keys: {known}")]
+    UnknownKey { key: String, known: String },
+    #[error("`{key}` is given twice, by {first} and by {second}: give it once")]
+    Twice {
+        key: String,
+        first: String,
+        second: String,
+    },
+    #[error("{first} contradicts {second}: {why}")]
+    Contradiction {
+        first: String,
+        second: String,
+        why: String,
+    },
+    #[error(
+        "--set `{0}`: this parameter set gives C_b directly (`hertz_constant`), so it has no \
+         [bearing.material] to change; give the material in a parameter file instead"
+    )]
+    NoMaterial(String),
+    #[error(
+        "bearing: give exactly one of `hertz_constant` (C_b in N/m^1.5) and `[bearing.material]`"
+    )]
+    HertzSource,
+}
+
+/// Largest damping rate c/m the solver is asked to resolve, 1/s.
+pub const MAX_DAMPING_RATE: f64 = 1.0e6;
+
+/// Most characters of one line of a TOML parser message (it quotes the offending
+/// line, which may be megabytes long).
+const PARSE_LINE_CHARS: usize = 160;
+
+/// The allowed ranges, for display (the dashboard's parameter panel). They are the
+/// table's; see [`table::PARAMS`] for each range's source.
+pub mod ranges {
+    /// `(min, max, unit)` of a numeric key.
+    pub fn of(key: &str) -> Option<(f64, f64, &'static str)> {
+        let p = super::table::param(key)?;
+        p.range.map(|r| (r.min, r.max, p.unit))
+    }
+}
+
+impl Params {
+    /// The set the paper is reproduced with (`paper/params.toml`).
+    pub fn paper() -> Params {
+        Params::from_toml_str(PAPER_PARAMS_TOML, "paper/params.toml")
+            .expect("paper/params.toml is valid (guarded by a test)")
+    }
+
+    /// Parse and validate; `origin` names the source in error messages.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Params, ParamError> {
+        let params: Params = toml::from_str(text).map_err(|e| ParamError::Parse {
+            origin: origin.to_string(),
+            message: clip_lines(&e.to_string()),
+        })?;
+        params.validate()?;
+        Ok(params)
+    }
+
+    pub fn load(path: &Path) -> Result<Params, ParamError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ParamError::Read {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        Params::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// `--params FILE` if given, the paper's set otherwise.
+    pub fn load_or_paper(path: Option<&Path>) -> Result<Params, ParamError> {
+        match path {
+            Some(p) => Params::load(p),
+            None => Ok(Params::paper()),
+        }
+    }
+
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("Params serialises to TOML")
+    }
+
+    /// Apply one `KEY=VALUE` override and validate the result.
+    pub fn set_override(&self, assignment: &str) -> Result<Params, ParamError> {
+        Overrides::parse(&[assignment])?.apply(self)
+    }
+
+    /// Apply several overrides (`KEY=VALUE` each): all parsed, all applied, then
+    /// validated once, so the order does not matter. A key given twice is refused.
+    pub fn with_overrides<S: AsRef<str>>(&self, sets: &[S]) -> Result<Params, ParamError> {
+        Overrides::parse(sets)?.apply(self)
+    }
+
+    /// Set the flat key `key` to `value`, written as on the command line (`20`,
+    /// `1.5e-6`, `improved`), and validate the whole set again.
+    pub fn set(&self, key: &str, value: &str) -> Result<Params, ParamError> {
+        let mut o = Overrides::default();
+        o.push(
+            key,
+            value,
+            format!("--set {}={}", table::clip(key), table::clip(value)),
+        )?;
+        o.apply(self)
+    }
+
+    /// The flat key names that `--set` accepts.
+    pub fn keys() -> Vec<&'static str> {
+        table::keys()
+    }
+
+    /// Check every value against its range in the table, then the constraints
+    /// between keys. Depends only on the final values, never on how they were set.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if self.bearing.hertz_constant.is_some() == self.bearing.material.is_some() {
+            return Err(ParamError::HertzSource);
+        }
+        for p in PARAMS {
+            if let Some(x) = p.real(self) {
+                p.check(x)?;
+            }
+        }
+        self.check_damping_rate()?;
+        self.check_balls_fit()?;
+        self.check_defect_width()
+    }
+
+    /// A spall wider than the ball spacing would hold two balls at once; the
+    /// model's check, in radians, with the message in degrees.
+    fn check_defect_width(&self) -> Result<(), ParamError> {
+        let d = &self.defect;
+        if d.width_rad() <= defect::ball_spacing_rad(self.bearing.balls) {
+            return Ok(());
+        }
+        Err(ParamError::OutOfRange {
+            key: "defect_width_deg".into(),
+            value: fmt_num(d.defect_width_deg),
+            reason: format!("wider than the spacing of {} balls", self.bearing.balls),
+            allowed: format!(
+                "0 ≤ defect_width_deg ≤ 360° / balls = 360° / {} = {}°",
+                self.bearing.balls,
+                fmt_num(360.0 / f64::from(self.bearing.balls))
+            ),
+        })
+    }
+
+    /// The damping's own time scale m/c must stay resolvable by the explicit
+    /// solver: c/m above 1e6 1/s would need ~1e6 steps per second of rotor time
+    /// for stability alone.
+    fn check_damping_rate(&self) -> Result<(), ParamError> {
+        let decay = self.rotor.damping_ns_per_m / self.rotor.mass_kg;
+        if decay <= MAX_DAMPING_RATE {
+            return Ok(());
+        }
+        Err(ParamError::OutOfRange {
+            key: "damping_ns_per_m".into(),
+            value: fmt_num(self.rotor.damping_ns_per_m),
+            reason: format!(
+                "damping over mass is {} 1/s, too stiff for the explicit solver",
+                fmt_num(decay)
+            ),
+            allowed: format!(
+                "damping_ns_per_m / mass_kg ≤ {} 1/s, here damping_ns_per_m ≤ {} N s/m",
+                fmt_num(MAX_DAMPING_RATE),
+                fmt_num(MAX_DAMPING_RATE * self.rotor.mass_kg)
+            ),
+        })
+    }
+
+    /// N balls of diameter D_b on the pitch circle D_p touch their neighbours when
+    /// D_b = D_p sin(π/N); larger balls overlap (and for N ≥ 3 this also keeps a
+    /// ball smaller than the pitch diameter).
+    fn check_balls_fit(&self) -> Result<(), ParamError> {
+        let b = &self.bearing;
+        let n = f64::from(b.balls);
+        let largest = b.pitch_diameter_mm * (std::f64::consts::PI / n).sin();
+        if b.ball_diameter_mm <= largest {
+            return Ok(());
+        }
+        let reason = if b.ball_diameter_mm >= b.pitch_diameter_mm {
+            "a ball must be smaller than the pitch diameter".to_string()
+        } else {
+            format!("{} balls of this size overlap on the pitch circle", b.balls)
+        };
+        Err(ParamError::OutOfRange {
+            key: "ball_diameter_mm".into(),
+            value: fmt_num(b.ball_diameter_mm),
+            reason,
+            allowed: format!(
+                "ball_diameter_mm ≤ pitch_diameter_mm · sin(π / balls) = {} · sin(π / {}) = {} mm",
+                fmt_num(b.pitch_diameter_mm),
+                b.balls,
+                fmt_num((largest * 1e3).floor() / 1e3)
+            ),
+        })
+    }
+}
+
+/// A parser message with each line cut to [`PARSE_LINE_CHARS`].
+fn clip_lines(message: &str) -> String {
+    message
+        .lines()
+        .map(|l| {
+            if l.chars().count() > PARSE_LINE_CHARS {
+                l.chars().take(PARSE_LINE_CHARS).collect::<String>() + "…"
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_set_is_valid_and_round_trips() {
+        let p = Params::paper();
+        let again = Params::from_toml_str(&p.to_toml_string(), "round trip").unwrap();
+        assert_eq!(p, again);
+    }
+
+    #[test]
+    fn set_finds_keys_in_any_section_and_validates() {
+        let p = Params::paper();
+        assert_eq!(p.set("gap_um", "20").unwrap().bearing.gap_um, 20.0);
+        assert_eq!(
+            p.set("model", "traditional").unwrap().operating.model,
+            ContactModel::Traditional
+        );
+        let err = p.set("gap_um", "-1").unwrap_err().to_string();
+        assert!(
+            err.contains("gap_um") && err.contains("-1") && err.contains("≤"),
+            "{err}"
+        );
+        assert!(matches!(
+            p.set("nope", "1"),
+            Err(ParamError::UnknownKey { .. })
+        ));
+    }
+
+    #[test]
+    fn ball_must_be_smaller_than_pitch() {
+        let err = Params::paper()
+            .set("ball_diameter_mm", "60")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("ball_diameter_mm") && err.contains("60"),
+            "{err}"
+        );
+    }
+}

@@ -1,0 +1,742 @@
+//! What kind of response a run shows: escape (free flight), equilibrium, period-k,
+//! quasi-periodic or chaotic. The paper judges by eye; we measure.
+//!
+//! The evidence is the steady-state peak-to-peak range of Y, the Poincaré section of
+//! Y at the forcing period `T_F` ([`crate::dynamics::poincare::SectionPeriod::Forcing`]), the
+//! largest Lyapunov exponent `lambda` ([`super::lyapunov`]), the 0-1 test's `K`
+//! ([`super::zero_one`]), and where the rotor was: its largest displacement `|q|`
+//! and the longest stretch without a ball in contact. In this order:
+//!
+//! 0. **escape / free flight** when the rotor has left the bearing: `|q|` beyond
+//!    [`escape_radius`] (`c/2 + ESCAPE_DEFORMATION_OF_BALL * D_b`, a deformation no
+//!    real bearing survives, where the Hertz law no longer holds); the time without
+//!    a ball in contact is reported beside it ([`Whereabouts`]), not used, since
+//!    contact sampled 8 times per section period misses brief impacts;
+//! 1. **equilibrium** when the range is below [`EQUILIBRIUM_RANGE_M`];
+//! 2. **period-k** when the section repeats with period `k <= MAX_PERIOD`
+//!    ([`poincare_period`]): at the forcing period a periodic response is a finite
+//!    set of points, `k` of them for a response of period `k T_F`, each the same to
+//!    within `PERIOD_TOL_REL * range + PERIOD_TOL_ABS_M`;
+//! 3. **chaotic** when `lambda > LYAPUNOV_CHAOS_PER_PERIOD * f_F` (separations grow
+//!    by more than `e^0.01` per forcing period on average), or when `K > K_CHAOS` and
+//!    `lambda` is not negative (missing, or positive but small): `K` may tip a weak
+//!    positive exponent, never overrule a contracting one, because solver noise on
+//!    a long-period orbit also makes `K` large;
+//! 4. **quasi-periodic** otherwise: a section that does not repeat, on an attractor
+//!    that does not separate nearby trajectories. (A periodic orbit of period above
+//!    `MAX_PERIOD T_F`, or a transient not yet decayed, also lands here.)
+//!
+//! When `Bn` is irrational the forcing section is the shaft period and never
+//! repeats exactly; then steps 3-4 decide.
+//!
+//! A regular verdict (equilibrium or period-k) beside an exponent above the chaos
+//! threshold is a contradiction: a periodic orbit's exponent is <= 0. [`check`]
+//! reports it as an [`Inconsistency`] instead of letting the verdict stand without
+//! comment: either the section's tolerance is coarser than the chaos (a thin
+//! strange attractor on a large orbit), or the exponent measures the solver's
+//! noise rather than the dynamics (then a tighter `rel_tol` changes it).
+
+use std::fmt;
+
+/// Steady-state peak-to-peak range of Y below which the rotor is at rest, m: ten
+/// times the solver's default absolute tolerance (1e-3 nm). Motion that has decayed
+/// below the absolute tolerance is not resolved; the integrator's steps then grow to
+/// their stability limit and leave noise of a few tolerances (3.5 x on the damped
+/// oscillator of the tests). 1e-11 m is still 1e-6 of a 10 µm gap.
+pub const EQUILIBRIUM_RANGE_M: f64 = 1e-11;
+
+/// Clustering tolerance of the section, relative to the range of Y. A periodic
+/// section scatters by the solver's error (relative tolerance 1e-6 by default) and
+/// by what is left of the transient; 1e-3 of the range is a thousand times that,
+/// yet far below the spread of a quasi-periodic or chaotic section, which fills a
+/// good fraction of the range. (A torus thinner than 1e-3 of the range would pass
+/// for periodic: that is the resolution of this classifier.)
+pub const PERIOD_TOL_REL: f64 = 1e-3;
+
+/// Absolute part of the clustering tolerance, m: the noise floor of
+/// [`EQUILIBRIUM_RANGE_M`], so that a nearly still response still clusters.
+pub const PERIOD_TOL_ABS_M: f64 = 1e-11;
+
+/// Largest period, in forcing periods, reported as period-k.
+pub const MAX_PERIOD: usize = 32;
+
+/// Chaos threshold on the largest Lyapunov exponent per forcing period (nats). A
+/// regular response has exponent <= 0 exactly; a finite-time estimate over `n`
+/// forcing periods is off by `O(1) / n` per period, below 0.01 for the few hundred
+/// periods a sweep averages over. The rotor's chaotic responses are far above it:
+/// the paper's set at 3000 rpm measures lambda = 34 1/s = 1.4 per forcing period
+/// (f_F = 25 Hz).
+pub const LYAPUNOV_CHAOS_PER_PERIOD: f64 = 0.01;
+
+/// `K` of the 0-1 test above which the series counts as chaotic: midway between
+/// the test's two limits 0 and 1 (Gottwald & Melbourne's own cut).
+pub const K_CHAOS: f64 = 0.5;
+
+/// Ball deformation, as a fraction of the ball diameter `D_b`, beyond which the
+/// rotor has left the bearing. The elastic deformation at a steel ball bearing's
+/// static load rating (4.2 GPa contact stress, ISO 76, where the permanent dent is
+/// already 1e-4 D_b) is about 0.6 % of D_b (the paper's bearing: 37 µm for a 3 kN
+/// ball load); 1 % is more than twice that load. No real bearing runs there, and
+/// the Hertz law of eq. (9), for contacts small beside the ball, no longer
+/// describes it. The paper's bearing: 64 µm, six gaps.
+pub const ESCAPE_DEFORMATION_OF_BALL: f64 = 0.01;
+
+/// The largest `|q|` at which the bearing still holds the rotor, m: the clearance
+/// `c/2` plus [`ESCAPE_DEFORMATION_OF_BALL`] of the ball diameter `D_b` (both m).
+pub fn escape_radius(gap: f64, ball_diameter: f64) -> f64 {
+    0.5 * gap + ESCAPE_DEFORMATION_OF_BALL * ball_diameter
+}
+
+/// The kind of response.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub enum Regime {
+    /// The rotor left the bearing (deformed the balls beyond
+    /// [`ESCAPE_DEFORMATION_OF_BALL`]) or flew free of every ball for a whole
+    /// forcing period: not a state of the bearing the model describes.
+    Escape,
+    Equilibrium,
+    /// Period `period` forcing periods.
+    Periodic {
+        period: u32,
+    },
+    QuasiPeriodic,
+    Chaotic,
+}
+
+impl Regime {
+    /// Short name for CSV columns: `ESC`, `E`, `P1`, `P2`, ..., `QP`, `C`
+    /// ([`CLASS_CODES`] says what each means).
+    pub fn short_name(&self) -> String {
+        match self {
+            Regime::Escape => "ESC".into(),
+            Regime::Equilibrium => "E".into(),
+            Regime::Periodic { period } => format!("P{period}"),
+            Regime::QuasiPeriodic => "QP".into(),
+            Regime::Chaotic => "C".into(),
+        }
+    }
+
+    /// Periodic or at rest: the paper's "S" (relatively stable) regions; "U"
+    /// (quasi-periodic or chaotic, and an escape) otherwise.
+    pub fn is_stable(&self) -> bool {
+        matches!(self, Regime::Equilibrium | Regime::Periodic { .. })
+    }
+}
+
+/// The class codes of [`Regime::short_name`] and what each means, for the help
+/// texts and the outputs that use the codes.
+pub const CLASS_CODES: &[(&str, &str)] = &[
+    ("ESC", "escape / free flight: the rotor left the bearing (|q| beyond the clearance plus 1 % of the ball diameter, a ball deformation no bearing survives)"),
+    ("E", "equilibrium: at rest (peak-to-peak Y below 1e-11 m)"),
+    ("Pk", "period-k: the section at the forcing period repeats every k forcing periods (P1, P2, ..., P32)"),
+    ("QP", "quasi-periodic: the section does not repeat, nearby trajectories do not separate"),
+    ("C", "chaotic: nearby trajectories separate (Lyapunov exponent above 0.01 per forcing period, or the 0-1 test's K above 0.5)"),
+];
+
+/// [`CLASS_CODES`] on one line: `ESC = escape / ...; E = ...`.
+pub fn class_codes_text() -> String {
+    CLASS_CODES
+        .iter()
+        .map(|(code, what)| format!("{code} = {what}"))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+impl fmt::Display for Regime {
+    /// `escape / free flight`, `equilibrium`, `period-2`, `quasi-periodic`, `chaotic`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Regime::Escape => f.write_str("escape / free flight"),
+            Regime::Equilibrium => f.write_str("equilibrium"),
+            Regime::Periodic { period } => write!(f, "period-{period}"),
+            Regime::QuasiPeriodic => f.write_str("quasi-periodic"),
+            Regime::Chaotic => f.write_str("chaotic"),
+        }
+    }
+}
+
+/// The smallest `k <= max_period` such that the section is `k`-periodic: for every
+/// phase `r < k`, the points `p[r], p[r + k], p[r + 2k], ...` all lie within `tol` of
+/// each other (their span is at most `tol`). That is stricter than
+/// `|p[j + k] - p[j]| <= tol` for all `j`, which a slow drift passes. `k` is only
+/// tried when there are at least two full repeats, `points.len() >= 2k`, so that
+/// every phase is compared at least once. `None` when no such `k`.
+pub fn poincare_period(points: &[f64], tol: f64, max_period: usize) -> Option<usize> {
+    (1..=max_period)
+        .take_while(|k| points.len() >= 2 * k)
+        .find(|&k| {
+            (0..k).all(|r| {
+                let (lo, hi) = points[r..]
+                    .iter()
+                    .step_by(k)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                        (lo.min(*p), hi.max(*p))
+                    });
+                hi - lo <= tol
+            })
+        })
+}
+
+/// Peak-to-peak range of a signal (0 for an empty one).
+pub fn peak_to_peak(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
+    hi - lo
+}
+
+/// What [`classify`] judges by (see the module docs for how each is obtained).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Evidence {
+    /// Y at the forcing period after the transient, m.
+    pub section: Vec<f64>,
+    /// Peak-to-peak range of Y in the steady state, m.
+    pub signal_range: f64,
+    /// `K` of the 0-1 test (`NaN` when not measured).
+    pub k01: f64,
+    /// Largest Lyapunov exponent, 1/s (`NaN` when not measured).
+    pub lyapunov: f64,
+    /// `f_F = 1 / T_F`, the frequency of the section, Hz.
+    pub forcing_frequency_hz: f64,
+    /// Whether anything forces the system. An unforced damped system (the rotor at
+    /// n = 0: no unbalance, no cage motion) can only settle, so a response that does
+    /// not separate nearby trajectories is an equilibrium still being approached,
+    /// not a torus.
+    pub forced: bool,
+    /// Where the rotor was (see [`Whereabouts`]).
+    pub whereabouts: Whereabouts,
+}
+
+/// Where the rotor went during an observation, sampled at its instants: what tells
+/// a rotor the bearing carries from one that left it.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Whereabouts {
+    /// Largest `|q|` seen, m.
+    pub displacement_max_m: f64,
+    /// [`escape_radius`] of the bearing, m.
+    pub escape_radius_m: f64,
+    /// Longest stretch between two instants with a ball in contact (from the start
+    /// or to the end of the observation when the first or last had none), s: the
+    /// whole observation when no instant had one.
+    pub contact_free_s: f64,
+    /// Whether any sampled instant had a ball in contact. A rotor at the edge of a
+    /// wide clearance touches the passing balls in brief impacts that fall between
+    /// the samples (8 per section period), so a long gap between sampled contacts is
+    /// no free flight; a rotor no sample finds in contact is.
+    pub touched: bool,
+}
+
+impl Whereabouts {
+    /// A rotor in the bearing: always in contact, never beyond the escape radius.
+    pub const HELD: Whereabouts = Whereabouts {
+        displacement_max_m: 0.0,
+        escape_radius_m: f64::INFINITY,
+        contact_free_s: 0.0,
+        touched: true,
+    };
+
+    /// Whether the rotor left the bearing: beyond the escape radius, or no longer a
+    /// number. The time without contact is reported, not used: at the edge of a wide
+    /// clearance (the calibrated sets' 40-60 µm) the rotor touches the passing balls
+    /// in impacts between the samples, and sampled contact called those free flight
+    /// (`_forcing_period`, s, is for the rule once contact is tracked between samples).
+    pub fn escaped(&self, _forcing_period: f64) -> bool {
+        self.displacement_max_m > self.escape_radius_m || !self.displacement_max_m.is_finite()
+    }
+}
+
+/// The clustering tolerance for a response of peak-to-peak range `range`, m.
+pub fn cluster_tolerance(range: f64) -> f64 {
+    PERIOD_TOL_REL * range + PERIOD_TOL_ABS_M
+}
+
+/// The regime the evidence shows (see the module docs for the rules).
+pub fn classify(e: &Evidence) -> Regime {
+    if e.whereabouts.escaped(1.0 / e.forcing_frequency_hz) {
+        return Regime::Escape;
+    }
+    if e.signal_range < EQUILIBRIUM_RANGE_M {
+        return Regime::Equilibrium;
+    }
+    // NaN compares false: an unforced run without an exponent is not called settled.
+    if !e.forced && e.lyapunov < 0.0 {
+        return Regime::Equilibrium;
+    }
+    if let Some(k) = poincare_period(&e.section, cluster_tolerance(e.signal_range), MAX_PERIOD) {
+        return Regime::Periodic { period: k as u32 };
+    }
+    let lambda_per_period = e.lyapunov / e.forcing_frequency_hz;
+    if lambda_per_period > LYAPUNOV_CHAOS_PER_PERIOD {
+        return Regime::Chaotic;
+    }
+    // NaN compares false: a missing exponent does not block K.
+    let contracting = e.lyapunov < 0.0;
+    if e.k01 > K_CHAOS && !contracting {
+        return Regime::Chaotic;
+    }
+    Regime::QuasiPeriodic
+}
+
+/// Lyapunov exponent per forcing period (nats) above which a regular verdict is
+/// contradicted: ten times the chaos threshold [`LYAPUNOV_CHAOS_PER_PERIOD`], far
+/// beyond what a finite average does to an exponent that is <= 0 (at a bifurcation,
+/// where the exponent crosses 0, the estimate stays within about the threshold),
+/// yet below any real chaos of the rotor (1.4 per period at 3000 rpm).
+pub const INCONSISTENT_PER_PERIOD: f64 = 10.0 * LYAPUNOV_CHAOS_PER_PERIOD;
+
+/// [`Inconsistency::solver_noise_ratio`] above which the exponent may be the
+/// solver's noise: the errors the step control allows, 1/100 of the shadow's
+/// separation, no longer negligible beside it ([`super::lyapunov`]).
+pub const NOISE_RATIO_SUSPECT: f64 = 0.01;
+
+/// A regular verdict that the exponent contradicts (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Inconsistency {
+    /// The largest Lyapunov exponent over the forcing frequency, nats per forcing
+    /// period.
+    pub lyapunov_per_forcing_period: f64,
+    /// The error the solver's step control allows on this orbit (its relative
+    /// tolerance times the largest state component in the shadow's norm,
+    /// [`crate::dynamics::lyapunov::rotor_scale`]), over the shadow's separation `d0`
+    /// (dimensionless). Above [`NOISE_RATIO_SUSPECT`] the exponent may be noise.
+    pub solver_noise_ratio: f64,
+    /// The run's relative tolerance (dimensionless).
+    pub rel_tol: f64,
+}
+
+impl Inconsistency {
+    /// The code of the flag in a CSV column.
+    pub const CODE: &'static str = "regular-but-lambda-positive";
+
+    /// Whether the solver's noise may explain the exponent.
+    pub fn noise_suspected(&self) -> bool {
+        self.solver_noise_ratio > NOISE_RATIO_SUSPECT
+    }
+}
+
+impl fmt::Display for Inconsistency {
+    /// Why the verdict is in doubt and what to try.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "inconsistent: the section repeats, yet nearby trajectories separate by {:+.2} \
+             per forcing period (above {INCONSISTENT_PER_PERIOD}; a periodic orbit has <= 0); ",
+            self.lyapunov_per_forcing_period
+        )?;
+        if self.noise_suspected() {
+            write!(
+                f,
+                "the solver's allowed error here is {:.2} of the exponent's separation, so the \
+                 exponent may be solver noise: rerun with a smaller rel_tol (about {:.0e})",
+                self.solver_noise_ratio,
+                self.rel_tol * NOISE_RATIO_SUSPECT / self.solver_noise_ratio
+            )
+        } else {
+            f.write_str(
+                "the chaos may be finer than the section's tolerance (1e-3 of the range of Y): \
+                 try --section forcing and more samples, or a sweep around this point",
+            )
+        }
+    }
+}
+
+/// The contradiction between a regular `regime` and the evidence's exponent, if
+/// there is one; `solver_noise_ratio` and `rel_tol` as in [`Inconsistency`].
+pub fn check(
+    e: &Evidence,
+    regime: Regime,
+    (solver_noise_ratio, rel_tol): (f64, f64),
+) -> Option<Inconsistency> {
+    let per_period = e.lyapunov / e.forcing_frequency_hz;
+    let regular = matches!(regime, Regime::Equilibrium | Regime::Periodic { .. });
+    // NaN compares false: a missing exponent contradicts nothing.
+    (regular && per_period > INCONSISTENT_PER_PERIOD).then_some(Inconsistency {
+        lyapunov_per_forcing_period: per_period,
+        solver_noise_ratio,
+        rel_tol,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    //! Known answers: the logistic map's period-doubling cascade and its fully
+    //! chaotic r = 4 (exponent ln 2 per iterate), damped and forced linear
+    //! oscillators (analytic steady states, exponent -zeta w), and a linear
+    //! oscillator forced at two incommensurate frequencies (a torus).
+    use super::*;
+    use crate::dynamics::test_systems::largest_lyapunov;
+    use crate::dynamics::test_systems::logistic;
+    use crate::signal::zero_one::zero_one_test;
+    use crate::solver::{Dopri5, Dopri5Params, System};
+    use std::f64::consts::PI;
+
+    #[test]
+    fn logistic_cascade_periods() {
+        // After 2000 iterates the orbits have converged to double precision (the
+        // multipliers are |f'| < 0.9 on these cycles), so a 1e-9 tolerance is ample.
+        assert_eq!(
+            poincare_period(&logistic(2.8, 0.3, 64, 2000), 1e-9, 32),
+            Some(1)
+        );
+        assert_eq!(
+            poincare_period(&logistic(3.2, 0.3, 64, 2000), 1e-9, 32),
+            Some(2)
+        );
+        assert_eq!(
+            poincare_period(&logistic(3.5, 0.3, 64, 2000), 1e-9, 32),
+            Some(4)
+        );
+        assert_eq!(
+            poincare_period(&logistic(3.56, 0.3, 64, 2000), 1e-9, 32),
+            Some(8)
+        );
+        assert_eq!(
+            poincare_period(&logistic(4.0, 0.3, 64, 2000), 1e-9, 32),
+            None
+        );
+    }
+
+    #[test]
+    fn period_needs_two_repeats_and_no_drift() {
+        assert_eq!(poincare_period(&[1.0, 2.0, 1.0], 1e-9, 8), None);
+        assert_eq!(poincare_period(&[1.0, 2.0, 1.0, 2.0], 1e-9, 8), Some(2));
+        assert_eq!(poincare_period(&[], 1e-9, 8), None);
+        // Each step 0.5 tol, 100 steps: |p[j+1] - p[j]| <= tol everywhere, but the
+        // points span 50 tol; this is a drift, not a fixed point.
+        let drift: Vec<f64> = (0..100).map(|j| 0.5e-6 * f64::from(j)).collect();
+        assert_eq!(poincare_period(&drift, 1e-6, 8), None);
+    }
+
+    /// x'' + 2 zeta w x' + w^2 x = sum_i f_i cos(W_i t).
+    struct Oscillator {
+        zeta: f64,
+        w: f64,
+        forcing: Vec<(f64, f64)>,
+    }
+    impl System<2> for Oscillator {
+        fn rhs(&self, t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+            let f: f64 = self
+                .forcing
+                .iter()
+                .map(|(a, big_w)| a * (big_w * t).cos())
+                .sum();
+            dy[0] = y[1];
+            dy[1] = f - 2.0 * self.zeta * self.w * y[1] - self.w * self.w * y[0];
+        }
+    }
+
+    /// Evidence from a run of `osc`: transient to `t_ss`, then the section at
+    /// `period` (n points), the range from 20 samples per section period, K from
+    /// the section, lambda over the same stretch.
+    fn evidence(osc: &Oscillator, t_ss: f64, period: f64, n: usize) -> Evidence {
+        let p = Dopri5Params::new(1e-10, [1e-13; 2]).unwrap();
+        let mut s = Dopri5::new(osc, p, 0.0, [1.0, 0.0]);
+        let y_ss = s.advance_to(osc, t_ss).unwrap();
+        let mut section = vec![];
+        let mut y = vec![];
+        for k in 0..n {
+            for j in 0..20 {
+                let t = t_ss + (k as f64 + f64::from(j) / 20.0) * period;
+                let v = s.advance_to(osc, t).unwrap()[0];
+                if j == 0 {
+                    section.push(v);
+                }
+                y.push(v);
+            }
+        }
+        let lyap = largest_lyapunov(osc, p, (t_ss, y_ss), [1.0, osc.w], 1e-6, period, n);
+        Evidence {
+            k01: zero_one_test(&section),
+            signal_range: peak_to_peak(&y),
+            section,
+            lyapunov: lyap.exponent,
+            forcing_frequency_hz: 1.0 / period,
+            forced: !osc.forcing.is_empty(),
+            whereabouts: Whereabouts::HELD,
+        }
+    }
+
+    #[test]
+    fn damped_oscillator_comes_to_rest() {
+        // zeta w = 1.26 1/s: by t = 40 s the motion is e^-50 ~ 2e-22 of the start;
+        // what the run shows is the solver's noise at its absolute tolerance 1e-13
+        // (measured 3.5e-13), and that is below the floor.
+        let osc = Oscillator {
+            zeta: 0.2,
+            w: 2.0 * PI,
+            forcing: vec![],
+        };
+        let e = evidence(&osc, 40.0, 1.0, 200);
+        assert!(e.signal_range < 10.0 * 1e-13, "{}", e.signal_range);
+        assert_eq!(classify(&e), Regime::Equilibrium);
+        // Observed early (t = 2 s, still e^-2.5 of the start: far above the floor),
+        // the unforced decay is an equilibrium being approached ...
+        let early = evidence(&osc, 2.0, 1.0, 10);
+        assert!(early.signal_range > 1e-3 && early.lyapunov < 0.0);
+        assert_eq!(classify(&early), Regime::Equilibrium);
+        // ... while the same non-repeating, contracting section of a forced system
+        // would be a torus.
+        let as_if_forced = Evidence {
+            forced: true,
+            ..early
+        };
+        assert_eq!(classify(&as_if_forced), Regime::QuasiPeriodic);
+    }
+
+    #[test]
+    fn forced_oscillator_is_period_1_and_subharmonic_forcing_period_2() {
+        // zeta w = 1.26 1/s, transient to 40 s: what is left (~1e-22) is far below
+        // the tolerance 1e-3 x range. Forcing at W = 3 rad/s, section at 2 pi / W.
+        let big_w = 3.0;
+        let osc = Oscillator {
+            zeta: 0.2,
+            w: 2.0 * PI,
+            forcing: vec![(10.0, big_w)],
+        };
+        let e = evidence(&osc, 40.0, 2.0 * PI / big_w, 200);
+        assert!(e.lyapunov < 0.0);
+        assert_eq!(classify(&e), Regime::Periodic { period: 1 });
+        // Adding W/2: sampled at 2 pi / W the section alternates.
+        let osc2 = Oscillator {
+            forcing: vec![(10.0, big_w), (10.0, big_w / 2.0)],
+            ..osc
+        };
+        let e2 = evidence(&osc2, 40.0, 2.0 * PI / big_w, 200);
+        assert_eq!(classify(&e2), Regime::Periodic { period: 2 });
+        assert_eq!(classify(&e2).to_string(), "period-2");
+    }
+
+    #[test]
+    fn two_incommensurate_frequencies_are_quasi_periodic() {
+        // Forcing at W and sqrt(2) W, section at 2 pi / W: the points trace the
+        // sqrt(2) W component's circle and never repeat; lambda = -zeta w < 0 and K
+        // near 0, so the torus is called quasi-periodic.
+        let big_w = 3.0;
+        let osc = Oscillator {
+            zeta: 0.2,
+            w: 2.0 * PI,
+            forcing: vec![(10.0, big_w), (10.0, 2f64.sqrt() * big_w)],
+        };
+        let e = evidence(&osc, 40.0, 2.0 * PI / big_w, 400);
+        eprintln!("torus: K = {}, lambda = {}", e.k01, e.lyapunov);
+        assert!(e.k01 < 0.1, "K = {}", e.k01);
+        assert_eq!(classify(&e), Regime::QuasiPeriodic);
+        // Without the exponent, K alone says the same.
+        let e = Evidence {
+            lyapunov: f64::NAN,
+            ..e
+        };
+        assert_eq!(classify(&e), Regime::QuasiPeriodic);
+    }
+
+    #[test]
+    fn logistic_map_at_r4_is_chaotic() {
+        // One iterate per "forcing period" of 1 s. The exponent is measured along the
+        // orbit as the mean of ln |f'(x)| = ln |4 (1 - 2x)|; for r = 4 it is ln 2
+        // exactly (the map is conjugate to the tent map), and 2000 iterates give it
+        // within 0.05 (the sum's fluctuation ~ pi / sqrt(2000 * 6)); that is 69 times
+        // the chaos threshold. K is measured.
+        let section = logistic(4.0, 0.3, 2000, 2000);
+        let lyapunov = section
+            .iter()
+            .map(|x| (4.0 * (1.0 - 2.0 * x)).abs().ln())
+            .sum::<f64>()
+            / section.len() as f64;
+        assert!((lyapunov - 2f64.ln()).abs() < 0.05, "lambda = {lyapunov}");
+        let e = Evidence {
+            signal_range: peak_to_peak(&section),
+            k01: zero_one_test(&section),
+            section,
+            lyapunov,
+            forcing_frequency_hz: 1.0,
+            forced: true,
+            whereabouts: Whereabouts::HELD,
+        };
+        eprintln!("logistic r = 4: K = {}", e.k01);
+        assert_eq!(classify(&e), Regime::Chaotic);
+        // Either indicator alone suffices: K alone (no exponent) ...
+        let k_only = Evidence {
+            lyapunov: f64::NAN,
+            ..e.clone()
+        };
+        assert_eq!(classify(&k_only), Regime::Chaotic);
+        // ... the exponent alone (K not measured) ...
+        let l_only = Evidence {
+            k01: f64::NAN,
+            ..e.clone()
+        };
+        assert_eq!(classify(&l_only), Regime::Chaotic);
+        // ... but K does not overrule a contracting exponent.
+        let contracting = Evidence {
+            lyapunov: -0.1,
+            ..e
+        };
+        assert_eq!(classify(&contracting), Regime::QuasiPeriodic);
+    }
+
+    #[test]
+    fn names() {
+        let p3 = Regime::Periodic { period: 3 };
+        assert_eq!(p3.to_string(), "period-3");
+        assert_eq!(p3.short_name(), "P3");
+        assert_eq!(Regime::Equilibrium.to_string(), "equilibrium");
+        assert_eq!(Regime::QuasiPeriodic.to_string(), "quasi-periodic");
+        assert_eq!(Regime::Chaotic.to_string(), "chaotic");
+        assert_eq!(Regime::QuasiPeriodic.short_name(), "QP");
+        assert_eq!(Regime::Chaotic.short_name(), "C");
+        assert_eq!(Regime::Equilibrium.short_name(), "E");
+    }
+
+    #[test]
+    fn stable_is_equilibrium_or_periodic() {
+        assert!(Regime::Equilibrium.is_stable());
+        assert!(Regime::Periodic { period: 4 }.is_stable());
+        assert!(!Regime::QuasiPeriodic.is_stable());
+        assert!(!Regime::Chaotic.is_stable());
+        assert!(!Regime::Escape.is_stable());
+    }
+
+    #[test]
+    fn escape_has_its_names_and_every_code_is_documented() {
+        assert_eq!(Regime::Escape.to_string(), "escape / free flight");
+        assert_eq!(Regime::Escape.short_name(), "ESC");
+        let codes: Vec<&str> = CLASS_CODES.iter().map(|(c, _)| *c).collect();
+        for r in [
+            Regime::Escape,
+            Regime::Equilibrium,
+            Regime::QuasiPeriodic,
+            Regime::Chaotic,
+        ] {
+            assert!(codes.contains(&r.short_name().as_str()), "{r}");
+        }
+        assert!(codes.contains(&"Pk") && Regime::Periodic { period: 7 }.short_name() == "P7");
+        assert!(class_codes_text().starts_with("ESC = escape / free flight"));
+    }
+
+    #[test]
+    fn the_escape_radius_is_the_clearance_and_a_hundredth_of_the_ball() {
+        // The paper's bearing by hand: c/2 = 5 µm, D_b / 100 = 63.5 µm.
+        assert!((escape_radius(10e-6, 6.35e-3) - 68.5e-6).abs() < 1e-15);
+        assert!((escape_radius(0.0, 1e-3) - 1e-5).abs() < 1e-18);
+    }
+
+    /// A periodic section (period 1 at T_F = 0.1 s) over a 10 µm range,
+    /// contracting: what a held rotor at 1200 rpm shows; `w` says where it was.
+    fn held_periodic(w: Whereabouts) -> Evidence {
+        Evidence {
+            section: vec![-5e-6; 40],
+            signal_range: 1e-5,
+            k01: 0.0,
+            lyapunov: -170.0,
+            forcing_frequency_hz: 10.0,
+            forced: true,
+            whereabouts: w,
+        }
+    }
+
+    #[test]
+    fn a_rotor_beyond_the_escape_radius_or_free_for_a_forcing_period_escaped() {
+        let inside = Whereabouts {
+            displacement_max_m: 60e-6,
+            escape_radius_m: 68.5e-6,
+            contact_free_s: 0.099,
+            touched: false,
+        };
+        assert_eq!(
+            classify(&held_periodic(inside)),
+            Regime::Periodic { period: 1 }
+        );
+        // Beyond the radius, whatever else the evidence says (here a clean period-1,
+        // and below at rest).
+        let out = Whereabouts {
+            displacement_max_m: 70e-6,
+            ..inside
+        };
+        assert_eq!(classify(&held_periodic(out)), Regime::Escape);
+        let at_rest = Evidence {
+            signal_range: 0.0,
+            ..held_periodic(out)
+        };
+        assert_eq!(classify(&at_rest), Regime::Escape);
+        // No ball in contact for a whole forcing period (0.1 s), at rest or not.
+        let free = Whereabouts {
+            contact_free_s: 0.1,
+            ..inside
+        };
+        assert_eq!(
+            classify(&held_periodic(free)),
+            Regime::Periodic { period: 1 }
+        );
+        // A long gap between sampled contacts is brief impacts missed, not flight.
+        let rattling = Whereabouts {
+            touched: true,
+            contact_free_s: 0.5,
+            ..inside
+        };
+        assert_eq!(
+            classify(&held_periodic(rattling)),
+            Regime::Periodic { period: 1 }
+        );
+        assert_eq!(
+            classify(&Evidence {
+                signal_range: 0.0,
+                ..held_periodic(free)
+            }),
+            Regime::Equilibrium
+        );
+        // A state that is no longer a number has left too.
+        let lost = Whereabouts {
+            displacement_max_m: f64::NAN,
+            ..inside
+        };
+        assert_eq!(classify(&held_periodic(lost)), Regime::Escape);
+        assert!(!Whereabouts::HELD.escaped(1e-9));
+    }
+
+    #[test]
+    fn a_regular_verdict_with_a_growing_exponent_is_inconsistent() {
+        let noise = (0.5, 1e-4);
+        // lambda = 2 1/s at f_F = 10 Hz: 0.2 per forcing period, above the 0.1 line.
+        let e = Evidence {
+            lyapunov: 2.0,
+            ..held_periodic(Whereabouts::HELD)
+        };
+        let p1 = classify(&e);
+        assert_eq!(p1, Regime::Periodic { period: 1 });
+        let i = check(&e, p1, noise).expect("period-1 with 0.2 per period");
+        assert!((i.lyapunov_per_forcing_period - 0.2).abs() < 1e-12);
+        assert!(i.noise_suspected());
+        let text = i.to_string();
+        // The suggested tolerance: 1e-4 x 0.01 / 0.5 = 2e-6.
+        assert!(
+            text.contains("+0.20 per forcing period") && text.contains("rel_tol (about 2e-6)"),
+            "{text}"
+        );
+        // Without noise the other explanation.
+        let quiet = check(&e, p1, (1e-3, 1e-6)).unwrap();
+        assert!(!quiet.noise_suspected());
+        assert!(quiet
+            .to_string()
+            .contains("finer than the section's tolerance"));
+        assert!(check(&e, Regime::Equilibrium, noise).is_some());
+        // Below the line (0.05 per period), in a non-regular regime, or without an
+        // exponent: nothing to say.
+        let weak = Evidence {
+            lyapunov: 0.5,
+            ..e.clone()
+        };
+        assert_eq!(check(&weak, p1, noise), None);
+        assert_eq!(check(&e, Regime::Chaotic, noise), None);
+        assert_eq!(check(&e, Regime::Escape, noise), None);
+        let none = Evidence {
+            lyapunov: f64::NAN,
+            ..e
+        };
+        assert_eq!(check(&none, p1, noise), None);
+    }
+}

@@ -1,0 +1,619 @@
+//! The rotor-bearing model of the paper's section 2, written once.
+//!
+//! Two degrees of freedom, the inner-ring (rotor) centre `q = (u, v)`, with the outer
+//! ring fixed at the origin (eqs. 1-5):
+//!
+//! ```text
+//! m u'' + c u' + k u = F_bx + m e w^2 cos(w t)
+//! m v'' + c v' + k v = F_by + m e w^2 sin(w t) - W
+//! ```
+//!
+//! `F_b` is the sum over the balls of Hertz forces `C_b max(delta_i, 0)^1.5` (eqs. 7-9,
+//! 13), the balls sitting at `theta_i = 2 pi i / N + w_c t` (eq. 14) with the cage
+//! speed `w_c = w (1 - D_b/D_p) / 2` (eq. 15). The two contact models differ in
+//! `delta_i` and in the direction of the force; see [`ContactModel`].
+//!
+//! Reading of eq. (23): the extracted text gives `r_0 = (R_c + R_t)/2`, but the only
+//! reading in which a centred rotor has clearance `c/2` on every ball is
+//! `r_0 = r_outer(c)` of eq. (17), which we use. Then `delta_i = |R_t| - r_outer =
+//! |R_c| - r_mean - c/2`, evaluated without cancellation (delta is micrometres on a
+//! radius of centimetres).
+//!
+//! Beyond the paper, an optional localized defect ([`defect`]) lowers the
+//! deformation of the balls over a spall, in either contact model; with none (the
+//! default) the model is the paper's. [`kinematics`] gives the defect frequencies.
+
+pub mod defect;
+pub mod hertz;
+pub mod kinematics;
+
+pub use crate::config::ContactModel;
+use crate::config::{LoadReading, Params};
+use crate::solver::System;
+pub use defect::{DefectError, DefectKind, DefectModel, DefectParams};
+pub use kinematics::CharacteristicFrequencies;
+use std::f64::consts::PI;
+
+/// Standard gravity, for the rotor's weight.
+pub const STANDARD_GRAVITY: f64 = 9.806_65;
+
+/// The bearing: geometry and contact constant in SI, and the balls' base angles.
+#[derive(Debug, Clone)]
+pub struct Bearing {
+    pub n_balls: usize,
+    /// r_mean = D_p / 2 (eq. 16).
+    pub r_mean: f64,
+    /// r_bearing = D_b / 2.
+    pub r_ball: f64,
+    /// c, the diametral gap (eq. 17).
+    pub gap: f64,
+    /// C_b in N/m^1.5 (eq. 9).
+    pub c_b: f64,
+    /// w_c / w = (1 - D_b/D_p) / 2 (eq. 15).
+    pub cage_ratio: f64,
+    /// (cos, sin) of 2 pi i / N, so that the ball directions at any time follow by one
+    /// rotation rather than N evaluations of sin and cos.
+    base: Vec<[f64; 2]>,
+}
+
+impl Bearing {
+    /// r_inner = r_mean - r_bearing (eq. 16).
+    pub fn r_inner(&self) -> f64 {
+        self.r_mean - self.r_ball
+    }
+
+    /// r_outer(c) = r_mean + r_bearing + c/2 (eq. 17).
+    pub fn r_outer(&self) -> f64 {
+        self.r_mean + self.r_ball + self.gap / 2.0
+    }
+
+    /// Bn = N (1 - D_b/D_p) / 2: the VC frequency in multiples of the shaft frequency.
+    pub fn bn(&self) -> f64 {
+        self.n_balls as f64 * self.cage_ratio
+    }
+
+    /// Unit vectors (cos theta_i, sin theta_i) for cage angle `phi = w_c t` (eq. 14).
+    #[inline]
+    fn ball_direction(&self, i: usize, cos_phi: f64, sin_phi: f64) -> [f64; 2] {
+        let [c, s] = self.base[i];
+        [c * cos_phi - s * sin_phi, s * cos_phi + c * sin_phi]
+    }
+}
+
+/// What one ball does at one instant: for drawing the geometry (Figs. 1-2) and for
+/// inspecting a state.
+#[derive(Debug, Clone, Copy)]
+pub struct BallContact {
+    /// theta_i, the cage angle of the ball about the inner-ring centre (eq. 14).
+    pub theta: f64,
+    /// theta~_i, the angle of the ball centre about the outer-ring centre (eq. 20);
+    /// equal to theta in the traditional model.
+    pub theta_tilde: f64,
+    /// Ball centre R_c (eqs. 18-19), m.
+    pub centre: [f64; 2],
+    /// R_t, the ball's point on the line from O through R_c (eqs. 21-22), m.
+    pub outer_point: [f64; 2],
+    /// delta_i, m (positive in contact), the defect's drop included.
+    pub deformation: f64,
+    /// How much a defect takes off delta_i here, m (0 without one).
+    pub defect_drop: f64,
+    /// Force of this ball on the inner ring, N.
+    pub force: [f64; 2],
+}
+
+/// The rotor on its bearing: everything eqs. (1)-(23) need, in SI.
+#[derive(Debug, Clone)]
+pub struct RotorBearing {
+    pub bearing: Bearing,
+    pub model: ContactModel,
+    pub mass: f64,
+    pub damping: f64,
+    pub stiffness: f64,
+    /// Mass eccentricity e, m.
+    pub eccentricity: f64,
+    /// Shaft angular speed w = 2 pi n / 60, rad/s.
+    pub omega: f64,
+    /// Radial load W in -y, N.
+    pub load: f64,
+    /// A localized defect, none by default; set it with [`RotorBearing::set_defect`].
+    pub defect: Option<DefectModel>,
+}
+
+impl RotorBearing {
+    /// Build the model from a validated parameter set (units converted to SI here),
+    /// with the set's `[defect]` if it has one.
+    pub fn from_params(p: &Params) -> RotorBearing {
+        let d_b = p.bearing.ball_diameter_mm * 1e-3;
+        let d_p = p.bearing.pitch_diameter_mm * 1e-3;
+        let c_b = match (&p.bearing.hertz_constant, &p.bearing.material) {
+            (Some(c_b), _) => *c_b,
+            (None, Some(m)) => {
+                hertz::hertz_constant(&hertz::HertzInput {
+                    ball_diameter_m: d_b,
+                    pitch_diameter_m: d_p,
+                    youngs_modulus_pa: m.youngs_modulus_gpa * 1e9,
+                    poisson_ratio: m.poisson_ratio,
+                    inner_groove_curvature: m.inner_groove_curvature,
+                    outer_groove_curvature: m.outer_groove_curvature,
+                })
+                .c_b
+            }
+            (None, None) => unreachable!("Params::validate requires a source for C_b"),
+        };
+        let n = p.bearing.balls as usize;
+        let base = (0..n)
+            .map(|i| {
+                let a = 2.0 * PI * i as f64 / n as f64;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        let mut model = RotorBearing {
+            bearing: Bearing {
+                n_balls: n,
+                r_mean: d_p / 2.0,
+                r_ball: d_b / 2.0,
+                // The stated gap, read as diametral or radial (the reading key).
+                gap: p.bearing.gap_um * 1e-6 * p.bearing.gap_reading.diametral_factor(),
+                c_b,
+                cage_ratio: 0.5 * (1.0 - d_b / d_p),
+                base,
+            },
+            model: p.operating.model,
+            mass: p.rotor.mass_kg,
+            damping: p.rotor.damping_ns_per_m,
+            stiffness: p.rotor.stiffness_n_per_m,
+            eccentricity: p.rotor.eccentricity_um * 1e-6,
+            omega: 2.0 * PI * p.operating.speed_rpm / 60.0,
+            load: match p.operating.load_reading {
+                LoadReading::Given => p.operating.radial_load_n,
+                LoadReading::Weight => p.rotor.mass_kg * STANDARD_GRAVITY,
+            },
+            defect: None,
+        };
+        model
+            .set_defect(&DefectParams::from_config(&p.defect))
+            .expect("Params::validate checks the defect against the bearing");
+        model
+    }
+
+    /// Give the bearing a defect (validated against its geometry); kind `none`
+    /// removes it.
+    pub fn set_defect(&mut self, p: &DefectParams) -> Result<(), DefectError> {
+        let d = DefectModel::new(p, &self.bearing)?;
+        self.defect = (d.kind() != DefectKind::None).then_some(d);
+        Ok(())
+    }
+
+    /// The defect's drop for each ball at time `t`, if there is a defect.
+    #[inline]
+    fn defect_phase(&self, t: f64) -> Option<defect::DefectPhase<'_>> {
+        self.defect
+            .as_ref()
+            .map(|d| d.phase(t, self.omega, self.bearing.cage_ratio))
+    }
+
+    /// Shaft frequency f_r, Hz.
+    pub fn f_r(&self) -> f64 {
+        self.omega / (2.0 * PI)
+    }
+
+    /// VC frequency f_vc = N w_c / (2 pi) = Bn f_r, Hz.
+    pub fn f_vc(&self) -> f64 {
+        self.bearing.bn() * self.f_r()
+    }
+
+    /// Cage angular speed w_c (eq. 15), rad/s.
+    pub fn cage_speed(&self) -> f64 {
+        self.omega * self.bearing.cage_ratio
+    }
+
+    /// Deformation of ball `i` with direction `e_i`, and the unit vector along which
+    /// its force acts (pointing from O outwards; the force on the inner ring is minus
+    /// this times `C_b delta^1.5`).
+    #[inline(always)]
+    fn deformation(&self, q: [f64; 2], e: [f64; 2]) -> (f64, [f64; 2]) {
+        let half_gap = 0.5 * self.bearing.gap;
+        match self.model {
+            // Traditional: O, I and the contact collinear along e_i.
+            ContactModel::Traditional => (q[0] * e[0] + q[1] * e[1] - half_gap, e),
+            // Improved, eqs. (18)-(23): R_c = q + r_mean e_i; delta = |R_c| - r_mean - c/2
+            // written as (2 r_mean q.e + |q|^2) / (|R_c| + r_mean) - c/2 to avoid
+            // cancellation; the force acts along R_c / |R_c| = (cos, sin) theta~_i.
+            ContactModel::Improved => {
+                let r = self.bearing.r_mean;
+                let rc = [q[0] + r * e[0], q[1] + r * e[1]];
+                let norm = (rc[0] * rc[0] + rc[1] * rc[1]).sqrt();
+                let qe = q[0] * e[0] + q[1] * e[1];
+                let qq = q[0] * q[0] + q[1] * q[1];
+                let delta = (2.0 * r * qe + qq) / (norm + r) - half_gap;
+                (delta, [rc[0] / norm, rc[1] / norm])
+            }
+        }
+    }
+
+    /// (cos, sin) of the cage angle w_c t.
+    #[inline]
+    fn cage_phase(&self, t: f64) -> (f64, f64) {
+        let (s, c) = (self.cage_speed() * t).sin_cos();
+        (c, s)
+    }
+
+    /// Resultant bearing force F_b on the inner ring at time `t`, eqs. (7)-(9).
+    #[inline]
+    pub fn bearing_force(&self, t: f64, q: [f64; 2]) -> [f64; 2] {
+        // Two instances of one loop, so that the healthy one carries no defect test.
+        match self.defect_phase(t) {
+            None => self.force_sum(t, q, |_| 0.0),
+            Some(ph) => self.force_sum(t, q, |i| ph.drop(i)),
+        }
+    }
+
+    /// Sum of the ball forces, ball `i`'s deformation lowered by `drop(i)`.
+    #[inline(always)]
+    fn force_sum(&self, t: f64, q: [f64; 2], drop: impl Fn(usize) -> f64) -> [f64; 2] {
+        let (cp, sp) = self.cage_phase(t);
+        let mut f = [0.0, 0.0];
+        for i in 0..self.bearing.n_balls {
+            let e = self.bearing.ball_direction(i, cp, sp);
+            let (delta, dir) = self.deformation(q, e);
+            // A drop only ever lowers delta: balls out of contact need no look-up.
+            if delta > 0.0 {
+                let delta = delta - drop(i);
+                if delta > 0.0 {
+                    // eq. (9) with the Heaviside switch of eq. (13)
+                    let mag = self.bearing.c_b * delta * delta.sqrt();
+                    f[0] -= mag * dir[0];
+                    f[1] -= mag * dir[1];
+                }
+            }
+        }
+        f
+    }
+
+    /// Hertz potential of the balls, sum of 0.4 C_b delta^2.5 over loaded balls, plus
+    /// the support spring 0.5 k |q|^2; the bearing force is minus its gradient.
+    pub fn potential_energy(&self, t: f64, q: [f64; 2]) -> f64 {
+        let (cp, sp) = self.cage_phase(t);
+        let phase = self.defect_phase(t);
+        let mut v = 0.5 * self.stiffness * (q[0] * q[0] + q[1] * q[1]);
+        for i in 0..self.bearing.n_balls {
+            let e = self.bearing.ball_direction(i, cp, sp);
+            let (delta, _) = self.deformation(q, e);
+            let delta = delta - phase.map_or(0.0, |ph| ph.drop(i));
+            if delta > 0.0 {
+                v += 0.4 * self.bearing.c_b * delta * delta * delta.sqrt();
+            }
+        }
+        v
+    }
+
+    /// How many balls touch both rings at time `t` and position `q` (deformation
+    /// `delta_i >= 0`, the defect's drop included): the same deformations as the
+    /// force, counted rather than summed, for telling a rotor the bearing carries
+    /// from one in free flight ([`crate::dynamics::classify`]).
+    pub fn balls_in_contact(&self, t: f64, q: [f64; 2]) -> usize {
+        let (cp, sp) = self.cage_phase(t);
+        let phase = self.defect_phase(t);
+        (0..self.bearing.n_balls)
+            .filter(|&i| {
+                let e = self.bearing.ball_direction(i, cp, sp);
+                let (delta, _) = self.deformation(q, e);
+                delta - phase.as_ref().map_or(0.0, |ph| ph.drop(i)) >= 0.0
+            })
+            .count()
+    }
+
+    /// Every ball's geometry and force at time `t` and position `q`.
+    pub fn ball_contacts(&self, t: f64, q: [f64; 2]) -> Vec<BallContact> {
+        let (cp, sp) = self.cage_phase(t);
+        let phase = self.defect_phase(t);
+        let phi = self.cage_speed() * t;
+        (0..self.bearing.n_balls)
+            .map(|i| {
+                let e = self.bearing.ball_direction(i, cp, sp);
+                let (delta, dir) = self.deformation(q, e);
+                let defect_drop = phase.map_or(0.0, |ph| ph.drop(i));
+                let delta = delta - defect_drop;
+                let r = self.bearing.r_mean;
+                let centre = [q[0] + r * e[0], q[1] + r * e[1]];
+                // theta~ from the outer-ring centre (eq. 20), atan2 for the quadrant.
+                let theta_tilde = centre[1].atan2(centre[0]);
+                let rb = self.bearing.r_ball;
+                let (ct, st) = (theta_tilde.cos(), theta_tilde.sin());
+                let mag = if delta > 0.0 {
+                    self.bearing.c_b * delta.powf(1.5)
+                } else {
+                    0.0
+                };
+                BallContact {
+                    theta: (2.0 * PI * i as f64 / self.bearing.n_balls as f64 + phi)
+                        .rem_euclid(2.0 * PI),
+                    theta_tilde: match self.model {
+                        ContactModel::Traditional => {
+                            (2.0 * PI * i as f64 / self.bearing.n_balls as f64 + phi)
+                                .rem_euclid(2.0 * PI)
+                        }
+                        ContactModel::Improved => theta_tilde.rem_euclid(2.0 * PI),
+                    },
+                    centre,
+                    // eqs. (21)-(22)
+                    outer_point: [centre[0] + rb * ct, centre[1] + rb * st],
+                    deformation: delta,
+                    defect_drop,
+                    force: [-mag * dir[0], -mag * dir[1]],
+                }
+            })
+            .collect()
+    }
+
+    /// The external forcing at time `t`: unbalance (eq. 6) and the radial load.
+    #[inline]
+    pub fn external_force(&self, t: f64) -> [f64; 2] {
+        let fu = self.mass * self.eccentricity * self.omega * self.omega;
+        let (s, c) = (self.omega * t).sin_cos();
+        [fu * c, fu * s - self.load]
+    }
+
+    /// Angular frequency of the contact mode at the static rest position, rad/s:
+    /// the natural scale of the velocities, used to set the solver's absolute
+    /// tolerance on them. Estimated from the load-deflection slope of the most
+    /// loaded ball, `1.5 C_b delta^0.5`, at least the support stiffness.
+    pub fn contact_mode_omega(&self) -> f64 {
+        let w = self.load.max(self.mass * STANDARD_GRAVITY * 1e-3);
+        let delta = (w / self.bearing.c_b).powf(2.0 / 3.0);
+        let k = 1.5 * self.bearing.c_b * delta.sqrt() + self.stiffness;
+        (k / self.mass).sqrt()
+    }
+
+    /// The rotor's acceleration `(u'', v'')` in state `y = [u, v, u', v']` at time
+    /// `t`, m/s^2: what an accelerometer on the rotor reads, straight from the
+    /// equations of motion.
+    pub fn acceleration(&self, t: f64, y: &[f64; 4]) -> [f64; 2] {
+        let mut dy = [0.0; 4];
+        self.rhs(t, y, &mut dy);
+        [dy[2], dy[3]]
+    }
+}
+
+/// The equations of motion (eqs. 1-2), state `[u, v, u', v']`.
+impl System<4> for RotorBearing {
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
+        let fb = self.bearing_force(t, [y[0], y[1]]);
+        let fe = self.external_force(t);
+        let inv_m = 1.0 / self.mass;
+        dy[0] = y[2];
+        dy[1] = y[3];
+        dy[2] = (fb[0] + fe[0] - self.damping * y[2] - self.stiffness * y[0]) * inv_m;
+        dy[3] = (fb[1] + fe[1] - self.damping * y[3] - self.stiffness * y[1]) * inv_m;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(kind: ContactModel) -> RotorBearing {
+        let mut m = RotorBearing::from_params(&Params::paper());
+        m.model = kind;
+        m
+    }
+
+    #[test]
+    fn the_readings_change_the_gap_and_the_load_as_documented() {
+        let mut p = Params::paper();
+        p.bearing.gap_reading = crate::config::GapReading::Radial;
+        p.operating.load_reading = LoadReading::Weight;
+        p.rotor.mass_kg = 2.0;
+        let m = RotorBearing::from_params(&p);
+        // A radial clearance of 10 um is a diametral gap of 20 um.
+        assert_eq!(m.bearing.gap, 2.0 * p.bearing.gap_um * 1e-6);
+        // The weight reading ignores radial_load_n and follows the mass.
+        assert_eq!(m.load, 2.0 * STANDARD_GRAVITY);
+        let paper = RotorBearing::from_params(&Params::paper());
+        assert_eq!(paper.bearing.gap, Params::paper().bearing.gap_um * 1e-6);
+        assert_eq!(paper.load, Params::paper().operating.radial_load_n);
+    }
+
+    #[test]
+    fn paper_set_gives_bn_3_5_and_the_papers_vc_frequencies() {
+        let mut m = model(ContactModel::Improved);
+        assert!((m.bearing.bn() - 3.5).abs() < 1e-12);
+        // The paper: 16.3 Hz at 280 rpm, 70.1 Hz at 1200 rpm (rounding of 16.33, 70.0).
+        m.omega = 2.0 * PI * 280.0 / 60.0;
+        assert!((m.f_vc() - 16.3).abs() < 0.05, "{}", m.f_vc());
+        m.omega = 2.0 * PI * 1200.0 / 60.0;
+        assert!((m.f_vc() - 70.1).abs() < 0.15, "{}", m.f_vc());
+    }
+
+    #[test]
+    fn centred_rotor_has_half_gap_clearance_on_every_ball() {
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let m = model(kind);
+            for b in m.ball_contacts(0.0123, [0.0, 0.0]) {
+                assert!((b.deformation + m.bearing.gap / 2.0).abs() < 1e-18);
+                // R_t lies on r_outer(c) - c/2 = r_mean + r_ball from O (eqs. 17, 21-23)
+                let rt = (b.outer_point[0].powi(2) + b.outer_point[1].powi(2)).sqrt();
+                assert!((rt - (m.bearing.r_outer() - m.bearing.gap / 2.0)).abs() < 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn balls_in_contact_counts_what_the_geometry_says() {
+        // Centred with clearance: none. Pushed straight down by c/2 + 1 µm in the
+        // traditional model, ball i touches when q.e_i = (c/2 + 1 µm)(-sin theta_i)
+        // >= c/2, i.e. sin theta_i <= -c / (c + 2 µm) = -5/6 for the 10 µm gap: at
+        // t = 0 (theta_i = 2 pi i / 8) only ball 6 (theta = 270°), checked by hand.
+        let m = model(ContactModel::Traditional);
+        let c = m.bearing.gap;
+        assert_eq!(m.balls_in_contact(0.0, [0.0, 0.0]), 0);
+        assert_eq!(m.balls_in_contact(0.0, [0.0, -(c / 2.0 + 1e-6)]), 1);
+        // Far beyond the gap every ball with a downward direction touches (3 of 8
+        // have sin theta < -0.5 ... here all with q.e_i >= c/2: 225°, 270°, 315°).
+        assert_eq!(m.balls_in_contact(0.0, [0.0, -10.0 * c]), 3);
+        // Against the per-ball geometry of ball_contacts, both models, many states.
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let m = model(kind);
+            for k in 0..200 {
+                let (t, a) = (1e-3 * f64::from(k), 0.37 * f64::from(k));
+                let r = c * (0.3 + 0.02 * f64::from(k));
+                let q = [r * a.cos(), r * a.sin()];
+                let by_geometry = m
+                    .ball_contacts(t, q)
+                    .iter()
+                    .filter(|b| b.deformation >= 0.0)
+                    .count();
+                assert_eq!(m.balls_in_contact(t, q), by_geometry, "{kind:?} {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn improved_deformation_is_the_exact_distance() {
+        // delta_i = |R_t| - r_outer(c) (eq. 23), computed the naive way.
+        let m = model(ContactModel::Improved);
+        let q = [3.0e-6, -7.0e-6];
+        for b in m.ball_contacts(0.031, q) {
+            let naive =
+                (b.outer_point[0].powi(2) + b.outer_point[1].powi(2)).sqrt() - m.bearing.r_outer();
+            // naive subtraction loses ~1e-17 m to rounding on a 3e-2 m radius
+            assert!(
+                (b.deformation - naive).abs() < 1e-14,
+                "{} {}",
+                b.deformation,
+                naive
+            );
+        }
+    }
+
+    /// The model with a shallow outer-race spall under ball 6 (at 270 degrees at
+    /// t = 0): the ball stays loaded but with less deformation.
+    fn with_spall(kind: ContactModel) -> RotorBearing {
+        let mut m = model(kind);
+        m.set_defect(&DefectParams {
+            kind: DefectKind::Outer,
+            depth_m: 1e-6,
+            width_rad: 4f64.to_radians(),
+            position_rad: 1.5 * PI,
+            slip_fraction: 0.0,
+            seed: 0,
+        })
+        .unwrap();
+        m
+    }
+
+    #[test]
+    fn force_is_minus_gradient_of_potential_with_a_defect() {
+        // The drop does not depend on q, so F = -grad V must survive it; same
+        // central-difference bound as without a defect. Ball 6 must be in the spall
+        // and still loaded for the test to test anything.
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let m = with_spall(kind);
+            let (t, q) = (1e-5, [1.0e-6, -1.2e-5]);
+            let b = m.ball_contacts(t, q)[6];
+            assert!(b.defect_drop > 0.0 && b.deformation > 0.0, "{b:?}");
+            let f = m.bearing_force(t, q);
+            let h = 1e-11;
+            for axis in 0..2 {
+                let (mut qp, mut qm) = (q, q);
+                qp[axis] += h;
+                qm[axis] -= h;
+                let grad = (m.potential_energy(t, qp) - m.potential_energy(t, qm)) / (2.0 * h);
+                assert!(
+                    (f[axis] + grad).abs() < 1e-5 * f[axis].abs().max(1.0),
+                    "{kind}: {} vs {}",
+                    f[axis],
+                    -grad
+                );
+            }
+            // The ball forces that ball_contacts reports add up to the bearing force
+            // (a second code path: powf and atan2 there), to rounding.
+            let sum = m
+                .ball_contacts(t, q)
+                .iter()
+                .fold([0.0, 0.0], |s, b| [s[0] + b.force[0], s[1] + b.force[1]]);
+            for axis in 0..2 {
+                assert!((sum[axis] - f[axis]).abs() < 1e-12 * f[axis].abs().max(1.0));
+            }
+        }
+    }
+
+    #[test]
+    fn a_zero_depth_defect_changes_no_bit_of_the_force() {
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let healthy = model(kind);
+            for dk in [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball] {
+                let mut m = model(kind);
+                m.set_defect(&DefectParams {
+                    kind: dk,
+                    depth_m: 0.0,
+                    width_rad: 0.7,
+                    position_rad: 4.0,
+                    slip_fraction: 0.1,
+                    seed: 3,
+                })
+                .unwrap();
+                assert!(m.defect.is_some());
+                for k in 0..200 {
+                    let t = f64::from(k) * 1.3e-4;
+                    let y = [1e-6 * f64::from(k).sin(), -6e-6, 1e-3, -2e-3];
+                    let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+                    healthy.rhs(t, &y, &mut a);
+                    m.rhs(t, &y, &mut b);
+                    assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{dk} t {t}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn acceleration_is_newtons_second_law() {
+        // m a = sum of the ball forces (summed here from ball_contacts) + unbalance
+        // and load - c v - k q, with a defect in play; to rounding.
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let mut m = with_spall(kind);
+            m.stiffness = 1e5;
+            let (t, y) = (1e-5, [1.0e-6, -1.2e-5, 3e-3, -1e-3]);
+            let fb = m
+                .ball_contacts(t, [y[0], y[1]])
+                .iter()
+                .fold([0.0, 0.0], |s, b| [s[0] + b.force[0], s[1] + b.force[1]]);
+            let fe = m.external_force(t);
+            let a = m.acceleration(t, &y);
+            for axis in 0..2 {
+                let want = (fb[axis] + fe[axis] - m.damping * y[2 + axis] - m.stiffness * y[axis])
+                    / m.mass;
+                assert!(
+                    (a[axis] - want).abs() < 1e-12 * want.abs().max(1.0),
+                    "{a:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn force_is_minus_gradient_of_potential() {
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let m = model(kind);
+            let q = [2.0e-6, -9.0e-6];
+            let f = m.bearing_force(0.01, q);
+            let h = 1e-11;
+            for axis in 0..2 {
+                let mut qp = q;
+                let mut qm = q;
+                qp[axis] += h;
+                qm[axis] -= h;
+                let grad =
+                    (m.potential_energy(0.01, qp) - m.potential_energy(0.01, qm)) / (2.0 * h);
+                // central difference error ~ h^2 V''' ~ 1e-6 relative here
+                assert!(
+                    (f[axis] + grad).abs() < 1e-5 * f[axis].abs().max(1.0),
+                    "{kind}: {} vs {}",
+                    f[axis],
+                    -grad
+                );
+            }
+        }
+    }
+}

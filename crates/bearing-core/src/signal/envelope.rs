@@ -1,0 +1,751 @@
+//! Envelope analysis: band-pass, Hilbert envelope, the envelope's spectrum, its
+//! lines named after the bearing's defect frequencies, and the defect they point to.
+//! Beyond the paper.
+//!
+//! A localized defect hits the bearing once per pass: short impacts at the defect
+//! frequency that ring the structure's resonances. The raw spectrum shows them as a
+//! hump of closely spaced lines around a resonance, far above the defect frequency;
+//! the *envelope* of the signal band-passed around that resonance oscillates at the
+//! impact rate itself (Randall & Antoni 2011, "Rolling element bearing diagnostics -
+//! a tutorial", MSSP 25).
+//!
+//! # Band-pass and envelope
+//!
+//! Both in one FFT, as Randall & Antoni 2011 describe: with `X_k` the DFT of the
+//! `N` samples, the analytic signal of the band-passed signal is the inverse DFT of
+//!
+//! ```text
+//! Z_k = g_k X_k   for f_k = k f_s / N in [f_lo, f_hi] and 0 <= k <= N/2,   Z_k = 0 otherwise,
+//! g_k = 2 for 0 < k < N/2,   g_0 = g_{N/2} = 1,
+//! ```
+//!
+//! i.e. the negative frequencies dropped and the positive ones doubled (the
+//! discrete analytic signal of Marple 1999, IEEE Trans. Signal Process. 47), and
+//! the envelope is `|z_n|`. For
+//! `x_n = A cos(2 pi f n / f_s + phi)` with `f` on a bin inside the band, `z_n = A
+//! exp(i (2 pi f n / f_s + phi))` exactly, so `|z_n| = A`. The band's edges are
+//! sharp (a brick-wall filter); the record is not windowed before the band-pass (a
+//! window would modulate the envelope) but the envelope's own spectrum is, by
+//! [`amplitude_spectrum`] (mean removed, Hann, amplitude-corrected).
+//!
+//! # The automatic band
+//!
+//! [`auto_band`] takes the band of width `B` with the most energy `sum A_k^2` in the
+//! raw spectrum whose lower edge lies above the highest forcing line the raw
+//! spectrum's labeller names, `f_floor = L (f_vc + f_r)` with `L` =
+//! [`LABEL_MAX_ORDER`]: so it sits on the strongest resonance the impacts ring, not
+//! on the forcing lines (in this model the rotor's contact mode, ~1 kHz, or, when
+//! the floor lies above it, the impacts' own high-frequency content).
+//! `B = 2 f_top`, with `f_top` the highest envelope line that is labelled
+//! ([`envelope_top`]): a band narrower than twice a modulation frequency cuts that
+//! modulation's sidebands off.
+//!
+//! # Labels
+//!
+//! A peak of the envelope spectrum (found and refined by [`find_peaks`]) is named
+//! `k F + m M`: `F` one of BPFO, BPFI, BSF, FTF, f_r with `1 <= k <=`
+//! [`MAX_HARMONIC`], and for the defect frequencies a sideband `m M`,
+//! `1 <= |m| <=` [`MAX_SIDEBAND`], `M` what modulates that defect's impacts
+//! ([`Family::modulator`]): f_r for BPFI (the spall turns through the load zone with
+//! the shaft) and BPFO (a rotating unbalance load turns the load zone over the
+//! spall), FTF for BSF (the cage carries the spalled ball through it). Every name within
+//! [`LABEL_TOL_BINS`] bins is kept, simplest first (pure harmonics before
+//! sidebands, fewer orders first), because frequencies coincide: here BPFO is the
+//! VC frequency `f_vc` (the outer ring is fixed), and with the paper's bearing
+//! `BPFI - f_r = BPFO` exactly (BPFO + BPFI = N f_r).
+//!
+//! # Diagnosis
+//!
+//! [`diagnose`] scores each defect by the sum of the envelope amplitudes at the
+//! first [`DIAGNOSIS_HARMONICS`] harmonics of its impact rate, `f_d` = BPFO
+//! (outer), BPFI (inner), `2 BSF` (ball: it strikes both races), each read as the
+//! largest bin within [`LABEL_TOL_BINS`] bins, and names the highest. It names the
+//! family the lines point to, not whether a defect is there: in this model the
+//! healthy bearing's VC vibration is itself at BPFO, and a healthy run's envelope
+//! points there too (measured at 1200 rpm, paper set: BPFO line 0.82 of the mean
+//! envelope, as with a spall). Telling a spall from VC vibration takes the level
+//! against a healthy baseline (a spall raised the acceleration tenfold there).
+
+use crate::model::{CharacteristicFrequencies, DefectKind};
+use crate::signal::spectrum::{
+    amplitude_spectrum, find_peaks, Spectrum, LABEL_MAX_ORDER, LABEL_TOL_BINS,
+};
+use rustfft::{num_complex::Complex, FftPlanner};
+use std::fmt;
+
+/// Highest harmonic of a defect (or shaft, or cage) frequency that is labelled.
+pub const MAX_HARMONIC: u32 = 6;
+
+/// Highest sideband order labelled around a defect-frequency harmonic.
+pub const MAX_SIDEBAND: i32 = 2;
+
+/// Harmonics of the impact rate summed by [`diagnose`]: enough that one line
+/// coinciding with another family's cannot decide alone, few enough to stay inside
+/// the band [`auto_band`] chooses (which carries lines up to [`envelope_top`]).
+pub const DIAGNOSIS_HARMONICS: u32 = 3;
+
+/// A pass band, Hz; [`Band::new`] checks `0 <= lo < hi`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Band {
+    pub lo_hz: f64,
+    pub hi_hz: f64,
+}
+
+/// Why an envelope analysis cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EnvelopeError {
+    #[error("envelope band {lo_hz} - {hi_hz} Hz is not a band: allowed 0 ≤ lo < hi")]
+    BadBand { lo_hz: f64, hi_hz: f64 },
+    #[error(
+        "envelope band {lo_hz} - {hi_hz} Hz lies above the Nyquist frequency {nyquist_hz} Hz \
+         of the record"
+    )]
+    AboveNyquist {
+        lo_hz: f64,
+        hi_hz: f64,
+        nyquist_hz: f64,
+    },
+    #[error(
+        "no automatic envelope band: the forcing lines reach {floor_hz} Hz, at or above the \
+         Nyquist frequency {nyquist_hz} Hz; sample faster or give a band"
+    )]
+    NoRoomForBand { floor_hz: f64, nyquist_hz: f64 },
+    #[error("envelope analysis needs at least 16 samples, got {0}")]
+    TooShort(usize),
+}
+
+impl Band {
+    pub fn new(lo_hz: f64, hi_hz: f64) -> Result<Band, EnvelopeError> {
+        if !(lo_hz.is_finite() && hi_hz.is_finite() && lo_hz >= 0.0 && lo_hz < hi_hz) {
+            return Err(EnvelopeError::BadBand { lo_hz, hi_hz });
+        }
+        Ok(Band { lo_hz, hi_hz })
+    }
+
+    pub fn width(&self) -> f64 {
+        self.hi_hz - self.lo_hz
+    }
+}
+
+/// The analytic signal of `signal` band-passed to `band` (module docs).
+pub fn analytic_signal(signal: &[f64], sample_rate_hz: f64, band: Band) -> Vec<Complex<f64>> {
+    let n = signal.len();
+    let mut buf: Vec<Complex<f64>> = signal.iter().map(|&x| Complex::new(x, 0.0)).collect();
+    if n == 0 {
+        return buf;
+    }
+    let mut planner = FftPlanner::new();
+    planner.plan_fft_forward(n).process(&mut buf);
+    let df = sample_rate_hz / n as f64;
+    for (k, z) in buf.iter_mut().enumerate() {
+        let f = k as f64 * df;
+        let gain = if 2 * k > n || f < band.lo_hz || f > band.hi_hz {
+            0.0
+        } else if k == 0 || 2 * k == n {
+            1.0
+        } else {
+            2.0
+        };
+        // The 1/N of the inverse DFT folded in.
+        *z *= gain / n as f64;
+    }
+    planner.plan_fft_inverse(n).process(&mut buf);
+    buf
+}
+
+/// The envelope `|z_n|` of `signal` band-passed to `band`.
+pub fn envelope(signal: &[f64], sample_rate_hz: f64, band: Band) -> Vec<f64> {
+    analytic_signal(signal, sample_rate_hz, band)
+        .iter()
+        .map(|z| z.norm())
+        .collect()
+}
+
+/// The amplitude spectrum of the envelope ([`amplitude_spectrum`]: mean removed,
+/// Hann window, amplitude-corrected).
+pub fn envelope_spectrum(signal: &[f64], sample_rate_hz: f64, band: Band) -> Spectrum {
+    amplitude_spectrum(&envelope(signal, sample_rate_hz, band), sample_rate_hz)
+}
+
+/// The highest labelled line that [`diagnose`] reads: the
+/// [`DIAGNOSIS_HARMONICS`]-th harmonic of the fastest impact rate with its
+/// [`MAX_SIDEBAND`]-th sideband of the shaft (or the cage, if faster), Hz.
+pub fn envelope_top(freqs: &CharacteristicFrequencies) -> f64 {
+    let fastest = freqs.bpfo.max(freqs.bpfi).max(freqs.ball_defect());
+    f64::from(DIAGNOSIS_HARMONICS) * fastest + f64::from(MAX_SIDEBAND) * freqs.f_r.max(freqs.ftf)
+}
+
+/// The automatic band (module docs): width `2 f_top`, the most energetic such band
+/// of `raw` (the amplitude spectrum of the signal) above `L (f_vc + f_r)`; clipped
+/// at the spectrum's end when the record is sampled too slowly for the full width.
+pub fn auto_band(raw: &Spectrum, freqs: &CharacteristicFrequencies) -> Result<Band, EnvelopeError> {
+    let floor = f64::from(LABEL_MAX_ORDER) * (freqs.bpfo + freqs.f_r);
+    let width = 2.0 * envelope_top(freqs);
+    let nyquist = raw.freq.last().copied().unwrap_or(0.0);
+    if floor.is_nan() || floor >= nyquist {
+        return Err(EnvelopeError::NoRoomForBand {
+            floor_hz: floor,
+            nyquist_hz: nyquist,
+        });
+    }
+    let first = raw.freq.partition_point(|&f| f < floor);
+    let span = ((width / raw.df).round() as usize).max(1);
+    let last_start = raw.amp.len().saturating_sub(span + 1).max(first);
+    // Sliding sum of A_k^2 over `span + 1` bins; the first maximum wins.
+    let energy = |k: usize| -> f64 {
+        raw.amp[k..(k + span + 1).min(raw.amp.len())]
+            .iter()
+            .map(|a| a * a)
+            .sum()
+    };
+    let mut best = (first, energy(first));
+    let mut e = best.1;
+    for k in first + 1..=last_start {
+        e += raw.amp.get(k + span).map_or(0.0, |a| a * a) - raw.amp[k - 1] * raw.amp[k - 1];
+        if e > best.1 {
+            best = (k, e);
+        }
+    }
+    let lo = raw.freq[best.0];
+    Ok(Band {
+        lo_hz: lo,
+        hi_hz: (lo + span as f64 * raw.df).min(nyquist),
+    })
+}
+
+/// A frequency a line is named after.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+pub enum Family {
+    Bpfo,
+    Bpfi,
+    Bsf,
+    Ftf,
+    Shaft,
+}
+
+impl Family {
+    pub fn frequency(self, f: &CharacteristicFrequencies) -> f64 {
+        match self {
+            Family::Bpfo => f.bpfo,
+            Family::Bpfi => f.bpfi,
+            Family::Bsf => f.bsf,
+            Family::Ftf => f.ftf,
+            Family::Shaft => f.f_r,
+        }
+    }
+
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Family::Bpfo => "BPFO",
+            Family::Bpfi => "BPFI",
+            Family::Bsf => "BSF",
+            Family::Ftf => "FTF",
+            Family::Shaft => "f_r",
+        }
+    }
+
+    pub const ALL: [Family; 5] = [
+        Family::Bpfo,
+        Family::Bpfi,
+        Family::Bsf,
+        Family::Ftf,
+        Family::Shaft,
+    ];
+
+    /// What modulates this family's impacts, if anything: the shaft turns an
+    /// inner-race spall (and a rotating unbalance load turns the load zone over an
+    /// outer-race one), the cage carries a ball spall through the load zone.
+    pub fn modulator(self) -> Option<Family> {
+        match self {
+            Family::Bpfo | Family::Bpfi => Some(Family::Shaft),
+            Family::Bsf => Some(Family::Ftf),
+            Family::Ftf | Family::Shaft => None,
+        }
+    }
+
+    /// The defect whose impacts this family's lines are, if any.
+    pub fn defect(self) -> Option<DefectKind> {
+        match self {
+            Family::Bpfo => Some(DefectKind::Outer),
+            Family::Bpfi => Some(DefectKind::Inner),
+            Family::Bsf => Some(DefectKind::Ball),
+            Family::Ftf | Family::Shaft => None,
+        }
+    }
+}
+
+/// `harmonic x family + order x modulator`, e.g. `2 BSF − FTF`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct EnvelopeLabel {
+    pub family: Family,
+    pub harmonic: u32,
+    /// The sideband: modulating frequency (f_r or FTF) and order (non-zero), if any.
+    pub sideband: Option<(Family, i32)>,
+}
+
+impl EnvelopeLabel {
+    /// The frequency this label names, Hz.
+    pub fn frequency(&self, f: &CharacteristicFrequencies) -> f64 {
+        let carrier = f64::from(self.harmonic) * self.family.frequency(f);
+        match self.sideband {
+            None => carrier,
+            Some((m, order)) => carrier + f64::from(order) * m.frequency(f),
+        }
+    }
+
+    /// Plain ASCII, for CSV and JSON: `2BSF-FTF`, `BPFO`.
+    pub fn ascii(&self) -> String {
+        self.spell("-", "")
+    }
+
+    /// Orders in total, for ordering the names of one line (simplest first).
+    fn complexity(&self) -> (bool, u32, Family) {
+        let m = self.sideband.map_or(0, |(_, o)| o.unsigned_abs());
+        (self.sideband.is_some(), self.harmonic + m, self.family)
+    }
+
+    fn spell(&self, minus: &str, space: &str) -> String {
+        let term = |k: u32, name: &str| match k {
+            1 => name.to_string(),
+            k => format!("{k}{space}{name}"),
+        };
+        let mut s = term(self.harmonic, self.family.symbol());
+        if let Some((m, order)) = self.sideband {
+            let sign = if order < 0 { minus } else { "+" };
+            s += &format!(
+                "{space}{sign}{space}{}",
+                term(order.unsigned_abs(), m.symbol())
+            );
+        }
+        // BPFO is the VC frequency of the paper (outer ring fixed): say both.
+        if self.family == Family::Bpfo && self.sideband.is_none() {
+            s += &format!("{space}={space}{}", term(self.harmonic, "f_vc"));
+        }
+        s
+    }
+}
+
+impl fmt::Display for EnvelopeLabel {
+    /// `BPFI − f_r`, `2 BSF + FTF`, `BPFO = f_vc` (Unicode minus, spaced).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.spell("\u{2212}", " "))
+    }
+}
+
+/// Every name of the line at `f_hz` within `tol_hz`, simplest first (module docs).
+pub fn label_envelope_line(
+    f_hz: f64,
+    freqs: &CharacteristicFrequencies,
+    tol_hz: f64,
+) -> Vec<EnvelopeLabel> {
+    let mut found = vec![];
+    for family in Family::ALL {
+        for harmonic in 1..=MAX_HARMONIC {
+            let mut try_label = |sideband| {
+                let l = EnvelopeLabel {
+                    family,
+                    harmonic,
+                    sideband,
+                };
+                if (l.frequency(freqs) - f_hz).abs() <= tol_hz {
+                    found.push(l);
+                }
+            };
+            try_label(None);
+            let Some(m) = family.modulator() else {
+                continue;
+            };
+            for order in (-MAX_SIDEBAND..=MAX_SIDEBAND).filter(|&o| o != 0) {
+                try_label(Some((m, order)));
+            }
+        }
+    }
+    found.sort_by_key(EnvelopeLabel::complexity);
+    found
+}
+
+/// A line of the envelope spectrum with all its names.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EnvelopePeak {
+    pub freq_hz: f64,
+    pub amplitude: f64,
+    /// Simplest first; empty when no combination is that close.
+    pub labels: Vec<EnvelopeLabel>,
+}
+
+impl EnvelopePeak {
+    /// `BPFO = f_vc / BPFI − f_r`, or `-` when unnamed.
+    pub fn names(&self) -> String {
+        if self.labels.is_empty() {
+            return "-".to_string();
+        }
+        let names: Vec<String> = self.labels.iter().map(ToString::to_string).collect();
+        names.join(" / ")
+    }
+}
+
+/// The strongest lines of an envelope spectrum, strongest first, at most
+/// `max_peaks`, at least `min_relative` of the largest; maxima and their refined
+/// frequencies as [`find_peaks`] finds them, named by [`label_envelope_line`].
+pub fn envelope_peaks(
+    env: &Spectrum,
+    freqs: &CharacteristicFrequencies,
+    max_peaks: usize,
+    min_relative: f64,
+) -> Vec<EnvelopePeak> {
+    let tol = LABEL_TOL_BINS * env.df;
+    find_peaks(env, freqs.bpfo, freqs.f_r, max_peaks, min_relative)
+        .into_iter()
+        .map(|p| EnvelopePeak {
+            freq_hz: p.freq_hz,
+            amplitude: p.amplitude,
+            labels: label_envelope_line(p.freq_hz, freqs, tol),
+        })
+        .collect()
+}
+
+/// What the envelope spectrum points to.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Diagnosis {
+    /// The defect with the highest score.
+    pub kind: DefectKind,
+    /// Its impact rate f_d, Hz.
+    pub impact_rate_hz: f64,
+    /// Score of each defect: sum of the envelope amplitudes at f_d, 2 f_d, 3 f_d.
+    pub scores: [(DefectKind, f64); 3],
+    /// The winning score over the runner-up's (infinite if that is 0).
+    pub margin: f64,
+}
+
+/// The defect the envelope spectrum `env` points to (module docs); `None` when no
+/// impact rate lies inside the spectrum or every score is 0.
+pub fn diagnose(env: &Spectrum, freqs: &CharacteristicFrequencies) -> Option<Diagnosis> {
+    let rates = [
+        (DefectKind::Outer, freqs.bpfo),
+        (DefectKind::Inner, freqs.bpfi),
+        (DefectKind::Ball, freqs.ball_defect()),
+    ];
+    let tol = LABEL_TOL_BINS * env.df;
+    let line = |f: f64| -> f64 {
+        let lo = env.freq.partition_point(|&g| g < f - tol);
+        let hi = env.freq.partition_point(|&g| g <= f + tol);
+        env.amp[lo..hi].iter().copied().fold(0.0, f64::max)
+    };
+    let scores = rates.map(|(kind, f_d)| {
+        let s: f64 = (1..=DIAGNOSIS_HARMONICS)
+            .map(|k| line(f64::from(k) * f_d))
+            .sum();
+        (kind, s)
+    });
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| scores[b].1.total_cmp(&scores[a].1));
+    let (best, second) = (scores[order[0]], scores[order[1]]);
+    if best.1.is_nan() || best.1 <= 0.0 {
+        return None;
+    }
+    Some(Diagnosis {
+        kind: best.0,
+        impact_rate_hz: rates[order[0]].1,
+        scores,
+        margin: if second.1 > 0.0 {
+            best.1 / second.1
+        } else {
+            f64::INFINITY
+        },
+    })
+}
+
+/// One envelope analysis of a signal: the band used, the envelope spectrum, its
+/// labelled peaks and the diagnosis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvelopeAnalysis {
+    pub band: Band,
+    pub spectrum: Spectrum,
+    pub peaks: Vec<EnvelopePeak>,
+    pub diagnosis: Option<Diagnosis>,
+}
+
+/// Lines reported by [`analyse`], and their floor relative to the strongest.
+pub const REPORTED_PEAKS: usize = 12;
+pub const REPORTED_MIN_RELATIVE: f64 = 0.05;
+
+/// Envelope analysis of `signal` at `sample_rate_hz` for a bearing with the
+/// frequencies `freqs`: in `band`, or the automatic band ([`auto_band`]) if `None`.
+pub fn analyse(
+    signal: &[f64],
+    sample_rate_hz: f64,
+    freqs: &CharacteristicFrequencies,
+    band: Option<Band>,
+) -> Result<EnvelopeAnalysis, EnvelopeError> {
+    if signal.len() < 16 {
+        return Err(EnvelopeError::TooShort(signal.len()));
+    }
+    let nyquist = 0.5 * sample_rate_hz;
+    let band = match band {
+        Some(b) if b.lo_hz >= nyquist => {
+            return Err(EnvelopeError::AboveNyquist {
+                lo_hz: b.lo_hz,
+                hi_hz: b.hi_hz,
+                nyquist_hz: nyquist,
+            })
+        }
+        Some(b) => b,
+        None => auto_band(&amplitude_spectrum(signal, sample_rate_hz), freqs)?,
+    };
+    let spectrum = envelope_spectrum(signal, sample_rate_hz, band);
+    let peaks = envelope_peaks(&spectrum, freqs, REPORTED_PEAKS, REPORTED_MIN_RELATIVE);
+    let diagnosis = diagnose(&spectrum, freqs);
+    Ok(EnvelopeAnalysis {
+        band,
+        spectrum,
+        peaks,
+        diagnosis,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    //! References: analytic pairs (cos -> exp), amplitude-modulated tones, impulse
+    //! trains through a resonance written in closed form, and a naive O(N^2)
+    //! discrete Hilbert transform.
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn band(lo: f64, hi: f64) -> Band {
+        Band::new(lo, hi).unwrap()
+    }
+
+    #[test]
+    fn the_analytic_signal_of_a_cosine_is_its_complex_exponential() {
+        // On a bin, cos has exactly two DFT lines, so z = A exp(i phase) up to the
+        // FFT's rounding (~log2(N) eps of the amplitude): 1e-12.
+        let (fs, n, f, a) = (1000.0, 2000, 123.5, 0.7);
+        let x: Vec<f64> = (0..n)
+            .map(|k| a * (2.0 * PI * f * f64::from(k) / fs + 0.4).cos())
+            .collect();
+        let z = analytic_signal(&x, fs, band(0.0, 500.0));
+        for (k, zk) in z.iter().enumerate() {
+            let ph = 2.0 * PI * f * k as f64 / fs + 0.4;
+            assert!((zk.re - a * ph.cos()).abs() < 1e-12, "{k}");
+            assert!((zk.im - a * ph.sin()).abs() < 1e-12, "{k}");
+        }
+    }
+
+    /// The discrete Hilbert transform written out: DFT, the gains of the module
+    /// docs, inverse DFT, each an O(N^2) sum.
+    fn naive_analytic(x: &[f64], fs: f64, b: Band) -> Vec<Complex<f64>> {
+        let n = x.len();
+        let w = |j: usize, k: usize, sign: f64| {
+            Complex::from_polar(1.0, sign * 2.0 * PI * ((j * k) % n) as f64 / n as f64)
+        };
+        let spec: Vec<Complex<f64>> = (0..n)
+            .map(|k| {
+                let f = k as f64 * fs / n as f64;
+                let g = if 2 * k > n || f < b.lo_hz || f > b.hi_hz {
+                    0.0
+                } else if k == 0 || 2 * k == n {
+                    1.0
+                } else {
+                    2.0
+                };
+                g * x
+                    .iter()
+                    .enumerate()
+                    .map(|(j, xj)| xj * w(j, k, -1.0))
+                    .sum::<Complex<f64>>()
+            })
+            .collect();
+        (0..n)
+            .map(|j| {
+                spec.iter()
+                    .enumerate()
+                    .map(|(k, s)| s * w(j, k, 1.0))
+                    .sum::<Complex<f64>>()
+                    / n as f64
+            })
+            .collect()
+    }
+
+    #[test]
+    fn fft_analytic_signal_matches_the_naive_transform() {
+        // Odd and even lengths (the Nyquist bin), with and without the DC bin in the
+        // band. Both sum ~N terms of size <= 1: 1e-11 bounds the naive sum's rounding.
+        for n in [255usize, 256] {
+            let x: Vec<f64> = (0..n)
+                .map(|k| ((k * k) % 17) as f64 / 17.0 - 0.3 * (k as f64 * 0.37).sin())
+                .collect();
+            for b in [band(0.0, 50.0), band(10.0, 30.0), band(20.0, 60.0)] {
+                let fast = analytic_signal(&x, 100.0, b);
+                let slow = naive_analytic(&x, 100.0, b);
+                for (p, q) in fast.iter().zip(&slow) {
+                    assert!((p - q).norm() < 1e-11, "n {n} {b:?}: {p} vs {q}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_envelope_of_an_am_tone_is_its_modulation() {
+        // (1 + 0.5 cos(2 pi 7 t)) cos(2 pi 300 t): lines at 293, 300, 307 Hz, all on
+        // bins and inside the band, so the envelope is 1 + 0.5 cos(2 pi 7 t) to
+        // rounding; an out-of-band tone at 40 Hz must not leak in. The envelope
+        // spectrum then shows the 7 Hz line with amplitude 0.5 (on a bin: exact up
+        // to rounding, see spectrum.rs).
+        let (fs, n) = (2048.0, 4096);
+        let t = |k: usize| k as f64 / fs;
+        let x: Vec<f64> = (0..n)
+            .map(|k| {
+                (1.0 + 0.5 * (2.0 * PI * 7.0 * t(k)).cos()) * (2.0 * PI * 300.0 * t(k)).cos()
+                    + 3.0 * (2.0 * PI * 40.0 * t(k)).sin()
+            })
+            .collect();
+        let b = band(200.0, 400.0);
+        for (k, e) in envelope(&x, fs, b).iter().enumerate() {
+            let want = 1.0 + 0.5 * (2.0 * PI * 7.0 * t(k)).cos();
+            assert!((e - want).abs() < 1e-12, "{k}: {e} vs {want}");
+        }
+        let spec = envelope_spectrum(&x, fs, b);
+        let top = &find_peaks(&spec, 1.0, 1.0, 1, 0.0)[0];
+        assert!((top.freq_hz - 7.0).abs() < 1e-9 && (top.amplitude - 0.5).abs() < 1e-12);
+    }
+
+    /// Impulses at `rate` Hz (from t = 0) each ringing a resonance at `f_n` Hz with
+    /// damping ratio 0.05, plus `lines` (frequency, amplitude) sines: sampled in
+    /// closed form, so the impulse times are exact, not rounded to samples.
+    fn ringing(rate: f64, f_n: f64, lines: &[(f64, f64)], fs: f64, n: usize) -> Vec<f64> {
+        let (zeta, wn): (f64, f64) = (0.05, 2.0 * PI * f_n);
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        (0..n)
+            .map(|k| {
+                let t = k as f64 / fs;
+                let last = (t * rate).floor() as i64;
+                // 30 ring-downs back the response has decayed by exp(-30 zeta wn / rate).
+                let mut x: f64 = (last - 30..=last)
+                    .filter(|&j| j >= 0)
+                    .map(|j| {
+                        let tau = t - j as f64 / rate;
+                        (-zeta * wn * tau).exp() * (wd * tau).sin()
+                    })
+                    .sum();
+                for (f, a) in lines {
+                    x += a * (2.0 * PI * f * t).sin();
+                }
+                x
+            })
+            .collect()
+    }
+
+    fn paper_bearing_at(rpm: f64) -> CharacteristicFrequencies {
+        CharacteristicFrequencies::new(rpm / 60.0, 8, 0.125)
+    }
+
+    #[test]
+    fn an_impulse_train_through_a_resonance_shows_its_rate() {
+        // Impulses at 37.3 Hz (off the 1 Hz bins) ringing 3 kHz, under forcing lines
+        // 50 times stronger at 50 and 175 Hz. The envelope spectrum's strongest line
+        // is the rate, refined to within the log-parabola's 0.02 bin bias (see
+        // spectrum.rs) on a record of 1 s. The automatic band for a bearing at 3000
+        // rpm (floor 5 (175 + 50) = 1125 Hz) must hold the resonance.
+        let (fs, n) = (20480.0, 20480);
+        let x = ringing(37.3, 3000.0, &[(50.0, 50.0), (175.0, 50.0)], fs, n);
+        let freqs = paper_bearing_at(3000.0);
+        let b = auto_band(&amplitude_spectrum(&x, fs), &freqs).unwrap();
+        assert!(
+            b.lo_hz >= 1125.0 && b.lo_hz < 3000.0 && b.hi_hz > 3000.0,
+            "{b:?}"
+        );
+        assert!(
+            (b.width() - 2.0 * envelope_top(&freqs)).abs() <= 1.0,
+            "{b:?}"
+        );
+        let spec = envelope_spectrum(&x, fs, b);
+        let top = &find_peaks(&spec, 1.0, 1.0, 3, 0.0);
+        assert!((top[0].freq_hz - 37.3).abs() < 0.02 * spec.df, "{top:?}");
+        // Its harmonics follow: the next lines are 2 and 3 times the rate.
+        for (p, k) in top[1..].iter().zip([2.0, 3.0]) {
+            assert!((p.freq_hz - k * 37.3).abs() < 0.02 * spec.df, "{top:?}");
+        }
+        // The same band-passed by hand around the forcing lines shows them instead.
+        let low = envelope_spectrum(&x, fs, band(20.0, 400.0));
+        let top = &find_peaks(&low, 1.0, 1.0, 1, 0.0)[0];
+        assert!((top.freq_hz - 125.0).abs() < 0.02, "{top:?}"); // 175 - 50 Hz beat
+    }
+
+    #[test]
+    fn the_diagnosis_names_the_impact_rate() {
+        // Impulse trains at each defect's rate for the paper's bearing at 6000 rpm
+        // (BPFO 350, BPFI 450, 2 BSF 787.5 Hz) through a 5 kHz resonance, with a
+        // strong 1x line: each is named, with a clear margin.
+        let freqs = paper_bearing_at(6000.0);
+        let (fs, n) = (25600.0, 16384);
+        for (kind, rate) in [
+            (DefectKind::Outer, freqs.bpfo),
+            (DefectKind::Inner, freqs.bpfi),
+            (DefectKind::Ball, freqs.ball_defect()),
+        ] {
+            let x = ringing(rate, 5000.0, &[(100.0, 20.0)], fs, n);
+            let a = analyse(&x, fs, &freqs, None).unwrap();
+            let d = a.diagnosis.unwrap();
+            assert_eq!(d.kind, kind, "{d:?}");
+            assert!(d.margin > 2.0, "{d:?}");
+            assert!(
+                (a.peaks[0].freq_hz - rate).abs() < 0.02 * a.spectrum.df,
+                "{:?}",
+                a.peaks[0]
+            );
+        }
+    }
+
+    #[test]
+    fn labels_name_harmonics_and_sidebands() {
+        let f = paper_bearing_at(3000.0); // f_r 50, FTF 21.875, BPFO 175, BPFI 225, BSF 196.875
+        let names = |hz: f64| -> Vec<String> {
+            label_envelope_line(hz, &f, 0.01)
+                .iter()
+                .map(std::string::ToString::to_string)
+                .collect()
+        };
+        assert_eq!(names(225.0), ["BPFI", "BPFO + f_r"]);
+        assert_eq!(names(275.0), ["BPFI + f_r", "BPFO + 2 f_r"]);
+        // BPFO is f_vc, and with N = 8, d = 1/8 also BPFI - f_r (BPFO + BPFI = 8 f_r)
+        // and BSF - FTF (3.9375 - 0.4375 = 3.5 f_r).
+        assert_eq!(names(175.0), ["BPFO = f_vc", "BPFI − f_r", "BSF − FTF"]);
+        assert_eq!(names(125.0), ["BPFO − f_r", "BPFI − 2 f_r"]);
+        assert_eq!(names(393.75), ["2 BSF"]);
+        assert_eq!(names(393.75 + 21.875), ["2 BSF + FTF"]);
+        assert_eq!(names(393.75 + 2.0 * 21.875), ["2 BSF + 2 FTF"]);
+        assert_eq!(names(150.0), ["3 f_r"]);
+        assert_eq!(names(43.75), ["2 FTF"]);
+        assert!(names(333.0).is_empty());
+        let l = label_envelope_line(393.75 - 21.875, &f, 0.01)[0];
+        assert_eq!(l.ascii(), "2BSF-FTF");
+        assert!((l.frequency(&f) - 371.875).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_bands_and_records_are_refused() {
+        assert!(matches!(
+            Band::new(5.0, 5.0),
+            Err(EnvelopeError::BadBand { .. })
+        ));
+        assert!(matches!(
+            Band::new(-1.0, 5.0),
+            Err(EnvelopeError::BadBand { .. })
+        ));
+        assert!(matches!(
+            Band::new(0.0, f64::NAN),
+            Err(EnvelopeError::BadBand { .. })
+        ));
+        let f = paper_bearing_at(3000.0);
+        let x = vec![0.0; 1000];
+        let e = analyse(&x, 1000.0, &f, Some(band(600.0, 900.0))).unwrap_err();
+        assert!(matches!(e, EnvelopeError::AboveNyquist { .. }), "{e}");
+        // At 3000 rpm the forcing lines reach 1125 Hz: a 2 kHz rate leaves no room.
+        let e = analyse(&x, 2000.0, &f, None).unwrap_err();
+        assert!(e.to_string().contains("1125"), "{e}");
+        assert!(matches!(
+            analyse(&x[..5], 2000.0, &f, None),
+            Err(EnvelopeError::TooShort(5))
+        ));
+    }
+}

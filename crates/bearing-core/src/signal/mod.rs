@@ -1,0 +1,8 @@
+//! Signal processing on sampled records: spectra with their lines named after the
+//! model's frequencies ([`spectrum`]), the envelope analysis of a localized defect
+//! ([`envelope`]) and the 0-1 test for chaos ([`zero_one`]). Nothing here runs the
+//! model.
+
+pub mod envelope;
+pub mod spectrum;
+pub mod zero_one;

@@ -1,0 +1,249 @@
+//! `bearing calibrate`: a derivative-free search over the parameters the paper does not
+//! give, for the set that reproduces most of its claims.
+//!
+//! # The objective
+//!
+//! Each candidate set is judged by [`crate::claims::evaluate`] (every claim of
+//! `paper/claims.toml`, or those selected). Candidates rank by the number of failed
+//! claims, then by the summed distance; as one number for the optimisers,
+//!
+//! ```text
+//! score = failed (n MAX_DISTANCE + 1) + sum of distances,
+//! ```
+//!
+//! so one more failed claim outweighs any distance (n claims count at most
+//! `n MAX_DISTANCE`).
+//!
+//! # The search
+//!
+//! The free parameters (and a searchable reading) map to the unit cube
+//! ([`space`]). The search evaluates a space-filling design first (the first points of
+//! an Owen-scrambled Sobol sequence, scrambled with the seed), then refines from the
+//! best design point with Nelder-Mead (argmin) by default, or CMA-ES (crate `cmaes`),
+//! particle swarm (argmin) or the Sobol sequence continued ([`methods`]).
+//!
+//! The measured comparison (`paper/CALIBRATION.md`; 28 claims, quick profile, three
+//! free parameters, a 16-point design then 48 evaluations, best failed / distance):
+//!
+//! | method | seed 1 | seed 2 |
+//! |---|---|---|
+//! | design alone (16) | 10 / 27.63 | 13 / 26.55 |
+//! | Sobol continued | 10 / 27.63 | 11 / 28.44 |
+//! | CMA-ES | 10 / 27.63 | 11 / 29.42 |
+//! | particle swarm | 10 / 27.63 | 10 / 31.74 |
+//! | Nelder-Mead | **9 / 28.14** | **10 / 26.56** |
+//!
+//! Nelder-Mead was best on both seeds (and reached its seed-2 result after 12 of the
+//! 48 evaluations), so it is the default.
+//!
+//! # Determinism, parallelism, checkpoints
+//!
+//! Candidates are evaluated in parallel (rayon); the result depends on the seed, never
+//! on the thread count: evaluations are indexed by their place in the search's batches,
+//! not by the clock. Every evaluation is appended to `checkpoint.log` as soon as it is
+//! done; `--resume` runs the deterministic search again from its start and answers
+//! from the log every point it holds, so a resumed search ends exactly where an
+//! uninterrupted one would ([`evaluator`]).
+//!
+//! # Outputs (in DIR)
+//!
+//! `evaluations.csv`, `best.toml`, `pareto.csv`, `conflicts.csv`, `search.json`
+//! ([`outputs`]), and `checkpoint.log`.
+
+pub mod evaluator;
+pub mod methods;
+pub mod outputs;
+pub mod shard;
+pub mod space;
+
+use crate::claims::{ClaimSet, Profile};
+use bearing_core::config::Params;
+use evaluator::{Entry, Evaluator};
+use methods::Method;
+use serde::Serialize;
+use space::Space;
+use std::path::{Path, PathBuf};
+
+/// Which part of the search an evaluation belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Phase {
+    Design,
+    Refine,
+}
+
+impl Phase {
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Design => "design",
+            Phase::Refine => "refine",
+        }
+    }
+}
+
+/// What identifies a search: a `--resume` must give the same.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Search {
+    pub space: Space,
+    pub claims: Vec<String>,
+    pub seed: u32,
+    pub budget: usize,
+    pub design: usize,
+    pub method: Method,
+    pub profile: Profile,
+    pub params: Params,
+}
+
+/// The files of a search in DIR.
+pub const CHECKPOINT: &str = "checkpoint.log";
+pub const SEARCH_JSON: &str = "search.json";
+
+/// Bad input to a search (exit code 2).
+#[derive(Debug, thiserror::Error)]
+pub enum CalibrateError {
+    #[error(transparent)]
+    Space(#[from] space::SpaceError),
+    #[error("--budget = 0: need at least one evaluation")]
+    Budget,
+    #[error("--design = {design}: must be between 1 and --budget = {budget}")]
+    Design { design: usize, budget: usize },
+    #[error(
+        "{dir} already holds a search ({file}); give --resume to continue it, or another --out"
+    )]
+    Exists { dir: String, file: String },
+    #[error("--resume: {dir} holds no search ({file} is missing)")]
+    NothingToResume { dir: String, file: String },
+    #[error("--resume: {dir} holds a different search: its {field} differs (there: {there}; given: {given})")]
+    Different {
+        dir: String,
+        field: String,
+        there: String,
+        given: String,
+    },
+    #[error(transparent)]
+    Checkpoint(#[from] evaluator::BadCheckpoint),
+}
+
+/// The identity of `search` as JSON (what `search.json` holds under "search").
+pub fn identity_json(search: &Search) -> serde_json::Value {
+    serde_json::to_value(search).expect("a search serialises")
+}
+
+/// Check DIR before any work: a fresh search needs a DIR without a search, a resume
+/// one with the same search. Returns the records of the checkpoint to answer from.
+pub fn prepare(
+    dir: &Path,
+    search: &Search,
+    resume: bool,
+) -> Result<Vec<evaluator::Record>, CalibrateError> {
+    let json = dir.join(SEARCH_JSON);
+    let log = dir.join(CHECKPOINT);
+    if !resume {
+        for f in [&json, &log] {
+            if f.exists() {
+                return Err(CalibrateError::Exists {
+                    dir: dir.display().to_string(),
+                    file: f.file_name().unwrap().to_string_lossy().into_owned(),
+                });
+            }
+        }
+        return Ok(vec![]);
+    }
+    let text = std::fs::read_to_string(&json).map_err(|_| CalibrateError::NothingToResume {
+        dir: dir.display().to_string(),
+        file: SEARCH_JSON.into(),
+    })?;
+    let there: serde_json::Value = serde_json::from_str(&text).unwrap_or(serde_json::Value::Null);
+    let given = identity_json(search);
+    for field in given.as_object().expect("an object").keys() {
+        let (a, b) = (&there["search"][field], &given[field]);
+        if a != b {
+            return Err(CalibrateError::Different {
+                dir: dir.display().to_string(),
+                field: field.clone(),
+                there: crate::claims::report::shorten(&a.to_string()),
+                given: crate::claims::report::shorten(&b.to_string()),
+            });
+        }
+    }
+    Ok(evaluator::read_checkpoint(
+        &log,
+        search.space.dims.len(),
+        search.claims.len(),
+    )?)
+}
+
+/// The default design size: a quarter of the budget, rounded down to a power of two
+/// (Sobol points balance best in powers of two), at least one.
+pub fn default_design(budget: usize) -> usize {
+    let quarter = (budget / 4).max(1);
+    1 << (usize::BITS - 1 - quarter.leading_zeros())
+}
+
+/// What a finished (or stopped) search gives.
+pub struct Finished {
+    pub entries: Vec<Entry>,
+    pub interrupted: bool,
+    /// Evaluations made by this process (not answered from the checkpoint).
+    pub fresh: usize,
+}
+
+/// Run `search` (its runs' claims `set`), appending to DIR's checkpoint. `known`: the
+/// checkpoint's records; `stop_after`: stop after this many new evaluations (tests of
+/// `--resume`); `progress(entry, done)` after each evaluation.
+pub fn run(
+    dir: &Path,
+    search: &Search,
+    set: &ClaimSet,
+    known: Vec<evaluator::Record>,
+    stop_after: Option<usize>,
+    progress: &(dyn Fn(&Entry, usize) + Sync),
+) -> std::io::Result<Finished> {
+    std::fs::create_dir_all(dir)?;
+    let log = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(dir.join(CHECKPOINT))?;
+    let n_known = known.len();
+    let ev = Evaluator::new(
+        &search.space,
+        &search.params,
+        set,
+        search.profile,
+        search.budget,
+        known,
+        log,
+        stop_after,
+        Box::new(progress),
+    );
+    let dims = search.space.dims.len();
+    methods::design(&ev, dims, search.design, search.seed);
+    if !ev.interrupted() {
+        methods::refine(&ev, search.method, dims, search.design, search.seed);
+    }
+    let entries = ev.entries();
+    let fresh = entries.len().saturating_sub(n_known);
+    Ok(Finished {
+        interrupted: ev.interrupted(),
+        entries,
+        fresh,
+    })
+}
+
+/// The paths of the outputs in DIR.
+pub fn output_paths(dir: &Path) -> Vec<PathBuf> {
+    outputs::FILES.iter().map(|f| dir.join(f)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn design_is_a_power_of_two_near_a_quarter() {
+        assert_eq!(default_design(1), 1);
+        assert_eq!(default_design(60), 8);
+        assert_eq!(default_design(200), 32);
+        assert_eq!(default_design(1000), 128);
+    }
+}

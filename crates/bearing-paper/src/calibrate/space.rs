@@ -1,0 +1,368 @@
+//! The search space: every free dimension maps the unit interval onto its values, so
+//! the search works in the unit cube `[0, 1]^d`.
+//!
+//! - `KEY=LO..HI`: `v = LO + u (HI - LO)`;
+//! - `KEY=log:LO..HI` (LO > 0): `v = LO (HI / LO)^u`;
+//! - `KEY=a|b|c`: choice `floor(u n)` of the `n` values (the last for `u = 1`);
+//! - a reading `regime=strict|visual` (given to `--reading`) is a choice too, and
+//!   `regime=visual` a fixed reading.
+//!
+//! Integer parameters (`balls`) take the value rounded to the nearest integer.
+
+use crate::claims::{ClaimSet, Profile, Readings};
+use bearing_core::config::{ParamError, Params};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// How one free parameter's unit interval maps to its values.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "scale", rename_all = "lowercase")]
+pub enum Scale {
+    Linear { lo: f64, hi: f64 },
+    Log { lo: f64, hi: f64 },
+    Choice { values: Vec<String> },
+}
+
+/// One free dimension: a parameter key or a reading, and its scale.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Dim {
+    /// A parameter key (`damping_ns_per_m`) or `reading:regime`.
+    pub key: String,
+    #[serde(flatten)]
+    pub scale: Scale,
+}
+
+/// A value of one dimension at a point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Number(f64),
+    Text(String),
+}
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Number(v) => write!(f, "{v:?}"),
+            Value::Text(s) => f.write_str(s),
+        }
+    }
+}
+
+/// Prefix of the dimension keys that are readings, not parameters.
+pub const READING_PREFIX: &str = "reading:";
+
+/// Bad search input: which part, what was given, why.
+#[derive(Debug, thiserror::Error)]
+pub enum SpaceError {
+    #[error("--free: no free parameter given (e.g. --free damping_ns_per_m=100..400)")]
+    Empty,
+    #[error("--free `{given}`: {reason}")]
+    Free { given: String, reason: String },
+    #[error("--reading `{given}`: {reason}")]
+    Reading { given: String, reason: String },
+}
+
+fn free_err(given: &str, reason: impl Into<String>) -> SpaceError {
+    SpaceError::Free {
+        given: crate::claims::report::shorten(given),
+        reason: reason.into(),
+    }
+}
+
+impl Dim {
+    /// Parse `KEY=LO..HI`, `KEY=log:LO..HI` or `KEY=a|b|c`.
+    pub fn parse(given: &str) -> Result<Dim, SpaceError> {
+        let (key, spec) = given
+            .split_once('=')
+            .ok_or_else(|| free_err(given, "expected KEY=LO..HI, KEY=log:LO..HI or KEY=a|b"))?;
+        let (key, spec) = (key.trim().to_string(), spec.trim());
+        if spec.contains('|') {
+            let values: Vec<String> = spec.split('|').map(|v| v.trim().to_string()).collect();
+            if values.iter().any(String::is_empty) || values.len() < 2 {
+                return Err(free_err(
+                    given,
+                    "a choice needs two or more non-empty values",
+                ));
+            }
+            return Ok(Dim {
+                key,
+                scale: Scale::Choice { values },
+            });
+        }
+        let (log, range) = match spec.strip_prefix("log:") {
+            Some(r) => (true, r),
+            None => (false, spec),
+        };
+        let (lo, hi) = range
+            .split_once("..")
+            .ok_or_else(|| free_err(given, "expected LO..HI, e.g. 100..400"))?;
+        let num = |s: &str| {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| free_err(given, format!("`{}` is not a finite number", s.trim())))
+        };
+        let (lo, hi) = (num(lo)?, num(hi)?);
+        if lo >= hi {
+            return Err(free_err(
+                given,
+                format!("LO = {lo} must be below HI = {hi}"),
+            ));
+        }
+        if log && lo <= 0.0 {
+            return Err(free_err(
+                given,
+                format!("a log range needs LO > 0, got {lo}"),
+            ));
+        }
+        let scale = if log {
+            Scale::Log { lo, hi }
+        } else {
+            Scale::Linear { lo, hi }
+        };
+        Ok(Dim { key, scale })
+    }
+
+    /// The value at `u` in `[0, 1]`.
+    pub fn value(&self, u: f64) -> Value {
+        let u = u.clamp(0.0, 1.0);
+        match &self.scale {
+            Scale::Linear { lo, hi } => Value::Number(lo + u * (hi - lo)),
+            Scale::Log { lo, hi } => Value::Number(lo * (hi / lo).powf(u)),
+            Scale::Choice { values } => {
+                let i = ((u * values.len() as f64) as usize).min(values.len() - 1);
+                Value::Text(values[i].clone())
+            }
+        }
+    }
+
+    /// The reading's name when this dimension is a reading.
+    pub fn reading(&self) -> Option<&str> {
+        self.key.strip_prefix(READING_PREFIX)
+    }
+}
+
+/// The free dimensions and the fixed readings of a search.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Space {
+    pub dims: Vec<Dim>,
+    /// `--reading` values with one choice, as given.
+    pub fixed_readings: Vec<String>,
+}
+
+impl Space {
+    /// Parse `--free` items and `--reading` items, and check each against the base
+    /// parameter set and the claims' runs.
+    pub fn parse(
+        free: &[String],
+        readings: &[String],
+        base: &Params,
+        set: &ClaimSet,
+    ) -> Result<Space, SpaceError> {
+        let mut dims = vec![];
+        for f in free.iter().filter(|f| !f.trim().is_empty()) {
+            let d = Dim::parse(f)?;
+            check_key(&d, f, base, set)?;
+            if dims.iter().any(|o: &Dim| o.key == d.key) {
+                return Err(free_err(f, format!("`{}` is free twice", d.key)));
+            }
+            dims.push(d);
+        }
+        if dims.is_empty() {
+            return Err(SpaceError::Empty);
+        }
+        let mut fixed_readings = vec![];
+        for r in readings {
+            let bad = |reason: String| SpaceError::Reading {
+                given: crate::claims::report::shorten(r),
+                reason,
+            };
+            let (name, values) = r
+                .split_once('=')
+                .ok_or_else(|| bad("expected NAME=VALUE or NAME=a|b".into()))?;
+            for v in values.split('|') {
+                Readings::default()
+                    .set(&format!("{}={}", name.trim(), v.trim()))
+                    .map_err(|e| bad(e.to_string()))?;
+            }
+            if values.contains('|') {
+                let values = values.split('|').map(|v| v.trim().to_string()).collect();
+                dims.push(Dim {
+                    key: format!("{READING_PREFIX}{}", name.trim()),
+                    scale: Scale::Choice { values },
+                });
+            } else {
+                fixed_readings.push(r.trim().to_string());
+            }
+        }
+        Ok(Space {
+            dims,
+            fixed_readings,
+        })
+    }
+
+    /// The parameter set and readings at the unit-cube point `u`.
+    pub fn at(&self, base: &Params, u: &[f64]) -> Result<(Params, Readings), ParamError> {
+        let mut params = base.clone();
+        let mut readings = Readings::default();
+        for r in &self.fixed_readings {
+            readings.set(r).expect("checked when parsed");
+        }
+        for (d, &x) in self.dims.iter().zip(u) {
+            let v = d.value(x);
+            match d.reading() {
+                Some(name) => readings
+                    .set(&format!("{name}={v}"))
+                    .expect("checked when parsed"),
+                None => params = set_param(&params, &d.key, &v)?,
+            }
+        }
+        Ok((params, readings))
+    }
+
+    /// The values at `u`, one per dimension.
+    pub fn values(&self, u: &[f64]) -> Vec<Value> {
+        self.dims.iter().zip(u).map(|(d, &x)| d.value(x)).collect()
+    }
+}
+
+/// Set one parameter from a search value. The only use of the string-keyed parameter
+/// API in the search: integer parameters (`balls`) take the number rounded.
+pub fn set_param(params: &Params, key: &str, value: &Value) -> Result<Params, ParamError> {
+    match value {
+        Value::Text(s) => params.set(key, s),
+        Value::Number(v) => {
+            let table = toml::Table::try_from(params).expect("Params is a TOML table");
+            let integer = table.values().any(|section| {
+                section
+                    .as_table()
+                    .and_then(|t| t.get(key))
+                    .is_some_and(toml::Value::is_integer)
+            });
+            if integer {
+                params.set(key, &format!("{}", v.round() as i64))
+            } else {
+                params.set(key, &format!("{v:?}"))
+            }
+        }
+    }
+}
+
+/// A free key must be a parameter that the runs do not all set, and its ends (or
+/// every choice) must make a valid parameter set.
+fn check_key(d: &Dim, given: &str, base: &Params, set: &ClaimSet) -> Result<(), SpaceError> {
+    if d.key.starts_with(READING_PREFIX) || !Params::keys().contains(&d.key.as_str()) {
+        return Err(free_err(
+            given,
+            format!(
+                "`{}` is not a parameter; known: {}",
+                d.key,
+                Params::keys().join(", ")
+            ),
+        ));
+    }
+    let overrides = overridden_keys(set);
+    let runs = set.runs_needed();
+    if overrides
+        .get(&d.key)
+        .is_some_and(|by| by.len() == runs.len())
+    {
+        return Err(free_err(
+            given,
+            format!(
+                "`{}` is set by every claims run ({}), so freeing it changes nothing",
+                d.key,
+                runs.join(", ")
+            ),
+        ));
+    }
+    let probes: Vec<Value> = match &d.scale {
+        Scale::Choice { values } => values.iter().map(|v| Value::Text(v.clone())).collect(),
+        _ => vec![d.value(0.0), d.value(0.5), d.value(1.0)],
+    };
+    for v in probes {
+        set_param(base, &d.key, &v)
+            .map_err(|e| free_err(given, format!("at {} = {v}: {e}", d.key)))?;
+    }
+    Ok(())
+}
+
+/// For each parameter key some claims run sets itself, the runs that set it.
+pub fn overridden_keys(set: &ClaimSet) -> BTreeMap<String, Vec<String>> {
+    let mut out: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for run in set.runs_needed() {
+        let spec = set
+            .run_spec(&run, Profile::Quick)
+            .expect("checked when the claims were read");
+        for key in spec.overridden_keys() {
+            out.entry(key).or_default().push(run.clone());
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dimensions_map_the_unit_interval() {
+        let lin = Dim::parse("gap_um=10..20").unwrap();
+        assert_eq!(lin.value(0.25), Value::Number(12.5));
+        let log = Dim::parse("damping_ns_per_m=log:10..1000").unwrap();
+        let Value::Number(mid) = log.value(0.5) else {
+            panic!()
+        };
+        assert!((mid - 100.0).abs() < 1e-9, "geometric middle: {mid}");
+        let c = Dim::parse("model=improved|traditional").unwrap();
+        assert_eq!(c.value(0.49), Value::Text("improved".into()));
+        assert_eq!(c.value(0.5), Value::Text("traditional".into()));
+        assert_eq!(c.value(1.0), Value::Text("traditional".into()));
+    }
+
+    #[test]
+    fn bad_dimensions_name_the_problem() {
+        for (given, needle) in [
+            ("gap_um", "KEY=LO..HI"),
+            ("gap_um=20..10", "below HI"),
+            ("gap_um=5..5", "below HI"),
+            ("gap_um=a..10", "`a`"),
+            ("gap_um=log:0..10", "LO > 0"),
+            ("model=improved|", "non-empty"),
+        ] {
+            let e = Dim::parse(given).unwrap_err().to_string();
+            assert!(e.contains(needle), "{given}: {e}");
+        }
+    }
+
+    #[test]
+    fn integer_parameters_are_rounded() {
+        let p = set_param(&Params::paper(), "balls", &Value::Number(8.6)).unwrap();
+        assert_eq!(p.bearing.balls, 9);
+    }
+
+    #[test]
+    fn free_keys_are_checked_against_the_runs() {
+        let set = ClaimSet::embedded();
+        let base = Params::paper();
+        let parse = |free: &str| Space::parse(&[free.to_string()], &[], &base, &set);
+        assert!(parse("speed_rpm=100..200")
+            .unwrap_err()
+            .to_string()
+            .contains("every claims run"));
+        assert!(parse("gap_mm=1..2")
+            .unwrap_err()
+            .to_string()
+            .contains("not a parameter"));
+        assert!(parse("mass_kg=0..2")
+            .unwrap_err()
+            .to_string()
+            .contains("mass_kg"));
+        // Swept by one run, set for the others: allowed.
+        assert!(parse("gap_um=5..20").is_ok());
+        let overrides = overridden_keys(&set);
+        assert_eq!(overrides["gap_um"], vec!["sweep-gap".to_string()]);
+        assert!(overrides["model"].contains(&"compare-840".to_string()));
+    }
+}

@@ -1,0 +1,432 @@
+//! The paper's claims as executable checks.
+//!
+//! `paper/claims.toml` states every claim of the paper as data: which run measures it
+//! (a steady point, the two contact models at one speed, or a sweep), which statistic,
+//! the target and its tolerance. [`evaluate`] runs each run the selected claims need
+//! once (one speed sweep serves every Fig. 4 claim and the jumping phenomenon), judges
+//! every claim, and returns for each whether it holds and a continuous *distance*: 0
+//! when it holds, about 1 when it misses by its own tolerance, larger the further it
+//! misses (capped at [`MAX_DISTANCE`]), so that a search over the unknown parameters
+//! ([`crate::calibrate`]) can rank near-misses.
+//!
+//! Failing claims are a measurement, not an error: [`ClaimsError`] is only bad input
+//! (an unknown claim id, a malformed claims file) or a run that could not be made.
+//!
+//! # Readings
+//!
+//! Where the paper's words admit two readings that are not model parameters, the
+//! evaluation takes them as [`Readings`]. The regime reading says what "periodic",
+//! "quasi-periodic" and "chaotic" mean for a value of a sweep: the classifier's strict
+//! class ([`RegimeReading::Strict`]), or what the bifurcation diagram shows at that
+//! value ([`RegimeReading::Visual`]): one line when the VC-section points spread over
+//! less than [`VISUAL_LINE_FRACTION`] of the diagram's Y range, chaotic when the
+//! strict class is, quasi-periodic otherwise. Readings of the model itself (the gap
+//! convention, the radial load) are parameters of the parameter set.
+
+pub mod check;
+pub mod report;
+pub mod runs;
+
+use bearing_core::config::{ParamError, Params};
+use check::{Check, Outcome};
+use rayon::prelude::*;
+use runs::{RunOutput, RunSpec};
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt;
+
+/// The claims as committed, compiled in so that the binary runs from any directory.
+pub const CLAIMS_TOML: &str = include_str!("../../../../paper/claims.toml");
+
+/// Largest distance one claim contributes: a claim that cannot be measured at all (no
+/// spectral line where one is asked for) counts this much, and no single far miss
+/// outweighs ten near misses in a search.
+pub const MAX_DISTANCE: f64 = 10.0;
+
+/// A section spreading over less than this fraction of the bifurcation diagram's Y
+/// range reads as one line: about a line width plus a marker on a printed figure.
+pub const VISUAL_LINE_FRACTION: f64 = 0.02;
+
+/// How much work a claims evaluation gets: `quick` for tests and the calibration search,
+/// `paper` for the committed reproduction report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Profile {
+    Quick,
+    #[default]
+    Paper,
+}
+
+impl Profile {
+    pub fn name(self) -> &'static str {
+        match self {
+            Profile::Quick => "quick",
+            Profile::Paper => "paper",
+        }
+    }
+}
+
+impl std::str::FromStr for Profile {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "quick" => Ok(Profile::Quick),
+            "paper" => Ok(Profile::Paper),
+            other => Err(format!(
+                "profile `{other}` is not known: allowed are `quick` and `paper`"
+            )),
+        }
+    }
+}
+
+impl fmt::Display for Profile {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// What the paper's regime words mean for a value of a sweep (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RegimeReading {
+    #[default]
+    Strict,
+    Visual,
+}
+
+impl RegimeReading {
+    pub const ALL: [RegimeReading; 2] = [RegimeReading::Strict, RegimeReading::Visual];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            RegimeReading::Strict => "strict",
+            RegimeReading::Visual => "visual",
+        }
+    }
+}
+
+impl std::str::FromStr for RegimeReading {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        RegimeReading::ALL
+            .into_iter()
+            .find(|r| r.name() == s)
+            .ok_or_else(|| {
+                format!("regime reading `{s}` is not known: allowed are `strict` and `visual`")
+            })
+    }
+}
+
+/// The readings of the paper's words an evaluation uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Readings {
+    pub regime: RegimeReading,
+}
+
+impl Readings {
+    /// Apply `NAME=VALUE` (`regime=visual`), as given to `--reading`.
+    pub fn set(&mut self, assignment: &str) -> Result<(), ClaimsError> {
+        let bad = |reason: String| ClaimsError::Reading {
+            given: report::shorten(assignment),
+            reason,
+        };
+        let (name, value) = assignment
+            .split_once('=')
+            .ok_or_else(|| bad("expected NAME=VALUE, e.g. --reading regime=visual".into()))?;
+        match name.trim() {
+            "regime" => self.regime = value.trim().parse().map_err(bad)?,
+            other => {
+                return Err(bad(format!(
+                    "no reading `{}`; known: regime (strict|visual)",
+                    report::shorten(other)
+                )))
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One claim of the paper (one `[[claim]]` of `paper/claims.toml`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Claim {
+    pub id: String,
+    /// The figure or phenomenon the claim belongs to; a group holds when all its
+    /// claims hold.
+    pub group: String,
+    pub figure: String,
+    /// The paper's words, short.
+    pub paper: String,
+    /// The run that measures it (a key of `[runs]`).
+    pub run: String,
+    pub check: Check,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ClaimsFile {
+    runs: BTreeMap<String, toml::Table>,
+    claim: Vec<Claim>,
+}
+
+/// A parsed claims file: the runs (each as its profile-merged table is read on use)
+/// and the claims, in file order.
+#[derive(Debug, Clone)]
+pub struct ClaimSet {
+    runs: BTreeMap<String, toml::Table>,
+    pub claims: Vec<Claim>,
+}
+
+/// Bad input to a claims evaluation, or a run that failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ClaimsError {
+    #[error("claims file {origin}: {message}")]
+    File { origin: String, message: String },
+    #[error("claim `{id}` is not known; known ids: {known}")]
+    UnknownClaim { id: String, known: String },
+    #[error("--reading `{given}`: {reason}")]
+    Reading { given: String, reason: String },
+    #[error("run `{run}`: {source}")]
+    Param {
+        run: String,
+        #[source]
+        source: ParamError,
+    },
+    #[error("run `{run}`: {message}")]
+    Run { run: String, message: String },
+}
+
+impl ClaimsError {
+    /// Whether the error is the user's input (exit code 2) rather than a failed run.
+    pub fn is_bad_input(&self) -> bool {
+        !matches!(self, ClaimsError::Run { .. })
+    }
+}
+
+impl ClaimSet {
+    /// `paper/claims.toml` as compiled in.
+    pub fn embedded() -> ClaimSet {
+        ClaimSet::parse(CLAIMS_TOML, "paper/claims.toml")
+            .expect("paper/claims.toml is valid (guarded by a test)")
+    }
+
+    /// Parse and check a claims file: every claim names a run that exists, every run
+    /// reads under both profiles, ids are unique, and every check is well formed.
+    pub fn parse(text: &str, origin: &str) -> Result<ClaimSet, ClaimsError> {
+        let file_err = |message: String| ClaimsError::File {
+            origin: origin.to_string(),
+            message,
+        };
+        let file: ClaimsFile = toml::from_str(text).map_err(|e| file_err(e.to_string()))?;
+        let set = ClaimSet {
+            runs: file.runs,
+            claims: file.claim,
+        };
+        let mut ids = BTreeSet::new();
+        for c in &set.claims {
+            if !ids.insert(c.id.as_str()) {
+                return Err(file_err(format!("claim id `{}` appears twice", c.id)));
+            }
+            for run in c.check.runs(&c.run) {
+                if !set.runs.contains_key(run) {
+                    return Err(file_err(format!(
+                        "claim `{}` uses run `{run}`, which [runs] does not define",
+                        c.id
+                    )));
+                }
+            }
+            c.check
+                .validate()
+                .map_err(|m| file_err(format!("claim `{}`: {m}", c.id)))?;
+        }
+        for profile in [Profile::Quick, Profile::Paper] {
+            for name in set.runs.keys() {
+                set.run_spec(name, profile)?;
+            }
+        }
+        for c in &set.claims {
+            for run in c.check.runs(&c.run) {
+                let kind = set.run_spec(run, Profile::Quick)?.kind();
+                if kind != c.check.kind() {
+                    return Err(file_err(format!(
+                        "claim `{}`: {} reads a {:?} run, but run `{run}` is a {kind:?} run",
+                        c.id,
+                        c.check.name(),
+                        c.check.kind()
+                    )));
+                }
+            }
+        }
+        Ok(set)
+    }
+
+    /// Only the claims with these ids (all when `ids` is empty), in file order.
+    pub fn select(&self, ids: &[String]) -> Result<ClaimSet, ClaimsError> {
+        for id in ids {
+            if !self.claims.iter().any(|c| &c.id == id) {
+                return Err(ClaimsError::UnknownClaim {
+                    id: report::shorten(id),
+                    known: self
+                        .claims
+                        .iter()
+                        .map(|c| c.id.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                });
+            }
+        }
+        let claims = self
+            .claims
+            .iter()
+            .filter(|c| ids.is_empty() || ids.contains(&c.id))
+            .cloned()
+            .collect();
+        Ok(ClaimSet {
+            runs: self.runs.clone(),
+            claims,
+        })
+    }
+
+    /// The run `name` under `profile`: the shared keys, then the profile's table.
+    pub fn run_spec(&self, name: &str, profile: Profile) -> Result<RunSpec, ClaimsError> {
+        let table = self.runs.get(name).ok_or_else(|| ClaimsError::Run {
+            run: name.to_string(),
+            message: "no such run".into(),
+        })?;
+        let mut merged = toml::Table::new();
+        for (k, v) in table {
+            if k != "quick" && k != "paper" {
+                merged.insert(k.clone(), v.clone());
+            }
+        }
+        if let Some(over) = table.get(profile.name()).and_then(|v| v.as_table()) {
+            for (k, v) in over {
+                merged.insert(k.clone(), v.clone());
+            }
+        }
+        RunSpec::from_table(merged).map_err(|message| ClaimsError::File {
+            origin: "paper/claims.toml".into(),
+            message: format!("[runs.{name}] ({} profile): {message}", profile.name()),
+        })
+    }
+
+    /// The names of the runs the claims need, sorted.
+    pub fn runs_needed(&self) -> Vec<String> {
+        let names: BTreeSet<&str> = self
+            .claims
+            .iter()
+            .flat_map(|c| c.check.runs(&c.run))
+            .collect();
+        names.into_iter().map(str::to_string).collect()
+    }
+}
+
+/// One claim, judged.
+#[derive(Debug, Clone, Serialize)]
+pub struct Judged {
+    pub id: String,
+    pub group: String,
+    pub figure: String,
+    pub paper: String,
+    pub run: String,
+    pub measure: &'static str,
+    #[serde(flatten)]
+    pub outcome: Outcome,
+}
+
+/// A whole evaluation: every selected claim judged, with what it was judged under.
+#[derive(Debug, Clone, Serialize)]
+pub struct Evaluation {
+    pub profile: Profile,
+    pub readings: Readings,
+    pub claims: Vec<Judged>,
+}
+
+impl Evaluation {
+    pub fn passed(&self) -> usize {
+        self.claims.iter().filter(|c| c.outcome.pass).count()
+    }
+
+    pub fn failed(&self) -> usize {
+        self.claims.len() - self.passed()
+    }
+
+    /// Summed distance of all claims (0 when all hold).
+    pub fn total_distance(&self) -> f64 {
+        self.claims.iter().map(|c| c.outcome.distance).sum()
+    }
+
+    /// Groups in order of first appearance, each with whether all its claims hold.
+    pub fn groups(&self) -> Vec<(String, bool)> {
+        let mut out: Vec<(String, bool)> = vec![];
+        for c in &self.claims {
+            match out.iter_mut().find(|(g, _)| *g == c.group) {
+                Some((_, ok)) => *ok &= c.outcome.pass,
+                None => out.push((c.group.clone(), c.outcome.pass)),
+            }
+        }
+        out
+    }
+
+    pub fn groups_passed(&self) -> usize {
+        self.groups().iter().filter(|(_, ok)| *ok).count()
+    }
+}
+
+/// The outputs of a claim set's runs, by run name.
+pub type Outputs = BTreeMap<String, RunOutput>;
+
+/// Make every run the claims of `set` need, once each and in parallel. The outputs
+/// depend only on the inputs, never on the thread count.
+pub fn run_all(set: &ClaimSet, params: &Params, profile: Profile) -> Result<Outputs, ClaimsError> {
+    let names = set.runs_needed();
+    let outputs: Vec<(String, RunOutput)> = names
+        .par_iter()
+        .map(|name| {
+            let spec = set.run_spec(name, profile)?;
+            let out = spec.execute(name, params)?;
+            Ok((name.clone(), out))
+        })
+        .collect::<Result<_, ClaimsError>>()?;
+    Ok(outputs.into_iter().collect())
+}
+
+/// Judge every claim of `set` on runs already made ([`run_all`]) under `readings`.
+pub fn judge_all(
+    set: &ClaimSet,
+    outputs: &Outputs,
+    profile: Profile,
+    readings: Readings,
+) -> Evaluation {
+    let claims = set
+        .claims
+        .iter()
+        .map(|c| Judged {
+            id: c.id.clone(),
+            group: c.group.clone(),
+            figure: c.figure.clone(),
+            paper: c.paper.clone(),
+            run: c.run.clone(),
+            measure: c.check.name(),
+            outcome: c.check.judge(&c.run, outputs, readings),
+        })
+        .collect();
+    Evaluation {
+        profile,
+        readings,
+        claims,
+    }
+}
+
+/// Evaluate every claim of `set` with `params`: each needed run once (in parallel),
+/// then each claim. The result depends only on the inputs, never on the thread count.
+pub fn evaluate(
+    set: &ClaimSet,
+    params: &Params,
+    profile: Profile,
+    readings: Readings,
+) -> Result<Evaluation, ClaimsError> {
+    let outputs = run_all(set, params, profile)?;
+    Ok(judge_all(set, &outputs, profile, readings))
+}

@@ -1,0 +1,216 @@
+//! An evaluation as a terminal table, as JSON with its provenance, and as the Markdown
+//! table of `paper/REPRODUCTION.md` (generated, never edited by hand).
+
+use super::{Evaluation, Judged};
+use bearing_core::config::Params;
+use std::fmt::Write as _;
+
+/// Echoes of user input are cut to this many characters.
+pub const ECHO_CHARS: usize = 40;
+
+/// `s`, cut to [`ECHO_CHARS`] characters with an ellipsis.
+pub fn shorten(s: &str) -> String {
+    if s.chars().count() <= ECHO_CHARS {
+        s.to_string()
+    } else {
+        s.chars().take(ECHO_CHARS).collect::<String>() + "…"
+    }
+}
+
+fn verdict(c: &Judged) -> &'static str {
+    if c.outcome.pass {
+        "pass"
+    } else {
+        "FAIL"
+    }
+}
+
+/// The table for a terminal: id, paper, measured, verdict, distance.
+pub fn text_table(e: &Evaluation) -> String {
+    let id_w = e
+        .claims
+        .iter()
+        .map(|c| c.id.len())
+        .max()
+        .unwrap_or(2)
+        .max(2);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<id_w$}  {:<4}  {:>8}  paper / measured",
+        "id", "", "distance"
+    );
+    for c in &e.claims {
+        let _ = writeln!(
+            s,
+            "{:<id_w$}  {:<4}  {:>8.3}  {}",
+            c.id,
+            verdict(c),
+            c.outcome.distance,
+            c.paper
+        );
+        let _ = writeln!(
+            s,
+            "{:<id_w$}  {:<4}  {:>8}  → {}",
+            "", "", "", c.outcome.measured
+        );
+    }
+    let _ = write!(
+        s,
+        "{} of {} claims hold ({} of {} groups); summed distance {:.3} ({} profile, regime reading {})",
+        e.passed(),
+        e.claims.len(),
+        e.groups_passed(),
+        e.groups().len(),
+        e.total_distance(),
+        e.profile.name(),
+        e.readings.regime.name(),
+    );
+    s
+}
+
+/// The evaluation as JSON: the claims, the summary and what made them. Everything
+/// in it is deterministic (no wall time, no host), so a committed copy changes only
+/// when a result does.
+pub fn json(e: &Evaluation, params: &Params) -> serde_json::Value {
+    serde_json::json!({
+        "program": "bearing-dynamics",
+        "version": env!("CARGO_PKG_VERSION"),
+        "claims_file": "paper/claims.toml",
+        "profile": e.profile,
+        "readings": e.readings,
+        "params": params,
+        "summary": {
+            "claims": e.claims.len(),
+            "passed": e.passed(),
+            "failed": e.failed(),
+            "groups": e.groups().len(),
+            "groups_passed": e.groups_passed(),
+            "total_distance": e.total_distance(),
+        },
+        "groups": e.groups().iter().map(|(g, ok)| serde_json::json!({"group": g, "pass": ok})).collect::<Vec<_>>(),
+        "claims": e.claims,
+    })
+}
+
+/// Markdown table rows from an evaluation's JSON (as written by [`json`]), so that the
+/// committed report can be regenerated from the committed JSON alone.
+pub fn markdown_table(evaluation: &serde_json::Value) -> String {
+    let mut s =
+        String::from("| id | paper | measured here | holds? | distance |\n|---|---|---|---|---|\n");
+    let cell = |v: &serde_json::Value| v.as_str().unwrap_or("").replace('|', "\\|");
+    for c in evaluation["claims"].as_array().into_iter().flatten() {
+        let pass = c["pass"].as_bool().unwrap_or(false);
+        let mut measured = cell(&c["measured"]);
+        if let Some(strict) = c["strict"].as_str() {
+            let _ = write!(measured, " (strict: {})", strict.replace('|', "\\|"));
+        }
+        let _ = writeln!(
+            s,
+            "| `{}` | {} ({}) | {} | {} | {:.3} |",
+            cell(&c["id"]),
+            cell(&c["paper"]),
+            cell(&c["figure"]),
+            measured,
+            if pass { "yes" } else { "**no**" },
+            c["distance"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    let sum = &evaluation["summary"];
+    let _ = write!(
+        s,
+        "\n{} of {} claims hold, {} of {} groups; summed distance {:.3} ({} profile, regime reading {}).\n",
+        sum["passed"],
+        sum["claims"],
+        sum["groups_passed"],
+        sum["groups"],
+        sum["total_distance"].as_f64().unwrap_or(f64::NAN),
+        evaluation["profile"].as_str().unwrap_or("?"),
+        evaluation["readings"]["regime"].as_str().unwrap_or("?"),
+    );
+    s
+}
+
+/// The groups of claims against several evaluations (the paper's set and the named
+/// sets, `paper/sets/`): one row per group, one column per evaluation; a cell says
+/// whether the group holds and how many of its claims pass. `columns` are
+/// `(name, evaluation JSON)` as `bearing claims --out` writes it.
+pub fn sets_table(columns: &[(&str, serde_json::Value)]) -> String {
+    let mut s = String::from("| group |");
+    for (name, _) in columns {
+        let _ = write!(s, " `{name}` |");
+    }
+    s.push_str("\n|---|");
+    s.push_str(&"---|".repeat(columns.len()));
+    s.push('\n');
+    let groups: Vec<String> = columns
+        .first()
+        .and_then(|(_, e)| e["claims"].as_array())
+        .into_iter()
+        .flatten()
+        .filter_map(|c| c["group"].as_str().map(str::to_string))
+        .fold(Vec::new(), |mut v, g| {
+            if !v.contains(&g) {
+                v.push(g);
+            }
+            v
+        });
+    for g in &groups {
+        let _ = write!(s, "| {g} |");
+        for (_, e) in columns {
+            let of_group: Vec<&serde_json::Value> = e["claims"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter(|c| c["group"].as_str() == Some(g))
+                .collect();
+            let pass = of_group
+                .iter()
+                .filter(|c| c["pass"].as_bool() == Some(true))
+                .count();
+            let verdict = if pass == of_group.len() {
+                "**holds**"
+            } else {
+                "no"
+            };
+            let _ = write!(s, " {verdict} ({pass}/{}) |", of_group.len());
+        }
+        s.push('\n');
+    }
+    s.push_str("| claims / groups |");
+    for (_, e) in columns {
+        let sum = &e["summary"];
+        let _ = write!(
+            s,
+            " {}/{} claims, {}/{} groups |",
+            sum["passed"], sum["claims"], sum["groups_passed"], sum["groups"]
+        );
+    }
+    s.push_str("\n| regime reading |");
+    for (_, e) in columns {
+        let _ = write!(s, " {} |", e["readings"]["regime"].as_str().unwrap_or("?"));
+    }
+    s.push('\n');
+    s
+}
+
+/// Markers around the generated sets table in `paper/CALIBRATION.md`.
+pub const SETS_BEGIN: &str = "<!-- sets table: generated from paper/claims.json and paper/sets/*.claims.json; do not edit -->";
+pub const SETS_END: &str = "<!-- end of sets table -->";
+
+/// Markers around the generated table in `paper/REPRODUCTION.md`.
+pub const TABLE_BEGIN: &str = "<!-- claims table: generated from paper/claims.json by `bearing claims --update-report`; do not edit -->";
+pub const TABLE_END: &str = "<!-- end of claims table -->";
+
+/// `report` with the text between the markers replaced by `table`; `None` when the
+/// markers are missing.
+pub fn replace_table(report: &str, table: &str) -> Option<String> {
+    replace_between(report, TABLE_BEGIN, TABLE_END, table)
+}
+
+/// `text` with what lies between the markers `begin` and `end` replaced by `table`.
+pub fn replace_between(text: &str, begin: &str, end: &str, table: &str) -> Option<String> {
+    let start = text.find(begin)? + begin.len();
+    let stop = text[start..].find(end)? + start;
+    Some(format!("{}\n{}{}", &text[..start], table, &text[stop..]))
+}

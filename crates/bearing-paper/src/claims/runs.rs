@@ -1,0 +1,217 @@
+//! The runs that claims share: their specs (a `[runs.NAME]` table of
+//! `paper/claims.toml`, merged for one profile) and their outputs.
+//!
+//! - `point`: one speed, the steady state of [`bearing_core::dynamics::steady::analyse`]
+//!   (time series, spectrum with labelled peaks, Poincaré section, regime).
+//! - `compare`: the same at one speed for both contact models.
+//! - `sweep`: one parameter, [`bearing_core::dynamics::sweep::run_sweep`] (warm-started, the
+//!   section at the VC period, every value classified).
+
+use super::ClaimsError;
+use bearing_core::config::Params;
+use bearing_core::dynamics::poincare::SectionPeriod;
+use bearing_core::dynamics::steady::{self, SteadyRun, SteadySpec};
+use bearing_core::dynamics::sweep::{self, Direction, SweepParameter, SweepResult, SweepSpec};
+use serde::Deserialize;
+
+/// Which kind of run a check reads (and a claim's run is).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunKind {
+    Point,
+    Compare,
+    Sweep,
+}
+
+/// One steady operating point (`kind = "point"` or `"compare"`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointRun {
+    pub speed_rpm: f64,
+    pub transient_s: f64,
+    pub duration_s: f64,
+    pub sample_rate_hz: f64,
+    #[serde(default = "default_section_samples")]
+    pub section_samples: usize,
+    /// Overrides of the parameter set for this run only.
+    #[serde(default)]
+    pub set: Vec<String>,
+}
+
+fn default_section_samples() -> usize {
+    SteadySpec::default().section_samples
+}
+
+/// One sweep (`kind = "sweep"`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepRun {
+    pub parameter: String,
+    pub from: f64,
+    pub to: f64,
+    pub step: f64,
+    pub direction: String,
+    pub transient_s: f64,
+    pub samples: usize,
+    #[serde(default)]
+    pub set: Vec<String>,
+}
+
+/// A run's spec for one profile.
+#[derive(Debug, Clone)]
+pub enum RunSpec {
+    Point(PointRun),
+    Compare(PointRun),
+    Sweep(SweepRun),
+}
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub enum RunOutput {
+    Point(Box<SteadyRun>),
+    Compare {
+        improved: Box<SteadyRun>,
+        traditional: Box<SteadyRun>,
+    },
+    Sweep(Box<SweepResult>),
+}
+
+impl RunSpec {
+    /// The kind of run, as the checks name it.
+    pub fn kind(&self) -> RunKind {
+        match self {
+            RunSpec::Point(_) => RunKind::Point,
+            RunSpec::Compare(_) => RunKind::Compare,
+            RunSpec::Sweep(_) => RunKind::Sweep,
+        }
+    }
+
+    /// Read a merged `[runs.NAME]` table; `kind` selects the variant.
+    pub fn from_table(mut table: toml::Table) -> Result<RunSpec, String> {
+        let kind = match table.remove("kind") {
+            Some(toml::Value::String(s)) => s,
+            Some(other) => return Err(format!("`kind` = {other}: must be a string")),
+            None => return Err("`kind` is missing (point, compare or sweep)".into()),
+        };
+        let value = toml::Value::Table(table);
+        match kind.as_str() {
+            "point" => value.try_into().map(RunSpec::Point),
+            "compare" => value.try_into().map(RunSpec::Compare),
+            "sweep" => {
+                let s: SweepRun = value.try_into().map_err(|e| e.to_string())?;
+                s.parameter
+                    .parse::<SweepParameter>()
+                    .and(s.direction.parse::<Direction>())?;
+                return Ok(RunSpec::Sweep(s));
+            }
+            other => {
+                return Err(format!(
+                    "`kind` = `{other}`: allowed are point, compare and sweep"
+                ))
+            }
+        }
+        .map_err(|e| e.to_string())
+    }
+
+    /// The parameter keys the run sets itself, whatever the parameter set says: the
+    /// speed of a point, the model of a compare run, the swept parameter, and the
+    /// run's own `set`.
+    pub fn overridden_keys(&self) -> Vec<String> {
+        let (own, sets): (Vec<&str>, &[String]) = match self {
+            RunSpec::Point(p) => (vec!["speed_rpm"], &p.set),
+            RunSpec::Compare(p) => (vec!["speed_rpm", "model"], &p.set),
+            RunSpec::Sweep(s) => {
+                let key = s
+                    .parameter
+                    .parse::<SweepParameter>()
+                    .expect("checked when the file was read")
+                    .key();
+                (vec![key], &s.set)
+            }
+        };
+        let mut keys: Vec<String> = own.into_iter().map(str::to_string).collect();
+        for a in sets {
+            let key = a.split_once('=').map_or(a.as_str(), |(k, _)| k).trim();
+            if !keys.iter().any(|k| k == key) {
+                keys.push(key.to_string());
+            }
+        }
+        keys
+    }
+
+    /// Make the run with `params` (and the run's own `set`).
+    pub fn execute(&self, name: &str, params: &Params) -> Result<RunOutput, ClaimsError> {
+        let param_err = |source| ClaimsError::Param {
+            run: name.to_string(),
+            source,
+        };
+        let run_err = |e: &dyn std::fmt::Display| ClaimsError::Run {
+            run: name.to_string(),
+            message: e.to_string(),
+        };
+        match self {
+            RunSpec::Point(p) => {
+                let params = point_params(p, params, None).map_err(param_err)?;
+                let run = steady::analyse(&params, &steady_spec(p)).map_err(|e| run_err(&e))?;
+                Ok(RunOutput::Point(Box::new(run)))
+            }
+            RunSpec::Compare(p) => {
+                let run_model = |model: &str| -> Result<SteadyRun, ClaimsError> {
+                    let params = point_params(p, params, Some(model)).map_err(param_err)?;
+                    steady::analyse(&params, &steady_spec(p)).map_err(|e| run_err(&e))
+                };
+                let (improved, traditional) =
+                    rayon::join(|| run_model("improved"), || run_model("traditional"));
+                Ok(RunOutput::Compare {
+                    improved: Box::new(improved?),
+                    traditional: Box::new(traditional?),
+                })
+            }
+            RunSpec::Sweep(s) => {
+                let params = params.with_overrides(&s.set).map_err(param_err)?;
+                let spec = sweep_spec(s);
+                let result =
+                    sweep::run_sweep(&params, &spec, &|_, _| {}).map_err(|e| run_err(&e))?;
+                Ok(RunOutput::Sweep(Box::new(result)))
+            }
+        }
+    }
+}
+
+fn point_params(
+    p: &PointRun,
+    params: &Params,
+    model: Option<&str>,
+) -> Result<Params, bearing_core::config::ParamError> {
+    let mut sets = p.set.clone();
+    sets.push(format!("speed_rpm={:?}", p.speed_rpm));
+    if let Some(m) = model {
+        sets.push(format!("model={m}"));
+    }
+    params.with_overrides(&sets)
+}
+
+fn steady_spec(p: &PointRun) -> SteadySpec {
+    SteadySpec {
+        transient_s: p.transient_s,
+        duration_s: p.duration_s,
+        sample_rate_hz: p.sample_rate_hz,
+        section: SectionPeriod::Vc,
+        section_samples: p.section_samples,
+        full_points: 2,
+    }
+}
+
+fn sweep_spec(s: &SweepRun) -> SweepSpec {
+    SweepSpec {
+        parameter: s.parameter.parse().expect("checked when the file was read"),
+        from: s.from,
+        to: s.to,
+        step: s.step,
+        direction: s.direction.parse().expect("checked when the file was read"),
+        transient_s: s.transient_s,
+        samples: s.samples,
+        section: SectionPeriod::Vc,
+        block_size: sweep::DEFAULT_BLOCK_SIZE,
+        load_follows_weight: false,
+    }
+}

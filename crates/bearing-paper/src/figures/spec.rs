@@ -1,0 +1,78 @@
+//! The figure specs: `figures/specs.toml`, compiled in. One table per figure id; the
+//! keys at the table's top level hold for both profiles, and its `quick` and `paper`
+//! sub-tables add to or override them. A generator reads its merged table into its
+//! own typed spec struct (`deny_unknown_fields`, so a misspelt key is an error).
+
+use super::Profile;
+use anyhow::{anyhow, Context, Result};
+use serde::de::DeserializeOwned;
+
+/// The specs as committed, compiled in so the binary runs from any directory.
+pub const SPECS_TOML: &str = include_str!("../../../../figures/specs.toml");
+
+/// Parsed `figures/specs.toml`.
+#[derive(Debug, Clone)]
+pub struct Specs {
+    table: toml::Table,
+}
+
+impl Specs {
+    pub fn embedded() -> Result<Specs> {
+        Specs::parse(SPECS_TOML)
+    }
+
+    pub fn parse(text: &str) -> Result<Specs> {
+        let table: toml::Table = toml::from_str(text).context("figures/specs.toml")?;
+        Ok(Specs { table })
+    }
+
+    /// The merged table of figure `id` under `profile`.
+    pub fn merged(&self, id: &str, profile: Profile) -> Result<toml::Table> {
+        let entry = self
+            .table
+            .get(id)
+            .and_then(|v| v.as_table())
+            .ok_or_else(|| anyhow!("figures/specs.toml has no table [{id}]"))?;
+        let mut out = toml::Table::new();
+        for (k, v) in entry {
+            if k != "quick" && k != "paper" {
+                out.insert(k.clone(), v.clone());
+            }
+        }
+        if let Some(over) = entry.get(profile.name()) {
+            let over = over
+                .as_table()
+                .ok_or_else(|| anyhow!("[{id}.{}] must be a table", profile.name()))?;
+            for (k, v) in over {
+                out.insert(k.clone(), v.clone());
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Read a merged table into a typed spec.
+pub fn typed<T: DeserializeOwned>(id: &str, profile: Profile, table: &toml::Table) -> Result<T> {
+    table
+        .clone()
+        .try_into()
+        .with_context(|| format!("figures/specs.toml [{id}] ({} profile)", profile.name()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn profile_table_overrides_the_shared_keys() {
+        let s =
+            Specs::parse("[figX]\nspeed_rpm = 900.0\nsamples = 10\n[figX.paper]\nsamples = 200\n")
+                .unwrap();
+        let q = s.merged("figX", Profile::Quick).unwrap();
+        let p = s.merged("figX", Profile::Paper).unwrap();
+        assert_eq!(q["samples"].as_integer(), Some(10));
+        assert_eq!(p["samples"].as_integer(), Some(200));
+        assert_eq!(p["speed_rpm"].as_float(), Some(900.0));
+        assert!(s.merged("figY", Profile::Quick).is_err());
+    }
+}

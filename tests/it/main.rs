@@ -1,0 +1,27 @@
+//! The integration tests of the `bearing` package, one binary (issue 19): the command
+//! line end to end, the dashboard, the committed figures and claims, and properties
+//! of the libraries seen from outside.
+
+mod calibrate;
+mod citations;
+mod claims;
+mod claims_committed;
+mod cli_errors;
+mod defects;
+mod defects_wiring;
+mod figures_committed;
+mod figures_golden;
+mod map;
+mod outputs;
+mod param_props;
+mod param_table;
+mod shards;
+mod simulator;
+mod sweep;
+mod sweep_grid;
+mod tui_dashboard;
+mod tui_e2e;
+mod tui_loop;
+mod tui_render;
+mod tui_snapshot;
+mod tui_workers;
