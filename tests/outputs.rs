@@ -630,3 +630,302 @@ fn a_missing_output_directory_is_refused_and_not_made() {
     );
     fs::remove_dir_all(dir).unwrap();
 }
+
+// ---- 7. planted files and odd names (issue 17, items 1, 2, 9-12) ----------------
+
+use std::ffi::{OsStr, OsString};
+use std::os::unix::ffi::OsStrExt;
+
+/// Run `bearing args` in `dir` with a deadline: a run that hangs fails the test
+/// instead of the suite.
+fn run_within(dir: &Path, args: &[OsString], limit: Duration) -> Output {
+    let mut child = bearing()
+        .current_dir(dir)
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start bearing");
+    let t0 = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed() > limit {
+            child.kill().unwrap();
+            let out = child.wait_with_output().unwrap();
+            panic!("{args:?} still running after {limit:?}: {}", stderr(&out));
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn os_args(args: &[&str]) -> Vec<OsString> {
+    args.iter().map(OsString::from).collect()
+}
+
+#[test]
+fn a_symlink_planted_at_the_lock_name_is_refused_and_its_target_kept() {
+    // Item 1: `ln -s /etc/victim DIR/.result.csv.lock`, then a (root) run writing
+    // DIR/result.csv must not write through the link.
+    let dir = scratch("planted");
+    fs::write(dir.join("victim"), "precious\n").unwrap();
+    symlink(dir.join("victim"), dir.join(".result.csv.lock")).unwrap();
+    let mut args = vec!["simulate"];
+    args.extend(SHORT);
+    args.extend(["--out", "result.csv"]);
+    let out = run_in(&dir, &args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(".result.csv.lock") && err.contains("symbolic link"),
+        "{err}"
+    );
+    assert_eq!(
+        fs::read_to_string(dir.join("victim")).unwrap(),
+        "precious\n"
+    );
+    assert_eq!(names(&dir), [".result.csv.lock", "victim"]);
+    fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_file_named_like_a_lock_is_kept_and_an_output_at_a_lock_name_refused() {
+    let dir = scratch("lockname");
+    // A user's file of that name: neither truncated nor deleted.
+    fs::write(dir.join(".y.csv.lock"), "not bearing's\n").unwrap();
+    let mut args = vec!["simulate"];
+    args.extend(SHORT);
+    args.extend(["--out", "y.csv"]);
+    let out = run_in(&dir, &args);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert_eq!(
+        fs::read_to_string(dir.join(".y.csv.lock")).unwrap(),
+        "not bearing's\n"
+    );
+    // An output that is another output's lock file would be removed at the end.
+    let mut args = vec!["simulate"];
+    args.extend(SHORT);
+    args.extend(["--out", "x.csv", "--summary", ".x.csv.lock"]);
+    let out = run_in(&dir, &args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--summary .x.csv.lock") && err.contains("lock file of --out x.csv"),
+        "{err}"
+    );
+    assert_eq!(names(&dir), [".y.csv.lock"]);
+    fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn only_this_runs_own_stale_temporaries_of_this_host_are_swept() {
+    // Item 2: none of these is a stale temporary of this run's outputs written on
+    // this host, so all stay.
+    let dir = scratch("sweepown");
+    let mut child = Command::new("true").spawn().unwrap();
+    let dead = child.id();
+    child.wait().unwrap();
+    let host = bearing_dynamics::io::host_id().expect("a host id on Linux");
+    let kept = [
+        ".notes.tmp-99999999".to_string(),
+        ".draft.tmp-4000000-1".to_string(),
+        ".other.lock".to_string(),
+        // Earlier versions' names carry no host: the writer may be on another node.
+        format!(".run.csv.tmp-{dead}-0"),
+        // Another node's (or pid namespace's) writer, whose pid is dead here.
+        format!(".run.csv.tmp-0123456789ab-{dead}-0"),
+    ];
+    for n in &kept {
+        fs::write(dir.join(n), "someone's data").unwrap();
+    }
+    // This host's, of a dead writer: stale, removed.
+    let stale = format!(".run.csv.tmp-{host}-{dead}-0");
+    fs::write(dir.join(&stale), "half").unwrap();
+    let mut args = vec!["simulate"];
+    args.extend(SHORT);
+    args.extend(["--out", "run.csv"]);
+    let out = run_in(&dir, &args);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let mut want: Vec<String> = kept.to_vec();
+    want.push("run.csv".into());
+    want.sort();
+    assert_eq!(names(&dir), want);
+    for n in &kept {
+        assert_eq!(fs::read_to_string(dir.join(n)).unwrap(), "someone's data");
+    }
+    fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn names_that_are_not_utf8_are_written_and_never_hang() {
+    // Item 9: both lock names collapsed to one lossy string, and the run waited for
+    // itself.
+    let dir = scratch("bytes");
+    fs::create_dir(dir.join("o")).unwrap();
+    let mut args = os_args(&["simulate"]);
+    args.extend(os_args(&SHORT));
+    args.push("--out".into());
+    args.push(OsStr::from_bytes(b"o/a\xff.csv").into());
+    args.push("--summary".into());
+    args.push(OsStr::from_bytes(b"o/a\xfe.csv").into());
+    let out = run_within(&dir, &args, Duration::from_secs(60));
+    assert!(out.status.success(), "{}", stderr(&out));
+    let csv = fs::read(dir.join(OsStr::from_bytes(b"o/a\xff.csv"))).unwrap();
+    assert!(csv.starts_with(b"t_s,"));
+    let json = fs::read(dir.join(OsStr::from_bytes(b"o/a\xfe.csv"))).unwrap();
+    assert!(json.starts_with(b"{"));
+    assert_eq!(fs::read_dir(dir.join("o")).unwrap().count(), 2);
+    fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_name_too_long_for_the_file_system_is_refused_before_the_run() {
+    // Item 10: the lock name (251 bytes) fits, the temporary does not; found out
+    // at the commit, after the whole run, it cost the run.
+    let dir = scratch("long");
+    let long = format!("{}.csv", "n".repeat(241));
+    let mut args = vec!["simulate"];
+    args.extend(SHORT);
+    args.extend(["--out", &long]);
+    let out = run_in(&dir, &args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("too long") && err.contains("shorten it by"),
+        "{err}"
+    );
+    assert!(!err.contains("solver:"), "the run started: {err}");
+    assert!(names(&dir).is_empty(), "{:?}", names(&dir));
+    fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_device_as_out_spawns_no_files_beside_it() {
+    // Item 11: the table, provenance and run log are named after OUT; beside a
+    // device they would be made in /dev (as root) or refused as unwritable.
+    let dir = scratch("devout");
+    symlink("/dev/null", dir.join("null.csv")).unwrap();
+    let sweep = [
+        "sweep", "speed", "--from", "100", "--to", "200", "--step", "50",
+    ];
+    for out in ["/dev/null", "null.csv"] {
+        let mut args = sweep.to_vec();
+        args.extend(["--out", out]);
+        let run = run_in(&dir, &args);
+        let err = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{out}: {err}");
+        assert!(
+            err.contains("--table FILE, --provenance FILE, --run-log FILE"),
+            "{out}: {err}"
+        );
+        // A shard's part file too.
+        let mut args = sweep.to_vec();
+        args.extend(["--out", out, "--shard", "0/2"]);
+        let run = run_in(&dir, &args);
+        let err = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{out}: {err}");
+        assert!(err.contains("--part FILE"), "{out}: {err}");
+    }
+    for made in [
+        "/dev/null-table.csv",
+        "/dev/null.json",
+        "/dev/null.run.json",
+        "/dev/null.part-0-of-2.json",
+    ] {
+        assert!(!Path::new(made).exists(), "{made} was made");
+    }
+    assert_eq!(names(&dir), ["null.csv"]);
+    // Named, they are written where the user says.
+    let mut args = sweep.to_vec();
+    args.extend([
+        "--out",
+        "null.csv",
+        "--table",
+        "t.csv",
+        "--provenance",
+        "/dev/null",
+        "--run-log",
+        "/dev/null",
+    ]);
+    let run = run_in(&dir, &args);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(names(&dir), ["null.csv", "t.csv"]);
+    fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_read_only_output_is_refused_and_left_as_it_was() {
+    // Item 12: as `cp` and `>` would, even for root (judged by the mode bits).
+    let dir = scratch("readonly");
+    fs::write(dir.join("ro.csv"), "kept\n").unwrap();
+    fs::set_permissions(
+        dir.join("ro.csv"),
+        std::os::unix::fs::PermissionsExt::from_mode(0o444),
+    )
+    .unwrap();
+    let mut args = vec!["simulate"];
+    args.extend(SHORT);
+    args.extend(["--out", "ro.csv"]);
+    let out = run_in(&dir, &args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(
+            "cannot write --out ro.csv: it is read-only (mode 0444); remove it or change its mode"
+        ),
+        "{err}"
+    );
+    assert_eq!(fs::read_to_string(dir.join("ro.csv")).unwrap(), "kept\n");
+    assert_eq!(names(&dir), ["ro.csv"]);
+    fs::remove_dir_all(dir).unwrap();
+}
+
+mod names_props {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// File-name bytes: short or long (about the file system's limit), any byte but
+    /// NUL (no argument can hold it) and `/`; some put in a directory that exists
+    /// (`o/`) or not (`none/`). Always relative: the run stays in its scratch
+    /// directory.
+    fn name_bytes() -> impl Strategy<Value = Vec<u8>> {
+        let byte = prop_oneof![1u8..=46, 48u8..=255, Just(b'.')];
+        let name = prop_oneof![
+            proptest::collection::vec(byte.clone(), 1..24),
+            proptest::collection::vec(byte, 230..270),
+        ];
+        (
+            name,
+            prop_oneof![Just(&b""[..]), Just(&b"o/"[..]), Just(&b"none/"[..])],
+        )
+            .prop_map(|(n, dir)| [dir, &n[..]].concat())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+        /// Any bytes for --out and --summary: exit 0 or 2, never a panic or a hang,
+        /// and nothing of the run's own (lock, temporary) left behind.
+        #[test]
+        fn any_output_name_exits_0_or_2(out in name_bytes(), summary in name_bytes()) {
+            let dir = scratch("names-prop");
+            fs::create_dir(dir.join("o")).unwrap();
+            let mut args = os_args(&["simulate"]);
+            args.extend(os_args(&SHORT));
+            for (flag, bytes) in [("--out=", &out), ("--summary=", &summary)] {
+                let mut a = OsString::from(flag);
+                a.push(OsStr::from_bytes(bytes));
+                args.push(a);
+            }
+            let run = run_within(&dir, &args, Duration::from_secs(60));
+            let code = run.status.code();
+            prop_assert!(code == Some(0) || code == Some(2), "{:?}: {}", code, stderr(&run));
+            let left: Vec<String> = names(&dir)
+                .into_iter()
+                .chain(names(&dir.join("o")))
+                .filter(|n| n.contains(".tmp-") || n.ends_with(".lock"))
+                .collect();
+            prop_assert!(left.is_empty(), "{:?}", left);
+            fs::remove_dir_all(dir).unwrap();
+        }
+    }
+}

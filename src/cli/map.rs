@@ -1,7 +1,7 @@
 //! `bearing map X Y`: a regime map over two sweepable parameters
 //! ([`bearing_dynamics::analysis::map`]), whole or one shard of it.
 
-use super::merge::{default_outputs, run_job, Job, ShardArgs};
+use super::merge::{checked_outputs, run_job, Job, ShardArgs};
 use super::{sweep_parameter_parser, ParamArgs, Result};
 use bearing_dynamics::analysis::map::{self, Axis, MapSpec};
 use bearing_dynamics::analysis::poincare::SectionPeriod;
@@ -110,13 +110,13 @@ pub fn map_setup(a: &MapArgs) -> Result<(Params, MapSpec)> {
 
 pub fn map_cmd(a: MapArgs) -> Result<()> {
     let (params, spec) = map_setup(&a)?;
-    let outputs = default_outputs(
+    let outputs = checked_outputs(
         "map",
         &a.out,
         None,
         a.provenance.as_deref(),
         a.run_log.as_deref(),
-    );
+    )?;
     let width = spec.x.values.len();
     let job = Job {
         campaign: map::campaign(&params, &spec),

@@ -108,6 +108,11 @@ pub fn run_job(job: Job, units_work: &dyn Fn(&[usize]) -> usize, compute: &Compu
     let shard = job.shard.shard.unwrap_or(Shard::WHOLE);
     let units = shard.units(c.units, &c.unit)?;
     let part_path = job.shard.shard.map(|s| job.shard.part_path(s, job.out));
+    if job.shard.part.is_none() {
+        if let Some(p) = &part_path {
+            refuse_beside_stream(job.out, [("--part", p.clone())].iter())?;
+        }
+    }
     let outputs: Vec<(&str, PathBuf)> = match &part_path {
         Some(p) => vec![("--part", p.clone())],
         None => job.outputs.clone(),
@@ -215,6 +220,54 @@ pub fn default_outputs(
     v
 }
 
+/// [`default_outputs`], refusing a file derived from OUT's name when OUT is a
+/// device, FIFO or descriptor (`--out /dev/null`): nothing is put beside it, so
+/// such a file must be named (`--table`, `--provenance`, `--run-log`).
+pub fn checked_outputs(
+    command: &str,
+    out: &Path,
+    table: Option<&Path>,
+    provenance: Option<&Path>,
+    run_log: Option<&Path>,
+) -> Result<Vec<(&'static str, PathBuf)>> {
+    let outputs = default_outputs(command, out, table, provenance, run_log);
+    let named = |flag: &str| match flag {
+        "--table" => table.is_some(),
+        "--provenance" => provenance.is_some(),
+        "--run-log" => run_log.is_some(),
+        _ => true,
+    };
+    refuse_beside_stream(out, outputs.iter().filter(|(f, _)| !named(f)))?;
+    Ok(outputs)
+}
+
+/// Refuse `derived` (flag, default path) files when `out` is written through.
+fn refuse_beside_stream<'a>(
+    out: &Path,
+    mut derived: impl Iterator<Item = &'a (&'static str, PathBuf)>,
+) -> Result<()> {
+    if !io::written_through(out) {
+        return Ok(());
+    }
+    let Some((flag, default)) = derived.next() else {
+        return Ok(());
+    };
+    let mut flags = vec![*flag];
+    flags.extend(derived.map(|(f, _)| *f));
+    Err(BadInput(format!(
+        "{flag}: OUT {} is a device, FIFO or descriptor, so no file is made beside it \
+         (it would be {}): name {} (FILE, or /dev/null to discard)",
+        out.display(),
+        default.display(),
+        flags
+            .iter()
+            .map(|f| format!("{f} FILE"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
+    .into())
+}
+
 /// Read and check every part; nothing is written before all of them pass.
 fn read_parts(paths: &[PathBuf]) -> Result<Vec<(String, Part)>> {
     paths
@@ -243,13 +296,13 @@ pub fn merge_cmd(a: MergeArgs) -> Result<()> {
                     BadInput("--table: a map has no table (only a sweep has)".into()).into(),
                 );
             }
-            default_outputs(
+            checked_outputs(
                 &c.command,
                 &a.out,
                 a.table.as_deref(),
                 a.provenance.as_deref(),
                 a.run_log.as_deref(),
-            )
+            )?
         }
         "calibrate" => {
             if a.table.is_some() || a.provenance.is_some() || a.run_log.is_some() {

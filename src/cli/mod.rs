@@ -406,12 +406,12 @@ fn prepare_outputs(
     Ok((plan.prepare(Contention::Wait(io::tell_on_stderr))?, ids))
 }
 
+/// A file named after `path`: its stem, then `suffix` and `.ext` (the stem's raw
+/// bytes, so a name that is not UTF-8 keeps them).
 fn sibling(path: &Path, suffix: &str, ext: &str) -> PathBuf {
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!("{stem}{suffix}.{ext}"))
+    let mut name = path.file_stem().unwrap_or_default().to_os_string();
+    name.push(format!("{suffix}.{ext}"));
+    path.with_file_name(name)
 }
 
 /// A sweep writes its key at every value (and the load too when it follows the
@@ -478,13 +478,13 @@ pub(crate) fn sweep_setup(a: &SweepArgs) -> Result<(Params, SweepSpec)> {
 fn sweep_cmd(a: SweepArgs) -> Result<()> {
     use bearing_dynamics::analysis::campaign::{sweep_campaign, sweep_pieces};
     let (params, spec) = sweep_setup(&a)?;
-    let outputs = merge::default_outputs(
+    let outputs = merge::checked_outputs(
         "sweep",
         &a.out,
         a.table.as_deref(),
         a.provenance.as_deref(),
         a.run_log.as_deref(),
-    );
+    )?;
     let blocks = spec.blocks();
     let job = merge::Job {
         campaign: sweep_campaign(&params, &spec),

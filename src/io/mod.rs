@@ -42,9 +42,10 @@ mod lock;
 mod resolve;
 mod temp;
 
-pub use temp::end_of_process;
+pub use temp::{end_of_process, host_id};
 
 use resolve::{Identity, Kind, Problem, Resolved};
+use std::ffi::OsStr;
 use std::fmt;
 use std::fs::{self, File};
 use std::io::{self, Write};
@@ -157,6 +158,30 @@ pub enum PreflightError {
     Busy { output: String, holder: String },
     #[error("cannot make the output directory {}: {error}", dir.display())]
     OutputDirectory { dir: PathBuf, error: io::Error },
+    #[error("cannot write {output}: {} {why}; bearing leaves it alone: remove or rename it if it is not needed", lock.display())]
+    LockNotOurs {
+        output: String,
+        lock: PathBuf,
+        why: String,
+    },
+    #[error("cannot write {output}: that name is the {what} of {other}")]
+    Reserved {
+        output: String,
+        other: String,
+        what: &'static str,
+    },
+    #[error("cannot write {output}: its name is too long for the file system (the temporary written beside it, {} bytes, is longer than the {max} bytes a name may have there): shorten it by {} bytes", temp_len, temp_len - max)]
+    NameTooLong {
+        output: String,
+        temp_len: usize,
+        max: usize,
+    },
+    #[error("cannot write {output}: it is read-only (mode {mode:04o}{for_whom}); remove it or change its mode")]
+    ReadOnly {
+        output: String,
+        mode: u32,
+        for_whom: String,
+    },
 }
 
 /// A write that failed after the preflight (a full disk, a device that refuses):
@@ -191,6 +216,9 @@ pub fn create_output_dir(dir: &Path) -> Result<(), PreflightError> {
 struct Prepared {
     named: Named,
     resolved: Resolved,
+    /// The temporary a regular output is written into (its name was tried by the
+    /// preflight; the file is made by the commit).
+    temp: Option<PathBuf>,
 }
 
 /// A run's outputs after the preflight: checked, locked, not yet written. Dropping
@@ -214,18 +242,22 @@ pub fn prepare_all(
         resolved.push(check_plan(plan)?);
     }
     check_distinct(resolved.iter().flatten())?;
-    let mut dirs: Vec<&Path> = resolved
+    check_reserved(resolved.iter().flatten())?;
+    let mut by_dir: Vec<(&Path, &OsStr)> = resolved
         .iter()
         .flatten()
         .filter_map(|p| match &p.resolved.kind {
-            Kind::Replace { dir, .. } => Some(dir.as_path()),
+            Kind::Replace { dir, name, .. } => Some((dir.as_path(), name.as_os_str())),
             Kind::Through { .. } => None,
         })
         .collect();
-    dirs.sort();
-    dirs.dedup();
-    for dir in dirs {
-        temp::remove_stale(dir);
+    by_dir.sort();
+    for group in by_dir.chunk_by(|a, b| a.0 == b.0) {
+        let names: Vec<&OsStr> = group.iter().map(|(_, n)| *n).collect();
+        temp::remove_stale(group[0].0, &names);
+    }
+    for p in resolved.iter_mut().flatten() {
+        p.temp = probe(p)?;
     }
     let mut locks = take_locks(&resolved, contention)?;
     Ok(resolved
@@ -256,12 +288,19 @@ fn check_plan(plan: &OutputPlan) -> Result<Vec<Prepared>, PreflightError> {
                 input: input.to_string(),
             });
         }
-        if let Kind::Through { path, .. } = &resolved.kind {
-            writable(path).map_err(|error| PreflightError::Io { output, error })?;
+        match &resolved.kind {
+            Kind::Through { path, .. } => {
+                writable(path).map_err(|error| PreflightError::Io { output, error })?;
+            }
+            Kind::Replace {
+                existing: Some(m), ..
+            } => read_only(&output, m)?,
+            Kind::Replace { .. } => {}
         }
         out.push(Prepared {
             named: named.clone(),
             resolved,
+            temp: None,
         });
     }
     Ok(out)
@@ -278,6 +317,103 @@ fn refused(output: &str, problem: Problem) -> PreflightError {
         Problem::TooManyLinks => PreflightError::TooManyLinks { output },
         Problem::Io(error) => PreflightError::Io { output, error },
     }
+}
+
+/// An existing regular output the user may not write is refused, as `cp` and a
+/// shell's `>` would refuse it (though a rename could replace it): judged by its
+/// mode bits, not `access(2)`, so that root too is refused a file nobody may write
+/// (mode 0444), while it may write one that anybody may.
+fn read_only(output: &str, m: &fs::Metadata) -> Result<(), PreflightError> {
+    let mode = m.mode() & 0o7777;
+    // SAFETY: geteuid and getegid cannot fail.
+    let (uid, gid) = unsafe { (libc::geteuid(), libc::getegid()) };
+    let bit = if uid == 0 {
+        0o222
+    } else if m.uid() == uid {
+        0o200
+    } else if m.gid() == gid || in_groups(m.gid()) {
+        0o020
+    } else {
+        0o002
+    };
+    if mode & bit != 0 {
+        return Ok(());
+    }
+    let for_whom = if mode & 0o222 == 0 {
+        String::new()
+    } else {
+        format!(", owner uid {}, not writable by uid {uid}", m.uid())
+    };
+    Err(PreflightError::ReadOnly {
+        output: output.to_string(),
+        mode,
+        for_whom,
+    })
+}
+
+/// Whether `gid` is one of this process's supplementary groups.
+fn in_groups(gid: libc::gid_t) -> bool {
+    // SAFETY: a size of 0 only asks for the count.
+    let n = unsafe { libc::getgroups(0, std::ptr::null_mut()) };
+    if n <= 0 {
+        return false;
+    }
+    let mut groups = vec![0 as libc::gid_t; n as usize];
+    // SAFETY: the buffer holds `n` entries.
+    let n = unsafe { libc::getgroups(n, groups.as_mut_ptr()) };
+    n > 0 && groups[..n as usize].contains(&gid)
+}
+
+/// Try the name of the temporary of a regular output (see [`temp::probe`]).
+fn probe(p: &Prepared) -> Result<Option<PathBuf>, PreflightError> {
+    let Kind::Replace { dir, name, .. } = &p.resolved.kind else {
+        return Ok(None);
+    };
+    let path = temp::new_name(dir, name);
+    match temp::probe(&path) {
+        Ok(()) => Ok(Some(path)),
+        Err(error)
+            if error.raw_os_error() == Some(libc::ENAMETOOLONG)
+                && name_max(dir).is_some_and(|max| temp_len(&path) > max) =>
+        {
+            Err(PreflightError::NameTooLong {
+                output: p.named.to_string(),
+                temp_len: temp_len(&path),
+                max: name_max(dir).unwrap_or(0),
+            })
+        }
+        Err(error) => Err(PreflightError::NotWritable {
+            output: p.named.to_string(),
+            dir: dir.clone(),
+            error,
+        }),
+    }
+}
+
+fn temp_len(path: &Path) -> usize {
+    path.file_name().map_or(0, |n| n.len())
+}
+
+/// The longest file name the file system of `dir` takes (`pathconf(_PC_NAME_MAX)`).
+fn name_max(dir: &Path) -> Option<usize> {
+    use std::os::unix::ffi::OsStrExt;
+    let c = std::ffi::CString::new(dir.as_os_str().as_bytes()).ok()?;
+    // SAFETY: `c` is a valid NUL-terminated string for the duration of the call.
+    let n = unsafe { libc::pathconf(c.as_ptr(), libc::_PC_NAME_MAX) };
+    usize::try_from(n).ok().filter(|&n| n > 0)
+}
+
+/// Whether `path` is an existing device, FIFO or descriptor (`/dev/null`,
+/// `/dev/stdout`), which an output set writes into instead of replacing: nothing
+/// may be put beside it (no file is derived from its name).
+pub fn written_through(path: &Path) -> bool {
+    matches!(
+        resolve::output(path),
+        Ok(Resolved {
+            kind: Kind::Through { .. },
+            ..
+        })
+    )
 }
 
 /// `access(W_OK)` for a device or FIFO (opening a FIFO to test it would block).
@@ -313,6 +449,41 @@ fn check_distinct<'a>(all: impl Iterator<Item = &'a Prepared>) -> Result<(), Pre
                     second: a.named.to_string(),
                 });
             }
+        }
+    }
+    Ok(())
+}
+
+/// No output may be another's lock file or temporary (`--summary .x.csv.lock`
+/// beside `--out x.csv`): the lock would be written over it and removed at the end.
+fn check_reserved<'a>(all: impl Iterator<Item = &'a Prepared>) -> Result<(), PreflightError> {
+    use std::os::unix::ffi::OsStrExt;
+    let regular: Vec<(&Prepared, &Path, &OsStr)> = all
+        .filter_map(|p| match &p.resolved.kind {
+            Kind::Replace { dir, name, .. } => Some((p, dir.as_path(), name.as_os_str())),
+            Kind::Through { .. } => None,
+        })
+        .collect();
+    for (a, dir_a, name_a) in &regular {
+        for (b, dir_b, name_b) in &regular {
+            if dir_a != dir_b {
+                continue;
+            }
+            let what = if *name_b == lock::name_for(name_a) {
+                "lock file"
+            } else if name_b
+                .as_bytes()
+                .starts_with(temp::prefix(name_a).as_bytes())
+            {
+                "temporary"
+            } else {
+                continue;
+            };
+            return Err(PreflightError::Reserved {
+                output: b.named.to_string(),
+                other: a.named.to_string(),
+                what,
+            });
         }
     }
     Ok(())
@@ -369,7 +540,14 @@ fn take_locks(
                     holder: holder.unwrap_or_default(),
                 })
             }
-            Err(error) => {
+            Err(lock::LockError::NotOurs(why)) => {
+                return Err(PreflightError::LockNotOurs {
+                    output,
+                    lock: path,
+                    why,
+                })
+            }
+            Err(lock::LockError::Io(error)) => {
                 let Kind::Replace { dir, .. } = &p.resolved.kind else {
                     unreachable!("only regular files are locked")
                 };
@@ -409,7 +587,8 @@ impl OutputSet {
                 existing,
             } = &p.resolved.kind
             {
-                let (tmp, file) = temp::create(dir, name).map_err(|e| fail(p, e))?;
+                let tmp = p.temp.clone().expect("the preflight named the temporary");
+                let file = temp::create(&tmp).map_err(|e| fail(p, e))?;
                 self.temps.push(tmp.clone());
                 fill(file, existing.as_ref(), b).map_err(|e| fail(p, e))?;
                 plan.push(Rename {

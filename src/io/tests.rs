@@ -264,3 +264,182 @@ fn a_rename_failing_halfway_puts_back_the_files_already_renamed() {
     assert_eq!(names(&dir), ["a.csv", "c.json"]);
     fs::remove_dir_all(&dir).unwrap();
 }
+
+// ---- issue 17: planted files, odd names, read-only outputs -----------------------
+
+#[test]
+fn a_symlink_at_the_lock_name_is_refused_and_its_target_untouched() {
+    let dir = scratch("locklink");
+    fs::write(dir.join("victim"), "precious").unwrap();
+    symlink(dir.join("victim"), dir.join(".result.csv.lock")).unwrap();
+    let mut plan = OutputPlan::new();
+    plan.output("--out", &dir.join("result.csv"));
+    let e = plan.prepare(wait()).unwrap_err();
+    assert!(matches!(e, PreflightError::LockNotOurs { .. }), "{e}");
+    assert!(e.to_string().contains("symbolic link"), "{e}");
+    assert_eq!(fs::read_to_string(dir.join("victim")).unwrap(), "precious");
+    assert!(fs::symlink_metadata(dir.join(".result.csv.lock"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(names(&dir), [".result.csv.lock", "victim"]);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_users_file_named_like_a_lock_is_neither_truncated_nor_deleted() {
+    let dir = scratch("lockfile");
+    fs::write(dir.join(".y.csv.lock"), "my own notes\n").unwrap();
+    let mut plan = OutputPlan::new();
+    plan.output("--out", &dir.join("y.csv"));
+    let e = plan.prepare(wait()).unwrap_err();
+    assert!(matches!(e, PreflightError::LockNotOurs { .. }), "{e}");
+    assert_eq!(
+        fs::read_to_string(dir.join(".y.csv.lock")).unwrap(),
+        "my own notes\n"
+    );
+    assert_eq!(names(&dir), [".y.csv.lock"]);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_output_named_as_another_outputs_lock_or_temporary_is_refused() {
+    let dir = scratch("reserved");
+    for (name, what) in [
+        (".x.csv.lock", "lock file"),
+        (".x.csv.tmp-1-2", "temporary"),
+    ] {
+        let mut plan = OutputPlan::new();
+        plan.output("--out", &dir.join("x.csv"));
+        plan.output("--summary", &dir.join(name));
+        let e = plan.prepare(wait()).unwrap_err();
+        assert!(matches!(e, PreflightError::Reserved { .. }), "{e}");
+        let e = e.to_string();
+        assert!(
+            e.contains(&format!("--summary {}", dir.join(name).display()))
+                && e.contains(what)
+                && e.contains("--out"),
+            "{e}"
+        );
+    }
+    // Elsewhere, or for no output of the run, such a name is a name like any other.
+    let mut plan = OutputPlan::new();
+    let id = plan.output("--summary", &dir.join(".x.csv.lock"));
+    plan.prepare(wait())
+        .unwrap()
+        .commit(&[(id, b"{}")])
+        .unwrap();
+    assert_eq!(names(&dir), [".x.csv.lock"]);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_preflight_sweeps_only_this_runs_own_stale_temporaries() {
+    let dir = scratch("sweep");
+    let mut child = std::process::Command::new("true").spawn().unwrap();
+    let dead = child.id();
+    child.wait().unwrap();
+    let host = host_id().unwrap();
+    let ours = format!(".run.csv.tmp-{host}-{dead}-0");
+    let kept = [
+        ".notes.tmp-99999999".to_string(),
+        ".draft.tmp-4000000-1".to_string(),
+        ".other.lock".to_string(),
+        format!(".run.csv.tmp-{dead}-0"), // an earlier version's, host unknown
+        format!(".run.csv.tmp-0123456789ab-{dead}-0"), // another host's
+        format!(".other.csv.tmp-{host}-{dead}-0"), // not an output of this run
+    ];
+    for n in kept.iter().chain([&ours]) {
+        fs::write(dir.join(n), "").unwrap();
+    }
+    write_atomic(&dir.join("run.csv"), b"new").unwrap();
+    let mut want: Vec<String> = kept.to_vec();
+    want.push("run.csv".into());
+    want.sort();
+    assert_eq!(names(&dir), want);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn names_that_are_not_utf8_have_locks_and_temporaries_of_their_own() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = scratch("bytes");
+    let a = dir.join(OsStr::from_bytes(b"a\xff.csv"));
+    let b = dir.join(OsStr::from_bytes(b"a\xfe.csv"));
+    let mut plan = OutputPlan::new();
+    let ia = plan.output("--out", &a);
+    let ib = plan.output("--summary", &b);
+    // Refuse rather than wait: were the two lock names one, this run would be
+    // busy with itself.
+    let set = plan.prepare(Contention::Refuse).unwrap();
+    set.commit(&[(ia, b"a"), (ib, b"b")]).unwrap();
+    assert_eq!(fs::read(&a).unwrap(), b"a");
+    assert_eq!(fs::read(&b).unwrap(), b"b");
+    let mut want: Vec<Vec<u8>> = vec![b"a\xfe.csv".to_vec(), b"a\xff.csv".to_vec()];
+    want.sort();
+    let mut got: Vec<Vec<u8>> = fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().as_bytes().to_vec())
+        .collect();
+    got.sort();
+    assert_eq!(got, want);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_name_too_long_for_its_temporary_is_refused_at_the_preflight() {
+    let dir = scratch("long");
+    let long = format!("{}.csv", "n".repeat(241)); // 245 bytes: the lock fits, the temporary not
+    let mut plan = OutputPlan::new();
+    plan.output("--out", &dir.join(&long));
+    let e = plan.prepare(wait()).unwrap_err();
+    assert!(matches!(e, PreflightError::NameTooLong { .. }), "{e}");
+    assert!(e.to_string().contains("shorten it by"), "{e}");
+    assert!(names(&dir).is_empty(), "{:?}", names(&dir));
+    // 200 bytes fit.
+    write_atomic(&dir.join(format!("{}.csv", "n".repeat(196))), b"x").unwrap();
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_read_only_output_is_refused_and_kept() {
+    let dir = scratch("readonly");
+    let path = dir.join("ro.csv");
+    fs::write(&path, "kept").unwrap();
+    fs::set_permissions(&path, fs::Permissions::from_mode(0o444)).unwrap();
+    let e = write_atomic(&path, b"new").unwrap_err();
+    assert!(
+        matches!(e, OutputError::Preflight(PreflightError::ReadOnly { .. })),
+        "{e}"
+    );
+    assert!(
+        e.to_string().contains("read-only (mode 0444)")
+            && e.to_string().contains("remove it or change its mode"),
+        "{e}"
+    );
+    assert_eq!(fs::read_to_string(&path).unwrap(), "kept");
+    assert_eq!(fs::metadata(&path).unwrap().mode() & 0o7777, 0o444);
+    assert_eq!(names(&dir), ["ro.csv"]);
+    // Through a symlink too; and once writable by its owner it is replaced.
+    symlink("ro.csv", dir.join("link.csv")).unwrap();
+    assert!(write_atomic(&dir.join("link.csv"), b"new").is_err());
+    fs::set_permissions(&path, fs::Permissions::from_mode(0o644)).unwrap();
+    write_atomic(&dir.join("link.csv"), b"new").unwrap();
+    assert_eq!(fs::read_to_string(&path).unwrap(), "new");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn streams_are_told_from_files_for_the_names_derived_from_them() {
+    let dir = scratch("through");
+    symlink("/dev/null", dir.join("null.csv")).unwrap();
+    fs::write(dir.join("file.csv"), "x").unwrap();
+    for p in ["/dev/null", "/dev/stdout", "/proc/self/fd/2"] {
+        assert!(written_through(Path::new(p)), "{p}");
+    }
+    assert!(written_through(&dir.join("null.csv")));
+    assert!(!written_through(&dir.join("file.csv")));
+    assert!(!written_through(&dir.join("new.csv")));
+    assert!(!written_through(&dir.join("nodir/new.csv")));
+    fs::remove_dir_all(&dir).unwrap();
+}
