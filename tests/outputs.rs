@@ -819,7 +819,7 @@ fn a_device_as_out_spawns_no_files_beside_it() {
         );
         // A shard's part file too.
         let mut args = sweep.to_vec();
-        args.extend(["--out", out, "--shard", "0/2"]);
+        args.extend(["--out", out, "--shard", "0/1"]);
         let run = run_in(&dir, &args);
         let err = stderr(&run);
         assert_eq!(run.status.code(), Some(2), "{out}: {err}");
@@ -829,7 +829,7 @@ fn a_device_as_out_spawns_no_files_beside_it() {
         "/dev/null-table.csv",
         "/dev/null.json",
         "/dev/null.run.json",
-        "/dev/null.part-0-of-2.json",
+        "/dev/null.part-0-of-1.json",
     ] {
         assert!(!Path::new(made).exists(), "{made} was made");
     }

@@ -111,6 +111,7 @@ pub fn map_setup(a: &MapArgs) -> Result<(Params, MapSpec)> {
 pub fn map_cmd(a: MapArgs) -> Result<()> {
     let (params, spec) = map_setup(&a)?;
     let outputs = checked_outputs(
+        a.shard.shard,
         "map",
         &a.out,
         None,

@@ -28,7 +28,8 @@ pub struct ShardArgs {
     /// without --shard.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<Shard>,
-    /// The part file of --shard; by default beside OUT: <OUT stem>.part-I-of-N.json.
+    /// The part file of --shard; by default beside OUT: <OUT stem>.part-I-of-N.json
+    /// (to be named when OUT is a device or FIFO, like /dev/null).
     #[arg(long, value_name = "FILE", requires = "shard")]
     pub part: Option<PathBuf>,
 }
@@ -222,8 +223,10 @@ pub fn default_outputs(
 
 /// [`default_outputs`], refusing a file derived from OUT's name when OUT is a
 /// device, FIFO or descriptor (`--out /dev/null`): nothing is put beside it, so
-/// such a file must be named (`--table`, `--provenance`, `--run-log`).
+/// such a file must be named (`--table`, `--provenance`, `--run-log`). `shard`: the
+/// run writes a part file instead (checked by [`run_job`]), so nothing here.
 pub fn checked_outputs(
+    shard: Option<Shard>,
     command: &str,
     out: &Path,
     table: Option<&Path>,
@@ -237,7 +240,9 @@ pub fn checked_outputs(
         "--run-log" => run_log.is_some(),
         _ => true,
     };
-    refuse_beside_stream(out, outputs.iter().filter(|(f, _)| !named(f)))?;
+    if shard.is_none() {
+        refuse_beside_stream(out, outputs.iter().filter(|(f, _)| !named(f)))?;
+    }
     Ok(outputs)
 }
 
@@ -297,6 +302,7 @@ pub fn merge_cmd(a: MergeArgs) -> Result<()> {
                 );
             }
             checked_outputs(
+                None,
                 &c.command,
                 &a.out,
                 a.table.as_deref(),

@@ -48,6 +48,15 @@ direction, at f_vc = balls x cage frequency, the ball-passing frequency of the o
 race (Bn = f_vc / f_r = 3.5 for the paper's bearing). The forcing period T_F is the
 common period of the shaft and VC forcing (2 shaft turns when Bn = 3.5).
 
+Outputs are checked before the run and written whole or not at all (exit code 2,
+nothing written, when one cannot be): an existing output that is read-only for you
+(mode 0444, also for root) is refused, not replaced; beside OUT, the lock file
+.OUT.lock and the temporary .OUT.tmp-HOST-PID-N are bearing's names, and a file
+there that is not bearing's (a symbolic link, someone's file) is refused and left
+alone; a name too long for the file system is refused at once. When OUT is a device
+or FIFO (/dev/null), the files named after it (--table, --provenance, --run-log,
+--part) must be named.
+
 Exit codes: 0 success, 1 failure, 2 bad input (the message names the parameter,
 its value and the allowed range).",
         table::key_list_text()
@@ -195,14 +204,16 @@ pub struct SweepArgs {
     pub out: PathBuf,
     /// CSV table per value: class (codes below), period, 0-1 test K, Lyapunov
     /// exponent, min/max Y, largest |q|, flag. Defaults to OUT with `-table` before
-    /// the extension.
+    /// the extension (to be named when OUT is a device or FIFO, like /dev/null).
     #[arg(long, value_name = "FILE")]
     pub table: Option<PathBuf>,
     /// Provenance JSON (deterministic: parameters, spec, revision, solver
-    /// statistics); defaults to OUT with `.json` as extension.
+    /// statistics); defaults to OUT with `.json` as extension (to be named when OUT
+    /// is a device or FIFO).
     #[arg(long, value_name = "FILE")]
     pub provenance: Option<PathBuf>,
-    /// Run log JSON (wall time, threads, host); defaults to OUT with `.run.json`.
+    /// Run log JSON (wall time, threads, host); defaults to OUT with `.run.json` (to
+    /// be named when OUT is a device or FIFO).
     #[arg(long, value_name = "FILE")]
     pub run_log: Option<PathBuf>,
     #[command(flatten)]
@@ -479,6 +490,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
     use bearing_dynamics::analysis::campaign::{sweep_campaign, sweep_pieces};
     let (params, spec) = sweep_setup(&a)?;
     let outputs = merge::checked_outputs(
+        a.shard.shard,
         "sweep",
         &a.out,
         a.table.as_deref(),

@@ -11,17 +11,45 @@
 //!    proper are, [`create_output_dir`]), when it is a directory itself, when it is
 //!    the same file as an input or as another output (by device and inode, which
 //!    also catches hard links, or by canonical directory and name for a file not
-//!    made yet), or when its directory is not writable. Stale temporaries of killed
-//!    runs in the output directories are removed. Each regular output gets an
-//!    advisory lock (a `.<name>.lock` file beside it), taken in one global order so
-//!    two runs cannot deadlock, and held until the set is written or dropped: a
-//!    second run writing the same file waits for the whole first run, saying for
-//!    whom, and its files land after the first's, never mixed with them.
+//!    made yet), when it is named as another output's lock file or temporary
+//!    (`--summary .x.csv.lock` beside `--out x.csv`), when it exists and is
+//!    read-only for the user, or when its directory does not take the run's
+//!    temporary: the temporary's actual name (the longest the run makes beside the
+//!    output) is created and removed, so a name too long for the file system
+//!    ([`PreflightError::NameTooLong`]) or an unwritable directory is found before
+//!    the work, not at the commit.
+//!
+//!    **Read-only outputs.** An existing regular output is refused
+//!    ([`PreflightError::ReadOnly`]) when its mode bits give the user no write
+//!    permission (the owner's, group's or others' bit, whichever applies; for root,
+//!    when no write bit is set at all, as for mode 0444): the user marked it so, and
+//!    `cp` and a shell's `>` would refuse it too, though a rename could replace it.
+//!    To replace it, remove it or change its mode.
+//!
+//!    Stale temporaries of killed runs are removed, under a strict rule (see
+//!    `temp`): only the temporaries of this run's own output names, only those
+//!    named with this host's id ([`host_id`]: machine id, host name and pid
+//!    namespace), and only when their writer's pid is dead. Files of other names,
+//!    of other hosts or pid namespaces (a cluster's shared file system, containers),
+//!    of earlier versions (no host id) and of other programs are never touched.
+//!
+//!    Each regular output gets an advisory lock (a `.<name>.lock` file beside it),
+//!    taken in one global order so two runs cannot deadlock, and held until the set
+//!    is written or dropped: a second run writing the same file waits for the whole
+//!    first run, saying for whom, and its files land after the first's, never mixed
+//!    with them. The lock file is never followed as a symbolic link; a link, a hard
+//!    link, a FIFO, a directory or a file of someone else's content at its name is
+//!    refused ([`PreflightError::LockNotOurs`]) and left as it is, and so is a lock
+//!    file written by a run on another host or by an earlier version, which cannot
+//!    be judged from here (see `lock`). Lock and temporary names are built from the
+//!    output name's raw bytes, so names that are not UTF-8 are names like others.
 //! 3. **Write** ([`OutputSet::commit`]): every regular file goes into a temporary
-//!    of its own beside it (`.<name>.tmp-<pid>-<n>`, synced to disk); then devices,
+//!    of its own beside it (`.<name>.tmp-<host>-<pid>-<n>`, synced to disk); then devices,
 //!    FIFOs and descriptors (`/dev/null`, `/dev/stdout`) are written into, as a
 //!    shell's `>` would (`>>` for a descriptor); they cannot be replaced, and must
-//!    not be: renaming a file over `/dev/null` breaks the machine. Only when all of
+//!    not be: renaming a file over `/dev/null` breaks the machine, and no file is
+//!    derived from their names ([`written_through`]: a command's files named after
+//!    `--out /dev/null` must be named instead). Only when all of
 //!    that succeeded are the temporaries renamed over their targets. A replaced file
 //!    keeps its permissions (and, when run as root, its owner).
 //! 4. **Clean up**: on any error, and when an [`OutputSet`] is dropped uncommitted,
@@ -34,9 +62,12 @@
 //! What this cannot promise: a set written into several devices or FIFOs is not
 //! atomic (a stream cannot be taken back); after a SIGKILL during the renames the set
 //! may be mixed (the renames of one set take microseconds); replacing a file by
-//! rename gives it a new inode, so other hard links to it keep the old content; a
-//! stale temporary is recognised by its writer's pid being dead, which a process in
-//! another pid namespace writing into the same directory would defeat.
+//! rename gives it a new inode, so other hard links to it keep the old content; the
+//! temporaries and lock files a SIGKILL leaves on another host, in another pid
+//! namespace or from an earlier version stay until the user removes them (a lock
+//! file of those is refused, saying so); and `flock` is only as good as the file
+//! system's (a shared file system that keeps locks per node lets two nodes write
+//! the same output).
 
 mod lock;
 mod resolve;
