@@ -8,7 +8,10 @@ mod help;
 mod map;
 mod merge;
 mod paper;
+mod progress;
 mod simulate;
+
+pub use progress::Progress;
 
 use crate::exit::{ExitKind, HasExitKind};
 use anyhow::Context;
@@ -23,7 +26,6 @@ use bearing_core::dynamics::AnalysisError;
 use bearing_paper::figures::UnknownFigure;
 use clap::{Args, Parser, Subcommand};
 use std::fmt;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 /// The text after `bearing --help`'s options; the key list comes from the
@@ -382,7 +384,8 @@ fn figures_cmd(a: FiguresArgs) -> Result<()> {
         out: a.out,
     };
     // The figures speak anyhow; an unknown id is the one bad input among their errors.
-    let report = bearing_paper::figures::run(&options).map_err(|e| {
+    let bars = progress::FigureBars::new(&options);
+    let report = bearing_paper::figures::run_observed(&options, &bars).map_err(|e| {
         e.downcast::<UnknownFigure>()
             .map_or_else(Failure::from, Failure::from)
     })?;
@@ -517,50 +520,6 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
                 .map_err(|e| Failure::context(e, "sweep failed"))
         },
     )
-}
-
-/// A progress indicator on a terminal; nothing when stderr is not one.
-pub struct Progress(Option<indicatif::ProgressBar>);
-
-impl Progress {
-    pub fn bar(total: u64, what: &str, unit: &str) -> Progress {
-        if !std::io::stderr().is_terminal() {
-            return Progress(None);
-        }
-        let bar = indicatif::ProgressBar::new(total);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(&format!(
-                "{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit}, {{elapsed}} elapsed, eta {{eta}}"
-            ))
-            .expect("valid template")
-            .progress_chars("=> "),
-        );
-        bar.set_message(what.to_string());
-        Progress(Some(bar))
-    }
-
-    /// An indeterminate spinner with a message, for work without a count.
-    pub fn spinner(what: &str) -> Progress {
-        if !std::io::stderr().is_terminal() {
-            return Progress(None);
-        }
-        let bar = indicatif::ProgressBar::new_spinner();
-        bar.set_message(what.to_string());
-        bar.enable_steady_tick(std::time::Duration::from_millis(120));
-        Progress(Some(bar))
-    }
-
-    pub fn set(&self, pos: u64) {
-        if let Some(b) = &self.0 {
-            b.set_position(pos);
-        }
-    }
-
-    pub fn finish(&self) {
-        if let Some(b) = &self.0 {
-            b.finish_and_clear();
-        }
-    }
 }
 
 #[cfg(test)]

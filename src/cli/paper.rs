@@ -5,7 +5,6 @@ use super::{BadInput, ParamArgs, Progress, Result};
 use anyhow::Context;
 use bearing_campaign::io::{self, Contention, OutputId, OutputPlan};
 use clap::Args;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
@@ -212,7 +211,7 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
     }
     let ids: Vec<OutputId> = paths.iter().map(|p| plan.output("--out", p)).collect();
     let set_out = plan.prepare(Contention::Wait(io::tell_on_stderr))?;
-    let bar = calibrate_bar(a.budget);
+    let bar = super::Progress::bar(a.budget as u64, "calibrating", "evaluations");
     let best = std::sync::Mutex::new(None::<(usize, f64)>);
     let progress = |e: &calibrate::evaluator::Entry, done: usize| {
         let r = e.record.rank();
@@ -220,10 +219,10 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
         if b.is_none_or(|(f, d)| r.0 < f || (r.0 == f && r.1 < d)) {
             *b = Some(r);
         }
-        if let (Some(bar), Some((f, d))) = (&bar, *b) {
-            bar.set_message(format!("best: {f} failed, distance {d:.2}"));
-            bar.set_position(done as u64);
+        if let Some((f, d)) = *b {
+            bar.say(format!("calibrating, best: {f} failed, distance {d:.2}"));
         }
+        bar.set(done as u64);
     };
     let started = std::time::Instant::now();
     let job = || calibrate::run(&a.out, &search, &set, known, a.stop_after, &progress);
@@ -236,9 +235,7 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
         None => job(),
     }
     .with_context(|| format!("writing {}", a.out.join(calibrate::CHECKPOINT).display()))?;
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
-    }
+    bar.finish();
     let wall = started.elapsed().as_secs_f64();
     let rate = |n: usize| 3600.0 * n as f64 / wall.max(1e-9);
     if finished.interrupted {
@@ -281,22 +278,6 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
         rate(finished.fresh)
     );
     Ok(())
-}
-
-/// The calibration's progress bar with the best score so far; none off a terminal.
-fn calibrate_bar(budget: usize) -> Option<indicatif::ProgressBar> {
-    if !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::new(budget as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "calibrating [{bar:30}] {pos}/{len} evaluations, {msg}, {elapsed} elapsed, eta {eta}",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
-    );
-    Some(bar)
 }
 
 pub fn claims_cmd(a: ClaimsArgs) -> Result<()> {

@@ -301,7 +301,9 @@ fn a_failing_generator_leaves_the_earlier_files_intact() {
         generate: broken,
         ..by_id("fig01")
     };
-    let err = figures::run_figures(&opts, &[fig]).unwrap_err().to_string();
+    let err = figures::run_figures(&opts, &[fig], &figures::Silent)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("simulated failure"), "{err}");
     for (f, b) in files.iter().zip(&before) {
         assert_eq!(&std::fs::read(out.join(f)).unwrap(), b, "{f} changed");

@@ -507,6 +507,9 @@ fn after_a_sigkill_the_next_run_removes_the_stale_temporary_and_locks() {
             "run.json",
         ],
     );
+    // The preflight makes and removes a probe of the temporary's name before it
+    // takes the lock: wait for the lock, then for the data's own temporary.
+    wait_for_name(&dir, |n| n == ".run.csv.lock");
     let temp = wait_for_name(&dir, |n| n.starts_with(".run.csv.tmp-"));
     child.kill().unwrap(); // SIGKILL: nothing can clean up
     child.wait().unwrap();

@@ -9,12 +9,10 @@
 use crate::report::{samples_header, samples_rows, sweep_identity, table_header, table_rows};
 use crate::shard::{Campaign, Piece};
 use bearing_core::config::Params;
-use bearing_core::dynamics::sweep::{PointResult, SweepError, SweepSpec};
+use bearing_core::dynamics::sweep::{run_blocks, PointResult, SweepError, SweepSpec};
 use bearing_core::solver::Stats;
-use rayon::prelude::*;
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The counts of a piece that are solver statistics (summed into the provenance's
 /// `solver.statistics`); every other count goes to the provenance's top level.
@@ -71,32 +69,24 @@ fn piece(unit: usize, points: &[PointResult]) -> Piece {
     }
 }
 
-/// Compute the blocks `units` (indices into [`SweepSpec::blocks`], increasing) in
-/// parallel; `progress(done, total)` as points finish, `total` the points of these
-/// blocks. The spec must have been validated.
+/// Compute the blocks `units` (indices into [`SweepSpec::blocks`], increasing) with
+/// the sweep's own loop ([`run_blocks`]) and write each as a piece;
+/// `progress(done, total)` as points finish. The spec must have been validated.
+///
+/// # Errors
+/// The first point that fails.
 pub fn sweep_pieces(
     params: &Params,
     spec: &SweepSpec,
     units: &[usize],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Piece>, SweepError> {
-    let blocks = spec.blocks();
-    let total: usize = units.iter().map(|&u| blocks[u].values.len()).sum();
-    let done = AtomicUsize::new(0);
-    units
-        .par_iter()
-        .map(|&u| {
-            let points: Vec<PointResult> = blocks[u]
-                .chain(params, spec)
-                .inspect(|p| {
-                    if p.is_ok() {
-                        progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                    }
-                })
-                .collect::<Result<_, _>>()?;
-            Ok(piece(u, &points))
-        })
-        .collect()
+    let blocks = run_blocks(params, spec, units, progress)?;
+    Ok(units
+        .iter()
+        .zip(&blocks)
+        .map(|(&u, points)| piece(u, points))
+        .collect())
 }
 
 #[cfg(test)]

@@ -595,23 +595,11 @@ pub fn run_sweep(
 ) -> Result<SweepResult, SweepError> {
     spec.validate(params)?;
     let started = Instant::now();
-    let total = spec.total_points();
-    let done = AtomicUsize::new(0);
-    let blocks: Result<Vec<Vec<PointResult>>, SweepError> = spec
-        .blocks()
-        .par_iter()
-        .map(|block| {
-            block
-                .chain(params, spec)
-                .inspect(|point| {
-                    if point.is_ok() {
-                        progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                    }
-                })
-                .collect()
-        })
+    let all: Vec<usize> = (0..spec.blocks().len()).collect();
+    let points: Vec<PointResult> = run_blocks(params, spec, &all, progress)?
+        .into_iter()
+        .flatten()
         .collect();
-    let points: Vec<PointResult> = blocks?.into_iter().flatten().collect();
     let stats = points
         .iter()
         .fold(Stats::default(), |acc, p| acc.merged(p.obs.stats));
@@ -623,6 +611,39 @@ pub fn run_sweep(
         wall: started.elapsed(),
         threads: rayon::current_num_threads(),
     })
+}
+
+/// The one parallel loop of every sweep: the blocks `units` (indices into
+/// [`SweepSpec::blocks`], increasing), each a warm-started [`Chain`], computed in
+/// parallel, their points returned per block in the order of `units`;
+/// `progress(done, total)` as points finish, `total` the points of these blocks.
+/// [`run_sweep`] runs every block; a shard of a campaign runs its own. The spec
+/// must have been validated.
+///
+/// # Errors
+/// The first point of a block that fails ([`SweepError::Analysis`]).
+pub fn run_blocks(
+    params: &Params,
+    spec: &SweepSpec,
+    units: &[usize],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<Vec<PointResult>>, SweepError> {
+    let blocks = spec.blocks();
+    let total: usize = units.iter().map(|&u| blocks[u].values.len()).sum();
+    let done = AtomicUsize::new(0);
+    units
+        .par_iter()
+        .map(|&u| {
+            blocks[u]
+                .chain(params, spec)
+                .inspect(|point| {
+                    if point.is_ok() {
+                        progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                    }
+                })
+                .collect()
+        })
+        .collect()
 }
 
 #[cfg(test)]

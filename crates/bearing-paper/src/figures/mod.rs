@@ -32,7 +32,6 @@ pub mod conflicts;
 pub mod defects;
 pub mod labels;
 pub mod plot;
-mod progress;
 pub mod record;
 pub mod render;
 pub mod response;
@@ -440,14 +439,46 @@ fn render_with(
     Ok(rendered)
 }
 
+/// What [`run_observed`] tells while it works, from the threads that draw the figures:
+/// a figure started, how much of its work is done, it finished. The library draws
+/// no progress bar; the binary's observer does, on a terminal.
+pub trait Observer: Sync {
+    /// Figure `id` has started.
+    fn started(&self, _id: &'static str) {}
+    /// Figure `id` has done `done` of `total` units of its work.
+    fn progress(&self, _id: &'static str, _done: usize, _total: usize) {}
+    /// Figure `id` is written (or has failed).
+    fn finished(&self, _id: &'static str) {}
+}
+
+/// The observer that is told nothing.
+pub struct Silent;
+
+impl Observer for Silent {}
+
 /// Make the figures `opts` asks for and write them under `opts.out`.
+///
+/// # Errors
+/// An unknown figure id ([`UnknownFigure`]), an output that cannot be written, or a
+/// figure whose generator failed (the others are still written).
 pub fn run(opts: &Options) -> Result<Report> {
+    run_observed(opts, &Silent)
+}
+
+/// [`run`], telling `observer` how the work goes.
+///
+/// # Errors
+/// As [`run`].
+pub fn run_observed(opts: &Options, observer: &dyn Observer) -> Result<Report> {
     let figs = select(&opts.only)?;
-    run_figures(opts, &figs)
+    run_figures(opts, &figs, observer)
 }
 
 /// [`run`] on an explicit list of figures (a test passes one whose generator fails).
-pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
+///
+/// # Errors
+/// As [`run`].
+pub fn run_figures(opts: &Options, figs: &[Figure], observer: &dyn Observer) -> Result<Report> {
     use rayon::prelude::*;
     let start = Instant::now();
     let specs = spec::Specs::embedded()?;
@@ -455,15 +486,14 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
     let _ = bearing_campaign::provenance::git_revision();
     // Every figure's files are checked and locked before any is computed.
     let outputs = record::prepare_outputs(&opts.out, figs)?;
-    let bars = progress::Bars::new(figs.len());
     // Figures are independent; run them in parallel (a sweep inside one also uses
     // rayon, and work stealing balances the two). Results come back in id order.
     let results: Vec<(Figure, Result<(FigureReport, LogEntry)>)> = figs
         .par_iter()
         .zip(outputs.into_par_iter())
         .map(|(fig, files)| {
-            let bar = bars.start(fig.id);
-            let hook = |done: usize, total: usize| bars.set(&bar, done, total);
+            observer.started(fig.id);
+            let hook = |done: usize, total: usize| observer.progress(fig.id, done, total);
             let t0 = Instant::now();
             let out = render_with(fig, opts.profile, &specs, &hook).and_then(|r| {
                 let wall = t0.elapsed();
@@ -474,11 +504,10 @@ pub fn run_figures(opts: &Options, figs: &[Figure]) -> Result<Report> {
                     LogEntry { id, wall, volatile },
                 ))
             });
-            bars.finish(bar, fig.id);
+            observer.finished(fig.id);
             (*fig, out)
         })
         .collect();
-    bars.done();
     let mut report = Report {
         profile: opts.profile,
         out: opts.out.clone(),
