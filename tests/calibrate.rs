@@ -228,3 +228,59 @@ fn bad_input_is_named_and_leaves_the_directory_alone() {
     refused(&dir, &again, &["already holds a search", "--resume"]);
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// A design that spends the whole budget (or all but less than Nelder-Mead's first
+/// simplex) is a finished search: no panic in the refinement (argmin's Nelder-Mead
+/// unwraps the costs of its initial simplex), and a resumed finished search says so.
+#[test]
+fn a_design_that_spends_the_budget_is_a_finished_search() {
+    for (budget, design) in [("4", "4"), ("1", "1"), ("3", "2")] {
+        let dir = scratch(&format!("spent-{budget}-{design}"));
+        let args = |resume: bool| {
+            let mut a = vec![
+                "calibrate",
+                "--free",
+                "gap_um=5..15",
+                "--budget",
+                budget,
+                "--design",
+                design,
+                "--seed",
+                "1",
+                "--only",
+                "fig05-900-periodic",
+                "--out",
+                dir.to_str().unwrap(),
+            ];
+            if resume {
+                a.push("--resume");
+            }
+            a
+        };
+        let out = bearing(&args(false));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "budget {budget}: {err}");
+        let log = std::fs::read_to_string(dir.join("checkpoint.log")).unwrap();
+        assert_eq!(
+            log.lines().count(),
+            budget.parse::<usize>().unwrap(),
+            "{log}"
+        );
+        let first = contents(&dir);
+        let out = bearing(&args(true));
+        let said = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{said}{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(said.contains("already finished"), "{said}");
+        assert_eq!(
+            contents(&dir),
+            first,
+            "a resumed finished search changes nothing"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -158,6 +158,19 @@ fn cmaes(ev: &Evaluator, dims: usize, seed: u32) {
 /// The search as an argmin problem: every cost is one evaluation at the folded point.
 struct ArgminProblem<'a, 'b> {
     ev: &'a Evaluator<'b>,
+    /// Cost calls still to be answered (with NaN) when the budget is spent or the
+    /// search was stopped, instead of with an error: argmin's Nelder-Mead unwraps the
+    /// costs of its initial simplex, so an error there would be a panic.
+    lenient: std::sync::atomic::AtomicUsize,
+}
+
+impl<'a, 'b> ArgminProblem<'a, 'b> {
+    fn new(ev: &'a Evaluator<'b>, lenient: usize) -> Self {
+        ArgminProblem {
+            ev,
+            lenient: lenient.into(),
+        }
+    }
 }
 
 impl argmin::core::CostFunction for ArgminProblem<'_, '_> {
@@ -165,7 +178,15 @@ impl argmin::core::CostFunction for ArgminProblem<'_, '_> {
     type Output = f64;
 
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+        use std::sync::atomic::Ordering::SeqCst;
+        let lenient = self
+            .lenient
+            .fetch_update(SeqCst, SeqCst, |n| n.checked_sub(1))
+            .is_ok();
         if self.ev.remaining() == 0 || self.ev.interrupted() {
+            if lenient {
+                return Ok(f64::NAN);
+            }
             return Err(argmin::core::Error::msg("budget spent"));
         }
         self.ev.next_batch(Phase::Refine);
@@ -194,7 +215,7 @@ fn pso(ev: &Evaluator, dims: usize, seed: u32) {
     let solver =
         argmin::solver::particleswarm::ParticleSwarm::new((vec![0.0; dims], vec![1.0; dims]), n)
             .with_rng_generator(rand::rngs::StdRng::seed_from_u64(u64::from(seed)));
-    let _ = argmin::core::Executor::new(ArgminProblem { ev }, solver)
+    let _ = argmin::core::Executor::new(ArgminProblem::new(ev, 0), solver)
         .configure(|s| s.max_iters(max_iters(ev)))
         .run();
 }
@@ -205,8 +226,14 @@ fn max_iters(ev: &Evaluator) -> u64 {
     10 * ev.budget as u64
 }
 
+/// Nelder-Mead from a simplex around the best point, when the budget left holds its
+/// initial simplex (`dims + 1` evaluations); else nothing (the rest continues the
+/// Sobol design: a design that spent the budget is a finished search).
 fn nelder_mead(ev: &Evaluator, dims: usize) {
     let start = best_point(ev);
+    if ev.remaining() < dims + 1 || ev.interrupted() || start.len() != dims {
+        return;
+    }
     let mut simplex = vec![start.clone()];
     for d in 0..dims {
         let mut v = start.clone();
@@ -218,7 +245,8 @@ fn nelder_mead(ev: &Evaluator, dims: usize) {
     else {
         return;
     };
-    let _ = argmin::core::Executor::new(ArgminProblem { ev }, solver)
+    // The initial simplex's costs are unwrapped by argmin: answered, never refused.
+    let _ = argmin::core::Executor::new(ArgminProblem::new(ev, dims + 1), solver)
         .configure(|s| s.max_iters(max_iters(ev)))
         .run();
 }

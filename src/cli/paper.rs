@@ -283,6 +283,14 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
         .collect();
     set_out.commit(&contents)?;
     let entries = &finished.entries;
+    if a.resume && finished.fresh == 0 {
+        println!(
+            "the search in {} was already finished: its checkpoint holds all {} evaluations, \
+             none was made again (its outputs are written from them)",
+            a.out.display(),
+            entries.len()
+        );
+    }
     if let Some(b) = outputs::best(entries) {
         let r = &entries[b].record;
         println!(
