@@ -795,3 +795,135 @@ fn help_and_outputs_explain_their_words_and_keys() {
     assert!(!table.contains('#'), "plain CSV: {table}");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Run bearing (through `bash -c`, so that a test can hand it a pipe) with a
+/// deadline: an input that makes it read forever fails the test instead of hanging
+/// it.
+fn bounded(script: &str, secs: u64) -> Output {
+    let mut child = Command::new("bash")
+        .args(["-c", script, "bash", env!("CARGO_BIN_EXE_bearing")])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
+    while child.try_wait().unwrap().is_none() {
+        if std::time::Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("`{script}` still running after {secs} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+/// Inputs are regular files or pipes of a stated size: a device is refused before
+/// it is read, an endless pipe at the cap (64 MiB for a parameter or part file; for
+/// `envelope --in`, 256 bytes a row of --max-samples plus 1 MiB), a file over the
+/// cap from its size. Exit 2, naming the file and the cap, within seconds.
+#[test]
+fn inputs_have_a_size_cap_and_must_be_files_or_pipes() {
+    let dir = scratch("caps");
+    let big = dir.join("big.toml");
+    let f = std::fs::File::create(&big).unwrap();
+    f.set_len(65 << 20).unwrap(); // sparse: no disk
+    let big_csv = dir.join("big.csv");
+    std::fs::File::create(&big_csv)
+        .unwrap()
+        .set_len(600 << 20)
+        .unwrap();
+    let out = dir.join("o.csv");
+    let (b, o) = (big.to_str().unwrap(), out.to_str().unwrap());
+    let c = big_csv.to_str().unwrap();
+    for (script, needles) in [
+        (
+            "\"$1\" params --params /dev/zero".to_string(),
+            vec!["/dev/zero", "character device"],
+        ),
+        (
+            "\"$1\" params --params <(cat /dev/zero)".to_string(),
+            vec!["/dev/fd/", "cap of 64 MiB"],
+        ),
+        (
+            format!("\"$1\" params --params {b}"),
+            vec![b, "cap of 64 MiB"],
+        ),
+        (
+            format!("\"$1\" merge {o} /dev/zero"),
+            vec!["part /dev/zero", "character device"],
+        ),
+        (
+            format!("\"$1\" merge {o} <(cat /dev/zero)"),
+            vec!["cap of 64 MiB"],
+        ),
+        (
+            "\"$1\" envelope --in /dev/zero".to_string(),
+            vec!["--in /dev/zero", "character device"],
+        ),
+        (
+            "\"$1\" envelope --in <(cat /dev/zero) --max-samples 1000".to_string(),
+            vec!["cap of 1304576 bytes", "--max-samples = 1000"],
+        ),
+        (
+            format!("\"$1\" envelope --in {c}"),
+            vec![c, "cap of 513048576 bytes", "--max-samples = 2000000"],
+        ),
+        (
+            format!("\"$1\" envelope --in {c} --max-samples 100"),
+            vec!["cap of 1074176 bytes", "--max-samples = 100"],
+        ),
+    ] {
+        let started = std::time::Instant::now();
+        let r = bounded(&script, 20);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{script}: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{script}: `{n}` not in {err}");
+        }
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(10),
+            "{script}: {:?}",
+            started.elapsed()
+        );
+        assert!(!out.exists());
+    }
+    // --max-samples counts rows: a file within the byte cap with more rows is refused
+    // at the first row too many; one with as many is read.
+    let csv = dir.join("rows.csv");
+    let rows: String = (0..40)
+        .map(|k| format!("{},{}\n", k as f64 * 1e-4, (k % 3) as f64))
+        .collect();
+    std::fs::write(&csv, format!("t,x\n{rows}")).unwrap();
+    let r = bearing(&[
+        "envelope",
+        "--in",
+        csv.to_str().unwrap(),
+        "--max-samples",
+        "39",
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("line 41: more than --max-samples = 39"),
+        "{err}"
+    );
+    let r = bearing(&[
+        "envelope",
+        "--in",
+        csv.to_str().unwrap(),
+        "--max-samples",
+        "40",
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(!err.contains("max-samples"), "{err}");
+    // A parameter file through a pipe that ends is read.
+    let r = bounded("\"$1\" params --params <(cat paper/params.toml)", 20);
+    assert_eq!(
+        r.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

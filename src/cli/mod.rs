@@ -110,7 +110,8 @@ pub enum Command {
 /// Where the parameters come from; shared by every subcommand that simulates.
 #[derive(Debug, Args)]
 pub struct ParamArgs {
-    /// Parameter file (TOML); the paper's set (paper/params.toml) when omitted.
+    /// Parameter file (TOML); the paper's set (paper/params.toml) when omitted. A
+    /// regular file or a pipe of at most 64 MiB.
     #[arg(long, value_name = "FILE")]
     pub params: Option<PathBuf>,
     /// Override one parameter, e.g. --set gap_um=20 (repeatable; flat key names).

@@ -47,6 +47,7 @@
 pub mod defect;
 mod keys;
 mod overrides;
+pub mod read;
 pub mod sets;
 pub mod table;
 mod text;
@@ -355,11 +356,14 @@ impl Params {
         Ok(params)
     }
 
+    /// Read a parameter file: a regular file or a pipe, at most
+    /// [`read::TEXT_CAP_BYTES`] (64 MiB).
     pub fn load(path: &Path) -> Result<Params, ParamError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ParamError::Read {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+        let text =
+            read::read_capped_text(path, read::TEXT_CAP_BYTES).map_err(|e| ParamError::Read {
+                path: path.display().to_string(),
+                reason: e.reason(),
+            })?;
         Params::from_toml_str(&text, &path.display().to_string())
     }
 
