@@ -429,3 +429,390 @@ fn the_slurm_scripts_run_by_a_shell_loop_give_the_whole_map() {
     refuse(&["simulate"], "2", "cannot be sharded");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Hostile values in `campaign slurm`: whatever `--out` (the campaign's, or the
+/// command's after `--`) holds, the scripts run no code of it. The array script is
+/// run as a Slurm task would run it (SLURM_ARRAY_TASK_ID=0, with `/bin/echo` as the
+/// program), the merge script too, and submit.sh with an `sbatch` that only
+/// echoes; the printed `sh DIR/submit.sh` hint is run as well. No `pwned` file may
+/// appear, and each hostile value reaches the program as one literal word. A
+/// control character in any argument is refused (exit 2, naming the argument).
+#[test]
+fn slurm_scripts_run_no_injected_code() {
+    let dir = scratch("inject");
+    // An `sbatch` that prints a job id, so that submit.sh runs through.
+    let bin = dir.join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let sbatch = bin.join("sbatch");
+    std::fs::write(&sbatch, "#!/bin/sh\necho 4242\n").unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&sbatch, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let path = format!("{}:{}", s(&bin), std::env::var("PATH").unwrap_or_default());
+    let hostile = ["c`id>pwned1`", "$(id>pwned3)", "q'uote$(id>pwned4)'"];
+    let pwned = |d: &Path| -> Vec<String> {
+        std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with("pwned"))
+            .collect()
+    };
+    let run_in = |cwd: &Path, program: &str, args: &[&str], env: &[(&str, &str)]| -> Output {
+        let mut c = Command::new(program);
+        c.args(args).current_dir(cwd).env("PATH", &path);
+        for (k, v) in env {
+            c.env(k, v);
+        }
+        c.output().unwrap()
+    };
+    for (k, evil) in hostile.iter().enumerate() {
+        for campaign_out in [true, false] {
+            if campaign_out && evil.contains('\'') {
+                // An #SBATCH line takes no quoting: refused there (below).
+                continue;
+            }
+            let cwd = dir.join(format!("case{k}-{campaign_out}"));
+            std::fs::create_dir_all(&cwd).unwrap();
+            let (camp, map_out) = if campaign_out {
+                (evil.to_string(), "map.csv".to_string())
+            } else {
+                ("camp".to_string(), evil.to_string())
+            };
+            let mut a: Vec<String> = ["campaign", "slurm", "--shards", "2", "--bearing"]
+                .map(String::from)
+                .to_vec();
+            a.extend([
+                "/bin/echo".into(),
+                "--out".into(),
+                camp.clone(),
+                "--".into(),
+            ]);
+            a.extend(MAP.iter().map(|x| x.to_string()));
+            a.extend(["--out".to_string(), map_out.clone()]);
+            let args: Vec<&str> = a.iter().map(String::as_str).collect();
+            let out = run_in(&cwd, env!("CARGO_BIN_EXE_bearing"), &args, &[]);
+            let said = String::from_utf8_lossy(&out.stdout).into_owned();
+            assert!(
+                out.status.success(),
+                "{evil}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let camp_dir = cwd.join(&camp);
+            let task = run_in(
+                &cwd,
+                "bash",
+                &[&s(&camp_dir.join("array.sbatch"))],
+                &[("SLURM_ARRAY_TASK_ID", "0")],
+            );
+            assert!(task.status.success(), "{evil}: array task");
+            let echoed = String::from_utf8_lossy(&task.stdout).into_owned();
+            let want_part = format!("--part {camp}/parts/part-0-of-2.json");
+            assert!(echoed.contains(&want_part), "{evil}: {echoed}");
+            assert!(echoed.contains(&format!("--out {map_out}")), "{echoed}");
+            let merge = run_in(&cwd, "bash", &[&s(&camp_dir.join("merge.sbatch"))], &[]);
+            assert!(merge.status.success(), "{evil}: merge");
+            let merged = String::from_utf8_lossy(&merge.stdout).into_owned();
+            assert!(
+                merged.starts_with(&format!("merge {map_out} {camp}/parts/part-0-of-2.json")),
+                "{evil}: {merged}"
+            );
+            // The printed hint, run as a user would paste it (its comment included).
+            let hint = said
+                .lines()
+                .find(|l| l.trim_start().starts_with("sh "))
+                .unwrap_or_else(|| panic!("no `sh` hint in {said}"));
+            let sub = run_in(&cwd, "bash", &["-c", hint.trim()], &[]);
+            let subbed = String::from_utf8_lossy(&sub.stdout);
+            assert!(
+                sub.status.success(),
+                "{evil}: `{hint}`: {}",
+                String::from_utf8_lossy(&sub.stderr)
+            );
+            assert!(subbed.contains("submitted job array 4242"), "{subbed}");
+            assert_eq!(pwned(&cwd), Vec::<String>::new(), "{evil}: code ran");
+        }
+    }
+    // A newline (or any control character) in any argument: refused, nothing
+    // written, nothing run.
+    for (place, value) in [
+        ("the command after --", "s.csv\ntouch pwned2 #"),
+        ("--out", "camp\rx"),
+        ("--bearing", "/bin/echo\n"),
+    ] {
+        let cwd = dir.join("control");
+        std::fs::create_dir_all(&cwd).unwrap();
+        let (camp, map_out, program) = match place {
+            "--out" => (value, "m.csv", "/bin/echo"),
+            "--bearing" => ("camp", "m.csv", value),
+            _ => ("camp", value, "/bin/echo"),
+        };
+        let mut a: Vec<&str> = vec!["campaign", "slurm", "--shards", "2", "--bearing"];
+        a.extend([program, "--out", camp, "--"]);
+        a.extend(MAP);
+        a.extend(["--out", map_out]);
+        let out = run_in(&cwd, env!("CARGO_BIN_EXE_bearing"), &a, &[]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{place}: {err}");
+        assert!(
+            err.contains(place) && err.contains("control character"),
+            "{err}"
+        );
+        assert!(
+            std::fs::read_dir(&cwd).unwrap().next().is_none(),
+            "{place}: something was written"
+        );
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// `v` with the checksum of its content, as `bearing` computes it (SHA-256 of the
+/// compact JSON, keys sorted, without the checksum): a crafted part that passes.
+fn reseal(v: &mut serde_json::Value) {
+    use sha2::{Digest, Sha256};
+    let o = v.as_object_mut().unwrap();
+    o.remove("checksum");
+    let text = serde_json::to_string(&*v).unwrap();
+    let hex: String = Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    v["checksum"] = serde_json::Value::String(format!("sha256:{hex}"));
+}
+
+/// Run `bearing merge OUT PART` with a deadline; its exit code and stderr.
+fn merge_bounded(out: &Path, part: &Path) -> (Option<i32>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_bearing"))
+        .args(["merge", &s(out), &s(part)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    while child.try_wait().unwrap().is_none() {
+        if std::time::Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("merge of {} hangs", part.display());
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let o = child.wait_with_output().unwrap();
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// A whole small map as one shard (0/1): the part file every crafted part starts from.
+fn one_part(dir: &Path) -> serde_json::Value {
+    let part = dir.join("whole.json");
+    run(&with(
+        &MAP,
+        &["--shard", "0/1", "--part", &s(&part), "--out", "unused.csv"],
+    ));
+    serde_json::from_str(&std::fs::read_to_string(part).unwrap()).unwrap()
+}
+
+/// Parts re-checksummed with absurd content: sizes beyond any plan, sums that wrap,
+/// a fragment that does not end its row, a shard that is none, an identity that is
+/// no object, headers for other files. Each is refused (exit 2) naming the part and
+/// the field, and nothing is written.
+#[test]
+fn crafted_parts_with_a_valid_checksum_are_refused_by_field() {
+    let dir = scratch("crafted");
+    let base = one_part(&dir);
+    let mut n = 0;
+    let mut refused = |edit: &dyn Fn(&mut serde_json::Value), needles: &[&str]| {
+        let mut v = base.clone();
+        edit(&mut v);
+        reseal(&mut v);
+        n += 1;
+        let part = dir.join(format!("crafted{n}.json"));
+        std::fs::write(&part, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+        let out = dir.join(format!("m{n}.csv"));
+        let (code, err) = merge_bounded(&out, &part);
+        assert_eq!(code, Some(2), "case {n}: {err}");
+        assert!(
+            err.contains(&format!("part {}", s(&part))),
+            "case {n}: {err}"
+        );
+        for k in needles {
+            assert!(err.contains(k), "case {n}: `{k}` not in {err}");
+        }
+        assert!(!out.exists(), "case {n}: an output was written");
+    };
+    refused(
+        &|v| v["campaign"]["units"] = 1_000_000_000_000_000u64.into(),
+        &["campaign.units = 1000000000000000"],
+    );
+    refused(
+        &|v| v["campaign"]["units"] = u64::MAX.into(),
+        &["campaign.units = 18446744073709551615"],
+    );
+    refused(
+        &|v| {
+            v["shard"]["count"] = u64::MAX.into();
+            v["campaign"]["units"] = u64::MAX.into();
+        },
+        &["campaign.units"],
+    );
+    refused(
+        &|v| {
+            for p in v["pieces"].as_array_mut().unwrap() {
+                p["counts"]["accepted_steps"] = u64::MAX.into();
+            }
+        },
+        &["counts.accepted_steps", "exceeds 18446744073709551615"],
+    );
+    refused(
+        &|v| {
+            let t = v["pieces"][1]["texts"][0]
+                .as_str()
+                .unwrap()
+                .trim_end()
+                .to_string();
+            v["pieces"][1]["texts"][0] = t.into();
+        },
+        &["row 1, texts[0]", "does not end its last row"],
+    );
+    refused(
+        &|v| {
+            let h = v["campaign"]["headers"][0]
+                .as_str()
+                .unwrap()
+                .trim_end()
+                .to_string();
+            v["campaign"]["headers"][0] = h.into();
+        },
+        &["campaign.headers[0]"],
+    );
+    refused(
+        &|v| v["shard"]["count"] = 0.into(),
+        &["shard: 0/0 is not a shard"],
+    );
+    refused(&|v| v["shard"]["index"] = 3.into(), &["shard: 3/1"]);
+    refused(
+        &|v| v["campaign"]["identity"] = serde_json::json!([1, 2]),
+        &["campaign.identity"],
+    );
+    refused(
+        &|v| v["campaign"]["identity"]["solver"] = 7.into(),
+        &["campaign.identity"],
+    );
+    refused(
+        &|v| {
+            v["campaign"]["headers"]
+                .as_array_mut()
+                .unwrap()
+                .push("extra\n".into());
+            for p in v["pieces"].as_array_mut().unwrap() {
+                p["texts"].as_array_mut().unwrap().push("".into());
+            }
+        },
+        &["campaign.headers: 2 header(s), but a map assembles 1 file(s)"],
+    );
+    // The same part untouched but resealed merges (exit 0): the checks refuse the
+    // edits, not the resealing.
+    let mut v = base.clone();
+    reseal(&mut v);
+    let part = dir.join("resealed.json");
+    std::fs::write(&part, serde_json::to_string(&v).unwrap()).unwrap();
+    let (code, err) = merge_bounded(&dir.join("ok.csv"), &part);
+    assert_eq!(code, Some(0), "{err}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+mod any_part {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A JSON value of any kind, sizes and numbers at their extremes included.
+    fn value() -> impl Strategy<Value = serde_json::Value> {
+        use serde_json::json;
+        let leaf = prop_oneof![
+            Just(json!(null)),
+            any::<bool>().prop_map(|b| json!(b)),
+            any::<u64>().prop_map(|n| json!(n)),
+            prop_oneof![Just(0u64), Just(1), Just(u64::MAX), Just(1 << 53)].prop_map(|n| json!(n)),
+            any::<i64>().prop_map(|n| json!(n)),
+            any::<f64>().prop_map(|x| json!(x)),
+            "[a-z,0-9\n.]{0,12}".prop_map(|t| json!(t)),
+        ];
+        leaf.prop_recursive(2, 8, 3, |inner| {
+            prop_oneof![
+                prop::collection::vec(inner.clone(), 0..3).prop_map(serde_json::Value::Array),
+                prop::collection::btree_map("[a-z_]{1,6}", inner, 0..3)
+                    .prop_map(|m| serde_json::Value::Object(m.into_iter().collect())),
+            ]
+        })
+    }
+
+    /// The paths of every value inside `v` (object keys and array indices).
+    fn paths(v: &serde_json::Value, at: &mut Vec<String>, out: &mut Vec<Vec<String>>) {
+        out.push(at.clone());
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, x) in m {
+                    at.push(k.clone());
+                    paths(x, at, out);
+                    at.pop();
+                }
+            }
+            serde_json::Value::Array(a) => {
+                for (i, x) in a.iter().enumerate() {
+                    at.push(i.to_string());
+                    paths(x, at, out);
+                    at.pop();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn at<'a>(v: &'a mut serde_json::Value, path: &[String]) -> &'a mut serde_json::Value {
+        path.iter().fold(v, |v, k| match v {
+            serde_json::Value::Array(a) => &mut a[k.parse::<usize>().unwrap()],
+            other => &mut other[k.as_str()],
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 160, ..ProptestConfig::default() })]
+
+        /// Any part content with a valid checksum: a real part with up to three of
+        /// its values (anywhere, the whole part included) replaced by any JSON
+        /// value, resealed. The merge exits 0 or 2, never panics (101), aborts or
+        /// hangs.
+        #[test]
+        fn merge_of_any_resealed_part_exits_0_or_2(
+            edits in prop::collection::vec((any::<prop::sample::Index>(), value()), 1..4)
+        ) {
+            use std::sync::OnceLock;
+            static BASE: OnceLock<(PathBuf, serde_json::Value)> = OnceLock::new();
+            let (dir, base) = BASE.get_or_init(|| {
+                let d = scratch("any-part");
+                let v = one_part(&d);
+                (d, v)
+            });
+            let mut v = base.clone();
+            for (i, x) in &edits {
+                let mut all = vec![];
+                paths(&v, &mut vec![], &mut all);
+                let p = i.get(&all).clone();
+                // The checksum field is resealed anyway; the root stays an object.
+                if p.first().is_some_and(|k| k == "checksum") || p.is_empty() {
+                    continue;
+                }
+                *at(&mut v, &p) = x.clone();
+            }
+            reseal(&mut v);
+            let part = dir.join(format!("p{}.json", std::process::id()));
+            std::fs::write(&part, serde_json::to_string(&v).unwrap()).unwrap();
+            let out = dir.join("out.csv");
+            let (code, err) = merge_bounded(&out, &part);
+            prop_assert!(code == Some(0) || code == Some(2), "exit {code:?}: {err}\n{v}");
+            for f in ["out.csv", "out.json", "out.run.json"] {
+                let _ = std::fs::remove_file(dir.join(f));
+            }
+            let _ = std::fs::remove_dir_all(dir.join("out.csv"));
+        }
+    }
+}

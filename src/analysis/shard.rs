@@ -70,6 +70,20 @@ impl Shard {
     /// The whole campaign as one shard: what a run without `--shard` computes.
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
 
+    /// How many units of `total` this shard holds (`index, index + count, ...`),
+    /// without listing them; `None` for a shard that is not one (`count` 0, or
+    /// `index` not below it).
+    pub fn unit_count(self, total: usize) -> Option<usize> {
+        if self.count == 0 || self.index >= self.count {
+            return None;
+        }
+        Some(if self.index < total {
+            (total - self.index - 1) / self.count + 1
+        } else {
+            0
+        })
+    }
+
     /// The units of this shard among `total`, increasing: `index, index + count, ...`.
     /// More shards than units is refused (a shard would be empty, which is always a
     /// mistake in a campaign's size); `unit` names them (`block`, `row`).
@@ -185,6 +199,19 @@ pub struct Part {
     pub run: Value,
 }
 
+/// `v`, a part's JSON, with the checksum of its content in place of any it had (for
+/// tests and fuzzing: a crafted part passes the checksum).
+pub fn resealed(mut v: Value) -> Value {
+    if let Some(o) = v.as_object_mut() {
+        o.remove("checksum");
+    }
+    let sum = checksum(&v);
+    if let Some(o) = v.as_object_mut() {
+        o.insert("checksum".into(), Value::String(sum));
+    }
+    v
+}
+
 /// The canonical text of a part's JSON (see the module docs) and its checksum.
 fn checksum(v: &Value) -> String {
     let text = serde_json::to_string(v).expect("a JSON value serialises");
@@ -241,7 +268,51 @@ impl Part {
                 part: name.to_string(),
             });
         }
-        serde_json::from_value(v).map_err(|e| bad(e.to_string()))
+        let part: Part = serde_json::from_value(v).map_err(|e| bad(e.to_string()))?;
+        part.check(name)?;
+        Ok(part)
+    }
+
+    /// What a checksum cannot vouch for (a part may be re-checksummed after an
+    /// edit): a shard that is one, an identity that is a JSON object, texts of whole
+    /// lines. Sizes and sums are checked against the campaign by [`merge`].
+    fn check(&self, name: &str) -> Result<(), MergeError> {
+        let bad = |field: &str, why: String| MergeError::Inconsistent {
+            part: name.to_string(),
+            why: format!("{field}: {why}"),
+        };
+        let s = self.shard;
+        if s.count == 0 || s.index >= s.count {
+            return Err(bad(
+                "shard",
+                format!("{s} is not a shard (0 ≤ index < count, count ≥ 1)"),
+            ));
+        }
+        let c = &self.campaign;
+        if !c.identity.is_object() || c.identity.get("solver").is_some_and(|v| !v.is_object()) {
+            return Err(bad(
+                "campaign.identity",
+                "not a JSON object (with `solver` an object)".into(),
+            ));
+        }
+        // A fragment that does not end its last row would join it to the next
+        // piece's first row in the merged file.
+        let whole = |t: &str| t.is_empty() || t.ends_with('\n');
+        if let Some(k) = c.headers.iter().position(|h| !whole(h)) {
+            return Err(bad(
+                &format!("campaign.headers[{k}]"),
+                "does not end its line (a newline)".into(),
+            ));
+        }
+        for p in &self.pieces {
+            if let Some(k) = p.texts.iter().position(|t| !whole(t)) {
+                return Err(bad(
+                    &format!("{} {}, texts[{k}]", c.unit, p.unit),
+                    "does not end its last row (a newline)".into(),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -389,15 +460,42 @@ pub fn merge(parts: Vec<(String, Part)>) -> Result<Merged, MergeError> {
         check_units(name, part)?;
         by_index.insert(part.shard.index, k);
     }
-    let missing: Vec<String> = (0..count)
-        .filter(|i| !by_index.contains_key(i))
-        .map(|i| format!("{i}/{count}"))
-        .collect();
-    if !missing.is_empty() {
+    // At most parts.len() shards are given: the first missing ones are among the
+    // first parts.len() + 1 indices, and no list longer than that is made.
+    let n_missing = count - by_index.len();
+    if n_missing > 0 {
+        const LISTED: usize = 10;
+        let mut missing: Vec<String> = (0..count)
+            .filter(|i| !by_index.contains_key(i))
+            .take(LISTED)
+            .map(|i| format!("{i}/{count}"))
+            .collect();
+        if n_missing > LISTED {
+            missing.push(format!("... ({n_missing} in all)"));
+        }
         return Err(MergeError::Missing {
             missing: missing.join(", "),
             count,
         });
+    }
+    // The sums of the counts, checked: they must not wrap.
+    let mut totals: BTreeMap<&str, u64> = BTreeMap::new();
+    for &k in by_index.values() {
+        let (name, part) = &parts[k];
+        for p in &part.pieces {
+            for (key, v) in &p.counts {
+                let t = totals.entry(key).or_insert(0);
+                *t = t.checked_add(*v).ok_or_else(|| MergeError::Inconsistent {
+                    part: name.clone(),
+                    why: format!(
+                        "{} {}, counts.{key} = {v}: the sum over the parts exceeds {}",
+                        part.campaign.unit,
+                        p.unit,
+                        u64::MAX
+                    ),
+                })?;
+            }
+        }
     }
     let mut pieces: Vec<Piece> = parts.iter().flat_map(|(_, p)| p.pieces.clone()).collect();
     pieces.sort_by_key(|p| p.unit);
@@ -410,21 +508,49 @@ pub fn merge(parts: Vec<(String, Part)>) -> Result<Merged, MergeError> {
 }
 
 /// A part holds exactly the units of its shard, each with one fragment per output.
+/// Checked from the counts, never by listing the units (a crafted part may claim
+/// any number of them).
 fn check_units(name: &str, part: &Part) -> Result<(), MergeError> {
     let bad = |why: String| MergeError::Inconsistent {
         part: name.to_string(),
         why,
     };
     let c = &part.campaign;
-    let want = part
-        .shard
-        .units(c.units, &c.unit)
-        .map_err(|e| bad(e.to_string()))?;
-    let got: Vec<usize> = part.pieces.iter().map(|p| p.unit).collect();
-    if got != want {
+    let s = part.shard;
+    if s.count > c.units {
+        let e = ShardError::TooMany {
+            shard: s,
+            units: c.units,
+            unit: c.unit.clone(),
+        };
+        return Err(bad(format!("campaign.units = {}: {e}", c.units)));
+    }
+    let want = s
+        .unit_count(c.units)
+        .ok_or_else(|| bad(format!("shard {s}: not a shard")))?;
+    if part.pieces.len() != want {
         return Err(bad(format!(
-            "shard {} of {} {}s must hold {}s {:?}, it holds {:?}",
-            part.shard, c.units, c.unit, c.unit, want, got
+            "campaign.units = {}: shard {s} must hold {want} {}(s) of them ({}, {}, ...), \
+             its pieces hold {}",
+            c.units,
+            c.unit,
+            s.index,
+            s.index.saturating_add(s.count),
+            part.pieces.len()
+        )));
+    }
+    // want pieces: unit k is index + k count < units, no overflow.
+    if let Some((k, p)) =
+        (part.pieces.iter().enumerate()).find(|(k, p)| p.unit != s.index + k * s.count)
+    {
+        return Err(bad(format!(
+            "pieces[{k}]: shard {s} of {} {}s must hold {} {} there, it holds {} {}",
+            c.units,
+            c.unit,
+            c.unit,
+            s.index + k * s.count,
+            c.unit,
+            p.unit
         )));
     }
     if let Some(p) = part
@@ -462,7 +588,9 @@ pub fn assemble(campaign: &Campaign, pieces: &[Piece]) -> Assembled {
             t.push_str(fragment);
         }
         for (k, v) in &p.counts {
-            *totals.entry(k.clone()).or_insert(0) += v;
+            // merge() refused parts whose sums wrap; a run's own never come near.
+            let t = totals.entry(k.clone()).or_insert(0u64);
+            *t = t.saturating_add(*v);
         }
     }
     Assembled { texts, totals }

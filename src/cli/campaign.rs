@@ -72,26 +72,48 @@ pub struct SlurmArgs {
 /// The subcommands a campaign can shard.
 const SHARDABLE: [&str; 3] = ["sweep", "map", "calibrate"];
 
-/// A word for a shell script: as it is when it is plain, else single-quoted.
+/// A word for a shell script, single-quoted (`'` as `'\''`): nothing in it is
+/// expanded, whatever it holds. Control characters never reach a script
+/// ([`no_control`] refuses them first), so no quoted word spans lines.
 fn quote(s: &str) -> String {
-    let plain = !s.is_empty()
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_./:=,+@%-".contains(c));
-    if plain {
-        s.to_string()
-    } else {
-        format!("'{}'", s.replace('\'', r"'\''"))
+    format!("'{}'", s.replace('\'', r"'\''"))
+}
+
+/// `s` (what `what` names) with no control character: a newline or carriage return
+/// would end a `#` comment line of a script, and the rest run as a command.
+fn no_control(what: &str, s: &str) -> Result<(), BadInput> {
+    match s.chars().enumerate().find(|(_, c)| c.is_control()) {
+        None => Ok(()),
+        Some((i, c)) => Err(BadInput(format!(
+            "{what} = \"{}\": holds a control character ({} at character {}); a Slurm \
+             script cannot carry it safely",
+            bearing_dynamics::config::table::clip(&s.escape_debug().to_string()),
+            c.escape_unicode(),
+            i + 1
+        ))),
     }
 }
 
-/// A path for an `#SBATCH` line, which takes no quoting.
+/// A path for a script, as UTF-8 text (a script is text, and a lossy name would be
+/// another file) without control characters.
+fn script_path(what: &str, p: &Path) -> Result<String, BadInput> {
+    let s = p.to_str().ok_or_else(|| {
+        BadInput(format!(
+            "{what} = {}: not UTF-8; a Slurm script names its files in UTF-8",
+            p.display()
+        ))
+    })?;
+    no_control(what, s)?;
+    Ok(s.to_string())
+}
+
+/// A path for an `#SBATCH` line, which takes no quoting (and where Slurm expands
+/// `%` patterns).
 fn sbatch_path(flag: &str, p: &Path) -> Result<String> {
-    let s = p.display().to_string();
-    if s.chars()
-        .any(|c| c.is_whitespace() || c == '"' || c == '\'')
-    {
+    let s = script_path(flag, p)?;
+    if s.chars().any(|c| c.is_whitespace() || "\"'\\%".contains(c)) {
         return Err(BadInput(format!(
-            "{flag} {s}: an #SBATCH line cannot hold a path with spaces or quotes"
+            "{flag} {s}: an #SBATCH line cannot hold a path with spaces, quotes, \\ or %"
         ))
         .into());
     }
@@ -273,6 +295,12 @@ fn scripts(s: &SlurmArgs, p: &Plan, program: &str, cwd: &str, dir: &str) -> [Str
         " --threads \"${SLURM_CPUS_PER_TASK:-1}\"".into()
     };
     let part = |i: &str| format!("{dir}/parts/part-{i}-of-{n}.json");
+    // The array task's part: the quoted directory, then the task's index expanded.
+    let task_part = format!(
+        "{}\"${{SLURM_ARRAY_TASK_ID}}\"{}",
+        quote(&format!("{dir}/parts/part-")),
+        quote(&format!("-of-{n}.json"))
+    );
     let name = format!("bearing-{}", p.command);
     let mut array = header(
         s,
@@ -284,13 +312,12 @@ fn scripts(s: &SlurmArgs, p: &Plan, program: &str, cwd: &str, dir: &str) -> [Str
     array.push_str(&format!(
         "# Written by `bearing campaign slurm`: task I of the array computes shard I/{n}\n\
          # ({} {}s in all) of\n#   {}\nset -euo pipefail\n\
-         exec {} {}{threads} --shard \"${{SLURM_ARRAY_TASK_ID}}/{n}\" --part \"{}\"\n",
+         exec {} {}{threads} --shard \"${{SLURM_ARRAY_TASK_ID}}/{n}\" --part {task_part}\n",
         p.units,
         p.unit,
         words(&p.args),
         quote(program),
         words(&p.args),
-        part("${SLURM_ARRAY_TASK_ID}")
     ));
     let parts: Vec<String> = (0..n).map(|i| quote(&part(&i.to_string()))).collect();
     let mut merge = header(
@@ -358,6 +385,9 @@ pub fn campaign_cmd(a: CampaignArgs) -> Result<()> {
             .into());
         }
     }
+    for (k, w) in s.command.iter().enumerate() {
+        no_control(&format!("the command after --, word {}", k + 1), w)?;
+    }
     let mut args = s.command.clone();
     // The first word is the program unless it is one of bearing's subcommands.
     let is_subcommand = |w: &str| {
@@ -373,16 +403,16 @@ pub fn campaign_cmd(a: CampaignArgs) -> Result<()> {
         .into());
     }
     let program = match (&s.bearing, given_program) {
-        (Some(b), _) => b.display().to_string(),
+        (Some(b), _) => script_path("--bearing", b)?,
         (None, Some(p)) => p,
-        (None, None) => std::env::current_exe()
-            .map_err(|e| {
+        (None, None) => script_path(
+            "this program's path (give --bearing)",
+            &std::env::current_exe().map_err(|e| {
                 BadInput(format!(
                     "cannot find this program's path ({e}): give --bearing"
                 ))
-            })?
-            .display()
-            .to_string(),
+            })?,
+        )?,
     };
     let plan = plan(args)?;
     Shard {
@@ -411,15 +441,23 @@ pub fn campaign_cmd(a: CampaignArgs) -> Result<()> {
         .collect();
     set.commit(&contents)?;
     let merged = default_outputs(&plan.command, &plan.out, None, None, None);
+    // The commands to copy, quoted as the scripts are.
+    let q = |f: &str| quote(&format!("{dir}/{f}"));
     println!(
         "wrote {dir}/array.sbatch (a job array of {} shards of {} {}s), {dir}/merge.sbatch, {dir}/submit.sh\n\
-         On the cluster, from {cwd}:\n  \
-         sh {dir}/submit.sh     # sbatch --parsable {dir}/array.sbatch, then sbatch --dependency=afterok:<its id> {dir}/merge.sbatch\n  \
+         On the cluster:\n  \
+         cd {}\n  \
+         sh {}     # sbatch --parsable {}, then sbatch --dependency=afterok:<its id> {}\n  \
          squeue --me            # the shards, then the merge\n  \
-         cat {dir}/logs/merge.out   # when the merge has run: {} written",
+         cat {}   # when the merge has run: {} written",
         s.shards,
         plan.units,
         plan.unit,
+        quote(&cwd),
+        q("submit.sh"),
+        q("array.sbatch"),
+        q("merge.sbatch"),
+        q("logs/merge.out"),
         if plan.command == "calibrate" {
             format!("{} (the search, refined)", plan.out.display())
         } else {

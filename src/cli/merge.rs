@@ -13,6 +13,7 @@ use bearing_dynamics::analysis::campaign::with_totals;
 use bearing_dynamics::analysis::shard::{
     self, assemble, Campaign, MergeError, Part, Piece, Shard, FORMAT,
 };
+use bearing_dynamics::config::read::{read_capped, TEXT_CAP_BYTES};
 use bearing_dynamics::io::{self, Contention, OutputId, OutputPlan};
 use clap::Args;
 use serde_json::{json, Value};
@@ -168,7 +169,9 @@ Checks that the parts are every shard of one campaign exactly once (same command
 parameters, spec, program version and git revision; each part's checksum matching
 its content) and writes what the command without --shard writes, byte for byte.
 Nothing is written when a part is missing, duplicated, foreign, truncated or edited
-(exit code 2, naming it).
+(exit code 2, naming it). A part file is read only if it is a regular file or a pipe
+of at most 64 MiB; its shard, units, texts (whole lines) and counts (sums within
+u64) are checked before anything is allocated from them.
 
 Outputs: a sweep's OUT (samples CSV), its table and provenance record and a run log;
 a map's OUT (CSV), its provenance record and a run log; a calibration's design into
@@ -221,9 +224,9 @@ fn read_parts(paths: &[PathBuf]) -> Result<Vec<(String, Part)>> {
         .iter()
         .map(|p| {
             let name = p.display().to_string();
-            let bytes = std::fs::read(p).map_err(|e| MergeError::Unreadable {
+            let bytes = read_capped(p, TEXT_CAP_BYTES).map_err(|e| MergeError::Unreadable {
                 part: name.clone(),
-                why: e.to_string(),
+                why: e.reason(),
             })?;
             Ok((name.clone(), Part::from_text(&name, &bytes)?))
         })
@@ -270,6 +273,23 @@ pub fn merge_cmd(a: MergeArgs) -> Result<()> {
             .into())
         }
     };
+    // One header per file assembled from the pieces: a sweep's or map's files but
+    // the provenance record and the run log; a calibration's every file.
+    let assembled = match c.command.as_str() {
+        "calibrate" => outputs.len(),
+        _ => outputs.len() - 2,
+    };
+    if c.headers.len() != assembled {
+        return Err(MergeError::Inconsistent {
+            part: first,
+            why: format!(
+                "campaign.headers: {} header(s), but a {} assembles {assembled} file(s)",
+                c.headers.len(),
+                c.command
+            ),
+        }
+        .into());
+    }
     let mut plan = OutputPlan::new();
     for p in &a.parts {
         plan.input("part", p);
