@@ -478,3 +478,134 @@ fn the_acceleration_is_the_derivative_of_the_velocity() {
     );
     assert!(worst < 1e-3, "{worst}");
 }
+
+/// `bearing` itself, for the cases of "no verdict from garbage".
+fn bearing_cli(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_bearing"))
+        .args(args)
+        .output()
+        .expect("run bearing")
+}
+
+/// A logger's CSV `t,x`: `x(t)` at `fs` Hz, `n` rows, times printed exactly.
+fn csv_of(dir: &std::path::Path, name: &str, fs: f64, n: usize, x: &dyn Fn(f64) -> f64) -> String {
+    let mut text = String::from("t,x\n");
+    for k in 0..n {
+        let t = k as f64 / fs;
+        text += &format!("{t:e},{:e}\n", x(t));
+    }
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+/// No verdict from garbage (issue 17, item 8), through `bearing envelope` and
+/// `bearing simulate`: a non-finite or absurd sample is refused naming its line; so
+/// are a record too short to tell the impact rates apart, a band narrower than 4
+/// bins, a sample rate beyond 1 GHz; a tie is "undecided (A vs B)", never a kind; a
+/// shaft that does not turn gives no diagnosis. The untouched record is diagnosed,
+/// so each refusal is the rule's, not the record's.
+#[test]
+fn no_verdict_from_garbage() {
+    let dir = std::env::temp_dir().join(format!("bd-garbage-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let w = 2.0 * std::f64::consts::PI;
+    // The paper's bearing at 3000 rpm: BPFO 175 Hz, BPFI 225 Hz; a 3 kHz carrier.
+    let am = |a_o: f64, a_i: f64| {
+        move |t: f64| {
+            (1.0 + a_o * (w * 175.0 * t).cos() + a_i * (w * 225.0 * t).cos())
+                * (w * 3000.0 * t).cos()
+        }
+    };
+    let env = |file: &str, extra: &[&str]| {
+        let mut a = vec!["envelope", "--in", file, "--set", "speed_rpm=3000"];
+        a.extend_from_slice(extra);
+        let o = bearing_cli(&a);
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let good = csv_of(&dir, "good.csv", 20_000.0, 20_000, &am(0.2, 0.0));
+    let (code, out, err) = env(&good, &["--band", "2000:4000"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("points to: outer defect"), "{out}");
+    // One bad sample at row 1001 (line 1002 of the file).
+    let text = std::fs::read_to_string(&good).unwrap();
+    for bad in ["NaN", "inf", "-inf", "1e308", "-1e308"] {
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let t = lines[1001].split(',').next().unwrap().to_string();
+        lines[1001] = format!("{t},{bad}");
+        let p = dir.join("bad.csv");
+        std::fs::write(&p, lines.join("\n") + "\n").unwrap();
+        let (code, out, err) = env(p.to_str().unwrap(), &[]);
+        assert_eq!(code, Some(2), "{bad}: {out}{err}");
+        assert!(
+            err.contains("line 1002, column `x`") && err.contains("finite"),
+            "{bad}: {err}"
+        );
+    }
+    // 16 samples: 1250 Hz bins cannot tell 175 from 225 Hz.
+    let short = csv_of(&dir, "short.csv", 20_000.0, 16, &am(0.2, 0.0));
+    let (code, _, err) = env(&short, &[]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("too short to tell the defects apart"), "{err}");
+    // A band of one bin at the Nyquist frequency; of 3 bins (1 Hz each) anywhere.
+    for band in ["9999:10000", "2999:3002"] {
+        let (code, _, err) = env(&good, &["--band", band]);
+        assert_eq!(code, Some(2), "{band}: {err}");
+        assert!(
+            err.contains("narrower than 4 frequency bins"),
+            "{band}: {err}"
+        );
+    }
+    // A time step of 1e-300 s: a rate of 1e300 Hz.
+    let fast = csv_of(&dir, "fast.csv", 1e300, 20_000, &|_| 1.0);
+    let (code, _, err) = env(&fast, &[]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("time column `t`") && err.contains("Hz lies outside 1e0 - 1e9 Hz"),
+        "{err}"
+    );
+    // A tie: equal lines at BPFO and BPFI.
+    let tie = csv_of(&dir, "tie.csv", 20_000.0, 20_000, &am(0.2, 0.2));
+    let summary = dir.join("tie.json");
+    let (code, out, err) = env(
+        &tie,
+        &[
+            "--band",
+            "2000:4000",
+            "--summary",
+            summary.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        out.contains("undecided (outer vs inner)") || out.contains("undecided (inner vs outer)"),
+        "{out}"
+    );
+    assert!(
+        !out.contains("points to: outer") && !out.contains("points to: inner"),
+        "{out}"
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    assert_eq!(j["envelope"]["diagnosis"]["points_to"], "undecided", "{j}");
+    // A shaft at rest, with a spall: no diagnosis.
+    let o = bearing_cli(&[
+        "simulate",
+        "--set",
+        "speed_rpm=0",
+        "--set",
+        "defect_kind=outer",
+        "--set",
+        "defect_depth_um=20",
+        "--duration-s",
+        "0.2",
+    ]);
+    let said = String::from_utf8_lossy(&o.stderr);
+    assert!(said.contains("the shaft does not turn"), "{said}");
+    assert!(!said.contains("points to: outer"), "{said}");
+    std::fs::remove_dir_all(dir).unwrap();
+}

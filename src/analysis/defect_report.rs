@@ -69,7 +69,10 @@ pub fn envelope_json(a: &Result<EnvelopeAnalysis, EnvelopeError>, unit: &str) ->
     };
     let diagnosis = a.diagnosis.as_ref().map(|d| {
         serde_json::json!({
-            "points_to": d.kind.name(),
+            "points_to": if d.decided() { d.kind.name() } else { "undecided" },
+            "highest": d.kind.name(),
+            "runner_up": d.runner_up.name(),
+            "decisive_margin": crate::analysis::envelope::DECISIVE_MARGIN,
             "impact_rate_hz": d.impact_rate_hz,
             "margin": if d.margin.is_finite() { Some(d.margin) } else { None },
             "scores": d.scores.iter().map(|(k, s)| (k.name().to_string(), serde_json::json!(s)))
@@ -111,6 +114,16 @@ pub fn envelope_text(
     }
     s.push('\n');
     match &a.diagnosis {
+        Some(d) if !d.decided() => {
+            let _ = write!(
+                s,
+                "the envelope decides nothing: {} ({:.2}x the runner-up, below the {:.2}x \
+                 a verdict needs)",
+                d.verdict(),
+                d.margin,
+                crate::analysis::envelope::DECISIVE_MARGIN
+            );
+        }
         Some(d) => {
             let margin = if d.margin.is_finite() {
                 format!("{:.2}x the runner-up", d.margin)
@@ -126,7 +139,10 @@ pub fn envelope_text(
                 d.impact_rate_hz
             );
         }
-        None => s.push_str("the envelope points to no defect (no line at an impact rate)"),
+        None => s.push_str(
+            "the envelope points to no defect (no line at an impact rate, or the band holds \
+             no signal)",
+        ),
     }
     s
 }

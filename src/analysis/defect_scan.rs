@@ -109,7 +109,7 @@ pub struct LinePoint {
     pub impact_rate_hz: f64,
     /// Envelope amplitude there, m/s^2 (NaN when the record has no envelope).
     pub amplitude: f64,
-    /// The defect the envelope points to, if any.
+    /// The defect the envelope points to, if any (none for a tie).
     pub points_to: Option<DefectKind>,
     pub rhs_evals: u64,
 }
@@ -134,7 +134,7 @@ pub fn line_vs_speed(
             let (amplitude, points_to) = match &r.envelope {
                 Ok(a) => (
                     line_amplitude(&a.spectrum, f_d),
-                    a.diagnosis.as_ref().map(|d| d.kind),
+                    a.diagnosis.as_ref().and_then(|d| d.points_to()),
                 ),
                 Err(_) => (f64::NAN, None),
             };

@@ -82,6 +82,39 @@ pub const MAX_SIDEBAND: i32 = 2;
 /// the band [`auto_band`] chooses (which carries lines up to [`envelope_top`]).
 pub const DIAGNOSIS_HARMONICS: u32 = 3;
 
+/// The largest sample magnitude analysed: far beyond any measurement in any unit,
+/// and small enough that the spectra's sums of squares stay finite (a NaN, an
+/// infinity or `1e308` among the samples would turn every line into NaN or noise).
+pub const MAX_ABS_SAMPLE: f64 = 1e100;
+
+/// Whether `x` is a sample that can be analysed: finite, within ±[`MAX_ABS_SAMPLE`].
+pub fn sample_ok(x: f64) -> bool {
+    x.abs() <= MAX_ABS_SAMPLE
+}
+
+/// The sample rates analysed, Hz: from 1 Hz to 1 GHz (a vibration record outside is
+/// a time column in the wrong unit, or garbage).
+pub const SAMPLE_RATE_RANGE_HZ: (f64, f64) = (1.0, 1e9);
+
+/// Frequency bins that must lie between any two impact rates (and between the
+/// lowest and 0 Hz) for [`diagnose`] to tell the defects apart: each line is read
+/// within [`LABEL_TOL_BINS`] bins either side, so 4 bins keep the windows apart.
+pub const MIN_SEPARATION_BINS: f64 = 4.0;
+
+/// The narrowest band accepted, in frequency bins: the envelope of a band `B` wide
+/// holds only frequencies below `B`, and a band of a bin or two holds no lines
+/// (what it gives is round-off noise).
+pub const MIN_BAND_BINS: f64 = 4.0;
+
+/// The margin a verdict needs: the winning score at least 1.05 times the
+/// runner-up's; closer is a tie, reported as undecided (A vs B).
+pub const DECISIVE_MARGIN: f64 = 1.05;
+
+/// The band must hold signal: the envelope's RMS at least this fraction of the
+/// signal's (mean removed). Below, the band holds round-off only, and no line in it
+/// is a verdict.
+pub const MIN_BAND_LEVEL: f64 = 1e-10;
+
 /// A pass band, Hz; [`Band::new`] checks `0 <= lo < hi`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Band {
@@ -110,6 +143,42 @@ pub enum EnvelopeError {
     NoRoomForBand { floor_hz: f64, nyquist_hz: f64 },
     #[error("envelope analysis needs at least 16 samples, got {0}")]
     TooShort(usize),
+    #[error(
+        "sample {index} is {value:e}: every sample must be a finite number within ±{:e}",
+        MAX_ABS_SAMPLE
+    )]
+    BadSample { index: usize, value: f64 },
+    #[error(
+        "sample rate {rate_hz:e} Hz lies outside {:e} - {:e} Hz (the time column in seconds?)",
+        SAMPLE_RATE_RANGE_HZ.0,
+        SAMPLE_RATE_RANGE_HZ.1
+    )]
+    RateOutOfRange { rate_hz: f64 },
+    #[error(
+        "the shaft does not turn (f_r = {f_r_hz} Hz): no defect frequencies, so no envelope \
+         diagnosis"
+    )]
+    NoShaft { f_r_hz: f64 },
+    #[error(
+        "the record is too short to tell the defects apart: its resolution {df_hz:.4} Hz \
+         ({samples} samples) is coarser than 1/{} of {separation_hz:.4} Hz, the closest \
+         impact rates' distance; record at least {need_s:.4} s ({need_samples} samples at \
+         this rate)",
+        MIN_SEPARATION_BINS
+    )]
+    Unresolved {
+        df_hz: f64,
+        samples: usize,
+        separation_hz: f64,
+        need_s: f64,
+        need_samples: f64,
+    },
+    #[error(
+        "envelope band {lo_hz} - {hi_hz} Hz is narrower than {} frequency bins of \
+         {df_hz:.4} Hz: it holds no lines to read",
+        MIN_BAND_BINS
+    )]
+    NarrowBand { lo_hz: f64, hi_hz: f64, df_hz: f64 },
 }
 
 impl Band {
@@ -407,12 +476,39 @@ pub fn envelope_peaks(
 pub struct Diagnosis {
     /// The defect with the highest score.
     pub kind: DefectKind,
+    /// The defect with the second highest.
+    pub runner_up: DefectKind,
     /// Its impact rate f_d, Hz.
     pub impact_rate_hz: f64,
     /// Score of each defect: sum of the envelope amplitudes at f_d, 2 f_d, 3 f_d.
     pub scores: [(DefectKind, f64); 3],
     /// The winning score over the runner-up's (infinite if that is 0).
     pub margin: f64,
+}
+
+impl Diagnosis {
+    /// Whether the highest score wins by [`DECISIVE_MARGIN`] at least; else a tie.
+    pub fn decided(&self) -> bool {
+        self.margin >= DECISIVE_MARGIN
+    }
+
+    /// The defect the lines point to, when decided.
+    pub fn points_to(&self) -> Option<DefectKind> {
+        self.decided().then_some(self.kind)
+    }
+
+    /// `outer`, or `undecided (outer vs inner)` for a tie.
+    pub fn verdict(&self) -> String {
+        if self.decided() {
+            self.kind.name().to_string()
+        } else {
+            format!(
+                "undecided ({} vs {})",
+                self.kind.name(),
+                self.runner_up.name()
+            )
+        }
+    }
 }
 
 /// The defect the envelope spectrum `env` points to (module docs); `None` when no
@@ -443,6 +539,7 @@ pub fn diagnose(env: &Spectrum, freqs: &CharacteristicFrequencies) -> Option<Dia
     }
     Some(Diagnosis {
         kind: best.0,
+        runner_up: second.0,
         impact_rate_hz: rates[order[0]].1,
         scores,
         margin: if second.1 > 0.0 {
@@ -467,8 +564,44 @@ pub struct EnvelopeAnalysis {
 pub const REPORTED_PEAKS: usize = 12;
 pub const REPORTED_MIN_RELATIVE: f64 = 0.05;
 
+/// The impact rates must be told apart at the record's resolution `f_s / N`
+/// ([`MIN_SEPARATION_BINS`] between any two, and between the lowest and 0 Hz), and
+/// the shaft must turn.
+fn check_resolution(
+    n: usize,
+    sample_rate_hz: f64,
+    freqs: &CharacteristicFrequencies,
+) -> Result<(), EnvelopeError> {
+    if !(freqs.f_r.is_finite() && freqs.f_r > 0.0) {
+        return Err(EnvelopeError::NoShaft { f_r_hz: freqs.f_r });
+    }
+    let rates = [freqs.bpfo, freqs.bpfi, freqs.ball_defect()];
+    let mut separation = rates.iter().copied().fold(f64::INFINITY, f64::min);
+    for (i, a) in rates.iter().enumerate() {
+        for b in &rates[i + 1..] {
+            separation = separation.min((a - b).abs());
+        }
+    }
+    let df = sample_rate_hz / n as f64;
+    // NaN (no rate) fails too.
+    if df * MIN_SEPARATION_BINS > separation || separation.is_nan() {
+        return Err(EnvelopeError::Unresolved {
+            df_hz: df,
+            samples: n,
+            separation_hz: separation,
+            need_s: MIN_SEPARATION_BINS / separation,
+            need_samples: (MIN_SEPARATION_BINS * sample_rate_hz / separation).ceil(),
+        });
+    }
+    Ok(())
+}
+
 /// Envelope analysis of `signal` at `sample_rate_hz` for a bearing with the
 /// frequencies `freqs`: in `band`, or the automatic band ([`auto_band`]) if `None`.
+/// Refused: fewer than 16 samples, a sample that is not finite or beyond
+/// [`MAX_ABS_SAMPLE`], a rate outside [`SAMPLE_RATE_RANGE_HZ`], a shaft that does not
+/// turn, a record too short to tell the impact rates apart
+/// ([`MIN_SEPARATION_BINS`]), a band narrower than [`MIN_BAND_BINS`].
 pub fn analyse(
     signal: &[f64],
     sample_rate_hz: f64,
@@ -478,7 +611,18 @@ pub fn analyse(
     if signal.len() < 16 {
         return Err(EnvelopeError::TooShort(signal.len()));
     }
+    if let Some((index, &value)) = (signal.iter().enumerate()).find(|(_, x)| !sample_ok(**x)) {
+        return Err(EnvelopeError::BadSample { index, value });
+    }
+    let (min_rate, max_rate) = SAMPLE_RATE_RANGE_HZ;
+    if !(min_rate..=max_rate).contains(&sample_rate_hz) {
+        return Err(EnvelopeError::RateOutOfRange {
+            rate_hz: sample_rate_hz,
+        });
+    }
+    check_resolution(signal.len(), sample_rate_hz, freqs)?;
     let nyquist = 0.5 * sample_rate_hz;
+    let df = sample_rate_hz / signal.len() as f64;
     let band = match band {
         Some(b) if b.lo_hz >= nyquist => {
             return Err(EnvelopeError::AboveNyquist {
@@ -487,12 +631,27 @@ pub fn analyse(
                 nyquist_hz: nyquist,
             })
         }
+        Some(b) if b.hi_hz.min(nyquist) - b.lo_hz < MIN_BAND_BINS * df => {
+            return Err(EnvelopeError::NarrowBand {
+                lo_hz: b.lo_hz,
+                hi_hz: b.hi_hz,
+                df_hz: df,
+            })
+        }
         Some(b) => b,
         None => auto_band(&amplitude_spectrum(signal, sample_rate_hz), freqs)?,
     };
-    let spectrum = envelope_spectrum(signal, sample_rate_hz, band);
+    let env = envelope(signal, sample_rate_hz, band);
+    let spectrum = amplitude_spectrum(&env, sample_rate_hz);
     let peaks = envelope_peaks(&spectrum, freqs, REPORTED_PEAKS, REPORTED_MIN_RELATIVE);
-    let diagnosis = diagnose(&spectrum, freqs);
+    let rms = |x: &mut dyn Iterator<Item = f64>, n: usize| {
+        (x.map(|v| v * v).sum::<f64>() / n as f64).sqrt()
+    };
+    let n = signal.len();
+    let mean = signal.iter().sum::<f64>() / n as f64;
+    let signal_rms = rms(&mut signal.iter().map(|x| x - mean), n);
+    let holds_signal = rms(&mut env.iter().copied(), n) > MIN_BAND_LEVEL * signal_rms;
+    let diagnosis = holds_signal.then(|| diagnose(&spectrum, freqs)).flatten();
     Ok(EnvelopeAnalysis {
         band,
         spectrum,
@@ -745,5 +904,103 @@ mod tests {
             analyse(&x[..5], 2000.0, &f, None),
             Err(EnvelopeError::TooShort(5))
         ));
+    }
+
+    #[test]
+    fn no_verdict_from_garbage() {
+        // The outer-race train of the test above, which is diagnosed: each change
+        // below breaks one rule, and no verdict comes out of it.
+        let freqs = paper_bearing_at(6000.0);
+        let (fs, n) = (25600.0, 16384);
+        let x = ringing(freqs.bpfo, 5000.0, &[(100.0, 20.0)], fs, n);
+        let d = analyse(&x, fs, &freqs, None).unwrap().diagnosis.unwrap();
+        assert_eq!(d.points_to(), Some(DefectKind::Outer));
+        // A non-finite or absurd sample, named by its index.
+        for bad in [f64::NAN, f64::INFINITY, -1e308] {
+            let mut y = x.clone();
+            y[77] = bad;
+            let e = analyse(&y, fs, &freqs, None).unwrap_err();
+            assert!(
+                matches!(e, EnvelopeError::BadSample { index: 77, .. }),
+                "{bad}: {e}"
+            );
+        }
+        let mut y = x.clone();
+        y[3] = 1e100; // the bound itself is accepted
+        assert!(analyse(&y, fs, &freqs, None).is_ok());
+        // A rate beyond the physical range (a step of 1e-300 s), or below it.
+        for rate in [1e300, 1.1e9, 0.5, f64::NAN] {
+            let e = analyse(&x, rate, &freqs, None).unwrap_err();
+            assert!(
+                matches!(e, EnvelopeError::RateOutOfRange { .. }),
+                "{rate}: {e}"
+            );
+        }
+        // 16 samples: a resolution of 1600 Hz cannot tell 350 from 450 Hz. The
+        // shortest record that can: 4 bins within f_r = 100 Hz, 0.04 s.
+        let e = analyse(&x[..16], fs, &freqs, None).unwrap_err();
+        assert!(matches!(e, EnvelopeError::Unresolved { .. }), "{e}");
+        assert!(e.to_string().contains("0.0400 s (1024 samples"), "{e}");
+        assert!(analyse(&x[..1024], fs, &freqs, None).is_ok());
+        assert!(matches!(
+            analyse(&x[..1023], fs, &freqs, None),
+            Err(EnvelopeError::Unresolved { .. })
+        ));
+        // A shaft that does not turn has no defect frequencies.
+        let still = paper_bearing_at(0.0);
+        let e = analyse(&x, fs, &still, None).unwrap_err();
+        assert!(matches!(e, EnvelopeError::NoShaft { .. }), "{e}");
+        // A band of fewer than 4 bins (1.5625 Hz each); 4 bins are accepted.
+        let df = fs / n as f64;
+        let e = analyse(&x, fs, &freqs, Some(band(12799.0, 12800.0))).unwrap_err();
+        assert!(matches!(e, EnvelopeError::NarrowBand { .. }), "{e}");
+        assert!(analyse(&x, fs, &freqs, Some(band(4000.0, 4000.0 + 4.0 * df))).is_ok());
+        // A band that holds no signal (a pure 100 Hz line band-passed at 9-10 kHz:
+        // round-off only): no diagnosis.
+        let tone: Vec<f64> = (0..n)
+            .map(|k| (2.0 * PI * 100.0 * k as f64 / fs).sin())
+            .collect();
+        let a = analyse(&tone, fs, &freqs, Some(band(9000.0, 10000.0))).unwrap();
+        assert_eq!(a.diagnosis, None);
+        // The same band on the ringing train holds the impacts: diagnosed.
+        let a = analyse(&x, fs, &freqs, Some(band(4000.0, 6000.0))).unwrap();
+        assert_eq!(a.diagnosis.unwrap().points_to(), Some(DefectKind::Outer));
+    }
+
+    #[test]
+    fn a_tie_is_undecided() {
+        // Equal lines at BPFO and BPFI (an AM tone at each): margin 1.00, a tie,
+        // named with both; 10 % stronger BPFO lines decide.
+        let freqs = paper_bearing_at(6000.0);
+        let (fs, n) = (25600.0, 25600);
+        let am = |a_o: f64, a_i: f64| -> Vec<f64> {
+            (0..n)
+                .map(|k| {
+                    let t = k as f64 / fs;
+                    (1.0 + a_o * (2.0 * PI * freqs.bpfo * t).cos()
+                        + a_i * (2.0 * PI * freqs.bpfi * t).cos())
+                        * (2.0 * PI * 5000.0 * t).cos()
+                })
+                .collect()
+        };
+        let b = Some(band(3000.0, 7000.0));
+        let d = analyse(&am(0.3, 0.3), fs, &freqs, b)
+            .unwrap()
+            .diagnosis
+            .unwrap();
+        assert!((d.margin - 1.0).abs() < 1e-6, "{d:?}");
+        assert!(!d.decided() && d.points_to().is_none(), "{d:?}");
+        let v = d.verdict();
+        assert!(
+            v == "undecided (outer vs inner)" || v == "undecided (inner vs outer)",
+            "{v}"
+        );
+        let d = analyse(&am(0.33, 0.3), fs, &freqs, b)
+            .unwrap()
+            .diagnosis
+            .unwrap();
+        assert!(d.margin > DECISIVE_MARGIN, "{d:?}");
+        assert_eq!(d.points_to(), Some(DefectKind::Outer));
+        assert_eq!(d.verdict(), "outer");
     }
 }

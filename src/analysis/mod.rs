@@ -27,6 +27,7 @@ macro_rules! try_completed {
 pub mod campaign;
 pub mod classify;
 pub mod compare;
+pub mod csv_series;
 pub mod defect_report;
 pub mod defect_scan;
 pub mod envelope;

@@ -13,9 +13,11 @@
 //! speed_rpm=...`), as for every command.
 
 use super::{BadInput, ParamArgs, Result};
+use bearing_dynamics::analysis::csv_series::read_series;
 use bearing_dynamics::analysis::defect_report::{self as dr, envelope_spectrum_csv};
 use bearing_dynamics::analysis::envelope::{analyse, Band, EnvelopeAnalysis, EnvelopeError};
 use bearing_dynamics::analysis::steady::SteadyRun;
+use bearing_dynamics::config::read::{read_capped_text, Why};
 use bearing_dynamics::config::table::echo;
 use bearing_dynamics::io::{self, Contention, OutputId, OutputPlan};
 use bearing_dynamics::model::{CharacteristicFrequencies, RotorBearing};
@@ -25,8 +27,21 @@ use std::path::PathBuf;
 /// Lines of the envelope spectrum printed on the terminal.
 const PRINTED_LINES: usize = 8;
 
-/// Largest step deviation from the mean step accepted as uniform sampling.
-const UNIFORM_TOL: f64 = 0.01;
+/// The most samples (data rows) of `--in` by default (`--max-samples`): 40 s at
+/// 50 kHz, 400 s of `bearing simulate`'s default 5 kHz.
+pub const DEFAULT_MAX_SAMPLES: u64 = 2_000_000;
+
+/// Bytes allowed per data row in the size cap of `--in` (a row of simulate's seven
+/// columns is about 160 bytes), and for the header and comment lines.
+const ROW_BYTES: u64 = 256;
+const HEADER_BYTES: u64 = 1 << 20;
+
+/// The size cap of `--in` for at most `max_samples` rows.
+fn input_cap(max_samples: u64) -> u64 {
+    max_samples
+        .saturating_mul(ROW_BYTES)
+        .saturating_add(HEADER_BYTES)
+}
 
 #[derive(Debug, Args)]
 #[command(after_help = "\
@@ -39,6 +54,13 @@ Signal: --column, else ddv_m_per_s2 (the vertical acceleration of `bearing simul
 FTF, BPFO, BPFI and BSF come from the parameters: give the bearing (balls, \
 ball_diameter_mm, pitch_diameter_mm) and the shaft speed (speed_rpm) with --params \
 or --set.
+Limits: --in is a regular file or a pipe of at most --max-samples rows (default \
+2000000) and 256 bytes a row plus 1 MiB (512 MiB by default); the samples of both \
+columns finite, within ±1e100; a sample rate of 1 Hz to 1 GHz; a turning shaft; a \
+record long enough to put 4 frequency bins between the closest impact rates (BPFO, \
+BPFI, 2 BSF; and between the lowest and 0 Hz); a band at least 4 bins wide. A \
+verdict needs the winning score 1.05x the runner-up's: closer is reported as \
+undecided (A vs B).
 
 Example:
   bearing simulate --set defect_kind=inner --set defect_depth_um=20 --out run.csv
@@ -65,6 +87,10 @@ pub struct EnvelopeArgs {
     /// JSON summary: the defect frequencies, the band, the labelled lines, the diagnosis.
     #[arg(long, value_name = "FILE")]
     pub summary: Option<PathBuf>,
+    /// The most data rows (samples) --in may hold; it also caps the file's size at
+    /// 256 bytes a row plus 1 MiB.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_SAMPLES)]
+    pub max_samples: u64,
 }
 
 /// What `bearing simulate` adds about defects: the characteristic frequencies
@@ -109,18 +135,37 @@ pub fn envelope_cmd(a: EnvelopeArgs) -> Result<()> {
         .map(|(flag, path)| path.as_deref().map(|p| plan.output(flag, p)));
     let outputs = plan.prepare(Contention::Wait(io::tell_on_stderr))?;
     let shown = a.input.display().to_string();
-    let text = std::fs::read_to_string(&a.input)
-        .map_err(|e| BadInput(format!("--in {shown}: cannot be read: {e}")))?;
-    let table = CsvTable::parse(&text).map_err(|e| BadInput(format!("--in {shown}: {e}")))?;
-    let it = table.time_index(a.time_column.as_deref())?;
-    let ix = table.signal_index(a.column.as_deref(), it)?;
-    let (time_name, name) = (&table.names[it], &table.names[ix]);
-    let x = &table.columns[ix];
-    let fs = uniform_rate(&table.columns[it])
-        .map_err(|e| BadInput(format!("--in {shown}: time column `{time_name}`: {e}")))?;
+    if a.max_samples == 0 {
+        return Err(BadInput("--max-samples = 0: must be at least 1".into()).into());
+    }
+    let cap = input_cap(a.max_samples);
+    let text = read_capped_text(&a.input, cap).map_err(|e| {
+        let hint = match e.why {
+            Why::TooLarge { .. } => format!(
+                " ({ROW_BYTES} bytes a row for --max-samples = {}, plus 1 MiB; allow more \
+                 rows with --max-samples)",
+                a.max_samples
+            ),
+            _ => String::new(),
+        };
+        BadInput(format!("--in {shown}: {}{hint}", e.reason()))
+    })?;
+    let series = read_series(
+        &text,
+        a.max_samples,
+        a.time_column.as_deref(),
+        a.column.as_deref(),
+    )
+    .map_err(|e| BadInput(format!("--in {shown}: {e}")))?;
+    let (time_name, name) = (&series.time_name, &series.name);
+    let (x, fs) = (&series.samples, series.sample_rate_hz);
     let freqs = RotorBearing::from_params(&params).characteristic_frequencies();
-    let env = analyse(x, fs, &freqs, band)
-        .map_err(|e| BadInput(format!("--in {shown}, column `{name}`: {e}")));
+    let env = analyse(x, fs, &freqs, band).map_err(|e| match e {
+        EnvelopeError::RateOutOfRange { .. } => {
+            BadInput(format!("--in {shown}: time column `{time_name}`: {e}"))
+        }
+        _ => BadInput(format!("--in {shown}, column `{name}`: {e}")),
+    });
     let env = Ok(env?);
     let mut summary = serde_json::json!({
         "input": shown,
@@ -165,171 +210,9 @@ fn parse_band(text: &str) -> Result<Band, BadInput> {
     Band::new(num(lo)?, num(hi)?).map_err(|_| bad("not a band"))
 }
 
-/// The sample rate of uniformly spaced times, 1 / mean step, Hz.
-fn uniform_rate(t: &[f64]) -> Result<f64, String> {
-    if t.len() < 2 {
-        return Err(format!("{} sample(s); at least 2 needed", t.len()));
-    }
-    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err("the times do not increase".into());
-    }
-    for (k, w) in t.windows(2).enumerate() {
-        let step = w[1] - w[0];
-        // NaN steps fail too: `<=` is false for them.
-        let uniform = (step - dt).abs() <= UNIFORM_TOL * dt;
-        if !uniform {
-            return Err(format!(
-                "step {} (row {}, t = {} s) is {step:e} s against the mean {dt:e} s: not \
-                 uniformly sampled (allowed: within {} % of the mean)",
-                k + 1,
-                k + 2,
-                w[1],
-                UNIFORM_TOL * 100.0
-            ));
-        }
-    }
-    Ok(1.0 / dt)
-}
-
-/// A CSV of numbers with a header row.
-#[derive(Debug, PartialEq)]
-struct CsvTable {
-    names: Vec<String>,
-    columns: Vec<Vec<f64>>,
-}
-
-impl CsvTable {
-    fn parse(text: &str) -> Result<CsvTable, String> {
-        let mut rows = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-        let (_, header) = rows.next().ok_or("no header row (the file is empty)")?;
-        let names: Vec<String> = header
-            .split(',')
-            .map(|n| n.trim().trim_matches('"').to_string())
-            .collect();
-        let mut columns = vec![Vec::new(); names.len()];
-        for (i, line) in rows {
-            let cells: Vec<&str> = line.split(',').collect();
-            if cells.len() != names.len() {
-                return Err(format!(
-                    "line {}: {} fields, the header has {}",
-                    i + 1,
-                    cells.len(),
-                    names.len()
-                ));
-            }
-            for (c, (cell, col)) in cells.iter().zip(&mut columns).enumerate() {
-                let x: f64 = cell.trim().parse().map_err(|_| {
-                    format!(
-                        "line {}, column `{}`: `{}` is not a number",
-                        i + 1,
-                        names[c],
-                        echo(cell)
-                    )
-                })?;
-                col.push(x);
-            }
-        }
-        Ok(CsvTable { names, columns })
-    }
-
-    fn find(&self, name: &str) -> Option<usize> {
-        self.names.iter().position(|n| n == name)
-    }
-
-    fn missing(&self, flag: &str, name: &str) -> BadInput {
-        BadInput(format!(
-            "{flag} = {}: no such column; the columns are {}",
-            echo(name),
-            self.names.join(", ")
-        ))
-    }
-
-    fn time_index(&self, given: Option<&str>) -> Result<usize, BadInput> {
-        if let Some(name) = given {
-            return self
-                .find(name)
-                .ok_or_else(|| self.missing("--time-column", name));
-        }
-        let known = ["t_s", "time_s", "t", "time"];
-        Ok(known
-            .iter()
-            .find_map(|k| self.names.iter().position(|n| n.eq_ignore_ascii_case(k)))
-            .unwrap_or(0))
-    }
-
-    fn signal_index(&self, given: Option<&str>, time: usize) -> Result<usize, BadInput> {
-        let i = match given {
-            Some(name) => self
-                .find(name)
-                .ok_or_else(|| self.missing("--column", name))?,
-            None => match self.find("ddv_m_per_s2") {
-                Some(i) => i,
-                None => (0..self.names.len()).find(|&i| i != time).ok_or_else(|| {
-                    BadInput("--in: one column only; a time and a signal column are needed".into())
-                })?,
-            },
-        };
-        if i == time {
-            return Err(BadInput(format!(
-                "--column = {}: that is the time column",
-                self.names[i]
-            )));
-        }
-        Ok(i)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_csv_parses_by_its_header_and_refuses_what_is_not_numbers() {
-        let t = CsvTable::parse("# logger v1\ntime, \"acc_g\"\n0,1.5\n\n0.5,-2\n").unwrap();
-        assert_eq!(t.names, ["time", "acc_g"]);
-        assert_eq!(t.columns, [vec![0.0, 0.5], vec![1.5, -2.0]]);
-        assert_eq!(t.time_index(None).unwrap(), 0);
-        assert_eq!(t.signal_index(None, 0).unwrap(), 1);
-        assert!(t.signal_index(Some("time"), 0).is_err());
-        let e = t.signal_index(Some("acc"), 0).unwrap_err().0;
-        assert!(e.contains("acc") && e.contains("time, acc_g"), "{e}");
-        let e = CsvTable::parse("t,x\n0,1\n1,oops\n").unwrap_err();
-        assert!(
-            e.contains("line 3") && e.contains("`x`") && e.contains("oops"),
-            "{e}"
-        );
-        assert!(CsvTable::parse("t,x\n0\n")
-            .unwrap_err()
-            .contains("1 fields"));
-        assert!(CsvTable::parse("").is_err());
-        // simulate's own columns: the time is t_s, the signal v''.
-        let s = CsvTable::parse("u_m,t_s,ddv_m_per_s2\n1,0,2\n").unwrap();
-        assert_eq!(
-            (
-                s.time_index(None).unwrap(),
-                s.signal_index(None, 1).unwrap()
-            ),
-            (1, 2)
-        );
-    }
-
-    #[test]
-    fn sampling_must_be_uniform_to_a_percent() {
-        let t: Vec<f64> = (0..100).map(|k| k as f64 * 1e-3).collect();
-        assert!((uniform_rate(&t).unwrap() - 1000.0).abs() < 1e-9);
-        let mut gap = t.clone();
-        gap[50] += 2e-5; // 2 % of a step
-        assert!(uniform_rate(&gap).unwrap_err().contains("row 51"));
-        let mut jitter = t;
-        jitter[50] += 5e-6; // 0.5 %: accepted
-        assert!(uniform_rate(&jitter).is_ok());
-        assert!(uniform_rate(&[0.0]).is_err());
-        assert!(uniform_rate(&[1.0, 0.0]).is_err());
-    }
 
     #[test]
     fn bands_are_lo_colon_hi() {

@@ -164,7 +164,7 @@ fn spectrum_panel(
 fn pointed(r: &AccelerationRecord) -> String {
     match &r.envelope {
         Ok(a) => match &a.diagnosis {
-            Some(d) => format!("points to: {}", d.kind.name()),
+            Some(d) => format!("points to: {}", d.verdict()),
             None => "points to: none".into(),
         },
         Err(_) => "no envelope".into(),

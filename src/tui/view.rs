@@ -345,9 +345,10 @@ fn envelope_view(
                 label: (!p.labels.is_empty()).then(|| p.labels[0].to_string()),
             })
             .collect(),
-        diagnosis: a
-            .diagnosis
-            .map(|d| format!("{} {:.1} Hz", d.kind, d.impact_rate_hz)),
+        diagnosis: a.diagnosis.map(|d| match d.points_to() {
+            Some(kind) => format!("{kind} {:.1} Hz", d.impact_rate_hz),
+            None => d.verdict(),
+        }),
     })
 }
 
