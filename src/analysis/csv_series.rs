@@ -240,4 +240,27 @@ mod tests {
         assert!(uniform_rate(&[0.0]).is_err());
         assert!(uniform_rate(&[1.0, 0.0]).is_err());
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: 2000, ..proptest::prelude::ProptestConfig::default()
+        })]
+
+        /// Any bytes (as text; the fuzz target `envelope_csv` runs the same longer):
+        /// no panic, and an accepted series holds at most the cap of finite samples
+        /// within ±MAX_ABS_SAMPLE at a finite, positive rate.
+        #[test]
+        fn any_text_is_read_or_refused(
+            bytes in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..400),
+            rows in "([0-9e.+-]{1,6},[0-9eNaninf.+-]{1,6}\n){0,40}",
+        ) {
+            for text in [String::from_utf8_lossy(&bytes).into_owned(), format!("t,x\n{rows}")] {
+                if let Ok(s) = read_series(&text, 32, None, None) {
+                    proptest::prop_assert!(s.samples.len() <= 32);
+                    proptest::prop_assert!(s.samples.iter().all(|x| sample_ok(*x)));
+                    proptest::prop_assert!(s.sample_rate_hz.is_finite() && s.sample_rate_hz > 0.0);
+                }
+            }
+        }
+    }
 }

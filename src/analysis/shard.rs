@@ -761,4 +761,69 @@ mod tests {
         holey[0].1.pieces.pop();
         assert!(matches!(merge(holey), Err(MergeError::Inconsistent { .. })));
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: 2000, ..proptest::prelude::ProptestConfig::default()
+        })]
+
+        /// A valid part with one value replaced by a number, a string or a list,
+        /// resealed (the fuzz target `part` runs any bytes longer): reading, merging
+        /// and assembling never panic, and what merges is whole rows with sums that
+        /// do not wrap.
+        #[test]
+        fn any_resealed_part_is_merged_or_refused(
+            pick in proptest::prelude::any::<proptest::sample::Index>(),
+            n in proptest::prelude::any::<u64>(),
+            text in "[a-z0-9,\n]{0,8}",
+            kind in 0..4u8,
+        ) {
+            let mut v = serde_json::to_value(part(Shard { index: 0, count: 1 }, 3)).unwrap();
+            let mut leaves = vec![];
+            collect(&v, &mut String::new(), &mut leaves);
+            let p = pick.get(&leaves).clone();
+            let x = match kind {
+                0 => json!(n),
+                1 => json!(u64::MAX),
+                2 => json!(text),
+                _ => json!([n]),
+            };
+            if let Some(slot) = v.pointer_mut(&p) {
+                *slot = x;
+            }
+            let bytes = serde_json::to_vec(&resealed(v)).unwrap();
+            if let Ok(part) = Part::from_text("p", &bytes) {
+                if let Ok(m) = merge(vec![("p".into(), part)]) {
+                    let a = assemble(&m.campaign, &m.pieces);
+                    for t in &a.texts {
+                        proptest::prop_assert!(t.is_empty() || t.ends_with('\n'));
+                    }
+                }
+            }
+        }
+    }
+
+    /// JSON pointers of every value in `v`.
+    fn collect(v: &Value, at: &mut String, out: &mut Vec<String>) {
+        out.push(at.clone());
+        let n = at.len();
+        match v {
+            Value::Object(m) => {
+                for (k, x) in m {
+                    at.push('/');
+                    at.push_str(k);
+                    collect(x, at, out);
+                    at.truncate(n);
+                }
+            }
+            Value::Array(a) => {
+                for (i, x) in a.iter().enumerate() {
+                    at.push_str(&format!("/{i}"));
+                    collect(x, at, out);
+                    at.truncate(n);
+                }
+            }
+            _ => {}
+        }
+    }
 }

@@ -157,6 +157,9 @@ pub struct BadCheckpoint {
     pub line: usize,
 }
 
+/// The size cap of a checkpoint read back: 1 GiB.
+pub const CHECKPOINT_CAP_BYTES: u64 = 1 << 30;
+
 /// The records of a checkpoint; a last line cut short (the search was killed while
 /// writing it) is dropped.
 pub fn read_checkpoint(
@@ -164,7 +167,10 @@ pub fn read_checkpoint(
     dims: usize,
     claims: usize,
 ) -> Result<Vec<Record>, BadCheckpoint> {
-    let text = std::fs::read_to_string(path).unwrap_or_default();
+    // Capped like every input (a line is a few hundred bytes: millions of
+    // evaluations); a checkpoint that cannot be read is none, as before.
+    let text =
+        crate::config::read::read_capped_text(path, CHECKPOINT_CAP_BYTES).unwrap_or_default();
     let complete = text.ends_with('\n');
     let lines: Vec<&str> = text.lines().collect();
     let mut out = vec![];

@@ -149,10 +149,11 @@ pub fn prepare(
         }
         return Ok(vec![]);
     }
-    let text = std::fs::read_to_string(&json).map_err(|_| CalibrateError::NothingToResume {
-        dir: dir.display().to_string(),
-        file: SEARCH_JSON.into(),
-    })?;
+    let text = crate::config::read::read_capped_text(&json, crate::config::read::TEXT_CAP_BYTES)
+        .map_err(|_| CalibrateError::NothingToResume {
+            dir: dir.display().to_string(),
+            file: SEARCH_JSON.into(),
+        })?;
     let there: serde_json::Value = serde_json::from_str(&text).unwrap_or(serde_json::Value::Null);
     let given = identity_json(search);
     for field in given.as_object().expect("an object").keys() {

@@ -338,8 +338,11 @@ pub fn claims_cmd(a: ClaimsArgs) -> Result<()> {
     let set = ClaimSet::embedded().select(&a.only)?;
     let report_text = match &a.update_report {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| BadInput(format!("cannot read {}: {e}", path.display())))?;
+            let text = bearing_dynamics::config::read::read_capped_text(
+                path,
+                bearing_dynamics::config::read::TEXT_CAP_BYTES,
+            )
+            .map_err(|e| BadInput(format!("cannot read {e}")))?;
             if report::replace_table(&text, "").is_none() {
                 return Err(BadInput(format!(
                     "{} has no generated claims table (the markers `{}` and `{}`)",

@@ -176,7 +176,7 @@ fn host() -> String {
 /// time stay), written atomically. An unreadable earlier log is replaced.
 pub fn update_run_log(out: &Path, profile: Profile, entries: &[LogEntry]) -> Result<PathBuf> {
     let path = out.join(RUN_LOG);
-    let mut figures = std::fs::read(&path)
+    let mut figures = crate::config::read::read_capped(&path, crate::config::read::TEXT_CAP_BYTES)
         .ok()
         .and_then(|b| serde_json::from_slice::<Value>(&b).ok())
         .and_then(|v| v.get("figures").and_then(Value::as_object).cloned())
