@@ -98,8 +98,10 @@ pub const SAMPLE_RATE_RANGE_HZ: (f64, f64) = (1.0, 1e9);
 
 /// Frequency bins that must lie between any two impact rates (and between the
 /// lowest and 0 Hz) for [`diagnose`] to tell the defects apart: each line is read
-/// within [`LABEL_TOL_BINS`] bins either side, so 4 bins keep the windows apart.
-pub const MIN_SEPARATION_BINS: f64 = 4.0;
+/// within [`LABEL_TOL_BINS`] = 1.5 bins either side, so 3 bins keep the windows
+/// apart. (`simulate`'s default record, 4 shaft turns, puts 4 bins between
+/// BPFO and BPFI = BPFO + f_r.)
+pub const MIN_SEPARATION_BINS: f64 = 3.0;
 
 /// The narrowest band accepted, in frequency bins: the envelope of a band `B` wide
 /// holds only frequencies below `B`, and a band of a bin or two holds no lines
@@ -937,13 +939,13 @@ mod tests {
             );
         }
         // 16 samples: a resolution of 1600 Hz cannot tell 350 from 450 Hz. The
-        // shortest record that can: 4 bins within f_r = 100 Hz, 0.04 s.
+        // shortest record that can: 3 bins within f_r = 100 Hz, 0.03 s.
         let e = analyse(&x[..16], fs, &freqs, None).unwrap_err();
         assert!(matches!(e, EnvelopeError::Unresolved { .. }), "{e}");
-        assert!(e.to_string().contains("0.0400 s (1024 samples"), "{e}");
-        assert!(analyse(&x[..1024], fs, &freqs, None).is_ok());
+        assert!(e.to_string().contains("0.0300 s (768 samples"), "{e}");
+        assert!(analyse(&x[..768], fs, &freqs, None).is_ok());
         assert!(matches!(
-            analyse(&x[..1023], fs, &freqs, None),
+            analyse(&x[..767], fs, &freqs, None),
             Err(EnvelopeError::Unresolved { .. })
         ));
         // A shaft that does not turn has no defect frequencies.

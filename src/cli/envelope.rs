@@ -57,7 +57,7 @@ or --set.
 Limits: --in is a regular file or a pipe of at most --max-samples rows (default \
 2000000) and 256 bytes a row plus 1 MiB (512 MiB by default); the samples of both \
 columns finite, within ±1e100; a sample rate of 1 Hz to 1 GHz; a turning shaft; a \
-record long enough to put 4 frequency bins between the closest impact rates (BPFO, \
+record long enough to put 3 frequency bins between the closest impact rates (BPFO, \
 BPFI, 2 BSF; and between the lowest and 0 Hz); a band at least 4 bins wide. A \
 verdict needs the winning score 1.05x the runner-up's: closer is reported as \
 undecided (A vs B).
