@@ -136,6 +136,13 @@ impl HasExitKind for CalibrateError {
     }
 }
 
+impl HasExitKind for bearing_core::config::read::ReadError {
+    /// An input that is too large, not a file, or not text is the user's.
+    fn exit_kind(&self) -> ExitKind {
+        ExitKind::BadInput
+    }
+}
+
 impl HasExitKind for LimitError {
     /// Work beyond a budget, or a rate that aliases, is what the command line asked.
     fn exit_kind(&self) -> ExitKind {

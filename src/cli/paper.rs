@@ -260,6 +260,14 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
         .collect();
     set_out.commit(&contents)?;
     let entries = &finished.entries;
+    if a.resume && finished.fresh == 0 {
+        println!(
+            "the search in {} was already finished: its checkpoint holds all {} evaluations, \
+             none was made again (its outputs are written from them)",
+            a.out.display(),
+            entries.len()
+        );
+    }
     if let Some(b) = outputs::best(entries) {
         let r = &entries[b].record;
         eprintln!(
@@ -291,8 +299,11 @@ pub fn claims_cmd(a: ClaimsArgs) -> Result<()> {
     let set = ClaimSet::embedded().select(&a.only)?;
     let report_text = match &a.update_report {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| BadInput(format!("cannot read {}: {e}", path.display())))?;
+            let text = bearing_core::config::read::read_capped_text(
+                path,
+                bearing_core::config::read::TEXT_CAP_BYTES,
+            )
+            .map_err(|e| BadInput(format!("cannot read {e}")))?;
             if report::replace_table(&text, "").is_none() {
                 return Err(BadInput(format!(
                     "{} has no generated claims table (the markers `{}` and `{}`)",

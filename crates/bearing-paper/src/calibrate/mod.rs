@@ -149,7 +149,11 @@ pub fn prepare(
         }
         return Ok(vec![]);
     }
-    let text = std::fs::read_to_string(&json).map_err(|_| CalibrateError::NothingToResume {
+    let text = bearing_core::config::read::read_capped_text(
+        &json,
+        bearing_core::config::read::TEXT_CAP_BYTES,
+    )
+    .map_err(|_| CalibrateError::NothingToResume {
         dir: dir.display().to_string(),
         file: SEARCH_JSON.into(),
     })?;
