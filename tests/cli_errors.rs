@@ -704,7 +704,7 @@ fn help_and_outputs_explain_their_words_and_keys() {
     let help = String::from_utf8_lossy(&bearing(&["--help"]).stdout).into_owned();
     assert!(help.contains("VC is varying"), "{help}");
     let sweep_help = String::from_utf8_lossy(&bearing(&["sweep", "--help"]).stdout).into_owned();
-    for code in ["ESC", "E ", "Pk", "QP", "C "] {
+    for code in ["ESC", "E ", "Pk", "F2 ", "T ", "C "] {
         assert!(
             sweep_help.contains(&format!("\n  {code}")),
             "{code}: {sweep_help}"

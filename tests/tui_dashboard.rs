@@ -39,7 +39,7 @@ fn app_with(run: RunView) -> App {
     for i in 0..40 {
         let regime = match i % 3 {
             0 => Regime::Periodic { period: 1 },
-            1 => Regime::QuasiPeriodic,
+            1 => Regime::Torus,
             _ => Regime::Chaotic,
         };
         app.on_report(Report::StripPoint {

@@ -103,7 +103,7 @@ fn screen() -> String {
             (vec![-5.5 - rpm * 1e-4], Regime::Periodic { period: 1 })
         } else {
             let spread = (rpm - 1400.0) * 2e-4;
-            (vec![-5.5 - spread, -5.5 + spread], Regime::QuasiPeriodic)
+            (vec![-5.5 - spread, -5.5 + spread], Regime::Torus)
         };
         app.on_report(Report::StripPoint {
             generation: app.strip().generation(),

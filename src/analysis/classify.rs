@@ -1,11 +1,15 @@
 //! What kind of response a run shows: escape (free flight), equilibrium, period-k,
-//! quasi-periodic or chaotic. The paper judges by eye; we measure.
+//! the forced two-frequency response, a torus of its own, or chaos. The paper judges
+//! by eye; we measure.
 //!
 //! The evidence is the steady-state peak-to-peak range of Y, the Poincaré section of
 //! Y at the forcing period `T_F` ([`super::poincare::SectionPeriod::Forcing`]), the
-//! largest Lyapunov exponent `lambda` ([`super::lyapunov`]), the 0-1 test's `K`
-//! ([`super::zero_one`]), and where the rotor was: its largest displacement `|q|`
-//! and the longest stretch without a ball in contact. In this order:
+//! two largest Lyapunov exponents `lambda_1 >= lambda_2` of the `(q, q')` flow and
+//! the error bar of `lambda_1` ([`super::exponents`]: QR on the variational
+//! equations), the 0-1 test's `K` ([`super::zero_one`]), the lattice test of the
+//! spectrum of Y ([`super::lattice`]: is every strong line a combination `a f_vc + b
+//! f_r`?), and where the rotor was: its largest displacement `|q|` and the longest
+//! stretch without a ball in contact. In this order:
 //!
 //! 0. **escape / free flight** when the rotor has left the bearing: `|q|` beyond
 //!    [`escape_radius`] (`c/2 + ESCAPE_DEFORMATION_OF_BALL * D_b`, a deformation no
@@ -17,17 +21,30 @@
 //!    ([`poincare_period`]): at the forcing period a periodic response is a finite
 //!    set of points, `k` of them for a response of period `k T_F`, each the same to
 //!    within `PERIOD_TOL_REL * range + PERIOD_TOL_ABS_M`;
-//! 3. **chaotic** when `lambda > LYAPUNOV_CHAOS_PER_PERIOD * f_F` (separations grow
-//!    by more than `e^0.01` per forcing period on average), or when `K > K_CHAOS` and
-//!    `lambda` is not negative (missing, or positive but small): `K` may tip a weak
-//!    positive exponent, never overrule a contracting one, because solver noise on
-//!    a long-period orbit also makes `K` large;
-//! 4. **quasi-periodic** otherwise: a section that does not repeat, on an attractor
-//!    that does not separate nearby trajectories. (A periodic orbit of period above
-//!    `MAX_PERIOD T_F`, or a transient not yet decayed, also lands here.)
+//! 3. **chaotic** when `lambda_1 > LYAPUNOV_CHAOS_PER_PERIOD * f_F` (separations
+//!    grow by more than `e^0.01` per forcing period on average) and `lambda_1` stands
+//!    [`CLEAR_SIGMAS`] error bars above 0; or when `K > K_CHAOS` and `lambda_1` is
+//!    not negative (missing, or positive but small): `K` may tip a weak positive
+//!    exponent, never overrule a contracting one, because solver noise on a
+//!    long-period orbit also makes `K` large;
+//! 4. **forced two-frequency** when every exponent is clearly negative (`lambda_1 <
+//!    -TORUS_PER_PERIOD * f_F`, and [`CLEAR_SIGMAS`] error bars below 0) and every
+//!    strong line of the spectrum lies on the lattice `a f_vc + b f_r`: the plain
+//!    response to two incommensurate forcings (`Bn` irrational), a function of the
+//!    two forcing phases that attracts its neighbours (DESIGN.md §10);
+//! 5. **torus** otherwise: a section that does not repeat, whose largest exponent is
+//!    about 0 (a frequency of the rotor's own, the Neimark-Sacker torus of the
+//!    paper's route to chaos), or that shows a strong line off the lattice. (A
+//!    periodic orbit of period above `MAX_PERIOD T_F`, or a transient not yet
+//!    decayed, also lands here: both show lines off the lattice.)
 //!
-//! When `Bn` is irrational the forcing section is the shaft period and never
-//! repeats exactly; then steps 3-4 decide.
+//! The exponents are those of the `(q, q')` flow: the forcing phases are time, not
+//! state, so a torus has `lambda_1 = 0` there, while the forced response has every
+//! exponent negative (for the rotor about `-c/2m`). When `Bn` is irrational the
+//! forcing section is the shaft period and never repeats exactly; then steps 3-5
+//! decide. With `Bn` rational the forced response is periodic and step 2 finds it.
+//! In a short record the lattice of 10 orders is denser than the bins and every
+//! line lies on it ([`super::lattice`]); the exponent then decides alone.
 //!
 //! A regular verdict (equilibrium or period-k) beside an exponent above the chaos
 //! threshold is a contradiction: a periodic orbit's exponent is <= 0. [`check`]
@@ -36,6 +53,7 @@
 //! strange attractor on a large orbit), or the exponent measures the solver's
 //! noise rather than the dynamics (then a tighter `rel_tol` changes it).
 
+use super::lattice::LatticeTest;
 use std::fmt;
 
 /// Steady-state peak-to-peak range of Y below which the rotor is at rest, m: ten
@@ -68,6 +86,21 @@ pub const MAX_PERIOD: usize = 32;
 /// (f_F = 25 Hz).
 pub const LYAPUNOV_CHAOS_PER_PERIOD: f64 = 0.01;
 
+/// How far below 0, per forcing period (nats), the largest exponent must lie for
+/// every exponent to count as clearly negative (the forced response); above it the
+/// exponent is about 0 (a torus). A finite-time estimate of an exponent that is 0
+/// exactly is off by about `ln(stretch) / n` per period over `n` periods, the
+/// stretch being the largest distortion of the tangent along the torus: within 0.1
+/// for the few tens of periods a sweep observes. The rotor's forced response lies
+/// far below: `-c/2m = -54.8 1/s` is -0.55 per period even at 6000 rpm (f_F = f_r
+/// = 100 Hz, the shortest forcing period of the sweeps).
+pub const TORUS_PER_PERIOD: f64 = 0.1;
+
+/// Error bars (standard errors of `lambda_1`, [`super::exponents`]) by which an
+/// exponent must clear 0 to count as positive (chaos) or clearly negative (the
+/// forced response): three, a chance of about 1 in 700 for a normal scatter.
+pub const CLEAR_SIGMAS: f64 = 2.0;
+
 /// `K` of the 0-1 test above which the series counts as chaotic: midway between
 /// the test's two limits 0 and 1 (Gottwald & Melbourne's own cut).
 pub const K_CHAOS: f64 = 0.5;
@@ -99,27 +132,54 @@ pub enum Regime {
     Periodic {
         period: u32,
     },
-    QuasiPeriodic,
+    /// The plain response to two incommensurate forcings: quasi-periodic, every
+    /// line a combination `a f_vc + b f_r`, every exponent clearly negative.
+    ForcedTwoFrequency,
+    /// A torus of the rotor's own: quasi-periodic with a frequency that is no
+    /// combination of the forcing's, or a largest exponent about 0.
+    Torus,
     Chaotic,
 }
 
 impl Regime {
-    /// Short name for CSV columns: `ESC`, `E`, `P1`, `P2`, ..., `QP`, `C`
+    /// Short name for CSV columns: `ESC`, `E`, `P1`, `P2`, ..., `F2`, `T`, `C`
     /// ([`CLASS_CODES`] says what each means).
     pub fn short_name(&self) -> String {
         match self {
             Regime::Escape => "ESC".into(),
             Regime::Equilibrium => "E".into(),
             Regime::Periodic { period } => format!("P{period}"),
-            Regime::QuasiPeriodic => "QP".into(),
+            Regime::ForcedTwoFrequency => "F2".into(),
+            Regime::Torus => "T".into(),
             Regime::Chaotic => "C".into(),
         }
     }
 
-    /// Periodic or at rest: the paper's "S" (relatively stable) regions; "U"
-    /// (quasi-periodic or chaotic, and an escape) otherwise.
+    /// The regime a [`Self::short_name`] names (the period of `Pk` included);
+    /// `None` for anything else.
+    pub fn from_short_name(code: &str) -> Option<Regime> {
+        Some(match code {
+            "ESC" => Regime::Escape,
+            "E" => Regime::Equilibrium,
+            "F2" => Regime::ForcedTwoFrequency,
+            "T" => Regime::Torus,
+            "C" => Regime::Chaotic,
+            p => Regime::Periodic {
+                period: p.strip_prefix('P')?.parse().ok().filter(|k| *k > 0)?,
+            },
+        })
+    }
+
+    /// At rest, periodic, or the forced two-frequency response: the paper's "S"
+    /// (relatively stable) regions, where the rotor follows its forcing; "U" (a
+    /// torus of its own or chaos, and an escape) otherwise. With `Bn` irrational the
+    /// forced response is never periodic, and it is what the paper's "periodic"
+    /// regions are.
     pub fn is_stable(&self) -> bool {
-        matches!(self, Regime::Equilibrium | Regime::Periodic { .. })
+        matches!(
+            self,
+            Regime::Equilibrium | Regime::Periodic { .. } | Regime::ForcedTwoFrequency
+        )
     }
 }
 
@@ -129,8 +189,9 @@ pub const CLASS_CODES: &[(&str, &str)] = &[
     ("ESC", "escape / free flight: the rotor left the bearing (|q| beyond the clearance plus 1 % of the ball diameter, a ball deformation no bearing survives)"),
     ("E", "equilibrium: at rest (peak-to-peak Y below 1e-11 m)"),
     ("Pk", "period-k: the section at the forcing period repeats every k forcing periods (P1, P2, ..., P32)"),
-    ("QP", "quasi-periodic: the section does not repeat, nearby trajectories do not separate"),
-    ("C", "chaotic: nearby trajectories separate (Lyapunov exponent above 0.01 per forcing period, or the 0-1 test's K above 0.5)"),
+    ("F2", "forced two-frequency: the plain response to the incommensurate f_r and f_vc; the section does not repeat, every strong spectral line is a f_vc + b f_r (|a|, |b| <= 10, within 2 bins), both Lyapunov exponents below -0.1 per forcing period"),
+    ("T", "torus: quasi-periodic with a frequency of its own (a strong line off the lattice a f_vc + b f_r, or a largest Lyapunov exponent about 0: above -0.1 per forcing period); also a period above 32 or an undecayed transient"),
+    ("C", "chaotic: nearby trajectories separate (largest Lyapunov exponent above 0.01 per forcing period and 3 error bars above 0, or the 0-1 test's K above 0.5)"),
 ];
 
 /// [`CLASS_CODES`] on one line: `ESC = escape / ...; E = ...`.
@@ -143,13 +204,15 @@ pub fn class_codes_text() -> String {
 }
 
 impl fmt::Display for Regime {
-    /// `escape / free flight`, `equilibrium`, `period-2`, `quasi-periodic`, `chaotic`.
+    /// `escape / free flight`, `equilibrium`, `period-2`, `forced two-frequency`,
+    /// `torus`, `chaotic`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Regime::Escape => f.write_str("escape / free flight"),
             Regime::Equilibrium => f.write_str("equilibrium"),
             Regime::Periodic { period } => write!(f, "period-{period}"),
-            Regime::QuasiPeriodic => f.write_str("quasi-periodic"),
+            Regime::ForcedTwoFrequency => f.write_str("forced two-frequency"),
+            Regime::Torus => f.write_str("torus"),
             Regime::Chaotic => f.write_str("chaotic"),
         }
     }
@@ -199,8 +262,16 @@ pub struct Evidence {
     pub signal_range: f64,
     /// `K` of the 0-1 test (`NaN` when not measured).
     pub k01: f64,
-    /// Largest Lyapunov exponent, 1/s (`NaN` when not measured).
+    /// Largest Lyapunov exponent `lambda_1`, 1/s (`NaN` when not measured).
     pub lyapunov: f64,
+    /// The second `lambda_2 <= lambda_1`, 1/s (`NaN` when not measured).
+    pub lyapunov_2: f64,
+    /// Standard error of `lambda_1`, 1/s (`NaN` when not known: then the exponent
+    /// counts as exact).
+    pub lyapunov_error: f64,
+    /// The lattice test of the spectrum of Y (`None` when not made: then the
+    /// exponent decides alone).
+    pub lattice: Option<LatticeTest>,
     /// `f_F = 1 / T_F`, the frequency of the section, Hz.
     pub forcing_frequency_hz: f64,
     /// Whether anything forces the system. An unforced damped system (the rotor at
@@ -271,7 +342,13 @@ pub fn classify(e: &Evidence) -> Regime {
         return Regime::Periodic { period: k as u32 };
     }
     let lambda_per_period = e.lyapunov / e.forcing_frequency_hz;
-    if lambda_per_period > LYAPUNOV_CHAOS_PER_PERIOD {
+    // A missing error bar counts as none.
+    let bar = if e.lyapunov_error.is_nan() {
+        0.0
+    } else {
+        CLEAR_SIGMAS * e.lyapunov_error
+    };
+    if lambda_per_period > LYAPUNOV_CHAOS_PER_PERIOD && e.lyapunov > bar {
         return Regime::Chaotic;
     }
     // NaN compares false: a missing exponent does not block K.
@@ -279,7 +356,14 @@ pub fn classify(e: &Evidence) -> Regime {
     if e.k01 > K_CHAOS && !contracting {
         return Regime::Chaotic;
     }
-    Regime::QuasiPeriodic
+    // NaN compares false: a missing exponent is not clearly negative.
+    let clearly_negative = lambda_per_period < -TORUS_PER_PERIOD && e.lyapunov < -bar;
+    let on_lattice = e.lattice.is_none_or(|l| l.off.is_none());
+    if clearly_negative && on_lattice {
+        Regime::ForcedTwoFrequency
+    } else {
+        Regime::Torus
+    }
 }
 
 /// Lyapunov exponent per forcing period (nats) above which a regular verdict is
@@ -455,6 +539,9 @@ mod tests {
             signal_range: peak_to_peak(&y),
             section,
             lyapunov: lyap.exponent,
+            lyapunov_2: f64::NAN,
+            lyapunov_error: f64::NAN,
+            lattice: None,
             forcing_frequency_hz: 1.0 / period,
             forced: !osc.forcing.is_empty(),
             whereabouts: Whereabouts::HELD,
@@ -480,12 +567,13 @@ mod tests {
         assert!(early.signal_range > 1e-3 && early.lyapunov < 0.0);
         assert_eq!(classify(&early), Regime::Equilibrium);
         // ... while the same non-repeating, contracting section of a forced system
-        // would be a torus.
+        // would be its forced two-frequency response (the exponent, -1.26 1/s, is
+        // -1.26 per 1 s period: clearly negative; no spectrum to contradict it).
         let as_if_forced = Evidence {
             forced: true,
             ..early
         };
-        assert_eq!(classify(&as_if_forced), Regime::QuasiPeriodic);
+        assert_eq!(classify(&as_if_forced), Regime::ForcedTwoFrequency);
     }
 
     #[test]
@@ -512,10 +600,12 @@ mod tests {
     }
 
     #[test]
-    fn two_incommensurate_frequencies_are_quasi_periodic() {
+    fn without_an_exponent_or_a_spectrum_the_forced_response_is_not_claimed() {
         // Forcing at W and sqrt(2) W, section at 2 pi / W: the points trace the
-        // sqrt(2) W component's circle and never repeat; lambda = -zeta w < 0 and K
-        // near 0, so the torus is called quasi-periodic.
+        // sqrt(2) W component's circle and never repeat; K near 0. With the exponent
+        // (-zeta w = -1.26 1/s, -2.6 per forcing period) it is the forced
+        // two-frequency response; without it nothing says every exponent is
+        // negative, and it is called a torus.
         let big_w = 3.0;
         let osc = Oscillator {
             zeta: 0.2,
@@ -523,15 +613,175 @@ mod tests {
             forcing: vec![(10.0, big_w), (10.0, 2f64.sqrt() * big_w)],
         };
         let e = evidence(&osc, 40.0, 2.0 * PI / big_w, 400);
-        eprintln!("torus: K = {}, lambda = {}", e.k01, e.lyapunov);
         assert!(e.k01 < 0.1, "K = {}", e.k01);
-        assert_eq!(classify(&e), Regime::QuasiPeriodic);
-        // Without the exponent, K alone says the same.
+        assert_eq!(classify(&e), Regime::ForcedTwoFrequency);
         let e = Evidence {
             lyapunov: f64::NAN,
             ..e
         };
-        assert_eq!(classify(&e), Regime::QuasiPeriodic);
+        assert_eq!(classify(&e), Regime::Torus);
+    }
+
+    /// The rule of each class on one set of evidence, changed one piece at a time:
+    /// a forced two-frequency response (lambda_1 = -2 per period, error 0.01 per
+    /// period, every line on the lattice).
+    #[test]
+    fn each_piece_of_evidence_moves_the_class_as_documented() {
+        use crate::analysis::lattice::{LatticeTest, OffLattice};
+        let on = LatticeTest {
+            lines: 4,
+            off: None,
+            coverage: 0.3,
+        };
+        let base = Evidence {
+            section: (0..100).map(|k| (0.7 * k as f64).sin()).collect(),
+            signal_range: 2.0,
+            k01: 0.02,
+            lyapunov: -2.0,
+            lyapunov_2: -2.5,
+            lyapunov_error: 0.01,
+            lattice: Some(on),
+            forcing_frequency_hz: 1.0,
+            forced: true,
+            whereabouts: Whereabouts::HELD,
+        };
+        assert_eq!(classify(&base), Regime::ForcedTwoFrequency);
+        // A strong line off the lattice: a frequency of its own.
+        let off = Evidence {
+            lattice: Some(LatticeTest {
+                off: Some(OffLattice {
+                    freq_hz: 0.3,
+                    relative: 0.2,
+                    bins: 5.0,
+                }),
+                ..on
+            }),
+            ..base.clone()
+        };
+        assert_eq!(classify(&off), Regime::Torus);
+        // lambda_1 about 0 (above -0.1 per period), or not clearly below 0 against
+        // its error bar: a torus.
+        let flat = Evidence {
+            lyapunov: -0.05,
+            ..base.clone()
+        };
+        assert_eq!(classify(&flat), Regime::Torus);
+        let blurred = Evidence {
+            lyapunov: -0.2,
+            lyapunov_error: 0.1,
+            ..base.clone()
+        };
+        assert_eq!(classify(&blurred), Regime::Torus);
+        // Positive beyond the threshold and its error bar: chaos; within three
+        // error bars of 0: not yet.
+        let growing = Evidence {
+            lyapunov: 0.05,
+            ..base.clone()
+        };
+        assert_eq!(classify(&growing), Regime::Chaotic);
+        let unsure = Evidence {
+            lyapunov_error: 0.02,
+            ..growing
+        };
+        assert_eq!(classify(&unsure), Regime::Torus);
+        // No lattice test: the exponent decides alone.
+        let blind = Evidence {
+            lattice: None,
+            ..base
+        };
+        assert_eq!(classify(&blind), Regime::ForcedTwoFrequency);
+    }
+
+    /// DESIGN.md §10's three systems with known answers, each through the whole
+    /// evidence (section, exponents and their error bar, spectrum and lattice),
+    /// classified differently: the linear oscillator forced at 1 and sqrt 2 rad/s
+    /// (forced two-frequency, lambda_1 = lambda_2 = -zeta w), the forced van der Pol
+    /// oscillator drifting (torus, lambda_1 = 0), Ueda's Duffing oscillator (chaos).
+    #[test]
+    fn the_three_test_systems_are_forced_torus_and_chaos() {
+        use crate::analysis::test_systems::{forced_evidence, Forced2, Oscillator};
+        let two_pi = 2.0 * PI;
+
+        // x'' + 2 zeta w x' + w^2 x = cos t + cos(sqrt 2 t), zeta w = 0.1 1/s.
+        // Exponents: the real part of the eigenvalues, -zeta w, twice (the forcing
+        // does not enter the variational equations). Transient 400 s (e^-40), then
+        // 300 shaft periods (2 pi s each, 10 of them warm-up). For a linear system
+        // the renormalised growth telescopes: each exponent is off by at most
+        // ln cond(V) / T, V the eigenvectors in the scaled norm (cond 1.106 for
+        // zeta = 0.1, w = 1: 5.5e-5 1/s over T = 1816 s); 1e-4 is that and the
+        // solver's share. (Measured: -0.099983 and -0.100017.)
+        let (zeta, w) = (0.1, 1.0);
+        let linear = Forced2 {
+            kind: Oscillator::Linear { zeta, w },
+            forcing: vec![(1.0, 1.0), (1.0, 2f64.sqrt())],
+        };
+        let f1 = 1.0 / two_pi;
+        let (e, ex) = forced_evidence(
+            &linear,
+            [0.0; 2],
+            200.0 * two_pi,
+            two_pi,
+            300,
+            (2f64.sqrt() * f1, f1),
+        );
+        eprintln!("linear: {ex:?}, lattice {:?}, K = {}", e.lattice, e.k01);
+        for l in &ex.values {
+            assert!((l + zeta * w).abs() < 1e-4, "{ex:?}");
+        }
+        let lat = e.lattice.unwrap();
+        assert!(
+            lat.off.is_none() && lat.lines >= 2 && lat.coverage < 0.9,
+            "{lat:?}"
+        );
+        assert_eq!(classify(&e), Regime::ForcedTwoFrequency);
+
+        // x'' - mu (1 - x^2) x' + x = A cos(W t), mu = 0.2, A = 0.1, W = 1.15: the
+        // limit cycle (near 1 rad/s, amplitude 2) is too strong for the weak forcing
+        // to entrain; the response drifts on a torus. Checked by the spectrum: a
+        // strong line off the lattice of multiples of W / 2 pi (the free
+        // oscillation, the strongest line, at 0.999 rad/s), and the exponent: 0
+        // along the drift (finite-time estimate within 0.005 per forcing period over
+        // 400 periods, 50 times below the torus threshold; measured 1.2e-4); the
+        // second is the limit cycle's attraction, about -mu (measured -0.197).
+        let vdp = Forced2 {
+            kind: Oscillator::VanDerPol { mu: 0.2 },
+            forcing: vec![(0.1, 1.15)],
+        };
+        let tw = two_pi / 1.15;
+        let fw = 1.15 / two_pi;
+        let (e, ex) = forced_evidence(&vdp, [2.0, 0.0], 100.0 * tw, tw, 400, (fw, fw));
+        eprintln!(
+            "van der Pol: {ex:?}, lattice {:?}, K = {}",
+            e.lattice, e.k01
+        );
+        let off = e
+            .lattice
+            .unwrap()
+            .off
+            .expect("the free oscillation is off the lattice");
+        assert!(
+            off.relative > 0.5 && (off.freq_hz * two_pi - 1.0).abs() < 0.1,
+            "{off:?}"
+        );
+        assert!((ex.values[0] * tw).abs() < 0.005, "{ex:?}");
+        assert!(ex.values[1] * tw < -0.5, "{ex:?}");
+        assert_eq!(classify(&e), Regime::Torus);
+
+        // x'' + 0.05 x' + x^3 = 7.5 cos t (Ueda 1979): chaotic, largest exponent
+        // about 0.1 1/s (0.10-0.11 in the literature, e.g. Ueda's "Japanese
+        // attractor"); the sum of the two is the divergence, -0.05, exactly (to the
+        // solver's error, 1e-10 relative). Over 1000 forcing periods the estimate is
+        // within 0.02 of it (measured 0.1044 +- 0.0038, and -0.1544).
+        let ueda = Forced2 {
+            kind: Oscillator::Duffing { k: 0.05 },
+            forcing: vec![(7.5, 1.0)],
+        };
+        let (e, ex) = forced_evidence(&ueda, [2.5, 0.0], 100.0 * two_pi, two_pi, 1000, (f1, f1));
+        eprintln!("Ueda: {ex:?}, lattice {:?}, K = {}", e.lattice, e.k01);
+        assert!((ex.values[0] - 0.1).abs() < 0.02, "{ex:?}");
+        assert!((ex.values[0] + ex.values[1] + 0.05).abs() < 1e-5, "{ex:?}");
+        assert!(ex.values[0] > CLEAR_SIGMAS * ex.error, "{ex:?}");
+        assert_eq!(classify(&e), Regime::Chaotic);
     }
 
     #[test]
@@ -553,6 +803,9 @@ mod tests {
             k01: zero_one_test(&section),
             section,
             lyapunov,
+            lyapunov_2: f64::NAN,
+            lyapunov_error: f64::NAN,
+            lattice: None,
             forcing_frequency_hz: 1.0,
             forced: true,
             whereabouts: Whereabouts::HELD,
@@ -576,7 +829,7 @@ mod tests {
             lyapunov: -0.1,
             ..e
         };
-        assert_eq!(classify(&contracting), Regime::QuasiPeriodic);
+        assert_eq!(classify(&contracting), Regime::Torus);
     }
 
     #[test]
@@ -585,9 +838,27 @@ mod tests {
         assert_eq!(p3.to_string(), "period-3");
         assert_eq!(p3.short_name(), "P3");
         assert_eq!(Regime::Equilibrium.to_string(), "equilibrium");
-        assert_eq!(Regime::QuasiPeriodic.to_string(), "quasi-periodic");
+        assert_eq!(
+            Regime::ForcedTwoFrequency.to_string(),
+            "forced two-frequency"
+        );
+        assert_eq!(Regime::Torus.to_string(), "torus");
         assert_eq!(Regime::Chaotic.to_string(), "chaotic");
-        assert_eq!(Regime::QuasiPeriodic.short_name(), "QP");
+        assert_eq!(Regime::ForcedTwoFrequency.short_name(), "F2");
+        assert_eq!(Regime::Torus.short_name(), "T");
+        for r in [
+            Regime::Escape,
+            Regime::Equilibrium,
+            p3,
+            Regime::ForcedTwoFrequency,
+            Regime::Torus,
+            Regime::Chaotic,
+        ] {
+            assert_eq!(Regime::from_short_name(&r.short_name()), Some(r));
+        }
+        for bad in ["QP", "P", "P0", "Px", ""] {
+            assert_eq!(Regime::from_short_name(bad), None, "{bad}");
+        }
         assert_eq!(Regime::Chaotic.short_name(), "C");
         assert_eq!(Regime::Equilibrium.short_name(), "E");
     }
@@ -596,7 +867,8 @@ mod tests {
     fn stable_is_equilibrium_or_periodic() {
         assert!(Regime::Equilibrium.is_stable());
         assert!(Regime::Periodic { period: 4 }.is_stable());
-        assert!(!Regime::QuasiPeriodic.is_stable());
+        assert!(Regime::ForcedTwoFrequency.is_stable());
+        assert!(!Regime::Torus.is_stable());
         assert!(!Regime::Chaotic.is_stable());
         assert!(!Regime::Escape.is_stable());
     }
@@ -609,7 +881,8 @@ mod tests {
         for r in [
             Regime::Escape,
             Regime::Equilibrium,
-            Regime::QuasiPeriodic,
+            Regime::ForcedTwoFrequency,
+            Regime::Torus,
             Regime::Chaotic,
         ] {
             assert!(codes.contains(&r.short_name().as_str()), "{r}");
@@ -633,6 +906,9 @@ mod tests {
             signal_range: 1e-5,
             k01: 0.0,
             lyapunov: -170.0,
+            lyapunov_2: -170.0,
+            lyapunov_error: 1.0,
+            lattice: None,
             forcing_frequency_hz: 10.0,
             forced: true,
             whereabouts: w,
@@ -769,6 +1045,9 @@ mod tests {
                 regime,
                 k01: 0.0,
                 lyapunov: 2.0,
+                lyapunov_2: f64::NAN,
+                lyapunov_error: f64::NAN,
+                lattice: None,
                 y_min: -6e-6,
                 y_max: -5e-6,
                 whereabouts: w,

@@ -20,7 +20,7 @@
 //!
 //! Output: one CSV line per cell, rows by increasing Y, cells by increasing X
 //! whatever the direction (`speed_rpm,gap_um,class,period,k01,lyapunov_per_s,
-//! y_min_m,y_max_m`, formatted as a sweep's table), and a provenance record (the
+//! lyapunov_2_per_s,y_min_m,y_max_m`, formatted as a sweep's table), and a provenance record (the
 //! map's identity and its summed solver statistics, [`MapResult::provenance`]).
 
 use super::campaign::{counts, with_totals};
@@ -313,6 +313,8 @@ pub struct Cell {
     pub k01: f64,
     /// Largest Lyapunov exponent, 1/s.
     pub lyapunov: f64,
+    /// Second largest Lyapunov exponent, 1/s.
+    pub lyapunov_2: f64,
     /// Range of Y at the section, m.
     pub y_min: f64,
     pub y_max: f64,
@@ -326,6 +328,7 @@ impl From<&PointResult> for Cell {
             regime: p.obs.regime,
             k01: p.obs.k01,
             lyapunov: p.obs.lyapunov,
+            lyapunov_2: p.obs.lyapunov_2,
             y_min: p.obs.y_min,
             y_max: p.obs.y_max,
             stats: p.obs.stats,
@@ -343,7 +346,7 @@ pub struct MapRow {
 /// The CSV header of a map.
 pub fn csv_header(spec: &MapSpec) -> String {
     format!(
-        "{},{},class,period,k01,lyapunov_per_s,y_min_m,y_max_m\n",
+        "{},{},class,period,k01,lyapunov_per_s,lyapunov_2_per_s,y_min_m,y_max_m\n",
         spec.x.parameter.key(),
         spec.y.parameter.key()
     )
@@ -360,13 +363,14 @@ impl MapRow {
             };
             let _ = writeln!(
                 s,
-                "{},{},{},{},{:.4},{:.4e},{:e},{:e}",
+                "{},{},{},{},{:.4},{:.4e},{:.4e},{:e},{:e}",
                 c.x,
                 self.y,
                 c.regime.short_name(),
                 period,
                 c.k01,
                 c.lyapunov,
+                c.lyapunov_2,
                 c.y_min,
                 c.y_max
             );
@@ -530,13 +534,14 @@ pub fn read_csv(text: &str) -> Result<(String, String, Vec<CsvCell>), String> {
     let mut lines = text.lines();
     let header = lines.next().ok_or("the map CSV is empty")?;
     let cols: Vec<&str> = header.split(',').collect();
-    if cols.len() != 8
+    if cols.len() != 9
         || cols[2..]
             != [
                 "class",
                 "period",
                 "k01",
                 "lyapunov_per_s",
+                "lyapunov_2_per_s",
                 "y_min_m",
                 "y_max_m",
             ]
@@ -551,20 +556,13 @@ pub fn read_csv(text: &str) -> Result<(String, String, Vec<CsvCell>), String> {
                 .and_then(|s| s.parse().ok())
                 .ok_or_else(|| format!("map CSV line {}: column {} is not a number", i + 2, k + 1))
         };
-        let regime = match f.get(2).copied() {
-            Some("E") => Regime::Equilibrium,
-            Some("QP") => Regime::QuasiPeriodic,
-            Some("C") => Regime::Chaotic,
-            Some(p) if p.starts_with('P') => Regime::Periodic {
-                period: p[1..]
-                    .parse()
-                    .map_err(|_| format!("map CSV line {}: class `{p}`", i + 2))?,
-            },
-            other => return Err(format!("map CSV line {}: class {other:?}", i + 2)),
-        };
-        if f.len() != 8 {
+        let regime = f
+            .get(2)
+            .and_then(|c| Regime::from_short_name(c))
+            .ok_or_else(|| format!("map CSV line {}: class {:?}", i + 2, f.get(2)))?;
+        if f.len() != 9 {
             return Err(format!(
-                "map CSV line {}: {} columns, not 8",
+                "map CSV line {}: {} columns, not 9",
                 i + 2,
                 f.len()
             ));

@@ -30,6 +30,8 @@ pub mod compare;
 pub mod defect_report;
 pub mod defect_scan;
 pub mod envelope;
+pub mod exponents;
+pub mod lattice;
 pub mod limits;
 pub mod lyapunov;
 pub mod map;

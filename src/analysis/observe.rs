@@ -6,10 +6,15 @@
 //! of different runs share the phase of the forcing, [`aligned_start`]), in one pass
 //! of the integrator through the merged instants:
 //! - the Poincaré section at `t_k = t_0 + k T` ([`Strobe`], the clock of
-//!   [`super::poincare::section`]), each instant also renormalising the shadow
-//!   trajectory of a [`LyapunovTracker`] (warm-up [`warmup_for`]);
+//!   [`super::poincare::section`]), each instant also renormalising the two tangent
+//!   vectors of a [`RotorExponents`] (QR on the variational equations, warm-up
+//!   [`warmup_for`]): the two largest Lyapunov exponents and the error bar of the
+//!   first;
 //! - [`SUBSAMPLES`] points per section period for the range of Y, so that the range
-//!   the classifier compares with sees the whole orbit, not only the section;
+//!   the classifier compares with sees the whole orbit, not only the section, and
+//!   for the spectrum of Y whose lines the lattice test checks
+//!   ([`super::lattice`]: sampled at `SUBSAMPLES / T`, a multiple of `f_vc` or of
+//!   the forcing frequency);
 //! - optionally a uniform time series (for the spectrum of [`super::steady`]).
 //!
 //! At the section instants and their sub-samples it also notes where the rotor is:
@@ -19,15 +24,20 @@
 //!
 //! Then the response is classified ([`super::classify`]) from the section at the
 //! forcing period ([`forcing_subsection`]), the range of Y, the 0-1 test of the
-//! section ([`super::zero_one`]), the Lyapunov exponent and the whereabouts, and a
-//! regular verdict the exponent contradicts is flagged ([`super::classify::check`]).
+//! section ([`super::zero_one`]), the Lyapunov exponents, the lattice test (made only
+//! when the section does not repeat: a periodic response needs none) and the
+//! whereabouts, and a regular verdict the exponent contradicts is flagged
+//! ([`super::classify::check`]).
 
 use super::classify::{
     self, classify, escape_radius, Evidence, Inconsistency, Regime, Whereabouts,
 };
-use super::lyapunov::{rotor_scale, warmup_for, LyapunovTracker, ROTOR_D0};
+use super::exponents::RotorExponents;
+use super::lattice::{lattice_test, LatticeTest};
+use super::lyapunov::{rotor_scale, warmup_for, ROTOR_D0};
 use super::poincare::{forcing_subsection, SectionPeriod, Strobe};
 use super::run::{Simulation, TimeSeries};
+use super::spectrum::amplitude_spectrum;
 use super::zero_one::zero_one_test;
 use super::{AnalysisError, Outcome};
 use crate::config::Params;
@@ -59,8 +69,15 @@ pub struct Observation {
     pub regime: Regime,
     /// 0-1 test K of the section's Y.
     pub k01: f64,
-    /// Largest Lyapunov exponent, 1/s.
+    /// Largest Lyapunov exponent `lambda_1`, 1/s.
     pub lyapunov: f64,
+    /// The second largest, `lambda_2`, 1/s.
+    pub lyapunov_2: f64,
+    /// Standard error of `lambda_1`, 1/s (NaN with fewer than 10 intervals).
+    pub lyapunov_error: f64,
+    /// The lattice test of the spectrum of Y (None when the section repeats and the
+    /// test is not needed).
+    pub lattice: Option<LatticeTest>,
     /// Range of Y over the observation, m (for a single run, its uniform samples
     /// too).
     pub y_min: f64,
@@ -72,7 +89,7 @@ pub struct Observation {
     /// agree).
     pub inconsistency: Option<Inconsistency>,
     /// Cost of the observation: the main trajectory's steps from `t_0` on plus the
-    /// Lyapunov shadow's.
+    /// tangent integration's.
     pub stats: Stats,
 }
 
@@ -144,8 +161,8 @@ pub fn observe_from(
         window.section.sampling_period(&sim.model),
         window.samples,
     )?;
-    let tracker = LyapunovTracker::for_rotor(sim, params, t0, &y0, ROTOR_D0)?
-        .with_warmup(warmup_for(window.samples));
+    let tracker =
+        RotorExponents::for_rotor(sim, params, t0, &y0)?.with_warmup(warmup_for(window.samples));
     let mut rec = Recorder::new(tracker, t0, window);
     for (t, kind) in schedule(&strobe, window.uniform) {
         let y = try_completed!(advance_checked(sim, t, progress)?);
@@ -221,8 +238,10 @@ fn schedule(strobe: &Strobe, uniform: Option<(f64, usize)>) -> Vec<(f64, Sample)
 /// What the pass has seen so far.
 struct Recorder {
     t0: f64,
-    tracker: LyapunovTracker,
+    tracker: RotorExponents,
     section: Vec<[f64; 4]>,
+    /// Y at the section instants and their sub-samples, in time order.
+    y_samples: Vec<f64>,
     y_min: f64,
     y_max: f64,
     series: TimeSeries,
@@ -300,7 +319,7 @@ impl Path {
 }
 
 impl Recorder {
-    fn new(tracker: LyapunovTracker, t0: f64, window: &Window) -> Recorder {
+    fn new(tracker: RotorExponents, t0: f64, window: &Window) -> Recorder {
         let mut series = TimeSeries::default();
         if let Some((_, n)) = window.uniform {
             series.t.reserve(n);
@@ -310,6 +329,7 @@ impl Recorder {
             t0,
             tracker,
             section: Vec::with_capacity(window.samples),
+            y_samples: Vec::with_capacity(window.samples * SUBSAMPLES),
             y_min: f64::INFINITY,
             y_max: f64::NEG_INFINITY,
             series,
@@ -347,6 +367,7 @@ impl Recorder {
     }
 
     fn widen(&mut self, y: f64) {
+        self.y_samples.push(y);
         self.y_min = self.y_min.min(y);
         self.y_max = self.y_max.max(y);
     }
@@ -362,19 +383,29 @@ impl Recorder {
     ) -> (Observation, TimeSeries) {
         let section_y: Vec<f64> = self.section.iter().map(|s| s[1]).collect();
         let k01 = zero_one_test(&section_y);
-        let lyapunov = self.tracker.exponent();
+        let exponents = self.tracker.exponents();
+        let (lyapunov, lyapunov_2) = (exponents.values[0], exponents.values[1]);
         let tf = forcing_period(model);
         let whereabouts = self.path.whereabouts(model, self.t0);
-        let evidence = Evidence {
+        let mut evidence = Evidence {
             section: forcing_subsection(&section_y, strobe.period(), tf),
             signal_range: self.y_max - self.y_min,
             k01,
             lyapunov,
+            lyapunov_2,
+            lyapunov_error: exponents.error,
+            lattice: None,
             forcing_frequency_hz: 1.0 / tf,
             forced: model.omega != 0.0,
             whereabouts,
         };
-        let regime = classify(&evidence);
+        let mut regime = classify(&evidence);
+        // Only a response that is neither regular nor escaped needs its lines.
+        if matches!(regime, Regime::ForcedTwoFrequency | Regime::Torus) {
+            let spec = amplitude_spectrum(&self.y_samples, SUBSAMPLES as f64 / strobe.period());
+            evidence.lattice = Some(lattice_test(&spec, model.f_vc(), model.f_r()));
+            regime = classify(&evidence);
+        }
         let noise = (self.path.noise_ratio(model, rel_tol), rel_tol);
         let inconsistency = classify::check(&evidence, regime, noise);
         let obs = Observation {
@@ -385,6 +416,9 @@ impl Recorder {
             regime,
             k01,
             lyapunov,
+            lyapunov_2,
+            lyapunov_error: exponents.error,
+            lattice: evidence.lattice,
             y_min: self.y_min,
             y_max: self.y_max,
             whereabouts,
@@ -409,7 +443,7 @@ fn stats_between(before: Stats, after: Stats) -> Stats {
 mod tests {
     //! References: the tested pieces themselves, run on their own on a copy of the
     //! same simulation ([`super::super::poincare::section`] and a
-    //! [`LyapunovTracker`] fed by it), which the observation must reproduce bit for
+    //! [`RotorExponents`] fed by it), which the observation must reproduce bit for
     //! bit: the code the tests check is the code that runs. The exponent against an
     //! independent answer (the Floquet exponent) is in `steady` and `sweep`.
     use super::*;
@@ -440,7 +474,7 @@ mod tests {
             never_stopped(observe_from(&mut sim, &params, (t0, y0), &window, &|_| true).unwrap());
 
         let period = SectionPeriod::Vc.seconds(&alone.model);
-        let mut tracker = LyapunovTracker::for_rotor(&alone, &params, t0, &y0, ROTOR_D0)
+        let mut tracker = RotorExponents::for_rotor(&alone, &params, t0, &y0)
             .unwrap()
             .with_warmup(warmup_for(n));
         let states = section(&mut alone, t0, period, n).unwrap();
@@ -448,7 +482,11 @@ mod tests {
             tracker.renormalise_at(y, t0 + k as f64 * period).unwrap();
         }
         assert_eq!(obs.section, states);
-        assert_eq!(obs.lyapunov.to_bits(), tracker.exponent().to_bits());
+        let ex = tracker.exponents();
+        assert_eq!(obs.lyapunov.to_bits(), ex.values[0].to_bits());
+        assert_eq!(obs.lyapunov_2.to_bits(), ex.values[1].to_bits());
+        assert_eq!(obs.lyapunov_error.to_bits(), ex.error.to_bits());
+        assert!(obs.lyapunov_2 < obs.lyapunov);
         assert_eq!(obs.section_period_s, period);
         assert_eq!(obs.t0, t0);
         assert!(obs.lyapunov > 0.0, "3000 rpm is chaotic: {}", obs.lyapunov);

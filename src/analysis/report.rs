@@ -73,7 +73,12 @@ pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serd
         "whereabouts": run.obs.whereabouts,
         "inconsistency": inconsistency_json(run.obs.inconsistency.as_ref()),
         "k01": run.obs.k01,
+        // lambda_1 >= lambda_2 of the (q, q') flow (QR on the variational
+        // equations), lambda_1's standard error, and the spectrum's lattice test
         "lyapunov_per_s": run.obs.lyapunov,
+        "lyapunov_exponents_per_s": [run.obs.lyapunov, run.obs.lyapunov_2],
+        "lyapunov_error_per_s": run.obs.lyapunov_error,
+        "lattice": run.obs.lattice,
         "section_period_s": run.obs.section_period_s,
         "csv_window": csv_window_json(run),
         "solver": run.stats,
@@ -150,7 +155,7 @@ pub fn summary_text(run: &SteadyRun) -> String {
         })
         .unwrap_or_else(|| "none".into());
     let mut text = format!(
-        "f_r = {:.3} Hz, f_vc = {:.3} Hz, dominant {dom}, Y in [{:.4}, {:.4}] µm, {} (K = {:.2}, λ = {:.3} 1/s)\nsolver: {}",
+        "f_r = {:.3} Hz, f_vc = {:.3} Hz, dominant {dom}, Y in [{:.4}, {:.4}] µm, {} (K = {:.2}, λ1 = {:.3} ± {:.3} 1/s, λ2 = {:.3} 1/s)\nsolver: {}",
         run.f_r,
         run.f_vc,
         run.obs.y_min * 1e6,
@@ -158,6 +163,8 @@ pub fn summary_text(run: &SteadyRun) -> String {
         regime_text(&run.obs),
         run.obs.k01,
         run.obs.lyapunov,
+        run.obs.lyapunov_error,
+        run.obs.lyapunov_2,
         run.stats
     );
     if let Some(i) = &run.obs.inconsistency {
@@ -181,7 +188,8 @@ pub fn table_legend_json() -> serde_json::Value {
             "class": "class code, see class_codes",
             "period": "forcing periods after which the section repeats (Pk classes only), count",
             "k01": "the 0-1 test's K of the section's Y, dimensionless: near 0 regular, near 1 chaotic; NaN below 100 samples",
-            "lyapunov_per_s": "largest Lyapunov exponent, 1/s",
+            "lyapunov_per_s": "largest Lyapunov exponent lambda_1 (QR on the variational equations), 1/s",
+            "lyapunov_2_per_s": "second largest Lyapunov exponent lambda_2, 1/s",
             "y_min_m": "lowest Y over the observation, m",
             "y_max_m": "highest Y over the observation, m",
             "q_max_m": "largest displacement |q| = sqrt(X^2 + Y^2) over the observation, m",
@@ -238,7 +246,7 @@ pub fn samples_rows(points: &[PointResult]) -> String {
 /// The header of [`SweepResult::table_csv`].
 pub fn table_header(spec: &SweepSpec) -> String {
     format!(
-        "{},direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m,q_max_m,flag\n",
+        "{},direction,class,period,k01,lyapunov_per_s,lyapunov_2_per_s,y_min_m,y_max_m,q_max_m,flag\n",
         spec.parameter.key()
     )
 }
@@ -254,13 +262,14 @@ pub fn table_rows(points: &[PointResult]) -> String {
         let flag = p.obs.inconsistency.map_or("", |_| Inconsistency::CODE);
         let _ = writeln!(
             s,
-            "{},{},{},{},{:.4},{:.4e},{:e},{:e},{:e},{flag}",
+            "{},{},{},{},{:.4},{:.4e},{:.4e},{:e},{:e},{:e},{flag}",
             p.value,
             p.direction.name(),
             p.obs.regime.short_name(),
             period,
             p.obs.k01,
             p.obs.lyapunov,
+            p.obs.lyapunov_2,
             p.obs.y_min,
             p.obs.y_max,
             p.obs.whereabouts.displacement_max_m,

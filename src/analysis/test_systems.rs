@@ -1,6 +1,7 @@
 //! Systems with known answers shared by the analysis tests, and the reference
 //! drivers they are measured with.
 
+use super::exponents::{ExponentTracker, Exponents, Linearised};
 use super::lyapunov::{rotor_scale, LyapunovTracker};
 use super::poincare::SectionPeriod;
 use crate::model::RotorBearing;
@@ -80,29 +81,8 @@ pub fn largest_lyapunov<const N: usize, S: System<N>>(
 /// The rotor's variational equations, `y` and `Psi = e^{c (t - t_s) / 2m} Phi`
 /// (row-major): `Psi' = (A(t) + c/2m I) Psi`, which stays O(1) where `Phi`
 /// decays by e^{-21} over a forcing period. The contact stiffness is analytic
-/// (improved model): with `n = R_c / |R_c|`, `delta = |R_c| - r - c/2`,
-/// `dF/dq = -sum C_b [1.5 delta^0.5 n n^T + delta^1.5 (I - n n^T) / |R_c|]`.
+/// (the model's own [`RotorBearing::jacobian`]).
 struct Variational<'a>(&'a RotorBearing);
-
-fn contact_jacobian(m: &RotorBearing, t: f64, q: [f64; 2]) -> [[f64; 2]; 2] {
-    let mut j = [[0.0; 2]; 2];
-    for b in m.ball_contacts(t, q) {
-        let d = b.deformation;
-        if d <= 0.0 {
-            continue;
-        }
-        let r = (b.centre[0].powi(2) + b.centre[1].powi(2)).sqrt();
-        let n = [b.centre[0] / r, b.centre[1] / r];
-        for (a, row) in j.iter_mut().enumerate() {
-            for (c, v) in row.iter_mut().enumerate() {
-                let eye = if a == c { 1.0 } else { 0.0 };
-                *v -= m.bearing.c_b
-                    * (1.5 * d.sqrt() * n[a] * n[c] + d * d.sqrt() * (eye - n[a] * n[c]) / r);
-            }
-        }
-    }
-    j
-}
 
 impl System<20> for Variational<'_> {
     fn rhs(&self, t: f64, y: &[f64; 20], dy: &mut [f64; 20]) {
@@ -111,20 +91,10 @@ impl System<20> for Variational<'_> {
         let mut ds = [0.0; 4];
         m.rhs(t, &s, &mut ds);
         dy[..4].copy_from_slice(&ds);
-        let j = contact_jacobian(m, t, [s[0], s[1]]);
-        let (k, c, mass) = (m.stiffness, m.damping, m.mass);
-        let mut a = [[0.0; 4]; 4];
-        a[0][2] = 1.0;
-        a[1][3] = 1.0;
-        for r in 0..2 {
-            for col in 0..2 {
-                let eye = if r == col { 1.0 } else { 0.0 };
-                a[2 + r][col] = (j[r][col] - k * eye) / mass;
-                a[2 + r][2 + col] = -c / mass * eye;
-            }
-        }
+        let mut a = m.jacobian(t, &s);
+        let shift = m.damping / (2.0 * m.mass);
         for (r, row) in a.iter_mut().enumerate() {
-            row[r] += c / (2.0 * mass);
+            row[r] += shift;
         }
         for r in 0..4 {
             for col in 0..4 {
@@ -185,4 +155,140 @@ pub fn rotor_floquet(m: &RotorBearing, t0: f64, y0: [f64; 4]) -> Floquet {
         closure_m,
         damping_rate,
     }
+}
+
+/// A forced oscillator of one degree of freedom, `x'' = g(x, x') + sum_i A_i cos(W_i
+/// t)`, with its Jacobian: the test systems of DESIGN.md §10.
+#[derive(Clone, Debug)]
+pub struct Forced2 {
+    pub kind: Oscillator,
+    /// `(A_i, W_i)`, W in rad/s.
+    pub forcing: Vec<(f64, f64)>,
+}
+
+/// The unforced part `g(x, x')` of a [`Forced2`].
+#[derive(Clone, Copy, Debug)]
+pub enum Oscillator {
+    /// `x'' + 2 zeta w x' + w^2 x`: exponents `-zeta w` twice (zeta < 1).
+    Linear { zeta: f64, w: f64 },
+    /// `x'' - mu (1 - x^2) x' + x` (van der Pol).
+    VanDerPol { mu: f64 },
+    /// `x'' + k x' + x^3` (Ueda's Duffing oscillator).
+    Duffing { k: f64 },
+}
+
+impl Forced2 {
+    /// The linear oscillator with `zeta`, `w` and no forcing yet.
+    pub fn linear(zeta: f64, w: f64) -> Forced2 {
+        Forced2 {
+            kind: Oscillator::Linear { zeta, w },
+            forcing: vec![],
+        }
+    }
+}
+
+impl System<2> for Forced2 {
+    fn rhs(&self, t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        let f: f64 = self.forcing.iter().map(|(a, w)| a * (w * t).cos()).sum();
+        let (x, v) = (y[0], y[1]);
+        let g = match self.kind {
+            Oscillator::Linear { zeta, w } => -2.0 * zeta * w * v - w * w * x,
+            Oscillator::VanDerPol { mu } => mu * (1.0 - x * x) * v - x,
+            Oscillator::Duffing { k } => -k * v - x * x * x,
+        };
+        dy[0] = v;
+        dy[1] = g + f;
+    }
+}
+
+impl Linearised<2> for Forced2 {
+    fn jacobian(&self, _t: f64, y: &[f64; 2]) -> [[f64; 2]; 2] {
+        let (x, v) = (y[0], y[1]);
+        let (dx, dv) = match self.kind {
+            Oscillator::Linear { zeta, w } => (-w * w, -2.0 * zeta * w),
+            Oscillator::VanDerPol { mu } => (-2.0 * mu * x * v - 1.0, mu * (1.0 - x * x)),
+            Oscillator::Duffing { k } => (-3.0 * x * x, -k),
+        };
+        [[0.0, 1.0], [dx, dv]]
+    }
+}
+
+/// The exponents of a system with a known answer through the production
+/// [`ExponentTracker`]: a main trajectory of `sys` from `(t0, y0)` integrated here,
+/// renormalised `n_intervals` times `interval` apart, a tenth of them (at most ten)
+/// as warm-up.
+pub fn lyapunov_exponents<S: Linearised<N> + Clone, const N: usize, const M: usize>(
+    sys: &S,
+    params: Dopri5Params<N>,
+    (t0, y0): (f64, [f64; N]),
+    scale: [f64; N],
+    interval: f64,
+    n_intervals: usize,
+) -> Exponents {
+    let mut main = Dopri5::new(sys, params, t0, y0);
+    let mut tracker = ExponentTracker::<S, N, M>::new(sys.clone(), params, t0, &y0, scale)
+        .unwrap()
+        .with_warmup(super::lyapunov::warmup_for(n_intervals));
+    for k in 1..=n_intervals {
+        let t = t0 + k as f64 * interval;
+        let y = main.advance_to(sys, t).unwrap();
+        tracker.renormalise_at(&y, t).unwrap();
+    }
+    tracker.exponents()
+}
+
+/// Samples per forcing period of [`forced_evidence`]'s record, as the observation's
+/// [`super::observe::SUBSAMPLES`].
+const FORCED_SUBSAMPLES: usize = super::observe::SUBSAMPLES;
+
+/// The classifier's evidence for a [`Forced2`] run, gathered as the rotor's
+/// observation gathers it: from rest (`y0` at t = 0), the transient to `t_ss` (a
+/// whole number of forcing periods), then `n` forcing periods `period` s long, each
+/// the section instant and [`FORCED_SUBSAMPLES`] samples of x (the range and the
+/// spectrum), the exponents renormalised at the section instants, the lattice test
+/// for the two frequencies `(f_vc, f_r)`, Hz. Tolerances rel 1e-10.
+pub fn forced_evidence(
+    sys: &Forced2,
+    y0: [f64; 2],
+    t_ss: f64,
+    period: f64,
+    n: usize,
+    (f_vc, f_r): (f64, f64),
+) -> (super::classify::Evidence, Exponents) {
+    use super::classify::{peak_to_peak, Evidence, Whereabouts};
+    let p = Dopri5Params::new(1e-10, [1e-12; 2]).unwrap();
+    let mut s = Dopri5::new(sys, p, 0.0, y0);
+    let y_ss = s.advance_to(sys, t_ss).unwrap();
+    let mut tracker = ExponentTracker::<Forced2, 2, 6>::new(sys.clone(), p, t_ss, &y_ss, [1.0; 2])
+        .unwrap()
+        .with_warmup(super::lyapunov::warmup_for(n));
+    let (mut section, mut x) = (vec![], vec![]);
+    for k in 0..n {
+        for j in 0..FORCED_SUBSAMPLES {
+            let t = t_ss + (k as f64 + j as f64 / FORCED_SUBSAMPLES as f64) * period;
+            let y = s.advance_to(sys, t).unwrap();
+            if j == 0 {
+                if k > 0 {
+                    tracker.renormalise_at(&y, t).unwrap();
+                }
+                section.push(y[0]);
+            }
+            x.push(y[0]);
+        }
+    }
+    let spec = super::spectrum::amplitude_spectrum(&x, FORCED_SUBSAMPLES as f64 / period);
+    let ex = tracker.exponents();
+    let e = Evidence {
+        k01: super::zero_one::zero_one_test(&section),
+        signal_range: peak_to_peak(&x),
+        section,
+        lyapunov: ex.values[0],
+        lyapunov_2: ex.values[1],
+        lyapunov_error: ex.error,
+        lattice: Some(super::lattice::lattice_test(&spec, f_vc, f_r)),
+        forcing_frequency_hz: 1.0 / period,
+        forced: !sys.forcing.is_empty(),
+        whereabouts: Whereabouts::HELD,
+    };
+    (e, ex)
 }

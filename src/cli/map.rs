@@ -15,7 +15,8 @@ use std::path::PathBuf;
 Each row (one value of Y) is a warm-started chain along X: every cell starts from the
 previous cell's end state, the row's first from the static rest position. Rows run in
 parallel; the output does not depend on --threads or on --shard. Per cell: class
-(E, P1, P2, ..., QP, C), period, 0-1 test K, largest Lyapunov exponent, min/max Y.
+(ESC, E, P1, P2, ..., F2, T, C: see `bearing sweep --help`), period, 0-1 test K, the two
+largest Lyapunov exponents, min/max Y.
 
 Examples:
   bearing map speed gap --x-from 0 --x-to 6000 --x-step 50 --y-from 0 --y-to 60 --y-step 1 --out map.csv

@@ -270,6 +270,96 @@ impl RotorBearing {
         f
     }
 
+    /// The bearing's stiffness matrix `dF_b/dq` at time `t` and position `q`, N/m
+    /// (row `a`, column `c`: `dF_a/dq_c`): the derivative of [`Self::bearing_force`],
+    /// ball by ball, the defect's drop (a function of time only) included. With `n_i`
+    /// the force direction and `delta_i > 0`:
+    /// - traditional, `delta = q.e - c/2`, `n = e`: `-C_b 1.5 delta^0.5 e e^T`;
+    /// - improved, `delta = |R_c| - r_mean - c/2`, `n = R_c / |R_c|`:
+    ///   `-C_b [1.5 delta^0.5 n n^T + delta^1.5 (I - n n^T) / |R_c|]`.
+    ///
+    /// What the variational equations of the Lyapunov exponents and the Floquet
+    /// check linearise with ([`Self::jacobian`]).
+    pub fn bearing_stiffness(&self, t: f64, q: [f64; 2]) -> [[f64; 2]; 2] {
+        self.force_and_stiffness(t, q).1
+    }
+
+    /// [`Self::bearing_force`] and [`Self::bearing_stiffness`] in one pass over the
+    /// balls (what the variational equations evaluate at every stage).
+    pub fn force_and_stiffness(&self, t: f64, q: [f64; 2]) -> ([f64; 2], [[f64; 2]; 2]) {
+        let (cp, sp) = self.cage_phase(t);
+        let phase = self.defect_phase(t);
+        let mut f = [0.0; 2];
+        let mut j = [[0.0; 2]; 2];
+        for i in 0..self.bearing.n_balls {
+            let e = self.bearing.ball_direction(i, cp, sp);
+            let (delta, n) = self.deformation(q, e);
+            if delta <= 0.0 {
+                continue;
+            }
+            let delta = delta - phase.as_ref().map_or(0.0, |ph| ph.drop(i));
+            if delta <= 0.0 {
+                continue;
+            }
+            let root = delta.sqrt();
+            let mag = self.bearing.c_b * delta * root;
+            f[0] -= mag * n[0];
+            f[1] -= mag * n[1];
+            // The turning of the force direction: only the improved model's turns.
+            let turn = match self.model {
+                ContactModel::Traditional => 0.0,
+                ContactModel::Improved => {
+                    let r = self.bearing.r_mean;
+                    mag / (q[0] + r * e[0]).hypot(q[1] + r * e[1])
+                }
+            };
+            let radial = 1.5 * self.bearing.c_b * root;
+            for (a, row) in j.iter_mut().enumerate() {
+                for (c, v) in row.iter_mut().enumerate() {
+                    let eye = if a == c { 1.0 } else { 0.0 };
+                    *v -= radial * n[a] * n[c] + turn * (eye - n[a] * n[c]);
+                }
+            }
+        }
+        (f, j)
+    }
+
+    /// The equations of motion and their Jacobian at `(t, y)` in one pass over the
+    /// balls: `dy` as [`System::rhs`] writes it, and [`Self::jacobian`].
+    pub fn rhs_and_jacobian(&self, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) -> [[f64; 4]; 4] {
+        let (fb, kb) = self.force_and_stiffness(t, [y[0], y[1]]);
+        let fe = self.external_force(t);
+        let inv_m = 1.0 / self.mass;
+        dy[0] = y[2];
+        dy[1] = y[3];
+        dy[2] = (fb[0] + fe[0] - self.damping * y[2] - self.stiffness * y[0]) * inv_m;
+        dy[3] = (fb[1] + fe[1] - self.damping * y[3] - self.stiffness * y[1]) * inv_m;
+        self.jacobian_from(kb)
+    }
+
+    /// The Jacobian `d(dy/dt)/dy` of the equations of motion at `(t, y)`, row-major
+    /// over `[u, v, u', v']`: the bearing's stiffness ([`Self::bearing_stiffness`])
+    /// less the support's, over the mass, and the damping.
+    pub fn jacobian(&self, t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
+        self.jacobian_from(self.bearing_stiffness(t, [y[0], y[1]]))
+    }
+
+    /// The Jacobian for the bearing's stiffness `kb`, N/m.
+    fn jacobian_from(&self, kb: [[f64; 2]; 2]) -> [[f64; 4]; 4] {
+        let inv_m = 1.0 / self.mass;
+        let mut a = [[0.0; 4]; 4];
+        a[0][2] = 1.0;
+        a[1][3] = 1.0;
+        for r in 0..2 {
+            for c in 0..2 {
+                let eye = if r == c { 1.0 } else { 0.0 };
+                a[2 + r][c] = (kb[r][c] - self.stiffness * eye) * inv_m;
+                a[2 + r][2 + c] = -self.damping * inv_m * eye;
+            }
+        }
+        a
+    }
+
     /// Hertz potential of the balls, sum of 0.4 C_b delta^2.5 over loaded balls, plus
     /// the support spring 0.5 k |q|^2; the bearing force is minus its gradient.
     pub fn potential_energy(&self, t: f64, q: [f64; 2]) -> f64 {
@@ -614,6 +704,52 @@ mod tests {
                     -grad
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_jacobian_is_the_derivative_of_the_equations_of_motion() {
+        // Central differences of rhs in every state component, for both models, with
+        // and without a spall (whose drop moves the balls in and out of contact); the
+        // stiffness is also symmetric (the force is a gradient). A wrong factor (1 for
+        // 1.5), a missing turning term or a sign fails by far more than the 1e-5.
+        let with_spall = with_spall(ContactModel::Improved);
+        for m in [
+            model(ContactModel::Traditional),
+            model(ContactModel::Improved),
+            with_spall,
+        ] {
+            let (t, y) = (0.0123, [2.0e-6, -9.0e-6, 1e-3, -2e-3]);
+            let a = m.jacobian(t, &y);
+            let mut scale = [0.0f64; 4];
+            for c in 0..4 {
+                let h = if c < 2 { 1e-11 } else { 1e-6 };
+                let (mut yp, mut ym) = (y, y);
+                yp[c] += h;
+                ym[c] -= h;
+                let (mut fp, mut fm) = ([0.0; 4], [0.0; 4]);
+                m.rhs(t, &yp, &mut fp);
+                m.rhs(t, &ym, &mut fm);
+                for r in 0..4 {
+                    let fd = (fp[r] - fm[r]) / (2.0 * h);
+                    scale[r] = scale[r].max(fd.abs());
+                    assert!(
+                        (a[r][c] - fd).abs() <= 1e-5 * fd.abs().max(1.0),
+                        "{}: J[{r}][{c}] = {} vs {fd}",
+                        m.model,
+                        a[r][c]
+                    );
+                }
+            }
+            // The fused pass is the two separate ones, bit for bit.
+            let mut dy = [0.0; 4];
+            m.rhs(t, &y, &mut dy);
+            let mut dy2 = [0.0; 4];
+            assert_eq!(m.rhs_and_jacobian(t, &y, &mut dy2), a);
+            assert_eq!(dy2, dy);
+            let k = m.bearing_stiffness(t, [y[0], y[1]]);
+            assert!((k[0][1] - k[1][0]).abs() <= 1e-12 * k[0][0].abs().max(k[1][1].abs()));
+            assert!(k[1][1] < -1e6, "loaded below: {k:?}");
         }
     }
 }

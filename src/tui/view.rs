@@ -143,6 +143,8 @@ pub struct RunView {
     pub regime: Option<Regime>,
     /// Largest Lyapunov exponent, 1/s.
     pub lyapunov: f64,
+    /// Second largest Lyapunov exponent, 1/s.
+    pub lyapunov_2: f64,
     pub dominant_hz: Option<f64>,
     pub f_r: f64,
     pub f_vc: f64,
@@ -235,6 +237,7 @@ impl RunView {
             bn: model.bearing.bn(),
             regime: Some(run.obs.regime),
             lyapunov: run.obs.lyapunov,
+            lyapunov_2: run.obs.lyapunov_2,
             dominant_hz: run.dominant().map(|p| p.freq_hz),
             f_r: run.f_r,
             f_vc: run.f_vc,

@@ -61,12 +61,26 @@ impl fmt::Display for Line {
     }
 }
 
-/// A regime as the claims name it.
+/// A regime as the claims name it. The strict reading gives every class but
+/// `quasi-periodic`, which is the visual reading's band (not one line in the
+/// bifurcation diagram, not chaotic; [`sweep::visual_class`]); the visual reading
+/// gives `equilibrium`, `periodic` (one line), `quasi-periodic`, `chaotic` and
+/// `escape`. A claim of the paper's "quasi-periodic" lists both `torus` (strict) and
+/// `quasi-periodic` (visual), so that it means in each reading what that reading can
+/// tell.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Class {
     Equilibrium,
     Periodic,
+    /// The plain response to the two incommensurate forcings
+    /// ([`Regime::ForcedTwoFrequency`]): what the paper, reading by eye with a
+    /// rational `Bn` in mind, calls periodic.
+    ForcedTwoFrequency,
+    /// A torus of the rotor's own ([`Regime::Torus`]): the paper's quasi-periodic
+    /// motion in the strict reading.
+    Torus,
+    /// The visual reading's band (see above); never a strict class.
     QuasiPeriodic,
     Chaotic,
     /// The rotor left the bearing ([`Regime::Escape`]); no claim of the paper wants it.
@@ -78,21 +92,28 @@ impl Class {
         match r {
             Regime::Equilibrium => Class::Equilibrium,
             Regime::Periodic { .. } => Class::Periodic,
-            Regime::QuasiPeriodic => Class::QuasiPeriodic,
+            Regime::ForcedTwoFrequency => Class::ForcedTwoFrequency,
+            Regime::Torus => Class::Torus,
             Regime::Chaotic => Class::Chaotic,
             Regime::Escape => Class::Escape,
         }
     }
 
+    /// At rest, periodic or the forced response ([`Regime::is_stable`]).
     pub fn stable(self) -> bool {
-        matches!(self, Class::Equilibrium | Class::Periodic)
+        matches!(
+            self,
+            Class::Equilibrium | Class::Periodic | Class::ForcedTwoFrequency
+        )
     }
 
     pub fn name(self) -> &'static str {
         match self {
             Class::Equilibrium => "equilibrium",
             Class::Periodic => "periodic",
-            Class::QuasiPeriodic => "quasi-periodic",
+            Class::ForcedTwoFrequency => "forced two-frequency",
+            Class::Torus => "torus",
+            Class::QuasiPeriodic => "quasi-periodic (visual)",
             Class::Chaotic => "chaotic",
             Class::Escape => "escape",
         }

@@ -8,13 +8,21 @@
 //!   classifier finds a period);
 //! - wanted chaotic: how far the Lyapunov exponent per forcing period falls short of
 //!   [`LYAPUNOV_CHAOS_PER_PERIOD`];
-//! - wanted quasi-periodic: from a chaotic point, how far the exponent lies above the
-//!   threshold; from a periodic one, `ln(1 / residual)`.
+//! - wanted a torus (or the visual quasi-periodic): from a chaotic point, how far the
+//!   exponent lies above the chaos threshold; from the forced two-frequency
+//!   response, `ln` of how far the exponent lies below the torus threshold
+//!   ([`TORUS_PER_PERIOD`], in its units); from a periodic one, `ln(1 / residual)`;
+//! - wanted the forced two-frequency response: from a torus or chaos, 1 plus how far
+//!   the exponent lies above the torus threshold in its units (1 when the exponent
+//!   is below it and a line off the lattice made the torus); from a periodic one,
+//!   `ln(1 / residual)`.
 //!
 //! Of several wanted classes the nearest counts.
 
 use super::{Class, Outcome};
-use crate::analysis::classify::{cluster_tolerance, LYAPUNOV_CHAOS_PER_PERIOD, MAX_PERIOD};
+use crate::analysis::classify::{
+    cluster_tolerance, LYAPUNOV_CHAOS_PER_PERIOD, MAX_PERIOD, TORUS_PER_PERIOD,
+};
 use crate::analysis::steady::SteadyRun;
 
 /// The regime of a point against the wanted classes (see the module docs).
@@ -29,9 +37,19 @@ pub fn class_outcome(p: &SteadyRun, classes: &[Class]) -> Outcome {
     let wanted: Vec<&str> = classes.iter().map(|c| c.name()).collect();
     Outcome::new(
         format!(
-            "{} (λ = {:.1} 1/s = {per_period:.3} per forcing period; section spread {residual:.3} of the clustering tolerance); wanted {}",
+            "{} (λ1 = {:.1} ± {:.1} 1/s = {per_period:.3} per forcing period, λ2 = {:.1} 1/s; section spread {residual:.3} of the clustering tolerance{}); wanted {}",
             p.obs.regime,
             p.obs.lyapunov,
+            p.obs.lyapunov_error,
+            p.obs.lyapunov_2,
+            match p.obs.lattice.and_then(|l| l.off) {
+                Some(o) => format!(
+                    "; a line off the lattice at {:.1} Hz ({:.0} % of the strongest)",
+                    o.freq_hz,
+                    100.0 * o.relative
+                ),
+                None => String::new(),
+            },
             wanted.join(" or ")
         ),
         per_period,
@@ -49,8 +67,18 @@ pub fn class_distance(want: Class, class: Class, residual: f64, per_period: f64)
         (_, Class::Escape) | (Class::Escape, _) => crate::claims::MAX_DISTANCE,
         (Class::Equilibrium | Class::Periodic, _) => residual.ln().max(0.0),
         (Class::Chaotic, _) => (LYAPUNOV_CHAOS_PER_PERIOD - per_period).max(0.0),
-        (Class::QuasiPeriodic, Class::Chaotic) => (per_period - LYAPUNOV_CHAOS_PER_PERIOD).max(0.0),
-        (Class::QuasiPeriodic, _) => (1.0 / residual).ln().max(0.0),
+        (Class::Torus | Class::QuasiPeriodic, Class::Chaotic) => {
+            (per_period - LYAPUNOV_CHAOS_PER_PERIOD).max(0.0)
+        }
+        (Class::Torus | Class::QuasiPeriodic, Class::ForcedTwoFrequency) => {
+            (-per_period / TORUS_PER_PERIOD).ln().max(0.0)
+        }
+        (Class::ForcedTwoFrequency, Class::Torus | Class::QuasiPeriodic | Class::Chaotic) => {
+            1.0 + ((per_period + TORUS_PER_PERIOD) / TORUS_PER_PERIOD).max(0.0)
+        }
+        (Class::Torus | Class::QuasiPeriodic | Class::ForcedTwoFrequency, _) => {
+            (1.0 / residual).ln().max(0.0)
+        }
     }
 }
 

@@ -269,6 +269,8 @@ pub fn census(classes: &[Class]) -> String {
     let order = [
         Class::Equilibrium,
         Class::Periodic,
+        Class::ForcedTwoFrequency,
+        Class::Torus,
         Class::QuasiPeriodic,
         Class::Chaotic,
         Class::Escape,

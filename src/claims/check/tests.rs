@@ -68,6 +68,9 @@ fn point(lines: &[(&str, f64, f64)], regime: Regime, lyapunov: f64) -> SteadyRun
             regime,
             k01: f64::NAN,
             lyapunov,
+            lyapunov_2: f64::NAN,
+            lyapunov_error: f64::NAN,
+            lattice: None,
             y_min,
             y_max,
             whereabouts: Whereabouts::HELD,
@@ -221,12 +224,22 @@ fn class_distances() {
     // Chaotic wanted: the exponent's shortfall below the threshold.
     let d = class_distance(Class::Chaotic, Class::Periodic, 0.1, -0.4);
     assert!((d - (LYAPUNOV_CHAOS_PER_PERIOD + 0.4)).abs() < 1e-12);
-    // Quasi-periodic wanted from chaos: the excess above the threshold.
-    let d = class_distance(Class::QuasiPeriodic, Class::Chaotic, 5.0, 0.3);
+    // A torus wanted from chaos: the excess above the threshold.
+    let d = class_distance(Class::Torus, Class::Chaotic, 5.0, 0.3);
     assert!((d - (0.3 - LYAPUNOV_CHAOS_PER_PERIOD)).abs() < 1e-12);
-    // ... and from a periodic point: ln(1 / residual).
-    let d = class_distance(Class::QuasiPeriodic, Class::Periodic, 0.5, -1.0);
+    // ... from a periodic point: ln(1 / residual).
+    let d = class_distance(Class::Torus, Class::Periodic, 0.5, -1.0);
     assert!((d - 2f64.ln()).abs() < 1e-12);
+    // ... and from the forced response: ln of the exponent over the torus threshold
+    // (-1 per period is 10 thresholds: ln 10).
+    let d = class_distance(Class::Torus, Class::ForcedTwoFrequency, 5.0, -1.0);
+    assert!((d - 10f64.ln()).abs() < 1e-12, "{d}");
+    // The forced response wanted from a torus: 1, plus the exponent's excess over
+    // the threshold in its units (0.2 per period: 3 units above -0.1).
+    let d = class_distance(Class::ForcedTwoFrequency, Class::Torus, 5.0, -0.5);
+    assert!((d - 1.0).abs() < 1e-12, "{d}");
+    let d = class_distance(Class::ForcedTwoFrequency, Class::Chaotic, 5.0, 0.2);
+    assert!((d - 4.0).abs() < 1e-12, "{d}");
 }
 
 #[test]
@@ -242,7 +255,7 @@ fn class_check_on_a_point() {
     assert!(o.pass && (o.value + 1.0).abs() < 1e-12, "{o:?}");
     let o = spectral::judge_point(
         &Check::Class {
-            classes: vec![Class::Chaotic, Class::QuasiPeriodic],
+            classes: vec![Class::Chaotic, Class::Torus],
         },
         &p,
     );
@@ -306,6 +319,9 @@ fn value(v: f64, dir: Direction, regime: Regime, section: &[f64], ptp: f64) -> P
             regime,
             k01: f64::NAN,
             lyapunov: 0.0,
+            lyapunov_2: f64::NAN,
+            lyapunov_error: f64::NAN,
+            lattice: None,
             y_min: 0.0,
             y_max: ptp,
             whereabouts: Whereabouts::HELD,
@@ -346,7 +362,7 @@ fn speed_sweep() -> SweepResult {
         let v = 100.0 * f64::from(i);
         let (r, sec): (Regime, &[f64]) = match i {
             0..=3 => (P1, &[1.0, 1.0]),
-            4..=6 => (Regime::QuasiPeriodic, &[0.0, 2.0]),
+            4..=6 => (Regime::Torus, &[0.0, 2.0]),
             _ => (Regime::Chaotic, &[-1.0, 3.0]),
         };
         let ptp = if i <= 3 { 1.0 } else { 3.0 };
@@ -412,9 +428,9 @@ fn fraction_of_a_band() {
         })
     };
     // 300..=700: P, QP, QP, QP, C: 3 of 5 quasi-periodic.
-    let o = frac(vec![Class::QuasiPeriodic], 0.6);
+    let o = frac(vec![Class::Torus], 0.6);
     assert!(o.pass && (o.value - 0.6).abs() < 1e-12, "{o:?}");
-    let o = frac(vec![Class::QuasiPeriodic], 0.8);
+    let o = frac(vec![Class::Torus], 0.8);
     assert!(!o.pass && (o.distance - 0.25).abs() < 1e-12, "{o:?}");
     assert!(o
         .measured
@@ -477,15 +493,7 @@ fn stable_windows_and_fraction() {
 fn visual_reading_of_a_section() {
     // Diagram range 10: a quasi-periodic value spreading 0.1 (1 %) reads as a line,
     // one spreading 1 (10 %) as a cloud; chaos and rest are what the strict class says.
-    let qp = |spread: f64| {
-        value(
-            0.0,
-            Direction::Up,
-            Regime::QuasiPeriodic,
-            &[0.0, spread],
-            1.0,
-        )
-    };
+    let qp = |spread: f64| value(0.0, Direction::Up, Regime::Torus, &[0.0, spread], 1.0);
     assert_eq!(visual_class(&qp(0.1), 10.0), Class::Periodic);
     assert_eq!(visual_class(&qp(1.0), 10.0), Class::QuasiPeriodic);
     let c = value(0.0, Direction::Up, Regime::Chaotic, &[0.0, 0.0], 1.0);
@@ -503,7 +511,7 @@ fn visual_reading_changes_the_fraction_and_says_so() {
     // them narrow and they read as lines.
     let mut s = speed_sweep();
     for p in s.points.iter_mut() {
-        if p.obs.regime == Regime::QuasiPeriodic {
+        if p.obs.regime == Regime::Torus {
             p.obs.section = vec![[0.0, 1.0, 0.0, 0.0], [0.0, 1.01, 0.0, 0.0]];
         }
     }

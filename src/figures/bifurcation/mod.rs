@@ -8,8 +8,9 @@
 //! whatever the thread count): for each parameter value the Poincaré values of Y
 //! after the transient, once per VC period unless the spec says otherwise, drawn as
 //! small dots in µm. The S/U shading comes from the classifier of each point: S
-//! (relatively stable) where it is an equilibrium or period-k, U where it is
-//! quasi-periodic or chaotic.
+//! (relatively stable) where it is an equilibrium, period-k or the forced
+//! two-frequency response (the rotor following its two forcings), U where it is a
+//! torus of its own or chaotic ([`crate::analysis::classify::Regime::is_stable`]).
 
 mod regime_map;
 
@@ -121,8 +122,8 @@ impl<'a> Diagram<'a> {
     /// A single-panel diagram of `layers` over the range and marks of `t`.
     fn of(t: &'a SweepToml, params: &Params, layers: &'a [Layer<'a>]) -> Diagram<'a> {
         let stable_label = match sections::dots_per_period_k(params, t.sweep.section) {
-            Some(d) => format!("S: equilibrium or period-k ({d})"),
-            None => "S: equilibrium or period-k".into(),
+            Some(d) => format!("S: equilibrium, period-k ({d}) or forced 2-freq."),
+            None => "S: equilibrium, period-k or forced two-frequency".into(),
         };
         Diagram {
             stable_label,
@@ -182,7 +183,7 @@ impl<'a> Diagram<'a> {
         }
         if self.shade_from.is_some() {
             entries.push((palette::STABLE_BG, self.stable_label.as_str()));
-            entries.push((palette::UNSTABLE_BG, "U: quasi-periodic or chaotic"));
+            entries.push((palette::UNSTABLE_BG, "U: torus or chaotic"));
         }
         entries
     }
@@ -257,6 +258,7 @@ fn point_json(points: &[PointResult]) -> Value {
                     "regime": p.obs.regime.to_string(),
                     "k01": p.obs.k01,
                     "lyapunov_per_s": p.obs.lyapunov,
+                    "lyapunov_2_per_s": p.obs.lyapunov_2,
                 })
             })
             .collect(),

@@ -27,12 +27,13 @@ use super::DIAGRAM_SIZE;
 pub const FIG24_MAP_CSV: &str = include_str!("../../../figures/data/fig24-map.csv");
 pub const FIG24_MAP_JSON: &str = include_str!("../../../figures/data/fig24-map.json");
 
-/// The classes of the map, their colours and legend labels, in count order; the
-/// last, an escape from the bearing, is in the legend only when a cell has it.
-const CLASSES: [(RGBColor, &str); 5] = [
+/// The classes of the map, their colours and legend labels, in count order; a
+/// class is in the legend only when a cell has it.
+const CLASSES: [(RGBColor, &str); 6] = [
     (palette::LIGHT_GREY, "equilibrium"),
     (palette::SKY, "periodic"),
-    (palette::ORANGE, "quasi-periodic"),
+    (palette::GREEN, "forced two-frequency"),
+    (palette::ORANGE, "torus"),
     (palette::RED, "chaotic"),
     (palette::BLACK, "escape"),
 ];
@@ -42,9 +43,10 @@ fn class(r: &Regime) -> usize {
     match r {
         Regime::Equilibrium => 0,
         Regime::Periodic { .. } => 1,
-        Regime::QuasiPeriodic => 2,
-        Regime::Chaotic => 3,
-        Regime::Escape => 4,
+        Regime::ForcedTwoFrequency => 2,
+        Regime::Torus => 3,
+        Regime::Chaotic => 4,
+        Regime::Escape => 5,
     }
 }
 
@@ -86,8 +88,8 @@ struct Grid {
 
 impl Grid {
     /// Cells per class.
-    fn counts(&self) -> [usize; 5] {
-        let mut n = [0; 5];
+    fn counts(&self) -> [usize; 6] {
+        let mut n = [0; 6];
         self.classes.iter().flatten().for_each(|&c| n[c] += 1);
         n
     }
@@ -249,8 +251,13 @@ fn draw(grid: &Grid, csv: String, provenance: Map<String, Value>, note: &str) ->
         };
         let mut chart = plot::chart_with(root, &axes, None, plot::LEGEND_ROW)?;
         draw_cells(&mut chart, grid)?;
-        let shown = if counts[4] > 0 { 5 } else { 4 };
-        plot::legend_row(root, &chart, &CLASSES[..shown])
+        let shown: Vec<(RGBColor, &str)> = CLASSES
+            .iter()
+            .zip(counts)
+            .filter(|(_, n)| *n > 0)
+            .map(|(c, _)| *c)
+            .collect();
+        plot::legend_row(root, &chart, &shown)
     })?;
     Ok(Rendered {
         svg,
@@ -322,10 +329,11 @@ mod tests {
 
     #[test]
     fn a_grid_with_a_hole_is_refused() {
-        let csv = "speed_rpm,gap_um,class,period,k01,lyapunov_per_s,y_min_m,y_max_m\n\
-                   0,0,E,,0,0,0,0\n50,0,E,,0,0,0,0\n0,1,E,,0,0,0,0\n";
+        let csv =
+            "speed_rpm,gap_um,class,period,k01,lyapunov_per_s,lyapunov_2_per_s,y_min_m,y_max_m\n\
+                   0,0,E,,0,0,0,0,0\n50,0,E,,0,0,0,0,0\n0,1,E,,0,0,0,0,0\n";
         assert!(committed_grid(csv).is_err());
-        let csv = csv.to_string() + "100,1,E,,0,0,0,0\n";
+        let csv = csv.to_string() + "100,1,E,,0,0,0,0,0\n";
         assert!(committed_grid(&csv).is_err(), "a row of other X");
     }
 }

@@ -159,6 +159,7 @@ fn run_json(speed_rpm: f64, run: &SteadyRun, s: &ResponseSpec) -> Value {
         "regime": run.obs.regime.to_string(),
         "k01": run.obs.k01,
         "lyapunov_per_s": run.obs.lyapunov,
+        "lyapunov_2_per_s": run.obs.lyapunov_2,
         "peaks": crate::analysis::report::peaks_json(&run.peaks),
         "labelled_peaks": crate::analysis::report::peaks_json(&labelled_peaks(run, s)),
         "solver": run.stats,

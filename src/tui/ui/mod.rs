@@ -300,11 +300,15 @@ fn draw_status(buf: &mut Buffer, app: &App, area: Rect) {
             }
             pieces.push((
                 1,
-                Span::raw(if run.lyapunov.is_finite() {
-                    format!("λ {:+.1}/s", run.lyapunov)
-                } else {
-                    "λ –".into()
-                }),
+                Span::raw(
+                    match (run.lyapunov.is_finite(), run.lyapunov_2.is_finite()) {
+                        (true, true) if wide => {
+                            format!("λ1 {:+.1}/s λ2 {:+.1}/s", run.lyapunov, run.lyapunov_2)
+                        }
+                        (true, _) => format!("λ1 {:+.1}/s", run.lyapunov),
+                        _ => "λ –".into(),
+                    },
+                ),
             ));
             let what = if wide { "dominant" } else { "peak" };
             pieces.push((
@@ -346,12 +350,13 @@ fn draw_status(buf: &mut Buffer, app: &App, area: Rect) {
     fit::by_priority(pieces, sep, usize::from(area.width)).render(area, buf);
 }
 
-/// Regular responses in green, quasi-periodic yellow, chaos red (as in the figures'
-/// S/U shading); a rotor that left the bearing magenta.
+/// Responses that follow the forcing in green (at rest, periodic, forced
+/// two-frequency: the figures' S shading), a torus of the rotor's own yellow, chaos
+/// red; a rotor that left the bearing magenta.
 pub(crate) fn regime_color(r: Regime) -> Color {
     match r {
-        Regime::Equilibrium | Regime::Periodic { .. } => Color::Green,
-        Regime::QuasiPeriodic => Color::Yellow,
+        Regime::Equilibrium | Regime::Periodic { .. } | Regime::ForcedTwoFrequency => Color::Green,
+        Regime::Torus => Color::Yellow,
         Regime::Chaotic => Color::Red,
         Regime::Escape => Color::Magenta,
     }
