@@ -98,7 +98,11 @@ pub const TORUS_PER_PERIOD: f64 = 0.1;
 
 /// Error bars (standard errors of `lambda_1`, [`super::exponents`]) by which an
 /// exponent must clear 0 to count as positive (chaos) or clearly negative (the
-/// forced response): three, a chance of about 1 in 700 for a normal scatter.
+/// forced response): two, a chance of 2.3 % for a normal scatter. Three would be
+/// surer, but a sweep observes 60 VC periods, and a chaotic rotor's growth scatters
+/// so much from one period to the next that its exponent is then known to about a
+/// third (3000 rpm with the paper's set: 38 +- 13 1/s): three error bars would call
+/// it a torus.
 pub const CLEAR_SIGMAS: f64 = 2.0;
 
 /// `K` of the 0-1 test above which the series counts as chaotic: midway between
@@ -191,7 +195,7 @@ pub const CLASS_CODES: &[(&str, &str)] = &[
     ("Pk", "period-k: the section at the forcing period repeats every k forcing periods (P1, P2, ..., P32)"),
     ("F2", "forced two-frequency: the plain response to the incommensurate f_r and f_vc; the section does not repeat, every strong spectral line is a f_vc + b f_r (|a|, |b| <= 10, within 2 bins), both Lyapunov exponents below -0.1 per forcing period"),
     ("T", "torus: quasi-periodic with a frequency of its own (a strong line off the lattice a f_vc + b f_r, or a largest Lyapunov exponent about 0: above -0.1 per forcing period); also a period above 32 or an undecayed transient"),
-    ("C", "chaotic: nearby trajectories separate (largest Lyapunov exponent above 0.01 per forcing period and 3 error bars above 0, or the 0-1 test's K above 0.5)"),
+    ("C", "chaotic: nearby trajectories separate (largest Lyapunov exponent above 0.01 per forcing period and 2 error bars above 0, or the 0-1 test's K above 0.5)"),
 ];
 
 /// [`CLASS_CODES`] on one line: `ESC = escape / ...; E = ...`.
@@ -672,15 +676,15 @@ mod tests {
             ..base.clone()
         };
         assert_eq!(classify(&blurred), Regime::Torus);
-        // Positive beyond the threshold and its error bar: chaos; within three
-        // error bars of 0: not yet.
+        // Positive beyond the threshold and its error bar: chaos; within two error
+        // bars of 0: not yet.
         let growing = Evidence {
             lyapunov: 0.05,
             ..base.clone()
         };
         assert_eq!(classify(&growing), Regime::Chaotic);
         let unsure = Evidence {
-            lyapunov_error: 0.02,
+            lyapunov_error: 0.03,
             ..growing
         };
         assert_eq!(classify(&unsure), Regime::Torus);

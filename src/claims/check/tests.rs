@@ -427,14 +427,14 @@ fn fraction_of_a_band() {
             min_fraction,
         })
     };
-    // 300..=700: P, QP, QP, QP, C: 3 of 5 quasi-periodic.
+    // 300..=700: P, T, T, T, C: 3 of 5 tori.
     let o = frac(vec![Class::Torus], 0.6);
     assert!(o.pass && (o.value - 0.6).abs() < 1e-12, "{o:?}");
     let o = frac(vec![Class::Torus], 0.8);
     assert!(!o.pass && (o.distance - 0.25).abs() < 1e-12, "{o:?}");
     assert!(o
         .measured
-        .contains("1 periodic, 3 quasi-periodic, 1 chaotic"));
+        .contains("1 periodic, 3 torus, 1 chaotic"));
     let o = judge_sweep(Check::Fraction {
         direction: Way::Up,
         from: 2000.0,
@@ -528,7 +528,7 @@ fn visual_reading_changes_the_fraction_and_says_so() {
     assert!(visual.pass, "{visual:?}");
     assert_eq!(
         visual.strict.as_deref(),
-        Some("4 periodic, 3 quasi-periodic")
+        Some("4 periodic, 3 torus")
     );
     // The dispatch passes the reading through.
     let outputs = [(
