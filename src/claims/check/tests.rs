@@ -432,9 +432,7 @@ fn fraction_of_a_band() {
     assert!(o.pass && (o.value - 0.6).abs() < 1e-12, "{o:?}");
     let o = frac(vec![Class::Torus], 0.8);
     assert!(!o.pass && (o.distance - 0.25).abs() < 1e-12, "{o:?}");
-    assert!(o
-        .measured
-        .contains("1 periodic, 3 torus, 1 chaotic"));
+    assert!(o.measured.contains("1 periodic, 3 torus, 1 chaotic"));
     let o = judge_sweep(Check::Fraction {
         direction: Way::Up,
         from: 2000.0,
@@ -526,10 +524,7 @@ fn visual_reading_changes_the_fraction_and_says_so() {
     let visual = sweep::judge_sweep(&c, &s, RegimeReading::Visual);
     assert!(!strict.pass && strict.strict.is_none());
     assert!(visual.pass, "{visual:?}");
-    assert_eq!(
-        visual.strict.as_deref(),
-        Some("4 periodic, 3 torus")
-    );
+    assert_eq!(visual.strict.as_deref(), Some("4 periodic, 3 torus"));
     // The dispatch passes the reading through.
     let outputs = [(
         "s".to_string(),
