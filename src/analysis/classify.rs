@@ -31,7 +31,7 @@
 //!    -TORUS_PER_PERIOD * f_F`, and [`CLEAR_SIGMAS`] error bars below 0) and every
 //!    strong line of the spectrum lies on the lattice `a f_vc + b f_r`: the plain
 //!    response to two incommensurate forcings (`Bn` irrational), a function of the
-//!    two forcing phases that attracts its neighbours (DESIGN.md §10);
+//!    two forcing phases that attracts its neighbours (issue 18);
 //! 5. **torus** otherwise: a section that does not repeat, whose largest exponent is
 //!    about 0 (a frequency of the rotor's own, the Neimark-Sacker torus of the
 //!    paper's route to chaos), or that shows a strong line off the lattice. (A
@@ -696,7 +696,7 @@ mod tests {
         assert_eq!(classify(&blind), Regime::ForcedTwoFrequency);
     }
 
-    /// DESIGN.md §10's three systems with known answers, each through the whole
+    /// Issue 18's three systems with known answers, each through the whole
     /// evidence (section, exponents and their error bar, spectrum and lattice),
     /// classified differently: the linear oscillator forced at 1 and sqrt 2 rad/s
     /// (forced two-frequency, lambda_1 = lambda_2 = -zeta w), the forced van der Pol

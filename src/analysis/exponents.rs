@@ -29,7 +29,7 @@
 //! frequencies has exactly the exponents of its `(q, q')` flow, and no zero exponent
 //! for the phases. Its plain forced response (periodic or two-frequency) has all
 //! exponents negative; a torus of its own (a Neimark-Sacker bifurcation of that
-//! response) has `lambda_1 = 0`; chaos `lambda_1 > 0` (DESIGN.md §10).
+//! response) has `lambda_1 = 0`; chaos `lambda_1 > 0` (issue 18).
 //!
 //! # Error bar
 //!
@@ -377,7 +377,7 @@ fn packed<const N: usize, const M: usize>(
 mod tests {
     //! References: linear systems whose exponents are the real parts of their
     //! eigenvalues; the batch error of known sequences; the rotor's Floquet
-    //! exponents. The three test systems of DESIGN.md §10 are in
+    //! exponents. The three test systems of issue 18 are in
     //! [`crate::analysis::classify`]'s tests, through the classifier.
     use super::*;
     use crate::analysis::test_systems::{lyapunov_exponents, Forced2};

@@ -1,5 +1,5 @@
 //! Whether a spectrum is the forced response's: every strong line on the lattice of
-//! combinations `a f_vc + b f_r` of the two forcing frequencies (DESIGN.md §10).
+//! combinations `a f_vc + b f_r` of the two forcing frequencies (issue 18).
 //!
 //! A response driven by the forcing alone is a function of the two forcing phases,
 //! so its spectrum has lines at `|a f_vc + b f_r|` only; a torus of its own (a
@@ -28,7 +28,7 @@
 
 use super::spectrum::{find_peaks, Spectrum};
 
-/// Highest `|a|`, `|b|` of the lattice (DESIGN.md §10: "some order, e.g. 10").
+/// Highest `|a|`, `|b|` of the lattice (issue 18: "|a|, |b| <= ~10").
 pub const LATTICE_ORDER: i32 = 10;
 
 /// Half-width of the lattice's lines, bins. The Hann main lobe is 2 bins wide either

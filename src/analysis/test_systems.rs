@@ -158,7 +158,7 @@ pub fn rotor_floquet(m: &RotorBearing, t0: f64, y0: [f64; 4]) -> Floquet {
 }
 
 /// A forced oscillator of one degree of freedom, `x'' = g(x, x') + sum_i A_i cos(W_i
-/// t)`, with its Jacobian: the test systems of DESIGN.md §10.
+/// t)`, with its Jacobian: the test systems of issue 18.
 #[derive(Clone, Debug)]
 pub struct Forced2 {
     pub kind: Oscillator,
