@@ -443,7 +443,7 @@ pub fn campaign_cmd(a: CampaignArgs) -> Result<()> {
     let merged = default_outputs(&plan.command, &plan.out, None, None, None);
     // The commands to copy, quoted as the scripts are.
     let q = |f: &str| quote(&format!("{dir}/{f}"));
-    println!(
+    eprintln!(
         "wrote {dir}/array.sbatch (a job array of {} shards of {} {}s), {dir}/merge.sbatch, {dir}/submit.sh\n\
          On the cluster:\n  \
          cd {}\n  \

@@ -261,7 +261,7 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
     set_out.commit(&contents)?;
     let entries = &finished.entries;
     if a.resume && finished.fresh == 0 {
-        println!(
+        eprintln!(
             "the search in {} was already finished: its checkpoint holds all {} evaluations, \
              none was made again (its outputs are written from them)",
             a.out.display(),

@@ -268,7 +268,7 @@ fn a_design_that_spends_the_budget_is_a_finished_search() {
         );
         let first = contents(&dir);
         let out = bearing(&args(true));
-        let said = String::from_utf8_lossy(&out.stdout);
+        let said = String::from_utf8_lossy(&out.stderr);
         assert_eq!(
             out.status.code(),
             Some(0),

@@ -104,10 +104,12 @@ struct Case {
 
 fn cases() -> Vec<Case> {
     let mut out = vec![];
-    // A boundary: first chaotic speed, ± 100 rpm. Moved by 150 and 300 rpm.
+    // A boundary: the first speed that is self-excited (torus) or chaotic, ± 100 rpm
+    // (at the quick profile's short records the paper's set shows a torus before any
+    // chaos). Moved by 150 and 300 rpm.
     let chaos = |t: f64| {
         format!(
-            "measure = \"first_class\"\ndirection = \"up\"\nclasses = [\"chaotic\"]\ntarget = {t:?}\ntolerance = 100.0"
+            "measure = \"first_class\"\ndirection = \"up\"\nclasses = [\"chaotic\", \"torus\"]\ntarget = {t:?}\ntolerance = 100.0"
         )
     };
     let v = measured("sweep", &chaos(0.0));

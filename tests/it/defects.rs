@@ -521,7 +521,7 @@ fn no_verdict_from_garbage() {
         let o = bearing_cli(&a);
         (
             o.status.code(),
-            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
             String::from_utf8_lossy(&o.stderr).into_owned(),
         )
     };

@@ -231,10 +231,20 @@ fn data_on_stdout_is_intact(dir: &Path, args: &[&str], starts: &str) {
 #[test]
 fn data_written_to_dev_stdout_is_not_overwritten_by_the_report() {
     let dir = scratch("stdout-data");
-    let mut args = vec!["simulate"];
-    args.extend(SHORT);
-    args.extend(["--sample-rate-hz", "5000", "--out", "run.csv"]);
-    assert!(run_in(&dir, &args).status.success());
+    // A record long enough for the envelope to tell the impact rates apart (1 s).
+    let args = [
+        "simulate",
+        "--transient-s",
+        "0.1",
+        "--duration-s",
+        "1",
+        "--sample-rate-hz",
+        "5000",
+        "--out",
+        "run.csv",
+    ];
+    let made = run_in(&dir, &args);
+    assert!(made.status.success(), "{}", stderr(&made));
     data_on_stdout_is_intact(
         &dir,
         &["envelope", "--in", "run.csv", "--out", "/dev/stdout"],

@@ -493,7 +493,7 @@ fn slurm_scripts_run_no_injected_code() {
             a.extend(["--out".to_string(), map_out.clone()]);
             let args: Vec<&str> = a.iter().map(String::as_str).collect();
             let out = run_in(&cwd, env!("CARGO_BIN_EXE_bearing"), &args, &[]);
-            let said = String::from_utf8_lossy(&out.stdout).into_owned();
+            let said = String::from_utf8_lossy(&out.stderr).into_owned();
             assert!(
                 out.status.success(),
                 "{evil}: {}",

@@ -28,6 +28,8 @@ macro_rules! try_completed {
 pub mod classify;
 pub mod compare;
 pub mod defect_scan;
+pub mod exponents;
+pub mod lattice;
 pub mod lyapunov;
 pub mod observe;
 pub mod poincare;
