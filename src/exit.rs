@@ -146,7 +146,10 @@ impl HasExitKind for LimitError {
 impl HasExitKind for MapError {
     fn exit_kind(&self) -> ExitKind {
         match self {
-            MapError::Bad { .. } | MapError::Cell { .. } => ExitKind::BadInput,
+            MapError::Bad { .. }
+            | MapError::Descending { .. }
+            | MapError::TooManyCells { .. }
+            | MapError::Cell { .. } => ExitKind::BadInput,
             MapError::Failed { error, .. } => error.exit_kind(),
         }
     }

@@ -3,6 +3,7 @@
 
 mod cli;
 mod exit;
+mod flags;
 
 use clap::Parser;
 use std::process::ExitCode;

@@ -4,7 +4,7 @@
 use super::merge::{checked_outputs, run_job, Job, ShardArgs};
 use super::{sweep_parameter_parser, ParamArgs, Result};
 use bearing_campaign::map::{self, Axis, MapSpec};
-use bearing_core::config::{ParamError, Params};
+use bearing_core::config::{Origin, ParamError, Params};
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{self, Direction, SweepParameter};
 use clap::Args;
@@ -85,8 +85,11 @@ pub fn map_setup(a: &MapArgs) -> Result<(Params, MapSpec)> {
     for (axis, p) in [("X", a.x), ("Y", a.y)] {
         if let Some(o) = overrides.get(p.key()) {
             return Err(ParamError::Contradiction {
-                first: o.origin.clone(),
-                second: format!("`bearing map` ({axis} = {})", p.name()),
+                first: Box::new(o.origin.clone()),
+                second: Box::new(Origin::Caller(format!(
+                    "`bearing map` ({axis} = {})",
+                    p.name()
+                ))),
                 why: format!(
                     "the map sets `{}` at every cell; leave it out of --set",
                     p.key()

@@ -24,7 +24,7 @@ pub struct ShardArgs {
     /// design points, the units u with u mod N = I) and write them as a part file
     /// for `bearing merge`. The merge of all N parts is byte for byte the run
     /// without --shard.
-    #[arg(long, value_name = "I/N")]
+    #[arg(long, value_name = "I/N", value_parser = crate::flags::parse_shard)]
     pub shard: Option<Shard>,
     /// The part file of --shard; by default beside OUT: <OUT stem>.part-I-of-N.json
     /// (to be named when OUT is a device or FIFO, like /dev/null).

@@ -14,7 +14,7 @@ use crate::exit::{ExitKind, HasExitKind};
 use anyhow::Context;
 use bearing_campaign::io::{self, Contention, OutputId, OutputPlan, OutputSet};
 use bearing_campaign::limits;
-use bearing_core::config::{table, ContactModel, Overrides, ParamError, Params};
+use bearing_core::config::{table, ContactModel, Origin, Overrides, ParamError, Params};
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{
     self, Direction, SpecError, SweepError, SweepParameter, SweepSpec,
@@ -137,7 +137,14 @@ impl ParamArgs {
     pub fn overrides(&self) -> Result<Overrides, ParamError> {
         let mut o = Overrides::parse(&self.sets)?;
         if let Some(m) = self.model {
-            o.push("model", m.name(), format!("--model {m}"))?;
+            o.push(
+                "model",
+                m.name(),
+                Origin::Field {
+                    field: "model",
+                    value: m.to_string(),
+                },
+            )?;
         }
         Ok(o)
     }
@@ -275,7 +282,7 @@ impl Failure {
     {
         Failure {
             kind: e.exit_kind(),
-            error: e.into(),
+            error: anyhow::Error::msg(crate::flags::chain(&e)),
         }
     }
 
@@ -287,7 +294,7 @@ impl Failure {
         let kind = e.exit_kind();
         Failure {
             kind,
-            error: anyhow::Error::new(e).context(doing),
+            error: anyhow::Error::msg(crate::flags::chain(&e)).context(doing),
         }
     }
 
@@ -437,13 +444,13 @@ fn refuse_swept_overrides(a: &SweepArgs, overrides: &Overrides) -> Result<(), Pa
     for key in written {
         if let Some(o) = overrides.get(key) {
             let by = if key == a.parameter.key() {
-                format!("`bearing sweep {}`", a.parameter.name())
+                Origin::Caller(format!("`bearing sweep {}`", a.parameter.name()))
             } else {
-                "--load-follows-weight".to_string()
+                Origin::Caller("--load-follows-weight".to_string())
             };
             return Err(ParamError::Contradiction {
-                first: o.origin.clone(),
-                second: by,
+                first: Box::new(o.origin.clone()),
+                second: Box::new(by),
                 why: format!("the sweep sets `{key}` at every value; leave it out of --set"),
             });
         }

@@ -32,6 +32,7 @@ use bearing_core::config::Params;
 use bearing_core::dynamics::steady::{RunPlan, SteadySpec};
 use bearing_core::dynamics::sweep::{Direction, SpecError, SweepSpec};
 use bearing_core::model::RotorBearing;
+use bearing_core::naming::{Fields, Naming};
 
 /// Sampling rate over the highest labelled line, at least (see the module docs).
 pub const ALIAS_MARGIN: f64 = 2.5;
@@ -56,11 +57,15 @@ pub fn min_sample_rate_hz(model: &RotorBearing) -> f64 {
 /// The sampling rate to use: the one `given` when it does not alias (else an
 /// error), or else `default`, raised to the lowest rate that does not alias (whole
 /// Hz, rounded up) when it would. The note says what was raised, for the user.
+///
+/// # Errors
+///
+/// A given rate that aliases a labelled line ([`LimitError::Aliasing`]).
 pub fn sample_rate_hz(
     model: &RotorBearing,
     given: Option<f64>,
     default: f64,
-) -> Result<(f64, Option<String>), LimitError> {
+) -> Result<(f64, Option<RateRaised>), LimitError> {
     let min = min_sample_rate_hz(model);
     match given {
         Some(rate) if rate < min => Err(LimitError::Aliasing {
@@ -72,14 +77,46 @@ pub fn sample_rate_hz(
         Some(rate) => Ok((rate, None)),
         None if default < min => {
             let raised = min.ceil();
-            let note = format!(
-                "--sample-rate-hz raised from the default {default} Hz to {raised} Hz, \
-                 {ALIAS_MARGIN} x the {:.1} Hz of 2 f_vc, so that no labelled line is aliased",
-                highest_labelled_hz(model)
-            );
+            let note = RateRaised {
+                default_hz: default,
+                raised_hz: raised,
+                highest_labelled_hz: highest_labelled_hz(model),
+            };
             Ok((raised, Some(note)))
         }
         None => Ok((default, None)),
+    }
+}
+
+/// The default sampling rate was raised so that no labelled line aliases: a note
+/// for the user ([`sample_rate_hz`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RateRaised {
+    /// The default rate, Hz.
+    pub default_hz: f64,
+    /// The rate used, Hz.
+    pub raised_hz: f64,
+    /// 2 f_vc, the highest labelled line, Hz.
+    pub highest_labelled_hz: f64,
+}
+
+impl RateRaised {
+    /// The note, naming the field `sample_rate_hz` through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        format!(
+            "{} raised from the default {} Hz to {} Hz, {ALIAS_MARGIN} x the {:.1} Hz of 2 \
+             f_vc, so that no labelled line is aliased",
+            n.field("sample_rate_hz"),
+            self.default_hz,
+            self.raised_hz,
+            self.highest_labelled_hz
+        )
+    }
+}
+
+impl std::fmt::Display for RateRaised {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(&Fields))
     }
 }
 
@@ -198,53 +235,118 @@ pub fn check_threads(threads: usize) -> Result<usize, LimitError> {
     }
 }
 
-/// A run that asks for more than this machine should give; bad input.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+/// A run that asks for more than this machine should give; bad input. Its
+/// messages name the fields (`max_steps`, `sample_rate_hz`); [`LimitError::render`]
+/// names them otherwise.
+#[derive(Debug, Clone, PartialEq)]
 pub enum LimitError {
-    #[error(
-        "--sample-rate-hz = {rate_hz}: the summary labels lines up to 2 f_vc = {:.1} Hz \
-         (f_vc, the varying-compliance frequency, is {f_vc_hz:.3} Hz and f_r {f_r_hz:.3} Hz), \
-         which a rate below {ALIAS_MARGIN} x that would fold onto false frequencies; \
-         allowed: --sample-rate-hz ≥ {:.0} Hz",
-        min_hz / ALIAS_MARGIN,
-        min_hz.ceil()
-    )]
+    /// A sampling rate that folds labelled lines onto false frequencies.
     Aliasing {
+        /// The rate given, Hz.
         rate_hz: f64,
+        /// The lowest rate allowed, Hz.
         min_hz: f64,
+        /// The varying-compliance frequency, Hz.
         f_vc_hz: f64,
+        /// The rotation frequency, Hz.
         f_r_hz: f64,
     },
-    #[error(
-        "{what} needs at least {steps:.2e} solver steps (about {:.0} s of one core), beyond \
-         the budget of {budget:.0e}: raise it with --max-steps, or ask for less (fewer \
-         values or samples, a shorter transient or duration)",
-        steps * SECONDS_PER_ESTIMATED_STEP
-    )]
+    /// Work beyond the step budget.
     OverBudget {
+        /// What needs the work (`this run`).
         what: String,
+        /// The fewest solver steps it needs.
         steps: f64,
+        /// The budget.
         budget: f64,
     },
-    #[error(
-        "the steady window is {window_s:.6} s (--duration-s {duration_s} rounded to whole \
-         forcing periods, at least one) and at --sample-rate-hz {rate_hz} that is {samples} \
-         samples; at most {MAX_SAMPLES}: shorten the window, lower the rate, or raise the speed"
-    )]
+    /// A steady window of more samples than a record may hold.
     TooManySamples {
+        /// The window, s.
         window_s: f64,
+        /// The duration given, s.
         duration_s: f64,
+        /// The rate, Hz.
         rate_hz: f64,
+        /// The samples the window would have.
         samples: usize,
     },
-    #[error("--max-steps = {budget}: must be a finite number > 0")]
-    BadBudget { budget: f64 },
-    #[error(
-        "--threads = {threads}: allowed: 1 ≤ threads ≤ {max} ({THREADS_PER_CORE} per core \
-         of this machine; more only share the cores)"
-    )]
-    Threads { threads: usize, max: usize },
+    /// A step budget that is not a finite number > 0.
+    BadBudget {
+        /// The budget given.
+        budget: f64,
+    },
+    /// A thread count beyond what this machine has.
+    Threads {
+        /// The count given.
+        threads: usize,
+        /// The most allowed.
+        max: usize,
+    },
 }
+
+impl LimitError {
+    /// The message, naming the fields through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        match self {
+            LimitError::Aliasing {
+                rate_hz,
+                min_hz,
+                f_vc_hz,
+                f_r_hz,
+            } => format!(
+                "{} = {rate_hz}: the summary labels lines up to 2 f_vc = {:.1} Hz \
+                 (f_vc, the varying-compliance frequency, is {f_vc_hz:.3} Hz and f_r \
+                 {f_r_hz:.3} Hz), which a rate below {ALIAS_MARGIN} x that would fold onto \
+                 false frequencies; allowed: {} ≥ {:.0} Hz",
+                n.field("sample_rate_hz"),
+                min_hz / ALIAS_MARGIN,
+                n.field("sample_rate_hz"),
+                min_hz.ceil()
+            ),
+            LimitError::OverBudget {
+                what,
+                steps,
+                budget,
+            } => format!(
+                "{what} needs at least {steps:.2e} solver steps (about {:.0} s of one core), \
+                 beyond the budget of {budget:.0e}: raise it with {}, or ask for less (fewer \
+                 values or samples, a shorter transient or duration)",
+                steps * SECONDS_PER_ESTIMATED_STEP,
+                n.field("max_steps")
+            ),
+            LimitError::TooManySamples {
+                window_s,
+                duration_s,
+                rate_hz,
+                samples,
+            } => format!(
+                "the steady window is {window_s:.6} s ({} rounded to whole forcing periods, \
+                 at least one) and at {} that is {samples} samples; at most {MAX_SAMPLES}: \
+                 shorten the window, lower the rate, or raise the speed",
+                n.setting("duration_s", &duration_s.to_string()),
+                n.setting("sample_rate_hz", &rate_hz.to_string())
+            ),
+            LimitError::BadBudget { budget } => format!(
+                "{} = {budget}: must be a finite number > 0",
+                n.field("max_steps")
+            ),
+            LimitError::Threads { threads, max } => format!(
+                "{} = {threads}: allowed: 1 ≤ threads ≤ {max} ({THREADS_PER_CORE} per core \
+                 of this machine; more only share the cores)",
+                n.field("threads")
+            ),
+        }
+    }
+}
+
+impl std::fmt::Display for LimitError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(&Fields))
+    }
+}
+
+impl std::error::Error for LimitError {}
 
 #[cfg(test)]
 mod tests {
@@ -281,7 +383,7 @@ mod tests {
         let text = err.to_string();
         let min = min_sample_rate_hz(&slow);
         assert!(
-            text.contains("--sample-rate-hz = 10")
+            text.contains("sample_rate_hz = 10")
                 && text.contains(&format!("≥ {:.0} Hz", min.ceil())),
             "{text}"
         );
@@ -294,7 +396,10 @@ mod tests {
         let (rate, note) = sample_rate_hz(&fast, None, 5000.0).unwrap();
         assert_eq!(rate, min_sample_rate_hz(&fast).ceil());
         assert!(rate > 29_000.0, "{rate}");
-        assert!(note.unwrap().contains("raised from the default 5000 Hz"));
+        assert!(note
+            .unwrap()
+            .to_string()
+            .contains("raised from the default 5000 Hz"));
         assert!(sample_rate_hz(&fast, Some(5000.0), 5000.0).is_err());
     }
 
@@ -337,7 +442,7 @@ mod tests {
         assert!(
             e.to_string()
                 .starts_with("this run needs at least 2.00e7 solver steps (about 120 s")
-                && e.to_string().contains("--max-steps"),
+                && e.to_string().contains("raise it with max_steps"),
             "{e}"
         );
         // NaN work (a broken estimate) is refused, not waved through.

@@ -32,6 +32,7 @@ use bearing_core::dynamics::sweep::{
     Chain, Direction, PointResult, Start, SweepError, SweepParameter, SweepSpec, MAX_VALUES,
     MIN_SAMPLES,
 };
+use bearing_core::naming::{Fields, Naming};
 use bearing_core::solver::Stats;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -49,34 +50,118 @@ pub struct Axis {
     pub values: Vec<f64>,
 }
 
-/// Why a map cannot run (bad input) or stopped (a cell failed).
-#[derive(Debug, thiserror::Error)]
+/// Why a map cannot run (bad input) or stopped (a cell failed). It names the
+/// spec's fields (`x_from`, `direction`); [`MapError::render`] names them otherwise.
+#[derive(Debug)]
 pub enum MapError {
-    #[error("map: --{name} = {value}: {allowed}")]
+    /// Field `name` = `value` is not allowed: `allowed` says what is.
     Bad {
+        /// The spec's field (`x_step`, `direction`).
         name: String,
+        /// The value given, formatted.
         value: String,
+        /// What is allowed.
         allowed: String,
     },
+    /// An axis whose `to` is below its `from`.
+    Descending {
+        /// `x` or `y`.
+        axis: String,
+        /// The axis's `from`.
+        from: f64,
+        /// The axis's `to`.
+        to: f64,
+    },
+    /// More than [`MAX_CELLS`] cells.
+    TooManyCells {
+        /// Values along X.
+        x: usize,
+        /// Values along Y.
+        y: usize,
+    },
     /// A cell's parameter set is not valid (the message names both coordinates).
-    #[error("map cell {x_key} = {}, {y_key} = {}: {error}", fmt_num(*.x), fmt_num(*.y))]
     Cell {
+        /// The X key.
         x_key: &'static str,
+        /// The X value.
         x: f64,
+        /// The Y key.
         y_key: &'static str,
+        /// The Y value.
         y: f64,
+        /// What is wrong with the set.
         error: Box<ParamError>,
     },
     /// The run of a cell failed.
-    #[error("map cell {x_key} = {}, {y_key} = {}: {error}", fmt_num(*.x), fmt_num(*.y))]
     Failed {
+        /// The X key.
         x_key: &'static str,
+        /// The X value.
         x: f64,
+        /// The Y key.
         y_key: &'static str,
+        /// The Y value.
         y: f64,
+        /// Why.
         error: Box<SweepError>,
     },
 }
+
+impl MapError {
+    /// The message, naming the spec's fields through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        let cell = |x_key: &str, x: f64, y_key: &str, y: f64| {
+            format!(
+                "map cell {x_key} = {}, {y_key} = {}",
+                fmt_num(x),
+                fmt_num(y)
+            )
+        };
+        match self {
+            MapError::Bad {
+                name,
+                value,
+                allowed,
+            } => format!("map: {} = {value}: {allowed}", n.field(name)),
+            MapError::Descending { axis, from, to } => format!(
+                "map: {} = {}: must be ≥ {} = {} (values are given low to high; {} \
+                 runs each row from high to low)",
+                n.field(&format!("{axis}_to")),
+                fmt_num(*to),
+                n.field(&format!("{axis}_from")),
+                fmt_num(*from),
+                n.settings(&[("direction", "down")])
+            ),
+            MapError::TooManyCells { x, y } => format!(
+                "map: {}/{} = {x} × {y}: at most {MAX_CELLS} cells",
+                n.field("x_step"),
+                n.field("y_step")
+            ),
+            MapError::Cell {
+                x_key,
+                x,
+                y_key,
+                y,
+                error,
+            } => format!("{}: {}", cell(x_key, *x, y_key, *y), error.render(n)),
+            MapError::Failed {
+                x_key,
+                x,
+                y_key,
+                y,
+                error,
+            } => format!("{}: {}", cell(x_key, *x, y_key, *y), error.render(n)),
+        }
+    }
+}
+
+impl std::fmt::Display for MapError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(&Fields))
+    }
+}
+
+impl std::error::Error for MapError {}
 
 fn bad(name: String, value: f64, allowed: impl Into<String>) -> MapError {
     MapError::Bad {
@@ -95,7 +180,7 @@ impl Axis {
         (from, to, step): (f64, f64, f64),
         axis: &str,
     ) -> Result<Axis, MapError> {
-        let flag = |f: &str| format!("{axis}-{f}");
+        let flag = |f: &str| format!("{axis}_{f}");
         if !from.is_finite() {
             return Err(bad(flag("from"), from, "must be a finite number"));
         }
@@ -103,16 +188,11 @@ impl Axis {
             return Err(bad(flag("to"), to, "must be a finite number"));
         }
         if to < from {
-            return Err(bad(
-                flag("to"),
+            return Err(MapError::Descending {
+                axis: axis.to_string(),
+                from,
                 to,
-                format!(
-                    "must be ≥ --{} = {} (values are given low to high; --direction down \
-                     runs each row from high to low)",
-                    flag("from"),
-                    fmt_num(from)
-                ),
-            ));
+            });
         }
         if !(step.is_finite() && step > 0.0) {
             return Err(bad(flag("step"), step, "must be a finite number > 0"));
@@ -147,7 +227,7 @@ impl Axis {
     pub fn list(parameter: SweepParameter, values: Vec<f64>, axis: &str) -> Result<Axis, MapError> {
         if values.is_empty() {
             return Err(MapError::Bad {
-                name: format!("{axis}-values"),
+                name: format!("{axis}_values"),
                 value: "none".into(),
                 allowed: "a map axis needs at least one value".into(),
             });
@@ -157,13 +237,13 @@ impl Axis {
             .find(|w| w[0].partial_cmp(&w[1]) != Some(std::cmp::Ordering::Less))
         {
             return Err(bad(
-                format!("{axis}-values"),
+                format!("{axis}_values"),
                 w[1],
                 format!("must be above the value before it ({})", fmt_num(w[0])),
             ));
         }
         if let Some(&v) = values.iter().find(|v| !v.is_finite()) {
-            return Err(bad(format!("{axis}-values"), v, "must be a finite number"));
+            return Err(bad(format!("{axis}_values"), v, "must be a finite number"));
         }
         Ok(Axis { parameter, values })
     }
@@ -210,7 +290,7 @@ impl MapSpec {
         }
         if !(self.transient_s.is_finite() && self.transient_s >= 0.0) {
             return Err(bad(
-                name("transient-s"),
+                name("transient_s"),
                 self.transient_s,
                 "must be a finite number ≥ 0 s",
             ));
@@ -223,10 +303,9 @@ impl MapSpec {
             ));
         }
         if self.cells() > MAX_CELLS {
-            return Err(MapError::Bad {
-                name: name("x-step/--y-step"),
-                value: format!("{} × {}", self.x.values.len(), self.y.values.len()),
-                allowed: format!("at most {MAX_CELLS} cells"),
+            return Err(MapError::TooManyCells {
+                x: self.x.values.len(),
+                y: self.y.values.len(),
             });
         }
         // Every cell, not only the corners: a cross-constraint need not be monotonic.
@@ -660,22 +739,22 @@ mod tests {
     }
 
     #[test]
-    fn bad_maps_are_refused_naming_the_flag() {
+    fn bad_maps_are_refused_naming_the_field() {
         let params = Params::paper();
         let e = Axis::grid(SweepParameter::SPEED, (100.0, 50.0, 10.0), "x").unwrap_err();
         assert!(
             e.to_string()
-                .starts_with("map: --x-to = 50: must be ≥ --x-from = 100"),
+                .starts_with("map: x_to = 50: must be ≥ x_from = 100"),
             "{e}"
         );
         let e = Axis::grid(SweepParameter::GAP, (0.0, 10.0, 0.0), "y").unwrap_err();
-        assert!(e.to_string().contains("--y-step = 0"), "{e}");
+        assert!(e.to_string().contains("y_step = 0"), "{e}");
         let mut spec = small(Direction::Both);
         assert!(spec
             .validate(&params)
             .unwrap_err()
             .to_string()
-            .contains("--direction = both"));
+            .contains("direction = both"));
         spec.direction = Direction::Up;
         spec.y = Axis::list(SweepParameter::SPEED, vec![1.0], "y").unwrap();
         assert!(spec

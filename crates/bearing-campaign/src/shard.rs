@@ -49,6 +49,7 @@
 //! with, whatever its layout; an edited value, a cut-off file or a damaged byte
 //! does not. A file that ends inside its JSON is reported as truncated.
 
+use bearing_core::naming::{Fields, Naming};
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 use sha2::{Digest, Sha256};
@@ -67,7 +68,7 @@ pub struct Shard {
 }
 
 impl Shard {
-    /// The whole campaign as one shard: what a run without `--shard` computes.
+    /// The whole campaign as one shard: what a run that is not sharded computes.
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
 
     /// The units of this shard among `total`, increasing: `index, index + count, ...`.
@@ -113,30 +114,67 @@ impl std::str::FromStr for Shard {
     }
 }
 
-/// A `--shard` that cannot be run; bad input.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+/// A `shard` (the field `I/N`) that cannot be run; bad input. Its message names
+/// the field; [`ShardError::render`] names it otherwise.
+#[derive(Debug, Clone, PartialEq)]
 pub enum ShardError {
-    #[error("--shard = {given}: must be I/N, shard I of N shards (e.g. 0/4)")]
-    Syntax { given: String },
-    #[error("--shard = {given}: N = 0; a campaign needs at least 1 shard")]
-    NoShards { given: String },
-    #[error(
-        "--shard = {shard}: I = {} must be below N = {} (shards are numbered 0 to N-1)",
-        shard.index,
-        shard.count
-    )]
-    IndexTooLarge { shard: Shard },
-    #[error(
-        "--shard = {shard}: {} shards, but this campaign has only {units} {unit}(s), \
-         and a shard computes whole {unit}s: use at most {units} shards",
-        shard.count
-    )]
-    TooMany {
+    /// Not `I/N`.
+    Syntax {
+        /// The text given.
+        given: String,
+    },
+    /// N = 0.
+    NoShards {
+        /// The text given.
+        given: String,
+    },
+    /// I ≥ N.
+    IndexTooLarge {
+        /// The shard.
         shard: Shard,
+    },
+    /// More shards than the campaign has units.
+    TooMany {
+        /// The shard.
+        shard: Shard,
+        /// The campaign's units.
         units: usize,
+        /// What a unit is (`block`, `row`).
         unit: String,
     },
 }
+
+impl ShardError {
+    /// The message, naming the field through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        let field = n.field("shard");
+        match self {
+            ShardError::Syntax { given } => {
+                format!("{field} = {given}: must be I/N, shard I of N shards (e.g. 0/4)")
+            }
+            ShardError::NoShards { given } => {
+                format!("{field} = {given}: N = 0; a campaign needs at least 1 shard")
+            }
+            ShardError::IndexTooLarge { shard } => format!(
+                "{field} = {shard}: I = {} must be below N = {} (shards are numbered 0 to N-1)",
+                shard.index, shard.count
+            ),
+            ShardError::TooMany { shard, units, unit } => format!(
+                "{field} = {shard}: {} shards, but this campaign has only {units} {unit}(s), \
+                 and a shard computes whole {unit}s: use at most {units} shards",
+                shard.count
+            ),
+        }
+    }
+}
+
+impl std::fmt::Display for ShardError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(&Fields))
+    }
+}
+
+impl std::error::Error for ShardError {}
 
 /// What every part of one campaign shares.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

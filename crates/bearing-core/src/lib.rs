@@ -41,5 +41,6 @@
 pub mod config;
 pub mod dynamics;
 pub mod model;
+pub mod naming;
 pub mod signal;
 pub mod solver;

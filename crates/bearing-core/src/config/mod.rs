@@ -58,7 +58,9 @@ pub use table::{fmt_num, Param, Value, PARAMS};
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+use crate::naming::{Fields, Naming};
 
 /// The parameter set the paper is reproduced with (`paper/params.toml`), compiled
 /// in so that `--params` can default to it from any working directory.
@@ -277,50 +279,207 @@ pub struct Params {
     pub defect: Defect,
 }
 
+/// Where a parameter value came from, for messages: each caller says which, none
+/// invents another's words. The `bearing` binary renders [`Origin::Assignment`] as
+/// `--set KEY=VALUE` and [`Origin::Field`] as the flag that sets the field.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Origin {
+    /// A parameter file.
+    File(PathBuf),
+    /// An override `KEY=VALUE`, the text as given (cut short, [`table::clip`]).
+    Assignment(String),
+    /// A field of a command's input other than an override, with its value as
+    /// given: `model` = `improved`.
+    Field {
+        /// The field (`model`).
+        field: &'static str,
+        /// Its value, as given.
+        value: String,
+    },
+    /// A key press on the dashboard.
+    Dashboard,
+    /// A run of a claims file, by its name.
+    Claims(String),
+    /// What a caller writes itself, in its own words (`` `bearing sweep speed` ``:
+    /// a sweep writes its key at every value).
+    Caller(String),
+}
+
+impl Origin {
+    /// How a message names this origin, through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        match self {
+            Origin::File(path) => format!("parameter file {}", path.display()),
+            Origin::Assignment(text) => n.assignment(text),
+            Origin::Field { field, value } => n.setting(field, value),
+            Origin::Dashboard => "the dashboard".to_string(),
+            Origin::Claims(run) => format!("claims run `{run}`"),
+            Origin::Caller(text) => text.clone(),
+        }
+    }
+}
+
+impl std::fmt::Display for Origin {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(&Fields))
+    }
+}
+
+/// What is wrong with the text of an override.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OverrideFault {
+    /// A line break or another control character in `KEY=VALUE`.
+    ControlCharacter,
+    /// A line break or another control character in a key or a value given apart.
+    ControlCharacterInPart,
+    /// Not `KEY=VALUE`.
+    NotAssignment,
+}
+
 /// Everything that can be wrong with a parameter set. All of these are bad input
 /// (exit code 2). Values the user typed are echoed cut short ([`table::echo`]).
-#[derive(Debug, thiserror::Error)]
+/// The messages name overrides and fields through a [`Naming`]
+/// ([`ParamError::render`]); `Display` is [`Fields`].
+#[derive(Debug)]
 pub enum ParamError {
-    #[error("cannot read parameter file {path}: {reason}")]
-    Read { path: String, reason: String },
-    #[error("parameter file {origin}: {message}")]
-    Parse { origin: String, message: String },
-    /// `value` is already formatted: a number ([`fmt_num`]) or the echoed text.
-    #[error("`{key}` = {value}: {reason}; allowed: {allowed}")]
-    OutOfRange {
-        key: String,
-        value: String,
+    /// A parameter file that cannot be read.
+    Read {
+        /// The file.
+        path: String,
+        /// Why.
         reason: String,
+    },
+    /// A parameter file that is not a parameter set.
+    Parse {
+        /// The file, or the name of the embedded set.
+        origin: String,
+        /// The parser's message.
+        message: String,
+    },
+    /// `value` is already formatted: a number ([`fmt_num`]) or the echoed text.
+    OutOfRange {
+        /// The key.
+        key: String,
+        /// The value.
+        value: String,
+        /// What is wrong with it.
+        reason: String,
+        /// What is allowed.
         allowed: String,
     },
-    #[error("--set {shown}: {why}")]
-    BadOverride { shown: String, why: String },
-    #[error("no parameter set named `{name}`; known sets: {known}")]
-    UnknownSet { name: String, known: String },
-    #[error("--set {key}: no such parameter; known keys: {known}")]
-    UnknownKey { key: String, known: String },
-    #[error("`{key}` is given twice, by {first} and by {second}: give it once")]
-    Twice {
-        key: String,
-        first: String,
-        second: String,
+    /// An override whose text cannot be read.
+    BadOverride {
+        /// The text, echoed.
+        shown: String,
+        /// Why.
+        why: OverrideFault,
     },
-    #[error("{first} contradicts {second}: {why}")]
+    /// A named parameter set that does not exist.
+    UnknownSet {
+        /// The name given.
+        name: String,
+        /// The names that exist.
+        known: String,
+    },
+    /// An override of a key that does not exist.
+    UnknownKey {
+        /// The key, echoed.
+        key: String,
+        /// The keys that exist.
+        known: String,
+    },
+    /// The same key given twice.
+    Twice {
+        /// The key.
+        key: String,
+        /// Who gave it first.
+        first: Box<Origin>,
+        /// Who gave it again.
+        second: Box<Origin>,
+    },
+    /// Two inputs that cannot both hold.
     Contradiction {
-        first: String,
-        second: String,
+        /// One.
+        first: Box<Origin>,
+        /// The other.
+        second: Box<Origin>,
+        /// Why not.
         why: String,
     },
-    #[error(
-        "--set `{0}`: this parameter set gives C_b directly (`hertz_constant`), so it has no \
-         [bearing.material] to change; give the material in a parameter file instead"
-    )]
+    /// A material key on a set that gives C_b directly.
     NoMaterial(String),
-    #[error(
-        "bearing: give exactly one of `hertz_constant` (C_b in N/m^1.5) and `[bearing.material]`"
-    )]
+    /// Both or neither of `hertz_constant` and `[bearing.material]`.
     HertzSource,
 }
+
+impl ParamError {
+    /// The message, naming overrides and fields through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        match self {
+            ParamError::Read { path, reason } => {
+                format!("cannot read parameter file {path}: {reason}")
+            }
+            ParamError::Parse { origin, message } => {
+                format!("parameter file {origin}: {message}")
+            }
+            ParamError::OutOfRange {
+                key,
+                value,
+                reason,
+                allowed,
+            } => format!("`{key}` = {value}: {reason}; allowed: {allowed}"),
+            ParamError::BadOverride { shown, why } => {
+                let why = match why {
+                    OverrideFault::ControlCharacter => format!(
+                        "contains a line break or another control character; give one value \
+                         per {}",
+                        n.assignment("").trim_end()
+                    ),
+                    OverrideFault::ControlCharacterInPart => {
+                        "contains a line break or another control character".to_string()
+                    }
+                    OverrideFault::NotAssignment => {
+                        format!("expected KEY=VALUE, e.g. {}", n.assignment("gap_um=20"))
+                    }
+                };
+                format!("{}: {why}", n.assignment(shown))
+            }
+            ParamError::UnknownSet { name, known } => {
+                format!("no parameter set named `{name}`; known sets: {known}")
+            }
+            ParamError::UnknownKey { key, known } => format!(
+                "{}: no such parameter; known keys: {known}",
+                n.assignment(key)
+            ),
+            ParamError::Twice { key, first, second } => format!(
+                "`{key}` is given twice, by {} and by {}: give it once",
+                first.render(n),
+                second.render(n)
+            ),
+            ParamError::Contradiction { first, second, why } => format!(
+                "{} contradicts {}: {why}",
+                first.render(n),
+                second.render(n)
+            ),
+            ParamError::NoMaterial(key) => format!(
+                "{}: this parameter set gives C_b directly (`hertz_constant`), so it has no \
+                 [bearing.material] to change; give the material in a parameter file instead",
+                n.assignment(&format!("`{key}`"))
+            ),
+            ParamError::HertzSource => "bearing: give exactly one of `hertz_constant` (C_b in \
+                                        N/m^1.5) and `[bearing.material]`"
+                .to_string(),
+        }
+    }
+}
+
+impl std::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(&Fields))
+    }
+}
+
+impl std::error::Error for ParamError {}
 
 /// Largest damping rate c/m the solver is asked to resolve, 1/s.
 pub const MAX_DAMPING_RATE: f64 = 1.0e6;
@@ -387,16 +546,40 @@ impl Params {
         Overrides::parse(sets)?.apply(self)
     }
 
-    /// Set the flat key `key` to `value`, written as on the command line (`20`,
-    /// `1.5e-6`, `improved`), and validate the whole set again.
+    /// Set the flat key `key` to `value`, written as text (`20`, `1.5e-6`,
+    /// `improved`), and validate the whole set again. A program that has the value
+    /// typed uses [`Params::with`].
+    ///
+    /// # Errors
+    ///
+    /// An unknown key, a value that is not of the key's kind, or a set that is not
+    /// valid with it ([`ParamError`]).
     pub fn set(&self, key: &str, value: &str) -> Result<Params, ParamError> {
         let mut o = Overrides::default();
         o.push(
             key,
             value,
-            format!("--set {}={}", table::clip(key), table::clip(value)),
+            Origin::Assignment(format!("{}={}", table::clip(key), table::clip(value))),
         )?;
         o.apply(self)
+    }
+
+    /// Set the flat key `key` to the typed `value` through the parameter table (no
+    /// text round trip), and validate the whole set again.
+    ///
+    /// # Errors
+    ///
+    /// An unknown key, a value of the wrong kind, or a set that is not valid with it
+    /// ([`ParamError`]).
+    pub fn with(&self, key: &str, value: Value) -> Result<Params, ParamError> {
+        let param = table::param(key).ok_or_else(|| ParamError::UnknownKey {
+            key: table::echo(key),
+            known: table::keys().join(", "),
+        })?;
+        let mut p = self.clone();
+        param.set(&mut p, value)?;
+        p.validate()?;
+        Ok(p)
     }
 
     /// The flat key names that `--set` accepts.

@@ -1,23 +1,23 @@
-//! `--set KEY=VALUE` overrides: parsed into typed values through the parameter
+//! `KEY=VALUE` overrides (the command line's `set`): parsed into typed values through the parameter
 //! table, checked against each other, then applied together and validated once.
 //!
 //! Refused before anything is applied: text that is not `KEY=VALUE`, a control
 //! character (a line break) anywhere in it, an unknown key, a value that is not of
-//! the key's kind, the same key twice (also `--model` beside `--set model=...`), and
+//! the key's kind, the same key twice (also a `model` field beside `model=...`), and
 //! `hertz_constant` beside a `[bearing.material]` key (C_b comes from one or the
 //! other). Applying is then independent of order: each override writes its own
 //! field, and [`Params::validate`] sees only the final set.
 
 use super::table::{self, clip, Param, Section, Value};
-use super::{ParamError, Params};
+use super::{Origin, OverrideFault, ParamError, Params};
 
 /// One parsed override.
 #[derive(Debug, Clone)]
 pub struct Override {
     pub param: &'static Param,
     pub value: Value,
-    /// How the user gave it, for messages (`--set gap_um=20`, `--model improved`).
-    pub origin: String,
+    /// How the user gave it, for messages (`gap_um=20`, the field `model`).
+    pub origin: Origin,
 }
 
 /// A command's overrides, in the order given.
@@ -27,7 +27,11 @@ pub struct Overrides {
 }
 
 impl Overrides {
-    /// Parse `--set` assignments (`KEY=VALUE` each).
+    /// Parse assignments (`KEY=VALUE` each).
+    ///
+    /// # Errors
+    ///
+    /// The first assignment that cannot be read or applied ([`ParamError`]).
     pub fn parse<S: AsRef<str>>(sets: &[S]) -> Result<Overrides, ParamError> {
         let mut o = Overrides::default();
         for s in sets {
@@ -38,31 +42,34 @@ impl Overrides {
 
     /// Add one `KEY=VALUE`.
     pub fn push_assignment(&mut self, assignment: &str) -> Result<(), ParamError> {
-        let bad = |why: &str| ParamError::BadOverride {
+        let bad = |why| ParamError::BadOverride {
             shown: table::echo(assignment),
-            why: why.to_string(),
+            why,
         };
         if assignment.chars().any(char::is_control) {
-            return Err(bad(
-                "contains a line break or another control character; give one value per --set",
-            ));
+            return Err(bad(OverrideFault::ControlCharacter));
         }
         let Some((key, value)) = assignment.split_once('=') else {
-            return Err(bad("expected KEY=VALUE, e.g. --set gap_um=20"));
+            return Err(bad(OverrideFault::NotAssignment));
         };
         let (key, value) = (key.trim(), value.trim());
         if key.is_empty() {
-            return Err(bad("expected KEY=VALUE, e.g. --set gap_um=20"));
+            return Err(bad(OverrideFault::NotAssignment));
         }
-        self.push(key, value, format!("--set {}", clip(assignment)))
+        self.push(key, value, Origin::Assignment(clip(assignment)))
     }
 
     /// Add `key` = `value` (the text as typed), given by `origin`.
-    pub fn push(&mut self, key: &str, value: &str, origin: String) -> Result<(), ParamError> {
+    ///
+    /// # Errors
+    ///
+    /// A control character, an unknown key, a value not of the key's kind, a key
+    /// given twice, or `hertz_constant` beside a material key ([`ParamError`]).
+    pub fn push(&mut self, key: &str, value: &str, origin: Origin) -> Result<(), ParamError> {
         if key.chars().chain(value.chars()).any(char::is_control) {
             return Err(ParamError::BadOverride {
                 shown: table::echo(&format!("{key}={value}")),
-                why: "contains a line break or another control character".into(),
+                why: OverrideFault::ControlCharacterInPart,
             });
         }
         let param = table::param(key).ok_or_else(|| ParamError::UnknownKey {
@@ -73,8 +80,8 @@ impl Overrides {
         if let Some(first) = self.get(key) {
             return Err(ParamError::Twice {
                 key: key.to_string(),
-                first: first.origin.clone(),
-                second: origin,
+                first: Box::new(first.origin.clone()),
+                second: Box::new(origin),
             });
         }
         let is_material = |p: &Param| p.section == Section::Material;
@@ -84,8 +91,8 @@ impl Overrides {
         };
         if let Some(other) = self.items.iter().find(|o| sources_clash(o.param, param)) {
             return Err(ParamError::Contradiction {
-                first: origin,
-                second: other.origin.clone(),
+                first: Box::new(origin),
+                second: Box::new(other.origin.clone()),
                 why: "C_b is either given (`hertz_constant`) or computed from \
                       [bearing.material], not both"
                     .into(),
@@ -173,11 +180,18 @@ mod tests {
         assert!(matches!(twice, ParamError::Twice { .. }), "{twice}");
         let mut o = Overrides::parse(&["model=traditional"]).unwrap();
         let err = o
-            .push("model", "improved", "--model improved".into())
+            .push(
+                "model",
+                "improved",
+                Origin::Field {
+                    field: "model",
+                    value: "improved".into(),
+                },
+            )
             .unwrap_err()
             .to_string();
         assert!(
-            err.contains("--set model=traditional") && err.contains("--model improved"),
+            err.contains("override model=traditional") && err.contains("model = improved"),
             "{err}"
         );
         let err = Overrides::parse(&["poisson_ratio=0.3", "hertz_constant=1e10"]).unwrap_err();

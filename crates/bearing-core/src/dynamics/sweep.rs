@@ -30,6 +30,7 @@ use crate::dynamics::poincare::SectionPeriod;
 use crate::dynamics::run::{static_equilibrium, Simulation};
 use crate::dynamics::AnalysisError;
 use crate::model::RotorBearing;
+use crate::naming::{Fields, Naming};
 use crate::solver::{SolverError, Stats};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -182,23 +183,74 @@ fn vc_section() -> SectionPeriod {
     SectionPeriod::Vc
 }
 
-/// A sweep specification that cannot run; bad input.
-#[derive(Debug, thiserror::Error)]
+/// A sweep specification that cannot run; bad input. It names the spec's fields
+/// (`from`, `transient_s`); [`SpecError::render`] names them otherwise.
+#[derive(Debug)]
 pub enum SpecError {
-    #[error("sweep: --{name} = {value}: {allowed}")]
+    /// Field `name` = `value` is not allowed: `allowed` says what is.
     Bad {
+        /// The spec's field (`step`, `transient_s`).
         name: &'static str,
+        /// The value given, formatted.
         value: String,
+        /// What is allowed.
         allowed: String,
     },
+    /// `to` is below `from`: values are given low to high.
+    Descending {
+        /// The field `from`.
+        from: f64,
+        /// The field `to`.
+        to: f64,
+    },
     /// The parameter error is part of the message, not a `source`: printed once.
-    #[error("sweep value {} {unit}: {error}", fmt_num(*.value))]
     Value {
+        /// The swept value.
         value: f64,
+        /// Its unit.
         unit: &'static str,
-        error: ParamError,
+        /// What is wrong with the parameter set at that value.
+        error: Box<ParamError>,
     },
 }
+
+impl SpecError {
+    /// The message, naming the spec's fields through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        match self {
+            SpecError::Bad {
+                name,
+                value,
+                allowed,
+            } => format!("sweep: {} = {value}: {allowed}", n.field(name)),
+            SpecError::Descending { from, to } => {
+                let (from, to) = (fmt_num(*from), fmt_num(*to));
+                format!(
+                    "sweep: {} = {to}: must be ≥ {} = {from} (values are given low to high); \
+                     to sweep from {from} down to {to}, give {}",
+                    n.field("to"),
+                    n.field("from"),
+                    n.settings(&[("from", &to), ("to", &from), ("direction", "down")])
+                )
+            }
+            SpecError::Value { value, unit, error } => {
+                format!(
+                    "sweep value {} {unit}: {}",
+                    fmt_num(*value),
+                    error.render(n)
+                )
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for SpecError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(&Fields))
+    }
+}
+
+impl std::error::Error for SpecError {}
 
 /// Default transient per value, s. The free motion decays as exp(-c t / 2m), 208/s
 /// for the paper's 250 N s/m on 0.6 kg, so 0.2 s leaves exp(-42) of a start error;
@@ -252,7 +304,7 @@ impl SweepSpec {
         };
         if !(self.transient_s.is_finite() && self.transient_s >= 0.0) {
             return Err(bad(
-                "transient-s",
+                "transient_s",
                 self.transient_s,
                 "must be a finite number ≥ 0 s",
             ));
@@ -269,11 +321,11 @@ impl SweepSpec {
             ));
         }
         if self.block_size == 0 {
-            return Err(bad("block-size", 0.0, "must be at least 1"));
+            return Err(bad("block_size", 0.0, "must be at least 1"));
         }
         if self.load_follows_weight && self.parameter != SweepParameter::MASS {
             return Err(SpecError::Bad {
-                name: "load-follows-weight",
+                name: "load_follows_weight",
                 value: self.parameter.name().to_string(),
                 allowed: "only with a mass sweep".to_string(),
             });
@@ -301,14 +353,10 @@ impl SweepSpec {
             return Err(bad("to", self.to, "must be a finite number".into()));
         }
         if self.to < self.from {
-            return Err(bad(
-                "to",
-                self.to,
-                format!(
-                    "must be ≥ --from = {from} (values are given low to high); to sweep \
-                     from {from} down to {to}, give --from {to} --to {from} --direction down"
-                ),
-            ));
+            return Err(SpecError::Descending {
+                from: self.from,
+                to: self.to,
+            });
         }
         if !(self.step.is_finite() && self.step > 0.0) {
             return Err(bad("step", self.step, "must be a finite number > 0".into()));
@@ -329,7 +377,7 @@ impl SweepSpec {
         let err = |error| SpecError::Value {
             value,
             unit: self.parameter.unit(),
-            error,
+            error: Box::new(error),
         };
         let mut p = params.clone();
         self.parameter
@@ -382,6 +430,16 @@ pub enum SweepError {
     Spec(#[from] SpecError),
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
+}
+
+impl SweepError {
+    /// The message, naming the spec's fields through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        match self {
+            SweepError::Spec(e) => e.render(n),
+            SweepError::Analysis(e) => e.to_string(),
+        }
+    }
 }
 
 impl From<SolverError> for SweepError {

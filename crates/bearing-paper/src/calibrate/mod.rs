@@ -58,6 +58,7 @@ pub mod space;
 
 use crate::claims::{ClaimSet, Profile};
 use bearing_core::config::Params;
+use bearing_core::naming::{Fields, Naming};
 use evaluator::{Entry, Evaluator};
 use methods::Method;
 use serde::Serialize;
@@ -98,30 +99,113 @@ pub struct Search {
 pub const CHECKPOINT: &str = "checkpoint.log";
 pub const SEARCH_JSON: &str = "search.json";
 
-/// Bad input to a search (exit code 2).
-#[derive(Debug, thiserror::Error)]
+/// Bad input to a search (exit code 2). Its messages name the fields (`budget`,
+/// `resume`); [`CalibrateError::render`] names them otherwise.
+#[derive(Debug)]
 pub enum CalibrateError {
-    #[error(transparent)]
-    Space(#[from] space::SpaceError),
-    #[error("--budget = 0: need at least one evaluation")]
+    /// The search space.
+    Space(space::SpaceError),
+    /// A budget of 0 evaluations.
     Budget,
-    #[error("--design = {design}: must be between 1 and --budget = {budget}")]
-    Design { design: usize, budget: usize },
-    #[error(
-        "{dir} already holds a search ({file}); give --resume to continue it, or another --out"
-    )]
-    Exists { dir: String, file: String },
-    #[error("--resume: {dir} holds no search ({file} is missing)")]
-    NothingToResume { dir: String, file: String },
-    #[error("--resume: {dir} holds a different search: its {field} differs (there: {there}; given: {given})")]
-    Different {
+    /// A design larger than the budget, or empty.
+    Design {
+        /// The design's points.
+        design: usize,
+        /// The budget.
+        budget: usize,
+    },
+    /// A new search in a directory that holds one.
+    Exists {
+        /// The directory.
         dir: String,
+        /// The file found there.
+        file: String,
+    },
+    /// A resumed search in a directory that holds none.
+    NothingToResume {
+        /// The directory.
+        dir: String,
+        /// The file missing there.
+        file: String,
+    },
+    /// A resumed search that is not the one in its directory.
+    Different {
+        /// The directory.
+        dir: String,
+        /// The field of the identity that differs.
         field: String,
+        /// Its value there.
         there: String,
+        /// Its value given.
         given: String,
     },
-    #[error(transparent)]
-    Checkpoint(#[from] evaluator::BadCheckpoint),
+    /// A checkpoint that cannot be read.
+    Checkpoint(evaluator::BadCheckpoint),
+}
+
+impl CalibrateError {
+    /// The message, naming the fields through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        match self {
+            CalibrateError::Space(e) => e.render(n),
+            CalibrateError::Budget => {
+                format!("{} = 0: need at least one evaluation", n.field("budget"))
+            }
+            CalibrateError::Design { design, budget } => format!(
+                "{} = {design}: must be between 1 and {} = {budget}",
+                n.field("design"),
+                n.field("budget")
+            ),
+            CalibrateError::Exists { dir, file } => format!(
+                "{dir} already holds a search ({file}); give {} to continue it, or another {}",
+                n.field("resume"),
+                n.field("out")
+            ),
+            CalibrateError::NothingToResume { dir, file } => format!(
+                "{}: {dir} holds no search ({file} is missing)",
+                n.field("resume")
+            ),
+            CalibrateError::Different {
+                dir,
+                field,
+                there,
+                given,
+            } => format!(
+                "{}: {dir} holds a different search: its {field} differs (there: {there}; \
+                 given: {given})",
+                n.field("resume")
+            ),
+            CalibrateError::Checkpoint(e) => e.to_string(),
+        }
+    }
+}
+
+impl std::fmt::Display for CalibrateError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(&Fields))
+    }
+}
+
+impl std::error::Error for CalibrateError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            CalibrateError::Space(e) => e.source(),
+            CalibrateError::Checkpoint(e) => e.source(),
+            _ => None,
+        }
+    }
+}
+
+impl From<space::SpaceError> for CalibrateError {
+    fn from(e: space::SpaceError) -> Self {
+        CalibrateError::Space(e)
+    }
+}
+
+impl From<evaluator::BadCheckpoint> for CalibrateError {
+    fn from(e: evaluator::BadCheckpoint) -> Self {
+        CalibrateError::Checkpoint(e)
+    }
 }
 
 /// The identity of `search` as JSON (what `search.json` holds under "search").

@@ -9,8 +9,9 @@
 //!
 //! Integer parameters (`balls`) take the value rounded to the nearest integer.
 
-use crate::claims::{ClaimSet, Profile, Readings};
+use crate::claims::{ClaimSet, ClaimsError, Profile, Readings};
 use bearing_core::config::{ParamError, Params};
+use bearing_core::naming::{Fields, Naming};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -51,16 +52,64 @@ impl std::fmt::Display for Value {
 /// Prefix of the dimension keys that are readings, not parameters.
 pub const READING_PREFIX: &str = "reading:";
 
-/// Bad search input: which part, what was given, why.
-#[derive(Debug, thiserror::Error)]
+/// Bad search input: which field (`free`, `reading`), what was given, why.
+/// [`SpaceError::render`] names the fields otherwise.
+#[derive(Debug)]
 pub enum SpaceError {
-    #[error("--free: no free parameter given (e.g. --free damping_ns_per_m=100..400)")]
+    /// No free parameter.
     Empty,
-    #[error("--free `{given}`: {reason}")]
-    Free { given: String, reason: String },
-    #[error("--reading `{given}`: {reason}")]
-    Reading { given: String, reason: String },
+    /// A free parameter that cannot be searched.
+    Free {
+        /// The text given, cut short.
+        given: String,
+        /// Why.
+        reason: String,
+    },
+    /// A reading that is not `NAME=VALUE` or `NAME=a|b`.
+    Reading {
+        /// The text given, cut short.
+        given: String,
+        /// Why.
+        reason: String,
+    },
+    /// A reading the claims do not take.
+    ReadingValue {
+        /// The text given, cut short.
+        given: String,
+        /// Why.
+        error: Box<ClaimsError>,
+    },
 }
+
+impl SpaceError {
+    /// The message, naming the fields through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        match self {
+            SpaceError::Empty => format!(
+                "{}: no free parameter given (e.g. {})",
+                n.field("free"),
+                n.setting("free", "damping_ns_per_m=100..400")
+            ),
+            SpaceError::Free { given, reason } => {
+                format!("{} `{given}`: {reason}", n.field("free"))
+            }
+            SpaceError::Reading { given, reason } => {
+                format!("{} `{given}`: {reason}", n.field("reading"))
+            }
+            SpaceError::ReadingValue { given, error } => {
+                format!("{} `{given}`: {}", n.field("reading"), error.render(n))
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for SpaceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(&Fields))
+    }
+}
+
+impl std::error::Error for SpaceError {}
 
 fn free_err(given: &str, reason: impl Into<String>) -> SpaceError {
     SpaceError::Free {
@@ -184,7 +233,10 @@ impl Space {
             for v in values.split('|') {
                 Readings::default()
                     .set(&format!("{}={}", name.trim(), v.trim()))
-                    .map_err(|e| bad(e.to_string()))?;
+                    .map_err(|error| SpaceError::ReadingValue {
+                        given: crate::claims::report::shorten(r),
+                        error: Box::new(error),
+                    })?;
             }
             if values.contains('|') {
                 let values = values.split('|').map(|v| v.trim().to_string()).collect();

@@ -28,6 +28,7 @@ pub mod report;
 pub mod runs;
 
 use bearing_core::config::{ParamError, Params};
+use bearing_core::naming::{Fields, Naming};
 use check::{Check, Outcome};
 use rayon::prelude::*;
 use runs::{RunOutput, RunSpec};
@@ -125,15 +126,18 @@ pub struct Readings {
 }
 
 impl Readings {
-    /// Apply `NAME=VALUE` (`regime=visual`), as given to `--reading`.
+    /// Apply `NAME=VALUE` (`regime=visual`), a field `reading`.
     pub fn set(&mut self, assignment: &str) -> Result<(), ClaimsError> {
         let bad = |reason: String| ClaimsError::Reading {
             given: report::shorten(assignment),
             reason,
         };
-        let (name, value) = assignment
-            .split_once('=')
-            .ok_or_else(|| bad("expected NAME=VALUE, e.g. --reading regime=visual".into()))?;
+        let (name, value) =
+            assignment
+                .split_once('=')
+                .ok_or_else(|| ClaimsError::ReadingSyntax {
+                    given: report::shorten(assignment),
+                })?;
         match name.trim() {
             "regime" => self.regime = value.trim().parse().map_err(bad)?,
             other => {
@@ -178,23 +182,87 @@ pub struct ClaimSet {
     pub claims: Vec<Claim>,
 }
 
-/// Bad input to a claims evaluation, or a run that failed.
-#[derive(Debug, thiserror::Error)]
+/// Bad input to a claims evaluation, or a run that failed. Its messages name the
+/// field `reading`; [`ClaimsError::render`] names it otherwise.
+#[derive(Debug)]
 pub enum ClaimsError {
-    #[error("claims file {origin}: {message}")]
-    File { origin: String, message: String },
-    #[error("claim `{id}` is not known; known ids: {known}")]
-    UnknownClaim { id: String, known: String },
-    #[error("--reading `{given}`: {reason}")]
-    Reading { given: String, reason: String },
-    #[error("run `{run}`: {source}")]
+    /// A claims file that cannot be read.
+    File {
+        /// The file.
+        origin: String,
+        /// Why.
+        message: String,
+    },
+    /// A claim id that does not exist.
+    UnknownClaim {
+        /// The id given.
+        id: String,
+        /// The ids that exist.
+        known: String,
+    },
+    /// A reading that is not `NAME=VALUE`.
+    ReadingSyntax {
+        /// The text given, cut short.
+        given: String,
+    },
+    /// A reading that does not exist, or a value it cannot take.
+    Reading {
+        /// The text given, cut short.
+        given: String,
+        /// Why.
+        reason: String,
+    },
+    /// A run's parameter set that is not valid.
     Param {
+        /// The run.
         run: String,
-        #[source]
+        /// Why.
         source: ParamError,
     },
-    #[error("run `{run}`: {message}")]
-    Run { run: String, message: String },
+    /// A run that failed.
+    Run {
+        /// The run.
+        run: String,
+        /// Why.
+        message: String,
+    },
+}
+
+impl ClaimsError {
+    /// The message, naming the field `reading` through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        match self {
+            ClaimsError::File { origin, message } => format!("claims file {origin}: {message}"),
+            ClaimsError::UnknownClaim { id, known } => {
+                format!("claim `{id}` is not known; known ids: {known}")
+            }
+            ClaimsError::ReadingSyntax { given } => format!(
+                "{} `{given}`: expected NAME=VALUE, e.g. {}",
+                n.field("reading"),
+                n.setting("reading", "regime=visual")
+            ),
+            ClaimsError::Reading { given, reason } => {
+                format!("{} `{given}`: {reason}", n.field("reading"))
+            }
+            ClaimsError::Param { run, source } => format!("run `{run}`: {}", source.render(n)),
+            ClaimsError::Run { run, message } => format!("run `{run}`: {message}"),
+        }
+    }
+}
+
+impl fmt::Display for ClaimsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.render(&Fields))
+    }
+}
+
+impl std::error::Error for ClaimsError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            ClaimsError::Param { source, .. } => Some(source),
+            _ => None,
+        }
+    }
 }
 
 impl ClaimsError {
