@@ -16,7 +16,7 @@ pub use super::state::{
 use super::strip::Strip;
 use super::view::RunView;
 use super::worker::{Report, RunJob, Workers};
-use bearing_core::config::Params;
+use bearing_core::config::{table, Params, Value};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -248,8 +248,8 @@ impl App {
     /// choice: to its next or previous option).
     fn step(&mut self, sign: f64, coarse: bool, at: Instant) {
         let f = self.field();
-        let text = fields::stepped(&self.params, f, sign, coarse);
-        self.set_value(f.key, &text, at);
+        let value = fields::stepped(&self.params, f, sign, coarse);
+        self.set_value(f.key, value, at);
     }
 
     /// Multiply the spectrum's frequency range by `factor`, within
@@ -261,7 +261,7 @@ impl App {
 
     pub fn toggle_model(&mut self, at: Instant) {
         let model = self.params.operating.model.toggled();
-        self.set_value(MODEL_KEY, model.name(), at);
+        self.set_value(MODEL_KEY, Value::Choice(model.name()), at);
     }
 
     pub fn toggle_pause(&mut self, at: Instant) {
@@ -283,8 +283,8 @@ impl App {
     }
 
     pub fn jump_to_cursor(&mut self, at: Instant) {
-        let rpm = fields::trim_number(&format!("{:.3}", self.strip.cursor_rpm()));
-        self.set_value("speed_rpm", &rpm, at);
+        let rpm = fields::round_decimals(self.strip.cursor_rpm(), 3);
+        self.set_value("speed_rpm", Value::Real(rpm), at);
     }
 
     pub fn start_edit(&mut self, at: Instant) {
@@ -353,7 +353,7 @@ impl App {
     /// they exist); on a refusal the prompt stays open with the reason.
     fn submit_input(&mut self, purpose: InputPurpose, text: &str, at: Instant) {
         let outcome = match purpose {
-            InputPurpose::Value(i) => self.try_set(fields()[i].key, text, at),
+            InputPurpose::Value(i) => self.try_set_text(fields()[i].key, text, at),
             InputPurpose::SavePath | InputPurpose::ExportPath => {
                 match self.existing_targets(purpose, text) {
                     Ok(existing) if !existing.is_empty() => {
@@ -423,17 +423,25 @@ impl App {
 
     // ---- parameters ------------------------------------------------------------
 
-    /// Set `key` to `value` or, if `Params::set` refuses it, say why.
-    fn set_value(&mut self, key: &str, value: &str, at: Instant) {
+    /// Set `key` to `value` or, if [`Params::with`] refuses it, say why.
+    fn set_value(&mut self, key: &str, value: Value, at: Instant) {
         if let Err(e) = self.try_set(key, value, at) {
             self.info_error(e);
         }
     }
 
-    fn try_set(&mut self, key: &str, value: &str, at: Instant) -> Result<(), String> {
-        let params = self.params.set(key, value).map_err(|e| e.to_string())?;
+    fn try_set(&mut self, key: &str, value: Value, at: Instant) -> Result<(), String> {
+        let params = self.params.with(key, value).map_err(|e| e.to_string())?;
         self.apply_params(params, at);
         Ok(())
+    }
+
+    /// A value typed at the prompt: read as the key's kind by the parameter table,
+    /// then set typed.
+    fn try_set_text(&mut self, key: &str, text: &str, at: Instant) -> Result<(), String> {
+        let param = table::param(key).expect("the panel's keys are the table's");
+        let value = param.parse(text).map_err(|e| e.to_string())?;
+        self.try_set(key, value, at)
     }
 
     /// Adopt `params`: rerun (unless paused), restart the strip if anything but the
@@ -617,10 +625,7 @@ mod tests {
     fn selection_wraps_and_tab_moves_down() {
         let (mut app, _, _) = app();
         press(&mut app, KeyCode::Up);
-        let last = bearing_core::config::table::panel_params()
-            .last()
-            .unwrap()
-            .key;
+        let last = crate::fields::PANEL.last().unwrap().0;
         assert_eq!(app.field().key, last);
         press(&mut app, KeyCode::Tab);
         assert_eq!(app.field().key, "speed_rpm");

@@ -1,9 +1,8 @@
-//! The parameter panel's rows and how ←/→ steps them. The rows are the parameter
-//! table's entries that have a `panel` ([`table::panel_params`]): adding a row is
-//! data in `crates/bearing-core/src/config/keys.rs`, never code here. A numeric row steps by its
-//! panel steps; a choice row (the contact model, and any other named-option key
+//! The parameter panel's rows and how ←/→ steps them. The rows are [`PANEL`], keyed
+//! by the parameter table's keys: adding a row is one line there, the key's unit,
+//! range and kind come from the table. A numeric row steps by its panel steps; a choice row (the contact model, and any other named-option key
 //! the table gives a panel row) steps through its options. Values change only
-//! through [`Params::set`], so a step from the keyboard passes exactly the
+//! through [`Params::with`], typed, so a step from the keyboard passes exactly the
 //! validation a value from a file does.
 
 use bearing_core::config::table::{self, Access, Value};
@@ -30,23 +29,39 @@ impl Field {
 /// The contact model's key (the `m` key toggles it from anywhere).
 pub const MODEL_KEY: &str = "model";
 
-/// The panel's rows, in order, derived once from the parameter table.
+/// The panel, row by row: the parameter key, its short label, and the steps of ←/→
+/// (fine) and Shift+←/→ (coarse) in the key's unit (0 for a choice).
+pub const PANEL: &[(&str, &str, f64, f64)] = &[
+    ("speed_rpm", "speed", 10.0, 100.0),
+    ("gap_um", "gap", 0.5, 5.0),
+    ("eccentricity_um", "eccentr.", 0.5, 5.0),
+    ("mass_kg", "mass", 0.05, 0.5),
+    ("damping_ns_per_m", "damping", 10.0, 100.0),
+    ("radial_load_n", "load", 0.5, 5.0),
+    ("model", "model", 0.0, 0.0),
+    ("defect_kind", "defect", 0.0, 0.0),
+    ("defect_depth_um", "depth", 1.0, 10.0),
+    ("defect_slip_percent", "slip", 0.5, 2.0),
+];
+
+/// The panel's rows, in order: [`PANEL`] with each key's entry of the parameter
+/// table.
 pub fn fields() -> &'static [Field] {
     static FIELDS: std::sync::OnceLock<Vec<Field>> = std::sync::OnceLock::new();
     FIELDS.get_or_init(|| {
-        table::panel_params()
-            .into_iter()
-            .map(|p| {
-                let panel = p.panel.expect("panel_params have a panel");
+        PANEL
+            .iter()
+            .map(|&(key, label, fine, coarse)| {
+                let p = table::param(key).expect("the panel's keys are the table's");
                 let options = match p.access {
                     Access::Choice { options, .. } => Some(options),
                     _ => None,
                 };
                 Field {
                     key: p.key,
-                    label: panel.label,
-                    fine: panel.fine,
-                    coarse: panel.coarse,
+                    label,
+                    fine,
+                    coarse,
                     options,
                 }
             })
@@ -71,10 +86,10 @@ pub fn shown_value(p: &Params, field: &Field) -> String {
     }
 }
 
-/// The text `Params::set` is given for one step of `field` from its value in `p`
-/// (`sign` +1 or -1): clamped into a number's allowed range, or the next (previous)
-/// option of a choice, wrapping.
-pub fn stepped(p: &Params, field: Field, sign: f64, coarse: bool) -> String {
+/// The value [`Params::with`] is given for one step of `field` from its value in
+/// `p` (`sign` +1 or -1): clamped into a number's allowed range, or the next
+/// (previous) option of a choice, wrapping.
+pub fn stepped(p: &Params, field: Field, sign: f64, coarse: bool) -> Value {
     if let Some(options) = field.options {
         let now = shown_value(p, &field);
         let i = options.iter().position(|o| *o == now).unwrap_or(0);
@@ -84,17 +99,24 @@ pub fn stepped(p: &Params, field: Field, sign: f64, coarse: bool) -> String {
         } else {
             (i + n - 1) % n
         };
-        return options[j].to_string();
+        return Value::Choice(options[j]);
     }
     let step = if coarse { field.coarse } else { field.fine };
     let mut v = value_of(p, field.key) + sign * step;
     if let Some((lo, hi, _)) = ranges::of(field.key) {
         v = v.clamp(lo, hi);
     }
-    // Print with the step's precision so repeated steps stay on clean decimals
+    // Rounded to the step's precision so repeated steps stay on clean decimals
     // (0.6 - 0.05 is 0.55, not 0.5499999999999999).
-    let decimals = (-step.log10().floor()).max(0.0) as usize + 2;
-    trim_number(&format!("{v:.decimals$}"))
+    let decimals = (-step.log10().floor()).max(0.0) as i32 + 2;
+    Value::Real(round_decimals(v, decimals))
+}
+
+/// `x` rounded to `decimals` places: the nearest double to a whole number of
+/// 10^-decimals (a clean decimal such as 0.55).
+pub fn round_decimals(x: f64, decimals: i32) -> f64 {
+    let scale = 10f64.powi(decimals);
+    (x * scale).round() / scale
 }
 
 /// A value as the entry prompt pre-fills it and the panel shows it: plain decimals
@@ -126,15 +148,24 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_panel_steps_only_numbers_and_names_each_key_once() {
+        let keys: std::collections::BTreeSet<_> = fields().iter().map(|f| f.key).collect();
+        assert_eq!(keys.len(), PANEL.len());
+        for f in fields() {
+            assert_eq!(f.is_choice(), f.fine == 0.0, "{}", f.key);
+        }
+    }
+
+    #[test]
     fn steps_are_clean_decimals_and_clamped() {
         let p = Params::paper();
         let mass = *fields().iter().find(|f| f.key == "mass_kg").unwrap();
-        assert_eq!(stepped(&p, mass, -1.0, false), "0.55");
+        assert_eq!(stepped(&p, mass, -1.0, false), Value::Real(0.55));
         let speed = fields()[0];
         assert_eq!(speed.key, "speed_rpm");
-        assert_eq!(stepped(&p, speed, 1.0, true), "380");
+        assert_eq!(stepped(&p, speed, 1.0, true), Value::Real(380.0));
         let slow = p.set("speed_rpm", "5").unwrap();
-        assert_eq!(stepped(&slow, speed, -1.0, false), "0");
+        assert_eq!(stepped(&slow, speed, -1.0, false), Value::Real(0.0));
     }
 
     #[test]
@@ -144,11 +175,11 @@ mod tests {
         assert!(model.is_choice());
         assert_eq!(shown_value(&p, &model), "improved");
         let next = stepped(&p, model, 1.0, false);
-        assert_ne!(next, "improved");
-        let q = p.set(MODEL_KEY, &next).unwrap();
+        assert_ne!(next, Value::Choice("improved"));
+        let q = p.with(MODEL_KEY, next).unwrap();
         // Two options: one more step in either direction is back at the start.
-        assert_eq!(stepped(&q, model, 1.0, false), "improved");
-        assert_eq!(stepped(&q, model, -1.0, true), "improved");
+        assert_eq!(stepped(&q, model, 1.0, false), Value::Choice("improved"));
+        assert_eq!(stepped(&q, model, -1.0, true), Value::Choice("improved"));
     }
 
     #[test]

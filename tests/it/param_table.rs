@@ -8,7 +8,7 @@
 use bearing_core::config::table::Value;
 use bearing_core::config::{ranges, table, Params, PARAMS};
 use bearing_core::dynamics::sweep::SweepParameter;
-use bearing_tui::fields::fields;
+use bearing_tui::fields::{fields, PANEL};
 use std::collections::BTreeSet;
 use std::process::Command;
 
@@ -87,14 +87,11 @@ fn dashboard_ranges_and_fields_are_the_table() {
     }
     assert_eq!(ranges::of("nosuch"), None);
     let shown: Vec<&str> = fields().iter().map(|f| f.key).collect();
-    let want: Vec<&str> = table::panel_params().iter().map(|p| p.key).collect();
+    let want: Vec<&str> = PANEL.iter().map(|p| p.0).collect();
     assert_eq!(shown, want);
-    for (f, p) in fields().iter().zip(table::panel_params()) {
-        let panel = p.panel.unwrap();
-        assert_eq!(
-            (f.label, f.fine, f.coarse),
-            (panel.label, panel.fine, panel.coarse)
-        );
+    for (f, p) in fields().iter().zip(PANEL) {
+        assert_eq!((f.label, f.fine, f.coarse), (p.1, p.2, p.3));
+        assert!(table::param(f.key).is_some(), "{}", f.key);
     }
     // The panel as it was before the table (same rows, same order), then the defect
     // rows (issue 12: kind, depth and slip in the dashboard).

@@ -500,10 +500,7 @@ fn the_help_lists_shift_tab_and_the_new_keys() {
     press(&mut app, KeyCode::Esc);
     // Shift-Tab does what the help says: from the first field back to the last.
     press(&mut app, KeyCode::BackTab);
-    let last = bearing_core::config::table::panel_params()
-        .last()
-        .unwrap()
-        .key;
+    let last = bearing_tui::fields::PANEL.last().unwrap().0;
     assert_eq!(app.field().key, last);
 }
 

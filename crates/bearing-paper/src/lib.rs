@@ -17,3 +17,45 @@
 pub mod calibrate;
 pub mod claims;
 pub mod figures;
+
+/// How much work a claims evaluation or a figure gets: `quick` for tests and the
+/// calibration search (seconds for the whole set of figures), `paper` for the
+/// committed reproduction report and figures (the fidelity the paper's text states).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Profile {
+    /// Little work: for tests and searches.
+    Quick,
+    /// The paper's fidelity: for what is committed.
+    #[default]
+    Paper,
+}
+
+impl Profile {
+    /// The name a profile is given by (`quick`, `paper`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Profile::Quick => "quick",
+            Profile::Paper => "paper",
+        }
+    }
+}
+
+impl std::fmt::Display for Profile {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Profile {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "quick" => Ok(Profile::Quick),
+            "paper" => Ok(Profile::Paper),
+            other => Err(format!(
+                "profile `{other}` is not known: allowed are `quick` and `paper`"
+            )),
+        }
+    }
+}

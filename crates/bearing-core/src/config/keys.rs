@@ -61,8 +61,7 @@ pub static PARAMS: &[Param] = &[
              turbocharger ball bearings run to ~1e5 rpm)",
         )
         .axis("speed n")
-        .sweep("speed")
-        .panel(0, "speed", 10.0, 100.0),
+        .sweep("speed"),
     Param::new(
         "radial_load_n",
         Operating,
@@ -76,8 +75,7 @@ pub static PARAMS: &[Param] = &[
              (~1 MN at 1 m bore)",
     )
     .axis("radial load W")
-    .sweep("load")
-    .panel(5, "load", 0.5, 5.0),
+    .sweep("load"),
     Param::new(
         "load_reading",
         Operating,
@@ -99,8 +97,7 @@ pub static PARAMS: &[Param] = &[
         "contact model: improved (eqs. 18-23) or traditional (collinear)",
         "the two models the paper compares",
     )
-    .axis("contact model")
-    .panel(6, "model", 0.0, 0.0),
+    .axis("contact model"),
     // ---- [rotor]
     Param::new("mass_kg", Rotor, "kg", real!(rotor.mass_kg))
         .range(1.0e-3, 1.0e4)
@@ -110,8 +107,7 @@ pub static PARAMS: &[Param] = &[
              solver: millions of steps per second of rotor time) to 10 t per bearing",
         )
         .axis("rotor mass m")
-        .sweep("mass")
-        .panel(3, "mass", 0.05, 0.5),
+        .sweep("mass"),
     Param::new(
         "damping_ns_per_m",
         Rotor,
@@ -125,8 +121,7 @@ pub static PARAMS: &[Param] = &[
              supports (1e4-1e5 N s/m in aero engines), with ten times margin",
     )
     .axis("damping c")
-    .sweep("damping")
-    .panel(4, "damping", 10.0, 100.0),
+    .sweep("damping"),
     Param::new(
         "stiffness_n_per_m",
         Rotor,
@@ -149,8 +144,7 @@ pub static PARAMS: &[Param] = &[
              10 mm at 4000 rpm)",
         )
         .axis("eccentricity e")
-        .sweep("eccentricity")
-        .panel(2, "eccentr.", 0.5, 5.0),
+        .sweep("eccentricity"),
     // ---- [bearing]
     Param::new(
         "balls",
@@ -200,8 +194,7 @@ pub static PARAMS: &[Param] = &[
              stays below ~1 mm even for the largest bores",
         )
         .axis("gap c")
-        .sweep("gap")
-        .panel(1, "gap", 0.5, 5.0),
+        .sweep("gap"),
     Param::new(
         "gap_reading",
         Bearing,
@@ -314,8 +307,7 @@ pub static PARAMS: &[Param] = &[
         "localized defect (spall): none, outer race, inner race or ball 0",
         "the three places a rolling bearing spalls (Randall & Antoni 2011, MSSP 25)",
     )
-    .axis("defect")
-    .panel(7, "defect", 0.0, 0.0),
+    .axis("defect"),
     Param::new(
         "defect_depth_um",
         Defect,
@@ -329,8 +321,7 @@ pub static PARAMS: &[Param] = &[
          on (Case Western Reserve University: pits 0.28 and 1.27 mm deep), with margin",
     )
     .axis("defect depth h")
-    .sweep("depth")
-    .panel(8, "depth", 1.0, 10.0),
+    .sweep("depth"),
     Param::new(
         "defect_width_deg",
         Defect,
@@ -370,8 +361,7 @@ pub static PARAMS: &[Param] = &[
         "the phenomenological fault models use 1-2 % (Antoni & Randall 2003); at 10 % \
          the impacts are no longer periodic enough to have a defect frequency",
     )
-    .axis("slip")
-    .panel(9, "slip", 0.5, 2.0),
+    .axis("slip"),
     Param::new(
         "defect_seed",
         Defect,

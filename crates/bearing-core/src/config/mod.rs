@@ -35,14 +35,14 @@
 //!
 //! Every key is described once, in the parameter table ([`table::PARAMS`]): its
 //! section, unit, physical range and where that comes from, typed access to its
-//! field. Validation, `--set`, `--help`, the dashboard's panel, the sweepable
+//! field. Validation, overrides, the command line's help, the sweepable
 //! parameters and the figures' axis labels all read that table.
 //!
-//! Overrides (`--set gap_um=20`, [`Overrides`]) use the flat key names. All of a
+//! Overrides (`gap_um=20`, [`Overrides`]) use the flat key names. All of a
 //! command's overrides are parsed first (a key given twice, or two that contradict
 //! each other, are refused), then applied, then the whole set is validated once, so
 //! a value set on the command line passes exactly the checks a value in a file does,
-//! whatever the order of the `--set`s.
+//! whatever the order of the overrides.
 
 pub mod defect;
 mod keys;

@@ -40,22 +40,29 @@ impl Overrides {
         Ok(o)
     }
 
+    /// Parse assignments (`KEY=VALUE` each) that `origin` gave (a claims run), not
+    /// the user.
+    ///
+    /// # Errors
+    ///
+    /// The first assignment that cannot be read or applied ([`ParamError`]).
+    pub fn parse_from<S: AsRef<str>>(sets: &[S], origin: &Origin) -> Result<Overrides, ParamError> {
+        let mut o = Overrides::default();
+        for s in sets {
+            let s = s.as_ref();
+            let (key, value) = split_assignment(s)?;
+            o.push(key, value, origin.clone())?;
+        }
+        Ok(o)
+    }
+
     /// Add one `KEY=VALUE`.
+    ///
+    /// # Errors
+    ///
+    /// Text that is not `KEY=VALUE`, or a value that cannot be added ([`Overrides::push`]).
     pub fn push_assignment(&mut self, assignment: &str) -> Result<(), ParamError> {
-        let bad = |why| ParamError::BadOverride {
-            shown: table::echo(assignment),
-            why,
-        };
-        if assignment.chars().any(char::is_control) {
-            return Err(bad(OverrideFault::ControlCharacter));
-        }
-        let Some((key, value)) = assignment.split_once('=') else {
-            return Err(bad(OverrideFault::NotAssignment));
-        };
-        let (key, value) = (key.trim(), value.trim());
-        if key.is_empty() {
-            return Err(bad(OverrideFault::NotAssignment));
-        }
+        let (key, value) = split_assignment(assignment)?;
         self.push(key, value, Origin::Assignment(clip(assignment)))
     }
 
@@ -77,6 +84,21 @@ impl Overrides {
             known: table::keys().join(", "),
         })?;
         let value = param.parse(value)?;
+        self.push_value(param, value, origin)
+    }
+
+    /// Add `param` = the typed `value`, given by `origin`.
+    ///
+    /// # Errors
+    ///
+    /// A key given twice, or `hertz_constant` beside a material key ([`ParamError`]).
+    pub fn push_value(
+        &mut self,
+        param: &'static Param,
+        value: Value,
+        origin: Origin,
+    ) -> Result<(), ParamError> {
+        let key = param.key;
         if let Some(first) = self.get(key) {
             return Err(ParamError::Twice {
                 key: key.to_string(),
@@ -128,6 +150,25 @@ impl Overrides {
         p.validate()?;
         Ok(p)
     }
+}
+
+/// `KEY=VALUE` split and trimmed.
+fn split_assignment(assignment: &str) -> Result<(&str, &str), ParamError> {
+    let bad = |why| ParamError::BadOverride {
+        shown: table::echo(assignment),
+        why,
+    };
+    if assignment.chars().any(char::is_control) {
+        return Err(bad(OverrideFault::ControlCharacter));
+    }
+    let Some((key, value)) = assignment.split_once('=') else {
+        return Err(bad(OverrideFault::NotAssignment));
+    };
+    let (key, value) = (key.trim(), value.trim());
+    if key.is_empty() {
+        return Err(bad(OverrideFault::NotAssignment));
+    }
+    Ok((key, value))
 }
 
 #[cfg(test)]

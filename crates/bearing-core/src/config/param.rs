@@ -1,5 +1,5 @@
-//! One parameter of the table: its section, unit, range, documentation, sweep name,
-//! dashboard steps and typed access to its field of [`Params`]. The entries
+//! One parameter of the table: its section, unit, range, documentation, sweep name
+//! and typed access to its field of [`Params`]. The entries
 //! themselves are in `keys.rs`; the lookups over them in [`super::table`].
 
 use super::text::{echo, fmt_num, parse_number};
@@ -92,16 +92,6 @@ impl Range {
     }
 }
 
-/// How the dashboard's parameter panel shows a key: its row (panel order), a short
-/// label, and the steps of ←/→ (fine) and Shift+←/→ (coarse) in the key's unit.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Panel {
-    pub row: u8,
-    pub label: &'static str,
-    pub fine: f64,
-    pub coarse: f64,
-}
-
 /// One parameter: everything the program knows about a key.
 #[derive(Clone, Copy)]
 pub struct Param {
@@ -120,8 +110,6 @@ pub struct Param {
     pub axis: &'static str,
     /// Short name for `bearing sweep NAME`, if the key can be swept.
     pub sweep: Option<&'static str>,
-    /// Row in the dashboard's parameter panel, if shown there.
-    pub panel: Option<Panel>,
     pub access: Access,
 }
 
@@ -147,7 +135,6 @@ impl Param {
             source: "",
             axis: key,
             sweep: None,
-            panel: None,
             access,
         }
     }
@@ -166,21 +153,6 @@ impl Param {
     }
     pub(super) const fn sweep(mut self, name: &'static str) -> Self {
         self.sweep = Some(name);
-        self
-    }
-    pub(super) const fn panel(
-        mut self,
-        row: u8,
-        label: &'static str,
-        fine: f64,
-        coarse: f64,
-    ) -> Self {
-        self.panel = Some(Panel {
-            row,
-            label,
-            fine,
-            coarse,
-        });
         self
     }
 

@@ -1,13 +1,14 @@
 //! The parameter table: every key of a parameter file once, with its section, unit,
 //! allowed range (and where the range comes from), a one-line doc, whether and
-//! under which short name it can be swept, how the dashboard steps it, how a
-//! figure labels its axis, and typed access to its field of [`Params`].
+//! under which short name it can be swept, how a figure labels its axis, and
+//! typed access to its field of [`Params`].
 //!
-//! Everything that lists parameters is derived from [`PARAMS`]: the keys `--set`
-//! accepts and the key list of `bearing --help` ([`key_list_text`]), the range
-//! checks of [`Params::validate`](super::Params::validate), the dashboard's
-//! parameter panel ([`panel_params`]), the parameters `bearing sweep` accepts
+//! Everything that lists parameters is derived from [`PARAMS`]: the keys an
+//! override accepts and the key list of the command line's help
+//! ([`key_list_text`]), the range checks of
+//! [`Params::validate`](super::Params::validate), the sweepable parameters
 //! ([`sweepable`]) and the axis labels of the figures ([`Param::axis_label`]).
+//! Programs keep their own views of it (the dashboard's panel is the dashboard's).
 //! Adding a parameter is one entry in [`PARAMS`] (`crates/bearing-core/src/config/keys.rs`), plus its
 //! field in the serde structs of `config`, which fix the file format.
 //!
@@ -20,7 +21,7 @@
 pub use super::keys::PARAMS;
 pub use super::text::{clip, echo, fmt_num, ECHO_CHARS};
 
-pub use super::param::{Absent, Access, Panel, Param, Range, Section, Value};
+pub use super::param::{Absent, Access, Param, Range, Section, Value};
 
 use std::fmt::Write as _;
 
@@ -37,13 +38,6 @@ pub fn keys() -> Vec<&'static str> {
 /// The parameters `bearing sweep` accepts, in file order.
 pub fn sweepable() -> impl Iterator<Item = &'static Param> {
     PARAMS.iter().filter(|p| p.sweep.is_some())
-}
-
-/// The parameters of the dashboard's panel, in panel order.
-pub fn panel_params() -> Vec<&'static Param> {
-    let mut v: Vec<&'static Param> = PARAMS.iter().filter(|p| p.panel.is_some()).collect();
-    v.sort_by_key(|p| p.panel.map(|f| f.row));
-    v
 }
 
 /// Index of `key` in [`PARAMS`], at compile time (panics in const evaluation if
@@ -103,16 +97,10 @@ mod tests {
             if let Some(r) = p.range {
                 assert!(r.min < r.max && r.min.is_finite() && r.max.is_finite());
             }
-            if p.sweep.is_some() || p.panel.is_some_and(|f| f.fine > 0.0) {
-                assert!(p.is_numeric(), "{} is swept or stepped", p.key);
+            if p.sweep.is_some() {
+                assert!(p.is_numeric(), "{} is swept", p.key);
             }
         }
-        let mut rows: Vec<u8> = panel_params()
-            .iter()
-            .map(|p| p.panel.unwrap().row)
-            .collect();
-        rows.dedup();
-        assert_eq!(rows, (0..rows.len() as u8).collect::<Vec<_>>());
     }
 
     #[test]

@@ -10,6 +10,7 @@
 //! Integer parameters (`balls`) take the value rounded to the nearest integer.
 
 use crate::claims::{ClaimSet, ClaimsError, Profile, Readings};
+use bearing_core::config::table::{self, Access, Value as ParamValue};
 use bearing_core::config::{ParamError, Params};
 use bearing_core::naming::{Fields, Naming};
 use serde::Serialize;
@@ -279,26 +280,21 @@ impl Space {
     }
 }
 
-/// Set one parameter from a search value. The only use of the string-keyed parameter
-/// API in the search: integer parameters (`balls`) take the number rounded.
+/// Set one parameter from a search value, typed: integer parameters (`balls`)
+/// take the number rounded; a choice is read by the parameter table.
 pub fn set_param(params: &Params, key: &str, value: &Value) -> Result<Params, ParamError> {
-    match value {
-        Value::Text(s) => params.set(key, s),
-        Value::Number(v) => {
-            let table = toml::Table::try_from(params).expect("Params is a TOML table");
-            let integer = table.values().any(|section| {
-                section
-                    .as_table()
-                    .and_then(|t| t.get(key))
-                    .is_some_and(toml::Value::is_integer)
-            });
-            if integer {
-                params.set(key, &format!("{}", v.round() as i64))
-            } else {
-                params.set(key, &format!("{v:?}"))
-            }
-        }
-    }
+    let param = table::param(key).ok_or_else(|| ParamError::UnknownKey {
+        key: table::echo(key),
+        known: table::keys().join(", "),
+    })?;
+    let typed = match value {
+        Value::Text(s) => param.parse(s)?,
+        Value::Number(v) => match param.access {
+            Access::Count { .. } => ParamValue::Real(v.round()),
+            _ => ParamValue::Real(*v),
+        },
+    };
+    params.with(key, typed)
 }
 
 /// A free key must be a parameter that the runs do not all set, and its ends (or

@@ -48,43 +48,7 @@ pub const MAX_DISTANCE: f64 = 10.0;
 /// range reads as one line: about a line width plus a marker on a printed figure.
 pub const VISUAL_LINE_FRACTION: f64 = 0.02;
 
-/// How much work a claims evaluation gets: `quick` for tests and the calibration search,
-/// `paper` for the committed reproduction report.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Profile {
-    Quick,
-    #[default]
-    Paper,
-}
-
-impl Profile {
-    pub fn name(self) -> &'static str {
-        match self {
-            Profile::Quick => "quick",
-            Profile::Paper => "paper",
-        }
-    }
-}
-
-impl std::str::FromStr for Profile {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "quick" => Ok(Profile::Quick),
-            "paper" => Ok(Profile::Paper),
-            other => Err(format!(
-                "profile `{other}` is not known: allowed are `quick` and `paper`"
-            )),
-        }
-    }
-}
-
-impl fmt::Display for Profile {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
+pub use crate::Profile;
 
 /// What the paper's regime words mean for a value of a sweep (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

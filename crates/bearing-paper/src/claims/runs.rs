@@ -8,7 +8,7 @@
 //!   section at the VC period, every value classified).
 
 use super::ClaimsError;
-use bearing_core::config::Params;
+use bearing_core::config::{table, Origin, Overrides, ParamError, Params, Value};
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::steady::{self, SteadyRun, SteadySpec};
 use bearing_core::dynamics::sweep::{self, Direction, SweepParameter, SweepResult, SweepSpec};
@@ -150,13 +150,13 @@ impl RunSpec {
         };
         match self {
             RunSpec::Point(p) => {
-                let params = point_params(p, params, None).map_err(param_err)?;
+                let params = point_params(name, p, params, None).map_err(param_err)?;
                 let run = steady::analyse(&params, &steady_spec(p)).map_err(|e| run_err(&e))?;
                 Ok(RunOutput::Point(Box::new(run)))
             }
             RunSpec::Compare(p) => {
-                let run_model = |model: &str| -> Result<SteadyRun, ClaimsError> {
-                    let params = point_params(p, params, Some(model)).map_err(param_err)?;
+                let run_model = |model: &'static str| -> Result<SteadyRun, ClaimsError> {
+                    let params = point_params(name, p, params, Some(model)).map_err(param_err)?;
                     steady::analyse(&params, &steady_spec(p)).map_err(|e| run_err(&e))
                 };
                 let (improved, traditional) =
@@ -167,7 +167,9 @@ impl RunSpec {
                 })
             }
             RunSpec::Sweep(s) => {
-                let params = params.with_overrides(&s.set).map_err(param_err)?;
+                let params = Overrides::parse_from(&s.set, &Origin::Claims(name.to_string()))
+                    .and_then(|o| o.apply(params))
+                    .map_err(param_err)?;
                 let spec = sweep_spec(s);
                 let result =
                     sweep::run_sweep(&params, &spec, &|_, _| {}).map_err(|e| run_err(&e))?;
@@ -177,17 +179,22 @@ impl RunSpec {
     }
 }
 
+/// The run's parameter set: its own `set`, its speed and (when comparing) its
+/// contact model, written typed and validated once.
 fn point_params(
+    name: &str,
     p: &PointRun,
     params: &Params,
-    model: Option<&str>,
-) -> Result<Params, bearing_core::config::ParamError> {
-    let mut sets = p.set.clone();
-    sets.push(format!("speed_rpm={:?}", p.speed_rpm));
+    model: Option<&'static str>,
+) -> Result<Params, ParamError> {
+    let origin = Origin::Claims(name.to_string());
+    let mut o = Overrides::parse_from(&p.set, &origin)?;
+    let param = |key| table::param(key).expect("a key of the table");
+    o.push_value(param("speed_rpm"), Value::Real(p.speed_rpm), origin.clone())?;
     if let Some(m) = model {
-        sets.push(format!("model={m}"));
+        o.push_value(param("model"), Value::Choice(m), origin)?;
     }
-    params.with_overrides(&sets)
+    o.apply(params)
 }
 
 fn steady_spec(p: &PointRun) -> SteadySpec {

@@ -53,42 +53,7 @@ use std::fmt;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-/// How much work a figure gets: `quick` for tests (seconds for the whole set), `paper`
-/// for the committed figures (the fidelity the paper's text states).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Profile {
-    Quick,
-    #[default]
-    Paper,
-}
-
-impl Profile {
-    pub fn name(self) -> &'static str {
-        match self {
-            Profile::Quick => "quick",
-            Profile::Paper => "paper",
-        }
-    }
-}
-
-impl fmt::Display for Profile {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Profile {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "quick" => Ok(Profile::Quick),
-            "paper" => Ok(Profile::Paper),
-            other => Err(format!(
-                "profile `{other}` is not known: allowed are `quick` and `paper`"
-            )),
-        }
-    }
-}
+pub use crate::Profile;
 
 /// What `bearing figures` was asked to do.
 #[derive(Debug, Clone)]

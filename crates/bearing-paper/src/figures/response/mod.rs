@@ -91,7 +91,7 @@ impl ResponseSpec {
     fn run(&self, ctx: &Ctx, speed_rpm: f64, model: Option<&str>) -> Result<(Params, SteadyRun)> {
         let mut p = ctx
             .params_with(&self.set)?
-            .set("speed_rpm", &format!("{speed_rpm}"))?;
+            .with("speed_rpm", bearing_core::config::Value::Real(speed_rpm))?;
         if let Some(m) = model {
             p = p.set("model", m)?;
         }
