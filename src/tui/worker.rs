@@ -26,8 +26,8 @@ use std::sync::Arc;
 use std::thread;
 
 /// How long the dashboard's runs at `params` are. Chosen so one run stays well
-/// under the 150 ms budget (about 20-40 ms at the paper's speeds, Lyapunov shadow
-/// included; `benches/tui_latency.rs` measures it): the transient of the rest start
+/// under the 150 ms budget (Lyapunov shadow included; `benches/tui_latency.rs`
+/// measures it): the transient of the rest start
 /// decays with `c / 2m ≈ 200 /s`, so 0.2 s leaves `e^-40` of it; one second of
 /// steady state at 5 kHz gives 1 Hz bins; 64 VC periods make the section. Above
 /// about 8500 rpm the rate rises to keep 16 samples per VC period (f_vc resolved,

@@ -3,7 +3,7 @@
 //! (the CSVs of [`super::report`]), its provenance the sweep's identity with the
 //! summed solver statistics ([`with_totals`], shared with the maps).
 //!
-//! `bearing sweep` without `--shard` computes every block here and assembles them
+//! `bearing sweep` without a shard computes every block here and assembles them
 //! as a merge would, so its files are the merge's bytes whatever the shard count.
 
 use crate::report::{samples_header, samples_rows, sweep_identity, table_header, table_rows};

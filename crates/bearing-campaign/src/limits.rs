@@ -22,11 +22,9 @@
 //! each direction, its transient and `samples` section periods, and one more
 //! transient at the start of every block ([`sweep_min_steps`]). The run takes more
 //! steps than the fewest (the step control halves the step in contact, the
-//! Lyapunov shadow doubles the count): measured on this project's 2 shared cores,
-//! the paper's run at 280 rpm is estimated at 2.34e4 steps and takes 59 472 steps
-//! of the main trajectory and its shadow in 136 ms, so an estimated step costs
-//! about [`SECONDS_PER_ESTIMATED_STEP`] of one core, which turns the budgets below
-//! into times.
+//! Lyapunov shadow doubles the count), so an estimated step costs about
+//! [`SECONDS_PER_ESTIMATED_STEP`] of one core (`benches/simulate.rs` measures a
+//! run; the README gives the numbers), which turns the budgets below into times.
 
 use bearing_core::config::Params;
 use bearing_core::dynamics::steady::{RunPlan, SteadySpec};
@@ -120,7 +118,8 @@ impl std::fmt::Display for RateRaised {
     }
 }
 
-/// One core's time per estimated step, s (measured, see the module docs).
+/// One core's time per estimated step, s: a conservative constant, checked against
+/// the benches (see the module docs).
 pub const SECONDS_PER_ESTIMATED_STEP: f64 = 6e-6;
 
 /// Estimated solver steps one `simulate` may need by default: about a minute of

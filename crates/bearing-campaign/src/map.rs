@@ -571,6 +571,12 @@ impl MapResult {
 }
 
 /// Validate and run the whole map.
+///
+/// # Errors
+///
+/// A spec or a cell that cannot run, found before any work ([`MapError::Bad`],
+/// [`MapError::Cell`] and the like), or a cell whose run failed
+/// ([`MapError::Failed`]).
 pub fn run_map(
     params: &Params,
     spec: &MapSpec,

@@ -27,7 +27,7 @@ pub fn time_series_csv(ts: &TimeSeries) -> String {
 
 /// CSV of a time series with the rotor's accelerations from the equations of
 /// motion of `model`: `t_s,u_m,v_m,du_m_per_s,dv_m_per_s,ddu_m_per_s2,ddv_m_per_s2`
-/// (`bearing simulate --out`; accelerometers are what engineers have).
+/// (`bearing simulate`'s output; accelerometers are what engineers have).
 pub fn time_series_with_acceleration_csv(ts: &TimeSeries, model: &RotorBearing) -> String {
     let mut s = String::with_capacity(ts.t.len() * 110);
     s.push_str("t_s,u_m,v_m,du_m_per_s,dv_m_per_s,ddu_m_per_s2,ddv_m_per_s2\n");

@@ -5,7 +5,7 @@
 //! `figures/specs.toml` has no flags. A program that reads its input from
 //! somewhere else renders the same errors with its own words through a
 //! [`Naming`]: the `bearing` binary names each field by the flag that sets it
-//! (`--budget`, `--x-from`), so that its messages say what to type.
+//! (the flag for `budget`, for `x_from`), so that its messages say what to type.
 //!
 //! An error that names fields has a `render(&self, &dyn Naming) -> String`; its
 //! `Display` is `render(&Fields)`.

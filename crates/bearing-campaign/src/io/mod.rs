@@ -152,6 +152,11 @@ impl OutputPlan {
     }
 
     /// Preflight (see the module docs): check and lock every output.
+    ///
+    /// # Errors
+    ///
+    /// An output that cannot be written, is an input or another output, or whose
+    /// lock another run holds (when `contention` does not wait) ([`PreflightError`]).
     pub fn prepare(self, contention: Contention) -> Result<OutputSet, PreflightError> {
         let mut sets = prepare_all(vec![self], contention)?;
         Ok(sets.pop().expect("one plan, one set"))
@@ -598,6 +603,10 @@ impl OutputSet {
     /// order). On an error
     /// nothing of the set has changed, except devices and FIFOs already written.
     ///
+    /// # Errors
+    ///
+    /// A write or rename that failed (a full disk) ([`WriteError`]).
+    ///
     /// # Panics
     /// If an output is given twice, or one is missing: the caller declared it.
     pub fn commit(mut self, contents: &[(OutputId, &[u8])]) -> Result<(), WriteError> {
@@ -740,6 +749,10 @@ fn rename_all(plan: &[Rename]) -> Result<(), WriteError> {
 
 /// Write one file atomically: [`OutputPlan`] with one output, waiting for a lock
 /// if another process holds it.
+///
+/// # Errors
+///
+/// The preflight refused the path, or the write failed ([`OutputError`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let mut plan = OutputPlan::new();
     let id = plan.output("", path);

@@ -63,7 +63,7 @@ use std::path::{Path, PathBuf};
 use crate::naming::{Fields, Naming};
 
 /// The parameter set the paper is reproduced with (`paper/params.toml`), compiled
-/// in so that `--params` can default to it from any working directory.
+/// in so that a program can default to it from any working directory.
 pub const PAPER_PARAMS_TOML: &str = include_str!("../../../../paper/params.toml");
 
 /// Which contact geometry computes the ball deformations (docs/DESIGN.md §1).
@@ -78,7 +78,7 @@ pub enum ContactModel {
 }
 
 impl ContactModel {
-    /// The names a parameter file and `--set` use, in the order messages list them.
+    /// The names a parameter file and overrides use, in the order messages list them.
     pub const NAMES: &'static [&'static str] = &["traditional", "improved"];
 
     pub fn name(self) -> &'static str {
@@ -129,7 +129,7 @@ pub enum GapReading {
 }
 
 impl GapReading {
-    /// The names a parameter file and `--set` use.
+    /// The names a parameter file and overrides use.
     pub const NAMES: &'static [&'static str] = &["diametral", "radial"];
 
     pub fn name(self) -> &'static str {
@@ -174,7 +174,7 @@ pub enum LoadReading {
 }
 
 impl LoadReading {
-    /// The names a parameter file and `--set` use.
+    /// The names a parameter file and overrides use.
     pub const NAMES: &'static [&'static str] = &["given", "weight"];
 
     pub fn name(self) -> &'static str {
@@ -281,7 +281,7 @@ pub struct Params {
 
 /// Where a parameter value came from, for messages: each caller says which, none
 /// invents another's words. The `bearing` binary renders [`Origin::Assignment`] as
-/// `--set KEY=VALUE` and [`Origin::Field`] as the flag that sets the field.
+/// as its override flag and [`Origin::Field`] as the flag that sets the field.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Origin {
     /// A parameter file.
@@ -506,6 +506,10 @@ impl Params {
     }
 
     /// Parse and validate; `origin` names the source in error messages.
+    ///
+    /// # Errors
+    ///
+    /// Text that is not a parameter set, or a set that is not valid ([`ParamError`]).
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Params, ParamError> {
         let params: Params = toml::from_str(text).map_err(|e| ParamError::Parse {
             origin: origin.to_string(),
@@ -515,6 +519,13 @@ impl Params {
         Ok(params)
     }
 
+    /// Read and validate the parameter file `path`.
+    ///
+    /// # Errors
+    ///
+    /// A file that cannot be read ([`ParamError::Read`]), is not a parameter set
+    /// ([`ParamError::Parse`]), or holds a value out of range or contradicting
+    /// another.
     pub fn load(path: &Path) -> Result<Params, ParamError> {
         let text = std::fs::read_to_string(path).map_err(|e| ParamError::Read {
             path: path.display().to_string(),
@@ -523,7 +534,11 @@ impl Params {
         Params::from_toml_str(&text, &path.display().to_string())
     }
 
-    /// `--params FILE` if given, the paper's set otherwise.
+    /// The parameter file `path` if given, the paper's set otherwise.
+    ///
+    /// # Errors
+    ///
+    /// As [`Params::load`].
     pub fn load_or_paper(path: Option<&Path>) -> Result<Params, ParamError> {
         match path {
             Some(p) => Params::load(p),
@@ -582,7 +597,7 @@ impl Params {
         Ok(p)
     }
 
-    /// The flat key names that `--set` accepts.
+    /// The flat key names that an override accepts.
     pub fn keys() -> Vec<&'static str> {
         table::keys()
     }

@@ -95,7 +95,7 @@ impl Range {
 /// One parameter: everything the program knows about a key.
 #[derive(Clone, Copy)]
 pub struct Param {
-    /// The flat key, as in the file and in `--set` (`gap_um`).
+    /// The flat key, as in the file and in an override (`gap_um`).
     pub key: &'static str,
     pub section: Section,
     /// Display unit of the values (`µm`); empty for counts and ratios.
@@ -212,7 +212,7 @@ impl Param {
         }
     }
 
-    /// Read a `--set` value written for this key: a number (`20`, `1.5e-6`) or a
+    /// Read an override's value written for this key: a number (`20`, `1.5e-6`) or a
     /// model name. Plain messages for what is not one, naming the allowed values.
     pub fn parse(&self, text: &str) -> Result<Value, ParamError> {
         let shown = echo(text);
@@ -262,7 +262,7 @@ impl Param {
         Ok(())
     }
 
-    /// The allowed values, as error messages and `--help` state them.
+    /// The allowed values, as error messages and help texts state them.
     pub fn allowed(&self) -> String {
         match self.range {
             Some(r) => r.describe(self.key, self.unit),

@@ -15,7 +15,7 @@ pub struct NamedSet {
     pub name: &'static str,
     /// The text of `paper/sets/NAME.toml`.
     pub text: &'static str,
-    /// `strict` or `visual` (`bearing claims --reading regime=...`): the reading
+    /// `strict` or `visual` (the claims' reading `regime`): the reading
     /// under which the calibration found this set.
     pub regime_reading: &'static str,
 }

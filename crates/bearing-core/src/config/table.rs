@@ -68,7 +68,7 @@ const fn const_str_eq(a: &str, b: &str) -> bool {
     true
 }
 
-/// The key list of `bearing --help`: one line per key with its unit, range and doc,
+/// The key list of the command line's help: one line per key with its unit, range and doc,
 /// grouped by section.
 pub fn key_list_text() -> String {
     let mut s = String::new();

@@ -41,7 +41,7 @@ pub fn clip(text: &str) -> String {
     out
 }
 
-/// A finite decimal number as `--set` and the dashboard take it: `20`, `-1`,
+/// A finite decimal number as an override and the dashboard take it: `20`, `-1`,
 /// `1.5e-6`, `1_000`. The reason when it is not one.
 pub(super) fn parse_number(text: &str) -> Result<f64, &'static str> {
     let t = text.trim();

@@ -115,6 +115,11 @@ impl RunPlan {
 }
 
 /// Run and measure one operating point.
+///
+/// # Errors
+///
+/// The solver gave up, or a measured quantity stopped being finite
+/// ([`AnalysisError`]); the parameter set was validated when it was made.
 pub fn analyse(params: &Params, spec: &SteadySpec) -> Result<SteadyRun, AnalysisError> {
     analyse_with_progress(params, spec, &|_| true).map(never_stopped)
 }
@@ -122,6 +127,10 @@ pub fn analyse(params: &Params, spec: &SteadySpec) -> Result<SteadyRun, Analysis
 /// [`analyse`], reporting the fraction of the run's rotor time done (0 to 1) as it
 /// goes, for a progress bar; the callback returning false stops the run
 /// ([`Outcome::Interrupted`]: a dashboard whose parameters changed meanwhile).
+///
+/// # Errors
+///
+/// As [`analyse`].
 pub fn analyse_with_progress(
     params: &Params,
     spec: &SteadySpec,

@@ -50,7 +50,7 @@ impl SweepParameter {
     pub const SPEED: SweepParameter = SweepParameter::of_key("speed_rpm");
     /// The diametral gap (the paper's Fig. 11).
     pub const GAP: SweepParameter = SweepParameter::of_key("gap_um");
-    /// The rotor mass (`--load-follows-weight` applies to it).
+    /// The rotor mass (`load_follows_weight` applies to it).
     pub const MASS: SweepParameter = SweepParameter::of_key("mass_kg");
 
     /// The handle of a sweepable key; a key that is not in the table or not
@@ -338,7 +338,7 @@ impl SweepSpec {
         Ok(())
     }
 
-    /// `--from`, `--to`, `--step`: finite, in order, not too many values.
+    /// `from`, `to`, `step`: finite, in order, not too many values.
     fn check_grid(&self) -> Result<(), SpecError> {
         let bad = |name, value: f64, allowed: String| SpecError::Bad {
             name,
@@ -646,6 +646,11 @@ impl SweepSpec {
 
 /// Run the sweep; `progress(done, total)` is called as values finish (from any
 /// thread). Uses the current rayon pool, one block per task.
+///
+/// # Errors
+///
+/// A spec or a value that cannot run, found before any work
+/// ([`SweepError::Spec`]), or a run that failed ([`SweepError::Analysis`]).
 pub fn run_sweep(
     params: &Params,
     spec: &SweepSpec,

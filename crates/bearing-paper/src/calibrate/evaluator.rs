@@ -4,7 +4,7 @@
 //! line: the point, then each claim's pass, distance and value, then an error if the
 //! set could not be evaluated). Numbers are written as Rust prints them shortest and
 //! read back exactly, so an answer from the log is bit for bit the answer the
-//! evaluation gave. On `--resume` the search runs again from its start; every point it
+//! evaluation gave. On a resume (`resume`) the search runs again from its start; every point it
 //! asks for that the log holds is answered from the log, so the search retraces its
 //! steps exactly and goes on where it stopped.
 //!
@@ -226,7 +226,7 @@ impl<'a> Evaluator<'a> {
         self.budget.saturating_sub(self.done.lock().unwrap().len())
     }
 
-    /// Whether the search was stopped (`--stop-after`) before its end.
+    /// Whether the search was stopped (`stop_after`) before its end.
     pub fn interrupted(&self) -> bool {
         self.interrupted.load(Ordering::SeqCst)
     }

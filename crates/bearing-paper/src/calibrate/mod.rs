@@ -41,7 +41,7 @@
 //! Candidates are evaluated in parallel (rayon); the result depends on the seed, never
 //! on the thread count: evaluations are indexed by their place in the search's batches,
 //! not by the clock. Every evaluation is appended to `checkpoint.log` as soon as it is
-//! done; `--resume` runs the deterministic search again from its start and answers
+//! done; a resume (`resume`) runs the deterministic search again from its start and answers
 //! from the log every point it holds, so a resumed search ends exactly where an
 //! uninterrupted one would ([`evaluator`]).
 //!
@@ -82,7 +82,7 @@ impl Phase {
     }
 }
 
-/// What identifies a search: a `--resume` must give the same.
+/// What identifies a search: a resumed search must give the same.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Search {
     pub space: Space,
@@ -274,7 +274,7 @@ pub struct Finished {
 
 /// Run `search` (its runs' claims `set`), appending to DIR's checkpoint. `known`: the
 /// checkpoint's records; `stop_after`: stop after this many new evaluations (tests of
-/// `--resume`); `progress(entry, done)` after each evaluation.
+/// a resume); `progress(entry, done)` after each evaluation.
 pub fn run(
     dir: &Path,
     search: &Search,

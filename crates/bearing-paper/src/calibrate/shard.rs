@@ -7,7 +7,7 @@
 //! The merge of the parts is the search directory as an uninterrupted search has it
 //! once its design is done: `search.json` as written at its start (the campaign's
 //! first header) and `checkpoint.log` with one line per design point in design
-//! order (the pieces' second texts). `bearing calibrate ... --resume` on that
+//! order (the pieces' second texts). A resumed `bearing calibrate` on that
 //! directory answers the design from the checkpoint and refines, ending byte for
 //! byte where the search run whole ends (`tests/it/shards.rs`).
 

@@ -4,7 +4,7 @@
 //! - `KEY=LO..HI`: `v = LO + u (HI - LO)`;
 //! - `KEY=log:LO..HI` (LO > 0): `v = LO (HI / LO)^u`;
 //! - `KEY=a|b|c`: choice `floor(u n)` of the `n` values (the last for `u = 1`);
-//! - a reading `regime=strict|visual` (given to `--reading`) is a choice too, and
+//! - a reading `regime=strict|visual` (the field `reading`) is a choice too, and
 //!   `regime=visual` a fixed reading.
 //!
 //! Integer parameters (`balls`) take the value rounded to the nearest integer.
@@ -197,12 +197,12 @@ impl Dim {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Space {
     pub dims: Vec<Dim>,
-    /// `--reading` values with one choice, as given.
+    /// `reading` values with one choice, as given.
     pub fixed_readings: Vec<String>,
 }
 
 impl Space {
-    /// Parse `--free` items and `--reading` items, and check each against the base
+    /// Parse `free` items and `reading` items, and check each against the base
     /// parameter set and the claims' runs.
     pub fn parse(
         free: &[String],

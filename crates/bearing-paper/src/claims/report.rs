@@ -134,7 +134,7 @@ pub fn markdown_table(evaluation: &serde_json::Value) -> String {
 /// The groups of claims against several evaluations (the paper's set and the named
 /// sets, `paper/sets/`): one row per group, one column per evaluation; a cell says
 /// whether the group holds and how many of its claims pass. `columns` are
-/// `(name, evaluation JSON)` as `bearing claims --out` writes it.
+/// `(name, evaluation JSON)` as `bearing claims` writes it to its output.
 pub fn sets_table(columns: &[(&str, serde_json::Value)]) -> String {
     let mut s = String::from("| group |");
     for (name, _) in columns {
