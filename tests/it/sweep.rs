@@ -207,7 +207,7 @@ fn a_mass_sweep_can_carry_the_weight_as_load() {
     };
     let err = speed.validate(&params).unwrap_err().to_string();
     assert!(
-        err.contains("load-follows-weight") && err.contains("mass"),
+        err.contains("load_follows_weight") && err.contains("mass"),
         "{err}"
     );
 }
