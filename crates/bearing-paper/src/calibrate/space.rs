@@ -4,13 +4,15 @@
 //! - `KEY=LO..HI`: `v = LO + u (HI - LO)`;
 //! - `KEY=log:LO..HI` (LO > 0): `v = LO (HI / LO)^u`;
 //! - `KEY=a|b|c`: choice `floor(u n)` of the `n` values (the last for `u = 1`);
-//! - a reading `regime=strict|visual` (given to `--reading`) is a choice too, and
+//! - a reading `regime=strict|visual` (the field `reading`) is a choice too, and
 //!   `regime=visual` a fixed reading.
 //!
 //! Integer parameters (`balls`) take the value rounded to the nearest integer.
 
-use crate::claims::{ClaimSet, Profile, Readings};
+use crate::claims::{ClaimSet, ClaimsError, Profile, Readings};
+use bearing_core::config::table::{self, Access, Value as ParamValue};
 use bearing_core::config::{ParamError, Params};
+use bearing_core::naming::{Fields, Naming};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -51,16 +53,64 @@ impl std::fmt::Display for Value {
 /// Prefix of the dimension keys that are readings, not parameters.
 pub const READING_PREFIX: &str = "reading:";
 
-/// Bad search input: which part, what was given, why.
-#[derive(Debug, thiserror::Error)]
+/// Bad search input: which field (`free`, `reading`), what was given, why.
+/// [`SpaceError::render`] names the fields otherwise.
+#[derive(Debug)]
 pub enum SpaceError {
-    #[error("--free: no free parameter given (e.g. --free damping_ns_per_m=100..400)")]
+    /// No free parameter.
     Empty,
-    #[error("--free `{given}`: {reason}")]
-    Free { given: String, reason: String },
-    #[error("--reading `{given}`: {reason}")]
-    Reading { given: String, reason: String },
+    /// A free parameter that cannot be searched.
+    Free {
+        /// The text given, cut short.
+        given: String,
+        /// Why.
+        reason: String,
+    },
+    /// A reading that is not `NAME=VALUE` or `NAME=a|b`.
+    Reading {
+        /// The text given, cut short.
+        given: String,
+        /// Why.
+        reason: String,
+    },
+    /// A reading the claims do not take.
+    ReadingValue {
+        /// The text given, cut short.
+        given: String,
+        /// Why.
+        error: Box<ClaimsError>,
+    },
 }
+
+impl SpaceError {
+    /// The message, naming the fields through `n`.
+    pub fn render(&self, n: &dyn Naming) -> String {
+        match self {
+            SpaceError::Empty => format!(
+                "{}: no free parameter given (e.g. {})",
+                n.field("free"),
+                n.setting("free", "damping_ns_per_m=100..400")
+            ),
+            SpaceError::Free { given, reason } => {
+                format!("{} `{given}`: {reason}", n.field("free"))
+            }
+            SpaceError::Reading { given, reason } => {
+                format!("{} `{given}`: {reason}", n.field("reading"))
+            }
+            SpaceError::ReadingValue { given, error } => {
+                format!("{} `{given}`: {}", n.field("reading"), error.render(n))
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for SpaceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(&Fields))
+    }
+}
+
+impl std::error::Error for SpaceError {}
 
 fn free_err(given: &str, reason: impl Into<String>) -> SpaceError {
     SpaceError::Free {
@@ -147,12 +197,12 @@ impl Dim {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Space {
     pub dims: Vec<Dim>,
-    /// `--reading` values with one choice, as given.
+    /// `reading` values with one choice, as given.
     pub fixed_readings: Vec<String>,
 }
 
 impl Space {
-    /// Parse `--free` items and `--reading` items, and check each against the base
+    /// Parse `free` items and `reading` items, and check each against the base
     /// parameter set and the claims' runs.
     pub fn parse(
         free: &[String],
@@ -184,7 +234,10 @@ impl Space {
             for v in values.split('|') {
                 Readings::default()
                     .set(&format!("{}={}", name.trim(), v.trim()))
-                    .map_err(|e| bad(e.to_string()))?;
+                    .map_err(|error| SpaceError::ReadingValue {
+                        given: crate::claims::report::shorten(r),
+                        error: Box::new(error),
+                    })?;
             }
             if values.contains('|') {
                 let values = values.split('|').map(|v| v.trim().to_string()).collect();
@@ -227,26 +280,21 @@ impl Space {
     }
 }
 
-/// Set one parameter from a search value. The only use of the string-keyed parameter
-/// API in the search: integer parameters (`balls`) take the number rounded.
+/// Set one parameter from a search value, typed: integer parameters (`balls`)
+/// take the number rounded; a choice is read by the parameter table.
 pub fn set_param(params: &Params, key: &str, value: &Value) -> Result<Params, ParamError> {
-    match value {
-        Value::Text(s) => params.set(key, s),
-        Value::Number(v) => {
-            let table = toml::Table::try_from(params).expect("Params is a TOML table");
-            let integer = table.values().any(|section| {
-                section
-                    .as_table()
-                    .and_then(|t| t.get(key))
-                    .is_some_and(toml::Value::is_integer)
-            });
-            if integer {
-                params.set(key, &format!("{}", v.round() as i64))
-            } else {
-                params.set(key, &format!("{v:?}"))
-            }
-        }
-    }
+    let param = table::param(key).ok_or_else(|| ParamError::UnknownKey {
+        key: table::echo(key),
+        known: table::keys().join(", "),
+    })?;
+    let typed = match value {
+        Value::Text(s) => param.parse(s)?,
+        Value::Number(v) => match param.access {
+            Access::Count { .. } => ParamValue::Real(v.round()),
+            _ => ParamValue::Real(*v),
+        },
+    };
+    params.with(key, typed)
 }
 
 /// A free key must be a parameter that the runs do not all set, and its ends (or
