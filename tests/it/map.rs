@@ -71,7 +71,7 @@ fn the_map_is_the_same_at_1_and_2_threads_and_down_runs_rows_backwards() {
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(
         lines[0],
-        "speed_rpm,damping_ns_per_m,class,period,k01,lyapunov_per_s,y_min_m,y_max_m"
+        "speed_rpm,damping_ns_per_m,class,period,k01,lyapunov_per_s,lyapunov_2_per_s,y_min_m,y_max_m"
     );
     assert_eq!(lines.len(), 1 + 5 * 3);
     // Rows by increasing Y, cells by increasing X, in both directions.

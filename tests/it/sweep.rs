@@ -66,7 +66,7 @@ fn sweep_csv_headers_state_units_and_rows_are_complete() {
     let table = r.table_csv();
     assert!(
         table.starts_with(
-            "speed_rpm,direction,class,period,k01,lyapunov_per_s,y_min_m,y_max_m,q_max_m,flag\n"
+            "speed_rpm,direction,class,period,k01,lyapunov_per_s,lyapunov_2_per_s,y_min_m,y_max_m,q_max_m,flag\n"
         ),
         "{table}"
     );

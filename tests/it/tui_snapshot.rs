@@ -5,7 +5,7 @@
 //! independently of the physics: a change to the analysis must not move it, a
 //! change to the dashboard's look must update it on purpose.
 //!
-//! To update: `UPDATE_SNAPSHOT=1 cargo test --release --test tui_snapshot -- --nocapture`
+//! To update: `UPDATE_SNAPSHOT=1 cargo test --release --test it tui_snapshot -- --nocapture`
 //! prints the new screen; paste it over `EXPECTED`.
 
 use bearing_core::config::Params;
@@ -151,7 +151,7 @@ const EXPECTED: &str = r#" bearing tui  improved · 280 rpm · f_r 4.67 Hz · f_
 │⠈⠈⠉⢸⡇⠁⠑⠂⠒⠒⠐⠒⠠⠤⠄⠤⠄⠤⠉⠈⠉⠐⠒⠐⠢⠄⠤⠄⣀⣀                                                │
 │■ chaotic Y -5.85…-5.15 µm [ ] move, g go                                     │
 └ 0…6000 rpm cursor 300 rpm speed 280 rpm ■ periodic ■ quasi-periodic ─────────┘
-period-1 │ VC: 7 pts/forcing period │ λ -161.6/s │ peak 16.3 Hz
+period-1 │ VC: 7 pts/forcing period │ λ1 -161.6/s │ peak 16.3 Hz
 ↑↓ select ←→ change ⏎ type m model v var d dB n env []g strip ␣ pause s x ? q
 "#;
 
