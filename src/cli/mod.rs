@@ -7,6 +7,7 @@ mod envelope;
 mod help;
 mod map;
 mod merge;
+mod modes;
 mod paper;
 mod simulate;
 
@@ -115,6 +116,9 @@ pub enum Command {
     Merge(merge::MergeArgs),
     /// Write the scripts that run a sharded command on a batch scheduler (Slurm).
     Campaign(campaign::CampaignArgs),
+    /// Natural frequencies and damping ratios about the static equilibrium (VC-period
+    /// averaged stiffness), and Floquet multipliers where Bn is rational.
+    Modes(modes::ModesArgs),
 }
 
 /// Where the parameters come from; shared by every subcommand that simulates.
@@ -371,6 +375,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Map(a) => map::map_cmd(a),
         Command::Merge(a) => merge::merge_cmd(a),
         Command::Campaign(a) => campaign::campaign_cmd(a),
+        Command::Modes(a) => modes::modes_cmd(a),
     }
 }
 

@@ -12,6 +12,7 @@ mod defects_wiring;
 mod figures_committed;
 mod figures_golden;
 mod map;
+mod modes;
 mod outputs;
 mod param_props;
 mod param_table;

@@ -3,7 +3,9 @@
 //! range's source is stated beside it.
 
 use super::param::{Absent, Access, Param, Section};
-use super::{ContactModel, DefectKind, GapReading, LoadReading, Material};
+use super::{
+    AngleReading, ContactModel, DefectKind, GapReading, LoadReading, Material, TraditionalClearance,
+};
 use Section::{Bearing, Defect, Operating, Rotor, Solver};
 
 /// A real field that is always present.
@@ -213,6 +215,32 @@ pub static PARAMS: &[Param] = &[
         "the paper states \"the gap\" (10 µm in Fig. 4) without saying which",
     )
     .axis("gap reading"),
+    Param::new(
+        "angle_reading",
+        Bearing,
+        "",
+        choice!(bearing.angle_reading: AngleReading),
+    )
+    .doc(
+        "how eq. 20's theta~ = tan^-1(R_y/R_x) is computed: atan2 (quadrant-correct) or \
+         atan (principal value, off by pi where R_x < 0: those balls then carry no load); \
+         improved model only",
+        "the paper prints tan^-1 without saying which; Matlab's atan is the principal value",
+    )
+    .axis("angle reading"),
+    Param::new(
+        "traditional_clearance",
+        Bearing,
+        "",
+        choice!(bearing.traditional_clearance: TraditionalClearance),
+    )
+    .doc(
+        "clearance the traditional model subtracts from u cos theta + v sin theta: half \
+         (c/2, eq. 17) or full (c, as the collinear model's delta = x cos + y sin - gamma \
+         reads with gamma = c); traditional model only",
+        "eq. 17 gives c/2; the traditional model the paper compares with is not printed",
+    )
+    .axis("traditional clearance"),
     Param::new(
         "hertz_constant",
         Bearing,

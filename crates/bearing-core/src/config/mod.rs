@@ -159,6 +159,109 @@ impl std::str::FromStr for GapReading {
     }
 }
 
+/// How eq. (20)'s `theta~_i = tan^-1(R_y / R_x)` is evaluated (docs/DESIGN.md,
+/// "Readings of the model's text"): quadrant-correct, or as a principal-value
+/// arctangent (Matlab's `atan`), which is off by pi wherever `R_x < 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum AngleReading {
+    /// `atan2(R_y, R_x)`: theta~ points from O to the ball centre (eqs. 20-23 as
+    /// geometry, the project's reading).
+    #[default]
+    Atan2,
+    /// `atan(R_y / R_x)` in (-pi/2, pi/2), eqs. (21)-(23) then applied as printed:
+    /// for a ball with `R_x < 0` the point R_t falls on the inner side of the ball
+    /// (`|R_t| = |R_c| - r_b`), so `delta = |R_c| - r_mean - 2 r_b - c/2 < 0` and
+    /// that ball never carries load (its force direction is reversed too, but its
+    /// force is zero). Only the balls right of the outer-ring centre push, all
+    /// towards -x, so the rotor needs the support stiffness for equilibrium in x.
+    Atan,
+}
+
+impl AngleReading {
+    /// The names a parameter file and `--set` use.
+    pub const NAMES: &'static [&'static str] = &["atan2", "atan"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            AngleReading::Atan2 => "atan2",
+            AngleReading::Atan => "atan",
+        }
+    }
+
+    pub fn is_default(&self) -> bool {
+        *self == AngleReading::default()
+    }
+}
+
+impl std::str::FromStr for AngleReading {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "atan2" => Ok(AngleReading::Atan2),
+            "atan" => Ok(AngleReading::Atan),
+            other => Err(format!(
+                "angle reading `{other}` is not known: allowed are `atan2` and `atan`"
+            )),
+        }
+    }
+}
+
+/// The clearance the traditional model subtracts from `u cos theta + v sin theta`
+/// (docs/DESIGN.md, "Readings of the model's text"). Eq. (17) puts c/2 on the outer
+/// radius, so the centred rotor has c/2 on every ball in both models ("half"). The
+/// collinear model of the literature it is compared with (Harsha; Tiwari et al.)
+/// writes `delta = x cos theta + y sin theta - gamma` with the clearance itself;
+/// if the authors' traditional code subtracted their c there ("full"), the
+/// traditional rotor has twice the improved one's clearance, and the two models
+/// differ at first order in c. The improved model is not affected by this key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum TraditionalClearance {
+    /// `delta = u cos theta + v sin theta - c/2` (r_outer = r_mean + r_b + c/2, eq. 17).
+    #[default]
+    Half,
+    /// `delta = u cos theta + v sin theta - c` (r_outer = r_mean + r_b + c).
+    Full,
+}
+
+impl TraditionalClearance {
+    /// The names a parameter file and `--set` use.
+    pub const NAMES: &'static [&'static str] = &["half", "full"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TraditionalClearance::Half => "half",
+            TraditionalClearance::Full => "full",
+        }
+    }
+
+    /// The clearance subtracted, in units of the model's diametral gap c.
+    pub fn gap_fraction(self) -> f64 {
+        match self {
+            TraditionalClearance::Half => 0.5,
+            TraditionalClearance::Full => 1.0,
+        }
+    }
+
+    pub fn is_default(&self) -> bool {
+        *self == TraditionalClearance::default()
+    }
+}
+
+impl std::str::FromStr for TraditionalClearance {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "half" => Ok(TraditionalClearance::Half),
+            "full" => Ok(TraditionalClearance::Full),
+            other => Err(format!(
+                "traditional clearance `{other}` is not known: allowed are `half` and `full`"
+            )),
+        }
+    }
+}
+
 /// Where the radial load W comes from. The paper's eq. (1) has none; a rotor needs
 /// one to stay in contact at low speed (docs/DESIGN.md §1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -245,6 +348,15 @@ pub struct Bearing {
     /// How `gap_um` is read (absent: diametral).
     #[serde(default)]
     pub gap_reading: GapReading,
+    /// How eq. (20)'s arctangent is read (absent: atan2). Left out of records at
+    /// its default, so that records made before the key existed stay valid; a
+    /// parameter file ([`Params::to_toml_string`]) always shows it.
+    #[serde(default, skip_serializing_if = "AngleReading::is_default")]
+    pub angle_reading: AngleReading,
+    /// The traditional model's clearance (absent: half, eq. 17); as `angle_reading`
+    /// in records and files.
+    #[serde(default, skip_serializing_if = "TraditionalClearance::is_default")]
+    pub traditional_clearance: TraditionalClearance,
     /// Hertz constant C_b in N/m^1.5, given directly (eq. 9) ...
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hertz_constant: Option<f64>,
@@ -372,8 +484,33 @@ impl Params {
         }
     }
 
+    /// The set as a complete parameter file. The reading keys that records leave
+    /// out at their defaults (`angle_reading`, `traditional_clearance`) are written
+    /// here in any case, after `gap_reading`, so that a file shows every key.
     pub fn to_toml_string(&self) -> String {
-        toml::to_string(self).expect("Params serialises to TOML")
+        let text = toml::to_string(self).expect("Params serialises to TOML");
+        let b = &self.bearing;
+        let mut missing = String::new();
+        if b.angle_reading.is_default() {
+            missing += &format!("angle_reading = \"{}\"\n", b.angle_reading.name());
+        }
+        if b.traditional_clearance.is_default() {
+            missing += &format!(
+                "traditional_clearance = \"{}\"\n",
+                b.traditional_clearance.name()
+            );
+        }
+        if missing.is_empty() {
+            return text;
+        }
+        let anchor = format!("gap_reading = \"{}\"\n", b.gap_reading.name());
+        match text.find(&anchor) {
+            Some(at) => {
+                let end = at + anchor.len();
+                format!("{}{missing}{}", &text[..end], &text[end..])
+            }
+            None => unreachable!("[bearing] always has gap_reading"),
+        }
     }
 
     /// Apply one `KEY=VALUE` override and validate the result.
@@ -534,6 +671,30 @@ mod tests {
             p.set("nope", "1"),
             Err(ParamError::UnknownKey { .. })
         ));
+    }
+
+    #[test]
+    fn the_reading_keys_are_set_shown_and_left_out_of_records_at_their_defaults() {
+        let p = Params::paper();
+        let text = p.to_toml_string();
+        assert!(
+            text.contains("gap_reading = \"diametral\"\nangle_reading = \"atan2\"\ntraditional_clearance = \"half\"\n"),
+            "{text}"
+        );
+        // Records (JSON) made before the keys existed stay as they were.
+        let json = serde_json::to_string(&p).unwrap();
+        assert!(!json.contains("angle_reading") && !json.contains("traditional_clearance"));
+        let q = p
+            .with_overrides(&["angle_reading=atan", "traditional_clearance=full"])
+            .unwrap();
+        assert_eq!(q.bearing.angle_reading, AngleReading::Atan);
+        assert_eq!(q.bearing.traditional_clearance, TraditionalClearance::Full);
+        let json = serde_json::to_string(&q).unwrap();
+        assert!(json.contains("\"angle_reading\":\"atan\""), "{json}");
+        let text = q.to_toml_string();
+        assert_eq!(text.matches("angle_reading").count(), 1, "{text}");
+        assert_eq!(Params::from_toml_str(&text, "round trip").unwrap(), q);
+        assert!(p.set("angle_reading", "tan").is_err());
     }
 
     #[test]

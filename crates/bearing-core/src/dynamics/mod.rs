@@ -29,6 +29,7 @@ pub mod classify;
 pub mod compare;
 pub mod defect_scan;
 pub mod lyapunov;
+pub mod modes;
 pub mod observe;
 pub mod poincare;
 pub mod run;

@@ -28,7 +28,7 @@ pub mod hertz;
 pub mod kinematics;
 
 pub use crate::config::ContactModel;
-use crate::config::{LoadReading, Params};
+use crate::config::{AngleReading, LoadReading, Params, TraditionalClearance};
 use crate::solver::System;
 pub use defect::{DefectError, DefectKind, DefectModel, DefectParams};
 pub use kinematics::CharacteristicFrequencies;
@@ -117,6 +117,10 @@ pub struct RotorBearing {
     pub load: f64,
     /// A localized defect, none by default; set it with [`RotorBearing::set_defect`].
     pub defect: Option<DefectModel>,
+    /// How eq. (20)'s arctangent is read (improved model only).
+    pub angle_reading: AngleReading,
+    /// The clearance the traditional model subtracts (traditional model only).
+    pub traditional_clearance: TraditionalClearance,
 }
 
 impl RotorBearing {
@@ -169,6 +173,8 @@ impl RotorBearing {
                 LoadReading::Weight => p.rotor.mass_kg * STANDARD_GRAVITY,
             },
             defect: None,
+            angle_reading: p.bearing.angle_reading,
+            traditional_clearance: p.bearing.traditional_clearance,
         };
         model
             .set_defect(&DefectParams::from_config(&p.defect))
@@ -214,8 +220,15 @@ impl RotorBearing {
     fn deformation(&self, q: [f64; 2], e: [f64; 2]) -> (f64, [f64; 2]) {
         let half_gap = 0.5 * self.bearing.gap;
         match self.model {
-            // Traditional: O, I and the contact collinear along e_i.
-            ContactModel::Traditional => (q[0] * e[0] + q[1] * e[1] - half_gap, e),
+            // Traditional: O, I and the contact collinear along e_i; the clearance
+            // c/2 of eq. (17), or c under `traditional_clearance = "full"`.
+            ContactModel::Traditional => {
+                let clearance = match self.traditional_clearance {
+                    TraditionalClearance::Half => half_gap,
+                    TraditionalClearance::Full => self.bearing.gap,
+                };
+                (q[0] * e[0] + q[1] * e[1] - clearance, e)
+            }
             // Improved, eqs. (18)-(23): R_c = q + r_mean e_i; delta = |R_c| - r_mean - c/2
             // written as (2 r_mean q.e + |q|^2) / (|R_c| + r_mean) - c/2 to avoid
             // cancellation; the force acts along R_c / |R_c| = (cos, sin) theta~_i.
@@ -226,6 +239,12 @@ impl RotorBearing {
                 let qe = q[0] * e[0] + q[1] * e[1];
                 let qq = q[0] * q[0] + q[1] * q[1];
                 let delta = (2.0 * r * qe + qq) / (norm + r) - half_gap;
+                if self.angle_reading == AngleReading::Atan && rc[0] < 0.0 {
+                    // atan(R_y/R_x) = theta~ - pi: R_t = R_c - r_b R_c/|R_c| (eqs.
+                    // 21-22), so |R_t| - r_outer = delta - 2 r_b, along -R_c/|R_c|.
+                    let rb2 = 2.0 * self.bearing.r_ball;
+                    return (delta - rb2, [-rc[0] / norm, -rc[1] / norm]);
+                }
                 (delta, [rc[0] / norm, rc[1] / norm])
             }
         }
@@ -316,8 +335,12 @@ impl RotorBearing {
                 let delta = delta - defect_drop;
                 let r = self.bearing.r_mean;
                 let centre = [q[0] + r * e[0], q[1] + r * e[1]];
-                // theta~ from the outer-ring centre (eq. 20), atan2 for the quadrant.
-                let theta_tilde = centre[1].atan2(centre[0]);
+                // theta~ from the outer-ring centre (eq. 20): atan2 for the quadrant,
+                // or the principal value under `angle_reading = "atan"`.
+                let theta_tilde = match self.angle_reading {
+                    AngleReading::Atan2 => centre[1].atan2(centre[0]),
+                    AngleReading::Atan => (centre[1] / centre[0]).atan(),
+                };
                 let rb = self.bearing.r_ball;
                 let (ct, st) = (theta_tilde.cos(), theta_tilde.sin());
                 let mag = if delta > 0.0 {
@@ -413,6 +436,78 @@ mod tests {
         let paper = RotorBearing::from_params(&Params::paper());
         assert_eq!(paper.bearing.gap, Params::paper().bearing.gap_um * 1e-6);
         assert_eq!(paper.load, Params::paper().operating.radial_load_n);
+    }
+
+    #[test]
+    fn the_atan_reading_unloads_the_balls_left_of_the_outer_ring_centre() {
+        // Pushed 3 gaps down-left, with the cage at 0: ball 5 (225 degrees, R_x < 0)
+        // and ball 6 (270 degrees, R_x = u + 0 < 0) are loaded under atan2; under
+        // atan their R_t falls inside the ball, delta = delta_atan2 - 2 r_b, no load;
+        // ball 7 (315 degrees, R_x > 0) is the same to the bit.
+        let mut p = Params::paper();
+        let atan2 = RotorBearing::from_params(&p);
+        p.bearing.angle_reading = AngleReading::Atan;
+        let atan = RotorBearing::from_params(&p);
+        let c = atan2.bearing.gap;
+        let q = [-c, -3.0 * c];
+        let (a, b) = (atan2.ball_contacts(0.0, q), atan.ball_contacts(0.0, q));
+        for i in [5, 6] {
+            assert!(a[i].centre[0] < 0.0 && a[i].deformation > 0.0, "{:?}", a[i]);
+            let want = a[i].deformation - 2.0 * atan2.bearing.r_ball;
+            assert!((b[i].deformation - want).abs() < 1e-15, "{:?}", b[i]);
+            assert_eq!(b[i].force, [0.0, 0.0]);
+            // theta~ is off by pi there (eq. 20 as a principal value).
+            let d = (a[i].theta_tilde - b[i].theta_tilde).rem_euclid(2.0 * PI);
+            assert!((d - PI).abs() < 1e-12, "{d}");
+        }
+        assert!(a[7].centre[0] > 0.0 && a[7].deformation > 0.0);
+        assert_eq!(a[7].deformation.to_bits(), b[7].deformation.to_bits());
+        let (fa, fb) = (atan2.bearing_force(0.0, q), atan.bearing_force(0.0, q));
+        // Without the left balls the bearing pushes the rotor less to the right.
+        assert!(fb[0] < fa[0] - 1.0, "{fa:?} {fb:?}");
+        // The traditional model has no theta~: the key changes no bit of it.
+        p.operating.model = ContactModel::Traditional;
+        let trad_atan = RotorBearing::from_params(&p);
+        p.bearing.angle_reading = AngleReading::Atan2;
+        let trad = RotorBearing::from_params(&p);
+        assert_eq!(
+            trad.bearing_force(0.0, q).map(f64::to_bits),
+            trad_atan.bearing_force(0.0, q).map(f64::to_bits)
+        );
+    }
+
+    #[test]
+    fn the_full_traditional_clearance_doubles_the_clearance_of_the_traditional_model_only() {
+        let mut p = Params::paper();
+        p.operating.model = ContactModel::Traditional;
+        let half = RotorBearing::from_params(&p);
+        p.bearing.traditional_clearance = TraditionalClearance::Full;
+        let full = RotorBearing::from_params(&p);
+        let c = half.bearing.gap;
+        // Centred: c/2 on every ball under half, c under full.
+        for (h, f) in half
+            .ball_contacts(0.01, [0.0, 0.0])
+            .iter()
+            .zip(full.ball_contacts(0.01, [0.0, 0.0]))
+        {
+            assert!((h.deformation + c / 2.0).abs() < 1e-18);
+            assert!((f.deformation + c).abs() < 1e-18);
+        }
+        // Straight down by 0.75 c: ball 6 (270 degrees at t = 0) is loaded by c/4
+        // under half and free under full.
+        let q = [0.0, -0.75 * c];
+        assert!(half.bearing_force(0.0, q)[1] > 0.0);
+        assert_eq!(full.bearing_force(0.0, q), [0.0, 0.0]);
+        // The improved model does not read the key.
+        p.operating.model = ContactModel::Improved;
+        let a = RotorBearing::from_params(&p);
+        p.bearing.traditional_clearance = TraditionalClearance::Half;
+        let b = RotorBearing::from_params(&p);
+        let q = [1e-6, -9e-6];
+        assert_eq!(
+            a.bearing_force(0.0, q).map(f64::to_bits),
+            b.bearing_force(0.0, q).map(f64::to_bits)
+        );
     }
 
     #[test]

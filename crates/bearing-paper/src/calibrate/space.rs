@@ -337,6 +337,27 @@ mod tests {
     }
 
     #[test]
+    fn the_untried_readings_can_be_freed_like_gap_reading() {
+        use bearing_core::config::{AngleReading, TraditionalClearance};
+        let set = ClaimSet::embedded();
+        let base = Params::paper();
+        let free = [
+            "angle_reading=atan2|atan".to_string(),
+            "traditional_clearance=half|full".to_string(),
+            "gap_reading=diametral|radial".to_string(),
+        ];
+        let space = Space::parse(&free, &[], &base, &set).unwrap();
+        let (p, _) = space.at(&base, &[0.0, 0.0, 0.0]).unwrap();
+        assert_eq!(p.bearing.angle_reading, AngleReading::Atan2);
+        assert_eq!(p.bearing.traditional_clearance, TraditionalClearance::Half);
+        let (p, _) = space.at(&base, &[0.9, 0.7, 0.2]).unwrap();
+        assert_eq!(p.bearing.angle_reading, AngleReading::Atan);
+        assert_eq!(p.bearing.traditional_clearance, TraditionalClearance::Full);
+        let bad = Space::parse(&["angle_reading=atan2|tan".into()], &[], &base, &set);
+        assert!(bad.unwrap_err().to_string().contains("tan"));
+    }
+
+    #[test]
     fn integer_parameters_are_rounded() {
         let p = set_param(&Params::paper(), "balls", &Value::Number(8.6)).unwrap();
         assert_eq!(p.bearing.balls, 9);
