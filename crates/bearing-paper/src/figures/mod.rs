@@ -21,6 +21,7 @@
 //! | fig20 | beyond the paper: the calibration's conflict matrix | [`conflicts`] |
 //! | fig21-fig23 | beyond the paper: localized defects, envelope analysis | [`defects`] |
 //! | fig24 | beyond the paper: the paper-profile regime map (committed data) | [`bifurcation`] |
+//! | fig25 | beyond the paper: the Campbell diagram (modes against speed) | [`campbell`] |
 //!
 //! The generators draw what [`crate::analysis`] measured; the drawing kits are
 //! [`render`] (canvas, font, text with subscripts, palette), [`plot`] (charts: axes,
@@ -28,6 +29,7 @@
 //! model-coordinate drawing).
 
 pub mod bifurcation;
+pub mod campbell;
 pub mod conflicts;
 pub mod defects;
 pub mod labels;
@@ -233,7 +235,7 @@ const fn fig(
 }
 
 /// The registry: one id, one generator, in id order.
-static FIGURES: [Figure; 24] = [
+static FIGURES: [Figure; 25] = [
     fig(
         "fig01",
         "Fig. 1",
@@ -357,6 +359,12 @@ static FIGURES: [Figure; 24] = [
         "beyond the paper",
         "Regime map: speed x gap, 50 rpm x 1 um (committed map)",
         bifurcation::fig24,
+    ),
+    fig(
+        "fig25",
+        "beyond the paper (modes)",
+        "Campbell diagram: natural frequencies and excitation lines against speed",
+        campbell::fig25,
     ),
 ];
 
