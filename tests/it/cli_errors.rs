@@ -374,7 +374,8 @@ fn the_parameter_file_format_is_unchanged() {
     // `bearing params` prints the paper's set in the file format; these are the
     // bytes it printed before the parameter table (sections, order, number forms,
     // as the serde structs and the toml crate write them), plus the two readings of
-    // the paper's text that became keys (`load_reading`, `gap_reading`).
+    // the paper's text that became keys (`load_reading`, `gap_reading`), and the two
+    // more of issue 18 (`angle_reading`, `traditional_clearance`).
     let (code, out, err) = params_cmd(&[]);
     assert_eq!(code, Some(0), "{err}");
     assert_eq!(
@@ -382,7 +383,8 @@ fn the_parameter_file_format_is_unchanged() {
         "[operating]\nspeed_rpm = 280.0\nradial_load_n = 5.886\nload_reading = \"given\"\nmodel = \"improved\"\n\n\
          [rotor]\nmass_kg = 0.6\ndamping_ns_per_m = 250.0\nstiffness_n_per_m = 0.0\n\
          eccentricity_um = 10.0\n\n[bearing]\nballs = 8\npitch_diameter_mm = 50.8\n\
-         ball_diameter_mm = 6.35\ngap_um = 10.0\ngap_reading = \"diametral\"\nhertz_constant = 13340000000.0\n\n\
+         ball_diameter_mm = 6.35\ngap_um = 10.0\ngap_reading = \"diametral\"\nangle_reading = \"atan2\"\n\
+         traditional_clearance = \"half\"\nhertz_constant = 13340000000.0\n\n\
          [solver]\nrel_tol = 0.000001\nabs_tol_nm = 0.001\n"
     );
 }
