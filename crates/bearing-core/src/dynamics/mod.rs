@@ -31,6 +31,7 @@ pub mod defect_scan;
 pub mod exponents;
 pub mod lattice;
 pub mod lyapunov;
+pub mod modes;
 pub mod observe;
 pub mod poincare;
 pub mod run;
