@@ -2,8 +2,8 @@
 //! parameter sweeps and the classification of each response.
 //!
 //! One observation path: [`observe`] samples a running [`run::Simulation`] at the
-//! instants of a [`poincare::Strobe`], follows it with a [`lyapunov::LyapunovTracker`]
-//! and classifies what it saw ([`classify`]); [`steady::analyse`] (one operating
+//! instants of a [`poincare::Strobe`], follows it with the two tangent vectors of
+//! [`exponents::RotorExponents`] and classifies what it saw ([`classify`]); [`steady::analyse`] (one operating
 //! point, with its time series and spectrum) and [`sweep`] (warm-started chains of
 //! points) both measure through it, and both report an [`observe::Observation`].
 //! Their reports (CSV, JSON, text) are in `bearing_campaign::report`; the signal
