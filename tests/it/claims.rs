@@ -43,7 +43,7 @@ samples = 20
 /// One claim: id, run and the body of its `[claim.check]` table.
 fn claim(id: &str, run: &str, check: &str) -> String {
     format!(
-        "[[claim]]\nid = \"{id}\"\ngroup = \"g\"\nfigure = \"-\"\npaper = \"-\"\nrun = \"{run}\"\n[claim.check]\n{check}\n"
+        "[[claim]]\nid = \"{id}\"\ngroup = \"g\"\nfigure = \"-\"\npaper = \"-\"\nquote = \"-\"\nrun = \"{run}\"\n[claim.check]\n{check}\n"
     )
 }
 
@@ -67,7 +67,7 @@ fn outputs() -> &'static Outputs {
                 "compare",
                 "measure = \"phase_difference\"\nmin_degrees = 1.0",
             ),
-            claim("s", "sweep", "measure = \"hysteresis\"\nmin_values = 1"),
+            claim("s", "sweep", "measure = \"jumps\"\ndirection = \"up\"\nfrom = 0.0\nto = 6000.0\nmin_jumps = 1\nmin_ratio = 1.5\nmin_step = 0.1"),
         ]);
         claims::run_all(&probe, &Params::paper(), Profile::Quick).unwrap()
     })
@@ -269,11 +269,32 @@ fn the_committed_claims_file_reads() {
 }
 
 #[test]
+fn a_claim_without_the_papers_words_is_refused() {
+    let text = format!(
+        "{RUNS}\n{}",
+        claim(
+            "x",
+            "point",
+            "measure = \"strongest_line\"\nline = \"f_vc\""
+        )
+    )
+    .replace("quote = \"-\"", "quote = \"  \"");
+    let err = ClaimSet::parse(&text, "test").unwrap_err().to_string();
+    assert!(
+        err.contains("claim `x`") && err.contains("`quote`"),
+        "{err}"
+    );
+    let without = text.replace("quote = \"  \"\n", "");
+    let err = ClaimSet::parse(&without, "test").unwrap_err().to_string();
+    assert!(err.contains("quote"), "{err}");
+}
+
+#[test]
 fn a_check_on_the_wrong_kind_of_run_is_refused() {
     let err = ClaimSet::parse(
         &format!(
             "{RUNS}\n{}",
-            claim("x", "point", "measure = \"hysteresis\"\nmin_values = 1")
+            claim("x", "point", "measure = \"jumps\"\ndirection = \"up\"\nfrom = 0.0\nto = 6000.0\nmin_jumps = 1\nmin_ratio = 1.5\nmin_step = 0.1")
         ),
         "test",
     )
@@ -286,7 +307,7 @@ fn a_check_on_the_wrong_kind_of_run_is_refused() {
     let err = ClaimSet::parse(
         &format!(
             "{RUNS}\n{}",
-            claim("x", "nosuch", "measure = \"hysteresis\"\nmin_values = 1")
+            claim("x", "nosuch", "measure = \"jumps\"\ndirection = \"up\"\nfrom = 0.0\nto = 6000.0\nmin_jumps = 1\nmin_ratio = 1.5\nmin_step = 0.1")
         ),
         "test",
     )

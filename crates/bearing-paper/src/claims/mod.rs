@@ -18,9 +18,9 @@
 //! evaluation takes them as [`Readings`]. The regime reading says what "periodic",
 //! "quasi-periodic" and "chaotic" mean for a value of a sweep: the classifier's strict
 //! class ([`RegimeReading::Strict`]), or what the bifurcation diagram shows at that
-//! value ([`RegimeReading::Visual`]): one line when the VC-section points spread over
-//! less than [`VISUAL_LINE_FRACTION`] of the diagram's Y range, chaotic when the
-//! strict class is, quasi-periodic otherwise. Readings of the model itself (the gap
+//! value ([`RegimeReading::Visual`]): periodic when the VC-section points make a few
+//! dots (at most [`VISUAL_MAX_DOTS`], each within [`VISUAL_LINE_FRACTION`] of the
+//! diagram's Y range), chaotic when the strict class is, quasi-periodic otherwise. Readings of the model itself (the gap
 //! convention, the radial load) are parameters of the parameter set.
 
 pub mod check;
@@ -44,9 +44,15 @@ pub const CLAIMS_TOML: &str = include_str!("../../../../paper/claims.toml");
 /// outweighs ten near misses in a search.
 pub const MAX_DISTANCE: f64 = 10.0;
 
-/// A section spreading over less than this fraction of the bifurcation diagram's Y
-/// range reads as one line: about a line width plus a marker on a printed figure.
+/// Section points closer than this fraction of the bifurcation diagram's Y range make
+/// one dot: about a line width plus a marker on a printed figure.
 pub const VISUAL_LINE_FRACTION: f64 = 0.02;
+
+/// A column of at most this many dots reads as periodic ("multiple periodic", as the
+/// paper says of Fig. 11); more, or a stroke wider than a dot, reads as a band. A
+/// period-1 response at the forcing period of Bn = 3.5 shows 7 dots at the VC
+/// section, a period-2 one 14.
+pub const VISUAL_MAX_DOTS: usize = 16;
 
 pub use crate::Profile;
 
@@ -124,8 +130,13 @@ pub struct Claim {
     /// claims hold.
     pub group: String,
     pub figure: String,
-    /// The paper's words, short.
+    /// The claim in a few words of ours.
     pub paper: String,
+    /// The paper's words it encodes, exactly as printed (its place is `figure`).
+    pub quote: String,
+    /// What the claim assumes that the paper does not say, if anything.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub assumption: Option<String>,
     /// The run that measures it (a key of `[runs]`).
     pub run: String,
     pub check: Check,
@@ -271,6 +282,12 @@ impl ClaimSet {
             c.check
                 .validate()
                 .map_err(|m| file_err(format!("claim `{}`: {m}", c.id)))?;
+            if c.quote.trim().is_empty() {
+                return Err(file_err(format!(
+                    "claim `{}` has no `quote` (the paper's words it encodes)",
+                    c.id
+                )));
+            }
         }
         for profile in [Profile::Quick, Profile::Paper] {
             for name in set.runs.keys() {
@@ -361,8 +378,15 @@ pub struct Judged {
     pub group: String,
     pub figure: String,
     pub paper: String,
+    pub quote: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub assumption: Option<String>,
     pub run: String,
     pub measure: &'static str,
+    /// The regime reading the verdict used: `strict` for a point's class, the
+    /// evaluation's for a sweep's classes, none for a spectrum or a response.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub regime_reading: Option<RegimeReading>,
     #[serde(flatten)]
     pub outcome: Outcome,
 }
@@ -439,8 +463,11 @@ pub fn judge_all(
             group: c.group.clone(),
             figure: c.figure.clone(),
             paper: c.paper.clone(),
+            quote: c.quote.clone(),
+            assumption: c.assumption.clone(),
             run: c.run.clone(),
             measure: c.check.name(),
+            regime_reading: c.check.regime_reading(readings),
             outcome: c.check.judge(&c.run, outputs, readings),
         })
         .collect();

@@ -96,8 +96,9 @@ pub fn json(e: &Evaluation, params: &Params) -> serde_json::Value {
 /// Markdown table rows from an evaluation's JSON (as written by [`json`]), so that the
 /// committed report can be regenerated from the committed JSON alone.
 pub fn markdown_table(evaluation: &serde_json::Value) -> String {
-    let mut s =
-        String::from("| id | paper | measured here | holds? | distance |\n|---|---|---|---|---|\n");
+    let mut s = String::from(
+        "| id | the paper's words | measured here | holds? | distance |\n|---|---|---|---|---|\n",
+    );
     let cell = |v: &serde_json::Value| v.as_str().unwrap_or("").replace('|', "\\|");
     for c in evaluation["claims"].as_array().into_iter().flatten() {
         let pass = c["pass"].as_bool().unwrap_or(false);
@@ -105,11 +106,14 @@ pub fn markdown_table(evaluation: &serde_json::Value) -> String {
         if let Some(strict) = c["strict"].as_str() {
             let _ = write!(measured, " (strict: {})", strict.replace('|', "\\|"));
         }
+        if let Some(reading) = c["regime_reading"].as_str() {
+            let _ = write!(measured, " [{reading} reading]");
+        }
         let _ = writeln!(
             s,
-            "| `{}` | {} ({}) | {} | {} | {:.3} |",
+            "| `{}` | “{}” ({}) | {} | {} | {:.3} |",
             cell(&c["id"]),
-            cell(&c["paper"]),
+            cell(&c["quote"]),
             cell(&c["figure"]),
             measured,
             if pass { "yes" } else { "**no**" },

@@ -29,7 +29,7 @@ pub mod sweep;
 mod tests;
 
 use super::runs::{RunKind, RunOutput};
-use super::{Readings, MAX_DISTANCE};
+use super::{Readings, RegimeReading, MAX_DISTANCE};
 use bearing_core::dynamics::classify::Regime;
 use bearing_core::dynamics::sweep::Direction;
 use bearing_core::signal::spectrum::Label;
@@ -62,9 +62,9 @@ impl fmt::Display for Line {
 }
 
 /// A regime as the claims name it. The strict reading gives every class but
-/// `quasi-periodic`, which is the visual reading's band (not one line in the
+/// `quasi-periodic`, which is the visual reading's band (not a few dots in the
 /// bifurcation diagram, not chaotic; [`sweep::visual_class`]); the visual reading
-/// gives `equilibrium`, `periodic` (one line), `quasi-periodic`, `chaotic` and
+/// gives `equilibrium`, `periodic` (a few dots), `quasi-periodic`, `chaotic` and
 /// `escape`. A claim of the paper's "quasi-periodic" lists both `torus` (strict) and
 /// `quasi-periodic` (visual), so that it means in each reading what that reading can
 /// tell.
@@ -151,8 +151,26 @@ pub enum Check {
     LineAbsent { line: Line, max_relative: f64 },
     /// The line's relative amplitude grows strictly along `runs` (point runs).
     LineGrows { line: Line, runs: Vec<String> },
+    /// The summed relative amplitude of the combination lines (`a f_vc + b f_r`, a
+    /// and b both non-zero, among the spectrum's peaks) grows strictly along `runs`.
+    CombinationsGrow { runs: Vec<String> },
+    /// The line's lead over the strongest other line (their amplitude ratio) falls
+    /// strictly along `runs`.
+    DominanceFalls { line: Line, runs: Vec<String> },
     /// The strongest line is a combination `a f_vc + b f_r` with `a, b` both non-zero.
     StrongestIsCombination {},
+    /// The strongest peak lies below the frequency of `line`.
+    StrongestBelow { line: Line },
+    /// Every peak reaching `min_relative` of the strongest is a whole multiple of
+    /// `line`.
+    OnlyMultiples { line: Line, min_relative: f64 },
+    /// A peak reaching `min_relative` of the strongest sits at a fraction `k / q` of
+    /// f_r below f_r (`1 <= k < q <= max_denominator`): a subharmonic, the paper's
+    /// "frequency division".
+    FractionalLine {
+        max_denominator: u32,
+        min_relative: f64,
+    },
     /// A point's regime is one of `classes`.
     Class { classes: Vec<Class> },
     /// The first value of a sweep direction whose class is not in `from_classes` lies
@@ -163,12 +181,16 @@ pub enum Check {
         target: f64,
         tolerance: f64,
     },
-    /// The first value whose class is in `classes` lies within `tolerance` of `target`.
+    /// The first value whose class is in `classes`, and stays so for `sustain` (in
+    /// the parameter's units; 0: the first such value), lies within `tolerance` of
+    /// `target`.
     FirstClass {
         direction: Way,
         classes: Vec<Class>,
         target: f64,
         tolerance: f64,
+        #[serde(default)]
+        sustain: f64,
     },
     /// Of the values in `[from, to]`, at least `min_fraction` have a class in `classes`.
     Fraction {
@@ -178,8 +200,28 @@ pub enum Check {
         classes: Vec<Class>,
         min_fraction: f64,
     },
-    /// Up and down sweeps differ (stable vs unstable) at `min_values` values at least.
-    Hysteresis { min_values: usize },
+    /// Between `min_jumps` and `max_jumps` (when given) jumps among the values in
+    /// `[from, to]`: neighbouring values, neither chaotic, escaped nor at rest, whose
+    /// peak-to-peak Y differ by a factor `min_ratio` and by `min_step` of the
+    /// direction's largest peak-to-peak Y.
+    Jumps {
+        direction: Way,
+        from: f64,
+        to: f64,
+        min_jumps: usize,
+        #[serde(default)]
+        max_jumps: Option<usize>,
+        min_ratio: f64,
+        min_step: f64,
+    },
+    /// The section's spread at some value of `band` departs from the median spread
+    /// of the values of `reference` outside the band by `min_deviation` of it.
+    LocalFluctuation {
+        direction: Way,
+        band: [f64; 2],
+        reference: [f64; 2],
+        min_deviation: f64,
+    },
     /// Mean peak-to-peak Y over `band` is `min_ratio` times that over `reference`.
     ResponseRatio {
         direction: Way,
@@ -189,8 +231,11 @@ pub enum Check {
     },
     /// At least `min_windows` runs of stable values, and at most
     /// `max_stable_fraction` of the values stable.
+    /// Only values from `from` on count, when it is given.
     StableWindows {
         direction: Way,
+        #[serde(default)]
+        from: Option<f64>,
         min_windows: usize,
         max_stable_fraction: f64,
     },
@@ -201,6 +246,9 @@ pub enum Check {
     /// The dominant line's amplitudes differ by `min_relative` at least.
     AmplitudeDifference { min_relative: f64 },
 }
+
+/// The least distance of a claim that fails.
+pub const MIN_MISS: f64 = 0.01;
 
 /// What one claim measured, and the verdict.
 #[derive(Debug, Clone, Serialize)]
@@ -218,13 +266,15 @@ pub struct Outcome {
 }
 
 impl Outcome {
-    /// An outcome with its distance clamped to `0..=MAX_DISTANCE` (0 when it passes,
-    /// [`MAX_DISTANCE`] when the miss is not a finite number).
+    /// An outcome with its distance clamped to `MIN_MISS..=MAX_DISTANCE` (0 when it
+    /// passes, [`MAX_DISTANCE`] when the miss is not a finite number): a claim that
+    /// fails never counts as one that holds, even where its measure sits right at the
+    /// boundary (a torus whose section repeats within the clustering tolerance).
     pub fn new(measured: String, value: f64, pass: bool, distance: f64) -> Outcome {
         let distance = if pass {
             0.0
         } else if distance.is_finite() {
-            distance.clamp(0.0, MAX_DISTANCE)
+            distance.clamp(MIN_MISS, MAX_DISTANCE)
         } else {
             MAX_DISTANCE
         };
@@ -251,12 +301,18 @@ impl Check {
             Check::LinesPresent { .. } => "lines_present",
             Check::LineAbsent { .. } => "line_absent",
             Check::LineGrows { .. } => "line_grows",
+            Check::CombinationsGrow { .. } => "combinations_grow",
+            Check::DominanceFalls { .. } => "dominance_falls",
             Check::StrongestIsCombination {} => "strongest_is_combination",
+            Check::StrongestBelow { .. } => "strongest_below",
+            Check::OnlyMultiples { .. } => "only_multiples",
+            Check::FractionalLine { .. } => "fractional_line",
             Check::Class { .. } => "class",
             Check::FirstDeparture { .. } => "first_departure",
             Check::FirstClass { .. } => "first_class",
             Check::Fraction { .. } => "fraction",
-            Check::Hysteresis { .. } => "hysteresis",
+            Check::Jumps { .. } => "jumps",
+            Check::LocalFluctuation { .. } => "local_fluctuation",
             Check::ResponseRatio { .. } => "response_ratio",
             Check::StableWindows { .. } => "stable_windows",
             Check::SameDominant { .. } => "same_dominant",
@@ -273,7 +329,12 @@ impl Check {
             | Check::LinesPresent { .. }
             | Check::LineAbsent { .. }
             | Check::LineGrows { .. }
+            | Check::CombinationsGrow { .. }
+            | Check::DominanceFalls { .. }
             | Check::StrongestIsCombination {}
+            | Check::StrongestBelow { .. }
+            | Check::OnlyMultiples { .. }
+            | Check::FractionalLine { .. }
             | Check::Class { .. } => RunKind::Point,
             Check::SameDominant { .. }
             | Check::PhaseDifference { .. }
@@ -282,10 +343,27 @@ impl Check {
         }
     }
 
+    /// The regime reading its verdict uses under `readings` (see [`Judged`]).
+    ///
+    /// [`Judged`]: crate::claims::Judged
+    pub fn regime_reading(&self, readings: Readings) -> Option<RegimeReading> {
+        match self {
+            Check::Class { .. } => Some(RegimeReading::Strict),
+            Check::FirstDeparture { .. }
+            | Check::FirstClass { .. }
+            | Check::Fraction { .. }
+            | Check::Jumps { .. }
+            | Check::StableWindows { .. } => Some(readings.regime),
+            _ => None,
+        }
+    }
+
     /// The runs the check reads: its claim's run, or its own list.
     pub fn runs<'a>(&'a self, run: &'a str) -> Vec<&'a str> {
         match self {
-            Check::LineGrows { runs, .. } => runs.iter().map(String::as_str).collect(),
+            Check::LineGrows { runs, .. }
+            | Check::CombinationsGrow { runs }
+            | Check::DominanceFalls { runs, .. } => runs.iter().map(String::as_str).collect(),
             _ => vec![run],
         }
     }
@@ -301,20 +379,49 @@ impl Check {
                 fraction("min_relative", *min_relative)
             }
             Check::LineAbsent { max_relative, .. } => fraction("max_relative", *max_relative),
-            Check::LineGrows { runs, .. } if runs.len() < 2 => {
+            Check::LineGrows { runs, .. }
+            | Check::CombinationsGrow { runs }
+            | Check::DominanceFalls { runs, .. }
+                if runs.len() < 2 =>
+            {
                 Err("`runs` needs at least two runs".into())
+            }
+            Check::OnlyMultiples { min_relative, .. } => fraction("min_relative", *min_relative),
+            Check::FractionalLine {
+                max_denominator,
+                min_relative,
+            } => {
+                if *max_denominator < 2 {
+                    return Err(format!(
+                        "`max_denominator` = {max_denominator}: must be at least 2"
+                    ));
+                }
+                fraction("min_relative", *min_relative)
             }
             Check::Class { classes } => nonempty("classes", classes.len()),
             Check::FirstDeparture {
                 from_classes: classes,
                 tolerance,
                 ..
-            }
-            | Check::FirstClass {
-                classes, tolerance, ..
             } => {
                 nonempty("classes", classes.len())?;
                 positive("tolerance", *tolerance)
+            }
+            Check::FirstClass {
+                classes,
+                tolerance,
+                sustain,
+                ..
+            } => {
+                nonempty("classes", classes.len())?;
+                positive("tolerance", *tolerance)?;
+                if sustain.is_finite() && *sustain >= 0.0 {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "`sustain` = {sustain}: must be a finite number >= 0"
+                    ))
+                }
             }
             Check::Fraction {
                 from,
@@ -328,7 +435,37 @@ impl Check {
                 positive("min_fraction", *min_fraction)?;
                 fraction("min_fraction", *min_fraction)
             }
-            Check::Hysteresis { min_values } => nonempty("min_values", *min_values),
+            Check::Jumps {
+                from,
+                to,
+                min_jumps,
+                max_jumps,
+                min_ratio,
+                min_step,
+                ..
+            } => {
+                ordered("from", "to", *from, *to)?;
+                if let Some(max) = max_jumps {
+                    if max < min_jumps {
+                        return Err(format!(
+                            "`max_jumps` = {max} must not be below `min_jumps` = {min_jumps}"
+                        ));
+                    }
+                }
+                positive("min_ratio", *min_ratio - 1.0)
+                    .map_err(|_| format!("`min_ratio` = {min_ratio}: must be above 1"))?;
+                fraction("min_step", *min_step)
+            }
+            Check::LocalFluctuation {
+                band,
+                reference,
+                min_deviation,
+                ..
+            } => {
+                ordered("band[0]", "band[1]", band[0], band[1])?;
+                ordered("reference[0]", "reference[1]", reference[0], reference[1])?;
+                positive("min_deviation", *min_deviation)
+            }
             Check::ResponseRatio {
                 band,
                 reference,
@@ -340,9 +477,13 @@ impl Check {
                 positive("min_ratio", *min_ratio)
             }
             Check::StableWindows {
+                min_windows,
                 max_stable_fraction,
                 ..
-            } => fraction("max_stable_fraction", *max_stable_fraction),
+            } => {
+                nonempty("min_windows", *min_windows)?;
+                fraction("max_stable_fraction", *max_stable_fraction)
+            }
             Check::SameDominant { tolerance_bins } => positive("tolerance_bins", *tolerance_bins),
             Check::PhaseDifference { min_degrees } => positive("min_degrees", *min_degrees),
             Check::AmplitudeDifference { min_relative } => positive("min_relative", *min_relative),
@@ -357,8 +498,11 @@ impl Check {
         outputs: &BTreeMap<String, RunOutput>,
         readings: Readings,
     ) -> Outcome {
-        if let Check::LineGrows { line, runs } = self {
-            return spectral::line_grows_in(*line, runs, outputs);
+        if let Check::LineGrows { runs, .. }
+        | Check::CombinationsGrow { runs }
+        | Check::DominanceFalls { runs, .. } = self
+        {
+            return spectral::judge_points(self, runs, outputs);
         }
         match outputs.get(run) {
             Some(RunOutput::Point(p)) => spectral::judge_point(self, p),

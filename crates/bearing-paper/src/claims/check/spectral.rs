@@ -9,7 +9,10 @@
 //! Distances: a line that should be the strongest and reaches a fraction `r` of it
 //! counts `ln(1/r)`; a line that should reach `min_relative` and reaches `r` counts
 //! `ln(min_relative / r)` (summed over the lines asked for); a line that should stay
-//! below `max_relative` counts `ln(r / max_relative)`.
+//! below `max_relative` counts `ln(r / max_relative)`; a quantity that should grow
+//! (or fall) along runs counts `ln q` for each step that goes the wrong way by a
+//! factor `q`; a strongest peak at `f` that should lie below a line at `f_line`
+//! counts `0.1 + ln(f / f_line)`.
 
 use super::{pct, regime, Check, Line, Outcome};
 use crate::claims::runs::RunOutput;
@@ -34,6 +37,14 @@ pub fn judge_point(check: &Check, p: &SteadyRun) -> Outcome {
         } => lines_present(p, strongest, lines, *min_relative),
         Check::LineAbsent { line, max_relative } => line_absent(p, strongest, *line, *max_relative),
         Check::StrongestIsCombination {} => strongest_is_combination(p, strongest),
+        Check::StrongestBelow { line } => strongest_below(p, strongest, *line),
+        Check::OnlyMultiples { line, min_relative } => {
+            only_multiples(p, strongest, *line, *min_relative)
+        }
+        Check::FractionalLine {
+            max_denominator,
+            min_relative,
+        } => fractional_line(p, strongest, *max_denominator, *min_relative),
         _ => Outcome::unmeasurable(format!("{} needs a point run", check.name())),
     }
 }
@@ -128,9 +139,10 @@ fn strongest_is_combination(p: &SteadyRun, strongest: &Peak) -> Outcome {
     )
 }
 
-/// [`line_grows`] over the named point runs; unmeasurable when one is missing.
-pub fn line_grows_in(
-    line: Line,
+/// A check that reads several point runs, in order (`line_grows`,
+/// `combinations_grow`, `dominance_falls`); unmeasurable when one is missing.
+pub fn judge_points(
+    check: &Check,
     runs: &[String],
     outputs: &BTreeMap<String, RunOutput>,
 ) -> Outcome {
@@ -141,9 +153,24 @@ pub fn line_grows_in(
             _ => None,
         })
         .collect();
-    match points {
-        Some(p) => line_grows(line, &p),
-        None => Outcome::unmeasurable(format!("line_grows needs the point runs {runs:?}")),
+    let Some(points) = points else {
+        return Outcome::unmeasurable(format!("{} needs the point runs {runs:?}", check.name()));
+    };
+    match check {
+        Check::LineGrows { line, .. } => line_grows(*line, &points),
+        Check::CombinationsGrow { .. } => {
+            let sums: Vec<f64> = points.iter().map(|p| combination_sum(p)).collect();
+            monotone("combination lines summed, relative", &sums, Trend::Grows)
+        }
+        Check::DominanceFalls { line, .. } => {
+            let leads: Vec<f64> = points.iter().map(|p| lead(p, *line)).collect();
+            monotone(
+                &format!("{line} over the strongest other line"),
+                &leads,
+                Trend::Falls,
+            )
+        }
+        _ => Outcome::unmeasurable(format!("{} reads one run", check.name())),
     }
 }
 
@@ -158,10 +185,150 @@ pub fn line_grows(line: Line, runs: &[&SteadyRun]) -> Outcome {
                 .map_or(f64::NAN, |s| line_amplitude(p, line.0) / s.amplitude)
         })
         .collect();
-    let grows = rels.windows(2).all(|w| w[1] > w[0]);
-    let miss: f64 = rels.windows(2).map(|w| (w[0] / w[1]).ln().max(0.0)).sum();
-    let text = rels.iter().map(|r| pct(*r)).collect::<Vec<_>>().join(" → ");
-    Outcome::new(format!("{line} relative: {text}"), miss, grows, miss)
+    monotone(&format!("{line} relative"), &rels, Trend::Grows)
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Trend {
+    Grows,
+    Falls,
+}
+
+/// Whether `values` grow (fall) strictly; each step the wrong way by a factor `q`
+/// counts `ln q`, and a value that is not a positive number counts [`MAX_DISTANCE`].
+fn monotone(what: &str, values: &[f64], trend: Trend) -> Outcome {
+    let ok = |a: f64, b: f64| match trend {
+        Trend::Grows => b > a,
+        Trend::Falls => b < a,
+    };
+    let miss: f64 = values
+        .windows(2)
+        .map(|w| {
+            let q = if w[0] == w[1] {
+                1.0
+            } else {
+                match trend {
+                    Trend::Grows => w[0] / w[1],
+                    Trend::Falls => w[1] / w[0],
+                }
+            };
+            if q.is_finite() && q > 0.0 {
+                q.ln().max(0.0)
+            } else {
+                crate::claims::MAX_DISTANCE
+            }
+        })
+        .sum();
+    let holds = values.windows(2).all(|w| ok(w[0], w[1]));
+    let text = values
+        .iter()
+        .map(|r| match trend {
+            Trend::Grows => pct(*r),
+            Trend::Falls => format!("{r:.2} x"),
+        })
+        .collect::<Vec<_>>()
+        .join(" → ");
+    Outcome::new(format!("{what}: {text}"), miss, holds, miss)
+}
+
+/// Summed amplitude of the peaks labelled `a f_vc + b f_r` with `a, b` both
+/// non-zero, over the strongest peak.
+fn combination_sum(p: &SteadyRun) -> f64 {
+    let Some(strongest) = p.peaks.first() else {
+        return f64::NAN;
+    };
+    p.peaks
+        .iter()
+        .filter(|pk| pk.label.is_some_and(|l| l.a != 0 && l.b != 0))
+        .fold(0.0, |sum, pk| sum + pk.amplitude)
+        / strongest.amplitude
+}
+
+/// `line` over the strongest peak that is not at it.
+fn lead(p: &SteadyRun, line: Line) -> f64 {
+    let other = p
+        .peaks
+        .iter()
+        .find(|pk| !at_line(p, pk.freq_hz, line.0))
+        .map_or(0.0, |pk| pk.amplitude);
+    line_amplitude(p, line.0) / other
+}
+
+/// The strongest peak below `line`'s frequency (and not at it).
+fn strongest_below(p: &SteadyRun, strongest: &Peak, line: Line) -> Outcome {
+    let f_line = line.0.frequency(p.f_vc, p.f_r);
+    let below = strongest.freq_hz < f_line && !at_line(p, strongest.freq_hz, line.0);
+    let ratio = strongest.freq_hz / f_line;
+    Outcome::new(
+        format!(
+            "strongest {} against {line} at {f_line:.1} Hz",
+            describe_peak(p, 0)
+        ),
+        ratio,
+        below,
+        0.1 + ratio.ln().max(0.0),
+    )
+}
+
+/// The strongest peak reaching `min_relative` that is not a whole multiple of `line`.
+fn only_multiples(p: &SteadyRun, strongest: &Peak, line: Line, min_relative: f64) -> Outcome {
+    let base = line.0.frequency(p.f_vc, p.f_r);
+    let tol = LABEL_TOL_BINS * p.spectrum.df;
+    let is_multiple = |f: f64| {
+        let k = (f / base).round();
+        k >= 1.0 && (f - k * base).abs() <= tol
+    };
+    let stray = p.peaks.iter().find(|pk| !is_multiple(pk.freq_hz));
+    let r = stray.map_or(0.0, |pk| pk.amplitude / strongest.amplitude);
+    let text = match stray {
+        Some(pk) => format!(
+            "strongest line that is no multiple of {line}: {:.1} Hz{} at {}",
+            pk.freq_hz,
+            pk.label
+                .map(|l| format!(" ({})", l.ascii()))
+                .unwrap_or_default(),
+            pct(r)
+        ),
+        None => format!("every peak a multiple of {line}"),
+    };
+    Outcome::new(text, r, r < min_relative, (r / min_relative).ln())
+}
+
+/// The strongest peak at a fraction `k / q` of f_r below f_r (`k < q`). Above f_r
+/// the fractions would take in the VC lines themselves when Bn is a half-integer
+/// (f_vc = 7/2 f_r for Bn = 3.5).
+fn fractional_line(
+    p: &SteadyRun,
+    strongest: &Peak,
+    max_denominator: u32,
+    min_relative: f64,
+) -> Outcome {
+    let tol = LABEL_TOL_BINS * p.spectrum.df;
+    let fraction_of = |f: f64| {
+        (2..=max_denominator).find_map(|q| {
+            let k = (f / p.f_r * f64::from(q)).round();
+            (k >= 1.0 && k < f64::from(q) && (f - k * p.f_r / f64::from(q)).abs() <= tol)
+                .then_some((k as u32, q))
+        })
+    };
+    let found = p
+        .peaks
+        .iter()
+        .find_map(|pk| fraction_of(pk.freq_hz).map(|kq| (pk, kq)));
+    let r = found.map_or(0.0, |(pk, _)| pk.amplitude / strongest.amplitude);
+    let text = match found {
+        Some((pk, (k, q))) => format!(
+            "strongest subharmonic {:.1} Hz = {k}/{q} f_r at {} of the strongest ({})",
+            pk.freq_hz,
+            pct(r),
+            describe_peak(p, 0)
+        ),
+        None => format!(
+            "no peak at a fraction k/q of f_r (q <= {max_denominator}); strongest {}",
+            describe_peak(p, 0)
+        ),
+    };
+    Outcome::new(text, r, r >= min_relative, (min_relative / r).ln())
 }
 
 /// `70.0 Hz (f_vc)` for peak `i`.

@@ -1,21 +1,24 @@
-//! Statistics along a sweep: where a regime starts or ends, what fraction of a band
-//! has a class, whether up and down differ, the mean response over a band, stable
-//! windows.
+//! Statistics along a sweep: where a regime starts (or starts to last), what
+//! fraction of a band has a class, jumps of the response between neighbouring
+//! values, a local fluctuation, the mean response over a band, stable windows.
 //!
 //! Each value of one sweep direction gets a class under the regime reading (see
 //! [`crate::claims::RegimeReading`]): the strict class, or the visual one (one line in
-//! the bifurcation diagram when its section points spread over less than
-//! [`VISUAL_LINE_FRACTION`] of the diagram's Y range).
+//! the bifurcation diagram when its section points gather in at most
+//! [`VISUAL_MAX_DOTS`] dots, each narrower than [`VISUAL_LINE_FRACTION`] of the
+//! diagram's Y range).
 //!
 //! Distances: a boundary off by `d` against a tolerance `tol` counts `(d - tol) / tol`
 //! (and `d / tol` from the sweep's end when the class never comes); a fraction `f`
-//! short of `min_fraction` counts `(min_fraction - f) / min_fraction`; `n` values of
-//! `min_values` count `(min_values - n) / min_values`; a response ratio `r` short of
+//! short of `min_fraction` counts `(min_fraction - f) / min_fraction`; `n` jumps
+//! against `min_jumps` count `(min_jumps - n) / min_jumps`, above `max_jumps`
+//! `(n - max_jumps) / max_jumps`; a fluctuation `d` short of `min_deviation` counts
+//! `ln(min_deviation / d)`; a response ratio `r` short of
 //! `min_ratio` counts `ln(min_ratio / r)`; stable windows add the shortfall in windows
 //! (over `min_windows`) and the excess of the stable fraction (over its maximum).
 
 use super::{pct, Check, Class, Outcome, Way};
-use crate::claims::{RegimeReading, VISUAL_LINE_FRACTION};
+use crate::claims::{RegimeReading, VISUAL_LINE_FRACTION, VISUAL_MAX_DOTS};
 use bearing_core::dynamics::sweep::{PointResult, SweepResult};
 
 /// Judge a check that reads a sweep run.
@@ -38,10 +41,16 @@ pub fn judge_sweep(check: &Check, s: &SweepResult, reading: RegimeReading) -> Ou
             classes,
             target,
             tolerance,
+            sustain,
         } => {
             let seq = seq(*direction);
-            let first = seq.first(|c| classes.contains(&c));
-            boundary(&seq, first, *target, *tolerance, unit, "first")
+            let first = seq.first_sustained(|c| classes.contains(&c), *sustain);
+            let what = if *sustain > 0.0 {
+                format!("lasting {sustain} {unit} from")
+            } else {
+                "first".to_string()
+            };
+            boundary(&seq, first, *target, *tolerance, unit, &what)
         }
         Check::Fraction {
             direction,
@@ -50,7 +59,28 @@ pub fn judge_sweep(check: &Check, s: &SweepResult, reading: RegimeReading) -> Ou
             classes,
             min_fraction,
         } => fraction(&seq(*direction), [*from, *to], classes, *min_fraction, unit),
-        Check::Hysteresis { min_values } => hysteresis(&seq(Way::Up), &seq(Way::Down), *min_values),
+        Check::Jumps {
+            direction,
+            from,
+            to,
+            min_jumps,
+            max_jumps,
+            min_ratio,
+            min_step,
+        } => jumps(
+            &seq(*direction),
+            [*from, *to],
+            (*min_jumps, *max_jumps),
+            *min_ratio,
+            *min_step,
+            unit,
+        ),
+        Check::LocalFluctuation {
+            direction,
+            band,
+            reference,
+            min_deviation,
+        } => local_fluctuation(&seq(*direction), *band, *reference, *min_deviation, unit),
         Check::ResponseRatio {
             direction,
             band,
@@ -59,9 +89,15 @@ pub fn judge_sweep(check: &Check, s: &SweepResult, reading: RegimeReading) -> Ou
         } => response_ratio(&seq(*direction), *band, *reference, *min_ratio, unit),
         Check::StableWindows {
             direction,
+            from,
             min_windows,
             max_stable_fraction,
-        } => stable_windows(&seq(*direction), *min_windows, *max_stable_fraction),
+        } => stable_windows(
+            &seq(*direction),
+            from.unwrap_or(f64::NEG_INFINITY),
+            *min_windows,
+            *max_stable_fraction,
+        ),
         _ => Outcome::unmeasurable(format!("{} needs a sweep run", check.name())),
     }
 }
@@ -95,27 +131,105 @@ fn fraction(
     o
 }
 
-/// The values where the up and the down sweep settle on different kinds of regime
-/// (stable vs unstable).
-fn hysteresis(up: &Sequence, down: &Sequence, min_values: usize) -> Outcome {
-    let differing: Vec<f64> = up
-        .values
-        .iter()
-        .zip(&up.classes)
-        .filter(|(v, c)| down.class_at(**v).is_some_and(|d| d.stable() != c.stable()))
-        .map(|(v, _)| *v)
+/// Jumps among the values in `range` (see [`Check::Jumps`]).
+fn jumps(
+    seq: &Sequence,
+    range: [f64; 2],
+    (min_jumps, max_jumps): (usize, Option<usize>),
+    min_ratio: f64,
+    min_step: f64,
+    unit: &str,
+) -> Outcome {
+    let idx = seq.indices_in(range[0], range[1]);
+    let ptp = |i: usize| seq.points[i].obs.y_max - seq.points[i].obs.y_min;
+    let largest = (0..seq.values.len()).map(ptp).fold(0.0, f64::max);
+    // At rest (0 rpm, no forcing) the response is no branch to jump from.
+    let regular = |i: usize| {
+        !matches!(
+            seq.classes[i],
+            Class::Chaotic | Class::Escape | Class::Equilibrium
+        )
+    };
+    let found: Vec<(f64, f64)> = idx
+        .windows(2)
+        .filter(|w| w[1] == w[0] + 1 && regular(w[0]) && regular(w[1]))
+        .filter(|w| {
+            let (a, b) = (ptp(w[0]), ptp(w[1]));
+            a.max(b) >= min_ratio * a.min(b) && (a - b).abs() >= min_step * largest
+        })
+        .map(|w| (seq.values[w[0]], seq.values[w[1]]))
         .collect();
-    let n = differing.len();
-    let shown: Vec<String> = differing.iter().take(6).map(ToString::to_string).collect();
+    let n = found.len();
+    let shown: Vec<String> = found
+        .iter()
+        .take(6)
+        .map(|(a, b)| format!("{a}-{b}"))
+        .collect();
+    let short = (min_jumps as f64 - n as f64).max(0.0) / min_jumps.max(1) as f64;
+    let over = max_jumps.map_or(0.0, |m| (n as f64 - m as f64).max(0.0) / m.max(1) as f64);
     Outcome::new(
         format!(
-            "up and down differ at {n} values{}{}",
+            "{n} jumps in {}-{} {unit}{}{}",
+            range[0],
+            range[1],
             if n > 0 { ": " } else { "" },
             shown.join(", ") + if n > 6 { ", …" } else { "" }
         ),
         n as f64,
-        n >= min_values,
-        (min_values as f64 - n as f64) / min_values as f64,
+        n >= min_jumps && max_jumps.is_none_or(|m| n <= m),
+        short + over,
+    )
+}
+
+/// The largest departure of a value's section spread in `band` from the median
+/// spread of the values of `reference` outside the band, over that median.
+fn local_fluctuation(
+    seq: &Sequence,
+    band: [f64; 2],
+    reference: [f64; 2],
+    min_deviation: f64,
+    unit: &str,
+) -> Outcome {
+    let spread = |i: usize| {
+        let (lo, hi) = span(seq.points[i].obs.section_y());
+        hi - lo
+    };
+    let inside = seq.indices_in(band[0], band[1]);
+    let mut around: Vec<f64> = seq
+        .indices_in(reference[0], reference[1])
+        .into_iter()
+        .filter(|i| !inside.contains(i))
+        .map(spread)
+        .collect();
+    if inside.is_empty() || around.is_empty() {
+        return Outcome::unmeasurable(format!(
+            "no value in {}-{} {unit}, or none around it",
+            band[0], band[1]
+        ));
+    }
+    around.sort_by(f64::total_cmp);
+    let median = around[around.len() / 2];
+    let (at, dev) = inside
+        .iter()
+        .map(|&i| (seq.values[i], (spread(i) - median).abs() / median))
+        .fold((f64::NAN, f64::NEG_INFINITY), |best, x| {
+            if x.1 > best.1 {
+                x
+            } else {
+                best
+            }
+        });
+    Outcome::new(
+        format!(
+            "section spread departs by {} from the median {:.3} µm of {}-{} {unit} (at {at} {unit})",
+            pct(dev),
+            median * 1e6,
+            reference[0],
+            reference[1]
+        ),
+        dev,
+        dev >= min_deviation,
+        (min_deviation / dev).ln(),
     )
 }
 
@@ -146,8 +260,19 @@ fn response_ratio(
 }
 
 /// Runs of consecutive stable values ("windows") and the stable fraction.
-fn stable_windows(seq: &Sequence, min_windows: usize, max_stable_fraction: f64) -> Outcome {
-    let stable: Vec<bool> = seq.classes.iter().map(|c| c.stable()).collect();
+fn stable_windows(
+    seq: &Sequence,
+    from: f64,
+    min_windows: usize,
+    max_stable_fraction: f64,
+) -> Outcome {
+    let stable: Vec<bool> = seq
+        .values
+        .iter()
+        .zip(&seq.classes)
+        .filter(|(v, _)| **v >= from)
+        .map(|(_, c)| c.stable())
+        .collect();
     let windows = stable
         .iter()
         .enumerate()
@@ -209,11 +334,23 @@ impl<'a> Sequence<'a> {
             .map(|(v, _)| *v)
     }
 
-    fn class_at(&self, value: f64) -> Option<Class> {
-        self.values
-            .iter()
-            .position(|v| *v == value)
-            .map(|i| self.classes[i])
+    /// The first value (in sweep order) from which `pred` holds for every value
+    /// within `sustain` of it, the sweep reaching that far.
+    pub fn first_sustained(&self, pred: impl Fn(Class) -> bool, sustain: f64) -> Option<f64> {
+        (0..self.values.len()).find_map(|i| {
+            let v = self.values[i];
+            let mut reached = sustain <= 0.0;
+            for j in i..self.values.len() {
+                if (self.values[j] - v).abs() > sustain + 1e-9 * sustain.max(1.0) {
+                    break;
+                }
+                if !pred(self.classes[j]) {
+                    return None;
+                }
+                reached |= (self.values[j] - v).abs() >= sustain - 1e-9 * sustain.max(1.0);
+            }
+            reached.then_some(v)
+        })
     }
 
     fn indices_in(&self, from: f64, to: f64) -> Vec<usize> {
@@ -294,14 +431,33 @@ pub fn visual_class(p: &PointResult, plot_range: f64) -> Class {
     match Class::of(p.obs.regime) {
         c @ (Class::Equilibrium | Class::Chaotic | Class::Escape) => c,
         _ => {
-            let (lo, hi) = span(p.obs.section_y());
-            if hi - lo <= VISUAL_LINE_FRACTION * plot_range {
+            let width = VISUAL_LINE_FRACTION * plot_range;
+            if dots(p.obs.section_y().collect(), width).is_some_and(|n| n <= VISUAL_MAX_DOTS) {
                 Class::Periodic
             } else {
                 Class::QuasiPeriodic
             }
         }
     }
+}
+
+/// How many dots `ys` make on a diagram column: the sorted values split where
+/// neighbours lie more than `width` apart; `None` when a piece is itself wider than
+/// `width` (a stroke or a band, not a dot).
+pub fn dots(mut ys: Vec<f64>, width: f64) -> Option<usize> {
+    ys.sort_by(f64::total_cmp);
+    let mut n = 0;
+    let mut start = 0;
+    for i in 0..ys.len() {
+        if i + 1 == ys.len() || ys[i + 1] - ys[i] > width {
+            if ys[i] - ys[start] > width {
+                return None;
+            }
+            n += 1;
+            start = i + 1;
+        }
+    }
+    Some(n)
 }
 
 /// A sweep boundary against its target: the measured value, or the end of the sweep

@@ -5,8 +5,10 @@
 use super::compare::{phase_at, wrap_degrees};
 use super::regime::{class_distance, forcing_period, section_residual};
 use super::spectral::{line_amplitude, line_grows};
-use super::sweep::{census, visual_class};
+use super::sweep::{census, dots, visual_class};
 use super::*;
+use crate::claims::runs;
+use crate::claims::{Claim, ClaimSet, Outputs};
 use crate::claims::{Readings, RegimeReading};
 use bearing_core::dynamics::classify::{Regime, Whereabouts, LYAPUNOV_CHAOS_PER_PERIOD};
 use bearing_core::dynamics::observe::Observation;
@@ -29,10 +31,19 @@ fn line(s: &str) -> Line {
 /// and peaks computed as `steady::analyse` does, and a VC section of Y at
 /// `t = k / f_vc`.
 fn point(lines: &[(&str, f64, f64)], regime: Regime, lyapunov: f64) -> SteadyRun {
+    let labelled: Vec<(Label, f64, f64)> = lines
+        .iter()
+        .map(|(l, a, ph)| (line(l).0, *a, *ph))
+        .collect();
+    point_of(&labelled, regime, lyapunov)
+}
+
+/// [`point`] with the lines given as labels.
+fn point_of(lines: &[(Label, f64, f64)], regime: Regime, lyapunov: f64) -> SteadyRun {
     let n = (2.0 * FS) as usize;
     let freqs: Vec<(f64, f64, f64)> = lines
         .iter()
-        .map(|(l, a, ph)| (line(l).0.frequency(F_VC, F_R), *a, *ph))
+        .map(|(l, a, ph)| (l.frequency(F_VC, F_R), *a, *ph))
         .collect();
     let y_at = |t: f64| {
         freqs
@@ -332,6 +343,13 @@ fn value(v: f64, dir: Direction, regime: Regime, section: &[f64], ptp: f64) -> P
     }
 }
 
+/// Section values filling `lo..=hi` densely (a band on the diagram): 41 points.
+fn band(lo: f64, hi: f64) -> Vec<f64> {
+    (0..=40)
+        .map(|k| lo + (hi - lo) * f64::from(k) / 40.0)
+        .collect()
+}
+
 fn sweep(points: Vec<PointResult>) -> SweepResult {
     SweepResult {
         params: bearing_core::config::Params::paper(),
@@ -360,13 +378,13 @@ fn speed_sweep() -> SweepResult {
     let mut pts = vec![];
     for i in 0..10 {
         let v = 100.0 * f64::from(i);
-        let (r, sec): (Regime, &[f64]) = match i {
-            0..=3 => (P1, &[1.0, 1.0]),
-            4..=6 => (Regime::Torus, &[0.0, 2.0]),
-            _ => (Regime::Chaotic, &[-1.0, 3.0]),
+        let (r, sec): (Regime, Vec<f64>) = match i {
+            0..=3 => (P1, vec![1.0, 1.0]),
+            4..=6 => (Regime::Torus, band(0.0, 2.0)),
+            _ => (Regime::Chaotic, band(-1.0, 3.0)),
         };
         let ptp = if i <= 3 { 1.0 } else { 3.0 };
-        pts.push(value(v, Direction::Up, r, sec, ptp));
+        pts.push(value(v, Direction::Up, r, &sec, ptp));
     }
     for i in (0..10).rev() {
         let v = 100.0 * f64::from(i);
@@ -402,6 +420,7 @@ fn boundaries_of_a_sweep() {
             classes: vec![Class::Chaotic],
             target,
             tolerance: 100.0,
+            sustain: 0.0,
         })
     };
     assert!(first_chaos(700.0).pass);
@@ -412,8 +431,36 @@ fn boundaries_of_a_sweep() {
         classes: vec![Class::Chaotic],
         target: 300.0,
         tolerance: 100.0,
+        sustain: 0.0,
     });
     assert!(!o.pass && (o.distance - 3.0).abs() < 1e-12, "{o:?}");
+}
+
+#[test]
+fn a_sustained_onset_skips_an_isolated_value() {
+    // Up: torus 400-600 but chaotic at 500 alone; chaotic from 700 to 900.
+    let mut s = speed_sweep();
+    s.points[5].obs.regime = Regime::Chaotic;
+    let onset = |sustain: f64| {
+        sweep::judge_sweep(
+            &Check::FirstClass {
+                direction: Way::Up,
+                classes: vec![Class::Chaotic],
+                target: 700.0,
+                tolerance: 50.0,
+                sustain,
+            },
+            &s,
+            RegimeReading::Strict,
+        )
+    };
+    let first = onset(0.0);
+    assert!(!first.pass && first.value == 500.0, "{first:?}");
+    let sustained = onset(100.0);
+    assert!(sustained.pass && sustained.value == 700.0, "{sustained:?}");
+    // Chaos from 700 lasts 200 to the sweep's end, not 300: no such onset.
+    let o = onset(300.0);
+    assert!(!o.pass && o.measured.contains("none"), "{o:?}");
 }
 
 #[test]
@@ -444,12 +491,97 @@ fn fraction_of_a_band() {
 }
 
 #[test]
-fn hysteresis_counts_differing_values() {
-    // Up is unstable from 400 on, down stable everywhere: 6 values differ.
-    let o = judge_sweep(Check::Hysteresis { min_values: 6 });
-    assert!(o.pass && o.value == 6.0, "{o:?}");
-    let o = judge_sweep(Check::Hysteresis { min_values: 12 });
+fn jumps_are_sudden_changes_of_a_regular_response() {
+    // Up: peak-to-peak 1 to 300, 3 from 400 (the torus), chaos from 700: one jump,
+    // 300-400 (factor 3, step 2 of the largest 3); 600-700 ends in chaos and does not
+    // count.
+    let jumps = |min_jumps, max_jumps, min_ratio| {
+        judge_sweep(Check::Jumps {
+            direction: Way::Up,
+            from: 0.0,
+            to: 900.0,
+            min_jumps,
+            max_jumps,
+            min_ratio,
+            min_step: 0.1,
+        })
+    };
+    let o = jumps(1, None, 1.5);
+    assert!(
+        o.pass && o.value == 1.0 && o.measured.contains("300-400"),
+        "{o:?}"
+    );
+    let o = jumps(2, None, 1.5);
     assert!(!o.pass && (o.distance - 0.5).abs() < 1e-12, "{o:?}");
+    // A factor 3 is not a jump when 4 is asked.
+    assert!(!jumps(1, None, 4.0).pass);
+    // Down is flat: none.
+    let o = judge_sweep(Check::Jumps {
+        direction: Way::Down,
+        from: 0.0,
+        to: 900.0,
+        min_jumps: 1,
+        max_jumps: None,
+        min_ratio: 1.5,
+        min_step: 0.1,
+    });
+    assert!(!o.pass && o.value == 0.0, "{o:?}");
+    // Too many: three alternating jumps against at most one.
+    let mut s = speed_sweep();
+    for (i, p) in s.points.iter_mut().take(4).enumerate() {
+        p.obs.y_max = if i % 2 == 0 { 1.0 } else { 3.0 };
+    }
+    let o = sweep::judge_sweep(
+        &Check::Jumps {
+            direction: Way::Up,
+            from: 0.0,
+            to: 900.0,
+            min_jumps: 1,
+            max_jumps: Some(1),
+            min_ratio: 1.5,
+            min_step: 0.1,
+        },
+        &s,
+        RegimeReading::Strict,
+    );
+    // 0-100, 100-200, 200-300 jump; 300-400 is 3 to 3.
+    assert!(
+        !o.pass && o.value == 3.0 && (o.distance - 2.0).abs() < 1e-12,
+        "{o:?}"
+    );
+}
+
+#[test]
+fn a_local_fluctuation_stands_out_of_its_neighbours() {
+    let mut s = speed_sweep();
+    // Up 0-300 have sections spreading 0 ([1, 1]); give every one a spread of 1 and
+    // 200 a spread of 2.
+    for (i, p) in s.points.iter_mut().take(4).enumerate() {
+        let spread = if i == 2 { 2.0 } else { 1.0 };
+        p.obs.section = vec![[0.0, 0.0, 0.0, 0.0], [0.0, spread, 0.0, 0.0]];
+    }
+    let fluct = |band: [f64; 2], min_deviation| {
+        sweep::judge_sweep(
+            &Check::LocalFluctuation {
+                direction: Way::Up,
+                band,
+                reference: [0.0, 300.0],
+                min_deviation,
+            },
+            &s,
+            RegimeReading::Strict,
+        )
+    };
+    let o = fluct([150.0, 250.0], 0.5);
+    assert!(o.pass && (o.value - 1.0).abs() < 1e-12, "{o:?}");
+    // At 100 the column is like its neighbours.
+    let o = fluct([50.0, 150.0], 0.5);
+    assert!(!o.pass && o.value == 0.0, "{o:?}");
+    let o = fluct([1000.0, 1100.0], 0.5);
+    assert!(
+        !o.pass && o.distance == MAX_DISTANCE,
+        "no value in the band: {o:?}"
+    );
 }
 
 #[test]
@@ -473,6 +605,7 @@ fn stable_windows_and_fraction() {
     let windows = |min_windows, max_stable_fraction| {
         judge_sweep(Check::StableWindows {
             direction: Way::Up,
+            from: None,
             min_windows,
             max_stable_fraction,
         })
@@ -485,15 +618,63 @@ fn stable_windows_and_fraction() {
     // 40 % against at most 20 %: 1 over.
     let o = windows(1, 0.2);
     assert!(!o.pass && (o.distance - 1.0).abs() < 1e-12, "{o:?}");
+    // From 400 on, nothing is stable: no window.
+    let o = judge_sweep(Check::StableWindows {
+        direction: Way::Up,
+        from: Some(400.0),
+        min_windows: 1,
+        max_stable_fraction: 0.5,
+    });
+    assert!(!o.pass && o.value == 0.0, "{o:?}");
+}
+
+#[test]
+fn one_degenerate_stable_value_makes_no_few_windows() {
+    // The fig12 failure the audit found: only e = 0 (no unbalance) stable, the rest
+    // chaotic. "Stable in a few sections" must fail, with e = 0 left out or not.
+    let mut pts = vec![value(0.0, Direction::Up, P1, &[1.0], 1.0)];
+    for i in 1..15 {
+        pts.push(value(
+            4.0 * f64::from(i),
+            Direction::Up,
+            Regime::Chaotic,
+            &band(0.0, 3.0),
+            3.0,
+        ));
+    }
+    let s = sweep(pts);
+    for from in [None, Some(1.0)] {
+        let o = sweep::judge_sweep(
+            &Check::StableWindows {
+                direction: Way::Up,
+                from,
+                min_windows: 2,
+                max_stable_fraction: 0.5,
+            },
+            &s,
+            RegimeReading::Strict,
+        );
+        assert!(!o.pass, "{from:?}: {o:?}");
+    }
 }
 
 #[test]
 fn visual_reading_of_a_section() {
-    // Diagram range 10: a quasi-periodic value spreading 0.1 (1 %) reads as a line,
-    // one spreading 1 (10 %) as a cloud; chaos and rest are what the strict class says.
-    let qp = |spread: f64| value(0.0, Direction::Up, Regime::Torus, &[0.0, spread], 1.0);
-    assert_eq!(visual_class(&qp(0.1), 10.0), Class::Periodic);
-    assert_eq!(visual_class(&qp(1.0), 10.0), Class::QuasiPeriodic);
+    // Diagram range 10 (dots 0.2 wide): a torus spreading 0.1 (1 %) reads as one dot,
+    // seven separate dots as periodic, a stroke 1 long (10 %) as a band, and 20 dots as
+    // a band; chaos and rest are what the strict class says.
+    let qp = |section: &[f64]| value(0.0, Direction::Up, Regime::Torus, section, 1.0);
+    assert_eq!(visual_class(&qp(&[0.0, 0.1]), 10.0), Class::Periodic);
+    let seven: Vec<f64> = (0..7).map(|k| f64::from(k)).collect();
+    assert_eq!(visual_class(&qp(&seven), 10.0), Class::Periodic);
+    assert_eq!(
+        visual_class(&qp(&band(0.0, 1.0)), 10.0),
+        Class::QuasiPeriodic
+    );
+    let twenty: Vec<f64> = (0..20).map(|k| 0.5 * f64::from(k)).collect();
+    assert_eq!(visual_class(&qp(&twenty), 10.0), Class::QuasiPeriodic);
+    assert_eq!(dots(vec![3.0, 0.0, 0.1, 3.05], 0.2), Some(2));
+    assert_eq!(dots(vec![0.0, 0.15, 0.3], 0.2), None);
     let c = value(0.0, Direction::Up, Regime::Chaotic, &[0.0, 0.0], 1.0);
     assert_eq!(visual_class(&c, 10.0), Class::Chaotic);
     assert_eq!(census(&[]), "none");
@@ -505,8 +686,8 @@ fn visual_reading_of_a_section() {
 
 #[test]
 fn visual_reading_changes_the_fraction_and_says_so() {
-    // Quasi-periodic values spreading 2 of a diagram range 4 (-1..3) stay clouds; make
-    // them narrow and they read as lines.
+    // Quasi-periodic values spreading as a band over 2 of a diagram range 4 (-1..3)
+    // stay bands; make them narrow and they read as one dot.
     let mut s = speed_sweep();
     for p in s.points.iter_mut() {
         if p.obs.regime == Regime::Torus {
@@ -572,8 +753,59 @@ fn validation_names_the_key() {
                 classes: vec![Class::Chaotic],
                 target: 1.0,
                 tolerance: 0.0,
+                sustain: 0.0,
             },
             "`tolerance`",
+        ),
+        (
+            Check::FirstClass {
+                direction: Way::Up,
+                classes: vec![Class::Chaotic],
+                target: 1.0,
+                tolerance: 1.0,
+                sustain: -1.0,
+            },
+            "`sustain`",
+        ),
+        (
+            Check::Jumps {
+                direction: Way::Up,
+                from: 0.0,
+                to: 1.0,
+                min_jumps: 2,
+                max_jumps: Some(1),
+                min_ratio: 1.5,
+                min_step: 0.1,
+            },
+            "`max_jumps`",
+        ),
+        (
+            Check::Jumps {
+                direction: Way::Up,
+                from: 0.0,
+                to: 1.0,
+                min_jumps: 1,
+                max_jumps: None,
+                min_ratio: 1.0,
+                min_step: 0.1,
+            },
+            "`min_ratio`",
+        ),
+        (
+            Check::FractionalLine {
+                max_denominator: 1,
+                min_relative: 0.1,
+            },
+            "`max_denominator`",
+        ),
+        (
+            Check::StableWindows {
+                direction: Way::Up,
+                from: None,
+                min_windows: 0,
+                max_stable_fraction: 0.5,
+            },
+            "`min_windows`",
         ),
         (
             Check::ResponseRatio {
@@ -589,4 +821,460 @@ fn validation_names_the_key() {
         let e = c.validate().unwrap_err();
         assert!(e.contains(key), "{e}");
     }
+}
+
+// ---------------------------------------------------------------------------------
+// Negative controls: every claim of `paper/claims.toml`, judged on synthetic runs made
+// from its own check (and, for a sweep, on its run's own grid), must hold on one and
+// fail on the other, under both regime readings. No claim can pass whatever the
+// model does.
+
+/// The regime a synthetic value of class `c` gets.
+fn regime_of(c: Class) -> Regime {
+    match c {
+        Class::Equilibrium => Regime::Equilibrium,
+        Class::Periodic => P1,
+        Class::ForcedTwoFrequency => Regime::ForcedTwoFrequency,
+        Class::Torus | Class::QuasiPeriodic => Regime::Torus,
+        Class::Chaotic => Regime::Chaotic,
+        Class::Escape => Regime::Escape,
+    }
+}
+
+/// A class the list does not hold (under either reading).
+fn outside(classes: &[Class]) -> Class {
+    [Class::Periodic, Class::Torus, Class::Chaotic]
+        .into_iter()
+        .find(|c| {
+            !classes.contains(c) && !(c == &Class::Torus && classes.contains(&Class::QuasiPeriodic))
+        })
+        .expect("no claim lists every class")
+}
+
+/// A value whose section reads, in both readings, as the class of `regime`: one dot
+/// for a stable response, a band for a torus or chaos.
+fn synthetic_value(v: f64, dir: Direction, regime: Regime, ptp: f64) -> PointResult {
+    let section = match regime {
+        Regime::Torus => band(0.0, 2.0),
+        Regime::Chaotic | Regime::Escape => band(-1.0, 3.0),
+        _ => vec![1.0],
+    };
+    value(v, dir, regime, &section, ptp)
+}
+
+/// A sweep on `grid` in `ways`, each value's regime and peak-to-peak Y from `at`.
+fn synthetic_sweep(grid: &[f64], at: impl Fn(f64) -> (Regime, f64)) -> SweepResult {
+    let mut pts = vec![];
+    for dir in [Direction::Up, Direction::Down] {
+        let mut values = grid.to_vec();
+        if dir == Direction::Down {
+            values.reverse();
+        }
+        for v in values {
+            let (r, ptp) = at(v);
+            pts.push(synthetic_value(v, dir, r, ptp));
+        }
+    }
+    sweep(pts)
+}
+
+fn lines_of(label: Label, k: i32) -> Label {
+    Label {
+        a: k * label.a,
+        b: k * label.b,
+    }
+}
+
+/// A line other than `l` (f_r for f_vc, f_vc otherwise).
+fn other_than(l: Label) -> Label {
+    if l == line("f_vc").0 {
+        line("f_r").0
+    } else {
+        line("f_vc").0
+    }
+}
+
+/// Synthetic outputs on which `claim` holds, and on which it fails.
+fn controls(set: &ClaimSet, claim: &Claim) -> (Outputs, Vec<Outputs>) {
+    let one = |p: SteadyRun| -> Outputs {
+        [(claim.run.clone(), RunOutput::Point(Box::new(p)))]
+            .into_iter()
+            .collect()
+    };
+    let pt = |lines: &[(Label, f64)]| {
+        let l: Vec<(Label, f64, f64)> = lines.iter().map(|(l, a)| (*l, *a, 0.0)).collect();
+        point_of(&l, P1, -1.0)
+    };
+    let f_vc = line("f_vc").0;
+    let f_r = line("f_r").0;
+    let sub = line("f_vc-3f_r").0; // f_r / 2 with F_VC = 3.5 F_R
+    let combo = line("f_vc+f_r").0;
+    let many = |runs: &[String], amp: &dyn Fn(usize) -> Vec<(Label, f64)>| -> Outputs {
+        runs.iter()
+            .enumerate()
+            .map(|(k, r)| (r.clone(), RunOutput::Point(Box::new(pt(&amp(k))))))
+            .collect()
+    };
+    let compare = |imp: SteadyRun, trad: SteadyRun| -> Outputs {
+        [(
+            claim.run.clone(),
+            RunOutput::Compare {
+                improved: Box::new(imp),
+                traditional: Box::new(trad),
+            },
+        )]
+        .into_iter()
+        .collect()
+    };
+    let grid = || -> Vec<f64> {
+        match set.run_spec(&claim.run, crate::Profile::Quick).unwrap() {
+            runs::RunSpec::Sweep(s) => {
+                let n = ((s.to - s.from) / s.step).round() as usize;
+                (0..=n).map(|i| s.from + s.step * i as f64).collect()
+            }
+            other => panic!("{}: a sweep claim on {:?}", claim.id, other.kind()),
+        }
+    };
+    let sw = |s: SweepResult| -> Outputs {
+        [(claim.run.clone(), RunOutput::Sweep(Box::new(s)))]
+            .into_iter()
+            .collect()
+    };
+    match &claim.check {
+        Check::StrongestLine { line } => (
+            one(pt(&[(line.0, 1.0), (other_than(line.0), 0.3)])),
+            vec![one(pt(&[(line.0, 0.3), (other_than(line.0), 1.0)]))],
+        ),
+        Check::NotStrongestLine { line } => (
+            one(pt(&[(line.0, 0.3), (other_than(line.0), 1.0)])),
+            vec![one(pt(&[(line.0, 1.0), (other_than(line.0), 0.3)]))],
+        ),
+        Check::LinesPresent {
+            lines,
+            min_relative,
+        } => {
+            let with = |rel: f64| {
+                let mut l = vec![(f_vc, 1.0)];
+                l.extend(lines.iter().filter(|x| x.0 != f_vc).map(|x| (x.0, rel)));
+                one(pt(&l))
+            };
+            (
+                with((2.0 * min_relative).min(0.9)),
+                vec![with(min_relative / 3.0)],
+            )
+        }
+        Check::LineAbsent { line, max_relative } => (
+            one(pt(&[
+                (other_than(line.0), 1.0),
+                (line.0, max_relative / 3.0),
+            ])),
+            vec![one(pt(&[
+                (other_than(line.0), 1.0),
+                (line.0, (3.0 * max_relative).min(0.9)),
+            ]))],
+        ),
+        Check::OnlyMultiples { line, min_relative } => (
+            one(pt(&[(line.0, 1.0), (lines_of(line.0, 2), 0.3)])),
+            vec![one(pt(&[
+                (line.0, 1.0),
+                (lines_of(line.0, 2), 0.3),
+                (other_than(line.0), (3.0 * min_relative).min(0.9)),
+            ]))],
+        ),
+        Check::StrongestBelow { line } => (
+            one(pt(&[(line.0, 0.5), (sub, 1.0)])),
+            vec![one(pt(&[(line.0, 1.0), (sub, 0.5)]))],
+        ),
+        Check::FractionalLine { min_relative, .. } => (
+            one(pt(&[(f_vc, 1.0), (sub, (2.0 * min_relative).min(0.9))])),
+            vec![
+                one(pt(&[(f_vc, 1.0), (f_r, 0.5)])),
+                one(pt(&[(f_vc, 1.0), (sub, min_relative / 3.0)])),
+            ],
+        ),
+        Check::StrongestIsCombination {} => (
+            one(pt(&[(combo, 1.0), (f_vc, 0.5)])),
+            vec![one(pt(&[(f_vc, 1.0), (combo, 0.5)]))],
+        ),
+        Check::Class { classes } => {
+            let at = |c: Class| {
+                let mut p = pt(&[(f_vc, 1.0)]);
+                p.obs.regime = regime_of(c);
+                one(p)
+            };
+            (at(classes[0]), vec![at(outside(classes))])
+        }
+        Check::LineGrows { line, runs } => (
+            many(runs, &|k| {
+                vec![(other_than(line.0), 1.0), (line.0, 0.1 * (k + 1) as f64)]
+            }),
+            vec![many(runs, &|k| {
+                vec![
+                    (other_than(line.0), 1.0),
+                    (line.0, 0.1 * (runs.len() - k) as f64),
+                ]
+            })],
+        ),
+        Check::CombinationsGrow { runs } => (
+            many(runs, &|k| vec![(f_vc, 1.0), (combo, 0.1 * (k + 1) as f64)]),
+            vec![many(runs, &|k| {
+                vec![(f_vc, 1.0), (combo, 0.1 * (runs.len() - k) as f64)]
+            })],
+        ),
+        Check::DominanceFalls { line, runs } => (
+            many(runs, &|k| {
+                vec![(line.0, 1.0), (other_than(line.0), 0.1 * (k + 1) as f64)]
+            }),
+            vec![many(runs, &|k| {
+                vec![
+                    (line.0, 1.0),
+                    (other_than(line.0), 0.1 * (runs.len() - k) as f64),
+                ]
+            })],
+        ),
+        Check::SameDominant { .. } => (
+            compare(pt(&[(f_vc, 1.0)]), pt(&[(f_vc, 1.0)])),
+            vec![compare(pt(&[(f_vc, 1.0)]), pt(&[(f_r, 1.0)]))],
+        ),
+        Check::PhaseDifference { min_degrees } => {
+            let phased = |deg: f64| point_of(&[(f_vc, 1.0, deg.to_radians())], P1, -1.0);
+            (
+                compare(phased(2.0 * min_degrees), phased(0.0)),
+                vec![compare(phased(min_degrees / 3.0), phased(0.0))],
+            )
+        }
+        Check::AmplitudeDifference { min_relative } => (
+            compare(pt(&[(f_vc, 1.0 + 2.0 * min_relative)]), pt(&[(f_vc, 1.0)])),
+            vec![compare(
+                pt(&[(f_vc, 1.0 + min_relative / 3.0)]),
+                pt(&[(f_vc, 1.0)]),
+            )],
+        ),
+        Check::FirstDeparture {
+            direction,
+            from_classes,
+            target,
+            tolerance,
+        } => {
+            let g = grid();
+            let at_edge = |edge: f64| {
+                let (a, b) = (regime_of(from_classes[0]), regime_of(outside(from_classes)));
+                let up = *direction == Way::Up;
+                synthetic_sweep(&g, move |v| {
+                    let before = if up { v < edge } else { v > edge };
+                    (if before { a } else { b }, 1.0)
+                })
+            };
+            let off = if *direction == Way::Up { 3.0 } else { -3.0 } * tolerance;
+            (sw(at_edge(*target)), vec![sw(at_edge(target + off))])
+        }
+        Check::FirstClass {
+            direction,
+            classes,
+            target,
+            tolerance,
+            sustain,
+        } => {
+            let g = grid();
+            let (a, b) = (regime_of(outside(classes)), regime_of(classes[0]));
+            let up = *direction == Way::Up;
+            let at_edge = |edge: f64| {
+                synthetic_sweep(&g, move |v| {
+                    let before = if up { v < edge } else { v > edge };
+                    (if before { a } else { b }, 1.0)
+                })
+            };
+            let off = if up { 3.0 } else { -3.0 } * (tolerance + sustain);
+            let mut fails = vec![sw(at_edge(target + off))];
+            if *sustain > 0.0 {
+                // Only an isolated value at the target: no sustained onset there.
+                let half_step = (g[1] - g[0]) / 2.0;
+                let lone = synthetic_sweep(&g, move |v| {
+                    let nearest = (v - target).abs() <= half_step;
+                    let late = if up {
+                        v >= target + off
+                    } else {
+                        v <= target + off
+                    };
+                    (if nearest || late { b } else { a }, 1.0)
+                });
+                fails.push(sw(lone));
+            }
+            (sw(at_edge(*target)), fails)
+        }
+        Check::Fraction { classes, .. } => {
+            let g = grid();
+            let (a, b) = (regime_of(classes[0]), regime_of(outside(classes)));
+            (
+                sw(synthetic_sweep(&g, move |_| (a, 1.0))),
+                vec![sw(synthetic_sweep(&g, move |_| (b, 1.0)))],
+            )
+        }
+        Check::Jumps {
+            from,
+            to,
+            max_jumps,
+            min_ratio,
+            ..
+        } => {
+            let g = grid();
+            let inside: Vec<f64> = g.iter().copied().filter(|v| v >= from && v <= to).collect();
+            let mid = inside[inside.len() / 2];
+            let big = 2.0 * min_ratio;
+            let mut fails = vec![sw(synthetic_sweep(&g, |_| (P1, 1.0)))];
+            if let Some(max) = max_jumps {
+                // Alternating responses: a jump at every step, more than allowed.
+                let steps: Vec<f64> = inside.iter().take(max + 2).copied().collect();
+                fails.push(sw(synthetic_sweep(&g, move |v| {
+                    let i = steps.iter().position(|s| *s == v);
+                    (
+                        P1,
+                        if i.is_some_and(|i| i % 2 == 1) {
+                            big
+                        } else {
+                            1.0
+                        },
+                    )
+                })));
+            }
+            // The same step into chaos is no jump.
+            fails.push(sw(synthetic_sweep(&g, move |v| {
+                if v >= mid {
+                    (Regime::Chaotic, big)
+                } else {
+                    (P1, 1.0)
+                }
+            })));
+            (
+                sw(synthetic_sweep(&g, move |v| {
+                    (P1, if v >= mid { big } else { 1.0 })
+                })),
+                fails,
+            )
+        }
+        Check::LocalFluctuation {
+            direction,
+            band: b,
+            min_deviation,
+            ..
+        } => {
+            let g = grid();
+            let dir = direction.direction();
+            let with = |bump: f64| {
+                let mut s = synthetic_sweep(&g, |_| (P1, 1.0));
+                for p in s.points.iter_mut().filter(|p| p.direction == dir) {
+                    let spread = if p.value >= b[0] && p.value <= b[1] {
+                        1.0 + bump
+                    } else {
+                        1.0
+                    };
+                    p.obs.section = vec![[0.0, 0.0, 0.0, 0.0], [0.0, spread, 0.0, 0.0]];
+                }
+                sw(s)
+            };
+            (with(2.0 * min_deviation), vec![with(min_deviation / 3.0)])
+        }
+        Check::ResponseRatio {
+            band: b, min_ratio, ..
+        } => {
+            let g = grid();
+            let (lo, hi) = (b[0], b[1]);
+            let with = move |r: f64| {
+                synthetic_sweep(&g, move |v| (P1, if v >= lo && v <= hi { r } else { 1.0 }))
+            };
+            (sw(with(2.0 * min_ratio)), vec![sw(with(min_ratio.sqrt()))])
+        }
+        Check::StableWindows {
+            from,
+            min_windows,
+            max_stable_fraction,
+            ..
+        } => {
+            let g = grid();
+            let start = from.unwrap_or(f64::NEG_INFINITY);
+            let counted: Vec<f64> = g.iter().copied().filter(|v| *v >= start).collect();
+            // `min_windows` single stable values, spread out, the rest chaotic.
+            let gap = counted.len() / (*min_windows + 1);
+            let stable: Vec<f64> = (1..=*min_windows).map(|k| counted[k * gap]).collect();
+            assert!(
+                (*min_windows as f64) / (counted.len() as f64) <= *max_stable_fraction,
+                "{}: the grid is too coarse for its own control",
+                claim.id
+            );
+            let first = g[0];
+            (
+                sw(synthetic_sweep(&g, move |v| {
+                    (
+                        if stable.contains(&v) {
+                            P1
+                        } else {
+                            Regime::Chaotic
+                        },
+                        1.0,
+                    )
+                })),
+                vec![
+                    // The degenerate case: only the sweep's first value stable.
+                    sw(synthetic_sweep(&g, move |v| {
+                        (if v == first { P1 } else { Regime::Chaotic }, 1.0)
+                    })),
+                    // Stable everywhere: not "unstable in most".
+                    sw(synthetic_sweep(&g, |_| (P1, 1.0))),
+                ],
+            )
+        }
+    }
+}
+
+#[test]
+fn every_claim_holds_on_its_positive_control_and_fails_on_its_negative_controls() {
+    let set = ClaimSet::embedded();
+    assert!(set.claims.len() >= 35, "{} claims", set.claims.len());
+    for claim in &set.claims {
+        let (pass, fails) = controls(&set, claim);
+        for regime in RegimeReading::ALL {
+            let r = Readings { regime };
+            let o = claim.check.judge(&claim.run, &pass, r);
+            assert!(
+                o.pass,
+                "{} ({}): its positive control fails: {o:?}",
+                claim.id,
+                regime.name()
+            );
+            for (k, fail) in fails.iter().enumerate() {
+                let o = claim.check.judge(&claim.run, fail, r);
+                assert!(
+                    !o.pass && o.distance > 0.0,
+                    "{} ({}): negative control {k} holds: {o:?}",
+                    claim.id,
+                    regime.name()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_audits_degenerate_passes_now_fail() {
+    let set = ClaimSet::embedded();
+    let claim = |id: &str| set.claims.iter().find(|c| c.id == id).unwrap().clone();
+    let judge = |c: &Claim, out: &Outputs| c.check.judge(&c.run, out, Readings::default());
+    // Fig. 10: a strongest combination line at 483-500 Hz (here 3 f_vc + 4 f_r = 145
+    // Hz, far above f_vc) is not "in the lower frequency range".
+    let high = line("3f_vc+4f_r").0;
+    let p = point_of(&[(high, 1.0, 0.0), (line("f_vc").0, 0.5, 0.0)], P1, -1.0);
+    let out: Outputs = [("point-2000".to_string(), RunOutput::Point(Box::new(p)))]
+        .into_iter()
+        .collect();
+    assert!(judge(&claim("fig10-combination-peak"), &out).pass);
+    assert!(!judge(&claim("fig10-low-frequency-peak"), &out).pass);
+    // Fig. 4: the forced two-frequency response all over 1368-2972 rpm is not the
+    // paper's quasi-periodic band in the strict reading.
+    let c = claim("fig04-quasi-periodic-band");
+    let g: Vec<f64> = (0..=60).map(|i| 100.0 * f64::from(i)).collect();
+    let s = synthetic_sweep(&g, |_| (Regime::ForcedTwoFrequency, 1.0));
+    let out: Outputs = [(c.run.clone(), RunOutput::Sweep(Box::new(s)))]
+        .into_iter()
+        .collect();
+    assert!(!judge(&c, &out).pass);
 }
