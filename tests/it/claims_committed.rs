@@ -136,3 +136,170 @@ fn the_calibration_reports_sets_table_is_the_committed_json() {
          `BLESS=1 cargo test --release --test claims_committed`"
     );
 }
+
+/// The committed evaluations, the paper's set first: `(name, JSON)`.
+fn committed_columns() -> Vec<(&'static str, serde_json::Value)> {
+    use bearing_core::config::sets;
+    let parse = |rel: &str| -> serde_json::Value { serde_json::from_str(&read(rel)).unwrap() };
+    let mut columns = vec![("paper", parse("paper/claims.json"))];
+    for s in sets::SETS {
+        columns.push((s.name, parse(&set_json_path(s.name))));
+    }
+    columns
+}
+
+/// `paper/REPRODUCTION.md` with every generated block regenerated from the committed
+/// data: the claims table, the verdict over all sets, the model facts.
+fn regenerated_reproduction() -> String {
+    use bearing_core::config::sets;
+    let text = read("paper/REPRODUCTION.md");
+    let columns = committed_columns();
+    let text = report::replace_table(&text, &report::markdown_table(&columns[0].1))
+        .expect("paper/REPRODUCTION.md has the claims table markers");
+    let text = report::replace_between(
+        &text,
+        report::VERDICT_BEGIN,
+        report::VERDICT_END,
+        &report::verdict_block(&columns),
+    )
+    .expect("paper/REPRODUCTION.md has the verdict markers");
+    let mut params = vec![("paper", Params::paper())];
+    for s in sets::SETS {
+        params.push((s.name, sets::named(s.name).unwrap()));
+    }
+    let refs: Vec<(&str, &Params)> = params.iter().map(|(n, p)| (*n, p)).collect();
+    report::replace_between(
+        &text,
+        report::FACTS_BEGIN,
+        report::FACTS_END,
+        &report::facts_block(&refs),
+    )
+    .expect("paper/REPRODUCTION.md has the model facts markers")
+}
+
+#[test]
+fn the_reproduction_reports_generated_blocks_are_current() {
+    let regenerated = regenerated_reproduction();
+    if std::env::var_os("BLESS").is_some() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("paper/REPRODUCTION.md");
+        std::fs::write(path, &regenerated).unwrap();
+        return;
+    }
+    assert!(
+        regenerated == read("paper/REPRODUCTION.md"),
+        "a generated block of paper/REPRODUCTION.md is stale; regenerate with \
+         `BLESS=1 cargo test --release --test it claims_committed`"
+    );
+}
+
+/// The numbers of a report's hand-written prose: outside its generated blocks, code
+/// and links; whole numbers below 30 (counts, figure and equation numbers) left out.
+fn prose_numbers(text: &str, generated: &[(&str, &str)]) -> Vec<String> {
+    let mut prose = text.to_string();
+    for (begin, end) in generated {
+        if let (Some(a), Some(b)) = (prose.find(begin), prose.find(end)) {
+            prose.replace_range(a..b + end.len(), "");
+        }
+    }
+    let mut kept = String::new();
+    let mut fenced = false;
+    for line in prose.lines() {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+            continue;
+        }
+        if !fenced {
+            kept.push_str(line);
+            kept.push('\n');
+        }
+    }
+    // Inline code and link targets carry names, not measurements.
+    let mut plain = String::new();
+    let mut in_code = false;
+    let mut in_link = false;
+    let chars: Vec<char> = kept.chars().collect();
+    for (i, c) in chars.iter().enumerate() {
+        match c {
+            '`' => in_code = !in_code,
+            '(' if i > 0 && chars[i - 1] == ']' => in_link = true,
+            ')' if in_link => in_link = false,
+            _ if in_code || in_link => {}
+            _ => plain.push(*c),
+        }
+    }
+    let mut out = vec![];
+    let b = plain.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        if b[i].is_ascii_digit()
+            && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_'))
+        {
+            let start = i;
+            while i < b.len()
+                && (b[i].is_ascii_digit()
+                    || (b[i] == b'.' && i + 1 < b.len() && b[i + 1].is_ascii_digit()))
+            {
+                i += 1;
+            }
+            // Whole numbers below 30 are counts and references (figures, equations,
+            // sections), not measurements; they are not checked.
+            let small = plain[start..i]
+                .parse::<f64>()
+                .is_ok_and(|v| v.fract() == 0.0 && v < 30.0);
+            if !small {
+                out.push(plain[start..i].to_string());
+            }
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Whether `token` occurs in `source` as a number of its own (not inside a longer one).
+fn has_number(source: &str, token: &str) -> bool {
+    let b = source.as_bytes();
+    source.match_indices(token).any(|(i, _)| {
+        let j = i + token.len();
+        let digit = |k: usize| b.get(k).is_some_and(|c| c.is_ascii_digit());
+        let before_ok = i == 0 || !(digit(i - 1) || (b[i - 1] == b'.' && i >= 2 && digit(i - 2)));
+        let after_ok = !digit(j) && !(b.get(j) == Some(&b'.') && digit(j + 1));
+        before_ok && after_ok
+    })
+}
+
+#[test]
+fn every_number_in_the_reproduction_reports_prose_comes_from_data() {
+    let text = read("paper/REPRODUCTION.md");
+    let generated = [
+        (report::TABLE_BEGIN, report::TABLE_END),
+        (report::VERDICT_BEGIN, report::VERDICT_END),
+        (report::FACTS_BEGIN, report::FACTS_END),
+    ];
+    // The data a number may come from: the generated blocks, the claims (with the
+    // paper's own numbers in their quotes and targets), the parameter sets.
+    let mut sources = read("paper/claims.toml") + &read("paper/params.toml");
+    for (begin, end) in generated {
+        let (a, b) = (text.find(begin).unwrap(), text.find(end).unwrap());
+        sources.push_str(&text[a..b]);
+    }
+    for s in bearing_core::config::sets::SETS {
+        sources.push_str(s.text);
+    }
+    let unsourced: Vec<String> = prose_numbers(&text, &generated)
+        .into_iter()
+        .filter(|n| !has_number(&sources, n))
+        .collect();
+    assert!(
+        unsourced.is_empty(),
+        "numbers in the prose of paper/REPRODUCTION.md that no data holds: {unsourced:?}"
+    );
+    // The check can fail: a stale number in prose is caught.
+    let stale = text.replace(
+        "## Why we differ",
+        "## Why we differ\n\nλ = −63.7 1/s here.\n",
+    );
+    assert!(prose_numbers(&stale, &generated)
+        .iter()
+        .any(|n| n == "63.7" && !has_number(&sources, n)));
+}

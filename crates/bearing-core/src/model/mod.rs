@@ -655,6 +655,36 @@ mod tests {
     }
 
     #[test]
+    fn theta_tilde_is_less_than_theta_only_ahead_of_the_displacement() {
+        // Eq. (20) and the paper's "the angle of the new model is less than the
+        // displacement angle of the traditional model": to first order in |q| / r_mean,
+        // theta~ - theta = (|q| / r_mean) sin(phi_q - theta). Less for a ball ahead of
+        // the displacement direction (sin(phi_q - theta) < 0), more behind it: a
+        // statement about the drawn ball, not the response (paper/REPRODUCTION.md).
+        let m = model(ContactModel::Improved);
+        let (d, phi_q): (f64, f64) = (4.0e-6, 0.3);
+        let q = [d * phi_q.cos(), d * phi_q.sin()];
+        let (mut ahead, mut behind) = (0, 0);
+        for b in m.ball_contacts(0.0123, q) {
+            let diff = (b.theta_tilde - b.theta + PI).rem_euclid(2.0 * PI) - PI;
+            let first_order = d / m.bearing.r_mean * (phi_q - b.theta).sin();
+            assert!(
+                (diff - first_order).abs() < 0.05 * first_order.abs() + 1e-12,
+                "theta {}: {diff} vs {first_order}",
+                b.theta
+            );
+            if first_order < -1e-9 {
+                assert!(diff < 0.0);
+                ahead += 1;
+            } else if first_order > 1e-9 {
+                assert!(diff > 0.0);
+                behind += 1;
+            }
+        }
+        assert!(ahead > 0 && behind > 0, "{ahead} ahead, {behind} behind");
+    }
+
+    #[test]
     fn improved_deformation_is_the_exact_distance() {
         // delta_i = |R_t| - r_outer(c) (eq. 23), computed the naive way.
         let m = model(ContactModel::Improved);

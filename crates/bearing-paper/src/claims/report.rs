@@ -218,3 +218,208 @@ pub fn replace_between(text: &str, begin: &str, end: &str, table: &str) -> Optio
     let stop = text[start..].find(end)? + start;
     Some(format!("{}\n{}{}", &text[..start], table, &text[stop..]))
 }
+
+/// Markers around the generated verdict in `paper/REPRODUCTION.md`.
+pub const VERDICT_BEGIN: &str =
+    "<!-- verdict: generated from paper/claims.json and paper/sets/*.claims.json; do not edit -->";
+pub const VERDICT_END: &str = "<!-- end of verdict -->";
+
+/// Markers around the generated model facts in `paper/REPRODUCTION.md`.
+pub const FACTS_BEGIN: &str =
+    "<!-- model facts: generated from paper/params.toml and paper/sets/*.toml; do not edit -->";
+pub const FACTS_END: &str = "<!-- end of model facts -->";
+
+fn claims_of(e: &serde_json::Value) -> impl Iterator<Item = &serde_json::Value> {
+    e["claims"].as_array().into_iter().flatten()
+}
+
+/// The verdict over several evaluations (`(name, evaluation JSON)`, the paper's set
+/// first): each set's claims and groups, the best, which groups and claims some set
+/// holds and which none does, and the assumptions the claims make.
+pub fn verdict_block(columns: &[(&str, serde_json::Value)]) -> String {
+    let mut s = String::from(
+        "| set | regime reading | claims that hold | groups that hold |\n|---|---|---|---|\n",
+    );
+    let count = |e: &serde_json::Value, key: &str| e["summary"][key].as_u64().unwrap_or(0);
+    for (name, e) in columns {
+        let _ = writeln!(
+            s,
+            "| `{name}` | {} | {} of {} | {} of {} |",
+            e["readings"]["regime"].as_str().unwrap_or("?"),
+            count(e, "passed"),
+            count(e, "claims"),
+            count(e, "groups_passed"),
+            count(e, "groups"),
+        );
+    }
+    // Best: most groups, then most claims (the calibration ranks by claims first; a
+    // reader asks about figures first). Ties keep the first.
+    if let Some((name, e)) = columns.iter().reduce(|best, c| {
+        let key = |e: &serde_json::Value| (count(e, "groups_passed"), count(e, "passed"));
+        if key(&c.1) > key(&best.1) {
+            c
+        } else {
+            best
+        }
+    }) {
+        let _ = writeln!(
+            s,
+            "\nMost figure groups: `{name}`, {} of {} groups and {} of {} claims.",
+            count(e, "groups_passed"),
+            count(e, "groups"),
+            count(e, "passed"),
+            count(e, "claims"),
+        );
+    }
+    let groups: Vec<String> = columns
+        .first()
+        .map(|(_, e)| {
+            claims_of(e)
+                .filter_map(|c| c["group"].as_str().map(str::to_string))
+                .fold(Vec::new(), |mut v, g| {
+                    if !v.contains(&g) {
+                        v.push(g);
+                    }
+                    v
+                })
+        })
+        .unwrap_or_default();
+    let holds_group = |e: &serde_json::Value, g: &str| {
+        e["groups"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .any(|x| x["group"].as_str() == Some(g) && x["pass"].as_bool() == Some(true))
+    };
+    let (some, none): (Vec<&String>, Vec<&String>) = groups
+        .iter()
+        .partition(|g| columns.iter().any(|(_, e)| holds_group(e, g)));
+    let names = |v: &[&String]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.iter()
+                .map(|g| format!("{g}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    };
+    let _ = writeln!(
+        s,
+        "Groups held by at least one set: {} ({} of {}). Held by none: {}.",
+        names(&some),
+        some.len(),
+        groups.len(),
+        names(&none)
+    );
+    let ids: Vec<(String, String)> = columns
+        .first()
+        .map(|(_, e)| {
+            claims_of(e)
+                .map(|c| {
+                    (
+                        c["id"].as_str().unwrap_or("").to_string(),
+                        c["paper"].as_str().unwrap_or("").to_string(),
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let never: Vec<String> = ids
+        .iter()
+        .filter(|(id, _)| {
+            !columns.iter().any(|(_, e)| {
+                claims_of(e)
+                    .any(|c| c["id"].as_str() == Some(id) && c["pass"].as_bool() == Some(true))
+            })
+        })
+        .map(|(id, paper)| format!("`{id}` ({paper})"))
+        .collect();
+    let _ = writeln!(
+        s,
+        "\nClaims no set makes hold ({} of {}): {}.",
+        never.len(),
+        ids.len(),
+        if never.is_empty() {
+            "none".to_string()
+        } else {
+            never.join("; ")
+        }
+    );
+    let mut assumptions: Vec<(String, Vec<String>)> = vec![];
+    for c in columns
+        .first()
+        .map(|(_, e)| claims_of(e).collect::<Vec<_>>())
+        .unwrap_or_default()
+    {
+        if let Some(a) = c["assumption"].as_str() {
+            let id = c["id"].as_str().unwrap_or("").to_string();
+            match assumptions.iter_mut().find(|(x, _)| x == a) {
+                Some((_, v)) => v.push(id),
+                None => assumptions.push((a.to_string(), vec![id])),
+            }
+        }
+    }
+    if !assumptions.is_empty() {
+        s.push_str("\nWhat the claims assume that the paper does not say:\n");
+        for (a, ids) in assumptions {
+            let ids: Vec<String> = ids.iter().map(|i| format!("`{i}`")).collect();
+            let _ = writeln!(s, "- {a} ({}).", ids.join(", "));
+        }
+    }
+    s
+}
+
+/// Facts of the model under each parameter set, computed here so that the report's
+/// prose has numbers to point at: Bn, the static ball load net of the support, the
+/// linearised natural frequencies at 1200 rpm (cage-averaged, `bearing modes`), and
+/// the size of the difference between the two contact models for a deflection of
+/// one radial clearance.
+pub fn facts_block(sets: &[(&str, &Params)]) -> String {
+    use bearing_core::dynamics::modes;
+    use bearing_core::model::RotorBearing;
+    let mut s = String::from(
+        "| set | Bn | radial clearance c_r | load W | support K | W − K·c_r | modes at 1200 rpm (ζ) | model difference for a deflection c_r |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for (name, params) in sets {
+        let mut p = (*params).clone();
+        p.operating.speed_rpm = 1200.0;
+        let m = RotorBearing::from_params(&p);
+        let c_r = m.bearing.gap / 2.0;
+        let modes_text = match modes::modes(&m) {
+            Ok(md) => md
+                .modes
+                .iter()
+                .map(|x| format!("{:.1} Hz ({:.3})", x.natural_hz, x.damping_ratio))
+                .collect::<Vec<_>>()
+                .join(", "),
+            Err(e) => format!("none ({e})"),
+        };
+        // The improved and the traditional deformations differ at second order:
+        // |q_perp|^2 / (2 r_mean) for a displacement q_perp across the ball's line.
+        let diff = c_r * c_r / (2.0 * m.bearing.r_mean);
+        let _ = writeln!(
+            s,
+            "| `{name}` | {:.4} | {:.2} µm | {:.2} N | {} N/m | {:.2} N | {modes_text} | {:.3} nm ({:.1e} of c_r) |",
+            m.bearing.bn(),
+            c_r * 1e6,
+            m.load,
+            sig(m.stiffness),
+            m.load - m.stiffness * c_r,
+            diff * 1e9,
+            diff / c_r,
+        );
+    }
+    s
+}
+
+/// `x` with four significant digits, in plain or scientific notation.
+fn sig(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() >= 1e5 || x.abs() < 1e-2 {
+        format!("{x:.3e}")
+    } else {
+        format!("{x:.4}")
+    }
+}

@@ -34,7 +34,7 @@ pub fn judge_sweep(check: &Check, s: &SweepResult, reading: RegimeReading) -> Ou
         } => {
             let seq = seq(*direction);
             let first = seq.first(|c| !from_classes.contains(&c));
-            boundary(&seq, first, *target, *tolerance, unit, "first departure")
+            boundary(&seq, first, *target, *tolerance, unit, "first departure at")
         }
         Check::FirstClass {
             direction,
@@ -46,9 +46,9 @@ pub fn judge_sweep(check: &Check, s: &SweepResult, reading: RegimeReading) -> Ou
             let seq = seq(*direction);
             let first = seq.first_sustained(|c| classes.contains(&c), *sustain);
             let what = if *sustain > 0.0 {
-                format!("lasting {sustain} {unit} from")
+                format!("first lasting {sustain} {unit} from")
             } else {
-                "first".to_string()
+                "first at".to_string()
             };
             boundary(&seq, first, *target, *tolerance, unit, &what)
         }
@@ -471,7 +471,7 @@ fn boundary(
     what: &str,
 ) -> Outcome {
     let (value, text) = match first {
-        Some(v) => (v, format!("{what} at {v} {unit}")),
+        Some(v) => (v, format!("{what} {v} {unit}")),
         None => {
             let end = seq.values.last().copied().unwrap_or(f64::NAN);
             (end, format!("none up to {end} {unit}"))
