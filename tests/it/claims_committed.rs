@@ -109,31 +109,100 @@ fn every_named_sets_committed_claims_are_current() {
     assert!(stale.is_empty(), "stale: {stale:#?}");
 }
 
-#[test]
-fn the_calibration_reports_sets_table_is_the_committed_json() {
-    use bearing_core::config::sets;
-    let parse = |rel: &str| -> serde_json::Value { serde_json::from_str(&read(rel)).unwrap() };
-    let mut columns = vec![("paper", parse("paper/claims.json"))];
-    for s in sets::SETS {
-        columns.push((s.name, parse(&set_json_path(s.name))));
-    }
+/// The searches `paper/CALIBRATION.md` summarises, each a directory of
+/// `bearing calibrate`'s outputs.
+const SEARCHES: [&str; 4] = [
+    "paper/calibration2",
+    "paper/calibration",
+    "paper/calibration/local-fig04",
+    "paper/calibration/local-fig11",
+];
+
+fn search_markers(dir: &str) -> (String, String) {
+    (
+        format!("<!-- search summary: generated from {dir}/; do not edit -->"),
+        format!("<!-- end of search summary: {dir}/ -->"),
+    )
+}
+
+/// `paper/CALIBRATION.md` with its generated blocks regenerated: the sets table from
+/// the committed evaluations, each search's summary from its output files.
+fn regenerated_calibration() -> String {
     let text = read("paper/CALIBRATION.md");
-    let regenerated = report::replace_between(
+    let mut text = report::replace_between(
         &text,
         report::SETS_BEGIN,
         report::SETS_END,
-        &report::sets_table(&columns),
+        &report::sets_table(&committed_columns()),
     )
     .expect("paper/CALIBRATION.md has the sets table markers");
+    for dir in SEARCHES {
+        let optional = |name: &str| {
+            std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(dir).join(name))
+                .unwrap_or_default()
+        };
+        let summary = bearing_paper::calibrate::outputs::summary_markdown(
+            dir,
+            &read(&format!("{dir}/search.json")),
+            &read(&format!("{dir}/groups.csv")),
+            &optional("conflicts.csv"),
+        );
+        let (begin, end) = search_markers(dir);
+        text = report::replace_between(&text, &begin, &end, &summary)
+            .unwrap_or_else(|| panic!("paper/CALIBRATION.md has the summary markers of {dir}"));
+    }
+    text
+}
+
+#[test]
+fn the_calibration_reports_generated_blocks_are_current() {
+    let regenerated = regenerated_calibration();
     if std::env::var_os("BLESS").is_some() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("paper/CALIBRATION.md");
         std::fs::write(path, &regenerated).unwrap();
         return;
     }
     assert!(
-        regenerated == text,
-        "the sets table in paper/CALIBRATION.md is stale; regenerate it with \
-         `BLESS=1 cargo test --release --test claims_committed`"
+        regenerated == read("paper/CALIBRATION.md"),
+        "a generated block of paper/CALIBRATION.md is stale; regenerate it with \
+         `BLESS=1 cargo test --release --test it claims_committed`"
+    );
+}
+
+#[test]
+fn every_number_in_the_calibration_reports_prose_comes_from_data() {
+    let text = read("paper/CALIBRATION.md");
+    let markers: Vec<(String, String)> = SEARCHES
+        .iter()
+        .map(|d| search_markers(d))
+        .chain([
+            (report::SETS_BEGIN.to_string(), report::SETS_END.to_string()),
+            (
+                "<!-- measured:".to_string(),
+                "<!-- end of measured -->".to_string(),
+            ),
+        ])
+        .collect();
+    let generated: Vec<(&str, &str)> = markers
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
+    let mut sources = read("paper/claims.toml") + &read("paper/params.toml");
+    for (begin, end) in &generated {
+        let a = text.find(begin).unwrap_or_else(|| panic!("no {begin}"));
+        let b = text.find(end).unwrap_or_else(|| panic!("no {end}"));
+        sources.push_str(&text[a..b]);
+    }
+    for s in bearing_core::config::sets::SETS {
+        sources.push_str(s.text);
+    }
+    let unsourced: Vec<String> = prose_numbers(&text, &generated)
+        .into_iter()
+        .filter(|n| !has_number(&sources, n))
+        .collect();
+    assert!(
+        unsourced.is_empty(),
+        "numbers in the prose of paper/CALIBRATION.md that no data holds: {unsourced:?}"
     );
 }
 
@@ -261,9 +330,9 @@ fn has_number(source: &str, token: &str) -> bool {
     let b = source.as_bytes();
     source.match_indices(token).any(|(i, _)| {
         let j = i + token.len();
-        let digit = |k: usize| b.get(k).is_some_and(|c| c.is_ascii_digit());
+        let digit = |k: usize| b.get(k).is_some_and(u8::is_ascii_digit);
         let before_ok = i == 0 || !(digit(i - 1) || (b[i - 1] == b'.' && i >= 2 && digit(i - 2)));
-        let after_ok = !digit(j) && !(b.get(j) == Some(&b'.') && digit(j + 1));
+        let after_ok = !(digit(j) || b.get(j) == Some(&b'.') && digit(j + 1));
         before_ok && after_ok
     })
 }

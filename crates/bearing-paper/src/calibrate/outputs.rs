@@ -428,6 +428,134 @@ pub fn render(search: &Search, set: &ClaimSet, entries: &[Entry]) -> Vec<String>
     ]
 }
 
+/// A search's outputs as Markdown for `paper/CALIBRATION.md`, from the files it
+/// wrote (`search.json`, `groups.csv`, `conflicts.csv`; `dir` names the directory):
+/// what was searched, the best set, the groups, and the claims and pairs of claims no
+/// evaluated set passed.
+pub fn summary_markdown(dir: &str, search_json: &str, groups: &str, conflicts: &str) -> String {
+    let j: serde_json::Value = match serde_json::from_str(search_json) {
+        Ok(j) => j,
+        Err(e) => return format!("`{dir}/search.json` does not parse: {e}\n"),
+    };
+    let s = &j["search"];
+    let r = &j["result"];
+    let claims = s["claims"].as_array().map_or(0, Vec::len);
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "`{dir}/`: {} evaluations of {claims} claims ({} profile, seed {}; a Sobol design of {}, then {}), {}.\n",
+        r["evaluations"],
+        s["profile"].as_str().unwrap_or("?"),
+        s["seed"],
+        s["design"],
+        s["method"].as_str().unwrap_or("?"),
+        j["status"].as_str().unwrap_or("?"),
+    );
+    out.push_str("| dimension | range | scale |\n|---|---|---|\n");
+    let dims = s["space"]["dims"].as_array().cloned().unwrap_or_default();
+    for d in &dims {
+        let range = match d["values"].as_array() {
+            Some(c) => c
+                .iter()
+                .filter_map(|x| x.as_str())
+                .collect::<Vec<_>>()
+                .join(" \\| "),
+            None => format!("{}..{}", d["lo"], d["hi"]),
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {range} | {} |",
+            d["key"].as_str().unwrap_or("?"),
+            d["scale"].as_str().unwrap_or("choice")
+        );
+    }
+    let best = &r["best"];
+    let passes = best["passes"].as_array().map_or(0, Vec::len);
+    let _ = writeln!(
+        out,
+        "\nBest: evaluation {}, {} of {claims} claims failed (summed distance {:.3}), {passes} passed; its values: {}.",
+        best["index"],
+        best["failed"],
+        best["distance"].as_f64().unwrap_or(f64::NAN),
+        dims.iter()
+            .zip(best["values"].as_array().into_iter().flatten())
+            .map(|(d, v)| format!("{} = {}", d["key"].as_str().unwrap_or("?"), v.as_str().map_or(v.to_string(), short_number)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    out.push_str("\n| group | claims | sets passing it | best of them (failed claims) |\n|---|---|---|---|\n");
+    for line in groups.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.first() == Some(&"group") && f.len() > 6 {
+            let best = if f[3] == "0" {
+                "-".to_string()
+            } else {
+                format!("{} ({})", f[4], f[5])
+            };
+            let _ = writeln!(out, "| {} | {} | {} | {best} |", f[1], f[2], f[3]);
+        }
+    }
+    // conflicts.csv: a header of claim ids, then one row per claim; the diagonal
+    // counts the sets passing each claim alone.
+    let mut rows = conflicts.lines();
+    let ids: Vec<&str> = rows
+        .next()
+        .map(|h| h.split(',').skip(1).collect())
+        .unwrap_or_default();
+    let counts: Vec<Vec<u64>> = rows
+        .map(|l| {
+            l.split(',')
+                .skip(1)
+                .filter_map(|x| x.parse().ok())
+                .collect()
+        })
+        .collect();
+    let alone = |i: usize| counts.get(i).and_then(|r| r.get(i)).copied().unwrap_or(0);
+    let never: Vec<&str> = (0..ids.len())
+        .filter(|&i| alone(i) == 0)
+        .map(|i| ids[i])
+        .collect();
+    let mut pairs = vec![];
+    for a in 0..ids.len() {
+        for b in a + 1..ids.len() {
+            if alone(a) > 0 && alone(b) > 0 && counts[a].get(b) == Some(&0) {
+                pairs.push(format!("{} + {}", ids[a], ids[b]));
+            }
+        }
+    }
+    let _ = writeln!(
+        out,
+        "\nClaims no evaluated set passed ({} of {}): {}.",
+        never.len(),
+        ids.len(),
+        if never.is_empty() {
+            "none".to_string()
+        } else {
+            never.join(", ")
+        }
+    );
+    let _ = writeln!(
+        out,
+        "Pairs of claims each passed by some set but never together ({}): {}.",
+        pairs.len(),
+        if pairs.is_empty() {
+            "none".to_string()
+        } else {
+            pairs.join("; ")
+        }
+    );
+    out
+}
+
+/// A number written by the search (full precision) with four significant digits.
+fn short_number(s: &str) -> String {
+    match s.parse::<f64>() {
+        Ok(x) if x != 0.0 && (x.abs() >= 1e5 || x.abs() < 1e-2) => format!("{x:.3e}"),
+        Ok(x) => format!("{}", (x * 1e4).round() / 1e4),
+        Err(_) => s.to_string(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

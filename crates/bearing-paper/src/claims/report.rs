@@ -298,10 +298,7 @@ pub fn verdict_block(columns: &[(&str, serde_json::Value)]) -> String {
         if v.is_empty() {
             "none".to_string()
         } else {
-            v.iter()
-                .map(|g| format!("{g}"))
-                .collect::<Vec<_>>()
-                .join(", ")
+            v.iter().map(|g| g.as_str()).collect::<Vec<_>>().join(", ")
         }
     };
     let _ = writeln!(

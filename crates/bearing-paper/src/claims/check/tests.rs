@@ -665,7 +665,7 @@ fn visual_reading_of_a_section() {
     // a band; chaos and rest are what the strict class says.
     let qp = |section: &[f64]| value(0.0, Direction::Up, Regime::Torus, section, 1.0);
     assert_eq!(visual_class(&qp(&[0.0, 0.1]), 10.0), Class::Periodic);
-    let seven: Vec<f64> = (0..7).map(|k| f64::from(k)).collect();
+    let seven: Vec<f64> = (0..7).map(f64::from).collect();
     assert_eq!(visual_class(&qp(&seven), 10.0), Class::Periodic);
     assert_eq!(
         visual_class(&qp(&band(0.0, 1.0)), 10.0),
@@ -846,7 +846,7 @@ fn outside(classes: &[Class]) -> Class {
     [Class::Periodic, Class::Torus, Class::Chaotic]
         .into_iter()
         .find(|c| {
-            !classes.contains(c) && !(c == &Class::Torus && classes.contains(&Class::QuasiPeriodic))
+            !(classes.contains(c) || c == &Class::Torus && classes.contains(&Class::QuasiPeriodic))
         })
         .expect("no claim lists every class")
 }
