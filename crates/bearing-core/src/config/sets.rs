@@ -36,6 +36,7 @@ pub const SETS: &[NamedSet] = &[
     set!("vc-spectra", "visual"),
     set!("responses", "strict"),
     set!("gap-sweep", "visual"),
+    set!("full-clearance", "strict"),
 ];
 
 /// The names of the sets, in [`SETS`] order.

@@ -4,7 +4,8 @@
 //! Distances: two dominant lines `n` bins apart against a tolerance of `tol` bins count
 //! `(n - tol) / tol`; a phase difference `d` short of `min_degrees` counts
 //! `ln(min_degrees / |d|)`, a relative amplitude difference `r` short of
-//! `min_relative` counts `ln(min_relative / r)`.
+//! `min_relative` counts `ln(min_relative / r)`, one above `max_relative` counts
+//! `ln(r / max_relative)`.
 
 use super::{pct, Check, Outcome};
 use bearing_core::dynamics::steady::SteadyRun;
@@ -37,8 +38,12 @@ pub fn judge_compare(check: &Check, imp: &SteadyRun, trad: &SteadyRun) -> Outcom
                 (min_degrees / d.abs()).ln(),
             )
         }
-        Check::AmplitudeDifference { min_relative } => {
+        Check::AmplitudeDifference {
+            min_relative,
+            max_relative,
+        } => {
             let r = (pi.amplitude - pt.amplitude).abs() / pt.amplitude;
+            let max = max_relative.unwrap_or(f64::INFINITY);
             Outcome::new(
                 format!(
                     "dominant line {:.4} µm (improved) vs {:.4} µm (traditional): {}",
@@ -47,8 +52,12 @@ pub fn judge_compare(check: &Check, imp: &SteadyRun, trad: &SteadyRun) -> Outcom
                     pct(r)
                 ),
                 r,
-                r >= *min_relative,
-                (min_relative / r).ln(),
+                r >= *min_relative && r <= max,
+                if r < *min_relative {
+                    (min_relative / r).ln()
+                } else {
+                    (r / max).ln()
+                },
             )
         }
         _ => Outcome::unmeasurable(format!("{} needs a compare run", check.name())),

@@ -243,8 +243,13 @@ pub enum Check {
     SameDominant { tolerance_bins: f64 },
     /// The phase of Y at the dominant line differs by `min_degrees` at least.
     PhaseDifference { min_degrees: f64 },
-    /// The dominant line's amplitudes differ by `min_relative` at least.
-    AmplitudeDifference { min_relative: f64 },
+    /// The dominant line's amplitudes differ by `min_relative` at least, and by
+    /// `max_relative` at most when it is given.
+    AmplitudeDifference {
+        min_relative: f64,
+        #[serde(default)]
+        max_relative: Option<f64>,
+    },
 }
 
 /// The least distance of a claim that fails.
@@ -486,7 +491,18 @@ impl Check {
             }
             Check::SameDominant { tolerance_bins } => positive("tolerance_bins", *tolerance_bins),
             Check::PhaseDifference { min_degrees } => positive("min_degrees", *min_degrees),
-            Check::AmplitudeDifference { min_relative } => positive("min_relative", *min_relative),
+            Check::AmplitudeDifference {
+                min_relative,
+                max_relative,
+            } => {
+                positive("min_relative", *min_relative)?;
+                match max_relative {
+                    Some(max) if !(max > min_relative) => Err(format!(
+                        "`max_relative` = {max} must be above `min_relative` = {min_relative}"
+                    )),
+                    _ => Ok(()),
+                }
+            }
             _ => Ok(()),
         }
     }

@@ -289,10 +289,19 @@ fn phase_and_amplitude_of_two_models() {
         min_degrees: 2.0 * d,
     });
     assert!(!o.pass && (o.distance - 2f64.ln()).abs() < 1e-6, "{o:?}");
-    let o = cmp(Check::AmplitudeDifference { min_relative: 0.05 });
+    let amp = |min_relative, max_relative| {
+        cmp(Check::AmplitudeDifference {
+            min_relative,
+            max_relative,
+        })
+    };
+    let o = amp(0.05, None);
     assert!(o.pass && (o.value - 0.1).abs() < 1e-9, "{o:?}");
-    let o = cmp(Check::AmplitudeDifference { min_relative: 0.4 });
+    let o = amp(0.4, None);
     assert!(!o.pass && (o.distance - 4f64.ln()).abs() < 1e-9, "{o:?}");
+    // "Somewhat": 10 % against at most 5 %, a factor 2 over.
+    let o = amp(0.02, Some(0.05));
+    assert!(!o.pass && (o.distance - 2f64.ln()).abs() < 1e-9, "{o:?}");
     let o = cmp(Check::SameDominant {
         tolerance_bins: 1.5,
     });
@@ -1043,13 +1052,22 @@ fn controls(set: &ClaimSet, claim: &Claim) -> (Outputs, Vec<Outputs>) {
                 vec![compare(phased(min_degrees / 3.0), phased(0.0))],
             )
         }
-        Check::AmplitudeDifference { min_relative } => (
-            compare(pt(&[(f_vc, 1.0 + 2.0 * min_relative)]), pt(&[(f_vc, 1.0)])),
-            vec![compare(
+        Check::AmplitudeDifference {
+            min_relative,
+            max_relative,
+        } => {
+            let mut fails = vec![compare(
                 pt(&[(f_vc, 1.0 + min_relative / 3.0)]),
                 pt(&[(f_vc, 1.0)]),
-            )],
-        ),
+            )];
+            if let Some(max) = max_relative {
+                fails.push(compare(pt(&[(f_vc, 1.0 + 3.0 * max)]), pt(&[(f_vc, 1.0)])));
+            }
+            (
+                compare(pt(&[(f_vc, 1.0 + 2.0 * min_relative)]), pt(&[(f_vc, 1.0)])),
+                fails,
+            )
+        }
         Check::FirstDeparture {
             direction,
             from_classes,
