@@ -9,6 +9,7 @@ mod map;
 mod merge;
 mod modes;
 mod paper;
+mod plot;
 mod progress;
 mod simulate;
 
@@ -37,6 +38,7 @@ fn after_help() -> String {
 Examples:
   bearing simulate --set speed_rpm=280 --out run.csv --summary run.json
   bearing sweep speed --from 0 --to 6000 --step 50 --direction both --out sweep.csv
+  bearing plot sweep.csv --out sweep.svg
   bearing figures --profile paper
   bearing tui
 
@@ -121,6 +123,9 @@ pub enum Command {
     /// Natural frequencies and damping ratios about the static equilibrium (VC-period
     /// averaged stiffness), and Floquet multipliers where Bn is rational.
     Modes(modes::ModesArgs),
+    /// Draw a file our commands wrote (a sweep, a map, a simulate run, an envelope
+    /// spectrum) as SVG or PNG, in the style of the paper's figures.
+    Plot(plot::PlotArgs),
 }
 
 /// Where the parameters come from; shared by every subcommand that simulates.
@@ -386,6 +391,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Merge(a) => merge::merge_cmd(a),
         Command::Campaign(a) => campaign::campaign_cmd(a),
         Command::Modes(a) => modes::modes_cmd(a),
+        Command::Plot(a) => plot::plot_cmd(a),
     }
 }
 

@@ -301,18 +301,85 @@ fn envelope_marks(
     let Ok(a) = &r.envelope else {
         return vec![];
     };
-    let top = a.peaks.first().map_or(0.0, |p| p.amplitude);
-    a.peaks
+    let lines: Vec<(f64, f64, Option<String>)> = a
+        .peaks
         .iter()
-        .filter(|p| !p.labels.is_empty() && p.amplitude >= min_relative * top)
-        .filter(|p| p.freq_hz <= f_max)
+        .map(|p| {
+            (
+                p.freq_hz,
+                p.amplitude,
+                p.labels.first().map(ToString::to_string),
+            )
+        })
+        .collect();
+    line_marks(&lines, max, min_relative, f_max)
+}
+
+/// Marks for the named lines among `lines` (frequency, amplitude, first name;
+/// strongest first): at most `max`, each at least `min_relative` of the strongest
+/// line (named or not), below `f_max`.
+fn line_marks(
+    lines: &[(f64, f64, Option<String>)],
+    max: usize,
+    min_relative: f64,
+    f_max: f64,
+) -> Vec<PeakMark> {
+    let top = lines.first().map_or(0.0, |p| p.1);
+    lines
+        .iter()
+        .filter(|p| p.2.is_some() && p.1 >= min_relative * top)
+        .filter(|p| p.0 <= f_max)
         .take(max)
         .map(|p| PeakMark {
-            freq: p.freq_hz,
-            amp: p.amplitude,
-            label: p.labels[0].to_string(),
+            freq: p.0,
+            amp: p.1,
+            label: p.2.clone().unwrap_or_default(),
         })
         .collect()
+}
+
+/// An envelope spectrum read back from the files `bearing envelope` writes, for
+/// [`envelope_svg`].
+#[derive(Debug, Clone)]
+pub struct EnvelopePicture {
+    /// The envelope spectrum: frequency (Hz) and amplitude (the column's unit).
+    pub freq: Vec<f64>,
+    pub amp: Vec<f64>,
+    /// The Y axis' description ("envelope of v'' (m/s²)").
+    pub y_desc: String,
+    /// The analysis' lines, strongest first: frequency, amplitude, first name (in
+    /// the figures' markup: `BPFI − f_r`).
+    pub lines: Vec<(f64, f64, Option<String>)>,
+    /// The band-pass before the envelope, Hz, shown on the panel's note.
+    pub note: String,
+    pub f_max_hz: f64,
+}
+
+/// Canvas of one envelope spectrum, px (a fig22 panel alone).
+const ENVELOPE_SIZE: (u32, u32) = (900, 520);
+
+/// An envelope spectrum drawn as fig22's panels are, its named lines labelled (as
+/// many, as strong, as fig22's paper profile labels).
+///
+/// # Errors
+/// A drawing error.
+pub fn envelope_svg(p: &EnvelopePicture) -> Result<String> {
+    const MAX_LABELS: usize = 7;
+    const MIN_RELATIVE: f64 = 0.2;
+    let pts = spectrum_points(&p.freq, &p.amp, p.f_max_hz);
+    let marks = line_marks(&p.lines, MAX_LABELS, MIN_RELATIVE, p.f_max_hz);
+    render::svg(ENVELOPE_SIZE, |root| {
+        spectrum_panel(
+            root,
+            root,
+            &pts,
+            COLORS[0],
+            (p.f_max_hz, &p.y_desc),
+            None,
+            &marks,
+            ('a', &p.note),
+        )
+    })
 }
 
 /// fig22: the envelope spectra of the four bearings, lines labelled.

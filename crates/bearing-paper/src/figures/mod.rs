@@ -30,6 +30,7 @@
 
 pub mod bifurcation;
 pub mod campbell;
+pub mod classes;
 pub mod conflicts;
 pub mod defects;
 pub mod labels;
@@ -41,6 +42,7 @@ pub mod schematic;
 pub mod sections;
 pub mod sheet;
 pub mod spec;
+pub mod user;
 
 pub use record::{RUN_LOG, VOLATILE_KEYS};
 pub use render::{rasterize, rasterize_png};

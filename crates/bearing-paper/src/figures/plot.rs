@@ -354,26 +354,76 @@ pub const LEGEND_ROW: u32 = 28;
 /// A legend in one row above the plot, left-aligned with it: swatches (filled
 /// squares) and rich-text labels. Keeps the data area free.
 pub fn legend_row(root: &Area, chart: &Chart, entries: &[(RGBColor, &str)]) -> Result<()> {
+    draw_legend_rows(root, chart, entries, &[0..entries.len()], 1)
+}
+
+/// Width of one legend entry, px: swatch, gap, label, gap to the next.
+fn entry_width(label: &str) -> i32 {
+    18 + rich_width(label, TEXT_SMALL) + 26
+}
+
+/// The entries of each row when a legend wraps at `width` px (at least one entry a
+/// row); one row holds them all when they fit.
+fn legend_layout(entries: &[(RGBColor, &str)], width: i32) -> Vec<std::ops::Range<usize>> {
+    let mut rows = vec![];
+    let (mut start, mut x) = (0, 0);
+    for (i, (_, l)) in entries.iter().enumerate() {
+        let w = entry_width(l);
+        if i > start && x + w - 26 > width {
+            rows.push(start..i);
+            start = i;
+            x = 0;
+        }
+        x += w;
+    }
+    if start < entries.len() || rows.is_empty() {
+        rows.push(start..entries.len());
+    }
+    rows
+}
+
+/// Rows [`legend_rows`] needs for `entries` over a plot of `plot_width` px.
+pub fn legend_rows_needed(entries: &[(RGBColor, &str)], plot_width: i32) -> u32 {
+    legend_layout(entries, plot_width).len() as u32
+}
+
+/// A legend above the plot that wraps into rows (the chart must reserve
+/// [`LEGEND_ROW`] px for each: [`legend_rows_needed`]).
+pub fn legend_rows(root: &Area, chart: &Chart, entries: &[(RGBColor, &str)]) -> Result<()> {
+    let (xr, _) = chart.plotting_area().get_pixel_range();
+    let rows = legend_layout(entries, xr.end - xr.start);
+    draw_legend_rows(root, chart, entries, &rows, rows.len())
+}
+
+fn draw_legend_rows(
+    root: &Area,
+    chart: &Chart,
+    entries: &[(RGBColor, &str)],
+    rows: &[std::ops::Range<usize>],
+    reserved: usize,
+) -> Result<()> {
     let (xr, yr) = chart.plotting_area().get_pixel_range();
-    let y = yr.start - 16;
-    let mut x = xr.start;
-    for (c, l) in entries {
-        root.draw(&Rectangle::new([(x, y - 6), (x + 12, y + 6)], c.filled()))
+    for (r, range) in rows.iter().enumerate() {
+        let y = yr.start - 16 - LEGEND_ROW as i32 * (reserved - 1 - r) as i32;
+        let mut x = xr.start;
+        for (c, l) in &entries[range.clone()] {
+            root.draw(&Rectangle::new([(x, y - 6), (x + 12, y + 6)], c.filled()))
+                .map_err(plot_err)?;
+            root.draw(&Rectangle::new(
+                [(x, y - 6), (x + 12, y + 6)],
+                palette::GREY.stroke_width(1),
+            ))
             .map_err(plot_err)?;
-        root.draw(&Rectangle::new(
-            [(x, y - 6), (x + 12, y + 6)],
-            palette::GREY.stroke_width(1),
-        ))
-        .map_err(plot_err)?;
-        rich_text(
-            root,
-            l,
-            (x + 18, y),
-            TEXT_SMALL,
-            &palette::BLACK,
-            HPos::Left,
-        )?;
-        x += 18 + rich_width(l, TEXT_SMALL) + 26;
+            rich_text(
+                root,
+                l,
+                (x + 18, y),
+                TEXT_SMALL,
+                &palette::BLACK,
+                HPos::Left,
+            )?;
+            x += entry_width(l);
+        }
     }
     Ok(())
 }

@@ -302,26 +302,35 @@ pub struct Band {
 /// Group the sweep values (sorted increasing) into S/U bands; each band extends half
 /// a step beyond its outer points, so neighbouring bands meet midway.
 pub fn bands(values_stable: &[(f64, bool)], clamp: (f64, f64)) -> Vec<Band> {
-    let mut out: Vec<Band> = Vec::new();
-    let n = values_stable.len();
-    for (i, &(v, s)) in values_stable.iter().enumerate() {
+    value_runs(values_stable, clamp)
+        .into_iter()
+        .map(|(from, to, stable)| Band { from, to, stable })
+        .collect()
+}
+
+/// Group the sweep values (sorted increasing) into runs of equal keys `(from, to,
+/// key)`; each run extends half a step beyond its outer points, so neighbouring runs
+/// meet midway, and the outer runs reach `clamp`.
+pub fn value_runs<K: PartialEq + Copy>(
+    values: &[(f64, K)],
+    clamp: (f64, f64),
+) -> Vec<(f64, f64, K)> {
+    let mut out: Vec<(f64, f64, K)> = Vec::new();
+    let n = values.len();
+    for (i, &(v, k)) in values.iter().enumerate() {
         let left = if i == 0 {
             clamp.0
         } else {
-            0.5 * (values_stable[i - 1].0 + v)
+            0.5 * (values[i - 1].0 + v)
         };
         let right = if i + 1 == n {
             clamp.1
         } else {
-            0.5 * (v + values_stable[i + 1].0)
+            0.5 * (v + values[i + 1].0)
         };
         match out.last_mut() {
-            Some(b) if b.stable == s => b.to = right,
-            _ => out.push(Band {
-                from: left,
-                to: right,
-                stable: s,
-            }),
+            Some(b) if b.2 == k => b.1 = right,
+            _ => out.push((left, right, k)),
         }
     }
     out

@@ -14,14 +14,16 @@
 
 mod regime_map;
 
-pub use regime_map::{fig14, fig19, fig24};
+pub use regime_map::{fig14, fig19, fig24, map_table_svg};
 
+use super::classes::{self, CLASSES};
 use super::plot::{self, Area, Axes, Chart};
 use super::render::{self, bands, padded_range, palette, rich_text, TEXT_SMALL};
 use super::{sections, Ctx, Rendered};
 use anyhow::{ensure, Result};
 use bearing_campaign::report::SweepReport;
 use bearing_core::config::Params;
+use bearing_core::dynamics::classify::Regime;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{
     run_sweep, Direction, PointResult, SweepParameter, SweepResult, SweepSpec,
@@ -101,37 +103,43 @@ fn scatter(points: &[PointResult], dir: Option<Direction>) -> Vec<(f64, f64)> {
 /// Dots of one colour with their legend label (empty: none).
 type Layer<'a> = (Vec<(f64, f64)>, RGBColor, &'a str);
 
-/// One bifurcation panel: dot layers over the classifier's S/U shading, with
-/// reference lines.
+/// What shades a diagram's background, from the class of each value.
+#[derive(Debug, Clone, Copy)]
+enum Shading<'a> {
+    None,
+    /// The paper's S and U ([`Regime::is_stable`]).
+    Stability(&'a [(f64, Regime)]),
+    /// One tint per class ([`classes::CLASSES`]), its code written on top.
+    Class(&'a [(f64, Regime)]),
+}
+
+/// One bifurcation panel: dot layers over the classifier's shading, with reference
+/// lines. The paper's diagrams and `bearing plot` of a user's sweep both draw one.
 struct Diagram<'a> {
     x: (f64, f64),
     parameter: SweepParameter,
     layers: &'a [Layer<'a>],
-    /// The points whose verdicts shade the panel (none: no shading).
-    shade_from: Option<&'a [PointResult]>,
+    shading: Shading<'a>,
     /// Reference lines and their legend label.
     marks: &'a [f64],
     marks_label: &'a str,
     letter: Option<char>,
     /// The Y range; by default the dots' with a margin.
     y: Option<(f64, f64)>,
-    /// The legend's S entry, with what period-k looks like in this section.
-    stable_label: String,
+    /// What period-k looks like in this section ("7k dots per value, ..."), when
+    /// the section divides the forcing period.
+    period_k: Option<String>,
 }
 
 impl<'a> Diagram<'a> {
     /// A single-panel diagram of `layers` over the range and marks of `t`.
     fn of(t: &'a SweepToml, params: &Params, layers: &'a [Layer<'a>]) -> Diagram<'a> {
-        let stable_label = match sections::dots_per_period_k(params, t.sweep.section) {
-            Some(d) => format!("S: equilibrium, period-k ({d}) or forced 2-freq."),
-            None => "S: equilibrium, period-k or forced two-frequency".into(),
-        };
         Diagram {
-            stable_label,
+            period_k: sections::dots_per_period_k(params, t.sweep.section),
             x: t.x_range(),
             parameter: t.sweep.parameter,
             layers,
-            shade_from: None,
+            shading: Shading::None,
             marks: &t.marks,
             marks_label: &t.marks_label,
             letter: None,
@@ -150,9 +158,21 @@ impl<'a> Diagram<'a> {
             x_desc: x_desc(self.parameter),
             y_desc: "Y (µm)".into(),
         };
-        let mut chart = plot::chart_with(area, &axes, self.letter, plot::LEGEND_ROW)?;
-        if let Some(points) = self.shade_from {
-            shade(root, &mut chart, points, self.x, y)?;
+        let legend = self.legend();
+        let entries: Vec<(RGBColor, &str)> = legend.iter().map(|(c, l)| (*c, l.as_str())).collect();
+        // A legend of classes may need more than one row: the width the chart's
+        // plot will have (the area less the Y labels and margins of plot::chart).
+        let wrapped = matches!(self.shading, Shading::Class(_));
+        let rows = if wrapped {
+            plot::legend_rows_needed(&entries, area.dim_in_pixel().0 as i32 - PLOT_INSET_PX)
+        } else {
+            1
+        };
+        let mut chart = plot::chart_with(area, &axes, self.letter, rows * plot::LEGEND_ROW)?;
+        match self.shading {
+            Shading::None => {}
+            Shading::Stability(v) => shade(root, &mut chart, v, self.x, y)?,
+            Shading::Class(v) => shade_classes(root, &mut chart, v, self.x, y)?,
         }
         for &m in self.marks {
             reference_line(root, &mut chart, m, y)?;
@@ -164,47 +184,120 @@ impl<'a> Diagram<'a> {
         for (k, (pts, c, _)) in self.layers.iter().enumerate() {
             n += plot::dots(&mut chart, pts, &axes, c, top - k as u32)?;
         }
-        let entries = self.legend();
-        if !entries.is_empty() {
+        if wrapped {
+            plot::legend_rows(root, &chart, &entries)?;
+        } else if !entries.is_empty() {
             plot::legend_row(root, &chart, &entries)?;
         }
         Ok(n)
     }
 
     /// The legend: labelled layers, the reference lines, the shading.
-    fn legend(&self) -> Vec<(RGBColor, &str)> {
-        let mut entries: Vec<(RGBColor, &str)> = self
+    fn legend(&self) -> Vec<(RGBColor, String)> {
+        let mut entries: Vec<(RGBColor, String)> = self
             .layers
             .iter()
             .filter(|l| !l.2.is_empty())
-            .map(|l| (l.1, l.2))
+            .map(|l| (l.1, l.2.to_string()))
             .collect();
         if !self.marks.is_empty() && !self.marks_label.is_empty() {
-            entries.push((palette::GREY, self.marks_label));
+            entries.push((palette::GREY, self.marks_label.to_string()));
         }
-        if self.shade_from.is_some() {
-            entries.push((palette::STABLE_BG, self.stable_label.as_str()));
-            entries.push((palette::UNSTABLE_BG, "U: torus or chaotic"));
+        match self.shading {
+            Shading::None => {}
+            Shading::Stability(_) => {
+                let stable = match &self.period_k {
+                    Some(d) => format!("S: equilibrium, period-k ({d}) or forced 2-freq."),
+                    None => "S: equilibrium, period-k or forced two-frequency".into(),
+                };
+                entries.push((palette::STABLE_BG, stable));
+                entries.push((palette::UNSTABLE_BG, "U: torus or chaotic".into()));
+            }
+            Shading::Class(v) => {
+                let mut present = [false; CLASSES.len()];
+                v.iter()
+                    .for_each(|(_, r)| present[classes::index(r)] = true);
+                for (i, _) in present.iter().enumerate().filter(|p| *p.1) {
+                    let mut label = classes::label(i);
+                    if let (Some(d), true) = (&self.period_k, CLASSES[i].code == "Pk") {
+                        label = format!("{label} ({d})");
+                    }
+                    entries.push((classes::tint(i), label));
+                }
+            }
         }
         entries
     }
+}
+
+/// What [`plot::chart`] takes from an area's width for the Y labels and margins, px.
+const PLOT_INSET_PX: i32 = 76 + 8 + 22;
+
+/// Each value's class, for the shading.
+fn verdicts(points: &[PointResult]) -> Vec<(f64, Regime)> {
+    points.iter().map(|p| (p.value, p.obs.regime)).collect()
 }
 
 /// S/U bands behind the dots, from each value's verdict.
 fn shade(
     root: &Area,
     chart: &mut Chart,
-    points: &[PointResult],
+    verdicts: &[(f64, Regime)],
     x: (f64, f64),
     y: (f64, f64),
 ) -> Result<()> {
-    let mut vs: Vec<(f64, bool)> = points
-        .iter()
-        .map(|p| (p.value, p.obs.regime.is_stable()))
-        .collect();
+    let mut vs: Vec<(f64, bool)> = verdicts.iter().map(|(v, r)| (*v, r.is_stable())).collect();
     vs.sort_by(|a, b| a.0.total_cmp(&b.0));
     vs.dedup_by(|a, b| a.0 == b.0);
     plot::shade_bands(root, chart, &bands(&vs, x), y)
+}
+
+/// Class bands behind the dots, each wide enough marked with its code at the top
+/// (`P2` where every value of a periodic band has period 2, else `Pk`).
+fn shade_classes(
+    root: &Area,
+    chart: &mut Chart,
+    verdicts: &[(f64, Regime)],
+    x: (f64, f64),
+    y: (f64, f64),
+) -> Result<()> {
+    let mut vs: Vec<(f64, Regime)> = verdicts.to_vec();
+    vs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    vs.dedup_by(|a, b| a.0 == b.0);
+    let keyed: Vec<(f64, usize)> = vs.iter().map(|(v, r)| (*v, classes::index(r))).collect();
+    let runs = render::value_runs(&keyed, x);
+    for &(from, to, k) in &runs {
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(from, y.0), (to, y.1)],
+                classes::tint(k).filled(),
+            )))
+            .map_err(render::plot_err)?;
+    }
+    for &(from, to, k) in &runs {
+        let inside: Vec<String> = vs
+            .iter()
+            .filter(|(v, _)| *v >= from && *v <= to)
+            .map(|(_, r)| r.short_name())
+            .collect();
+        let code = match inside.first() {
+            Some(c) if inside.iter().all(|d| d == c) => c.clone(),
+            _ => CLASSES[k].code.to_string(),
+        };
+        let (l, top) = chart.backend_coord(&(from, y.1));
+        let (r, _) = chart.backend_coord(&(to, y.1));
+        if r - l >= render::rich_width(&code, TEXT_SMALL) + 4 {
+            rich_text(
+                root,
+                &code,
+                ((l + r) / 2, top + 12),
+                TEXT_SMALL,
+                &palette::BLACK,
+                HPos::Center,
+            )?;
+        }
+    }
+    Ok(())
 }
 
 /// A grey vertical line at `m` with its value above the X axis.
@@ -307,8 +400,9 @@ fn paper_diagram(ctx: &Ctx, what: &str) -> Result<Rendered> {
     let params = ctx.params_with(&t.set)?;
     let result = sweep(ctx, &t, &params)?;
     let layers = [(scatter(&result.points, None), palette::BLACK, "")];
+    let v = verdicts(&result.points);
     let diagram = Diagram {
-        shade_from: Some(&result.points),
+        shading: Shading::Stability(&v),
         ..Diagram::of(&t, &params, &layers)
     };
     let mut n = 0;
@@ -451,13 +545,13 @@ pub fn fig16(ctx: &Ctx) -> Result<Rendered> {
     );
     let svg = render::svg(TWO_PANEL_SIZE, |root| {
         let panels = root.split_evenly((2, 1));
-        let (a, b) = (&imp.points, &trad.points);
+        let (a, b) = (&verdicts(&imp.points), &verdicts(&trad.points));
         for (panel, (layers, points, letter)) in panels
             .iter()
             .zip([(&layers_i, a, 'a'), (&layers_t, b, 'b')])
         {
             let diagram = Diagram {
-                shade_from: Some(points),
+                shading: Shading::Stability(points),
                 letter: Some(letter),
                 y,
                 ..Diagram::of(&t, &base, layers)
@@ -492,6 +586,87 @@ pub fn fig16(ctx: &Ctx) -> Result<Rendered> {
             describe_transitions(&trad.points, "rpm")
         ),
         provenance: prov,
+    })
+}
+
+/// A sweep read back from the files `bearing sweep` writes, for [`sweep_svg`].
+#[derive(Debug, Clone)]
+pub struct SweepPicture {
+    pub parameter: SweepParameter,
+    /// `(value, direction, Y in m)` of every section sample (`--out`).
+    pub samples: Vec<(f64, Direction, f64)>,
+    /// `(value, direction, class)` of every value (`--table`); empty: no shading.
+    pub verdicts: Vec<(f64, Direction, Regime)>,
+    /// What period-k looks like in the sweep's section ([`sections::dots_per_period_k`]).
+    pub period_k: Option<String>,
+}
+
+/// A user's sweep drawn by the code that draws the paper's diagrams ([`Diagram`]):
+/// the section samples as dots (up black, down orange when both were swept, as in
+/// fig15), the background shaded by class (the up-sweep's when both), the classes
+/// present in the legend.
+///
+/// # Errors
+/// A drawing error.
+pub fn sweep_svg(p: &SweepPicture) -> Result<String> {
+    let dots = |dir: Option<Direction>| -> Vec<(f64, f64)> {
+        p.samples
+            .iter()
+            .filter(|s| dir.is_none_or(|d| s.1 == d))
+            .map(|s| (s.0, s.2 * 1e6))
+            .collect()
+    };
+    let has = |d: Direction| p.samples.iter().any(|s| s.1 == d);
+    let layers: Vec<Layer> = if has(Direction::Up) && has(Direction::Down) {
+        vec![
+            (dots(Some(Direction::Down)), palette::RED, "sweep down"),
+            (dots(Some(Direction::Up)), palette::BLACK, "sweep up"),
+        ]
+    } else {
+        vec![(dots(None), palette::BLACK, "")]
+    };
+    let shade_dir = if p.verdicts.iter().any(|v| v.1 == Direction::Up) {
+        Direction::Up
+    } else {
+        Direction::Down
+    };
+    let verdicts: Vec<(f64, Regime)> = p
+        .verdicts
+        .iter()
+        .filter(|v| v.1 == shade_dir)
+        .map(|v| (v.0, v.2))
+        .collect();
+    let values = p
+        .samples
+        .iter()
+        .map(|s| s.0)
+        .chain(verdicts.iter().map(|v| v.0));
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let x = if lo < hi {
+        (lo, hi)
+    } else {
+        render::padded_range([lo], 0.0)
+    };
+    let diagram = Diagram {
+        x,
+        parameter: p.parameter,
+        layers: &layers,
+        shading: if verdicts.is_empty() {
+            Shading::None
+        } else {
+            Shading::Class(&verdicts)
+        },
+        marks: &[],
+        marks_label: "",
+        letter: None,
+        y: None,
+        period_k: p.period_k.clone(),
+    };
+    render::svg(DIAGRAM_SIZE, |root| {
+        diagram.draw(root, root)?;
+        Ok(())
     })
 }
 

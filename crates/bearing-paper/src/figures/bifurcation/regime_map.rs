@@ -7,8 +7,9 @@
 //! code's). Each cell is coloured by the classifier's verdict; the rows of each map
 //! are warm-started chains along speed, as `bearing map` runs them.
 
+use crate::figures::classes::{self, CLASSES};
 use crate::figures::plot::{self, Chart};
-use crate::figures::render::{self, palette};
+use crate::figures::render;
 use crate::figures::{csv_line, Ctx, Rendered};
 use anyhow::{anyhow, ensure, Result};
 use bearing_campaign::map::{self, Axis, MapSpec};
@@ -27,27 +28,9 @@ use super::DIAGRAM_SIZE;
 pub const FIG24_MAP_CSV: &str = include_str!("../../../../../figures/data/fig24-map.csv");
 pub const FIG24_MAP_JSON: &str = include_str!("../../../../../figures/data/fig24-map.json");
 
-/// The classes of the map, their colours and legend labels, in count order; a
-/// class is in the legend only when a cell has it.
-const CLASSES: [(RGBColor, &str); 6] = [
-    (palette::LIGHT_GREY, "equilibrium"),
-    (palette::SKY, "periodic"),
-    (palette::GREEN, "forced two-frequency"),
-    (palette::ORANGE, "torus"),
-    (palette::RED, "chaotic"),
-    (palette::BLACK, "escape"),
-];
-
-/// The index of a regime's class in [`CLASSES`].
+/// The index of a regime's class in [`classes::CLASSES`].
 fn class(r: &Regime) -> usize {
-    match r {
-        Regime::Equilibrium => 0,
-        Regime::Periodic { .. } => 1,
-        Regime::ForcedTwoFrequency => 2,
-        Regime::Torus => 3,
-        Regime::Chaotic => 4,
-        Regime::Escape => 5,
-    }
+    classes::index(r)
 }
 
 /// A map figure's spec in `figures/specs.toml`: `bearing map X Y` with Y's values
@@ -148,14 +131,14 @@ pub fn fig24(ctx: &Ctx) -> Result<Rendered> {
         command: String,
     }
     let t: Fig24Toml = ctx.spec()?;
-    let grid = committed_grid(FIG24_MAP_CSV)?;
+    let grid = grid_from_csv(FIG24_MAP_CSV)?;
     let record: Value = serde_json::from_str(FIG24_MAP_JSON)?;
     let mut csv = format!("{},{},regime\n", grid.x_key, grid.y_key);
     for (y, row) in grid.ys.iter().zip(&grid.classes) {
         for (x, &c) in grid.xs.iter().zip(row) {
             csv_line(
                 &mut csv,
-                &[format!("{x}"), format!("{y}"), CLASSES[c].1.into()],
+                &[format!("{x}"), format!("{y}"), CLASSES[c].name.into()],
             );
         }
     }
@@ -176,18 +159,18 @@ pub fn fig24(ctx: &Ctx) -> Result<Rendered> {
     draw(&grid, csv, prov, note)
 }
 
-/// A committed map CSV as a full grid (every row has every X, rows by increasing Y,
-/// cells by increasing X, as `bearing map` writes them).
-fn committed_grid(text: &str) -> Result<Grid> {
+/// A map CSV as a full grid (every row has every X, rows by increasing Y, cells by
+/// increasing X, as `bearing map` writes them).
+fn grid_from_csv(text: &str) -> Result<Grid> {
     let (x_key, y_key, cells) = map::read_csv(text).map_err(|e| anyhow!(e))?;
     let mut xs: Vec<f64> = vec![];
     for c in cells.iter().take_while(|c| c.y == cells[0].y) {
         xs.push(c.x);
     }
-    ensure!(!xs.is_empty(), "the committed map has no cells");
+    ensure!(!xs.is_empty(), "the map has no cells");
     ensure!(
         cells.len() % xs.len() == 0,
-        "the committed map has {} cells, not whole rows of {}",
+        "the map has {} cells, not whole rows of {}",
         cells.len(),
         xs.len()
     );
@@ -198,7 +181,7 @@ fn committed_grid(text: &str) -> Result<Grid> {
             row.iter()
                 .zip(&xs)
                 .all(|(c, &x)| c.x == x && c.y == row[0].y),
-            "the committed map's row at {y_key} = {} is not a full row of X",
+            "the map's row at {y_key} = {} is not a full row of X",
             row[0].y
         );
         ys.push(row[0].y);
@@ -206,7 +189,7 @@ fn committed_grid(text: &str) -> Result<Grid> {
     }
     ensure!(
         ys.windows(2).all(|w| w[0] < w[1]),
-        "the committed map's rows are not by increasing {y_key}"
+        "the map's rows are not by increasing {y_key}"
     );
     Ok(Grid {
         x_key,
@@ -239,10 +222,10 @@ fn cell(v: &[f64], i: usize) -> (f64, f64) {
     (lo, hi)
 }
 
-/// The picture, caption and files of a map; `note` ends the caption.
-fn draw(grid: &Grid, csv: String, provenance: Map<String, Value>, note: &str) -> Result<Rendered> {
+/// The picture of a map: cells coloured by class, the classes present in the legend.
+fn map_svg(grid: &Grid) -> Result<String> {
     let counts = grid.counts();
-    let svg = render::svg(DIAGRAM_SIZE, |root| {
+    render::svg(DIAGRAM_SIZE, |root| {
         let axes = plot::Axes {
             x: (cell(&grid.xs, 0).0, cell(&grid.xs, grid.xs.len() - 1).1),
             y: (cell(&grid.ys, 0).0, cell(&grid.ys, grid.ys.len() - 1).1),
@@ -251,36 +234,46 @@ fn draw(grid: &Grid, csv: String, provenance: Map<String, Value>, note: &str) ->
         };
         let mut chart = plot::chart_with(root, &axes, None, plot::LEGEND_ROW)?;
         draw_cells(&mut chart, grid)?;
-        let shown: Vec<(RGBColor, &str)> = CLASSES
-            .iter()
-            .zip(counts)
-            .filter(|(_, n)| *n > 0)
-            .map(|(c, _)| *c)
+        let labels: Vec<(RGBColor, String)> = (0..CLASSES.len())
+            .filter(|&i| counts[i] > 0)
+            .map(|i| (CLASSES[i].color, classes::label(i)))
             .collect();
+        let shown: Vec<(RGBColor, &str)> = labels.iter().map(|(c, l)| (*c, l.as_str())).collect();
         plot::legend_row(root, &chart, &shown)
-    })?;
+    })
+}
+
+/// A map table as `bearing map` writes it (`X,Y,class,period,...`), drawn as
+/// fig14 is: the picture, and the cells per class in [`classes::CLASSES`] order.
+///
+/// # Errors
+/// Text that is not a map table, or not a full grid.
+pub fn map_table_svg(text: &str) -> Result<(String, [usize; 6])> {
+    let grid = grid_from_csv(text)?;
+    Ok((map_svg(&grid)?, grid.counts()))
+}
+
+/// The picture, caption and files of a map; `note` ends the caption.
+fn draw(grid: &Grid, csv: String, provenance: Map<String, Value>, note: &str) -> Result<Rendered> {
+    let counts = grid.counts();
+    let svg = map_svg(grid)?;
+    let listed: Vec<String> = (0..CLASSES.len())
+        .filter(|&i| counts[i] > 0)
+        .map(|i| format!("{} {}", counts[i], CLASSES[i].name))
+        .collect();
     Ok(Rendered {
         svg,
         csv,
         caption: format!(
             "Regime map over {} and {}, {} × {} cells, each row one warm-started chain \
              along the horizontal axis from a cold start at its left end; each cell \
-             classified from its Poincaré section, the 0-1 test and the largest Lyapunov \
-             exponent ({} equilibrium, {} periodic, {} quasi-periodic, {} chaotic \
-             cells{}).{note}",
+             classified from its Poincaré section, the 0-1 test, the Lyapunov exponents \
+             and the lattice test of its spectrum ({} cells).{note}",
             axis_label(&grid.x_key),
             axis_label(&grid.y_key),
             grid.xs.len(),
             grid.ys.len(),
-            counts[0],
-            counts[1],
-            counts[2],
-            counts[3],
-            if counts[4] > 0 {
-                format!(", {} escaped from the bearing", counts[4])
-            } else {
-                String::new()
-            }
+            listed.join(", "),
         ),
         provenance,
     })
@@ -300,7 +293,7 @@ fn draw_cells(chart: &mut Chart, grid: &Grid) -> Result<()> {
             chart
                 .draw_series(std::iter::once(Rectangle::new(
                     [(x0, y0), (x1, y1)],
-                    CLASSES[row[start]].0.filled(),
+                    CLASSES[row[start]].color.filled(),
                 )))
                 .map_err(render::plot_err)?;
             start = k;
@@ -316,7 +309,7 @@ mod tests {
     #[test]
     fn the_committed_map_is_a_full_grid_of_the_spec_s_size() {
         // 0-6000 rpm by 50, 0-60 µm by 1: 121 × 61.
-        let g = committed_grid(FIG24_MAP_CSV).unwrap();
+        let g = grid_from_csv(FIG24_MAP_CSV).unwrap();
         assert_eq!((g.xs.len(), g.ys.len()), (121, 61));
         assert_eq!(
             (g.xs[0], g.xs[120], g.ys[0], g.ys[60]),
@@ -332,8 +325,8 @@ mod tests {
         let csv =
             "speed_rpm,gap_um,class,period,k01,lyapunov_per_s,lyapunov_2_per_s,y_min_m,y_max_m\n\
                    0,0,E,,0,0,0,0,0\n50,0,E,,0,0,0,0,0\n0,1,E,,0,0,0,0,0\n";
-        assert!(committed_grid(csv).is_err());
+        assert!(grid_from_csv(csv).is_err());
         let csv = csv.to_string() + "100,1,E,,0,0,0,0,0\n";
-        assert!(committed_grid(&csv).is_err(), "a row of other X");
+        assert!(grid_from_csv(&csv).is_err(), "a row of other X");
     }
 }

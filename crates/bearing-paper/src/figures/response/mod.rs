@@ -322,6 +322,88 @@ fn spectrum_figure(ctx: &Ctx) -> Result<Rendered> {
     })
 }
 
+/// Canvas of a run's sheet (`bearing plot` of a `simulate` CSV), px: two rows of two
+/// panels.
+const RUN_SIZE: (u32, u32) = (1300, 1040);
+
+/// A `bearing simulate` run read back from its CSV and summary, for [`run_svg`]. SI
+/// units, as in the files.
+#[derive(Debug, Clone)]
+pub struct RunPicture {
+    /// The steady window: t (s), X and Y (m).
+    pub t: Vec<f64>,
+    pub u: Vec<f64>,
+    pub v: Vec<f64>,
+    /// The spectrum of Y (m) and its lines, labelled by the analysis.
+    pub spectrum: Spectrum,
+    pub peaks: Vec<Peak>,
+    /// Upper end of the spectrum's axis, Hz.
+    pub f_max_hz: f64,
+    /// Poincaré points: (Y in m, dY/dt in m/s).
+    pub section: Vec<(f64, f64)>,
+    /// The clearance c/2, m, drawn around the orbit.
+    pub clearance_m: Option<f64>,
+    /// The speed and the class ("280 rpm, period-1"), and how to read the section.
+    pub note: String,
+    pub section_note: String,
+}
+
+/// A run as Figs. 5-7 draw one: (a) Y(t) over the window, (b) the orbit, (c) the
+/// spectrum of Y with its lines labelled, (d) the Poincaré section.
+///
+/// # Errors
+/// A drawing error.
+pub fn run_svg(p: &RunPicture) -> Result<String> {
+    let y_um: Vec<f64> = p.v.iter().map(|v| v * 1e6).collect();
+    let hist = plot::minmax_decimate(&p.t, &y_um, COLUMNS);
+    let orbit: Vec<(f64, f64)> =
+        p.u.iter()
+            .zip(&p.v)
+            .map(|(u, v)| (u * 1e6, v * 1e6))
+            .collect();
+    let spec: Vec<(f64, f64)> = p
+        .spectrum
+        .freq
+        .iter()
+        .zip(&p.spectrum.amp)
+        .take_while(|(f, _)| **f <= p.f_max_hz)
+        .map(|(f, a)| (*f, a * 1e6))
+        .collect();
+    let peaks: Vec<PeakMark> = p
+        .peaks
+        .iter()
+        .filter(|k| k.freq_hz <= p.f_max_hz)
+        .map(|k| PeakMark {
+            freq: k.freq_hz,
+            amp: k.amplitude * 1e6,
+            label: peak_label(k),
+        })
+        .collect();
+    let section: Vec<(f64, f64)> = p.section.iter().map(|s| (s.0 * 1e6, s.1 * 1e3)).collect();
+    render::svg(RUN_SIZE, |root| {
+        let panels = root.split_evenly((2, 2));
+        panels::history(root, &panels[0], &[black(&hist)], 'a', &p.note)?;
+        panels::orbit(
+            root,
+            &panels[1],
+            &orbit,
+            p.clearance_m.map(|c| (c * 1e6 * 1e6).round() / 1e6),
+            'b',
+            "",
+        )?;
+        panels::spectrum(
+            root,
+            &panels[2],
+            &[black(&spec)],
+            &peaks,
+            p.f_max_hz,
+            'c',
+            "",
+        )?;
+        panels::section(root, &panels[3], &section, 'd', &p.section_note)
+    })
+}
+
 pub fn fig07(ctx: &Ctx) -> Result<Rendered> {
     spectrum_figure(ctx)
 }

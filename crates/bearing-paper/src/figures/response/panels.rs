@@ -137,3 +137,62 @@ pub fn section(
     }
     Ok(())
 }
+
+/// What [`plot::chart`] takes from an area for labels and margins, px: left and
+/// right, top (with a panel letter) and bottom. The orbit needs the plot's own size
+/// to give its axes one scale.
+const INSET_X_PX: f64 = 76.0 + 8.0 + 22.0;
+const INSET_Y_PX: f64 = 30.0 + 6.0 + 52.0;
+
+/// An orbit panel: v against u (µm) at one scale on both axes, with the clearance
+/// circle |q| = c/2 (dashed) when given.
+pub fn orbit(
+    root: &Area,
+    area: &Area,
+    points: &[(f64, f64)],
+    clearance_um: Option<f64>,
+    letter: char,
+    note: &str,
+) -> Result<()> {
+    let circle: Vec<(f64, f64)> = clearance_um
+        .map(|r| {
+            (0..=180)
+                .map(|k| {
+                    let a = f64::from(k) * std::f64::consts::TAU / 180.0;
+                    (r * a.cos(), r * a.sin())
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let all = || points.iter().chain(&circle);
+    let x = padded_range(all().map(|p| p.0), SECTION_PAD);
+    let y = with_note_room(padded_range(all().map(|p| p.1), SECTION_PAD), note);
+    // One µm is as long across as up: widen the axis whose µm per pixel is smaller.
+    let (w, h) = area.dim_in_pixel();
+    let (w, h) = (
+        (f64::from(w) - INSET_X_PX).max(1.0),
+        (f64::from(h) - INSET_Y_PX).max(1.0),
+    );
+    let scale = ((x.1 - x.0) / w).max((y.1 - y.0) / h);
+    let centre = |r: (f64, f64), px: f64| {
+        let m = 0.5 * (r.0 + r.1);
+        (m - 0.5 * scale * px, m + 0.5 * scale * px)
+    };
+    let axes = Axes {
+        x: centre(x, w),
+        y: centre(y, h),
+        x_desc: "X (µm)".into(),
+        y_desc: "Y (µm)".into(),
+    };
+    let mut chart = plot::chart(area, &axes, Some(letter))?;
+    let label = clearance_um.map(|r| format!("clearance c/2 = {r} µm"));
+    let mut lines = vec![solid(points, palette::BLACK, None)];
+    if !circle.is_empty() {
+        lines.push(dashed(&circle, palette::GREY, label.as_deref()));
+    }
+    plot::draw_lines(&mut chart, &lines)?;
+    if !note.is_empty() {
+        plot::corner_note(root, &chart, note)?;
+    }
+    Ok(())
+}
