@@ -25,7 +25,7 @@
 //! Regenerate the goldens after an intended change with
 //!
 //! ```text
-//! BLESS=1 cargo test --release --test figures_golden
+//! BLESS=1 cargo test --release --test it figures_golden
 //! ```
 
 use bearing_paper::figures::{self, Figure, Options, Profile, Rendered};
@@ -155,8 +155,10 @@ fn diff_image(golden: &Pixmap, mask: &[bool]) -> Pixmap {
     out
 }
 
-fn check(fig: &Figure, svg: &str, bless: bool) -> Result<(), String> {
-    let id = fig.id;
+/// Compare `svg`, rasterised at [`SCALE`], with `tests/golden/<id>.png` (see the
+/// module docs); with `bless`, write it there instead. `bearing plot`'s goldens
+/// (`tests/it/plot.rs`) are checked by this too.
+pub(crate) fn check(id: &str, svg: &str, bless: bool) -> Result<(), String> {
     let new = figures::rasterize(svg, SCALE).map_err(|e| format!("{id}: rasterising: {e:#}"))?;
     let golden_path = root().join("tests/golden").join(format!("{id}.png"));
     if bless {
@@ -175,7 +177,7 @@ fn check(fig: &Figure, svg: &str, bless: bool) -> Result<(), String> {
         Ok(bytes) => Pixmap::decode_png(&bytes).map_err(|e| format!("{id}: {}: {e}", golden_path.display()))?,
         Err(_) => {
             return Err(format!(
-                "{id}: no golden at {} (new image: {}); run BLESS=1 cargo test --release --test figures_golden",
+                "{id}: no golden at {} (new image: {}); bless with BLESS=1 cargo test --release --test it figures_golden (or plot_)",
                 golden_path.display(),
                 write_new()
             ))
@@ -222,7 +224,7 @@ fn golden_images_and_data_match() {
         .map(|fig| {
             let r =
                 figures::render(fig, Profile::Quick).map_err(|e| format!("{}: {e:#}", fig.id))?;
-            let image = check(fig, &r.svg, bless);
+            let image = check(fig.id, &r.svg, bless);
             let data = check_csv(fig.id, &r.csv, bless);
             match (image, data) {
                 (Ok(()), Ok(())) => Ok(()),

@@ -16,6 +16,7 @@ mod modes;
 mod outputs;
 mod param_props;
 mod param_table;
+mod plot;
 mod shards;
 mod simulator;
 mod sweep;
