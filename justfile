@@ -13,9 +13,9 @@ test:
 figures-quick:
     cargo run --release -- figures --profile quick --out target/figures-quick
 
-# Rewrite the golden images after an intended change to a figure
+# Rewrite the golden images after an intended change to a figure (and `bearing plot`'s)
 bless:
-    BLESS=1 cargo test --release --test it figures_golden
+    BLESS=1 cargo test --release --test it -- figures_golden plot_
 
 # The terminal dashboard
 tui:
@@ -31,7 +31,11 @@ bench:
 # Formatting and lints, as required before a commit
 check:
     cargo fmt --check
-    cargo clippy --all-targets -- -D warnings
+    cargo clippy --workspace --all-targets -- -D warnings
+
+# Draw a file a command wrote (sweep, map, simulate run, envelope): just plot out/sweep.csv
+plot FILE:
+    cargo run --release -- plot {{FILE}}
 
 # The tmux end-to-end run of the dashboard
 tui-e2e:
