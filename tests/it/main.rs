@@ -17,6 +17,7 @@ mod outputs;
 mod param_props;
 mod param_table;
 mod plot;
+mod readme;
 mod shards;
 mod simulator;
 mod sweep;
