@@ -354,7 +354,8 @@ pub const LEGEND_ROW: u32 = 28;
 /// A legend in one row above the plot, left-aligned with it: swatches (filled
 /// squares) and rich-text labels. Keeps the data area free.
 pub fn legend_row(root: &Area, chart: &Chart, entries: &[(RGBColor, &str)]) -> Result<()> {
-    draw_legend_rows(root, chart, entries, &[0..entries.len()], 1)
+    let all = std::iter::once(0..entries.len()).collect::<Vec<_>>();
+    draw_legend_rows(root, chart, entries, &all, 1)
 }
 
 /// Width of one legend entry, px: swatch, gap, label, gap to the next.

@@ -51,8 +51,13 @@ fn first_key(text: &str) -> Result<SweepParameter, String> {
     sweep_parameter(key).ok_or_else(|| format!("`{key}` is not a sweepable key"))
 }
 
+/// A sweep's section samples: `(value, direction, Y in m)`.
+pub type Samples = Vec<(f64, Direction, f64)>;
+/// A sweep's classes: `(value, direction, class)`.
+pub type Verdicts = Vec<(f64, Direction, Regime)>;
+
 /// `bearing sweep --out`: `(value, direction, Y in m)` of every sample.
-pub fn sweep_samples(text: &str) -> Result<(SweepParameter, Vec<(f64, Direction, f64)>), String> {
+pub fn sweep_samples(text: &str) -> Result<(SweepParameter, Samples), String> {
     let p = first_key(text)?;
     let mut out = vec![];
     for (line, f) in rows(text) {
@@ -68,7 +73,7 @@ pub fn sweep_samples(text: &str) -> Result<(SweepParameter, Vec<(f64, Direction,
 }
 
 /// `bearing sweep --table`: `(value, direction, class)` of every value.
-pub fn sweep_table(text: &str) -> Result<(SweepParameter, Vec<(f64, Direction, Regime)>), String> {
+pub fn sweep_table(text: &str) -> Result<(SweepParameter, Verdicts), String> {
     let p = first_key(text)?;
     let mut out = vec![];
     for (line, f) in rows(text) {
@@ -158,7 +163,7 @@ pub fn run_csv(text: &str) -> Result<RunSeries, String> {
     let uneven =
         s.t.windows(2)
             .position(|w| ((w[1] - w[0]) - dt).abs() > 0.01 * dt);
-    if !(dt > 0.0) || uneven.is_some() {
+    if dt.is_nan() || dt <= 0.0 || uneven.is_some() {
         return Err(format!(
             "the time column is not uniformly sampled (line {})",
             uneven.map_or(2, |i| i + 3)
@@ -173,7 +178,7 @@ pub fn run_csv(text: &str) -> Result<RunSeries, String> {
 /// (`(2 pi / 14)^4 / 384`), where linear interpolation would be off by 2.5 %.
 pub fn hermite(y: &[f64], m: &[f64], t0: f64, dt: f64, tau: f64) -> Option<f64> {
     let x = (tau - t0) / dt;
-    if !(x >= 0.0) || x > (y.len() - 1) as f64 {
+    if x.is_nan() || x < 0.0 || x > (y.len() - 1) as f64 {
         return None;
     }
     let i = (x.floor() as usize).min(y.len() - 2);
