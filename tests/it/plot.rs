@@ -204,6 +204,19 @@ fn plot_draws_a_map_a_run_and_an_envelope() {
     assert!(has_text(&svg, "BPFO = "), "BPFO named");
     golden("plot-envelope", &svg);
     assert_eq!(plot("envelope.json", "envelope-j.svg", &[]).0, svg);
+    // A newer writer's extra keys are ignored: the same figure.
+    let d = inputs();
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("envelope.json")).unwrap()).unwrap();
+    v["diagnosis_benchmark"] = serde_json::json!({"new": true});
+    v["envelope"]["peaks"][0]["confidence"] = serde_json::json!(0.9);
+    std::fs::write(d.join("newer.json"), v.to_string()).unwrap();
+    std::fs::copy(d.join("envelope.csv"), d.join("newer.csv")).unwrap();
+    assert_eq!(plot("newer.csv", "newer.svg", &[]).0, svg);
+    assert_eq!(
+        plot("map.json", "map-j.svg", &[]).0,
+        std::fs::read_to_string(d.join("map.svg")).unwrap()
+    );
 }
 
 #[test]
