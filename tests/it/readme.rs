@@ -1,6 +1,7 @@
 //! The README's claims, checked where they can be (issue 22): the figure counts it
 //! and `figures/README.md` state against the registry, a section in the index for
-//! every figure, every file they name, the parameter file's defaults, the glossary's
+//! every figure, every file they link (`citations.rs` checks the paths written as
+//! code), the parameter file's defaults, the glossary's
 //! class codes against the classifier's, fig05's classes against its committed
 //! record, and every example command of the README run at a small size.
 //!
@@ -136,43 +137,18 @@ fn the_figure_index_has_a_section_for_every_figure() {
 
 // ---- files named -----------------------------------------------------------
 
-/// Files written by a run, not committed (git-ignored), that the documents name.
-const GENERATED: &[&str] = &["figures/.run-log.json"];
-
-/// The paths `text` names that do not exist: the targets of relative links
-/// (`](path)`, from `dir`) and the `code` spans whose first component is a
-/// top-level entry of the repository `root` (`paper/params.toml`); a `*` matches
-/// any run of characters within a name. Spans with spaces, `<`, `$` or `{`, and
-/// those under `out/` or `target/` (what the examples and builds write), are not
-/// paths of the repository.
-fn missing_paths(text: &str, dir: &Path, root: &Path) -> Vec<String> {
-    let mut named: Vec<PathBuf> = vec![];
-    for part in text.split("](").skip(1) {
-        let target = part.split(')').next().unwrap_or("");
-        let target = target.split('#').next().unwrap_or("");
-        if !target.is_empty() && !target.contains("://") {
-            named.push(dir.join(target));
-        }
-    }
-    for (k, span) in text.split('`').enumerate() {
-        if k % 2 == 0 || span.is_empty() {
-            continue;
-        }
-        if span.contains([' ', '<', '$', '{', '=']) || span.starts_with(['/', '~', '.']) {
-            continue;
-        }
-        let first = span.split('/').next().unwrap_or("");
-        if !span.contains('/') || first == "out" || first == "target" {
-            continue;
-        }
-        // `tests/it/sweep.rs::a_test` names a file and an item in it.
-        let span = span.split("::").next().unwrap_or(span);
-        if root.join(first).exists() && !GENERATED.contains(&span) {
-            named.push(root.join(span));
-        }
-    }
-    named
-        .into_iter()
+/// The targets of the relative links of `text` (`](path)`, from `dir`, anchors
+/// dropped) that do not exist; a `*` matches any run of characters within a name.
+/// (Paths written as code, `paper/params.toml`, are checked in every document by
+/// `citations.rs`; a link is relative to its document, which that scan does not
+/// read.)
+fn missing_links(text: &str, dir: &Path) -> Vec<String> {
+    text.split("](")
+        .skip(1)
+        .filter_map(|part| part.split(')').next())
+        .filter_map(|t| t.split('#').next())
+        .filter(|t| !t.is_empty() && !t.contains("://"))
+        .map(|t| dir.join(t))
         .filter(|p| !exists_glob(p))
         .map(|p| p.display().to_string())
         .collect()
@@ -196,38 +172,40 @@ fn exists_glob(p: &Path) -> bool {
 }
 
 #[test]
-fn a_named_file_that_is_missing_is_found() {
+fn a_linked_file_that_is_missing_is_found() {
     let r = root();
-    let text = "See [the params](paper/params.toml), `paper/nothing.toml`, `crates/`, \
-                `tests/golden/plot-*.png`, `tests/golden/none-*.png`, `out/run.csv`, \
-                `c/2`, `a f_vc + b f_r` and [gone](docs/GONE.md#x).";
-    let missing = missing_paths(text, &r, &r);
+    // Built at run time, so that the scan of citations.rs does not take these
+    // deliberately missing names for citations.
+    let gone = format!("{}/GONE.md", "docs");
+    let none = format!("{}/none-*.png", "tests/golden");
+    let text = format!(
+        "See [the params](paper/params.toml), [plots](tests/golden/plot-*.png), \
+         [none]({none}), [a site](https://example.org/x.md) and [gone]({gone}#x)."
+    );
+    let missing = missing_links(&text, &r);
     let names: Vec<&str> = missing
         .iter()
         .map(|m| m.rsplit('/').next().unwrap())
         .collect();
-    assert_eq!(
-        names,
-        vec!["GONE.md", "nothing.toml", "none-*.png"],
-        "{missing:?}"
-    );
+    assert_eq!(names, vec!["none-*.png", "GONE.md"], "{missing:?}");
+    // Relative to the document: from figures/, `fig01.svg` is there, `README.md` too.
+    assert!(missing_links("[a](fig01.svg) [b](../README.md)", &r.join("figures")).is_empty());
+    assert_eq!(missing_links("[a](fig01.svg)", &r).len(), 1);
 }
 
 #[test]
-fn every_file_the_readmes_name_exists() {
+fn every_file_the_readmes_link_exists() {
     let r = root();
     for (doc, dir) in [
         ("README.md", r.clone()),
         ("figures/README.md", r.join("figures")),
     ] {
-        let missing = missing_paths(&read(doc), &dir, &r);
+        let missing = missing_links(&read(doc), &dir);
         assert!(
             missing.is_empty(),
-            "{doc} names files that do not exist: {missing:?}"
+            "{doc} links files that do not exist: {missing:?}"
         );
     }
-    // What is named as generated is git-ignored.
-    assert!(read("figures/.gitignore").contains(".run-log.json"));
 }
 
 // ---- the parameter file ------------------------------------------------------
