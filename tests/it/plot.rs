@@ -220,6 +220,28 @@ fn plot_draws_a_map_a_run_and_an_envelope() {
 }
 
 #[test]
+fn plot_of_the_committed_map_is_fig24_byte_for_byte() {
+    // One drawing code: the user's map is drawn by fig24's generator's code, so
+    // `bearing plot` of fig24's data is the committed figure itself.
+    let out = inputs().join("fig24.svg");
+    let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("figures/data/fig24-map.csv");
+    ok(
+        inputs(),
+        &[
+            "plot",
+            data.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    let committed = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("figures/fig24.svg");
+    assert!(
+        std::fs::read(&out).unwrap() == std::fs::read(committed).unwrap(),
+        "bearing plot draws fig24's data unlike fig24"
+    );
+}
+
+#[test]
 fn plot_writes_a_png_when_asked_or_named_so() {
     let d = inputs();
     for args in [

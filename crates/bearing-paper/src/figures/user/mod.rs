@@ -478,6 +478,7 @@ fn draw_sweep(l: &Located) -> anyhow::Result<Plotted> {
     }
     let values = {
         let mut v: Vec<f64> = samples.iter().map(|s| s.0).collect();
+        v.sort_by(f64::total_cmp);
         v.dedup();
         v.len()
     };
