@@ -177,10 +177,13 @@ pub fn run_csv(text: &str) -> Result<RunSeries, String> {
 /// `O(dt^4)`: a tenth of a per mille of the amplitude with 14 samples a period
 /// (`(2 pi / 14)^4 / 384`), where linear interpolation would be off by 2.5 %.
 pub fn hermite(y: &[f64], m: &[f64], t0: f64, dt: f64, tau: f64) -> Option<f64> {
+    // The grid's ends, to within the rounding of `tau - t0` (1e-9 of a step).
+    let last = (y.len() - 1) as f64;
     let x = (tau - t0) / dt;
-    if x.is_nan() || x < 0.0 || x > (y.len() - 1) as f64 {
+    if x.is_nan() || x < -1e-9 || x > last + 1e-9 {
         return None;
     }
+    let x = x.clamp(0.0, last);
     let i = (x.floor() as usize).min(y.len() - 2);
     let s = x - i as f64;
     let (s2, s3) = (s * s, s * s * s);
