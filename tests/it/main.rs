@@ -16,6 +16,8 @@ mod modes;
 mod outputs;
 mod param_props;
 mod param_table;
+mod plot;
+mod readme;
 mod shards;
 mod simulator;
 mod sweep;
