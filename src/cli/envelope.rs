@@ -17,10 +17,9 @@ use bearing_campaign::defect_report::{self as dr, envelope_spectrum_csv};
 use bearing_campaign::io::{self, Contention, OutputId, OutputPlan};
 use bearing_core::config::read::{read_capped_text, Why};
 use bearing_core::config::table::echo;
-use bearing_core::dynamics::steady::SteadyRun;
 use bearing_core::model::{CharacteristicFrequencies, RotorBearing};
 use bearing_core::signal::csv_series::read_series;
-use bearing_core::signal::envelope::{analyse, Band, EnvelopeAnalysis, EnvelopeError};
+use bearing_core::signal::envelope::{analyse, Band, EnvelopeError};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -93,35 +92,8 @@ pub struct EnvelopeArgs {
     pub max_samples: u64,
 }
 
-/// What `bearing simulate` adds about defects: the characteristic frequencies
-/// and the envelope analysis of the vertical acceleration over the steady window.
-pub struct SimulateReport {
-    freqs: CharacteristicFrequencies,
-    envelope: Result<EnvelopeAnalysis, EnvelopeError>,
-}
-
-impl SimulateReport {
-    pub fn of(model: &RotorBearing, run: &SteadyRun) -> SimulateReport {
-        let freqs = model.characteristic_frequencies();
-        let acc = dr::vertical_acceleration(model, &run.steady);
-        let envelope = analyse(&acc, run.steady.sample_rate(), &freqs, None);
-        SimulateReport { freqs, envelope }
-    }
-
-    /// Into the JSON summary: `characteristic_frequencies`, `envelope_ddv`.
-    pub fn add_to(&self, summary: &mut serde_json::Value) {
-        summary["characteristic_frequencies"] = dr::frequencies_json(&self.freqs);
-        summary["envelope_ddv"] = dr::envelope_json(&self.envelope, "m_per_s2");
-    }
-
-    pub fn text(&self) -> String {
-        format!(
-            "{}\nvertical acceleration v'': {}",
-            dr::frequencies_text(&self.freqs),
-            dr::envelope_text(&self.envelope, "m/s^2", PRINTED_LINES)
-        )
-    }
-}
+/// Lines of the envelope spectrum `bearing simulate` prints with its defect report.
+pub const SIMULATE_PRINTED_LINES: usize = PRINTED_LINES;
 
 pub fn envelope_cmd(a: EnvelopeArgs) -> Result<()> {
     let params = a.params.resolve()?;

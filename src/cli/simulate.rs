@@ -2,8 +2,9 @@
 //! bearing's defect frequencies and the envelope analysis of the acceleration.
 
 use super::*;
+use bearing_campaign::defect_report::SimulateReport;
 use bearing_campaign::report;
-use bearing_core::dynamics::steady::{self, SteadySpec};
+use bearing_core::dynamics::steady;
 
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -41,28 +42,14 @@ pub struct SimulateArgs {
 
 pub fn simulate(a: SimulateArgs) -> Result<()> {
     let params = a.params.resolve()?;
-    if !(a.transient_s.is_finite() && a.transient_s >= 0.0) {
-        return Err(BadInput(format!(
-            "--transient-s = {}: must be a finite number ≥ 0 s",
-            a.transient_s
-        ))
-        .into());
-    }
-    positive("duration-s", a.duration_s, "s")?;
-    if let Some(rate) = a.sample_rate_hz {
-        positive("sample-rate-hz", rate, "Hz")?;
-    }
     let model = bearing_core::model::RotorBearing::from_params(&params);
-    let default_rate = SteadySpec::default().sample_rate_hz;
-    let (sample_rate_hz, raised) = limits::sample_rate_hz(&model, a.sample_rate_hz, default_rate)?;
-    let spec = SteadySpec {
-        transient_s: a.transient_s,
-        duration_s: a.duration_s,
-        sample_rate_hz,
-        ..SteadySpec::default()
-    };
-    let max_steps = a.max_steps.unwrap_or(limits::SIMULATE_MAX_STEPS);
-    limits::check_steady_run(&model, &spec, max_steps)?;
+    let (spec, raised) = limits::steady_spec(
+        &model,
+        a.transient_s,
+        a.duration_s,
+        a.sample_rate_hz,
+        a.max_steps,
+    )?;
     let (outputs, ids) = prepare_outputs(
         &a.params,
         &[
@@ -83,7 +70,7 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
         eprintln!("note: {note}");
     }
     let csv = ids[0].map(|_| report::time_series_with_acceleration_csv(&run.steady, &model));
-    let defects = envelope::SimulateReport::of(&model, &run);
+    let defects = SimulateReport::of(&model, &run);
     let summary = ids[1]
         .map(|_| {
             let mut j = report::summary_json(&params, &spec, &run);
@@ -98,6 +85,6 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
         .collect();
     outputs.commit(&contents)?;
     eprintln!("{}", report::summary_text(&run));
-    eprintln!("{}", defects.text());
+    eprintln!("{}", defects.text(envelope::SIMULATE_PRINTED_LINES));
     Ok(())
 }

@@ -9,9 +9,46 @@
 //! gives BPFO.
 
 use bearing_core::dynamics::run::TimeSeries;
+use bearing_core::dynamics::steady::SteadyRun;
 use bearing_core::model::{CharacteristicFrequencies, RotorBearing};
-use bearing_core::signal::envelope::{EnvelopeAnalysis, EnvelopeError, EnvelopePeak};
+use bearing_core::signal::envelope::{analyse, EnvelopeAnalysis, EnvelopeError, EnvelopePeak};
 use std::fmt::Write as _;
+
+/// What `bearing simulate` (and the Python package's `simulate`) adds about
+/// defects: the characteristic frequencies and the envelope analysis of the
+/// vertical acceleration over the steady window, automatic band.
+#[derive(Debug, Clone)]
+pub struct SimulateReport {
+    /// FTF, BPFO, BPFI, BSF of the run's bearing and speed.
+    pub freqs: CharacteristicFrequencies,
+    /// The envelope analysis of v'', or why there is none (a record too short).
+    pub envelope: Result<EnvelopeAnalysis, EnvelopeError>,
+}
+
+impl SimulateReport {
+    /// The report of `run`, made with `model`.
+    pub fn of(model: &RotorBearing, run: &SteadyRun) -> SimulateReport {
+        let freqs = model.characteristic_frequencies();
+        let acc = vertical_acceleration(model, &run.steady);
+        let envelope = analyse(&acc, run.steady.sample_rate(), &freqs, None);
+        SimulateReport { freqs, envelope }
+    }
+
+    /// Into the JSON summary: `characteristic_frequencies`, `envelope_ddv`.
+    pub fn add_to(&self, summary: &mut serde_json::Value) {
+        summary["characteristic_frequencies"] = frequencies_json(&self.freqs);
+        summary["envelope_ddv"] = envelope_json(&self.envelope, "m_per_s2");
+    }
+
+    /// For a terminal: the frequencies, then the envelope's strongest `lines`.
+    pub fn text(&self, lines: usize) -> String {
+        format!(
+            "{}\nvertical acceleration v'': {}",
+            frequencies_text(&self.freqs),
+            envelope_text(&self.envelope, "m/s^2", lines)
+        )
+    }
+}
 
 /// The vertical acceleration v'' at every sample of `ts`, m/s^2: the equations of
 /// motion evaluated at the sampled states (the accelerometer on top of the housing,

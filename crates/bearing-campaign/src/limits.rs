@@ -163,6 +163,51 @@ pub fn check_steady_run(
     check_budget(plan.min_steps(model), max_steps, &what)
 }
 
+/// The steady run of one operating point (`bearing simulate`) from what its caller
+/// asks for: the transient (finite, ≥ 0 s) and the duration (finite, > 0 s) as
+/// given, the sampling rate as given (finite, > 0 Hz, and not aliasing, see
+/// [`sample_rate_hz`]) or else the default raised where it would alias, the other
+/// settings [`SteadySpec`]'s defaults; checked against memory and `max_steps`
+/// ([`SIMULATE_MAX_STEPS`] when `None`) by [`check_steady_run`]. The note says when
+/// the default rate was raised.
+///
+/// # Errors
+///
+/// The first field out of its range ([`LimitError::Bad`]), an aliasing rate, or a
+/// run beyond the limits ([`LimitError`]).
+pub fn steady_spec(
+    model: &RotorBearing,
+    transient_s: f64,
+    duration_s: f64,
+    sample_rate_hz: Option<f64>,
+    max_steps: Option<f64>,
+) -> Result<(SteadySpec, Option<RateRaised>), LimitError> {
+    let bad = |name, value, allowed| Err(LimitError::Bad {
+        name,
+        value,
+        allowed,
+    });
+    if !(transient_s.is_finite() && transient_s >= 0.0) {
+        return bad("transient_s", transient_s, "a finite number ≥ 0 s");
+    }
+    if !(duration_s.is_finite() && duration_s > 0.0) {
+        return bad("duration_s", duration_s, "a finite number > 0 s");
+    }
+    if let Some(rate) = sample_rate_hz.filter(|r| !(r.is_finite() && *r > 0.0)) {
+        return bad("sample_rate_hz", rate, "a finite number > 0 Hz");
+    }
+    let default_rate = SteadySpec::default().sample_rate_hz;
+    let (rate, raised) = self::sample_rate_hz(model, sample_rate_hz, default_rate)?;
+    let spec = SteadySpec {
+        transient_s,
+        duration_s,
+        sample_rate_hz: rate,
+        ..SteadySpec::default()
+    };
+    check_steady_run(model, &spec, max_steps.unwrap_or(SIMULATE_MAX_STEPS))?;
+    Ok((spec, raised))
+}
+
 /// What a sweep covers, known before it starts: rotor time and the fewest steps.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepWork {
@@ -275,6 +320,15 @@ pub enum LimitError {
         /// The budget given.
         budget: f64,
     },
+    /// A field of a run's request outside what it allows (`transient_s` < 0).
+    Bad {
+        /// The field.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is allowed (`a finite number > 0 s`).
+        allowed: &'static str,
+    },
     /// A thread count beyond what this machine has.
     Threads {
         /// The count given.
@@ -330,6 +384,11 @@ impl LimitError {
                 "{} = {budget}: must be a finite number > 0",
                 n.field("max_steps")
             ),
+            LimitError::Bad {
+                name,
+                value,
+                allowed,
+            } => format!("{} = {value}: must be {allowed}", n.field(name)),
             LimitError::Threads { threads, max } => format!(
                 "{} = {threads}: allowed: 1 ≤ threads ≤ {max} ({THREADS_PER_CORE} per core \
                  of this machine; more only share the cores)",

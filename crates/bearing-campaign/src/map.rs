@@ -468,15 +468,33 @@ pub fn run_row(
     row: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<MapRow, MapError> {
+    Ok(run_row_until(params, spec, row, progress, &|| false)?
+        .expect("a row that is never stopped completes"))
+}
+
+/// [`run_row`] that its caller can stop: `stop()` is asked before each cell, and
+/// `None` returned when it says so.
+fn run_row_until(
+    params: &Params,
+    spec: &MapSpec,
+    row: usize,
+    progress: &(dyn Fn() + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Option<MapRow>, MapError> {
     let y = spec.y.values[row];
     let xs = spec.chain_values();
     let p = spec
         .row_params(params, row)
         .map_err(|e| spec.cell_error(xs[0], y, e))?;
     let chain_spec = spec.chain_spec();
-    let chain = Chain::new(&p, &chain_spec, spec.direction, xs.clone(), Start::Cold);
+    let mut chain = Chain::new(&p, &chain_spec, spec.direction, xs.clone(), Start::Cold);
     let mut cells = Vec::with_capacity(xs.len());
-    for (&x, point) in xs.iter().zip(chain) {
+    for &x in &xs {
+        // Asked before the cell is computed, so that a stop costs no cell.
+        if stop() {
+            return Ok(None);
+        }
+        let Some(point) = chain.next() else { break };
         let point = point.map_err(|error| MapError::Failed {
             x_key: spec.x.parameter.key(),
             x,
@@ -490,24 +508,47 @@ pub fn run_row(
     if spec.direction == Direction::Down {
         cells.reverse();
     }
-    Ok(MapRow { y, cells })
+    Ok(Some(MapRow { y, cells }))
 }
 
 /// Run the rows `rows` (increasing) in parallel on the current rayon pool;
 /// `progress(done, total)` as cells finish, `total` the cells of these rows. The
 /// spec must have been validated.
+///
+/// # Errors
+///
+/// The first cell whose run failed ([`MapError::Failed`]).
 pub fn run_rows(
     params: &Params,
     spec: &MapSpec,
     rows: &[usize],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<MapRow>, MapError> {
+    Ok(run_rows_until(params, spec, rows, progress, &|| false)?
+        .expect("a map that is never stopped completes"))
+}
+
+/// [`run_rows`] that its caller can stop: every row asks `stop()` before each
+/// cell; `None` when any row stopped (what was computed is dropped).
+///
+/// # Errors
+///
+/// As [`run_rows`].
+pub fn run_rows_until(
+    params: &Params,
+    spec: &MapSpec,
+    rows: &[usize],
+    progress: &(dyn Fn(usize, usize) + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Option<Vec<MapRow>>, MapError> {
     let total = rows.len() * spec.x.values.len();
     let done = AtomicUsize::new(0);
     let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-    rows.par_iter()
-        .map(|&r| run_row(params, spec, r, &tick))
-        .collect()
+    let rows: Vec<Option<MapRow>> = rows
+        .par_iter()
+        .map(|&r| run_row_until(params, spec, r, &tick, stop))
+        .collect::<Result<_, _>>()?;
+    Ok(rows.into_iter().collect())
 }
 
 /// What determines a map's result: program, version, revision, parameters, spec,

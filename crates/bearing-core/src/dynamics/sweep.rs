@@ -34,7 +34,7 @@ use crate::naming::{Fields, Naming};
 use crate::solver::{SolverError, Stats};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// The parameter a sweep varies: a handle on a sweepable entry of the parameter
@@ -691,22 +691,48 @@ pub fn run_blocks(
     units: &[usize],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Vec<PointResult>>, SweepError> {
+    Ok(run_blocks_until(params, spec, units, progress, &|| false)?
+        .expect("a run that is never stopped completes"))
+}
+
+/// [`run_blocks`] that its caller can stop: each chain asks `stop()` before each
+/// point and ends there when it says so; `None` when any chain stopped (a caller
+/// that was interrupted, a Python caller's Ctrl-C). What was computed is dropped:
+/// the blocks of a stopped run are incomplete.
+///
+/// # Errors
+/// As [`run_blocks`].
+pub fn run_blocks_until(
+    params: &Params,
+    spec: &SweepSpec,
+    units: &[usize],
+    progress: &(dyn Fn(usize, usize) + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Option<Vec<Vec<PointResult>>>, SweepError> {
     let blocks = spec.blocks();
     let total: usize = units.iter().map(|&u| blocks[u].values.len()).sum();
     let done = AtomicUsize::new(0);
-    units
+    let stopped = AtomicBool::new(false);
+    let points: Vec<Vec<PointResult>> = units
         .par_iter()
         .map(|&u| {
-            blocks[u]
-                .chain(params, spec)
-                .inspect(|point| {
-                    if point.is_ok() {
-                        progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                    }
-                })
-                .collect()
+            let mut chain = blocks[u].chain(params, spec);
+            std::iter::from_fn(|| {
+                if stop() {
+                    stopped.store(true, Ordering::Relaxed);
+                    return None;
+                }
+                chain.next()
+            })
+            .inspect(|point| {
+                if point.is_ok() {
+                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                }
+            })
+            .collect::<Result<Vec<PointResult>, SweepError>>()
         })
-        .collect()
+        .collect::<Result<_, _>>()?;
+    Ok((!stopped.load(Ordering::Relaxed)).then_some(points))
 }
 
 #[cfg(test)]
