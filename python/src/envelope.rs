@@ -68,13 +68,14 @@ pub fn envelope_py(
     band: Option<(f64, f64)>,
     unit: &str,
 ) -> PyResult<PyEnvelope> {
-    let band = band
-        .map(|(lo, hi)| Band::new(lo, hi))
-        .transpose()
-        .or_py()?;
+    let band = band.map(|(lo, hi)| Band::new(lo, hi)).transpose().or_py()?;
     let freqs = RotorBearing::from_params(&params.inner).characteristic_frequencies();
-    let x = signal.as_slice().map_or_else(|_| signal.to_vec().unwrap_or_default(), <[f64]>::to_vec);
-    let analysis = py.detach(|| analyse(&x, sample_rate_hz, &freqs, band)).or_py()?;
+    let x = signal
+        .as_slice()
+        .map_or_else(|_| signal.to_vec().unwrap_or_default(), <[f64]>::to_vec);
+    let analysis = py
+        .detach(|| analyse(&x, sample_rate_hz, &freqs, band))
+        .or_py()?;
     let mut j = serde_json::json!({
         "samples": x.len(),
         "sample_rate_hz": sample_rate_hz,

@@ -3,6 +3,7 @@
 //! applied together and validated once, as the command line's `--set`s are.
 
 use crate::errors::OrPyErr;
+use bearing_core::config::sets;
 use bearing_core::config::table::{self, Param, Value};
 use bearing_core::config::{Origin, Overrides, ParamError, Params as CoreParams};
 use pyo3::prelude::*;
@@ -65,6 +66,22 @@ impl PyParams {
         PyParams {
             inner: CoreParams::paper(),
         }
+    }
+
+    /// A named set: `paper`, or one of `paper/sets/` that reproduces a figure
+    /// group (`vc-spectra`, `speed-sweep`, ...: `Params.set_names()`), as a
+    /// figure's `params = "NAME"` names it.
+    #[staticmethod]
+    fn named(name: &str) -> PyResult<PyParams> {
+        Ok(PyParams {
+            inner: sets::named(name).or_py()?,
+        })
+    }
+
+    /// The names `Params.named` accepts.
+    #[staticmethod]
+    fn set_names() -> Vec<&'static str> {
+        std::iter::once("paper").chain(sets::names()).collect()
     }
 
     /// Read and validate a parameter file (TOML), as `bearing --params FILE` does.

@@ -13,9 +13,7 @@ use bearing_campaign::{limits, report};
 use bearing_core::config::Params;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::steady::{self, SteadyRun, SteadySpec};
-use bearing_core::dynamics::sweep::{
-    self, Direction, PointResult, SweepParameter, SweepSpec,
-};
+use bearing_core::dynamics::sweep::{self, Direction, PointResult, SweepParameter, SweepSpec};
 use bearing_core::dynamics::{classify::Regime, Outcome};
 use bearing_core::model::RotorBearing;
 use bearing_paper::claims::{self, ClaimSet, Readings};
@@ -35,7 +33,8 @@ fn sweep_parameter(name: &str) -> PyResult<SweepParameter> {
 }
 
 fn parse<T: std::str::FromStr<Err = String>>(name: &str, text: &str, allowed: &str) -> PyResult<T> {
-    text.parse().map_err(|_: String| bad_argument(name, text, allowed))
+    text.parse()
+        .map_err(|_: String| bad_argument(name, text, allowed))
 }
 
 /// Run `f` on `threads` worker threads (the current pool when `None`).
@@ -93,7 +92,11 @@ pub struct PySimulation {
 }
 
 /// Column `k` of a 2-D array, a view (no copy).
-fn column_view<'py>(py: Python<'py>, a: &Py<PyArray2<f64>>, k: usize) -> PyResult<Bound<'py, PyAny>> {
+fn column_view<'py>(
+    py: Python<'py>,
+    a: &Py<PyArray2<f64>>,
+    k: usize,
+) -> PyResult<Bound<'py, PyAny>> {
     a.bind(py).as_any().get_item((PySlice::full(py), k))
 }
 
@@ -129,10 +132,12 @@ impl PySimulation {
     fn ddv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         column_view(py, &self.acceleration, 1)
     }
-    /// Sampling rate of the steady window, Hz.
+    /// Sampling rate of the steady window's samples, Hz: the rate asked for,
+    /// adjusted so that whole samples fill the whole forcing periods of the window
+    /// (what `bearing envelope` reads from the CSV's times).
     #[getter]
     fn sample_rate_hz(&self) -> f64 {
-        self.spec.sample_rate_hz
+        self.run.steady.sample_rate()
     }
     /// The history from the rest position at t = 0 to the window, decimated: times.
     #[getter]
@@ -179,9 +184,7 @@ fn states_array<'py, const N: usize>(
     rows: Vec<[f64; N]>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let n_rows = rows.len();
-    rows.into_flattened()
-        .into_pyarray(py)
-        .reshape([n_rows, N])
+    rows.into_flattened().into_pyarray(py).reshape([n_rows, N])
 }
 
 /// Simulate one operating point, as `bearing simulate` does.
@@ -271,7 +274,11 @@ impl PySweep {
     }
 }
 
-fn sweep_table<'py>(py: Python<'py>, spec: &SweepSpec, points: &[PointResult]) -> PyResult<Bound<'py, PyDict>> {
+fn sweep_table<'py>(
+    py: Python<'py>,
+    spec: &SweepSpec,
+    points: &[PointResult],
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let f = |g: &dyn Fn(&PointResult) -> f64| points.iter().map(g).collect::<Vec<f64>>();
     let s = |g: &dyn Fn(&PointResult) -> String| points.iter().map(g).collect::<Vec<String>>();
@@ -284,20 +291,31 @@ fn sweep_table<'py>(py: Python<'py>, spec: &SweepSpec, points: &[PointResult]) -
     column(py, &d, "lyapunov_2_per_s", f(&|p| p.obs.lyapunov_2))?;
     column(py, &d, "y_min_m", f(&|p| p.obs.y_min))?;
     column(py, &d, "y_max_m", f(&|p| p.obs.y_max))?;
-    column(py, &d, "q_max_m", f(&|p| p.obs.whereabouts.displacement_max_m))?;
+    column(
+        py,
+        &d,
+        "q_max_m",
+        f(&|p| p.obs.whereabouts.displacement_max_m),
+    )?;
     d.set_item(
         "flag",
         s(&|p| {
             p.obs
                 .inconsistency
-                .map_or("", |_| bearing_core::dynamics::classify::Inconsistency::CODE)
+                .map_or("", |_| {
+                    bearing_core::dynamics::classify::Inconsistency::CODE
+                })
                 .to_string()
         }),
     )?;
     Ok(d)
 }
 
-fn sweep_samples<'py>(py: Python<'py>, spec: &SweepSpec, points: &[PointResult]) -> PyResult<Bound<'py, PyDict>> {
+fn sweep_samples<'py>(
+    py: Python<'py>,
+    spec: &SweepSpec,
+    points: &[PointResult],
+) -> PyResult<Bound<'py, PyDict>> {
     let (mut value, mut direction, mut sample, mut y) = (vec![], vec![], vec![], vec![]);
     for p in points {
         for (k, yk) in p.obs.section_y().enumerate() {
@@ -359,8 +377,12 @@ pub fn sweep_py(
         work.rotor_time_s,
         spec.total_points()
     );
-    limits::check_budget(work.steps, max_steps.unwrap_or(limits::SWEEP_MAX_STEPS), &what)
-        .or_py()?;
+    limits::check_budget(
+        work.steps,
+        max_steps.unwrap_or(limits::SWEEP_MAX_STEPS),
+        &what,
+    )
+    .or_py()?;
     let units: Vec<usize> = (0..spec.blocks().len()).collect();
     let points = run_long(py, progress, |c: &Control| {
         with_threads(threads, || {
@@ -403,18 +425,27 @@ impl PyMap {
     }
 }
 
-fn map_table<'py>(py: Python<'py>, spec: &MapSpec, rows: &[MapRow]) -> PyResult<Bound<'py, PyDict>> {
+fn map_table<'py>(
+    py: Python<'py>,
+    spec: &MapSpec,
+    rows: &[MapRow],
+) -> PyResult<Bound<'py, PyDict>> {
     let cells: Vec<(f64, &map::Cell)> = rows
         .iter()
         .flat_map(|r| r.cells.iter().map(move |c| (r.y, c)))
         .collect();
-    let f = |g: &dyn Fn(f64, &map::Cell) -> f64| cells.iter().map(|(y, c)| g(*y, c)).collect::<Vec<f64>>();
+    let f = |g: &dyn Fn(f64, &map::Cell) -> f64| {
+        cells.iter().map(|(y, c)| g(*y, c)).collect::<Vec<f64>>()
+    };
     let d = PyDict::new(py);
     column(py, &d, spec.x.parameter.key(), f(&|_, c| c.x))?;
     column(py, &d, spec.y.parameter.key(), f(&|y, _| y))?;
     d.set_item(
         "class",
-        cells.iter().map(|(_, c)| c.regime.short_name()).collect::<Vec<_>>(),
+        cells
+            .iter()
+            .map(|(_, c)| c.regime.short_name())
+            .collect::<Vec<_>>(),
     )?;
     column(py, &d, "period", f(&|_, c| period_of(c.regime)))?;
     column(py, &d, "k01", f(&|_, c| c.k01))?;
@@ -461,7 +492,9 @@ pub fn map_py(
     let all: Vec<usize> = (0..spec.y.values.len()).collect();
     let rows = run_long(py, progress, |c: &Control| {
         with_threads(threads, || {
-            map::run_rows_until(&p, &spec, &all, &|d, t| c.report_count(d, t), &|| c.stopped())
+            map::run_rows_until(&p, &spec, &all, &|d, t| c.report_count(d, t), &|| {
+                c.stopped()
+            })
         })
     })??
     .or_py()?
@@ -514,7 +547,9 @@ pub fn claims_py(
     for text in readings.unwrap_or_default() {
         r.set(&text).or_py()?;
     }
-    let set = ClaimSet::embedded().select(&only.unwrap_or_default()).or_py()?;
+    let set = ClaimSet::embedded()
+        .select(&only.unwrap_or_default())
+        .or_py()?;
     let evaluation = run_long(py, progress, |c: &Control| {
         let e = claims::evaluate(&set, &p, profile, r);
         c.report(1.0);

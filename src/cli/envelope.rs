@@ -17,7 +17,7 @@ use bearing_campaign::defect_report::{self as dr, envelope_spectrum_csv};
 use bearing_campaign::io::{self, Contention, OutputId, OutputPlan};
 use bearing_core::config::read::{read_capped_text, Why};
 use bearing_core::config::table::echo;
-use bearing_core::model::{CharacteristicFrequencies, RotorBearing};
+use bearing_core::model::RotorBearing;
 use bearing_core::signal::csv_series::read_series;
 use bearing_core::signal::envelope::{analyse, Band, EnvelopeError};
 use clap::Args;

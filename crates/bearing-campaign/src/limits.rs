@@ -182,11 +182,13 @@ pub fn steady_spec(
     sample_rate_hz: Option<f64>,
     max_steps: Option<f64>,
 ) -> Result<(SteadySpec, Option<RateRaised>), LimitError> {
-    let bad = |name, value, allowed| Err(LimitError::Bad {
-        name,
-        value,
-        allowed,
-    });
+    let bad = |name, value, allowed| {
+        Err(LimitError::Bad {
+            name,
+            value,
+            allowed,
+        })
+    };
     if !(transient_s.is_finite() && transient_s >= 0.0) {
         return bad("transient_s", transient_s, "a finite number ≥ 0 s");
     }

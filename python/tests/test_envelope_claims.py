@@ -1,0 +1,54 @@
+"""envelope: the defect diagnosis of a simulated spall, the same as `bearing
+simulate`'s summary gives; a bad signal refused. claims: the command line's
+evaluation."""
+
+import json
+
+import numpy as np
+import pytest
+
+import bearing_dynamics as b
+
+INNER = b.Params.paper().with_(defect_kind="inner", defect_depth_um=20)
+
+
+def test_an_inner_race_spall_is_diagnosed_as_inner():
+    r = b.simulate(INNER)
+    env = b.envelope(r.ddv, r.sample_rate_hz, INNER)
+    assert env.verdict == "inner"
+    assert env.summary["envelope"] == r.summary["envelope_ddv"]
+    lo, hi = env.band
+    assert 0 < lo < hi and len(env.freq_hz) == len(env.amplitude)
+    assert env.to_csv().splitlines()[0].startswith("freq_hz")
+
+
+def test_an_outer_race_spall_is_not_diagnosed_as_inner():
+    p = b.Params.paper().with_(defect_kind="outer", defect_depth_um=20)
+    r = b.simulate(p)
+    assert b.envelope(list(r.ddv), r.sample_rate_hz, p).verdict == "outer"
+
+
+@pytest.mark.parametrize(
+    "signal, fs, band, match",
+    [
+        (np.zeros(10), 5000.0, None, "16"),
+        (np.full(5000, np.nan), 5000.0, None, "sample"),
+        (np.zeros(5000), 0.1, None, "rate"),
+        (np.zeros(5000), 5000.0, (4000.0, 2000.0), "band"),
+    ],
+)
+def test_a_signal_that_cannot_be_analysed_is_refused(signal, fs, band, match):
+    with pytest.raises(b.ParameterError, match=match):
+        b.envelope(signal, fs, INNER, band=band)
+
+
+def test_claims_are_the_command_line_s_evaluation(run_bearing):
+    only = "fig03-same-dominant"
+    d = run_bearing("claims", "--profile", "quick", "--only", only, "--out", "c.json")
+    c = b.claims(b.Params.paper(), profile="quick", only=[only])
+    assert c.evaluation == json.loads((d / "c.json").read_text())
+    assert c.passed + c.failed == 1 and only in str(c)
+    with pytest.raises(b.ParameterError, match="no-such-claim"):
+        b.claims(b.Params.paper(), only=["no-such-claim"])
+    with pytest.raises(b.ParameterError, match="profile"):
+        b.claims(b.Params.paper(), profile="slow")
