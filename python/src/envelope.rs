@@ -8,7 +8,7 @@ use crate::errors::OrPyErr;
 use crate::params::PyParams;
 use bearing_campaign::defect_report as dr;
 use bearing_core::model::RotorBearing;
-use bearing_core::signal::envelope::{analyse, Band, EnvelopeAnalysis};
+use bearing_core::signal::envelope::{analyse, Band, Diagnosis, EnvelopeAnalysis};
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -44,7 +44,7 @@ impl PyEnvelope {
     /// `outer`, `inner`, `ball`, `undecided (A vs B)`, or None without a line to judge.
     #[getter]
     fn verdict(&self) -> Option<String> {
-        self.analysis.diagnosis.as_ref().map(|d| d.verdict())
+        self.analysis.diagnosis.as_ref().map(Diagnosis::verdict)
     }
     /// The envelope spectrum as `bearing envelope --out` writes it.
     fn to_csv(&self) -> String {

@@ -113,7 +113,7 @@ impl PyParams {
     #[pyo3(signature = (**values))]
     fn with_(&self, values: Option<&Bound<'_, PyDict>>) -> PyResult<PyParams> {
         let mut o = Overrides::default();
-        for (k, v) in values.into_iter().flat_map(|d| d.iter()) {
+        for (k, v) in values.into_iter().flat_map(PyDictMethods::iter) {
             let key: String = k.extract()?;
             let param = table::param(&key)
                 .ok_or_else(|| ParamError::UnknownKey {

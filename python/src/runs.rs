@@ -12,7 +12,7 @@ use bearing_campaign::map::{self, Axis, MapRow, MapSpec};
 use bearing_campaign::{limits, report};
 use bearing_core::config::Params;
 use bearing_core::dynamics::poincare::SectionPeriod;
-use bearing_core::dynamics::steady::{self, SteadyRun, SteadySpec};
+use bearing_core::dynamics::steady::{self, SteadyRun};
 use bearing_core::dynamics::sweep::{self, Direction, PointResult, SweepParameter, SweepSpec};
 use bearing_core::dynamics::{classify::Regime, Outcome};
 use bearing_core::model::RotorBearing;
@@ -75,7 +75,6 @@ fn period_of(regime: Regime) -> f64 {
 pub struct PySimulation {
     run: SteadyRun,
     params: Params,
-    spec: SteadySpec,
     #[pyo3(get)]
     t: Py<PyArray1<f64>>,
     /// `[u, v, u', v']` per sample, (N).
@@ -236,7 +235,6 @@ pub fn simulate_py(
         note: raised.map(|n| n.render(&crate::errors::PyNames)),
         run,
         params: p,
-        spec,
         t,
         state,
         acceleration,
