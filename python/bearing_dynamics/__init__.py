@@ -42,6 +42,13 @@ from ._native import (
 )
 from ._native import envelope as _envelope
 
+# What an error that is not about one field says about it (the raising code sets
+# them on the instance when it is).
+ParameterError.parameter = None
+ParameterError.value = None
+ParameterError.allowed = None
+
+# `map` is left out of `__all__`: a star import would shadow the builtin.
 __all__ = [
     "ClaimsResult",
     "EnvelopeResult",
@@ -54,7 +61,6 @@ __all__ = [
     "__version__",
     "claims",
     "envelope",
-    "map",
     "simulate",
     "sweep",
 ]
@@ -66,5 +72,7 @@ def envelope(signal, sample_rate_hz, params, *, band=None, unit="m_per_s2"):
     envelope`` makes it; ``band=(lo, hi)`` in Hz, or automatic."""
     x = _np.ascontiguousarray(signal, dtype=_np.float64)
     if x.ndim != 1:
-        raise ParameterError(f"signal: a 1-D sequence of samples, not shape {x.shape}")
+        e = ParameterError(f"signal = an array of shape {x.shape}: allowed: a 1-D sequence of samples")
+        e.parameter, e.value, e.allowed = "signal", str(x.shape), "a 1-D sequence of samples"
+        raise e
     return _envelope(x, float(sample_rate_hz), params, band=band, unit=unit)

@@ -52,3 +52,12 @@ def test_claims_are_the_command_line_s_evaluation(run_bearing):
         b.claims(b.Params.paper(), only=["no-such-claim"])
     with pytest.raises(b.ParameterError, match="profile"):
         b.claims(b.Params.paper(), profile="slow")
+
+
+def test_a_signal_of_two_dimensions_is_refused_naming_it():
+    with pytest.raises(b.ParameterError) as e:
+        b.envelope(np.zeros((100, 2)), 5000.0, INNER)
+    assert e.value.parameter == "signal" and e.value.value == "(100, 2)"
+    with pytest.raises(b.ParameterError) as e:
+        b.envelope(np.zeros(10), 5000.0, INNER)
+    assert e.value.parameter is None
