@@ -761,6 +761,40 @@ mod tests {
     }
 
     #[test]
+    fn a_stopped_run_of_blocks_says_so_and_an_unstopped_one_is_run_blocks() {
+        // Reference: run_blocks itself. A stop asked after the first point ends
+        // every chain before its next value: fewer points computed, and None.
+        let params = Params::paper();
+        let spec = SweepSpec {
+            transient_s: 0.05,
+            samples: 20,
+            ..speeds(1000.0, 1300.0, 2, Direction::Up)
+        };
+        let units: Vec<usize> = (0..spec.blocks().len()).collect();
+        let whole = run_blocks(&params, &spec, &units, &|_, _| {}).unwrap();
+        let never = run_blocks_until(&params, &spec, &units, &|_, _| {}, &|| false).unwrap();
+        let points = |blocks: &[Vec<PointResult>]| -> Vec<(f64, f64)> {
+            blocks
+                .iter()
+                .flatten()
+                .map(|p| (p.value, p.obs.y_max))
+                .collect()
+        };
+        assert_eq!(points(&never.unwrap()), points(&whole));
+        let done = AtomicUsize::new(0);
+        let stopped = run_blocks_until(
+            &params,
+            &spec,
+            &units,
+            &|d, _| done.store(d, Ordering::Relaxed),
+            &|| done.load(Ordering::Relaxed) >= 1,
+        )
+        .unwrap();
+        assert!(stopped.is_none());
+        assert!(done.load(Ordering::Relaxed) < spec.total_points());
+    }
+
+    #[test]
     fn blocks_cut_each_direction_in_sweep_order() {
         let spec = speeds(0.0, 300.0, 3, Direction::Both);
         let blocks = spec.blocks();
