@@ -412,6 +412,17 @@ fn figures_cmd(a: FiguresArgs) -> Result<()> {
     Ok(())
 }
 
+/// `--NAME` = `value` must be a finite number > 0 (`unit` for the message).
+fn positive(name: &str, value: f64, unit: &str) -> Result<(), BadInput> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(BadInput(format!(
+            "--{name} = {value}: must be a finite number > 0 {unit}"
+        )))
+    }
+}
+
 /// Declare a command's outputs (flag, path when given) and the parameter file it
 /// reads, and check them all before any work: a typo in a directory must not cost a
 /// long run, and no output may overwrite the input or another output (see
