@@ -111,8 +111,9 @@ fn every_named_sets_committed_claims_are_current() {
 
 /// The searches `paper/CALIBRATION.md` summarises, each a directory of
 /// `bearing calibrate`'s outputs.
-const SEARCHES: [&str; 4] = [
+const SEARCHES: [&str; 5] = [
     "paper/calibration2",
+    "paper/calibration2/local-paper",
     "paper/calibration",
     "paper/calibration/local-fig04",
     "paper/calibration/local-fig11",
