@@ -15,12 +15,16 @@
 use super::{BadInput, ParamArgs, Result};
 use bearing_campaign::defect_report::{self as dr, envelope_spectrum_csv};
 use bearing_campaign::io::{self, Contention, OutputId, OutputPlan};
-use bearing_core::config::read::{read_capped_text, Why};
+use bearing_core::config::read::{read_capped, Why};
 use bearing_core::config::table::echo;
 use bearing_core::dynamics::steady::SteadyRun;
 use bearing_core::model::{CharacteristicFrequencies, RotorBearing};
-use bearing_core::signal::csv_series::read_series;
-use bearing_core::signal::envelope::{analyse, Band, EnvelopeAnalysis, EnvelopeError};
+use bearing_core::signal::csv_series::read_series_at;
+use bearing_core::signal::mat::{read_mat, MatVar};
+use bearing_core::signal::wav::read_wav;
+use bearing_core::signal::envelope::{
+    analyse_with, Band, BandChoice, EnvelopeAnalysis, EnvelopeError, EnvelopeOptions, Thresholds,
+};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -45,78 +49,349 @@ fn input_cap(max_samples: u64) -> u64 {
 
 #[derive(Debug, Args)]
 #[command(after_help = "\
-The CSV: a header row of column names, then one row of numbers per sample, \
-comma-separated; blank lines and lines starting with # are skipped.
-Time: --time-column, else the first column named t_s, time_s, t or time (any case), \
-else the first column; in seconds, uniformly spaced (each step within 1 % of the mean).
+Formats, by the file's content: WAV (integer PCM of 8-32 bits or 32-bit float; \
+--column picks the channel, 1 by default; full scale = 1), MATLAB level-5 .mat \
+(v5-v7, numeric variables; --column picks one, else the first named *_DE_time, else \
+the first vector; a scalar variable named *RPM sets the speed unless --set speed_rpm \
+does; the rate with --sample-rate-hz), or CSV/text.
+The CSV: a header row of column names (a first row of numbers is data: the columns \
+are then 1, 2, ...), then one row of numbers per sample, comma-separated; blank lines \
+and lines starting with # are skipped. The rate: --sample-rate-hz (no time column is \
+read: a single column works), else the time column, --time-column or the first named \
+t_s, time_s, t, time (seconds), t_ms, time_ms (milliseconds), t_us, time_us \
+(microseconds), t_ns, time_ns; any other unit is refused; in a headerless file the \
+first column, in seconds. Uniformly spaced (each step within 1 % of the mean).
 Signal: --column, else ddv_m_per_s2 (the vertical acceleration of `bearing simulate \
 --out`), else the first column after the time. Amplitudes are in the column's unit.
-FTF, BPFO, BPFI and BSF come from the parameters: give the bearing (balls, \
-ball_diameter_mm, pitch_diameter_mm) and the shaft speed (speed_rpm) with --params \
-or --set.
+The bearing: FTF, BPFO, BPFI and BSF need its geometry (balls, ball_diameter_mm, \
+pitch_diameter_mm, contact_angle_deg) and the shaft speed (speed_rpm): give --params \
+FILE, or --set each of balls, ball_diameter_mm, pitch_diameter_mm and speed_rpm (or \
+the .mat's RPM); without them the analysis is refused. The report and the JSON state \
+the geometry used.
+Band: --band kurtogram (default: Antoni's fast kurtogram, the most impulsive band at \
+least twice the highest line read wide), resonance, auto or LO:HI. Verdict: a defect \
+family (BPFO; BPFI with f_r sidebands; 2 BSF with FTF sidebands and the FTF \
+harmonics) is named when its lines stand 6 dB above the spectrum's background and \
+pass the alarm: --alarm-db (6) over --baseline's level of the same lines, or \
+--alarm-no-baseline-db (20) over the background without one; and lead the runner-up \
+by --margin-db (3). Else: no defect found, or undecided (A vs B).
 Limits: --in is a regular file or a pipe of at most --max-samples rows (default \
-2000000) and 256 bytes a row plus 1 MiB (512 MiB by default); the samples of both \
-columns finite, within ±1e100; a sample rate of 1 Hz to 1 GHz; a turning shaft; a \
-record long enough to put 3 frequency bins between the closest impact rates (BPFO, \
-BPFI, 2 BSF; and between the lowest and 0 Hz); a band at least 4 bins wide. A \
-verdict needs the winning score 1.05x the runner-up's: closer is reported as \
-undecided (A vs B).
+2000000) and 256 bytes a row plus 1 MiB (512 MiB by default); the samples finite, \
+within ±1e100; a sample rate of 1 Hz to 1 GHz; a turning shaft; a record long enough \
+to put 3 frequency bins between the closest impact rates (BPFO, BPFI, 2 BSF; and \
+between the lowest and 0 Hz); a band at least 4 bins wide.
 
 Example:
   bearing simulate --set defect_kind=inner --set defect_depth_um=20 --out run.csv
-  bearing envelope --in run.csv --band 2000:4000 --summary env.json")]
+  bearing simulate --out healthy.csv
+  bearing envelope --in run.csv --baseline healthy.csv --params paper/params.toml \
+--summary env.json")]
 pub struct EnvelopeArgs {
     #[command(flatten)]
     pub params: ParamArgs,
-    /// CSV time series to analyse (see below for the columns).
+    /// Record to analyse: CSV or text, WAV, or MATLAB .mat (see below).
     #[arg(long = "in", value_name = "FILE")]
     pub input: PathBuf,
-    /// Column to analyse (default: ddv_m_per_s2 if present, else the first after the time).
+    /// A healthy record of the same machine (same format, column and rate) to
+    /// compare each defect family's level with.
+    #[arg(long, value_name = "FILE")]
+    pub baseline: Option<PathBuf>,
+    /// Column (CSV), channel (WAV, from 1) or variable (.mat) to analyse.
     #[arg(long, value_name = "NAME")]
     pub column: Option<String>,
-    /// Time column, in seconds (default: t_s, time_s, t or time, else the first).
+    /// Time column (CSV), its unit in its name (default: t_s, t_ms, ... or t, time).
     #[arg(long, value_name = "NAME")]
     pub time_column: Option<String>,
-    /// Band-pass before the envelope, Hz, as LO:HI (default: automatic, around the
-    /// strongest resonance above the forcing lines).
-    #[arg(long, value_name = "LO:HI")]
-    pub band: Option<String>,
+    /// The sample rate, Hz: for a single column, a .mat, or instead of the time column.
+    #[arg(long, value_name = "HZ")]
+    pub sample_rate_hz: Option<f64>,
+    #[command(flatten)]
+    pub diagnosis: DiagnosisArgs,
+    /// SVG of the kurtogram (kurtosis of each band of the 1/3-binary tree).
+    #[arg(long, value_name = "FILE.svg")]
+    pub kurtogram: Option<PathBuf>,
     /// CSV of the envelope spectrum: freq_hz, envelope amplitude.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// JSON summary: the defect frequencies, the band, the labelled lines, the diagnosis.
+    /// JSON summary: the bearing, the defect frequencies, the band, the labelled
+    /// lines, the diagnosis.
     #[arg(long, value_name = "FILE")]
     pub summary: Option<PathBuf>,
-    /// The most data rows (samples) --in may hold; it also caps the file's size at
-    /// 256 bytes a row plus 1 MiB.
+    /// The most samples --in may hold; it also caps the file's size at 256 bytes a
+    /// sample plus 1 MiB.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_SAMPLES)]
     pub max_samples: u64,
 }
 
+/// A record read from `--in` or `--baseline`.
+struct Record {
+    samples: Vec<f64>,
+    sample_rate_hz: f64,
+    /// `WAV int16, channel 1`, `column `x` against `t_ms` (ms)`, ...
+    what: String,
+    /// The signal's name (its unit, where it says one).
+    name: String,
+    /// A speed the file states (a .mat's `...RPM`), with the variable's name.
+    rpm: Option<(f64, String)>,
+    json: serde_json::Value,
+}
+
+/// What a file is, by its first bytes.
+fn read_record(a: &EnvelopeArgs, flag: &str, path: &std::path::Path) -> Result<Record> {
+    let shown = path.display().to_string();
+    if a.max_samples == 0 {
+        return Err(BadInput("--max-samples = 0: must be at least 1".into()).into());
+    }
+    if let Some(r) = a.sample_rate_hz {
+        let (lo, hi) = bearing_core::signal::envelope::SAMPLE_RATE_RANGE_HZ;
+        if !(lo..=hi).contains(&r) {
+            return Err(BadInput(format!(
+                "--sample-rate-hz = {r}: allowed {lo} to {hi:e} Hz"
+            ))
+            .into());
+        }
+    }
+    let cap = input_cap(a.max_samples);
+    let bytes = read_capped(path, cap).map_err(|e| {
+        let hint = match e.why {
+            Why::TooLarge { .. } => format!(
+                " ({ROW_BYTES} bytes a sample for --max-samples = {}, plus 1 MiB; allow \
+                 more with --max-samples)",
+                a.max_samples
+            ),
+            _ => String::new(),
+        };
+        BadInput(format!("{flag} {shown}: {}{hint}", e.reason()))
+    })?;
+    let bad = |e: String| BadInput(format!("{flag} {shown}: {e}"));
+    if bytes.starts_with(b"RIFF") || bytes.starts_with(b"RIFX") {
+        let w = read_wav(&bytes, a.max_samples).map_err(bad)?;
+        if a.time_column.is_some() {
+            return Err(bad("--time-column: a WAV file has no columns".into()).into());
+        }
+        let ch = match &a.column {
+            None => 1,
+            Some(c) => c
+                .trim()
+                .parse::<usize>()
+                .ok()
+                .filter(|k| (1..=w.channels.len()).contains(k))
+                .ok_or_else(|| {
+                    bad(format!(
+                        "--column = {}: a WAV channel, allowed 1 to {}",
+                        echo(c),
+                        w.channels.len()
+                    ))
+                })?,
+        };
+        let rate = a.sample_rate_hz.unwrap_or(w.sample_rate_hz);
+        let what = format!("WAV {}, channel {ch} of {}", w.format, w.channels.len());
+        let json = serde_json::json!({"format": "wav", "sample_format": w.format,
+            "channel": ch, "channels": w.channels.len()});
+        let mut channels = w.channels;
+        return Ok(Record {
+            samples: std::mem::take(&mut channels[ch - 1]),
+            sample_rate_hz: rate,
+            what,
+            name: format!("channel {ch} (full scale = 1)"),
+            rpm: None,
+            json,
+        });
+    }
+    if bytes.starts_with(b"MATLAB") {
+        let vars = read_mat(&bytes, cap.saturating_mul(4)).map_err(bad)?;
+        let names = || vars.iter().map(|v| v.name.as_str()).collect::<Vec<_>>().join(", ");
+        let vector = |v: &&MatVar| v.values.len() > 1 && v.dims.iter().filter(|&&d| d > 1).count() == 1;
+        let var = match &a.column {
+            Some(c) => vars.iter().find(|v| &v.name == c).ok_or_else(|| {
+                bad(format!("--column = {}: no such variable; the numeric variables are {}", echo(c), names()))
+            })?,
+            None => vars
+                .iter()
+                .find(|v| v.name.ends_with("_DE_time") && vector(v))
+                .or_else(|| vars.iter().find(vector))
+                .ok_or_else(|| bad(format!("no numeric vector among the variables ({})", names())))?,
+        };
+        if !vector(&var) {
+            return Err(bad(format!("variable `{}` of dimensions {:?} is not a vector", var.name, var.dims)).into());
+        }
+        if var.values.len() as u64 > a.max_samples {
+            return Err(bad(format!("variable `{}`: {} samples, more than --max-samples = {}", var.name, var.values.len(), a.max_samples)).into());
+        }
+        let rate = a.sample_rate_hz.ok_or_else(|| {
+            bad("a .mat file states no sample rate: give --sample-rate-hz (12000 or 48000 \
+                 for the CWRU data)".into())
+        })?;
+        let rpm = vars
+            .iter()
+            .find(|v| v.name.to_ascii_uppercase().ends_with("RPM") && v.values.len() == 1)
+            .map(|v| (v.values[0], v.name.clone()));
+        return Ok(Record {
+            samples: var.values.clone(),
+            sample_rate_hz: rate,
+            what: format!("MAT-file variable `{}`", var.name),
+            name: var.name.clone(),
+            rpm,
+            json: serde_json::json!({"format": "mat", "variable": var.name}),
+        });
+    }
+    let text = String::from_utf8(bytes).map_err(|e| {
+        bad(format!(
+            "not text (invalid UTF-8 at byte {}), nor a WAV or MAT-file",
+            e.utf8_error().valid_up_to()
+        ))
+    })?;
+    let s = read_series_at(
+        &text,
+        a.max_samples,
+        a.time_column.as_deref(),
+        a.column.as_deref(),
+        a.sample_rate_hz,
+    )
+    .map_err(bad)?;
+    let against = match s.time_unit {
+        Some(u) => format!("`{}` ({u})", s.time_name),
+        None => "the given rate".to_string(),
+    };
+    let header = if s.header { "" } else { ", no header row" };
+    Ok(Record {
+        what: format!("CSV column `{}` against {against}{header}", s.name),
+        json: serde_json::json!({"format": "csv", "time_column": s.time_name,
+            "time_unit": s.time_unit, "column": s.name, "header": s.header}),
+        name: s.name,
+        samples: s.samples,
+        sample_rate_hz: s.sample_rate_hz,
+        rpm: None,
+    })
+}
+
+/// The bearing keys `envelope --in` needs from `--params` or `--set`.
+const GEOMETRY_KEYS: [&str; 3] = ["balls", "ball_diameter_mm", "pitch_diameter_mm"];
+
+/// The bearing the frequencies are computed for, in words.
+fn geometry_text(p: &bearing_core::config::Params, source: &str) -> String {
+    format!(
+        "bearing: {} balls of {} mm on a {} mm pitch, contact angle {}°, shaft {} rpm ({source})",
+        p.bearing.balls,
+        p.bearing.ball_diameter_mm,
+        p.bearing.pitch_diameter_mm,
+        p.bearing.contact_angle_deg,
+        p.operating.speed_rpm
+    )
+}
+
+/// How the envelope is taken and judged: shared by `bearing simulate` and
+/// `bearing envelope`.
+#[derive(Debug, Args)]
+pub struct DiagnosisArgs {
+    /// Band-pass before the envelope: kurtogram (Antoni's fast kurtogram, the most
+    /// impulsive band), resonance (the most energetic band above the forcing lines),
+    /// auto (the kurtogram, else resonance), or LO:HI in Hz.
+    #[arg(long, value_name = "auto|kurtogram|resonance|LO:HI", default_value = "kurtogram")]
+    pub band: String,
+    /// Alarm: a defect family this far above the healthy baseline, dB of line energy.
+    #[arg(long, value_name = "DB", default_value_t = Thresholds::default().alarm_db)]
+    pub alarm_db: f64,
+    /// Alarm without a baseline: a family this far above the spectrum's background, dB.
+    #[arg(long, value_name = "DB", default_value_t = Thresholds::default().alarm_no_baseline_db)]
+    pub alarm_no_baseline_db: f64,
+    /// The lead over the runner-up a verdict needs, dB; closer is "undecided (A vs B)".
+    #[arg(long, value_name = "DB", default_value_t = Thresholds::default().margin_db)]
+    pub margin_db: f64,
+}
+
+/// The thresholds' range, dB: a level ratio of 1e-6 to 1e6 in energy.
+const DB_RANGE: (f64, f64) = (0.0, 60.0);
+
+impl DiagnosisArgs {
+    pub fn choice(&self) -> Result<BandChoice, BadInput> {
+        parse_band_choice(&self.band)
+    }
+
+    pub fn thresholds(&self) -> Result<Thresholds, BadInput> {
+        for (flag, v) in [
+            ("--alarm-db", self.alarm_db),
+            ("--alarm-no-baseline-db", self.alarm_no_baseline_db),
+            ("--margin-db", self.margin_db),
+        ] {
+            if !(DB_RANGE.0..=DB_RANGE.1).contains(&v) {
+                return Err(BadInput(format!(
+                    "{flag} = {v}: allowed {} to {} dB",
+                    DB_RANGE.0, DB_RANGE.1
+                )));
+            }
+        }
+        Ok(Thresholds {
+            alarm_db: self.alarm_db,
+            alarm_no_baseline_db: self.alarm_no_baseline_db,
+            margin_db: self.margin_db,
+            ..Thresholds::default()
+        })
+    }
+}
+
 /// What `bearing simulate` adds about defects: the characteristic frequencies
-/// and the envelope analysis of the vertical acceleration over the steady window.
+/// and the envelope analysis of the vertical acceleration over the steady window,
+/// judged against the healthy twin (the same run with `defect_kind = none`).
 pub struct SimulateReport {
     freqs: CharacteristicFrequencies,
     envelope: Result<EnvelopeAnalysis, EnvelopeError>,
+    twin: Twin,
+}
+
+/// Where the baseline of `bearing simulate` came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Twin {
+    /// The run is healthy: it is its own baseline.
+    Itself,
+    /// The healthy twin was run.
+    Run,
 }
 
 impl SimulateReport {
-    pub fn of(model: &RotorBearing, run: &SteadyRun) -> SimulateReport {
+    /// The envelope of `run`'s v'' against `twin_acc`, the healthy twin's v'' at the
+    /// same samples (`None`: the run is healthy and is its own baseline).
+    pub fn of(
+        model: &RotorBearing,
+        run: &SteadyRun,
+        twin_acc: Option<&[f64]>,
+        band: BandChoice,
+        thresholds: Thresholds,
+    ) -> SimulateReport {
         let freqs = model.characteristic_frequencies();
         let acc = dr::vertical_acceleration(model, &run.steady);
-        let envelope = analyse(&acc, run.steady.sample_rate(), &freqs, None);
-        SimulateReport { freqs, envelope }
+        let options = EnvelopeOptions {
+            band,
+            baseline: Some(twin_acc.unwrap_or(&acc)),
+            thresholds,
+        };
+        let envelope = analyse_with(&acc, run.steady.sample_rate(), &freqs, &options);
+        let twin = if twin_acc.is_some() { Twin::Run } else { Twin::Itself };
+        SimulateReport {
+            freqs,
+            envelope,
+            twin,
+        }
     }
 
     /// Into the JSON summary: `characteristic_frequencies`, `envelope_ddv`.
     pub fn add_to(&self, summary: &mut serde_json::Value) {
         summary["characteristic_frequencies"] = dr::frequencies_json(&self.freqs);
         summary["envelope_ddv"] = dr::envelope_json(&self.envelope, "m_per_s2");
+        summary["envelope_ddv"]["baseline"] = match self.twin {
+            Twin::Itself => "the run itself (healthy)",
+            Twin::Run => "the healthy twin (defect_kind = none, same operating point)",
+        }
+        .into();
     }
 
     pub fn text(&self) -> String {
+        let twin = match self.twin {
+            Twin::Itself => "baseline: the run itself (it is healthy)",
+            Twin::Run => "baseline: its healthy twin (defect_kind = none, same operating point, same band)",
+        };
         format!(
-            "{}\nvertical acceleration v'': {}",
+            "{}\nvertical acceleration v'': {}\n{twin}",
             dr::frequencies_text(&self.freqs),
             dr::envelope_text(&self.envelope, "m/s^2", PRINTED_LINES)
         )
@@ -124,55 +399,106 @@ impl SimulateReport {
 }
 
 pub fn envelope_cmd(a: EnvelopeArgs) -> Result<()> {
-    let params = a.params.resolve()?;
-    let band = a.band.as_deref().map(parse_band).transpose()?;
+    let band = a.diagnosis.choice()?;
+    let thresholds = a.diagnosis.thresholds()?;
+    let set_keys: Vec<&str> = a
+        .params
+        .sets
+        .iter()
+        .map(|s| s.split('=').next().unwrap_or("").trim())
+        .collect();
+    let mut params = a.params.resolve()?;
     let mut plan = OutputPlan::new();
     if let Some(p) = &a.params.params {
         plan.input("--params", p);
     }
     plan.input("--in", &a.input);
-    let ids = [("--out", &a.out), ("--summary", &a.summary)]
+    if let Some(b) = &a.baseline {
+        plan.input("--baseline", b);
+    }
+    let ids = [("--out", &a.out), ("--summary", &a.summary), ("--kurtogram", &a.kurtogram)]
         .map(|(flag, path)| path.as_deref().map(|p| plan.output(flag, p)));
     let outputs = plan.prepare(Contention::Wait(io::tell_on_stderr))?;
     let shown = a.input.display().to_string();
-    if a.max_samples == 0 {
-        return Err(BadInput("--max-samples = 0: must be at least 1".into()).into());
-    }
-    let cap = input_cap(a.max_samples);
-    let text = read_capped_text(&a.input, cap).map_err(|e| {
-        let hint = match e.why {
-            Why::TooLarge { .. } => format!(
-                " ({ROW_BYTES} bytes a row for --max-samples = {}, plus 1 MiB; allow more \
-                 rows with --max-samples)",
-                a.max_samples
-            ),
-            _ => String::new(),
-        };
-        BadInput(format!("--in {shown}: {}{hint}", e.reason()))
-    })?;
-    let series = read_series(
-        &text,
-        a.max_samples,
-        a.time_column.as_deref(),
-        a.column.as_deref(),
-    )
-    .map_err(|e| BadInput(format!("--in {shown}: {e}")))?;
-    let (time_name, name) = (&series.time_name, &series.name);
-    let (x, fs) = (&series.samples, series.sample_rate_hz);
-    let freqs = RotorBearing::from_params(&params).characteristic_frequencies();
-    let env = analyse(x, fs, &freqs, band).map_err(|e| match e {
-        EnvelopeError::RateOutOfRange { .. } => {
-            BadInput(format!("--in {shown}: time column `{time_name}`: {e}"))
+    let rec = read_record(&a, "--in", &a.input)?;
+    // The bearing: from a file, or every geometry key and the speed set; never the
+    // paper's bearing by default (its frequencies would be silently wrong).
+    let speed_given = set_keys.contains(&"speed_rpm");
+    let mut speed_source = if a.params.params.is_some() { "--params" } else { "--set" }.to_string();
+    if let Some((rpm, var)) = &rec.rpm {
+        if !speed_given {
+            params = params
+                .with_overrides(&[format!("speed_rpm={rpm}")])
+                .map_err(|e| BadInput(format!("--in {shown}: variable `{var}` = {rpm}: {e}")))?;
+            speed_source = format!("speed from the file's `{var}`");
         }
-        _ => BadInput(format!("--in {shown}, column `{name}`: {e}")),
+    }
+    if a.params.params.is_none() {
+        let missing: Vec<&str> = GEOMETRY_KEYS
+            .iter()
+            .copied()
+            .filter(|k| !set_keys.contains(k))
+            .chain((!speed_given && rec.rpm.is_none()).then_some("speed_rpm"))
+            .collect();
+        if !missing.is_empty() {
+            return Err(BadInput(format!(
+                "--in {shown}: no bearing given: the defect frequencies need its geometry \
+                 and speed; give --params FILE, or --set {} (missing: {}); the paper's \
+                 bearing is --params paper/params.toml",
+                GEOMETRY_KEYS.iter().chain(["speed_rpm"].iter()).map(|k| format!("{k}=...")).collect::<Vec<_>>().join(" --set "),
+                missing.join(", ")
+            ))
+            .into());
+        }
+    }
+    let baseline = match &a.baseline {
+        Some(b) => {
+            let r = read_record(&a, "--baseline", b)?;
+            if (r.sample_rate_hz / rec.sample_rate_hz - 1.0).abs() > 1e-6 {
+                return Err(BadInput(format!(
+                    "--baseline {}: sampled at {} Hz, --in at {} Hz: a baseline must have \
+                     the record's rate",
+                    b.display(),
+                    r.sample_rate_hz,
+                    rec.sample_rate_hz
+                ))
+                .into());
+            }
+            Some(r)
+        }
+        None => None,
+    };
+    let (x, fs, name) = (&rec.samples, rec.sample_rate_hz, &rec.name);
+    let freqs = RotorBearing::from_params(&params).characteristic_frequencies();
+    let options = EnvelopeOptions {
+        band,
+        baseline: baseline.as_ref().map(|b| b.samples.as_slice()),
+        thresholds,
+    };
+    let env = analyse_with(x, fs, &freqs, &options).map_err(|e| match e {
+        EnvelopeError::RateOutOfRange { .. } => BadInput(format!("--in {shown}: {}: {e}", rec.what)),
+        EnvelopeError::Baseline(_) => BadInput(format!(
+            "--baseline {}: {e}",
+            a.baseline.as_deref().map(|p| p.display().to_string()).unwrap_or_default()
+        )),
+        _ => BadInput(format!("--in {shown}, {}: {e}", rec.what)),
     });
     let env = Ok(env?);
+    let geometry = geometry_text(&params, &speed_source);
     let mut summary = serde_json::json!({
         "input": shown,
-        "time_column": time_name,
-        "column": name,
+        "record": rec.json,
         "samples": x.len(),
         "sample_rate_hz": fs,
+        "bearing": {
+            "balls": params.bearing.balls,
+            "ball_diameter_mm": params.bearing.ball_diameter_mm,
+            "pitch_diameter_mm": params.bearing.pitch_diameter_mm,
+            "contact_angle_deg": params.bearing.contact_angle_deg,
+            "speed_rpm": params.operating.speed_rpm,
+            "source": speed_source,
+        },
+        "baseline": a.baseline.as_ref().map(|b| b.display().to_string()),
         "characteristic_frequencies": dr::frequencies_json(&freqs),
     });
     summary["envelope"] = dr::envelope_json(&env, name);
@@ -181,13 +507,33 @@ pub fn envelope_cmd(a: EnvelopeArgs) -> Result<()> {
     let json = ids[1]
         .map(|_| serde_json::to_string_pretty(&summary).map(|s| s + "\n"))
         .transpose()?;
-    let contents: Vec<(OutputId, &[u8])> = [(ids[0], &csv), (ids[1], &json)]
+    let svg = match (ids[2], &analysis.kurtogram) {
+        (None, _) => None,
+        (Some(_), Some(k)) => Some(bearing_paper::figures::diagnosis::kurtogram_svg(
+            k,
+            &format!("Kurtogram of {shown}"),
+        )),
+        (Some(_), None) => {
+            return Err(BadInput(format!(
+                "--kurtogram: the band was not chosen by the kurtogram (--band {}); use \
+                 --band kurtogram",
+                a.diagnosis.band
+            ))
+            .into())
+        }
+    };
+    let contents: Vec<(OutputId, &[u8])> = [(ids[0], &csv), (ids[1], &json), (ids[2], &svg)]
         .into_iter()
         .filter_map(|(id, t)| Some((id?, t.as_deref()?.as_bytes())))
         .collect();
     outputs.commit(&contents)?;
+    let base = baseline
+        .as_ref()
+        .map(|b| format!("\nbaseline: {}, {}", a.baseline.as_deref().expect("given").display(), b.what))
+        .unwrap_or_default();
     eprintln!(
-        "{shown}: column `{name}` against `{time_name}`, {} samples at {fs:.6} Hz\n{}\n{}",
+        "{shown}: {}, {} samples at {fs:.6} Hz{base}\n{geometry}\n{}\n{}",
+        rec.what,
         x.len(),
         dr::frequencies_text(&freqs),
         dr::envelope_text(&env, name, PRINTED_LINES)
@@ -195,11 +541,22 @@ pub fn envelope_cmd(a: EnvelopeArgs) -> Result<()> {
     Ok(())
 }
 
+/// `auto`, `kurtogram`, `resonance`, or `LO:HI` in Hz.
+pub fn parse_band_choice(text: &str) -> Result<BandChoice, BadInput> {
+    match text.trim() {
+        "auto" => Ok(BandChoice::Auto),
+        "kurtogram" => Ok(BandChoice::Kurtogram),
+        "resonance" => Ok(BandChoice::Resonance),
+        _ => parse_band(text).map(BandChoice::Given),
+    }
+}
+
 /// `LO:HI` in Hz.
 fn parse_band(text: &str) -> Result<Band, BadInput> {
     let bad = |why: &str| {
         BadInput(format!(
-            "--band = {}: {why}; allowed: LO:HI in Hz with 0 ≤ LO < HI",
+            "--band = {}: {why}; allowed: auto, kurtogram, resonance, or LO:HI in Hz with \
+             0 ≤ LO < HI",
             echo(text)
         ))
     };

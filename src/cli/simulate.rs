@@ -4,6 +4,7 @@
 use super::*;
 use bearing_campaign::report;
 use bearing_core::dynamics::steady::{self, SteadySpec};
+use bearing_core::model::DefectKind;
 
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -37,6 +38,8 @@ pub struct SimulateArgs {
     /// the defect frequencies FTF, BPFO, BPFI, BSF and the envelope analysis of v''.
     #[arg(long, value_name = "FILE")]
     pub summary: Option<PathBuf>,
+    #[command(flatten)]
+    pub diagnosis: envelope::DiagnosisArgs,
 }
 
 pub fn simulate(a: SimulateArgs) -> Result<()> {
@@ -52,6 +55,8 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
     if let Some(rate) = a.sample_rate_hz {
         positive("sample-rate-hz", rate, "Hz")?;
     }
+    let band = a.diagnosis.choice()?;
+    let thresholds = a.diagnosis.thresholds()?;
     let model = bearing_core::model::RotorBearing::from_params(&params);
     let default_rate = SteadySpec::default().sample_rate_hz;
     let (sample_rate_hz, raised) = limits::sample_rate_hz(&model, a.sample_rate_hz, default_rate)?;
@@ -83,7 +88,23 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
         eprintln!("note: {note}");
     }
     let csv = ids[0].map(|_| report::time_series_with_acceleration_csv(&run.steady, &model));
-    let defects = envelope::SimulateReport::of(&model, &run);
+    // The healthy twin: the same parameters and record with defect_kind = none, the
+    // baseline no measurement has (a healthy run is its own).
+    let twin_acc = if params.defect.defect_kind == DefectKind::None {
+        None
+    } else {
+        let mut healthy = params.clone();
+        healthy.defect.defect_kind = DefectKind::None;
+        let twin = steady::analyse(&healthy, &spec)
+            .map_err(|e| Failure::context(e, "the healthy twin's simulation failed"))?;
+        let twin_model = bearing_core::model::RotorBearing::from_params(&healthy);
+        Some(bearing_campaign::defect_report::vertical_acceleration(
+            &twin_model,
+            &twin.steady,
+        ))
+    };
+    let defects =
+        envelope::SimulateReport::of(&model, &run, twin_acc.as_deref(), band, thresholds);
     let summary = ids[1]
         .map(|_| {
             let mut j = report::summary_json(&params, &spec, &run);

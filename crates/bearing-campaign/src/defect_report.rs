@@ -10,7 +10,9 @@
 
 use bearing_core::dynamics::run::TimeSeries;
 use bearing_core::model::{CharacteristicFrequencies, RotorBearing};
-use bearing_core::signal::envelope::{EnvelopeAnalysis, EnvelopeError, EnvelopePeak};
+use bearing_core::signal::envelope::{
+    Diagnosis, EnvelopeAnalysis, EnvelopeError, EnvelopePeak, Verdict,
+};
 use std::fmt::Write as _;
 
 /// The vertical acceleration v'' at every sample of `ts`, m/s^2: the equations of
@@ -47,7 +49,7 @@ pub fn frequencies_json(f: &CharacteristicFrequencies) -> serde_json::Value {
         "bsf_hz": f.bsf,
         "ball_defect_2bsf_hz": f.ball_defect(),
         "bpfo_is_f_vc": true,
-        "contact_angle_deg": 0.0,
+        "contact_angle_deg": f.contact_angle_deg,
     })
 }
 
@@ -60,36 +62,117 @@ fn peak_json(p: &EnvelopePeak, unit: &str) -> serde_json::Value {
     v
 }
 
-/// An envelope analysis as JSON: the band, the labelled peaks (amplitudes in
-/// `unit`, e.g. `m_per_s2`), the diagnosis; or why there is none.
+/// A diagnosis as JSON: the verdict, each family's level (dB over the background
+/// and over the baseline), the thresholds in force and why.
+pub fn diagnosis_json(d: &Diagnosis) -> serde_json::Value {
+    let t = d.thresholds;
+    serde_json::json!({
+        "verdict": d.verdict(),
+        "points_to": match d.verdict {
+            Verdict::Defect(k) => k.name(),
+            Verdict::NoDefect => "none",
+            Verdict::Undecided(..) => "undecided",
+        },
+        "highest": d.kind.name(),
+        "runner_up": d.runner_up.name(),
+        "impact_rate_hz": d.impact_rate_hz,
+        "margin_db": finite(d.margin_db),
+        "against": if d.baseline { "baseline" } else { "background" },
+        "alarm_db": d.alarm_db(),
+        "thresholds": {
+            "prominence_db": t.prominence_db,
+            "alarm_over_baseline_db": t.alarm_db,
+            "alarm_no_baseline_db": t.alarm_no_baseline_db,
+            "margin_db": t.margin_db,
+        },
+        "families": d.families.iter().map(|f| (f.kind.name().to_string(), serde_json::json!({
+            "impact_rate_hz": f.impact_rate_hz,
+            "lines": f.lines,
+            "level_over_mean": f.level,
+            "over_background_db": finite(f.over_background_db),
+            "over_baseline_db": f.over_baseline_db.and_then(finite),
+        }))).collect::<serde_json::Map<_, _>>(),
+    })
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+/// An envelope analysis as JSON: the band and how it was chosen (with its
+/// kurtosis), the labelled peaks (amplitudes in `unit`, e.g. `m_per_s2`), the
+/// diagnosis; or why there is none.
 pub fn envelope_json(a: &Result<EnvelopeAnalysis, EnvelopeError>, unit: &str) -> serde_json::Value {
     let a = match a {
         Ok(a) => a,
         Err(e) => return serde_json::json!({ "error": e.to_string() }),
     };
-    let diagnosis = a.diagnosis.as_ref().map(|d| {
-        serde_json::json!({
-            "points_to": if d.decided() { d.kind.name() } else { "undecided" },
-            "highest": d.kind.name(),
-            "runner_up": d.runner_up.name(),
-            "decisive_margin": bearing_core::signal::envelope::DECISIVE_MARGIN,
-            "impact_rate_hz": d.impact_rate_hz,
-            "margin": if d.margin.is_finite() { Some(d.margin) } else { None },
-            "scores": d.scores.iter().map(|(k, s)| (k.name().to_string(), serde_json::json!(s)))
-                .collect::<serde_json::Map<_, _>>(),
-        })
-    });
     serde_json::json!({
         "band_lo_hz": a.band.lo_hz,
         "band_hi_hz": a.band.hi_hz,
+        "band_method": a.band_method.name(),
+        "band_kurtosis": finite(a.band_kurtosis),
+        "kurtogram_level": a.kurtogram.as_ref().map(|k| k.best.level),
         "resolution_hz": a.spectrum.df,
         "peaks": a.peaks.iter().map(|p| peak_json(p, unit)).collect::<Vec<_>>(),
-        "diagnosis": diagnosis,
+        "diagnosis": a.diagnosis.as_ref().map(diagnosis_json),
     })
 }
 
-/// An envelope analysis for a terminal: the band, the strongest lines with their
-/// names (at most `lines`), and the defect the spectrum points to.
+/// A diagnosis for a terminal: the verdict, the families' levels, the thresholds
+/// and why.
+pub fn diagnosis_text(d: &Diagnosis) -> String {
+    let against = if d.baseline {
+        "over the healthy baseline"
+    } else {
+        "over the background (no baseline)"
+    };
+    let mut s = String::new();
+    for f in &d.families {
+        let _ = write!(
+            s,
+            "\n  {:5} (f_d {:9.3} Hz, {:2} lines): {:+7.1} dB over the background",
+            f.kind.name(),
+            f.impact_rate_hz,
+            f.lines,
+            f.over_background_db
+        );
+        if let Some(b) = f.over_baseline_db {
+            let _ = write!(s, ", {b:+7.1} dB over the baseline");
+        }
+    }
+    let why = match d.verdict {
+        Verdict::NoDefect => format!(
+            "no family reaches the alarm, {:.1} dB {against} with {:.1} dB over the \
+             background",
+            d.alarm_db(),
+            d.thresholds.prominence_db
+        ),
+        Verdict::Undecided(..) => format!(
+            "the two highest families lie {:.1} dB apart, less than the {:.1} dB margin \
+             a verdict needs",
+            d.margin_db, d.thresholds.margin_db
+        ),
+        Verdict::Defect(_) => format!(
+            "{} leads by {:.1} dB (margin {:.1} dB), above the alarm of {:.1} dB {against}",
+            d.kind.name(),
+            d.margin_db,
+            d.thresholds.margin_db,
+            d.alarm_db()
+        ),
+    };
+    let mut v = format!("diagnosis: {} ({why}); family levels:{s}", d.verdict());
+    if !d.baseline && d.kind == bearing_core::model::DefectKind::Outer {
+        v.push_str(
+            "\n  note: without a baseline, BPFO is also the VC vibration of a healthy \
+             bearing (the outer ring is fixed): compare with a healthy run (--baseline)",
+        );
+    }
+    v
+}
+
+/// An envelope analysis for a terminal: the band and how it was chosen, the
+/// strongest lines with their names (at most `lines`), and the diagnosis.
 pub fn envelope_text(
     a: &Result<EnvelopeAnalysis, EnvelopeError>,
     unit: &str,
@@ -99,9 +182,19 @@ pub fn envelope_text(
         Ok(a) => a,
         Err(e) => return format!("envelope: none ({e})"),
     };
+    let level = a
+        .kurtogram
+        .as_ref()
+        .map(|k| format!(", level {:.1}", k.best.level))
+        .unwrap_or_default();
     let mut s = format!(
-        "envelope of {:.0}-{:.0} Hz (resolution {:.3} Hz), strongest lines:",
-        a.band.lo_hz, a.band.hi_hz, a.spectrum.df
+        "envelope of {:.0}-{:.0} Hz ({} band{level}, kurtosis {:.2}; resolution {:.3} Hz), \
+         strongest lines:",
+        a.band.lo_hz,
+        a.band.hi_hz,
+        a.band_method.name(),
+        a.band_kurtosis,
+        a.spectrum.df
     );
     for p in a.peaks.iter().take(lines) {
         let _ = write!(
@@ -114,33 +207,9 @@ pub fn envelope_text(
     }
     s.push('\n');
     match &a.diagnosis {
-        Some(d) if !d.decided() => {
-            let _ = write!(
-                s,
-                "the envelope decides nothing: {} ({:.2}x the runner-up, below the {:.2}x \
-                 a verdict needs)",
-                d.verdict(),
-                d.margin,
-                bearing_core::signal::envelope::DECISIVE_MARGIN
-            );
-        }
-        Some(d) => {
-            let margin = if d.margin.is_finite() {
-                format!("{:.2}x the runner-up", d.margin)
-            } else {
-                "no runner-up".to_string()
-            };
-            let _ = write!(
-                s,
-                "the envelope points to: {} defect (impact rate {:.3} Hz, {margin}); \
-                 a healthy bearing's VC vibration is at BPFO too: compare the level with a \
-                 healthy run",
-                d.kind.name(),
-                d.impact_rate_hz
-            );
-        }
+        Some(d) => s.push_str(&diagnosis_text(d)),
         None => s.push_str(
-            "the envelope points to no defect (no line at an impact rate, or the band holds \
+            "diagnosis: none (no line of any family inside the spectrum, or the band holds \
              no signal)",
         ),
     }
@@ -195,7 +264,7 @@ mod tests {
         let a = analyse(&x, fs, &f, Some(Band::new(1500.0, 2500.0).unwrap()));
         let text = envelope_text(&a, "m_per_s2", 3);
         assert!(
-            text.contains("BPFI") && text.contains("inner defect"),
+            text.contains("BPFI") && text.contains("diagnosis: inner"),
             "{text}"
         );
         let j = envelope_json(&a, "m_per_s2");

@@ -21,17 +21,22 @@ macro_rules! real {
     };
 }
 
-/// A field of `[bearing.material]`.
+/// A field of `[bearing.material]`. Setting one where the set gives C_b directly
+/// switches C_b's source to the material: bearing steel ([`Material::BEARING_STEEL`])
+/// with this field changed, and `hertz_constant` dropped (as setting
+/// `hertz_constant` drops the material).
 macro_rules! material {
     ($field:ident) => {
         Access::Real {
             get: |p| p.bearing.material.as_ref().map(|m: &Material| m.$field),
-            set: |p, v| match p.bearing.material.as_mut() {
-                Some(m) => {
-                    m.$field = v;
-                    Ok(())
-                }
-                None => Err(Absent),
+            set: |p, v| {
+                let m = p
+                    .bearing
+                    .material
+                    .get_or_insert_with(|| Material::BEARING_STEEL);
+                m.$field = v;
+                p.bearing.hertz_constant = None;
+                Ok::<(), Absent>(())
             },
         }
     };
@@ -234,6 +239,20 @@ pub static PARAMS: &[Param] = &[
         "eq. 17 gives c/2; the traditional model the paper compares with is not printed",
     )
     .axis("traditional clearance"),
+    Param::new(
+        "contact_angle_deg",
+        Bearing,
+        "°",
+        real!(bearing.contact_angle_deg),
+    )
+    .range(0.0, 45.0)
+    .doc(
+        "contact angle a: sets the cage speed and the defect frequencies (d cos a for \
+         d); the contact forces stay radial",
+        "0 for deep-groove bearings; angular-contact ball bearings are made with 15°, \
+         25°, 30° and 40°, and above about 45° a bearing is a thrust bearing",
+    )
+    .axis("contact angle a"),
     Param::new(
         "hertz_constant",
         Bearing,

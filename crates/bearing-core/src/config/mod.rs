@@ -339,6 +339,19 @@ pub struct Material {
     pub outer_groove_curvature: f64,
 }
 
+impl Material {
+    /// Through-hardened bearing steel (AISI 52100, E = 208 GPa, ν = 0.3; Harris,
+    /// *Rolling Bearing Analysis*, table of material properties) in grooves of
+    /// f = 0.515, the middle of the usual 0.51-0.52: where `--set` of a material key
+    /// starts from when a set gives C_b directly.
+    pub const BEARING_STEEL: Material = Material {
+        youngs_modulus_gpa: 208.0,
+        poisson_ratio: 0.3,
+        inner_groove_curvature: 0.515,
+        outer_groove_curvature: 0.515,
+    };
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Bearing {
@@ -360,6 +373,11 @@ pub struct Bearing {
     /// in records and files.
     #[serde(default, skip_serializing_if = "TraditionalClearance::is_default")]
     pub traditional_clearance: TraditionalClearance,
+    /// Contact angle in degrees (absent: 0, the deep-groove case); it sets the
+    /// kinematics (cage speed, defect frequencies), not the radial contact forces.
+    /// Left out of records at 0, as `angle_reading`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub contact_angle_deg: f64,
     /// Hertz constant C_b in N/m^1.5, given directly (eq. 9) ...
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hertz_constant: Option<f64>,
@@ -909,4 +927,11 @@ mod tests {
             "{err}"
         );
     }
+}
+
+/// Whether a value that defaults to 0 is at its default (serde's
+/// `skip_serializing_if`).
+#[allow(clippy::trivially_copy_pass_by_ref)]
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }

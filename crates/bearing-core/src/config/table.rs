@@ -163,12 +163,17 @@ mod tests {
             (p.bearing.hertz_constant, p.bearing.material.is_none()),
             (Some(2e9), true)
         );
-        assert!(matches!(
-            param("poisson_ratio")
-                .unwrap()
-                .set(&mut p, Value::Real(0.3)),
-            Err(ParamError::NoMaterial(_))
-        ));
+        // A material key switches it back, from bearing steel.
+        param("poisson_ratio")
+            .unwrap()
+            .set(&mut p, Value::Real(0.28))
+            .unwrap();
+        let m = p.bearing.material.clone().unwrap();
+        assert_eq!(p.bearing.hertz_constant, None);
+        assert_eq!(
+            (m.poisson_ratio, m.youngs_modulus_gpa),
+            (0.28, Material::BEARING_STEEL.youngs_modulus_gpa)
+        );
         let model = param("model").unwrap();
         model.set(&mut p, Value::Choice("traditional")).unwrap();
         assert_eq!(p.operating.model, ContactModel::Traditional);

@@ -2,7 +2,7 @@
 //! the inner ring turning with the shaft at `f_r`.
 //!
 //! With `N` balls, the diameter ratio `d = D_b / D_p` and the contact angle `alpha`
-//! (0 in this deep-groove model: the balls are loaded radially), rolling without
+//! (`contact_angle_deg`, 0 by default: the deep-groove case), rolling without
 //! slip gives (Harris, *Rolling Bearing Analysis*, ch. 8; Randall & Antoni 2011,
 //! "Rolling element bearing diagnostics - a tutorial", MSSP 25, eqs. 1-4):
 //!
@@ -33,13 +33,27 @@ pub struct CharacteristicFrequencies {
     pub bpfi: f64,
     /// Ball spin frequency relative to the cage.
     pub bsf: f64,
+    /// The contact angle they were computed for, degrees.
+    pub contact_angle_deg: f64,
 }
 
 impl CharacteristicFrequencies {
     /// The frequencies at shaft frequency `f_r` (Hz) for `n_balls` balls and
     /// `diameter_ratio = D_b / D_p`, contact angle 0 (see the module docs).
     pub fn new(f_r: f64, n_balls: usize, diameter_ratio: f64) -> Self {
-        let d = diameter_ratio;
+        Self::with_contact_angle(f_r, n_balls, diameter_ratio, 0.0)
+    }
+
+    /// The frequencies for the contact angle `contact_angle_deg`: `d cos a` in place
+    /// of `d` in every formula (module docs).
+    pub fn with_contact_angle(
+        f_r: f64,
+        n_balls: usize,
+        diameter_ratio: f64,
+        contact_angle_deg: f64,
+    ) -> Self {
+        let d_cos = diameter_ratio * contact_angle_deg.to_radians().cos();
+        let d = d_cos;
         let n = n_balls as f64;
         let ftf = f_r * (1.0 - d) / 2.0;
         CharacteristicFrequencies {
@@ -47,7 +61,10 @@ impl CharacteristicFrequencies {
             ftf,
             bpfo: n * ftf,
             bpfi: n * f_r * (1.0 + d) / 2.0,
-            bsf: f_r * (1.0 - d * d) / (2.0 * d),
+            // BSF = f_r (D_p / D_b) (1 - (d cos a)^2) / 2: the spin divides by d, not
+            // by d cos a.
+            bsf: f_r * (1.0 - d * d) / (2.0 * diameter_ratio),
+            contact_angle_deg,
         }
     }
 
@@ -63,15 +80,21 @@ impl Bearing {
         self.r_ball / self.r_mean
     }
 
-    /// BSF / f_r = (1 - d^2) / (2 d): ball spin revolutions per shaft revolution,
-    /// relative to the cage.
+    /// BSF / f_r = (1 - (d cos a)^2) / (2 d): ball spin revolutions per shaft
+    /// revolution, relative to the cage.
     pub fn spin_ratio(&self) -> f64 {
         let d = self.diameter_ratio();
-        (1.0 - d * d) / (2.0 * d)
+        let dc = d * self.contact_angle.cos();
+        (1.0 - dc * dc) / (2.0 * d)
     }
 
     pub fn characteristic_frequencies(&self, f_r: f64) -> CharacteristicFrequencies {
-        CharacteristicFrequencies::new(f_r, self.n_balls, self.diameter_ratio())
+        CharacteristicFrequencies::with_contact_angle(
+            f_r,
+            self.n_balls,
+            self.diameter_ratio(),
+            self.contact_angle.to_degrees(),
+        )
     }
 }
 
@@ -107,6 +130,35 @@ mod tests {
         assert!(close(f.bpfi, 4.9469), "{f:?}");
         assert!(close(f.bpfo, 3.0530), "{f:?}");
         assert!(close(f.ball_defect(), 3.9874), "{f:?}");
+    }
+
+    #[test]
+    fn the_contact_angle_enters_as_d_cos_a() {
+        // A 7205-class angular-contact bearing, 13 balls of 7.938 mm on 38.5 mm at
+        // 40°: d cos a = 0.2062 x 0.7660 = 0.1580, so BPFO = 13/2 (1 - 0.1580) = 5.473
+        // and BPFI = 13/2 (1 + 0.1580) = 7.527 f_r, FTF = 0.4210 f_r, and BSF =
+        // (1 - 0.1580^2) / (2 x 0.2062) = 2.364 f_r (the spin divides by d). The
+        // sum BPFO + BPFI stays N f_r. 1e-3 relative: the inputs' four digits.
+        let d = 7.938 / 38.5;
+        let f = CharacteristicFrequencies::with_contact_angle(1.0, 13, d, 40.0);
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-3;
+        assert!(close(f.bpfo, 5.473) && close(f.bpfi, 7.527), "{f:?}");
+        assert!(close(f.ftf, 0.4210) && close(f.bsf, 2.364), "{f:?}");
+        assert!((f.bpfo + f.bpfi - 13.0).abs() < 1e-12);
+        // At 0° it is the deep-groove formula, bit for bit; the angle moves BPFO.
+        assert_eq!(
+            CharacteristicFrequencies::with_contact_angle(1.0, 13, d, 0.0),
+            CharacteristicFrequencies::new(1.0, 13, d)
+        );
+        assert!(CharacteristicFrequencies::new(1.0, 13, d).bpfo < f.bpfo - 0.3);
+        // The model's cage speed follows the same cos a (eq. 15), so BPFO stays f_vc.
+        let p = Params::paper()
+            .with_overrides(&["contact_angle_deg=40"])
+            .unwrap();
+        let m = RotorBearing::from_params(&p);
+        let f = m.characteristic_frequencies();
+        assert!((f.bpfo / m.f_vc() - 1.0).abs() < 1e-12, "{f:?}");
+        assert!((f.contact_angle_deg - 40.0).abs() < 1e-12);
     }
 
     #[test]

@@ -49,8 +49,11 @@ pub struct Bearing {
     pub gap: f64,
     /// C_b in N/m^1.5 (eq. 9).
     pub c_b: f64,
-    /// w_c / w = (1 - D_b/D_p) / 2 (eq. 15).
+    /// w_c / w = (1 - D_b/D_p cos a) / 2 (eq. 15; a = 0 in the paper).
     pub cage_ratio: f64,
+    /// The contact angle a, rad: in the kinematics only (the contact forces of
+    /// eqs. 13 and 23 stay radial).
+    pub contact_angle: f64,
     /// (cos, sin) of 2 pi i / N, so that the ball directions at any time follow by one
     /// rotation rather than N evaluations of sin and cos.
     base: Vec<[f64; 2]>,
@@ -159,7 +162,10 @@ impl RotorBearing {
                 // The stated gap, read as diametral or radial (the reading key).
                 gap: p.bearing.gap_um * 1e-6 * p.bearing.gap_reading.diametral_factor(),
                 c_b,
-                cage_ratio: 0.5 * (1.0 - d_b / d_p),
+                // eq. (15), with the contact angle's cos a (1 for the paper's
+                // deep-groove bearing).
+                cage_ratio: 0.5 * (1.0 - d_b / d_p * p.bearing.contact_angle_deg.to_radians().cos()),
+                contact_angle: p.bearing.contact_angle_deg.to_radians(),
                 base,
             },
             model: p.operating.model,

@@ -1,6 +1,12 @@
-//! The CSV time series `bearing envelope --in` reads: a header row of column names,
-//! then one row of numbers per sample, comma-separated (blank lines and lines
-//! starting with `#` skipped); the time column in seconds, uniformly sampled.
+//! The CSV time series `bearing envelope --in` reads: a header row of column names
+//! (or none: a first row of numbers is data, and the columns are named `1`, `2`,
+//! ...), then one row of numbers per sample, comma-separated (blank lines and lines
+//! starting with `#` skipped). The sample rate is given (`--sample-rate-hz`: no
+//! time column is read, and a single column is the signal) or follows from a time
+//! column, uniformly sampled, in the unit its name states: `t_s`, `time_s`, `t` or
+//! `time` seconds, `t_ms`/`time_ms` milliseconds, `t_us`/`time_us` microseconds,
+//! `t_ns`/`time_ns` nanoseconds (any case; `[ms]` or `(ms)` too); any other unit is
+//! refused, never guessed. A headerless file's first column is the time in seconds.
 //! [`read_series`] is the whole parser, from text to samples and rate (the fuzz
 //! target `fuzz/fuzz_targets/envelope_csv.rs` runs it on any bytes).
 
@@ -14,11 +20,56 @@ pub const UNIFORM_TOL: f64 = 0.01;
 /// ±[`MAX_ABS_SAMPLE`], uniformly sampled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
+    /// The time column's name, or `--sample-rate-hz` when the rate was given.
     pub time_name: String,
+    /// The time column's unit (`s`, `ms`, ...), when there is one.
+    pub time_unit: Option<&'static str>,
     pub name: String,
+    /// Whether the file had a header row.
+    pub header: bool,
     pub samples: Vec<f64>,
-    /// 1 / the mean step, Hz.
+    /// 1 / the mean step, Hz (or as given).
     pub sample_rate_hz: f64,
+}
+
+/// The time units a column name may state, and their length in seconds.
+pub const TIME_UNITS: [(&str, f64); 4] = [("s", 1.0), ("ms", 1e-3), ("us", 1e-6), ("ns", 1e-9)];
+
+/// The unit of the time column `name`: `Ok(None)` if the name is no time column's
+/// (it does not start with `t` or `time`), an error for a unit not in
+/// [`TIME_UNITS`].
+pub fn time_unit(name: &str) -> Result<Option<(&'static str, f64)>, String> {
+    let n = name.trim().to_ascii_lowercase();
+    let rest = if let Some(r) = n.strip_prefix("time") {
+        r
+    } else if let Some(r) = n.strip_prefix('t') {
+        r
+    } else {
+        return Ok(None);
+    };
+    if rest.is_empty() {
+        return Ok(Some(TIME_UNITS[0]));
+    }
+    let unit = rest
+        .trim_start_matches(['_', ' ', '[', '('])
+        .trim_end_matches([']', ')'])
+        .replace('µ', "u");
+    if rest == unit {
+        // `temperature`, `tacho`: not a time column at all.
+        return Ok(None);
+    }
+    TIME_UNITS
+        .iter()
+        .find(|(u, _)| *u == unit)
+        .map(|&(u, f)| Some((u, f)))
+        .ok_or_else(|| {
+            format!(
+                "time column `{}`: unknown unit `{}`; allowed s, ms, us, ns (t_s, t_ms, \
+                 time_us, ...), or give --sample-rate-hz",
+                echo(name),
+                echo(&unit)
+            )
+        })
 }
 
 /// Parse `text` (at most `max_rows` data rows) and take the signal `column` against
@@ -29,19 +80,65 @@ pub fn read_series(
     time_column: Option<&str>,
     column: Option<&str>,
 ) -> Result<Series, String> {
+    read_series_at(text, max_rows, time_column, column, None)
+}
+
+/// [`read_series`], with the sample rate given or not (module docs).
+pub fn read_series_at(
+    text: &str,
+    max_rows: u64,
+    time_column: Option<&str>,
+    column: Option<&str>,
+    sample_rate_hz: Option<f64>,
+) -> Result<Series, String> {
     let table = CsvTable::parse(text, max_rows)?;
+    if let Some(rate) = sample_rate_hz {
+        if time_column.is_some() {
+            return Err("--time-column and --sample-rate-hz: give one of them".into());
+        }
+        let ix = table.signal_index(column, None)?;
+        table.finite(ix)?;
+        let mut columns = table.columns;
+        return Ok(Series {
+            time_name: "--sample-rate-hz".into(),
+            time_unit: None,
+            name: table.names[ix].clone(),
+            header: table.header,
+            samples: std::mem::take(&mut columns[ix]),
+            sample_rate_hz: rate,
+        });
+    }
+    if table.names.len() == 1 {
+        return Err("one column and no time column: give its sample rate with \
+                    --sample-rate-hz"
+            .into());
+    }
     let it = table.time_index(time_column)?;
-    let ix = table.signal_index(column, it)?;
+    let time_name = table.names[it].clone();
+    let (unit, seconds) = if table.header {
+        time_unit(&time_name)?.ok_or_else(|| {
+            format!(
+                "time column `{}`: its name states no unit; name it t_s, t_ms, t_us or \
+                 t_ns, or give --sample-rate-hz",
+                echo(&time_name)
+            )
+        })?
+    } else {
+        TIME_UNITS[0]
+    };
+    let ix = table.signal_index(column, Some(it))?;
     for c in [it, ix] {
         table.finite(c)?;
     }
-    let time_name = table.names[it].clone();
+    let t: Vec<f64> = table.columns[it].iter().map(|x| x * seconds).collect();
     let sample_rate_hz =
-        uniform_rate(&table.columns[it]).map_err(|e| format!("time column `{time_name}`: {e}"))?;
+        uniform_rate(&t).map_err(|e| format!("time column `{time_name}`: {e}"))?;
     let mut columns = table.columns;
     Ok(Series {
         time_name,
+        time_unit: Some(unit),
         name: table.names[ix].clone(),
+        header: table.header,
         samples: std::mem::take(&mut columns[ix]),
         sample_rate_hz,
     })
@@ -81,6 +178,8 @@ pub struct CsvTable {
     pub columns: Vec<Vec<f64>>,
     /// The line (from 1) of each data row.
     pub lines: Vec<usize>,
+    /// Whether the first row was a header (not all numbers).
+    pub header: bool,
 }
 
 impl CsvTable {
@@ -103,14 +202,21 @@ impl CsvTable {
             .lines()
             .enumerate()
             .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-        let (_, header) = rows.next().ok_or("no header row (the file is empty)")?;
-        let names: Vec<String> = header
-            .split(',')
-            .map(|n| n.trim().trim_matches('"').to_string())
-            .collect();
+        let (i0, first) = rows.next().ok_or("no rows (the file is empty)")?;
+        // A first row of numbers only is data, not a header.
+        let header = !first.split(',').all(|c| c.trim().parse::<f64>().is_ok());
+        let names: Vec<String> = if header {
+            first
+                .split(',')
+                .map(|n| n.trim().trim_matches('"').to_string())
+                .collect()
+        } else {
+            (1..=first.split(',').count()).map(|k| k.to_string()).collect()
+        };
         let mut columns = vec![Vec::new(); names.len()];
         let mut lines = vec![];
-        for (i, line) in rows {
+        let data_first = (!header).then_some((i0, first));
+        for (i, line) in data_first.into_iter().chain(rows) {
             if lines.len() as u64 == max_rows {
                 return Err(format!(
                     "line {}: more than --max-samples = {max_rows} rows of samples",
@@ -121,7 +227,7 @@ impl CsvTable {
             let cells: Vec<&str> = line.split(',').collect();
             if cells.len() != names.len() {
                 return Err(format!(
-                    "line {}: {} fields, the header has {}",
+                    "line {}: {} fields, the first row has {}",
                     i + 1,
                     cells.len(),
                     names.len()
@@ -143,6 +249,7 @@ impl CsvTable {
             names,
             columns,
             lines,
+            header,
         })
     }
 
@@ -158,32 +265,41 @@ impl CsvTable {
         )
     }
 
+    /// The time column: `given`, else the first whose name states a time unit
+    /// ([`time_unit`]), else the first column.
     pub fn time_index(&self, given: Option<&str>) -> Result<usize, String> {
         if let Some(name) = given {
             return self
                 .find(name)
                 .ok_or_else(|| self.missing("--time-column", name));
         }
-        let known = ["t_s", "time_s", "t", "time"];
-        Ok(known
+        if !self.header {
+            return Ok(0);
+        }
+        Ok(self
+            .names
             .iter()
-            .find_map(|k| self.names.iter().position(|n| n.eq_ignore_ascii_case(k)))
+            .position(|n| matches!(time_unit(n), Ok(Some(_))))
             .unwrap_or(0))
     }
 
-    pub fn signal_index(&self, given: Option<&str>, time: usize) -> Result<usize, String> {
+    /// The signal column: `given` (a name, or for a headerless file its number from
+    /// 1), else `ddv_m_per_s2`, else the first column that is not the time.
+    pub fn signal_index(&self, given: Option<&str>, time: Option<usize>) -> Result<usize, String> {
         let i = match given {
             Some(name) => self
                 .find(name)
                 .ok_or_else(|| self.missing("--column", name))?,
             None => match self.find("ddv_m_per_s2") {
                 Some(i) => i,
-                None => (0..self.names.len()).find(|&i| i != time).ok_or_else(|| {
-                    "one column only; a time and a signal column are needed".to_string()
-                })?,
+                None => (0..self.names.len())
+                    .find(|&i| Some(i) != time)
+                    .ok_or_else(|| {
+                        "one column only; a time and a signal column are needed".to_string()
+                    })?,
             },
         };
-        if i == time {
+        if Some(i) == time {
             return Err(format!(
                 "--column = {}: that is the time column",
                 self.names[i]
@@ -203,9 +319,9 @@ mod tests {
         assert_eq!(t.names, ["time", "acc_g"]);
         assert_eq!(t.columns, [vec![0.0, 0.5], vec![1.5, -2.0]]);
         assert_eq!(t.time_index(None).unwrap(), 0);
-        assert_eq!(t.signal_index(None, 0).unwrap(), 1);
-        assert!(t.signal_index(Some("time"), 0).is_err());
-        let e = t.signal_index(Some("acc"), 0).unwrap_err();
+        assert_eq!(t.signal_index(None, Some(0)).unwrap(), 1);
+        assert!(t.signal_index(Some("time"), Some(0)).is_err());
+        let e = t.signal_index(Some("acc"), Some(0)).unwrap_err();
         assert!(e.contains("acc") && e.contains("time, acc_g"), "{e}");
         let e = CsvTable::parse("t,x\n0,1\n1,oops\n", 10).unwrap_err();
         assert!(
@@ -215,16 +331,72 @@ mod tests {
         assert!(CsvTable::parse("t,x\n0\n", 10)
             .unwrap_err()
             .contains("1 fields"));
+        assert!(t.header);
         assert!(CsvTable::parse("", 10).is_err());
         // simulate's own columns: the time is t_s, the signal v''.
         let s = CsvTable::parse("u_m,t_s,ddv_m_per_s2\n1,0,2\n", 10).unwrap();
         assert_eq!(
             (
                 s.time_index(None).unwrap(),
-                s.signal_index(None, 1).unwrap()
+                s.signal_index(None, Some(1)).unwrap()
             ),
             (1, 2)
         );
+    }
+
+    #[test]
+    fn a_headerless_file_keeps_its_first_sample() {
+        // Before, the first row was taken for a header and lost.
+        let s = read_series("0,1.5\n0.001,2.5\n0.002,-1\n", 10, None, None).unwrap();
+        assert!(!s.header);
+        assert_eq!(s.samples, [1.5, 2.5, -1.0]);
+        assert!((s.sample_rate_hz - 1000.0).abs() < 1e-9);
+        assert_eq!((s.time_name.as_str(), s.name.as_str()), ("1", "2"));
+        // A header of names is still a header.
+        let s = read_series("t_s,x\n0,1.5\n0.001,2.5\n", 10, None, None).unwrap();
+        assert!(s.header && s.samples == [1.5, 2.5]);
+    }
+
+    #[test]
+    fn one_column_takes_a_given_rate_and_is_refused_without() {
+        let text = "0.5\n-0.25\n1\n";
+        let s = read_series_at(text, 10, None, None, Some(12000.0)).unwrap();
+        assert_eq!(s.samples, [0.5, -0.25, 1.0]);
+        assert_eq!(s.sample_rate_hz, 12000.0);
+        let e = read_series(text, 10, None, None).unwrap_err();
+        assert!(e.contains("--sample-rate-hz"), "{e}");
+        // With a header too; and a given rate ignores a time column.
+        let s = read_series_at("acc_g\n1\n2\n", 10, None, None, Some(10.0)).unwrap();
+        assert_eq!((s.name.as_str(), s.samples.len()), ("acc_g", 2));
+        let s = read_series_at("t_s,x\n0,1\n9,2\n", 10, None, Some("x"), Some(10.0)).unwrap();
+        assert_eq!(s.sample_rate_hz, 10.0);
+    }
+
+    #[test]
+    fn the_time_unit_is_read_from_the_header_and_an_unknown_one_refused() {
+        // 1 ms steps: 1000 Hz whether written in s, ms, us or ns.
+        for (name, step) in [
+            ("t_s", 0.001),
+            ("time_ms", 1.0),
+            ("t_ms", 1.0),
+            ("time_us", 1000.0),
+            ("T [us]", 1000.0),
+            ("t_ns", 1e6),
+            ("time", 0.001),
+        ] {
+            let text = format!("{name},x\n0,1\n{step},2\n{},3\n", 2.0 * step);
+            let s = read_series(&text, 10, None, None)
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!((s.sample_rate_hz - 1000.0).abs() < 1e-6, "{name}: {s:?}");
+        }
+        for bad in ["t_min", "time_h", "t_sec"] {
+            let e = read_series(&format!("{bad},x\n0,1\n1,2\n"), 10, None, None).unwrap_err();
+            assert!(e.contains("unknown unit") && e.contains(bad), "{e}");
+        }
+        // A first column that names no unit is not taken for seconds.
+        let e = read_series("sample,x\n0,1\n1,2\n", 10, None, None).unwrap_err();
+        assert!(e.contains("states no unit"), "{e}");
+        assert_eq!(time_unit("temperature").unwrap(), None);
     }
 
     #[test]

@@ -67,6 +67,7 @@
 //! against a healthy baseline (a spall raised the acceleration tenfold there).
 
 use crate::model::{CharacteristicFrequencies, DefectKind};
+use crate::signal::kurtogram::{complex_kurtosis, kurtogram, Kurtogram};
 use crate::signal::spectrum::{
     amplitude_spectrum, find_peaks, Spectrum, LABEL_MAX_ORDER, LABEL_TOL_BINS,
 };
@@ -109,10 +110,6 @@ pub const MIN_SEPARATION_BINS: f64 = 3.0;
 /// holds only frequencies below `B`, and a band of a bin or two holds no lines
 /// (what it gives is round-off noise).
 pub const MIN_BAND_BINS: f64 = 4.0;
-
-/// The margin a verdict needs: the winning score at least 1.05 times the
-/// runner-up's; closer is a tie, reported as undecided (A vs B).
-pub const DECISIVE_MARGIN: f64 = 1.05;
 
 /// The band must hold signal: the envelope's RMS at least this fraction of the
 /// signal's (mean removed). Below, the band holds round-off only, and no line in it
@@ -183,6 +180,14 @@ pub enum EnvelopeError {
         MIN_BAND_BINS
     )]
     NarrowBand { lo_hz: f64, hi_hz: f64, df_hz: f64 },
+    #[error(
+        "no kurtogram band: the envelope needs a band at least {min_width_hz:.1} Hz wide \
+         (twice the highest line the diagnosis reads), wider than the Nyquist frequency \
+         {nyquist_hz} Hz; sample faster, or give --band resonance or LO:HI"
+    )]
+    NoKurtogramBand { min_width_hz: f64, nyquist_hz: f64 },
+    #[error("the baseline: {0}")]
+    Baseline(String),
 }
 
 impl Band {
@@ -475,83 +480,345 @@ pub fn envelope_peaks(
         .collect()
 }
 
-/// What the envelope spectrum points to.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Diagnosis {
-    /// The defect with the highest score.
-    pub kind: DefectKind,
-    /// The defect with the second highest.
-    pub runner_up: DefectKind,
-    /// Its impact rate f_d, Hz.
-    pub impact_rate_hz: f64,
-    /// Score of each defect: sum of the envelope amplitudes at f_d, 2 f_d, 3 f_d.
-    pub scores: [(DefectKind, f64); 3],
-    /// The winning score over the runner-up's (infinite if that is 0).
-    pub margin: f64,
+/// The thresholds of a verdict (module docs, "Diagnosis"), in dB of line energy.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Thresholds {
+    /// A family must stand this far above the envelope spectrum's background
+    /// (its median) to be a line at all: 6 dB, twice the noise floor's amplitude.
+    pub prominence_db: f64,
+    /// Against a healthy baseline: the family this far above the baseline's level
+    /// of the same lines raises the alarm (6 dB: the amplitude doubled, ISO
+    /// 20816's step from one zone to the next is about as large).
+    pub alarm_db: f64,
+    /// Without a baseline: the family this far above the background raises it
+    /// (20 dB: ten times the noise floor's amplitude, a line no reader misses).
+    pub alarm_no_baseline_db: f64,
+    /// The winner must lead the runner-up by this much, else "undecided (A vs B)".
+    pub margin_db: f64,
 }
 
-impl Diagnosis {
-    /// Whether the highest score wins by [`DECISIVE_MARGIN`] at least; else a tie.
-    pub fn decided(&self) -> bool {
-        self.margin >= DECISIVE_MARGIN
-    }
-
-    /// The defect the lines point to, when decided.
-    pub fn points_to(&self) -> Option<DefectKind> {
-        self.decided().then_some(self.kind)
-    }
-
-    /// `outer`, or `undecided (outer vs inner)` for a tie.
-    pub fn verdict(&self) -> String {
-        if self.decided() {
-            self.kind.name().to_string()
-        } else {
-            format!(
-                "undecided ({} vs {})",
-                self.kind.name(),
-                self.runner_up.name()
-            )
+impl Default for Thresholds {
+    fn default() -> Self {
+        Thresholds {
+            prominence_db: 6.0,
+            alarm_db: 6.0,
+            alarm_no_baseline_db: 20.0,
+            margin_db: 3.0,
         }
     }
 }
 
-/// The defect the envelope spectrum `env` points to (module docs); `None` when no
-/// impact rate lies inside the spectrum or every score is 0.
-pub fn diagnose(env: &Spectrum, freqs: &CharacteristicFrequencies) -> Option<Diagnosis> {
-    let rates = [
-        (DefectKind::Outer, freqs.bpfo),
-        (DefectKind::Inner, freqs.bpfi),
-        (DefectKind::Ball, freqs.ball_defect()),
-    ];
-    let tol = LABEL_TOL_BINS * env.df;
-    let line = |f: f64| -> f64 {
-        let lo = env.freq.partition_point(|&g| g < f - tol);
-        let hi = env.freq.partition_point(|&g| g <= f + tol);
-        env.amp[lo..hi].iter().copied().fold(0.0, f64::max)
+/// The margin a verdict needs by default, dB ([`Thresholds::margin_db`]).
+pub const DECISIVE_MARGIN_DB: f64 = 3.0;
+
+/// One defect family's level in the envelope spectrum (module docs, "Diagnosis").
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FamilyScore {
+    pub kind: DefectKind,
+    /// Its impact rate f_d, Hz: BPFO, BPFI or 2 BSF.
+    pub impact_rate_hz: f64,
+    /// Lines read (those shared with another family's carriers dropped).
+    pub lines: usize,
+    /// RMS of the lines, over the envelope's mean (a modulation depth, no unit).
+    pub level: f64,
+    /// Mean line energy over the background's, dB.
+    pub over_background_db: f64,
+    /// Mean line energy over the baseline's at the same lines, dB (with a baseline).
+    pub over_baseline_db: Option<f64>,
+}
+
+impl FamilyScore {
+    /// What the verdict compares: over the baseline if there is one, else over the
+    /// background.
+    pub fn score_db(&self) -> f64 {
+        self.over_baseline_db.unwrap_or(self.over_background_db)
+    }
+}
+
+/// What the envelope says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Verdict {
+    /// No family passes the alarm.
+    NoDefect,
+    /// Two families pass it within the margin: the higher first.
+    Undecided(DefectKind, DefectKind),
+    /// One family passes it and leads the others by the margin.
+    Defect(DefectKind),
+}
+
+/// What the envelope spectrum points to, and why.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Diagnosis {
+    pub verdict: Verdict,
+    /// The family with the highest score (named whatever the verdict).
+    pub kind: DefectKind,
+    /// The family with the second highest.
+    pub runner_up: DefectKind,
+    /// The highest family's impact rate, Hz.
+    pub impact_rate_hz: f64,
+    /// Outer, inner, ball.
+    pub families: [FamilyScore; 3],
+    /// The highest score over the runner-up's, dB.
+    pub margin_db: f64,
+    /// Whether the scores are over a healthy baseline.
+    pub baseline: bool,
+    pub thresholds: Thresholds,
+}
+
+impl Diagnosis {
+    /// Whether one defect is named.
+    pub fn decided(&self) -> bool {
+        matches!(self.verdict, Verdict::Defect(_))
+    }
+
+    /// The defect named, if one is.
+    pub fn points_to(&self) -> Option<DefectKind> {
+        match self.verdict {
+            Verdict::Defect(k) => Some(k),
+            _ => None,
+        }
+    }
+
+    /// `outer`, `no defect found`, or `undecided (outer vs inner)`.
+    pub fn verdict(&self) -> String {
+        match self.verdict {
+            Verdict::Defect(k) => k.name().to_string(),
+            Verdict::NoDefect => "no defect found".to_string(),
+            Verdict::Undecided(a, b) => format!("undecided ({} vs {})", a.name(), b.name()),
+        }
+    }
+
+    /// The kind the verdict names, `none` for no defect, `None` when undecided: what a
+    /// confusion matrix counts.
+    pub fn called(&self) -> Option<DefectKind> {
+        match self.verdict {
+            Verdict::Defect(k) => Some(k),
+            Verdict::NoDefect => Some(DefectKind::None),
+            Verdict::Undecided(..) => None,
+        }
+    }
+
+    /// The alarm in force, dB.
+    pub fn alarm_db(&self) -> f64 {
+        if self.baseline {
+            self.thresholds.alarm_db
+        } else {
+            self.thresholds.alarm_no_baseline_db
+        }
+    }
+}
+
+/// The lines of a defect's family, Hz (module docs): harmonics `k f_d`, `k = 1..=`
+/// [`DIAGNOSIS_HARMONICS`], with their sidebands `± m M`, `m = 1..=`
+/// [`MAX_SIDEBAND`] for the inner race (`M = f_r`) and the ball (`M = FTF`), and for
+/// the ball the cage's own harmonics `m FTF`, `m = 1..=3`; without the lines that lie
+/// within `tol_hz` of another family's harmonic, and without those at or below
+/// `tol_hz` or above `f_max_hz`.
+pub fn family_lines(
+    kind: DefectKind,
+    freqs: &CharacteristicFrequencies,
+    tol_hz: f64,
+    f_max_hz: f64,
+) -> Vec<f64> {
+    let rate = |k: DefectKind| match k {
+        DefectKind::Outer => freqs.bpfo,
+        DefectKind::Inner => freqs.bpfi,
+        DefectKind::Ball => freqs.ball_defect(),
+        DefectKind::None => f64::NAN,
     };
-    let scores = rates.map(|(kind, f_d)| {
-        let s: f64 = (1..=DIAGNOSIS_HARMONICS)
-            .map(|k| line(f64::from(k) * f_d))
-            .sum();
-        (kind, s)
+    let (modulator, orders) = match kind {
+        DefectKind::Inner => (freqs.f_r, MAX_SIDEBAND),
+        DefectKind::Ball => (freqs.ftf, MAX_SIDEBAND),
+        _ => (0.0, 0),
+    };
+    let mut lines = vec![];
+    for k in 1..=DIAGNOSIS_HARMONICS {
+        for m in -orders..=orders {
+            lines.push(f64::from(k) * rate(kind) + f64::from(m) * modulator);
+        }
+    }
+    if kind == DefectKind::Ball {
+        lines.extend((1..=3).map(|m| f64::from(m) * freqs.ftf));
+    }
+    let others: Vec<f64> = [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball]
+        .into_iter()
+        .filter(|&o| o != kind)
+        .flat_map(|o| (1..=DIAGNOSIS_HARMONICS).map(move |k| f64::from(k) * rate(o)))
+        .collect();
+    lines.retain(|&f| {
+        f > tol_hz && f <= f_max_hz && others.iter().all(|&o| (o - f).abs() > tol_hz)
     });
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| scores[b].1.total_cmp(&scores[a].1));
-    let (best, second) = (scores[order[0]], scores[order[1]]);
-    if best.1.is_nan() || best.1 <= 0.0 {
+    lines
+}
+
+/// The largest bin of `env` within `tol` of `f`.
+fn line_at(env: &Spectrum, f: f64, tol: f64) -> f64 {
+    let lo = env.freq.partition_point(|&g| g < f - tol);
+    let hi = env.freq.partition_point(|&g| g <= f + tol);
+    env.amp[lo..hi].iter().copied().fold(0.0, f64::max)
+}
+
+/// The background of an envelope spectrum: the median amplitude from `tol` to
+/// `f_max`, where the lines are few among the bins.
+fn background(env: &Spectrum, tol: f64, f_max: f64) -> f64 {
+    let mut a: Vec<f64> = env
+        .freq
+        .iter()
+        .zip(&env.amp)
+        .filter(|(f, _)| **f > tol && **f <= f_max)
+        .map(|(_, a)| *a)
+        .collect();
+    if a.is_empty() {
+        return 0.0;
+    }
+    a.sort_by(f64::total_cmp);
+    a[a.len() / 2]
+}
+
+/// An envelope spectrum, its envelope's mean and its background: what a family's
+/// level is read from, for the record and for its baseline alike.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvelopeLevels<'a> {
+    pub spectrum: &'a Spectrum,
+    /// The envelope's mean: the lines are read relative to it.
+    pub mean: f64,
+}
+
+/// The defect the envelope spectrum points to (module docs, "Diagnosis"), against
+/// `baseline` (the same analysis of a healthy record in the same band) if given;
+/// `None` when no family has a line inside the spectrum or the envelope is 0.
+pub fn diagnose(
+    run: &EnvelopeLevels,
+    baseline: Option<&EnvelopeLevels>,
+    freqs: &CharacteristicFrequencies,
+    thresholds: Thresholds,
+) -> Option<Diagnosis> {
+    let env = run.spectrum;
+    let tol = LABEL_TOL_BINS * env.df;
+    let f_max = envelope_top(freqs).min(env.freq.last().copied().unwrap_or(0.0));
+    if !(run.mean > 0.0) {
         return None;
     }
+    let bg = background(env, tol, f_max) / run.mean;
+    let kinds = [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball];
+    let rates = [freqs.bpfo, freqs.bpfi, freqs.ball_defect()];
+    let db = |num: f64, den: f64| 10.0 * (num / den).log10();
+    let mut families = Vec::with_capacity(3);
+    for (kind, rate) in kinds.into_iter().zip(rates) {
+        let lines = family_lines(kind, freqs, tol, f_max);
+        if lines.is_empty() {
+            return None;
+        }
+        let n = lines.len() as f64;
+        let energy = |s: &EnvelopeLevels| -> f64 {
+            lines
+                .iter()
+                .map(|&f| (line_at(s.spectrum, f, tol) / s.mean).powi(2))
+                .sum::<f64>()
+                / n
+        };
+        let e = energy(run);
+        // A floor of a ten-thousandth of the mean envelope keeps the ratios finite
+        // for a record without noise (a simulated healthy run has no line at all
+        // where a spall's family lies).
+        let floor = 1e-8;
+        let over_baseline_db = baseline.filter(|b| b.mean > 0.0).map(|b| {
+            let b_bg = background(b.spectrum, tol, f_max) / b.mean;
+            db(e.max(floor), energy(b).max(b_bg * b_bg).max(floor))
+        });
+        families.push(FamilyScore {
+            kind,
+            impact_rate_hz: rate,
+            lines: lines.len(),
+            level: e.sqrt(),
+            over_background_db: db(e.max(floor), (bg * bg).max(floor)),
+            over_baseline_db,
+        });
+    }
+    let families: [FamilyScore; 3] = families.try_into().expect("three families");
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| families[b].score_db().total_cmp(&families[a].score_db()));
+    let (best, second) = (families[order[0]], families[order[1]]);
+    if best.score_db().is_nan() {
+        return None;
+    }
+    let has_baseline = best.over_baseline_db.is_some();
+    let alarm = if has_baseline {
+        thresholds.alarm_db
+    } else {
+        thresholds.alarm_no_baseline_db
+    };
+    let alarmed = |f: &FamilyScore| {
+        f.score_db() >= alarm && f.over_background_db >= thresholds.prominence_db
+    };
+    let margin_db = best.score_db() - second.score_db();
+    let verdict = if !alarmed(&best) {
+        Verdict::NoDefect
+    } else if margin_db >= thresholds.margin_db {
+        Verdict::Defect(best.kind)
+    } else {
+        Verdict::Undecided(best.kind, second.kind)
+    };
     Some(Diagnosis {
-        kind: best.0,
-        runner_up: second.0,
-        impact_rate_hz: rates[order[0]].1,
-        scores,
-        margin: if second.1 > 0.0 {
-            best.1 / second.1
-        } else {
-            f64::INFINITY
-        },
+        verdict,
+        kind: best.kind,
+        runner_up: second.kind,
+        impact_rate_hz: best.impact_rate_hz,
+        families,
+        margin_db,
+        baseline: has_baseline,
+        thresholds,
     })
+}
+
+/// How the band was chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BandMethod {
+    /// The fast kurtogram's most impulsive band ([`super::kurtogram`]).
+    Kurtogram,
+    /// The most energetic band above the forcing lines ([`auto_band`]).
+    Resonance,
+    /// Given by the user.
+    Given,
+    /// Taken from the record a baseline is compared with.
+    Baseline,
+}
+
+impl BandMethod {
+    pub fn name(self) -> &'static str {
+        match self {
+            BandMethod::Kurtogram => "kurtogram",
+            BandMethod::Resonance => "resonance",
+            BandMethod::Given => "given",
+            BandMethod::Baseline => "baseline",
+        }
+    }
+}
+
+/// Which band to demodulate.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum BandChoice {
+    /// The kurtogram's band; the resonance rule when the kurtogram offers none
+    /// (`--band auto`).
+    Auto,
+    /// The kurtogram's band, refused when it offers none.
+    #[default]
+    Kurtogram,
+    /// The resonance rule ([`auto_band`]).
+    Resonance,
+    /// This band.
+    Given(Band),
+}
+
+/// What [`analyse_with`] is asked.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EnvelopeOptions<'a> {
+    pub band: BandChoice,
+    /// A healthy record at the same rate to compare the families with, in the band
+    /// chosen on the record.
+    pub baseline: Option<&'a [f64]>,
+    pub thresholds: Thresholds,
 }
 
 /// One envelope analysis of a signal: the band used, the envelope spectrum, its
@@ -559,9 +826,18 @@ pub fn diagnose(env: &Spectrum, freqs: &CharacteristicFrequencies) -> Option<Dia
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvelopeAnalysis {
     pub band: Band,
+    pub band_method: BandMethod,
+    /// Spectral kurtosis of the band's complex envelope, whatever chose it.
+    pub band_kurtosis: f64,
+    /// The kurtogram, when it chose the band.
+    pub kurtogram: Option<Kurtogram>,
     pub spectrum: Spectrum,
+    /// The envelope's mean (the lines are read relative to it).
+    pub envelope_mean: f64,
     pub peaks: Vec<EnvelopePeak>,
     pub diagnosis: Option<Diagnosis>,
+    /// The baseline's envelope spectrum in the same band, if there was one.
+    pub baseline_spectrum: Option<Spectrum>,
 }
 
 /// Lines reported by [`analyse`], and their floor relative to the strongest.
@@ -600,18 +876,22 @@ fn check_resolution(
     Ok(())
 }
 
-/// Envelope analysis of `signal` at `sample_rate_hz` for a bearing with the
-/// frequencies `freqs`: in `band`, or the automatic band ([`auto_band`]) if `None`.
-/// Refused: fewer than 16 samples, a sample that is not finite or beyond
-/// [`MAX_ABS_SAMPLE`], a rate outside [`SAMPLE_RATE_RANGE_HZ`], a shaft that does not
-/// turn, a record too short to tell the impact rates apart
-/// ([`MIN_SEPARATION_BINS`]), a band narrower than [`MIN_BAND_BINS`].
+/// Envelope analysis of `signal` in `band`, or the default band choice
+/// ([`BandChoice::Kurtogram`]) if `None`, without a baseline: [`analyse_with`].
 pub fn analyse(
     signal: &[f64],
     sample_rate_hz: f64,
     freqs: &CharacteristicFrequencies,
     band: Option<Band>,
 ) -> Result<EnvelopeAnalysis, EnvelopeError> {
+    let options = EnvelopeOptions {
+        band: band.map_or(BandChoice::Auto, BandChoice::Given),
+        ..EnvelopeOptions::default()
+    };
+    analyse_with(signal, sample_rate_hz, freqs, &options)
+}
+
+fn check_record(signal: &[f64], sample_rate_hz: f64) -> Result<(), EnvelopeError> {
     if signal.len() < 16 {
         return Err(EnvelopeError::TooShort(signal.len()));
     }
@@ -624,43 +904,112 @@ pub fn analyse(
             rate_hz: sample_rate_hz,
         });
     }
+    Ok(())
+}
+
+/// Envelope analysis of `signal` at `sample_rate_hz` for a bearing with the
+/// frequencies `freqs`, as `options` asks (module docs).
+/// Refused: fewer than 16 samples, a sample that is not finite or beyond
+/// [`MAX_ABS_SAMPLE`], a rate outside [`SAMPLE_RATE_RANGE_HZ`], a shaft that does not
+/// turn, a record too short to tell the impact rates apart
+/// ([`MIN_SEPARATION_BINS`]), a band narrower than [`MIN_BAND_BINS`], a baseline of
+/// another length.
+pub fn analyse_with(
+    signal: &[f64],
+    sample_rate_hz: f64,
+    freqs: &CharacteristicFrequencies,
+    options: &EnvelopeOptions,
+) -> Result<EnvelopeAnalysis, EnvelopeError> {
+    check_record(signal, sample_rate_hz)?;
+    if let Some(b) = options.baseline {
+        check_record(b, sample_rate_hz).map_err(|e| EnvelopeError::Baseline(e.to_string()))?;
+    }
     check_resolution(signal.len(), sample_rate_hz, freqs)?;
     let nyquist = 0.5 * sample_rate_hz;
     let df = sample_rate_hz / signal.len() as f64;
-    let band = match band {
-        Some(b) if b.lo_hz >= nyquist => {
+    let min_width = 2.0 * envelope_top(freqs);
+    let mut kg = None;
+    let (band, band_method) = match options.band {
+        BandChoice::Given(b) if b.lo_hz >= nyquist => {
             return Err(EnvelopeError::AboveNyquist {
                 lo_hz: b.lo_hz,
                 hi_hz: b.hi_hz,
                 nyquist_hz: nyquist,
             })
         }
-        Some(b) if b.hi_hz.min(nyquist) - b.lo_hz < MIN_BAND_BINS * df => {
+        BandChoice::Given(b) if b.hi_hz.min(nyquist) - b.lo_hz < MIN_BAND_BINS * df => {
             return Err(EnvelopeError::NarrowBand {
                 lo_hz: b.lo_hz,
                 hi_hz: b.hi_hz,
                 df_hz: df,
             })
         }
-        Some(b) => b,
-        None => auto_band(&amplitude_spectrum(signal, sample_rate_hz), freqs)?,
+        BandChoice::Given(b) => (b, BandMethod::Given),
+        BandChoice::Resonance => (
+            auto_band(&amplitude_spectrum(signal, sample_rate_hz), freqs)?,
+            BandMethod::Resonance,
+        ),
+        BandChoice::Kurtogram | BandChoice::Auto => {
+            match kurtogram(signal, sample_rate_hz, min_width) {
+                Some(k) => {
+                    let b = k.best.band;
+                    kg = Some(k);
+                    (b, BandMethod::Kurtogram)
+                }
+                None if options.band == BandChoice::Auto => (
+                    auto_band(&amplitude_spectrum(signal, sample_rate_hz), freqs)?,
+                    BandMethod::Resonance,
+                ),
+                None => {
+                    return Err(EnvelopeError::NoKurtogramBand {
+                        min_width_hz: min_width,
+                        nyquist_hz: nyquist,
+                    })
+                }
+            }
+        }
     };
-    let env = envelope(signal, sample_rate_hz, band);
+    let z = analytic_signal(signal, sample_rate_hz, band);
+    let band_kurtosis = complex_kurtosis(&z);
+    let env: Vec<f64> = z.iter().map(|z| z.norm()).collect();
+    let n = signal.len();
+    let envelope_mean = env.iter().sum::<f64>() / n as f64;
     let spectrum = amplitude_spectrum(&env, sample_rate_hz);
     let peaks = envelope_peaks(&spectrum, freqs, REPORTED_PEAKS, REPORTED_MIN_RELATIVE);
     let rms = |x: &mut dyn Iterator<Item = f64>, n: usize| {
         (x.map(|v| v * v).sum::<f64>() / n as f64).sqrt()
     };
-    let n = signal.len();
     let mean = signal.iter().sum::<f64>() / n as f64;
     let signal_rms = rms(&mut signal.iter().map(|x| x - mean), n);
     let holds_signal = rms(&mut env.iter().copied(), n) > MIN_BAND_LEVEL * signal_rms;
-    let diagnosis = holds_signal.then(|| diagnose(&spectrum, freqs)).flatten();
+    let baseline = options.baseline.map(|b| {
+        let e = envelope(b, sample_rate_hz, band);
+        let m = e.iter().sum::<f64>() / e.len() as f64;
+        (amplitude_spectrum(&e, sample_rate_hz), m)
+    });
+    let diagnosis = holds_signal
+        .then(|| {
+            let base = baseline.as_ref().map(|(s, m)| EnvelopeLevels {
+                spectrum: s,
+                mean: *m,
+            });
+            let run = EnvelopeLevels {
+                spectrum: &spectrum,
+                mean: envelope_mean,
+            };
+            diagnose(&run, base.as_ref(), freqs, options.thresholds)
+        })
+        .flatten();
     Ok(EnvelopeAnalysis {
         band,
+        band_method,
+        band_kurtosis,
+        kurtogram: kg,
         spectrum,
+        envelope_mean,
         peaks,
         diagnosis,
+        baseline_spectrum: baseline.map(|(s, _)| s),
     })
 }
 

@@ -5,5 +5,8 @@
 
 pub mod csv_series;
 pub mod envelope;
+pub mod kurtogram;
+pub mod mat;
+pub mod wav;
 pub mod spectrum;
 pub mod zero_one;

@@ -32,6 +32,7 @@ pub mod bifurcation;
 pub mod campbell;
 pub mod conflicts;
 pub mod defects;
+pub mod diagnosis;
 pub mod labels;
 pub mod plot;
 pub mod record;
