@@ -54,17 +54,40 @@
 //! VC frequency `f_vc` (the outer ring is fixed), and with the paper's bearing
 //! `BPFI - f_r = BPFO` exactly (BPFO + BPFI = N f_r).
 //!
+//! # The band
+//!
+//! By default ([`BandChoice::Kurtogram`]) the band is the fast kurtogram's most
+//! impulsive band ([`super::kurtogram`], Antoni 2007) among those at least
+//! `2 f_top` wide; [`BandChoice::Resonance`] keeps the rule above; a band may be
+//! given. Every analysis states the band, how it was chosen and the spectral
+//! kurtosis of its complex envelope.
+//!
 //! # Diagnosis
 //!
-//! [`diagnose`] scores each defect by the sum of the envelope amplitudes at the
-//! first [`DIAGNOSIS_HARMONICS`] harmonics of its impact rate, `f_d` = BPFO
-//! (outer), BPFI (inner), `2 BSF` (ball: it strikes both races), each read as the
-//! largest bin within [`LABEL_TOL_BINS`] bins, and names the highest. It names the
-//! family the lines point to, not whether a defect is there: in this model the
-//! healthy bearing's VC vibration is itself at BPFO, and a healthy run's envelope
-//! points there too (measured at 1200 rpm, paper set: BPFO line 0.82 of the mean
-//! envelope, as with a spall). Telling a spall from VC vibration takes the level
-//! against a healthy baseline (a spall raised the acceleration tenfold there).
+//! [`diagnose`] reads three families of lines ([`family_lines`]): the outer race's
+//! `k BPFO`; the inner race's `k BPFI ± m f_r`; the ball's `k 2BSF ± m FTF` and the
+//! cage's `m FTF` (the spalled ball carried through the load zone), `k = 1..=`
+//! [`DIAGNOSIS_HARMONICS`], `m <=` [`MAX_SIDEBAND`]; a line lying within
+//! [`LABEL_TOL_BINS`] bins of another family's harmonic is dropped from the family
+//! (it cannot tell the two apart). Each line is the largest bin within
+//! [`LABEL_TOL_BINS`]; a family's level is its mean line energy. Two measures:
+//!
+//! - over the background: the level over the square of the spectrum's median
+//!   amplitude up to `f_top`, dB; a family below [`Thresholds::prominence_db`] has no
+//!   lines at all;
+//! - over a baseline (a healthy record of the same machine at the same operating
+//!   point, demodulated in the band chosen on the record): the level over the
+//!   baseline's level at the same lines, dB (the baseline's floored at its own
+//!   background, so that noise-free records stay finite).
+//!
+//! The verdict compares the families by the second measure when there is a
+//! baseline, else by the first: no family at the alarm ([`Thresholds::alarm_db`],
+//! or [`Thresholds::alarm_no_baseline_db`] without baseline) is "no defect found";
+//! the highest at the alarm and [`Thresholds::margin_db`] above the runner-up is
+//! named; closer is "undecided (A vs B)". Without a baseline a healthy bearing of
+//! this model points to the outer race: its VC vibration is at BPFO. With one, the
+//! healthy run compared with itself or with its own noise gives no defect:
+//! `bearing simulate` runs the healthy twin for that.
 
 use crate::model::{CharacteristicFrequencies, DefectKind};
 use crate::signal::kurtogram::{complex_kurtosis, kurtogram, Kurtogram};
@@ -450,13 +473,24 @@ pub struct EnvelopePeak {
 }
 
 impl EnvelopePeak {
-    /// `BPFO = f_vc / BPFI − f_r`, or `-` when unnamed.
+    /// The primary name (the simplest) and, after it, the alternatives that
+    /// coincide with it within the resolution: `BPFO = f_vc (also BPFI − f_r, BSF −
+    /// FTF)`; `-` when unnamed. Harmonics are named up to [`MAX_HARMONIC`],
+    /// sidebands up to [`MAX_SIDEBAND`].
     pub fn names(&self) -> String {
-        if self.labels.is_empty() {
+        let Some((first, rest)) = self.labels.split_first() else {
             return "-".to_string();
+        };
+        if rest.is_empty() {
+            return first.to_string();
         }
-        let names: Vec<String> = self.labels.iter().map(ToString::to_string).collect();
-        names.join(" / ")
+        let alt: Vec<String> = rest.iter().map(ToString::to_string).collect();
+        format!("{first} (also {})", alt.join(", "))
+    }
+
+    /// The primary name alone, `-` when unnamed.
+    pub fn primary(&self) -> String {
+        self.labels.first().map_or("-".to_string(), ToString::to_string)
     }
 }
 
@@ -523,8 +557,13 @@ pub struct FamilyScore {
     pub level: f64,
     /// Mean line energy over the background's, dB.
     pub over_background_db: f64,
-    /// Mean line energy over the baseline's at the same lines, dB (with a baseline).
+    /// What the verdict reads against a baseline: the family's mean line energy
+    /// over the baseline's at the same lines (absolute, in the same band), dB.
     pub over_baseline_db: Option<f64>,
+    /// Mean line energy over the baseline's at the same lines, dB.
+    pub line_gain_db: Option<f64>,
+    /// The local floor's energy around the lines over the baseline's, dB.
+    pub floor_gain_db: Option<f64>,
 }
 
 impl FamilyScore {
@@ -675,6 +714,26 @@ fn background(env: &Spectrum, tol: f64, f_max: f64) -> f64 {
     a[a.len() / 2]
 }
 
+/// The floor of `env` around the line at `f`: the median of the bins from 2 to 12
+/// tolerances away on either side.
+fn local_floor(env: &Spectrum, f: f64, tol: f64) -> f64 {
+    let mut a: Vec<f64> = env
+        .freq
+        .iter()
+        .zip(&env.amp)
+        .filter(|(g, _)| {
+            let d = (**g - f).abs();
+            d > 2.0 * tol && d <= 12.0 * tol && **g > tol
+        })
+        .map(|(_, a)| *a)
+        .collect();
+    if a.is_empty() {
+        return 0.0;
+    }
+    a.sort_by(f64::total_cmp);
+    a[a.len() / 2]
+}
+
 /// An envelope spectrum, its envelope's mean and its background: what a family's
 /// level is read from, for the record and for its baseline alike.
 #[derive(Debug, Clone, PartialEq)]
@@ -710,21 +769,33 @@ pub fn diagnose(
             return None;
         }
         let n = lines.len() as f64;
-        let energy = |s: &EnvelopeLevels| -> f64 {
+        // Mean line energy, relative to the envelope's mean (for the background
+        // ratio, where it cancels) or absolute (against a baseline).
+        let energy = |s: &EnvelopeLevels, relative: bool| -> f64 {
+            let scale = if relative { s.mean } else { 1.0 };
             lines
                 .iter()
-                .map(|&f| (line_at(s.spectrum, f, tol) / s.mean).powi(2))
+                .map(|&f| (line_at(s.spectrum, f, tol) / scale).powi(2))
                 .sum::<f64>()
                 / n
         };
-        let e = energy(run);
+        let local = |s: &EnvelopeLevels| -> f64 {
+            lines
+                .iter()
+                .map(|&f| local_floor(s.spectrum, f, tol).powi(2))
+                .sum::<f64>()
+                / n
+        };
+        let e = energy(run, true);
         // A floor of a ten-thousandth of the mean envelope keeps the ratios finite
         // for a record without noise (a simulated healthy run has no line at all
         // where a spall's family lies).
         let floor = 1e-8;
-        let over_baseline_db = baseline.filter(|b| b.mean > 0.0).map(|b| {
-            let b_bg = background(b.spectrum, tol, f_max) / b.mean;
-            db(e.max(floor), energy(b).max(b_bg * b_bg).max(floor))
+        let abs_floor = floor * run.mean * run.mean;
+        let gains = baseline.filter(|b| b.mean > 0.0).map(|b| {
+            let line_gain = db(energy(run, false).max(abs_floor), energy(b, false).max(abs_floor));
+            let floor_gain = db(local(run).max(abs_floor), local(b).max(abs_floor));
+            (line_gain, floor_gain)
         });
         families.push(FamilyScore {
             kind,
@@ -732,7 +803,9 @@ pub fn diagnose(
             lines: lines.len(),
             level: e.sqrt(),
             over_background_db: db(e.max(floor), (bg * bg).max(floor)),
-            over_baseline_db,
+            over_baseline_db: gains.map(|(l, _)| l),
+            line_gain_db: gains.map(|(l, _)| l),
+            floor_gain_db: gains.map(|(_, f)| f),
         });
     }
     let families: [FamilyScore; 3] = families.try_into().expect("three families");
@@ -1196,8 +1269,8 @@ mod tests {
             let x = ringing(rate, 5000.0, &[(100.0, 20.0)], fs, n);
             let a = analyse(&x, fs, &freqs, None).unwrap();
             let d = a.diagnosis.unwrap();
-            assert_eq!(d.kind, kind, "{d:?}");
-            assert!(d.margin > 2.0, "{d:?}");
+            assert_eq!(d.points_to(), Some(kind), "{d:?}");
+            assert!(d.margin_db > 6.0, "{d:?}");
             assert!(
                 (a.peaks[0].freq_hz - rate).abs() < 0.02 * a.spectrum.df,
                 "{:?}",
@@ -1322,8 +1395,10 @@ mod tests {
 
     #[test]
     fn a_tie_is_undecided() {
-        // Equal lines at BPFO and BPFI (an AM tone at each): margin 1.00, a tie,
-        // named with both; 10 % stronger BPFO lines decide.
+        // AM lines at BPFO and BPFI, 0.1 each in the baseline: both tripled is a
+        // tie (both +9.5 dB, margin 0), named with both; BPFO six times and BPFI
+        // three times decide (+15.6 against +9.5 dB), 3.3 and 3 times do not (+10.4
+        // against +9.5 dB): the margin is 3 dB.
         let freqs = paper_bearing_at(6000.0);
         let (fs, n) = (25600.0, 25600);
         let am = |a_o: f64, a_i: f64| -> Vec<f64> {
@@ -1336,24 +1411,130 @@ mod tests {
                 })
                 .collect()
         };
-        let b = Some(band(3000.0, 7000.0));
-        let d = analyse(&am(0.3, 0.3), fs, &freqs, b)
-            .unwrap()
-            .diagnosis
-            .unwrap();
-        assert!((d.margin - 1.0).abs() < 1e-6, "{d:?}");
+        let base = am(0.1, 0.1);
+        let verdict = |a_o, a_i| {
+            let o = EnvelopeOptions {
+                band: BandChoice::Given(band(3000.0, 7000.0)),
+                baseline: Some(&base),
+                thresholds: Thresholds::default(),
+            };
+            analyse_with(&am(a_o, a_i), fs, &freqs, &o).unwrap().diagnosis.unwrap()
+        };
+        let d = verdict(0.3, 0.3);
+        assert!(d.margin_db.abs() < 0.1, "{d:?}");
         assert!(!d.decided() && d.points_to().is_none(), "{d:?}");
+        assert_eq!(d.called(), None);
         let v = d.verdict();
         assert!(
             v == "undecided (outer vs inner)" || v == "undecided (inner vs outer)",
             "{v}"
         );
-        let d = analyse(&am(0.33, 0.3), fs, &freqs, b)
-            .unwrap()
-            .diagnosis
-            .unwrap();
-        assert!(d.margin > DECISIVE_MARGIN, "{d:?}");
+        assert!(!verdict(0.33, 0.3).decided());
+        let d = verdict(0.6, 0.3);
+        assert!(d.margin_db > DECISIVE_MARGIN_DB, "{d:?}");
         assert_eq!(d.points_to(), Some(DefectKind::Outer));
         assert_eq!(d.verdict(), "outer");
+    }
+
+    #[test]
+    fn against_a_baseline_only_what_grew_is_named() {
+        // A "healthy" record with BPFO lines (the VC vibration of this model) and
+        // noise; the faulty one adds BPFI lines. Without a baseline the healthy
+        // record points to outer (its BPFO lines stand 20 dB out); against itself,
+        // or against a record of other noise, no defect; the faulty record against
+        // the healthy names inner, and the healthy against the faulty nothing.
+        let freqs = paper_bearing_at(6000.0);
+        let (fs, n) = (25600.0, 25600);
+        let mut s = 99u64;
+        let mut noise = move || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let rec = |a_i: f64, noise: &mut dyn FnMut() -> f64| -> Vec<f64> {
+            (0..n)
+                .map(|k| {
+                    let t = f64::from(k) / fs;
+                    (1.0 + 0.5 * (2.0 * PI * freqs.bpfo * t).cos()
+                        + a_i * (2.0 * PI * freqs.bpfi * t).cos())
+                        * (2.0 * PI * 5000.0 * t).cos()
+                        + 0.3 * noise()
+                })
+                .collect()
+        };
+        let healthy = rec(0.0, &mut noise);
+        let healthy2 = rec(0.0, &mut noise);
+        let faulty = rec(0.3, &mut noise);
+        let b = BandChoice::Given(band(3000.0, 7000.0));
+        let judge = |x: &[f64], base: Option<&[f64]>| {
+            let o = EnvelopeOptions {
+                band: b,
+                baseline: base,
+                thresholds: Thresholds::default(),
+            };
+            analyse_with(x, fs, &freqs, &o).unwrap().diagnosis.unwrap()
+        };
+        let d = judge(&healthy, None);
+        assert_eq!(d.points_to(), Some(DefectKind::Outer), "{d:?}");
+        for base in [&healthy, &healthy2] {
+            let d = judge(&healthy, Some(base));
+            assert_eq!(d.verdict, Verdict::NoDefect, "{d:?}");
+            assert_eq!(d.verdict(), "no defect found");
+            assert_eq!(d.called(), Some(DefectKind::None));
+        }
+        let d = judge(&faulty, Some(&healthy));
+        assert_eq!(d.points_to(), Some(DefectKind::Inner), "{d:?}");
+        assert!(d.families[1].over_baseline_db.unwrap() > 6.0, "{d:?}");
+        assert_eq!(judge(&healthy, Some(&faulty)).verdict, Verdict::NoDefect);
+        // A stricter alarm than the growth turns the verdict into no defect.
+        let o = EnvelopeOptions {
+            band: b,
+            baseline: Some(&healthy),
+            thresholds: Thresholds {
+                alarm_db: 59.0,
+                ..Thresholds::default()
+            },
+        };
+        let d = analyse_with(&faulty, fs, &freqs, &o).unwrap().diagnosis.unwrap();
+        assert_eq!(d.verdict, Verdict::NoDefect, "{d:?}");
+    }
+
+    #[test]
+    fn the_default_band_is_the_kurtograms_and_is_stated() {
+        // The impulse train of the test above under strong low lines: the kurtogram
+        // chooses a band holding the 3 kHz resonance, and says so.
+        let (fs, n) = (20480.0, 20480);
+        let x = ringing(37.3, 3000.0, &[(50.0, 50.0), (175.0, 50.0)], fs, n);
+        let freqs = paper_bearing_at(3000.0);
+        let a = analyse(&x, fs, &freqs, None).unwrap();
+        assert_eq!(a.band_method, BandMethod::Kurtogram);
+        // Above the forcing lines (the impacts' sharp onsets reach far above the
+        // resonance, so the band may lie above it), and the rate is the top line.
+        assert!(a.band.lo_hz > 175.0, "{:?}", a.band);
+        assert!((a.peaks[0].freq_hz - 37.3).abs() < 0.05, "{:?}", a.peaks[0]);
+        let k = a.kurtogram.as_ref().unwrap();
+        assert_eq!(k.best.band, a.band);
+        assert!((a.band_kurtosis - k.best.kurtosis).abs() < 1e-9 * k.best.kurtosis.abs().max(1.0));
+        // The resonance rule is kept as an option.
+        let o = EnvelopeOptions {
+            band: BandChoice::Resonance,
+            ..EnvelopeOptions::default()
+        };
+        let r = analyse_with(&x, fs, &freqs, &o).unwrap();
+        assert_eq!((r.band_method, r.kurtogram.is_none()), (BandMethod::Resonance, true));
+    }
+
+    #[test]
+    fn one_name_first_and_the_coinciding_ones_after_it() {
+        let f = paper_bearing_at(3000.0);
+        let p = EnvelopePeak {
+            freq_hz: 175.0,
+            amplitude: 1.0,
+            labels: label_envelope_line(175.0, &f, 0.01),
+        };
+        assert_eq!(p.names(), "BPFO = f_vc (also BPFI − f_r, BSF − FTF)");
+        assert_eq!(p.primary(), "BPFO = f_vc");
+        // 2 BPFI is named, to the sixth harmonic.
+        assert_eq!(label_envelope_line(450.0, &f, 0.01)[0].to_string(), "2 BPFI");
+        assert_eq!(label_envelope_line(6.0 * 225.0, &f, 0.01)[0].to_string(), "6 BPFI");
     }
 }

@@ -1,0 +1,261 @@
+//! The diagnosis benchmark (issue 21): simulate a grid of healthy and spalled
+//! bearings, diagnose every run automatically as `bearing simulate` does (default
+//! kurtogram band, the healthy twin as baseline, default thresholds), with
+//! measurement noise added at stated SNRs, and count the verdicts.
+//!
+//! The grid: kinds none, outer, inner, ball; depths 1, 5, 20 µm (1 µm is barely
+//! visible, 20 µm severe: a ball enters a 2° race spall of these bearings by at most
+//! ~40 µm); the paper's bearing (8 balls, 6.35 on 50.8 mm) at 600, 1200 and 1800 rpm
+//! and a 6205 (9 balls, 7.94 on 39.04 mm) at 900, 1797 and 2700 rpm; slip 0 and
+//! 1.5 %; white Gaussian noise on the acceleration at SNR = inf, 20 and 10 dB (RMS of
+//! the noiseless signal over the noise's), independent on the record and on its
+//! baseline. Races: 2° spalls (the outer one at 270°, in the load zone); balls: 10°.
+//! Healthy runs: every operating point with 6 noise seeds at each SNR (at SNR = inf
+//! the run is its own baseline, as `simulate` does). Records of 1 s at 12 kHz
+//! after 0.5 s, the paper's other parameters.
+//!
+//! "no defect found" counts as correct only on a healthy run; "undecided" is never
+//! correct. Run from the repository's root (a few minutes on two cores):
+//!
+//! ```text
+//! cargo run --release --example diagnosis_bench -- figures/data/fig27-bench.csv
+//! ```
+//!
+//! It writes the per-run CSV that fig27 draws and prints the confusion matrix and
+//! the accuracy.
+
+use bearing_campaign::defect_report::vertical_acceleration;
+use bearing_core::config::{DefectKind, Params};
+use bearing_core::dynamics::steady::{self, SteadySpec};
+use bearing_core::model::RotorBearing;
+use bearing_core::signal::envelope::{analyse_with, BandChoice, EnvelopeOptions};
+use rayon::prelude::*;
+use std::fmt::Write as _;
+
+const SNRS_DB: [f64; 3] = [f64::INFINITY, 20.0, 10.0];
+const DEPTHS_UM: [f64; 3] = [1.0, 5.0, 20.0];
+const SLIPS_PERCENT: [f64; 2] = [0.0, 1.5];
+const HEALTHY_SEEDS: u64 = 6;
+
+/// A seeded standard normal sequence (splitmix64 and Box-Muller).
+fn gaussian(seed: u64, n: usize) -> Vec<f64> {
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x1234_5678;
+    let mut u = move || {
+        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|_| (-2.0 * u().ln()).sqrt() * (2.0 * std::f64::consts::PI * u()).cos())
+        .collect()
+}
+
+/// `x` with white noise at `snr_db` (inf: unchanged).
+fn noisy(x: &[f64], snr_db: f64, seed: u64) -> Vec<f64> {
+    if snr_db.is_infinite() {
+        return x.to_vec();
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let rms = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
+    let sigma = rms / 10f64.powf(snr_db / 20.0);
+    x.iter()
+        .zip(gaussian(seed, x.len()))
+        .map(|(v, g)| v + sigma * g)
+        .collect()
+}
+
+struct Point {
+    bearing: &'static str,
+    speed_rpm: f64,
+    sets: Vec<String>,
+}
+
+fn acceleration(p: &Params, spec: &SteadySpec) -> Vec<f64> {
+    let run = steady::analyse(p, spec).expect("the grid's runs complete");
+    vertical_acceleration(&RotorBearing::from_params(p), &run.steady)
+}
+
+fn main() {
+    let out = std::env::args().nth(1);
+    let spec = SteadySpec {
+        transient_s: 0.5,
+        duration_s: 1.0,
+        sample_rate_hz: 12_000.0,
+        ..SteadySpec::default()
+    };
+    let geometry = |b: &str| -> Vec<String> {
+        match b {
+            "6205" => vec![
+                "balls=9".into(),
+                "ball_diameter_mm=7.94".into(),
+                "pitch_diameter_mm=39.04".into(),
+            ],
+            _ => vec![],
+        }
+    };
+    let mut points = vec![];
+    for (bearing, speeds) in [("paper", [600.0, 1200.0, 1800.0]), ("6205", [900.0, 1797.0, 2700.0])] {
+        for speed in speeds {
+            let mut sets = geometry(bearing);
+            sets.push(format!("speed_rpm={speed}"));
+            points.push(Point {
+                bearing,
+                speed_rpm: speed,
+                sets,
+            });
+        }
+    }
+    let t0 = std::time::Instant::now();
+    // The healthy accelerations, one per operating point.
+    let healthy: Vec<Vec<f64>> = points
+        .par_iter()
+        .map(|pt| acceleration(&Params::paper().with_overrides(&pt.sets).unwrap(), &spec))
+        .collect();
+    // (point, kind, depth, slip)
+    let mut cases = vec![];
+    for (i, _) in points.iter().enumerate() {
+        for kind in [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball] {
+            for depth in DEPTHS_UM {
+                for slip in SLIPS_PERCENT {
+                    cases.push((i, kind, depth, slip));
+                }
+            }
+        }
+    }
+    let faulty: Vec<Vec<f64>> = cases
+        .par_iter()
+        .map(|&(i, kind, depth, slip)| {
+            let (width, position) = match kind {
+                DefectKind::Ball => (10.0, 0.0),
+                DefectKind::Outer => (2.0, 270.0),
+                _ => (2.0, 0.0),
+            };
+            let mut sets = points[i].sets.clone();
+            sets.extend([
+                format!("defect_kind={}", kind.name()),
+                format!("defect_depth_um={depth}"),
+                format!("defect_width_deg={width}"),
+                format!("defect_position_deg={position}"),
+                format!("defect_slip_percent={slip}"),
+            ]);
+            acceleration(&Params::paper().with_overrides(&sets).unwrap(), &spec)
+        })
+        .collect();
+    let sim_s = t0.elapsed().as_secs_f64();
+    // Every diagnosis: (point, kind, depth, slip, snr, seed, record, baseline).
+    struct Row {
+        point: usize,
+        kind: DefectKind,
+        depth: f64,
+        slip: f64,
+        snr: f64,
+        seed: u64,
+    }
+    let mut rows = vec![];
+    for (i, _) in points.iter().enumerate() {
+        for snr in SNRS_DB {
+            let seeds = if snr.is_infinite() { 1 } else { HEALTHY_SEEDS };
+            for seed in 0..seeds {
+                rows.push((Row { point: i, kind: DefectKind::None, depth: 0.0, slip: 0.0, snr, seed }, None));
+            }
+        }
+    }
+    for (c, &(i, kind, depth, slip)) in cases.iter().enumerate() {
+        for snr in SNRS_DB {
+            rows.push((Row { point: i, kind, depth, slip, snr, seed: 0 }, Some(c)));
+        }
+    }
+    let t1 = std::time::Instant::now();
+    let results: Vec<String> = rows
+        .par_iter()
+        .map(|(r, c)| {
+            let pt = &points[r.point];
+            let p = Params::paper().with_overrides(&pt.sets).unwrap();
+            let freqs = RotorBearing::from_params(&p).characteristic_frequencies();
+            let seed = 1000 * r.point as u64 + 10 * r.seed + c.map_or(0, |c| 100_000 + c as u64);
+            let clean = c.map_or(&healthy[r.point], |c| &faulty[c]);
+            let x = noisy(clean, r.snr, 2 * seed + 1);
+            let base = noisy(&healthy[r.point], r.snr, 2 * seed + 2);
+            let options = EnvelopeOptions {
+                band: BandChoice::Kurtogram,
+                baseline: Some(&base),
+                ..EnvelopeOptions::default()
+            };
+            let a = analyse_with(&x, spec.sample_rate_hz, &freqs, &options).expect("analysable");
+            let d = a.diagnosis.as_ref();
+            let called = d.and_then(|d| d.called()).map_or("undecided", |k| k.name());
+            let score = |k: usize| d.and_then(|d| d.families[k].over_baseline_db).unwrap_or(f64::NAN);
+            let more: String = d
+                .map(|d| {
+                    d.families
+                        .iter()
+                        .map(|f| {
+                            format!(
+                                ",{:.2},{:.2},{:.2}",
+                                f.line_gain_db.unwrap_or(f64::NAN),
+                                f.floor_gain_db.unwrap_or(f64::NAN),
+                                f.over_background_db
+                            )
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            format!(
+                "{},{},{},{},{},{},{},{},{},{:.1},{:.1},{:.3},{:.2},{:.2},{:.2}{more}",
+                pt.bearing,
+                pt.speed_rpm,
+                r.kind.name(),
+                r.depth,
+                r.slip,
+                if r.snr.is_infinite() { "inf".to_string() } else { format!("{}", r.snr) },
+                r.seed,
+                called,
+                u8::from(called == r.kind.name()),
+                a.band.lo_hz,
+                a.band.hi_hz,
+                a.band_kurtosis,
+                score(0),
+                score(1),
+                score(2),
+            )
+        })
+        .collect();
+    let diag_s = t1.elapsed().as_secs_f64();
+    let mut csv = String::from(
+        "bearing,speed_rpm,kind,depth_um,slip_percent,snr_db,noise_seed,called,correct,band_lo_hz,band_hi_hz,band_kurtosis,outer_db,inner_db,ball_db,outer_line_gain_db,outer_floor_gain_db,outer_over_background_db,inner_line_gain_db,inner_floor_gain_db,inner_over_background_db,ball_line_gain_db,ball_floor_gain_db,ball_over_background_db\n",
+    );
+    for r in &results {
+        csv += r;
+        csv.push('\n');
+    }
+    // The confusion matrix: true kind x called (none, outer, inner, ball, undecided).
+    let names = ["none", "outer", "inner", "ball", "undecided"];
+    let mut m = [[0usize; 5]; 4];
+    for r in &results {
+        let f: Vec<&str> = r.split(',').collect();
+        let t = names.iter().position(|n| *n == f[2]).unwrap();
+        let c = names.iter().position(|n| *n == f[7]).unwrap();
+        m[t][c] += 1;
+    }
+    let total: usize = m.iter().flatten().sum();
+    let correct: usize = (0..4).map(|k| m[k][k]).sum();
+    let mut report = format!(
+        "{} runs ({} simulations in {sim_s:.1} s, diagnoses in {diag_s:.1} s): accuracy {:.1} % ({correct} of {total})\ntrue \\ called: {}\n",
+        total,
+        healthy.len() + faulty.len(),
+        100.0 * correct as f64 / total as f64,
+        names.join(", ")
+    );
+    for (k, row) in m.iter().enumerate() {
+        let _ = writeln!(report, "{:6} {:?}", names[k], row);
+    }
+    eprint!("{report}");
+    if let Some(path) = out {
+        std::fs::write(&path, csv).expect("writes the CSV");
+        eprintln!("wrote {path}");
+    }
+}
