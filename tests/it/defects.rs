@@ -516,7 +516,15 @@ fn no_verdict_from_garbage() {
         }
     };
     let env = |file: &str, extra: &[&str]| {
-        let mut a = vec!["envelope", "--in", file, "--set", "speed_rpm=3000"];
+        let mut a = vec![
+            "envelope",
+            "--in",
+            file,
+            "--params",
+            "paper/params.toml",
+            "--set",
+            "speed_rpm=3000",
+        ];
         a.extend_from_slice(extra);
         let o = bearing_cli(&a);
         (
@@ -528,7 +536,7 @@ fn no_verdict_from_garbage() {
     let good = csv_of(&dir, "good.csv", 20_000.0, 20_000, &am(0.2, 0.0));
     let (code, out, err) = env(&good, &["--band", "2000:4000"]);
     assert_eq!(code, Some(0), "{err}");
-    assert!(out.contains("points to: outer defect"), "{out}");
+    assert!(out.contains("diagnosis: outer"), "{out}");
     // One bad sample at row 1001 (line 1002 of the file).
     let text = std::fs::read_to_string(&good).unwrap();
     for bad in ["NaN", "inf", "-inf", "1e308", "-1e308"] {
@@ -584,7 +592,7 @@ fn no_verdict_from_garbage() {
         "{out}"
     );
     assert!(
-        !out.contains("points to: outer") && !out.contains("points to: inner"),
+        !out.contains("diagnosis: outer") && !out.contains("diagnosis: inner"),
         "{out}"
     );
     let j: serde_json::Value =
@@ -604,6 +612,6 @@ fn no_verdict_from_garbage() {
     ]);
     let said = String::from_utf8_lossy(&o.stderr);
     assert!(said.contains("the shaft does not turn"), "{said}");
-    assert!(!said.contains("points to: outer"), "{said}");
+    assert!(!said.contains("diagnosis: outer"), "{said}");
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -228,7 +228,7 @@ fn simulate_reports_the_frequencies_and_the_envelope_and_envelope_reads_its_csv(
     ] {
         assert!(e.contains(n), "`{n}` not in {e}");
     }
-    assert!(e.contains("points to: inner defect"), "{e}");
+    assert!(e.contains("diagnosis: inner"), "{e}");
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(
@@ -251,6 +251,8 @@ fn simulate_reports_the_frequencies_and_the_envelope_and_envelope_reads_its_csv(
         "envelope",
         "--in",
         csv.to_str().unwrap(),
+        "--params",
+        "paper/params.toml",
         "--set",
         "speed_rpm=6000",
         "--summary",
@@ -307,6 +309,8 @@ fn envelope_reads_a_measured_style_csv_by_its_column_names() {
         file.to_str().unwrap(),
         "--column",
         "acc_g",
+        "--params",
+        "paper/params.toml",
         "--set",
         "speed_rpm=3000",
         "--band",
@@ -319,7 +323,7 @@ fn envelope_reads_a_measured_style_csv_by_its_column_names() {
         out.contains("175.000 Hz") && out.contains("BPFO = f_vc"),
         "{out}"
     );
-    assert!(out.contains("points to: outer defect"), "{out}");
+    assert!(out.contains("diagnosis: outer"), "{out}");
     // A gap in the times is refused, naming the row.
     let gapped = text.replacen("21.5,0.500000,", "21.5,0.500100,", 1);
     std::fs::write(&file, gapped).unwrap();

@@ -8,6 +8,7 @@ mod claims;
 mod claims_committed;
 mod cli_errors;
 mod defects;
+mod defects_diagnosis;
 mod defects_wiring;
 mod figures_committed;
 mod figures_golden;

@@ -64,7 +64,7 @@ pub fn time_unit(name: &str) -> Result<Option<(&'static str, f64)>, String> {
         .map(|&(u, f)| Some((u, f)))
         .ok_or_else(|| {
             format!(
-                "time column `{}`: unknown unit `{}`; allowed s, ms, us, ns (t_s, t_ms, \
+                "time column {}: unknown unit {}; allowed s, ms, us, ns (t_s, t_ms, \
                  time_us, ...), or give --sample-rate-hz",
                 echo(name),
                 echo(&unit)
@@ -118,7 +118,7 @@ pub fn read_series_at(
     let (unit, seconds) = if table.header {
         time_unit(&time_name)?.ok_or_else(|| {
             format!(
-                "time column `{}`: its name states no unit; name it t_s, t_ms, t_us or \
+                "time column {}: its name states no unit; name it t_s, t_ms, t_us or \
                  t_ns, or give --sample-rate-hz",
                 echo(&time_name)
             )

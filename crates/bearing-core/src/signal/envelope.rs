@@ -72,13 +72,15 @@
 //! (it cannot tell the two apart). Each line is the largest bin within
 //! [`LABEL_TOL_BINS`]; a family's level is its mean line energy. Two measures:
 //!
-//! - over the background: the level over the square of the spectrum's median
-//!   amplitude up to `f_top`, dB; a family below [`Thresholds::prominence_db`] has no
-//!   lines at all;
+//! - over the background: the lines' energy above the square of the spectrum's
+//!   median amplitude up to `f_top` (summed, so that lines that are only
+//!   background add nothing), plus that square, over it, dB; a family below
+//!   [`Thresholds::prominence_db`] has no lines at all;
 //! - over a baseline (a healthy record of the same machine at the same operating
-//!   point, demodulated in the band chosen on the record): the level over the
-//!   baseline's level at the same lines, dB (the baseline's floored at its own
-//!   background, so that noise-free records stay finite).
+//!   point, demodulated in the band chosen on the record): the lines' energy above
+//!   the floor around each (the median from 2 to 12 tolerances away) over the
+//!   baseline's, or over the baseline's floor where it has no line, dB (floored at
+//!   1e-8 of the envelope's mean squared, so that noise-free records stay finite).
 //!
 //! The verdict compares the families by the second measure when there is a
 //! baseline, else by the first: no family at the alarm ([`Thresholds::alarm_db`],
@@ -555,10 +557,13 @@ pub struct FamilyScore {
     pub lines: usize,
     /// RMS of the lines, over the envelope's mean (a modulation depth, no unit).
     pub level: f64,
-    /// Mean line energy over the background's, dB.
+    /// The lines' energy above the background (the spectrum's median), plus the
+    /// background's, over the background's, dB: 0 dB when no line stands out.
     pub over_background_db: f64,
     /// What the verdict reads against a baseline: the family's mean line energy
-    /// over the baseline's at the same lines (absolute, in the same band), dB.
+    /// above the local floor around each line, over the baseline's (or, where the
+    /// baseline has no line there, over the baseline's floor), absolute, in the
+    /// same band, dB.
     pub over_baseline_db: Option<f64>,
     /// Mean line energy over the baseline's at the same lines, dB.
     pub line_gain_db: Option<f64>,
@@ -651,8 +656,9 @@ impl Diagnosis {
 /// [`DIAGNOSIS_HARMONICS`], with their sidebands `± m M`, `m = 1..=`
 /// [`MAX_SIDEBAND`] for the inner race (`M = f_r`) and the ball (`M = FTF`), and for
 /// the ball the cage's own harmonics `m FTF`, `m = 1..=3`; without the lines that lie
-/// within `tol_hz` of another family's harmonic, and without those at or below
-/// `tol_hz` or above `f_max_hz`.
+/// within `tol_hz` of another family's harmonic, the ball's without those on the
+/// inner race's comb `BPFI + j f_r` (any whole `j`: the shaft harmonics too), and
+/// without those at or below `tol_hz` or above `f_max_hz`.
 pub fn family_lines(
     kind: DefectKind,
     freqs: &CharacteristicFrequencies,
@@ -684,8 +690,25 @@ pub fn family_lines(
         .filter(|&o| o != kind)
         .flat_map(|o| (1..=DIAGNOSIS_HARMONICS).map(move |k| f64::from(k) * rate(o)))
         .collect();
+    // An inner-race spall's envelope is a comb of lines f_r apart through BPFI
+    // (BPFI + j f_r for every j, the shaft harmonics among them, as the spall turns
+    // through the load zone): the ball's cage lines and sidebands that fall on that
+    // comb cannot tell a ball from an inner race, and are dropped from the ball's
+    // family (measured: without this, inner spalls of the 6205 at 900 rpm read as
+    // ball through BPFI - 5 f_r, near FTF).
+    let on_inner_comb = |f: f64| {
+        let r = freqs.f_r;
+        let near = |g: f64| (g - f).abs() <= tol_hz;
+        r > 0.0 && {
+            let j = ((f - freqs.bpfi) / r).round();
+            near(freqs.bpfi + j * r) || near((f / r).round() * r)
+        }
+    };
     lines.retain(|&f| {
-        f > tol_hz && f <= f_max_hz && others.iter().all(|&o| (o - f).abs() > tol_hz)
+        f > tol_hz
+            && f <= f_max_hz
+            && others.iter().all(|&o| (o - f).abs() > tol_hz)
+            && !(kind == DefectKind::Ball && on_inner_comb(f))
     });
     lines
 }
@@ -792,10 +815,26 @@ pub fn diagnose(
         // where a spall's family lies).
         let floor = 1e-8;
         let abs_floor = floor * run.mean * run.mean;
+        // The lines' energy above the floor around them: a continuum that merely
+        // rose under a family's frequencies is no line of it.
+        let excess = |s: &EnvelopeLevels| -> f64 {
+            lines
+                .iter()
+                .map(|&f| {
+                    (line_at(s.spectrum, f, tol).powi(2) - local_floor(s.spectrum, f, tol).powi(2))
+                        .max(0.0)
+                })
+                .sum::<f64>()
+                / n
+        };
         let gains = baseline.filter(|b| b.mean > 0.0).map(|b| {
             let line_gain = db(energy(run, false).max(abs_floor), energy(b, false).max(abs_floor));
             let floor_gain = db(local(run).max(abs_floor), local(b).max(abs_floor));
-            (line_gain, floor_gain)
+            let excess_gain = db(
+                excess(run).max(abs_floor),
+                excess(b).max(local(b)).max(abs_floor),
+            );
+            (excess_gain, line_gain, floor_gain)
         });
         families.push(FamilyScore {
             kind,
@@ -803,9 +842,9 @@ pub fn diagnose(
             lines: lines.len(),
             level: e.sqrt(),
             over_background_db: db(e.max(floor), (bg * bg).max(floor)),
-            over_baseline_db: gains.map(|(l, _)| l),
-            line_gain_db: gains.map(|(l, _)| l),
-            floor_gain_db: gains.map(|(_, f)| f),
+            over_baseline_db: gains.map(|(x, _, _)| x),
+            line_gain_db: gains.map(|(_, l, _)| l),
+            floor_gain_db: gains.map(|(_, _, f)| f),
         });
     }
     let families: [FamilyScore; 3] = families.try_into().expect("three families");
