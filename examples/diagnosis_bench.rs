@@ -98,7 +98,10 @@ fn main() {
         }
     };
     let mut points = vec![];
-    for (bearing, speeds) in [("paper", [600.0, 1200.0, 1800.0]), ("6205", [900.0, 1797.0, 2700.0])] {
+    for (bearing, speeds) in [
+        ("paper", [600.0, 1200.0, 1800.0]),
+        ("6205", [900.0, 1797.0, 2700.0]),
+    ] {
         for speed in speeds {
             let mut sets = geometry(bearing);
             sets.push(format!("speed_rpm={speed}"));
@@ -160,13 +163,33 @@ fn main() {
         for snr in SNRS_DB {
             let seeds = if snr.is_infinite() { 1 } else { HEALTHY_SEEDS };
             for seed in 0..seeds {
-                rows.push((Row { point: i, kind: DefectKind::None, depth: 0.0, slip: 0.0, snr, seed }, None));
+                rows.push((
+                    Row {
+                        point: i,
+                        kind: DefectKind::None,
+                        depth: 0.0,
+                        slip: 0.0,
+                        snr,
+                        seed,
+                    },
+                    None,
+                ));
             }
         }
     }
     for (c, &(i, kind, depth, slip)) in cases.iter().enumerate() {
         for snr in SNRS_DB {
-            rows.push((Row { point: i, kind, depth, slip, snr, seed: 0 }, Some(c)));
+            rows.push((
+                Row {
+                    point: i,
+                    kind,
+                    depth,
+                    slip,
+                    snr,
+                    seed: 0,
+                },
+                Some(c),
+            ));
         }
     }
     let t1 = std::time::Instant::now();
@@ -188,7 +211,10 @@ fn main() {
             let a = analyse_with(&x, spec.sample_rate_hz, &freqs, &options).expect("analysable");
             let d = a.diagnosis.as_ref();
             let called = d.and_then(|d| d.called()).map_or("undecided", |k| k.name());
-            let score = |k: usize| d.and_then(|d| d.families[k].over_baseline_db).unwrap_or(f64::NAN);
+            let score = |k: usize| {
+                d.and_then(|d| d.families[k].over_baseline_db)
+                    .unwrap_or(f64::NAN)
+            };
             let more: String = d
                 .map(|d| {
                     d.families
@@ -211,7 +237,11 @@ fn main() {
                 r.kind.name(),
                 r.depth,
                 r.slip,
-                if r.snr.is_infinite() { "inf".to_string() } else { format!("{}", r.snr) },
+                if r.snr.is_infinite() {
+                    "inf".to_string()
+                } else {
+                    format!("{}", r.snr)
+                },
                 r.seed,
                 called,
                 u8::from(called == r.kind.name()),

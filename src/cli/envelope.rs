@@ -20,11 +20,11 @@ use bearing_core::config::table::echo;
 use bearing_core::dynamics::steady::SteadyRun;
 use bearing_core::model::{CharacteristicFrequencies, RotorBearing};
 use bearing_core::signal::csv_series::read_series_at;
-use bearing_core::signal::mat::{read_mat, MatVar};
-use bearing_core::signal::wav::read_wav;
 use bearing_core::signal::envelope::{
     analyse_with, Band, BandChoice, EnvelopeAnalysis, EnvelopeError, EnvelopeOptions, Thresholds,
 };
+use bearing_core::signal::mat::{read_mat, MatVar};
+use bearing_core::signal::wav::read_wav;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -145,10 +145,9 @@ fn read_record(a: &EnvelopeArgs, flag: &str, path: &std::path::Path) -> Result<R
     if let Some(r) = a.sample_rate_hz {
         let (lo, hi) = bearing_core::signal::envelope::SAMPLE_RATE_RANGE_HZ;
         if !(lo..=hi).contains(&r) {
-            return Err(BadInput(format!(
-                "--sample-rate-hz = {r}: allowed {lo} to {hi:e} Hz"
-            ))
-            .into());
+            return Err(
+                BadInput(format!("--sample-rate-hz = {r}: allowed {lo} to {hi:e} Hz")).into(),
+            );
         }
     }
     let cap = input_cap(a.max_samples);
@@ -200,27 +199,55 @@ fn read_record(a: &EnvelopeArgs, flag: &str, path: &std::path::Path) -> Result<R
     }
     if bytes.starts_with(b"MATLAB") {
         let vars = read_mat(&bytes, cap.saturating_mul(4)).map_err(bad)?;
-        let names = || vars.iter().map(|v| v.name.as_str()).collect::<Vec<_>>().join(", ");
-        let vector = |v: &&MatVar| v.values.len() > 1 && v.dims.iter().filter(|&&d| d > 1).count() == 1;
+        let names = || {
+            vars.iter()
+                .map(|v| v.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let vector =
+            |v: &&MatVar| v.values.len() > 1 && v.dims.iter().filter(|&&d| d > 1).count() == 1;
         let var = match &a.column {
             Some(c) => vars.iter().find(|v| &v.name == c).ok_or_else(|| {
-                bad(format!("--column = {}: no such variable; the numeric variables are {}", echo(c), names()))
+                bad(format!(
+                    "--column = {}: no such variable; the numeric variables are {}",
+                    echo(c),
+                    names()
+                ))
             })?,
             None => vars
                 .iter()
                 .find(|v| v.name.ends_with("_DE_time") && vector(v))
                 .or_else(|| vars.iter().find(vector))
-                .ok_or_else(|| bad(format!("no numeric vector among the variables ({})", names())))?,
+                .ok_or_else(|| {
+                    bad(format!(
+                        "no numeric vector among the variables ({})",
+                        names()
+                    ))
+                })?,
         };
         if !vector(&var) {
-            return Err(bad(format!("variable `{}` of dimensions {:?} is not a vector", var.name, var.dims)).into());
+            return Err(bad(format!(
+                "variable `{}` of dimensions {:?} is not a vector",
+                var.name, var.dims
+            ))
+            .into());
         }
         if var.values.len() as u64 > a.max_samples {
-            return Err(bad(format!("variable `{}`: {} samples, more than --max-samples = {}", var.name, var.values.len(), a.max_samples)).into());
+            return Err(bad(format!(
+                "variable `{}`: {} samples, more than --max-samples = {}",
+                var.name,
+                var.values.len(),
+                a.max_samples
+            ))
+            .into());
         }
         let rate = a.sample_rate_hz.ok_or_else(|| {
-            bad("a .mat file states no sample rate: give --sample-rate-hz (12000 or 48000 \
-                 for the CWRU data)".into())
+            bad(
+                "a .mat file states no sample rate: give --sample-rate-hz (12000 or 48000 \
+                 for the CWRU data)"
+                    .into(),
+            )
         })?;
         let rpm = vars
             .iter()
@@ -287,7 +314,11 @@ pub struct DiagnosisArgs {
     /// Band-pass before the envelope: kurtogram (Antoni's fast kurtogram, the most
     /// impulsive band), resonance (the most energetic band above the forcing lines),
     /// auto (the kurtogram, else resonance), or LO:HI in Hz.
-    #[arg(long, value_name = "auto|kurtogram|resonance|LO:HI", default_value = "kurtogram")]
+    #[arg(
+        long,
+        value_name = "auto|kurtogram|resonance|LO:HI",
+        default_value = "kurtogram"
+    )]
     pub band: String,
     /// Alarm: a defect family this far above the healthy baseline, dB of line energy.
     #[arg(long, value_name = "DB", default_value_t = Thresholds::default().alarm_db)]
@@ -366,7 +397,11 @@ impl SimulateReport {
             thresholds,
         };
         let envelope = analyse_with(&acc, run.steady.sample_rate(), &freqs, &options);
-        let twin = if twin_acc.is_some() { Twin::Run } else { Twin::Itself };
+        let twin = if twin_acc.is_some() {
+            Twin::Run
+        } else {
+            Twin::Itself
+        };
         SimulateReport {
             freqs,
             envelope,
@@ -388,7 +423,9 @@ impl SimulateReport {
     pub fn text(&self) -> String {
         let twin = match self.twin {
             Twin::Itself => "baseline: the run itself (it is healthy)",
-            Twin::Run => "baseline: its healthy twin (defect_kind = none, same operating point, same band)",
+            Twin::Run => {
+                "baseline: its healthy twin (defect_kind = none, same operating point, same band)"
+            }
         };
         format!(
             "{}\nvertical acceleration v'': {}\n{twin}",
@@ -416,15 +453,24 @@ pub fn envelope_cmd(a: EnvelopeArgs) -> Result<()> {
     if let Some(b) = &a.baseline {
         plan.input("--baseline", b);
     }
-    let ids = [("--out", &a.out), ("--summary", &a.summary), ("--kurtogram", &a.kurtogram)]
-        .map(|(flag, path)| path.as_deref().map(|p| plan.output(flag, p)));
+    let ids = [
+        ("--out", &a.out),
+        ("--summary", &a.summary),
+        ("--kurtogram", &a.kurtogram),
+    ]
+    .map(|(flag, path)| path.as_deref().map(|p| plan.output(flag, p)));
     let outputs = plan.prepare(Contention::Wait(io::tell_on_stderr))?;
     let shown = a.input.display().to_string();
     let rec = read_record(&a, "--in", &a.input)?;
     // The bearing: from a file, or every geometry key and the speed set; never the
     // paper's bearing by default (its frequencies would be silently wrong).
     let speed_given = set_keys.contains(&"speed_rpm");
-    let mut speed_source = if a.params.params.is_some() { "--params" } else { "--set" }.to_string();
+    let mut speed_source = if a.params.params.is_some() {
+        "--params"
+    } else {
+        "--set"
+    }
+    .to_string();
     if let Some((rpm, var)) = &rec.rpm {
         if !speed_given {
             params = params
@@ -445,7 +491,12 @@ pub fn envelope_cmd(a: EnvelopeArgs) -> Result<()> {
                 "--in {shown}: no bearing given: the defect frequencies need its geometry \
                  and speed; give --params FILE, or --set {} (missing: {}); the paper's \
                  bearing is --params paper/params.toml",
-                GEOMETRY_KEYS.iter().chain(["speed_rpm"].iter()).map(|k| format!("{k}=...")).collect::<Vec<_>>().join(" --set "),
+                GEOMETRY_KEYS
+                    .iter()
+                    .chain(["speed_rpm"].iter())
+                    .map(|k| format!("{k}=..."))
+                    .collect::<Vec<_>>()
+                    .join(" --set "),
                 missing.join(", ")
             ))
             .into());
@@ -476,10 +527,15 @@ pub fn envelope_cmd(a: EnvelopeArgs) -> Result<()> {
         thresholds,
     };
     let env = analyse_with(x, fs, &freqs, &options).map_err(|e| match e {
-        EnvelopeError::RateOutOfRange { .. } => BadInput(format!("--in {shown}: {}: {e}", rec.what)),
+        EnvelopeError::RateOutOfRange { .. } => {
+            BadInput(format!("--in {shown}: {}: {e}", rec.what))
+        }
         EnvelopeError::Baseline(_) => BadInput(format!(
             "--baseline {}: {e}",
-            a.baseline.as_deref().map(|p| p.display().to_string()).unwrap_or_default()
+            a.baseline
+                .as_deref()
+                .map(|p| p.display().to_string())
+                .unwrap_or_default()
         )),
         _ => BadInput(format!("--in {shown}, {}: {e}", rec.what)),
     });
@@ -529,7 +585,13 @@ pub fn envelope_cmd(a: EnvelopeArgs) -> Result<()> {
     outputs.commit(&contents)?;
     let base = baseline
         .as_ref()
-        .map(|b| format!("\nbaseline: {}, {}", a.baseline.as_deref().expect("given").display(), b.what))
+        .map(|b| {
+            format!(
+                "\nbaseline: {}, {}",
+                a.baseline.as_deref().expect("given").display(),
+                b.what
+            )
+        })
         .unwrap_or_default();
     eprintln!(
         "{shown}: {}, {} samples at {fs:.6} Hz{base}\n{geometry}\n{}\n{}",

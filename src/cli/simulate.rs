@@ -103,8 +103,7 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
             &twin.steady,
         ))
     };
-    let defects =
-        envelope::SimulateReport::of(&model, &run, twin_acc.as_deref(), band, thresholds);
+    let defects = envelope::SimulateReport::of(&model, &run, twin_acc.as_deref(), band, thresholds);
     let summary = ids[1]
         .map(|_| {
             let mut j = report::summary_json(&params, &spec, &run);

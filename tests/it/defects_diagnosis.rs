@@ -73,7 +73,10 @@ fn the_6205_inner_fault_at_20_um_is_diagnosed_inner_with_the_default_band() {
     assert_eq!(env["diagnosis"]["against"], "baseline", "{env}");
     assert!(env["band_kurtosis"].as_f64().unwrap() > 3.0, "{env}");
     let text = stderr(&o);
-    assert!(text.contains("kurtogram band") && text.contains("diagnosis: inner"), "{text}");
+    assert!(
+        text.contains("kurtogram band") && text.contains("diagnosis: inner"),
+        "{text}"
+    );
     assert!(text.contains("healthy twin"), "{text}");
     // The resonance rule, kept as an option, chose 691-1784 Hz before: it is no
     // longer the default, and its band is another.
@@ -100,8 +103,13 @@ fn every_healthy_run_gives_no_defect_found() {
         assert_eq!(d["verdict"], "no defect found", "{name}: {d}");
         assert!(stderr(&o).contains("diagnosis: no defect found"), "{name}");
         // The same record without a baseline: its BPFO lines pass the alarm.
-        let outer_bg = d["families"]["outer"]["over_background_db"].as_f64().unwrap();
-        assert!(outer_bg > d["thresholds"]["alarm_no_baseline_db"].as_f64().unwrap(), "{d}");
+        let outer_bg = d["families"]["outer"]["over_background_db"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            outer_bg > d["thresholds"]["alarm_no_baseline_db"].as_f64().unwrap(),
+            "{d}"
+        );
     }
 }
 
@@ -149,7 +157,10 @@ fn the_1800_rpm_ball_spall_is_diagnosed_ball() {
     let o = bearing(&["simulate", "--alarm-db=-1"]);
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
-    assert!(e.contains("--alarm-db = -1") && e.contains("0 to 60 dB"), "{e}");
+    assert!(
+        e.contains("--alarm-db = -1") && e.contains("0 to 60 dB"),
+        "{e}"
+    );
 }
 
 /// A record: impacts at `rate` Hz ringing 3 kHz, under a 30 Hz line, `n` samples
@@ -189,7 +200,10 @@ fn envelope_in_without_a_bearing_is_refused_and_states_the_one_it_used() {
     let o = bearing(&["envelope", "--in", f.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let e = stderr(&o);
-    assert!(e.contains("no bearing given") && e.contains("balls=") && e.contains("--params"), "{e}");
+    assert!(
+        e.contains("no bearing given") && e.contains("balls=") && e.contains("--params"),
+        "{e}"
+    );
     // Part of it is not enough.
     let o = bearing(&["envelope", "--in", f.to_str().unwrap(), "--set", "balls=9"]);
     assert_eq!(o.status.code(), Some(2));
@@ -197,16 +211,31 @@ fn envelope_in_without_a_bearing_is_refused_and_states_the_one_it_used() {
     // Given: the report and the JSON state it, and the impacts at BPFI are inner
     // (no baseline: against the background).
     let summary = dir.join("env.json");
-    let mut args = vec!["envelope", "--in", f.to_str().unwrap(), "--summary", summary.to_str().unwrap()];
+    let mut args = vec![
+        "envelope",
+        "--in",
+        f.to_str().unwrap(),
+        "--summary",
+        summary.to_str().unwrap(),
+    ];
     args.extend_from_slice(&SKF_6205);
     let o = bearing(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     let e = stderr(&o);
-    assert!(e.contains("bearing: 9 balls of 7.94 mm on a 39.04 mm pitch, contact angle 0°, shaft 1797 rpm"), "{e}");
+    assert!(
+        e.contains(
+            "bearing: 9 balls of 7.94 mm on a 39.04 mm pitch, contact angle 0°, shaft 1797 rpm"
+        ),
+        "{e}"
+    );
     let j = json(&summary);
     assert_eq!(j["bearing"]["balls"], 9);
     assert_eq!(j["bearing"]["speed_rpm"], 1797.0);
-    assert_eq!(j["envelope"]["diagnosis"]["points_to"], "inner", "{}", j["envelope"]);
+    assert_eq!(
+        j["envelope"]["diagnosis"]["points_to"], "inner",
+        "{}",
+        j["envelope"]
+    );
     assert_eq!(j["envelope"]["diagnosis"]["against"], "background");
 }
 
@@ -221,7 +250,13 @@ fn wav_files_of_every_sample_format_are_read() {
         let f = dir.join(format!("rec-{bits}-{float}.wav"));
         std::fs::write(&f, write_wav(&scaled, 1, 12000, bits, float)).unwrap();
         let summary = dir.join(format!("rec-{bits}-{float}.json"));
-        let mut args = vec!["envelope", "--in", f.to_str().unwrap(), "--summary", summary.to_str().unwrap()];
+        let mut args = vec![
+            "envelope",
+            "--in",
+            f.to_str().unwrap(),
+            "--summary",
+            summary.to_str().unwrap(),
+        ];
         args.extend_from_slice(&SKF_6205);
         let o = bearing(&args);
         assert!(o.status.success(), "{bits} {float}: {}", stderr(&o));
@@ -229,7 +264,10 @@ fn wav_files_of_every_sample_format_are_read() {
         assert_eq!(j["record"]["format"], "wav");
         assert_eq!(j["sample_rate_hz"], 12000.0);
         assert_eq!(j["samples"], 12000);
-        assert_eq!(j["envelope"]["diagnosis"]["points_to"], "inner", "{bits} {float}");
+        assert_eq!(
+            j["envelope"]["diagnosis"]["points_to"], "inner",
+            "{bits} {float}"
+        );
     }
     // A channel that is not there.
     let f = dir.join("rec-16-false.wav");
@@ -237,7 +275,11 @@ fn wav_files_of_every_sample_format_are_read() {
     args.extend_from_slice(&SKF_6205);
     let o = bearing(&args);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--column = `2`: a WAV channel, allowed 1 to 1"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--column = `2`: a WAV channel, allowed 1 to 1"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -267,8 +309,13 @@ fn a_cwru_style_mat_file_is_read_with_its_rpm() {
         std::fs::write(&f, write_mat(&vars, compress)).unwrap();
         let summary = dir.join(format!("105-{compress}.json"));
         let mut args = vec![
-            "envelope", "--in", f.to_str().unwrap(), "--sample-rate-hz", "12000",
-            "--summary", summary.to_str().unwrap(),
+            "envelope",
+            "--in",
+            f.to_str().unwrap(),
+            "--sample-rate-hz",
+            "12000",
+            "--summary",
+            summary.to_str().unwrap(),
         ];
         args.extend_from_slice(geometry);
         let o = bearing(&args);
@@ -277,15 +324,31 @@ fn a_cwru_style_mat_file_is_read_with_its_rpm() {
         assert_eq!(j["record"]["variable"], "X105_DE_time");
         assert_eq!(j["bearing"]["speed_rpm"], 1797.0);
         assert!(j["bearing"]["source"].as_str().unwrap().contains("X105RPM"));
-        assert_eq!(j["envelope"]["diagnosis"]["points_to"], "inner", "{}", j["envelope"]);
+        assert_eq!(
+            j["envelope"]["diagnosis"]["points_to"], "inner",
+            "{}",
+            j["envelope"]
+        );
     }
     let f = dir.join("105-false.mat");
     // --column picks a variable; an unknown one is refused with the list.
-    let mut args = vec!["envelope", "--in", f.to_str().unwrap(), "--sample-rate-hz", "12000", "--column", "X105_BA_time"];
+    let mut args = vec![
+        "envelope",
+        "--in",
+        f.to_str().unwrap(),
+        "--sample-rate-hz",
+        "12000",
+        "--column",
+        "X105_BA_time",
+    ];
     args.extend_from_slice(geometry);
     let o = bearing(&args);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("X105_DE_time, X105RPM"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("X105_DE_time, X105RPM"),
+        "{}",
+        stderr(&o)
+    );
     // Without the rate: refused, naming the flag.
     let mut args = vec!["envelope", "--in", f.to_str().unwrap()];
     args.extend_from_slice(geometry);
@@ -303,7 +366,13 @@ fn single_column_headerless_and_millisecond_files_are_read_as_written() {
         let f = dir.join(name);
         std::fs::write(&f, text).unwrap();
         let summary = dir.join(format!("{name}.json"));
-        let mut args = vec!["envelope", "--in", f.to_str().unwrap(), "--summary", summary.to_str().unwrap()];
+        let mut args = vec![
+            "envelope",
+            "--in",
+            f.to_str().unwrap(),
+            "--summary",
+            summary.to_str().unwrap(),
+        ];
         args.extend_from_slice(extra);
         args.extend_from_slice(&SKF_6205);
         let o = bearing(&args);
@@ -314,13 +383,24 @@ fn single_column_headerless_and_millisecond_files_are_read_as_written() {
     let one: String = x.iter().map(|v| format!("{v:e}\n")).collect();
     let (o, j) = run("one.txt", one.clone(), &["--sample-rate-hz", "12000"]);
     let j = j.unwrap_or_else(|| panic!("{}", stderr(&o)));
-    assert_eq!((j["samples"].as_u64(), j["sample_rate_hz"].as_f64()), (Some(12000), Some(fs)));
+    assert_eq!(
+        (j["samples"].as_u64(), j["sample_rate_hz"].as_f64()),
+        (Some(12000), Some(fs))
+    );
     assert_eq!(j["envelope"]["diagnosis"]["points_to"], "inner");
     let (o, _) = run("one-no-rate.txt", one, &[]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("give its sample rate with --sample-rate-hz"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("give its sample rate with --sample-rate-hz"),
+        "{}",
+        stderr(&o)
+    );
     // Headerless time and signal: every sample kept (before: the first was eaten).
-    let rows: String = x.iter().enumerate().map(|(k, v)| format!("{:.9},{v:e}\n", k as f64 / fs)).collect();
+    let rows: String = x
+        .iter()
+        .enumerate()
+        .map(|(k, v)| format!("{:.9},{v:e}\n", k as f64 / fs))
+        .collect();
     let (o, j) = run("headerless.csv", rows, &[]);
     let j = j.unwrap_or_else(|| panic!("{}", stderr(&o)));
     assert_eq!(j["samples"], 12000);
@@ -328,11 +408,18 @@ fn single_column_headerless_and_millisecond_files_are_read_as_written() {
     assert!(stderr(&o).contains("no header row"));
     // Milliseconds: before, read as seconds (a rate of 12 Hz, refused).
     let ms: String = std::iter::once("time_ms,acc\n".to_string())
-        .chain(x.iter().enumerate().map(|(k, v)| format!("{:.9},{v:e}\n", 1000.0 * k as f64 / fs)))
+        .chain(
+            x.iter()
+                .enumerate()
+                .map(|(k, v)| format!("{:.9},{v:e}\n", 1000.0 * k as f64 / fs)),
+        )
         .collect();
     let (o, j) = run("ms.csv", ms.clone(), &[]);
     let j = j.unwrap_or_else(|| panic!("{}", stderr(&o)));
-    assert!((j["sample_rate_hz"].as_f64().unwrap() - fs).abs() < 1e-6, "{j}");
+    assert!(
+        (j["sample_rate_hz"].as_f64().unwrap() - fs).abs() < 1e-6,
+        "{j}"
+    );
     assert_eq!(j["record"]["time_unit"], "ms");
     assert_eq!(j["envelope"]["diagnosis"]["points_to"], "inner");
     // An unknown unit is refused, never guessed.
@@ -353,14 +440,29 @@ fn a_baseline_file_turns_the_healthy_outer_verdict_into_no_defect() {
     let mut a = vec!["simulate", "--out", healthy.to_str().unwrap()];
     a.extend_from_slice(&speed);
     assert!(bearing(&a).status.success());
-    let mut a = vec!["simulate", "--out", inner.to_str().unwrap(), "--set", "defect_kind=inner", "--set", "defect_depth_um=20"];
+    let mut a = vec![
+        "simulate",
+        "--out",
+        inner.to_str().unwrap(),
+        "--set",
+        "defect_kind=inner",
+        "--set",
+        "defect_depth_um=20",
+    ];
     a.extend_from_slice(&speed);
     assert!(bearing(&a).status.success());
     let env = |input: &Path, base: Option<&Path>| -> serde_json::Value {
         let summary = dir.join("e.json");
         let mut a = vec![
-            "envelope", "--in", input.to_str().unwrap(), "--params", "paper/params.toml",
-            "--set", "speed_rpm=1200", "--summary", summary.to_str().unwrap(),
+            "envelope",
+            "--in",
+            input.to_str().unwrap(),
+            "--params",
+            "paper/params.toml",
+            "--set",
+            "speed_rpm=1200",
+            "--summary",
+            summary.to_str().unwrap(),
         ];
         if let Some(b) = base {
             a.extend(["--baseline", b.to_str().unwrap()]);
@@ -374,13 +476,20 @@ fn a_baseline_file_turns_the_healthy_outer_verdict_into_no_defect() {
     assert_eq!(d["points_to"], "none", "{d}");
     let d = env(&inner, Some(&healthy));
     assert_eq!(d["points_to"], "inner", "{d}");
-    assert!(d["families"]["inner"]["over_baseline_db"].as_f64().unwrap() >= 6.0, "{d}");
+    assert!(
+        d["families"]["inner"]["over_baseline_db"].as_f64().unwrap() >= 6.0,
+        "{d}"
+    );
 }
 
 #[test]
 fn the_contact_angle_and_the_material_are_set_by_keys() {
     let dir = scratch("keys");
-    let (_, j) = simulate(&dir, "angle", &["--set", "contact_angle_deg=40", "--duration-s", "0.3"]);
+    let (_, j) = simulate(
+        &dir,
+        "angle",
+        &["--set", "contact_angle_deg=40", "--duration-s", "0.3"],
+    );
     let f = &j["characteristic_frequencies"];
     assert_eq!(f["contact_angle_deg"], 40.0);
     // d cos a = 0.125 x 0.766: BPFO = 4 (1 - 0.0958) f_r at 280 rpm.
@@ -393,5 +502,8 @@ fn the_contact_angle_and_the_material_are_set_by_keys() {
     let o = bearing(&["params", "--set", "youngs_modulus_gpa=300"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("youngs_modulus_gpa = 300") && !text.contains("\nhertz_constant ="), "{text}");
+    assert!(
+        text.contains("youngs_modulus_gpa = 300") && !text.contains("\nhertz_constant ="),
+        "{text}"
+    );
 }

@@ -164,7 +164,8 @@ impl RotorBearing {
                 c_b,
                 // eq. (15), with the contact angle's cos a (1 for the paper's
                 // deep-groove bearing).
-                cage_ratio: 0.5 * (1.0 - d_b / d_p * p.bearing.contact_angle_deg.to_radians().cos()),
+                cage_ratio: 0.5
+                    * (1.0 - d_b / d_p * p.bearing.contact_angle_deg.to_radians().cos()),
                 contact_angle: p.bearing.contact_angle_deg.to_radians(),
                 base,
             },

@@ -131,8 +131,7 @@ pub fn read_series_at(
         table.finite(c)?;
     }
     let t: Vec<f64> = table.columns[it].iter().map(|x| x * seconds).collect();
-    let sample_rate_hz =
-        uniform_rate(&t).map_err(|e| format!("time column `{time_name}`: {e}"))?;
+    let sample_rate_hz = uniform_rate(&t).map_err(|e| format!("time column `{time_name}`: {e}"))?;
     let mut columns = table.columns;
     Ok(Series {
         time_name,
@@ -211,7 +210,9 @@ impl CsvTable {
                 .map(|n| n.trim().trim_matches('"').to_string())
                 .collect()
         } else {
-            (1..=first.split(',').count()).map(|k| k.to_string()).collect()
+            (1..=first.split(',').count())
+                .map(|k| k.to_string())
+                .collect()
         };
         let mut columns = vec![Vec::new(); names.len()];
         let mut lines = vec![];
@@ -385,8 +386,7 @@ mod tests {
             ("time", 0.001),
         ] {
             let text = format!("{name},x\n0,1\n{step},2\n{},3\n", 2.0 * step);
-            let s = read_series(&text, 10, None, None)
-                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            let s = read_series(&text, 10, None, None).unwrap_or_else(|e| panic!("{name}: {e}"));
             assert!((s.sample_rate_hz - 1000.0).abs() < 1e-6, "{name}: {s:?}");
         }
         for bad in ["t_min", "time_h", "t_sec"] {

@@ -492,7 +492,9 @@ impl EnvelopePeak {
 
     /// The primary name alone, `-` when unnamed.
     pub fn primary(&self) -> String {
-        self.labels.first().map_or("-".to_string(), ToString::to_string)
+        self.labels
+            .first()
+            .map_or("-".to_string(), ToString::to_string)
     }
 }
 
@@ -789,7 +791,19 @@ pub fn diagnose(
     for (kind, rate) in kinds.into_iter().zip(rates) {
         let lines = family_lines(kind, freqs, tol, f_max);
         if lines.is_empty() {
-            return None;
+            // Every line of it coincides with another family's at this resolution:
+            // it can be no verdict.
+            families.push(FamilyScore {
+                kind,
+                impact_rate_hz: rate,
+                lines: 0,
+                level: 0.0,
+                over_background_db: f64::NEG_INFINITY,
+                over_baseline_db: baseline.map(|_| f64::NEG_INFINITY),
+                line_gain_db: None,
+                floor_gain_db: None,
+            });
+            continue;
         }
         let n = lines.len() as f64;
         // Mean line energy, relative to the envelope's mean (for the background
@@ -828,7 +842,10 @@ pub fn diagnose(
                 / n
         };
         let gains = baseline.filter(|b| b.mean > 0.0).map(|b| {
-            let line_gain = db(energy(run, false).max(abs_floor), energy(b, false).max(abs_floor));
+            let line_gain = db(
+                energy(run, false).max(abs_floor),
+                energy(b, false).max(abs_floor),
+            );
             let floor_gain = db(local(run).max(abs_floor), local(b).max(abs_floor));
             let excess_gain = db(
                 excess(run).max(abs_floor),
@@ -851,7 +868,7 @@ pub fn diagnose(
     let mut order = [0usize, 1, 2];
     order.sort_by(|&a, &b| families[b].score_db().total_cmp(&families[a].score_db()));
     let (best, second) = (families[order[0]], families[order[1]]);
-    if best.score_db().is_nan() {
+    if best.score_db().is_nan() || best.lines == 0 {
         return None;
     }
     let has_baseline = best.over_baseline_db.is_some();
@@ -860,9 +877,8 @@ pub fn diagnose(
     } else {
         thresholds.alarm_no_baseline_db
     };
-    let alarmed = |f: &FamilyScore| {
-        f.score_db() >= alarm && f.over_background_db >= thresholds.prominence_db
-    };
+    let alarmed =
+        |f: &FamilyScore| f.score_db() >= alarm && f.over_background_db >= thresholds.prominence_db;
     let margin_db = best.score_db() - second.score_db();
     let verdict = if !alarmed(&best) {
         Verdict::NoDefect
@@ -1457,7 +1473,10 @@ mod tests {
                 baseline: Some(&base),
                 thresholds: Thresholds::default(),
             };
-            analyse_with(&am(a_o, a_i), fs, &freqs, &o).unwrap().diagnosis.unwrap()
+            analyse_with(&am(a_o, a_i), fs, &freqs, &o)
+                .unwrap()
+                .diagnosis
+                .unwrap()
         };
         let d = verdict(0.3, 0.3);
         assert!(d.margin_db.abs() < 0.1, "{d:?}");
@@ -1486,7 +1505,9 @@ mod tests {
         let (fs, n) = (25600.0, 25600);
         let mut s = 99u64;
         let mut noise = move || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
         let rec = |a_i: f64, noise: &mut dyn FnMut() -> f64| -> Vec<f64> {
@@ -1533,7 +1554,10 @@ mod tests {
                 ..Thresholds::default()
             },
         };
-        let d = analyse_with(&faulty, fs, &freqs, &o).unwrap().diagnosis.unwrap();
+        let d = analyse_with(&faulty, fs, &freqs, &o)
+            .unwrap()
+            .diagnosis
+            .unwrap();
         assert_eq!(d.verdict, Verdict::NoDefect, "{d:?}");
     }
 
@@ -1559,7 +1583,10 @@ mod tests {
             ..EnvelopeOptions::default()
         };
         let r = analyse_with(&x, fs, &freqs, &o).unwrap();
-        assert_eq!((r.band_method, r.kurtogram.is_none()), (BandMethod::Resonance, true));
+        assert_eq!(
+            (r.band_method, r.kurtogram.is_none()),
+            (BandMethod::Resonance, true)
+        );
     }
 
     #[test]
@@ -1573,7 +1600,13 @@ mod tests {
         assert_eq!(p.names(), "BPFO = f_vc (also BPFI − f_r, BSF − FTF)");
         assert_eq!(p.primary(), "BPFO = f_vc");
         // 2 BPFI is named, to the sixth harmonic.
-        assert_eq!(label_envelope_line(450.0, &f, 0.01)[0].to_string(), "2 BPFI");
-        assert_eq!(label_envelope_line(6.0 * 225.0, &f, 0.01)[0].to_string(), "6 BPFI");
+        assert_eq!(
+            label_envelope_line(450.0, &f, 0.01)[0].to_string(),
+            "2 BPFI"
+        );
+        assert_eq!(
+            label_envelope_line(6.0 * 225.0, &f, 0.01)[0].to_string(),
+            "6 BPFI"
+        );
     }
 }

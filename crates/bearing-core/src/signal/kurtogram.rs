@@ -97,7 +97,10 @@ pub fn kurtogram(signal: &[f64], sample_rate_hz: f64, min_width_hz: f64) -> Opti
     }
     let nyquist = 0.5 * sample_rate_hz;
     let mean = signal.iter().sum::<f64>() / n as f64;
-    let mut spec: Vec<Complex<f64>> = signal.iter().map(|&x| Complex::new(x - mean, 0.0)).collect();
+    let mut spec: Vec<Complex<f64>> = signal
+        .iter()
+        .map(|&x| Complex::new(x - mean, 0.0))
+        .collect();
     let mut planner = FftPlanner::new();
     planner.plan_fft_forward(n).process(&mut spec);
     let df = sample_rate_hz / n as f64;
@@ -142,7 +145,10 @@ pub fn kurtogram(signal: &[f64], sample_rate_hz: f64, min_width_hz: f64) -> Opti
         }
         levels.push(cells);
     }
-    Some(Kurtogram { levels, best: best? })
+    Some(Kurtogram {
+        levels,
+        best: best?,
+    })
 }
 
 #[cfg(test)]
@@ -167,13 +173,17 @@ mod tests {
     #[test]
     fn a_tone_has_kurtosis_minus_one_and_noise_zero() {
         // A constant modulus gives <|c|^4> = <|c|^2>^2: exactly -1 to rounding.
-        let c: Vec<Complex<f64>> = (0..100).map(|k| Complex::from_polar(2.0, 0.1 * f64::from(k))).collect();
+        let c: Vec<Complex<f64>> = (0..100)
+            .map(|k| Complex::from_polar(2.0, 0.1 * f64::from(k)))
+            .collect();
         assert!((complex_kurtosis(&c) + 1.0).abs() < 1e-12);
         // Circular Gaussian noise from a seeded Box-Muller: K = 0 with a standard error
         // of about sqrt(4 / n) / ... ~ 0.02 at n = 40000; 0.1 is five of them.
         let mut s = 12345u64;
         let mut u = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
         };
         let c: Vec<Complex<f64>> = (0..40000)

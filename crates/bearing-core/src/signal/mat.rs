@@ -177,9 +177,11 @@ pub fn read_mat(bytes: &[u8], max_bytes: u64) -> Result<Vec<MatVar>, String> {
         return Err("a MATLAB v7.3 file (HDF5): save it with -v7 or -v6".into());
     }
     if !bytes.starts_with(b"MATLAB 5.0 MAT-file") {
-        return Err("not a MATLAB level-5 MAT-file (its header text does not start with \
+        return Err(
+            "not a MATLAB level-5 MAT-file (its header text does not start with \
                     `MATLAB 5.0 MAT-file`)"
-            .into());
+                .into(),
+        );
     }
     let big = match &bytes[126..128] {
         b"IM" => false,
@@ -240,7 +242,10 @@ pub fn write_mat(vars: &[MatVar], compress: bool) -> Vec<u8> {
         e
     };
     for v in vars {
-        let mut m = element(MI_UINT32, &[6u32.to_le_bytes(), 0u32.to_le_bytes()].concat());
+        let mut m = element(
+            MI_UINT32,
+            &[6u32.to_le_bytes(), 0u32.to_le_bytes()].concat(),
+        );
         let dims: Vec<u8> = v
             .dims
             .iter()
@@ -288,7 +293,11 @@ mod tests {
     fn a_written_file_reads_back_bit_for_bit_compressed_or_not() {
         for compress in [false, true] {
             let bytes = write_mat(&cwru_like(), compress);
-            assert_eq!(read_mat(&bytes, 1 << 20).unwrap(), cwru_like(), "{compress}");
+            assert_eq!(
+                read_mat(&bytes, 1 << 20).unwrap(),
+                cwru_like(),
+                "{compress}"
+            );
         }
     }
 
@@ -339,7 +348,9 @@ mod tests {
 
     #[test]
     fn what_is_not_a_level_5_file_is_refused() {
-        assert!(read_mat(b"t,x\n0,1\n", 100).unwrap_err().contains("128-byte"));
+        assert!(read_mat(b"t,x\n0,1\n", 100)
+            .unwrap_err()
+            .contains("128-byte"));
         let mut v73 = b"MATLAB 7.3 MAT-file".to_vec();
         v73.resize(200, 0);
         assert!(read_mat(&v73, 100).unwrap_err().contains("v7.3"));
@@ -351,6 +362,8 @@ mod tests {
         assert!(read_mat(&bytes[..bytes.len() - 12], 1 << 20).is_err());
         // The decompression cap.
         let bytes = write_mat(&cwru_like(), true);
-        assert!(read_mat(&bytes, 16).unwrap_err().contains("more than 16 bytes"));
+        assert!(read_mat(&bytes, 16)
+            .unwrap_err()
+            .contains("more than 16 bytes"));
     }
 }

@@ -7,6 +7,6 @@ pub mod csv_series;
 pub mod envelope;
 pub mod kurtogram;
 pub mod mat;
-pub mod wav;
 pub mod spectrum;
+pub mod wav;
 pub mod zero_one;

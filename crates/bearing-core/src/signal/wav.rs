@@ -97,11 +97,21 @@ mod tests {
         // Integers to within half a step of the format (2^-(bits-1) / 2), float
         // to f32's rounding (6e-8 relative).
         let x = [0.5, -0.25, 0.125, -0.999, 0.0, 0.3];
-        for (bits, float) in [(8, false), (16, false), (24, false), (32, false), (32, true)] {
+        for (bits, float) in [
+            (8, false),
+            (16, false),
+            (24, false),
+            (32, false),
+            (32, true),
+        ] {
             let r = read_wav(&write_wav(&x, 2, 12000, bits, float), 100).unwrap();
             assert_eq!(r.sample_rate_hz, 12000.0);
             assert_eq!(r.channels.len(), 2);
-            let tol = if float { 1e-7 } else { 0.5 / 2f64.powi(i32::from(bits) - 1) + 1e-12 };
+            let tol = if float {
+                1e-7
+            } else {
+                0.5 / 2f64.powi(i32::from(bits) - 1) + 1e-12
+            };
             let interleaved: Vec<f64> = (0..3)
                 .flat_map(|k| [r.channels[0][k], r.channels[1][k]])
                 .collect();

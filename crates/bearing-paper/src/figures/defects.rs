@@ -21,6 +21,7 @@ use anyhow::{anyhow, Result};
 use bearing_core::config::Params;
 use bearing_core::dynamics::defect_scan::{self, AccelerationRecord, LinePoint, RecordSpec};
 use bearing_core::model::DefectKind;
+use bearing_core::signal::envelope::{analyse_with, EnvelopeOptions};
 use plotters::prelude::*;
 use serde::Deserialize;
 use serde_json::{json, Map, Value};
@@ -319,7 +320,20 @@ fn envelope_marks(
 pub fn fig22(ctx: &Ctx) -> Result<Rendered> {
     let s: CasesSpec = ctx.spec()?;
     let (max, rel) = (s.max_labels.unwrap_or(6), s.min_relative.unwrap_or(0.2));
-    let recs = records(ctx, &s)?;
+    let mut recs = records(ctx, &s)?;
+    // Each case judged against the healthy one (the same record without a spall),
+    // as `bearing simulate` judges against its healthy twin.
+    let healthy = recs
+        .iter()
+        .position(|(p, _)| kind_of(p) == DefectKind::None)
+        .map(|i| recs[i].1.acc.clone());
+    for (_, r) in &mut recs {
+        let options = EnvelopeOptions {
+            baseline: healthy.as_deref(),
+            ..EnvelopeOptions::default()
+        };
+        r.envelope = analyse_with(&r.acc, r.sample_rate_hz, &r.freqs, &options);
+    }
     let letters = ['a', 'b', 'c', 'd'];
     let pts: Vec<Vec<(f64, f64)>> = recs
         .iter()
@@ -365,7 +379,8 @@ pub fn fig22(ctx: &Ctx) -> Result<Rendered> {
         caption: format!(
             "Envelope spectra of the vertical acceleration at {} rpm (records of fig21), \
              lines labelled by the analysis as harmonics of BPFO (= f_vc: the outer ring is \
-             fixed), BPFI, BSF, FTF and f_r with their shaft or cage sidebands. {}. A healthy \
+             fixed), BPFI, BSF, FTF and f_r with their shaft or cage sidebands; each judged \
+             against the healthy record (the kurtogram's band of each record): {}. A healthy \
              bearing's VC vibration is at BPFO too: its level, not its place, tells it apart.",
             base.operating.speed_rpm,
             verdicts.join("; ")

@@ -22,6 +22,7 @@
 //! | fig21-fig23 | beyond the paper: localized defects, envelope analysis | [`defects`] |
 //! | fig24 | beyond the paper: the paper-profile regime map (committed data) | [`bifurcation`] |
 //! | fig25 | beyond the paper: the Campbell diagram (modes against speed) | [`campbell`] |
+//! | fig26, fig27 | beyond the paper: the kurtogram, the diagnosis benchmark's confusion matrix (committed runs) | [`diagnosis`] |
 //!
 //! The generators draw what [`crate::analysis`] measured; the drawing kits are
 //! [`render`] (canvas, font, text with subscripts, palette), [`plot`] (charts: axes,
@@ -200,7 +201,7 @@ const fn fig(
 }
 
 /// The registry: one id, one generator, in id order.
-static FIGURES: [Figure; 25] = [
+static FIGURES: [Figure; 27] = [
     fig(
         "fig01",
         "Fig. 1",
@@ -330,6 +331,18 @@ static FIGURES: [Figure; 25] = [
         "beyond the paper (modes)",
         "Campbell diagram: natural frequencies and excitation lines against speed",
         campbell::fig25,
+    ),
+    fig(
+        "fig26",
+        "beyond the paper (diagnosis)",
+        "Kurtogram of a spalled 6205: the envelope's band",
+        diagnosis::fig26,
+    ),
+    fig(
+        "fig27",
+        "beyond the paper (diagnosis)",
+        "Confusion matrix of the diagnosis benchmark (committed runs)",
+        diagnosis::fig27,
     ),
 ];
 
