@@ -109,7 +109,8 @@ pub struct LinePoint {
     pub impact_rate_hz: f64,
     /// Envelope amplitude there, m/s^2 (NaN when the record has no envelope).
     pub amplitude: f64,
-    /// The defect the envelope points to, if any (none for a tie).
+    /// The defect the envelope points to against the healthy twin at the same
+    /// speed, if any (none for a tie or no defect found).
     pub points_to: Option<DefectKind>,
     pub rhs_evals: u64,
 }
@@ -131,7 +132,21 @@ pub fn line_vs_speed(
             p.operating.speed_rpm = speed;
             let r = record(&p, spec)?;
             let f_d = impact_rate(kind, &r.freqs).unwrap_or(r.freqs.bpfo);
-            let (amplitude, points_to) = match &r.envelope {
+            // The verdict against the healthy twin at the same speed, as `bearing
+            // simulate` gives it (a healthy record is its own baseline).
+            let twin = if p.defect.defect_kind == DefectKind::None {
+                None
+            } else {
+                let mut h = p.clone();
+                h.defect.defect_kind = DefectKind::None;
+                Some(record(&h, spec)?.acc)
+            };
+            let options = envelope::EnvelopeOptions {
+                baseline: Some(twin.as_deref().unwrap_or(&r.acc)),
+                ..envelope::EnvelopeOptions::default()
+            };
+            let judged = envelope::analyse_with(&r.acc, r.sample_rate_hz, &r.freqs, &options);
+            let (amplitude, points_to) = match &judged {
                 Ok(a) => (
                     line_amplitude(&a.spectrum, f_d),
                     a.diagnosis
