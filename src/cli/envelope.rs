@@ -1,16 +1,13 @@
-//! `bearing envelope`: the envelope analysis of any CSV time series, simulated or
-//! measured, and the defect report `bearing simulate` adds to its output.
+//! `bearing envelope`: the envelope analysis and diagnosis of a record, simulated
+//! or measured (CSV or text, WAV, MATLAB .mat; see the command's help), and the
+//! defect report `bearing simulate` adds to its output, judged against the healthy
+//! twin it runs.
 //!
-//! The CSV: a header row of column names, then one row of numbers per sample,
-//! comma-separated (blank lines and lines starting with `#` are skipped). The time
-//! column, in seconds, is `--time-column`, or else the first column named `t_s`,
-//! `time_s`, `t` or `time` (any case), or else the first column; the samples must
-//! be uniformly spaced (each step within 1 % of the mean: a logger's jitter or the
-//! rounding of printed times, not gaps). The signal is `--column`, or else
-//! `ddv_m_per_s2` (the vertical acceleration `bearing simulate --out` writes), or
-//! else the first column after the time. The bearing's geometry and speed, which
-//! set FTF, BPFO, BPFI and BSF, come from the parameters (`--params`, `--set
-//! speed_rpm=...`), as for every command.
+//! The bearing's geometry and speed, which set FTF, BPFO, BPFI and BSF, come from
+//! the parameters (`--params`, `--set`); `envelope --in` refuses to run without
+//! them (the paper's bearing by default would give silently wrong frequencies) and
+//! states the geometry it used. The band comes from the kurtogram by default; the
+//! verdict's thresholds are flags ([`DiagnosisArgs`]).
 
 use super::{BadInput, ParamArgs, Result};
 use bearing_campaign::defect_report::{self as dr, envelope_spectrum_csv};

@@ -902,21 +902,30 @@ mod tests {
         app.export_to(&path).unwrap();
         let csv = std::fs::read_to_string(&path).unwrap();
         std::fs::remove_dir_all(dir).unwrap();
-        // The format of `bearing simulate --out`.
+        // The format of `bearing simulate --out`, accelerations included (issue 21).
+        let model = bearing_core::model::RotorBearing::from_params(&app.params);
         assert_eq!(
             csv,
-            report::time_series_csv(&app.run.as_ref().unwrap().steady)
+            report::time_series_with_acceleration_csv(&app.run.as_ref().unwrap().steady, &model)
         );
         let mut lines = csv.lines();
-        assert_eq!(lines.next(), Some("t_s,u_m,v_m,du_m_per_s,dv_m_per_s"));
-        assert_eq!(lines.next(), Some("0.000000000,1e-6,-5e-6,0e0,1e-3"));
+        assert_eq!(
+            lines.next(),
+            Some("t_s,u_m,v_m,du_m_per_s,dv_m_per_s,ddu_m_per_s2,ddv_m_per_s2")
+        );
+        assert!(lines
+            .next()
+            .unwrap()
+            .starts_with("0.000000000,1e-6,-5e-6,0e0,1e-3,"));
         let row: Vec<f64> = lines
             .next()
             .unwrap()
             .split(',')
             .map(|x| x.parse().unwrap())
             .collect();
-        assert_eq!(row, vec![0.001, 1e-6, -5e-6, 0.0, 1e-3]);
+        assert_eq!(row[..5], [0.001, 1e-6, -5e-6, 0.0, 1e-3]);
+        let acc = model.acceleration(0.001, &[1e-6, -5e-6, 0.0, 1e-3]);
+        assert_eq!(row[5..], acc);
         assert_eq!(lines.next(), None);
     }
 

@@ -6,8 +6,9 @@
 //! overwriting (see [`super::app`]); the messages name the absolute paths written.
 //!
 //! An export to `run.csv` writes four files:
-//! - `run.csv`: the steady state, the format of `bearing simulate --out`
-//!   ([`report::time_series_csv`]), so that every reader of those reads it;
+//! - `run.csv`: the steady state with the accelerations, the format of `bearing
+//!   simulate --out` ([`report::time_series_with_acceleration_csv`]), so that every
+//!   reader of those (`bearing envelope` among them) reads it;
 //! - `run-spectrum.csv`: `f_hz` and the amplitude spectrum of each of u, v, u', v'
 //!   (m, m/s);
 //! - `run-poincare.csv`: the section points (m, m/s) and whether each is one of
@@ -78,7 +79,11 @@ pub fn export_run(
     let path = absolute(path)?;
     let targets = export_targets(&path);
     let contents = [
-        report::time_series_csv(&run.steady),
+        // With the accelerations u'', v'' (the envelope's input), as `simulate --out`.
+        report::time_series_with_acceleration_csv(
+            &run.steady,
+            &bearing_core::model::RotorBearing::from_params(params),
+        ),
         spectrum_csv(params, run),
         poincare_csv(params, run),
         strip_csv(params, strip),

@@ -136,6 +136,7 @@ mod tests {
             ("pitch_diameter_mm", p.bearing.pitch_diameter_mm),
             ("ball_diameter_mm", p.bearing.ball_diameter_mm),
             ("gap_um", p.bearing.gap_um),
+            ("contact_angle_deg", p.bearing.contact_angle_deg),
             ("youngs_modulus_gpa", m.youngs_modulus_gpa),
             ("poisson_ratio", m.poisson_ratio),
             ("inner_groove_curvature", m.inner_groove_curvature),
