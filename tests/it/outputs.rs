@@ -247,12 +247,28 @@ fn data_written_to_dev_stdout_is_not_overwritten_by_the_report() {
     assert!(made.status.success(), "{}", stderr(&made));
     data_on_stdout_is_intact(
         &dir,
-        &["envelope", "--in", "run.csv", "--out", "/dev/stdout"],
+        &[
+            "envelope",
+            "--in",
+            "run.csv",
+            "--params",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/paper/params.toml"),
+            "--out",
+            "/dev/stdout",
+        ],
         "freq_hz,",
     );
     data_on_stdout_is_intact(
         &dir,
-        &["envelope", "--in", "run.csv", "--summary", "/dev/stdout"],
+        &[
+            "envelope",
+            "--in",
+            "run.csv",
+            "--params",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/paper/params.toml"),
+            "--summary",
+            "/dev/stdout",
+        ],
         "{",
     );
     let mut args = vec!["simulate"];

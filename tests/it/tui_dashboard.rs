@@ -385,7 +385,7 @@ fn export_writes_run_spectrum_poincare_and_strip_with_the_parameters() {
     prompt_path(&mut app, 'x', &path);
     assert_eq!(app.mode(), &Mode::Normal);
     let run = std::fs::read_to_string(&path).unwrap();
-    assert!(run.starts_with("t_s,u_m,v_m,du_m_per_s,dv_m_per_s\n"));
+    assert!(run.starts_with("t_s,u_m,v_m,du_m_per_s,dv_m_per_s,ddu_m_per_s2,ddv_m_per_s2\n"));
     for (name, columns, rows) in [
         (
             "run-spectrum.csv",

@@ -853,12 +853,18 @@ pub fn diagnose(
             );
             (excess_gain, line_gain, floor_gain)
         });
+        // The lines' energy above the background, over it: 0 dB for lines that are
+        // all background, whatever their number.
+        let above: f64 = lines
+            .iter()
+            .map(|&f| ((line_at(env, f, tol) / run.mean).powi(2) - bg * bg).max(0.0))
+            .sum();
         families.push(FamilyScore {
             kind,
             impact_rate_hz: rate,
             lines: lines.len(),
             level: e.sqrt(),
-            over_background_db: db(e.max(floor), (bg * bg).max(floor)),
+            over_background_db: db(above + (bg * bg).max(floor), (bg * bg).max(floor)),
             over_baseline_db: gains.map(|(x, _, _)| x),
             line_gain_db: gains.map(|(_, l, _)| l),
             floor_gain_db: gains.map(|(_, _, f)| f),

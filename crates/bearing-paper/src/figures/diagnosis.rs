@@ -75,7 +75,7 @@ pub fn fig26(ctx: &Ctx) -> Result<Rendered> {
             "level": k.best.level,
             "kurtosis": k.best.kurtosis,
             "verdict_without_baseline": verdict,
-            "solver": rec.stats.to_string(),
+            "rhs_evals": rec.stats.rhs_evals,
         })
         .as_object()
         .cloned()
