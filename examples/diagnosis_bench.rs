@@ -210,7 +210,9 @@ fn main() {
             };
             let a = analyse_with(&x, spec.sample_rate_hz, &freqs, &options).expect("analysable");
             let d = a.diagnosis.as_ref();
-            let called = d.and_then(|d| d.called()).map_or("undecided", |k| k.name());
+            let called = d
+                .and_then(bearing_core::signal::envelope::Diagnosis::called)
+                .map_or("undecided", |k| k.name());
             let score = |k: usize| {
                 d.and_then(|d| d.families[k].over_baseline_db)
                     .unwrap_or(f64::NAN)

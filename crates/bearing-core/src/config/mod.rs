@@ -862,6 +862,13 @@ fn clip_lines(message: &str) -> String {
         .join("\n")
 }
 
+/// Whether a value that defaults to 0 is at its default (serde's
+/// `skip_serializing_if`).
+#[allow(clippy::trivially_copy_pass_by_ref)]
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -927,11 +934,4 @@ mod tests {
             "{err}"
         );
     }
-}
-
-/// Whether a value that defaults to 0 is at its default (serde's
-/// `skip_serializing_if`).
-#[allow(clippy::trivially_copy_pass_by_ref)]
-fn is_zero(x: &f64) -> bool {
-    *x == 0.0
 }

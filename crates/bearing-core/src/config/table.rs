@@ -87,7 +87,7 @@ pub fn key_list_text() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::{ContactModel, DefectKind, Material, ParamError, Params};
+    use crate::config::{ContactModel, DefectKind, Material, Params};
 
     #[test]
     fn every_key_is_once_and_fully_described() {

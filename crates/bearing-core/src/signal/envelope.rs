@@ -780,7 +780,7 @@ pub fn diagnose(
     let env = run.spectrum;
     let tol = LABEL_TOL_BINS * env.df;
     let f_max = envelope_top(freqs).min(env.freq.last().copied().unwrap_or(0.0));
-    if !(run.mean > 0.0) {
+    if run.mean.is_nan() || run.mean <= 0.0 {
         return None;
     }
     let bg = background(env, tol, f_max) / run.mean;

@@ -65,7 +65,7 @@ fn tree(nyquist_hz: f64, min_width_hz: f64) -> Vec<(f64, usize)> {
             out.push((f64::from(k), binary));
         }
         // The 1/3 level between k and k + 1: 3 2^(k-1) bands, from k = 1 (3 bands).
-        if k >= 1 && k < MAX_LEVEL {
+        if (1..MAX_LEVEL).contains(&k) {
             let third = 3usize << (k - 1);
             if nyquist_hz / third as f64 >= min_width_hz {
                 out.push((f64::from(k) + 3f64.log2() - 1.0, third));

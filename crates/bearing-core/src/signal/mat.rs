@@ -100,7 +100,8 @@ impl<'a> Cursor<'a> {
     }
 }
 
-/// `data` of element type `ty` as f64s.
+/// `data` of element type `ty` as f64s (64-bit integers beyond 2^53 rounded).
+#[allow(clippy::cast_lossless, clippy::cast_precision_loss)]
 fn numbers(ty: u32, data: &[u8], big: bool) -> Result<Vec<f64>, String> {
     macro_rules! conv {
         ($t:ty, $n:expr) => {
