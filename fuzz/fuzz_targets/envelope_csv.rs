@@ -8,12 +8,13 @@
 //! - an accepted series has finite samples within ±MAX_ABS_SAMPLE, at most 4096 of
 //!   them, and a finite positive rate;
 //! - an analysis that succeeds has finite spectrum amplitudes, finite scores, and a
-//!   diagnosis that names a kind only with a margin of at least DECISIVE_MARGIN.
+//!   diagnosis that names a kind only with a margin of at least its thresholds'
+//!   margin_db, at or above its alarm.
 
 #![no_main]
 
 use bearing_core::signal::csv_series::read_series;
-use bearing_core::signal::envelope::{analyse, Band, DECISIVE_MARGIN, MAX_ABS_SAMPLE};
+use bearing_core::signal::envelope::{analyse, Band, MAX_ABS_SAMPLE};
 use bearing_core::model::CharacteristicFrequencies;
 use libfuzzer_sys::fuzz_target;
 
@@ -36,8 +37,11 @@ fuzz_target!(|data: &[u8]| {
         };
         assert!(a.spectrum.amp.iter().all(|x| x.is_finite()));
         if let Some(d) = &a.diagnosis {
-            assert!(d.scores.iter().all(|(_, x)| x.is_finite()));
-            assert_eq!(d.points_to().is_some(), d.margin >= DECISIVE_MARGIN);
+            assert!(d.families.iter().all(|f| !f.score_db().is_nan()));
+            if d.points_to().is_some() {
+                assert!(d.margin_db >= d.thresholds.margin_db);
+                assert!(d.families.iter().any(|f| f.score_db() >= d.alarm_db()));
+            }
         }
     }
 });
