@@ -7,7 +7,7 @@ use crate::convert::json_to_py;
 use crate::errors::{bad_argument, OrPyErr};
 use crate::long_run::{run_long, stopped_err, Control};
 use crate::params::PyParams;
-use bearing_campaign::defect_report::SimulateReport;
+use bearing_campaign::defect_report::{self, SimulateReport};
 use bearing_campaign::map::{self, Axis, MapRow, MapSpec};
 use bearing_campaign::{limits, report};
 use bearing_core::config::Params;
@@ -16,6 +16,7 @@ use bearing_core::dynamics::steady::{self, SteadyRun};
 use bearing_core::dynamics::sweep::{self, Direction, PointResult, SweepParameter, SweepSpec};
 use bearing_core::dynamics::{classify::Regime, Outcome};
 use bearing_core::model::RotorBearing;
+use bearing_core::signal::envelope::{BandChoice, Thresholds};
 use bearing_paper::claims::{self, ClaimSet, Readings};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -208,20 +209,27 @@ pub fn simulate_py(
             !c.stopped()
         })?;
         let run = match outcome {
-            Outcome::Completed(run) => Some(run),
-            Outcome::Interrupted { .. } => None,
+            Outcome::Completed(run) => run,
+            Outcome::Interrupted { .. } => return Ok(None),
         };
-        Ok::<_, bearing_core::dynamics::AnalysisError>(run.map(|run| {
-            let acc: Vec<[f64; 2]> = run
-                .steady
-                .t
-                .iter()
-                .zip(&run.steady.states)
-                .map(|(&t, y)| model.acceleration(t, y))
-                .collect();
-            let defects = SimulateReport::of(&model, &run);
-            (run, acc, defects)
-        }))
+        // The command line's diagnosis: its default band and thresholds, against the
+        // healthy twin.
+        let twin = defect_report::healthy_twin_acceleration(&p, &spec)?;
+        let acc: Vec<[f64; 2]> = run
+            .steady
+            .t
+            .iter()
+            .zip(&run.steady.states)
+            .map(|(&t, y)| model.acceleration(t, y))
+            .collect();
+        let defects = SimulateReport::of(
+            &model,
+            &run,
+            twin.as_deref(),
+            BandChoice::default(),
+            Thresholds::default(),
+        );
+        Ok::<_, bearing_core::dynamics::AnalysisError>(Some((run, acc, defects)))
     })?
     .or_py()?
     .ok_or_else(stopped_err)?;

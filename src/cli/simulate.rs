@@ -2,8 +2,7 @@
 //! bearing's defect frequencies and the envelope analysis of the acceleration.
 
 use super::*;
-use bearing_campaign::defect_report::SimulateReport;
-use bearing_campaign::report;
+use bearing_campaign::{defect_report, report};
 use bearing_core::dynamics::steady;
 
 #[derive(Debug, Args)]
@@ -38,10 +37,14 @@ pub struct SimulateArgs {
     /// the defect frequencies FTF, BPFO, BPFI, BSF and the envelope analysis of v''.
     #[arg(long, value_name = "FILE")]
     pub summary: Option<PathBuf>,
+    #[command(flatten)]
+    pub diagnosis: envelope::DiagnosisArgs,
 }
 
 pub fn simulate(a: SimulateArgs) -> Result<()> {
     let params = a.params.resolve()?;
+    let band = a.diagnosis.choice()?;
+    let thresholds = a.diagnosis.thresholds()?;
     let model = bearing_core::model::RotorBearing::from_params(&params);
     let (spec, raised) = limits::steady_spec(
         &model,
@@ -70,7 +73,10 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
         eprintln!("note: {note}");
     }
     let csv = ids[0].map(|_| report::time_series_with_acceleration_csv(&run.steady, &model));
-    let defects = SimulateReport::of(&model, &run);
+    let twin_acc = defect_report::healthy_twin_acceleration(&params, &spec)
+        .map_err(|e| Failure::context(e, "the healthy twin's simulation failed"))?;
+    let defects =
+        defect_report::SimulateReport::of(&model, &run, twin_acc.as_deref(), band, thresholds);
     let summary = ids[1]
         .map(|_| {
             let mut j = report::summary_json(&params, &spec, &run);
@@ -85,6 +91,6 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
         .collect();
     outputs.commit(&contents)?;
     eprintln!("{}", report::summary_text(&run));
-    eprintln!("{}", defects.text(envelope::SIMULATE_PRINTED_LINES));
+    eprintln!("{}", defects.text(envelope::PRINTED_LINES));
     Ok(())
 }

@@ -87,7 +87,7 @@ pub fn key_list_text() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::{ContactModel, DefectKind, Material, ParamError, Params};
+    use crate::config::{ContactModel, DefectKind, Material, Params};
 
     #[test]
     fn every_key_is_once_and_fully_described() {
@@ -136,6 +136,7 @@ mod tests {
             ("pitch_diameter_mm", p.bearing.pitch_diameter_mm),
             ("ball_diameter_mm", p.bearing.ball_diameter_mm),
             ("gap_um", p.bearing.gap_um),
+            ("contact_angle_deg", p.bearing.contact_angle_deg),
             ("youngs_modulus_gpa", m.youngs_modulus_gpa),
             ("poisson_ratio", m.poisson_ratio),
             ("inner_groove_curvature", m.inner_groove_curvature),
@@ -163,12 +164,17 @@ mod tests {
             (p.bearing.hertz_constant, p.bearing.material.is_none()),
             (Some(2e9), true)
         );
-        assert!(matches!(
-            param("poisson_ratio")
-                .unwrap()
-                .set(&mut p, Value::Real(0.3)),
-            Err(ParamError::NoMaterial(_))
-        ));
+        // A material key switches it back, from bearing steel.
+        param("poisson_ratio")
+            .unwrap()
+            .set(&mut p, Value::Real(0.28))
+            .unwrap();
+        let m = p.bearing.material.clone().unwrap();
+        assert_eq!(p.bearing.hertz_constant, None);
+        assert_eq!(
+            (m.poisson_ratio, m.youngs_modulus_gpa),
+            (0.28, Material::BEARING_STEEL.youngs_modulus_gpa)
+        );
         let model = param("model").unwrap();
         model.set(&mut p, Value::Choice("traditional")).unwrap();
         assert_eq!(p.operating.model, ContactModel::Traditional);

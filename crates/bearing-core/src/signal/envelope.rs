@@ -54,19 +54,45 @@
 //! VC frequency `f_vc` (the outer ring is fixed), and with the paper's bearing
 //! `BPFI - f_r = BPFO` exactly (BPFO + BPFI = N f_r).
 //!
+//! # The band
+//!
+//! By default ([`BandChoice::Kurtogram`]) the band is the fast kurtogram's most
+//! impulsive band ([`super::kurtogram`], Antoni 2007) among those at least
+//! `2 f_top` wide; [`BandChoice::Resonance`] keeps the rule above; a band may be
+//! given. Every analysis states the band, how it was chosen and the spectral
+//! kurtosis of its complex envelope.
+//!
 //! # Diagnosis
 //!
-//! [`diagnose`] scores each defect by the sum of the envelope amplitudes at the
-//! first [`DIAGNOSIS_HARMONICS`] harmonics of its impact rate, `f_d` = BPFO
-//! (outer), BPFI (inner), `2 BSF` (ball: it strikes both races), each read as the
-//! largest bin within [`LABEL_TOL_BINS`] bins, and names the highest. It names the
-//! family the lines point to, not whether a defect is there: in this model the
-//! healthy bearing's VC vibration is itself at BPFO, and a healthy run's envelope
-//! points there too (measured at 1200 rpm, paper set: BPFO line 0.82 of the mean
-//! envelope, as with a spall). Telling a spall from VC vibration takes the level
-//! against a healthy baseline (a spall raised the acceleration tenfold there).
+//! [`diagnose`] reads three families of lines ([`family_lines`]): the outer race's
+//! `k BPFO`; the inner race's `k BPFI ± m f_r`; the ball's `k 2BSF ± m FTF` and the
+//! cage's `m FTF` (the spalled ball carried through the load zone), `k = 1..=`
+//! [`DIAGNOSIS_HARMONICS`], `m <=` [`MAX_SIDEBAND`]; a line lying within
+//! [`LABEL_TOL_BINS`] bins of another family's harmonic is dropped from the family
+//! (it cannot tell the two apart). Each line is the largest bin within
+//! [`LABEL_TOL_BINS`]; a family's level is its mean line energy. Two measures:
+//!
+//! - over the background: the lines' energy above the square of the spectrum's
+//!   median amplitude up to `f_top` (summed, so that lines that are only
+//!   background add nothing), plus that square, over it, dB; a family below
+//!   [`Thresholds::prominence_db`] has no lines at all;
+//! - over a baseline (a healthy record of the same machine at the same operating
+//!   point, demodulated in the band chosen on the record): the lines' energy above
+//!   the floor around each (the median from 2 to 12 tolerances away) over the
+//!   baseline's, or over the baseline's floor where it has no line, dB (floored at
+//!   1e-8 of the envelope's mean squared, so that noise-free records stay finite).
+//!
+//! The verdict compares the families by the second measure when there is a
+//! baseline, else by the first: no family at the alarm ([`Thresholds::alarm_db`],
+//! or [`Thresholds::alarm_no_baseline_db`] without baseline) is "no defect found";
+//! the highest at the alarm and [`Thresholds::margin_db`] above the runner-up is
+//! named; closer is "undecided (A vs B)". Without a baseline a healthy bearing of
+//! this model points to the outer race: its VC vibration is at BPFO. With one, the
+//! healthy run compared with itself or with its own noise gives no defect:
+//! `bearing simulate` runs the healthy twin for that.
 
 use crate::model::{CharacteristicFrequencies, DefectKind};
+use crate::signal::kurtogram::{complex_kurtosis, kurtogram, Kurtogram};
 use crate::signal::spectrum::{
     amplitude_spectrum, find_peaks, Spectrum, LABEL_MAX_ORDER, LABEL_TOL_BINS,
 };
@@ -109,10 +135,6 @@ pub const MIN_SEPARATION_BINS: f64 = 3.0;
 /// holds only frequencies below `B`, and a band of a bin or two holds no lines
 /// (what it gives is round-off noise).
 pub const MIN_BAND_BINS: f64 = 4.0;
-
-/// The margin a verdict needs: the winning score at least 1.05 times the
-/// runner-up's; closer is a tie, reported as undecided (A vs B).
-pub const DECISIVE_MARGIN: f64 = 1.05;
 
 /// The band must hold signal: the envelope's RMS at least this fraction of the
 /// signal's (mean removed). Below, the band holds round-off only, and no line in it
@@ -183,6 +205,14 @@ pub enum EnvelopeError {
         MIN_BAND_BINS
     )]
     NarrowBand { lo_hz: f64, hi_hz: f64, df_hz: f64 },
+    #[error(
+        "no kurtogram band: the envelope needs a band at least {min_width_hz:.1} Hz wide \
+         (twice the highest line the diagnosis reads), wider than the Nyquist frequency \
+         {nyquist_hz} Hz; sample faster, or give --band resonance or LO:HI"
+    )]
+    NoKurtogramBand { min_width_hz: f64, nyquist_hz: f64 },
+    #[error("the baseline: {0}")]
+    Baseline(String),
 }
 
 impl Band {
@@ -445,13 +475,26 @@ pub struct EnvelopePeak {
 }
 
 impl EnvelopePeak {
-    /// `BPFO = f_vc / BPFI − f_r`, or `-` when unnamed.
+    /// The primary name (the simplest) and, after it, the alternatives that
+    /// coincide with it within the resolution: `BPFO = f_vc (also BPFI − f_r, BSF −
+    /// FTF)`; `-` when unnamed. Harmonics are named up to [`MAX_HARMONIC`],
+    /// sidebands up to [`MAX_SIDEBAND`].
     pub fn names(&self) -> String {
-        if self.labels.is_empty() {
+        let Some((first, rest)) = self.labels.split_first() else {
             return "-".to_string();
+        };
+        if rest.is_empty() {
+            return first.to_string();
         }
-        let names: Vec<String> = self.labels.iter().map(ToString::to_string).collect();
-        names.join(" / ")
+        let alt: Vec<String> = rest.iter().map(ToString::to_string).collect();
+        format!("{first} (also {})", alt.join(", "))
+    }
+
+    /// The primary name alone, `-` when unnamed.
+    pub fn primary(&self) -> String {
+        self.labels
+            .first()
+            .map_or("-".to_string(), ToString::to_string)
     }
 }
 
@@ -475,83 +518,441 @@ pub fn envelope_peaks(
         .collect()
 }
 
-/// What the envelope spectrum points to.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Diagnosis {
-    /// The defect with the highest score.
-    pub kind: DefectKind,
-    /// The defect with the second highest.
-    pub runner_up: DefectKind,
-    /// Its impact rate f_d, Hz.
-    pub impact_rate_hz: f64,
-    /// Score of each defect: sum of the envelope amplitudes at f_d, 2 f_d, 3 f_d.
-    pub scores: [(DefectKind, f64); 3],
-    /// The winning score over the runner-up's (infinite if that is 0).
-    pub margin: f64,
+/// The thresholds of a verdict (module docs, "Diagnosis"), in dB of line energy.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Thresholds {
+    /// A family must stand this far above the envelope spectrum's background
+    /// (its median) to be a line at all: 6 dB, twice the noise floor's amplitude.
+    pub prominence_db: f64,
+    /// Against a healthy baseline: the family this far above the baseline's level
+    /// of the same lines raises the alarm (6 dB: the amplitude doubled, ISO
+    /// 20816's step from one zone to the next is about as large).
+    pub alarm_db: f64,
+    /// Without a baseline: the family this far above the background raises it
+    /// (20 dB: ten times the noise floor's amplitude, a line no reader misses).
+    pub alarm_no_baseline_db: f64,
+    /// The winner must lead the runner-up by this much, else "undecided (A vs B)".
+    pub margin_db: f64,
 }
 
-impl Diagnosis {
-    /// Whether the highest score wins by [`DECISIVE_MARGIN`] at least; else a tie.
-    pub fn decided(&self) -> bool {
-        self.margin >= DECISIVE_MARGIN
-    }
-
-    /// The defect the lines point to, when decided.
-    pub fn points_to(&self) -> Option<DefectKind> {
-        self.decided().then_some(self.kind)
-    }
-
-    /// `outer`, or `undecided (outer vs inner)` for a tie.
-    pub fn verdict(&self) -> String {
-        if self.decided() {
-            self.kind.name().to_string()
-        } else {
-            format!(
-                "undecided ({} vs {})",
-                self.kind.name(),
-                self.runner_up.name()
-            )
+impl Default for Thresholds {
+    fn default() -> Self {
+        Thresholds {
+            prominence_db: 6.0,
+            alarm_db: 6.0,
+            alarm_no_baseline_db: 20.0,
+            margin_db: 3.0,
         }
     }
 }
 
-/// The defect the envelope spectrum `env` points to (module docs); `None` when no
-/// impact rate lies inside the spectrum or every score is 0.
-pub fn diagnose(env: &Spectrum, freqs: &CharacteristicFrequencies) -> Option<Diagnosis> {
-    let rates = [
-        (DefectKind::Outer, freqs.bpfo),
-        (DefectKind::Inner, freqs.bpfi),
-        (DefectKind::Ball, freqs.ball_defect()),
-    ];
-    let tol = LABEL_TOL_BINS * env.df;
-    let line = |f: f64| -> f64 {
-        let lo = env.freq.partition_point(|&g| g < f - tol);
-        let hi = env.freq.partition_point(|&g| g <= f + tol);
-        env.amp[lo..hi].iter().copied().fold(0.0, f64::max)
+/// The margin a verdict needs by default, dB ([`Thresholds::margin_db`]).
+pub const DECISIVE_MARGIN_DB: f64 = 3.0;
+
+/// One defect family's level in the envelope spectrum (module docs, "Diagnosis").
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FamilyScore {
+    pub kind: DefectKind,
+    /// Its impact rate f_d, Hz: BPFO, BPFI or 2 BSF.
+    pub impact_rate_hz: f64,
+    /// Lines read (those shared with another family's carriers dropped).
+    pub lines: usize,
+    /// RMS of the lines, over the envelope's mean (a modulation depth, no unit).
+    pub level: f64,
+    /// The lines' energy above the background (the spectrum's median), plus the
+    /// background's, over the background's, dB: 0 dB when no line stands out.
+    pub over_background_db: f64,
+    /// What the verdict reads against a baseline: the family's mean line energy
+    /// above the local floor around each line, over the baseline's (or, where the
+    /// baseline has no line there, over the baseline's floor), absolute, in the
+    /// same band, dB.
+    pub over_baseline_db: Option<f64>,
+    /// Mean line energy over the baseline's at the same lines, dB.
+    pub line_gain_db: Option<f64>,
+    /// The local floor's energy around the lines over the baseline's, dB.
+    pub floor_gain_db: Option<f64>,
+}
+
+impl FamilyScore {
+    /// What the verdict compares: over the baseline if there is one, else over the
+    /// background.
+    pub fn score_db(&self) -> f64 {
+        self.over_baseline_db.unwrap_or(self.over_background_db)
+    }
+}
+
+/// What the envelope says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Verdict {
+    /// No family passes the alarm.
+    NoDefect,
+    /// Two families pass it within the margin: the higher first.
+    Undecided(DefectKind, DefectKind),
+    /// One family passes it and leads the others by the margin.
+    Defect(DefectKind),
+}
+
+/// What the envelope spectrum points to, and why.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Diagnosis {
+    pub verdict: Verdict,
+    /// The family with the highest score (named whatever the verdict).
+    pub kind: DefectKind,
+    /// The family with the second highest.
+    pub runner_up: DefectKind,
+    /// The highest family's impact rate, Hz.
+    pub impact_rate_hz: f64,
+    /// Outer, inner, ball.
+    pub families: [FamilyScore; 3],
+    /// The highest score over the runner-up's, dB.
+    pub margin_db: f64,
+    /// Whether the scores are over a healthy baseline.
+    pub baseline: bool,
+    pub thresholds: Thresholds,
+}
+
+impl Diagnosis {
+    /// Whether one defect is named.
+    pub fn decided(&self) -> bool {
+        matches!(self.verdict, Verdict::Defect(_))
+    }
+
+    /// The defect named, if one is.
+    pub fn points_to(&self) -> Option<DefectKind> {
+        match self.verdict {
+            Verdict::Defect(k) => Some(k),
+            _ => None,
+        }
+    }
+
+    /// `outer`, `no defect found`, or `undecided (outer vs inner)`.
+    pub fn verdict(&self) -> String {
+        match self.verdict {
+            Verdict::Defect(k) => k.name().to_string(),
+            Verdict::NoDefect => "no defect found".to_string(),
+            Verdict::Undecided(a, b) => format!("undecided ({} vs {})", a.name(), b.name()),
+        }
+    }
+
+    /// The kind the verdict names, `none` for no defect, `None` when undecided: what a
+    /// confusion matrix counts.
+    pub fn called(&self) -> Option<DefectKind> {
+        match self.verdict {
+            Verdict::Defect(k) => Some(k),
+            Verdict::NoDefect => Some(DefectKind::None),
+            Verdict::Undecided(..) => None,
+        }
+    }
+
+    /// The alarm in force, dB.
+    pub fn alarm_db(&self) -> f64 {
+        if self.baseline {
+            self.thresholds.alarm_db
+        } else {
+            self.thresholds.alarm_no_baseline_db
+        }
+    }
+}
+
+/// The lines of a defect's family, Hz (module docs): harmonics `k f_d`, `k = 1..=`
+/// [`DIAGNOSIS_HARMONICS`], with their sidebands `± m M`, `m = 1..=`
+/// [`MAX_SIDEBAND`] for the inner race (`M = f_r`) and the ball (`M = FTF`), and for
+/// the ball the cage's own harmonics `m FTF`, `m = 1..=3`; without the lines that lie
+/// within `tol_hz` of another family's harmonic, the ball's without those on the
+/// inner race's comb `BPFI + j f_r` (any whole `j`: the shaft harmonics too), and
+/// without those at or below `tol_hz` or above `f_max_hz`.
+pub fn family_lines(
+    kind: DefectKind,
+    freqs: &CharacteristicFrequencies,
+    tol_hz: f64,
+    f_max_hz: f64,
+) -> Vec<f64> {
+    let rate = |k: DefectKind| match k {
+        DefectKind::Outer => freqs.bpfo,
+        DefectKind::Inner => freqs.bpfi,
+        DefectKind::Ball => freqs.ball_defect(),
+        DefectKind::None => f64::NAN,
     };
-    let scores = rates.map(|(kind, f_d)| {
-        let s: f64 = (1..=DIAGNOSIS_HARMONICS)
-            .map(|k| line(f64::from(k) * f_d))
-            .sum();
-        (kind, s)
+    let (modulator, orders) = match kind {
+        DefectKind::Inner => (freqs.f_r, MAX_SIDEBAND),
+        DefectKind::Ball => (freqs.ftf, MAX_SIDEBAND),
+        _ => (0.0, 0),
+    };
+    let mut lines = vec![];
+    for k in 1..=DIAGNOSIS_HARMONICS {
+        for m in -orders..=orders {
+            lines.push(f64::from(k) * rate(kind) + f64::from(m) * modulator);
+        }
+    }
+    if kind == DefectKind::Ball {
+        lines.extend((1..=3).map(|m| f64::from(m) * freqs.ftf));
+    }
+    let others: Vec<f64> = [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball]
+        .into_iter()
+        .filter(|&o| o != kind)
+        .flat_map(|o| (1..=DIAGNOSIS_HARMONICS).map(move |k| f64::from(k) * rate(o)))
+        .collect();
+    // An inner-race spall's envelope is a comb of lines f_r apart through BPFI
+    // (BPFI + j f_r for every j, the shaft harmonics among them, as the spall turns
+    // through the load zone): the ball's cage lines and sidebands that fall on that
+    // comb cannot tell a ball from an inner race, and are dropped from the ball's
+    // family (measured: without this, inner spalls of the 6205 at 900 rpm read as
+    // ball through BPFI - 5 f_r, near FTF).
+    let on_inner_comb = |f: f64| {
+        let r = freqs.f_r;
+        let near = |g: f64| (g - f).abs() <= tol_hz;
+        r > 0.0 && {
+            let j = ((f - freqs.bpfi) / r).round();
+            near(freqs.bpfi + j * r) || near((f / r).round() * r)
+        }
+    };
+    lines.retain(|&f| {
+        f > tol_hz
+            && f <= f_max_hz
+            && others.iter().all(|&o| (o - f).abs() > tol_hz)
+            && !(kind == DefectKind::Ball && on_inner_comb(f))
     });
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| scores[b].1.total_cmp(&scores[a].1));
-    let (best, second) = (scores[order[0]], scores[order[1]]);
-    if best.1.is_nan() || best.1 <= 0.0 {
+    lines
+}
+
+/// The largest bin of `env` within `tol` of `f`.
+fn line_at(env: &Spectrum, f: f64, tol: f64) -> f64 {
+    let lo = env.freq.partition_point(|&g| g < f - tol);
+    let hi = env.freq.partition_point(|&g| g <= f + tol);
+    env.amp[lo..hi].iter().copied().fold(0.0, f64::max)
+}
+
+/// The background of an envelope spectrum: the median amplitude from `tol` to
+/// `f_max`, where the lines are few among the bins.
+fn background(env: &Spectrum, tol: f64, f_max: f64) -> f64 {
+    let mut a: Vec<f64> = env
+        .freq
+        .iter()
+        .zip(&env.amp)
+        .filter(|(f, _)| **f > tol && **f <= f_max)
+        .map(|(_, a)| *a)
+        .collect();
+    if a.is_empty() {
+        return 0.0;
+    }
+    a.sort_by(f64::total_cmp);
+    a[a.len() / 2]
+}
+
+/// The floor of `env` around the line at `f`: the median of the bins from 2 to 12
+/// tolerances away on either side.
+fn local_floor(env: &Spectrum, f: f64, tol: f64) -> f64 {
+    let mut a: Vec<f64> = env
+        .freq
+        .iter()
+        .zip(&env.amp)
+        .filter(|(g, _)| {
+            let d = (**g - f).abs();
+            d > 2.0 * tol && d <= 12.0 * tol && **g > tol
+        })
+        .map(|(_, a)| *a)
+        .collect();
+    if a.is_empty() {
+        return 0.0;
+    }
+    a.sort_by(f64::total_cmp);
+    a[a.len() / 2]
+}
+
+/// An envelope spectrum, its envelope's mean and its background: what a family's
+/// level is read from, for the record and for its baseline alike.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvelopeLevels<'a> {
+    pub spectrum: &'a Spectrum,
+    /// The envelope's mean: the lines are read relative to it.
+    pub mean: f64,
+}
+
+/// The defect the envelope spectrum points to (module docs, "Diagnosis"), against
+/// `baseline` (the same analysis of a healthy record in the same band) if given;
+/// `None` when no family has a line inside the spectrum or the envelope is 0.
+pub fn diagnose(
+    run: &EnvelopeLevels,
+    baseline: Option<&EnvelopeLevels>,
+    freqs: &CharacteristicFrequencies,
+    thresholds: Thresholds,
+) -> Option<Diagnosis> {
+    let env = run.spectrum;
+    let tol = LABEL_TOL_BINS * env.df;
+    let f_max = envelope_top(freqs).min(env.freq.last().copied().unwrap_or(0.0));
+    if run.mean.is_nan() || run.mean <= 0.0 {
         return None;
     }
+    let bg = background(env, tol, f_max) / run.mean;
+    let kinds = [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball];
+    let rates = [freqs.bpfo, freqs.bpfi, freqs.ball_defect()];
+    let db = |num: f64, den: f64| 10.0 * (num / den).log10();
+    let mut families = Vec::with_capacity(3);
+    for (kind, rate) in kinds.into_iter().zip(rates) {
+        let lines = family_lines(kind, freqs, tol, f_max);
+        if lines.is_empty() {
+            // Every line of it coincides with another family's at this resolution:
+            // it can be no verdict.
+            families.push(FamilyScore {
+                kind,
+                impact_rate_hz: rate,
+                lines: 0,
+                level: 0.0,
+                over_background_db: f64::NEG_INFINITY,
+                over_baseline_db: baseline.map(|_| f64::NEG_INFINITY),
+                line_gain_db: None,
+                floor_gain_db: None,
+            });
+            continue;
+        }
+        let n = lines.len() as f64;
+        // Mean line energy, relative to the envelope's mean (for the background
+        // ratio, where it cancels) or absolute (against a baseline).
+        let energy = |s: &EnvelopeLevels, relative: bool| -> f64 {
+            let scale = if relative { s.mean } else { 1.0 };
+            lines
+                .iter()
+                .map(|&f| (line_at(s.spectrum, f, tol) / scale).powi(2))
+                .sum::<f64>()
+                / n
+        };
+        let local = |s: &EnvelopeLevels| -> f64 {
+            lines
+                .iter()
+                .map(|&f| local_floor(s.spectrum, f, tol).powi(2))
+                .sum::<f64>()
+                / n
+        };
+        let e = energy(run, true);
+        // A floor of a ten-thousandth of the mean envelope keeps the ratios finite
+        // for a record without noise (a simulated healthy run has no line at all
+        // where a spall's family lies).
+        let floor = 1e-8;
+        let abs_floor = floor * run.mean * run.mean;
+        // The lines' energy above the floor around them: a continuum that merely
+        // rose under a family's frequencies is no line of it.
+        let excess = |s: &EnvelopeLevels| -> f64 {
+            lines
+                .iter()
+                .map(|&f| {
+                    (line_at(s.spectrum, f, tol).powi(2) - local_floor(s.spectrum, f, tol).powi(2))
+                        .max(0.0)
+                })
+                .sum::<f64>()
+                / n
+        };
+        let gains = baseline.filter(|b| b.mean > 0.0).map(|b| {
+            let line_gain = db(
+                energy(run, false).max(abs_floor),
+                energy(b, false).max(abs_floor),
+            );
+            let floor_gain = db(local(run).max(abs_floor), local(b).max(abs_floor));
+            let excess_gain = db(
+                excess(run).max(abs_floor),
+                excess(b).max(local(b)).max(abs_floor),
+            );
+            (excess_gain, line_gain, floor_gain)
+        });
+        // The lines' energy above the background, over it: 0 dB for lines that are
+        // all background, whatever their number.
+        let above: f64 = lines
+            .iter()
+            .map(|&f| ((line_at(env, f, tol) / run.mean).powi(2) - bg * bg).max(0.0))
+            .sum();
+        families.push(FamilyScore {
+            kind,
+            impact_rate_hz: rate,
+            lines: lines.len(),
+            level: e.sqrt(),
+            over_background_db: db(above + (bg * bg).max(floor), (bg * bg).max(floor)),
+            over_baseline_db: gains.map(|(x, _, _)| x),
+            line_gain_db: gains.map(|(_, l, _)| l),
+            floor_gain_db: gains.map(|(_, _, f)| f),
+        });
+    }
+    let families: [FamilyScore; 3] = families.try_into().expect("three families");
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| families[b].score_db().total_cmp(&families[a].score_db()));
+    let (best, second) = (families[order[0]], families[order[1]]);
+    if best.score_db().is_nan() || best.lines == 0 {
+        return None;
+    }
+    let has_baseline = best.over_baseline_db.is_some();
+    let alarm = if has_baseline {
+        thresholds.alarm_db
+    } else {
+        thresholds.alarm_no_baseline_db
+    };
+    let alarmed =
+        |f: &FamilyScore| f.score_db() >= alarm && f.over_background_db >= thresholds.prominence_db;
+    let margin_db = best.score_db() - second.score_db();
+    let verdict = if !alarmed(&best) {
+        Verdict::NoDefect
+    } else if margin_db >= thresholds.margin_db {
+        Verdict::Defect(best.kind)
+    } else {
+        Verdict::Undecided(best.kind, second.kind)
+    };
     Some(Diagnosis {
-        kind: best.0,
-        runner_up: second.0,
-        impact_rate_hz: rates[order[0]].1,
-        scores,
-        margin: if second.1 > 0.0 {
-            best.1 / second.1
-        } else {
-            f64::INFINITY
-        },
+        verdict,
+        kind: best.kind,
+        runner_up: second.kind,
+        impact_rate_hz: best.impact_rate_hz,
+        families,
+        margin_db,
+        baseline: has_baseline,
+        thresholds,
     })
+}
+
+/// How the band was chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BandMethod {
+    /// The fast kurtogram's most impulsive band ([`super::kurtogram`]).
+    Kurtogram,
+    /// The most energetic band above the forcing lines ([`auto_band`]).
+    Resonance,
+    /// Given by the user.
+    Given,
+    /// Taken from the record a baseline is compared with.
+    Baseline,
+}
+
+impl BandMethod {
+    pub fn name(self) -> &'static str {
+        match self {
+            BandMethod::Kurtogram => "kurtogram",
+            BandMethod::Resonance => "resonance",
+            BandMethod::Given => "given",
+            BandMethod::Baseline => "baseline",
+        }
+    }
+}
+
+/// Which band to demodulate.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum BandChoice {
+    /// The kurtogram's band; the resonance rule when the kurtogram offers none
+    /// (`--band auto`).
+    Auto,
+    /// The kurtogram's band, refused when it offers none.
+    #[default]
+    Kurtogram,
+    /// The resonance rule ([`auto_band`]).
+    Resonance,
+    /// This band.
+    Given(Band),
+}
+
+/// What [`analyse_with`] is asked.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EnvelopeOptions<'a> {
+    pub band: BandChoice,
+    /// A healthy record at the same rate to compare the families with, in the band
+    /// chosen on the record.
+    pub baseline: Option<&'a [f64]>,
+    pub thresholds: Thresholds,
 }
 
 /// One envelope analysis of a signal: the band used, the envelope spectrum, its
@@ -559,9 +960,18 @@ pub fn diagnose(env: &Spectrum, freqs: &CharacteristicFrequencies) -> Option<Dia
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvelopeAnalysis {
     pub band: Band,
+    pub band_method: BandMethod,
+    /// Spectral kurtosis of the band's complex envelope, whatever chose it.
+    pub band_kurtosis: f64,
+    /// The kurtogram, when it chose the band.
+    pub kurtogram: Option<Kurtogram>,
     pub spectrum: Spectrum,
+    /// The envelope's mean (the lines are read relative to it).
+    pub envelope_mean: f64,
     pub peaks: Vec<EnvelopePeak>,
     pub diagnosis: Option<Diagnosis>,
+    /// The baseline's envelope spectrum in the same band, if there was one.
+    pub baseline_spectrum: Option<Spectrum>,
 }
 
 /// Lines reported by [`analyse`], and their floor relative to the strongest.
@@ -600,18 +1010,22 @@ fn check_resolution(
     Ok(())
 }
 
-/// Envelope analysis of `signal` at `sample_rate_hz` for a bearing with the
-/// frequencies `freqs`: in `band`, or the automatic band ([`auto_band`]) if `None`.
-/// Refused: fewer than 16 samples, a sample that is not finite or beyond
-/// [`MAX_ABS_SAMPLE`], a rate outside [`SAMPLE_RATE_RANGE_HZ`], a shaft that does not
-/// turn, a record too short to tell the impact rates apart
-/// ([`MIN_SEPARATION_BINS`]), a band narrower than [`MIN_BAND_BINS`].
+/// Envelope analysis of `signal` in `band`, or the default band choice
+/// ([`BandChoice::Kurtogram`]) if `None`, without a baseline: [`analyse_with`].
 pub fn analyse(
     signal: &[f64],
     sample_rate_hz: f64,
     freqs: &CharacteristicFrequencies,
     band: Option<Band>,
 ) -> Result<EnvelopeAnalysis, EnvelopeError> {
+    let options = EnvelopeOptions {
+        band: band.map_or(BandChoice::Auto, BandChoice::Given),
+        ..EnvelopeOptions::default()
+    };
+    analyse_with(signal, sample_rate_hz, freqs, &options)
+}
+
+fn check_record(signal: &[f64], sample_rate_hz: f64) -> Result<(), EnvelopeError> {
     if signal.len() < 16 {
         return Err(EnvelopeError::TooShort(signal.len()));
     }
@@ -624,43 +1038,112 @@ pub fn analyse(
             rate_hz: sample_rate_hz,
         });
     }
+    Ok(())
+}
+
+/// Envelope analysis of `signal` at `sample_rate_hz` for a bearing with the
+/// frequencies `freqs`, as `options` asks (module docs).
+/// Refused: fewer than 16 samples, a sample that is not finite or beyond
+/// [`MAX_ABS_SAMPLE`], a rate outside [`SAMPLE_RATE_RANGE_HZ`], a shaft that does not
+/// turn, a record too short to tell the impact rates apart
+/// ([`MIN_SEPARATION_BINS`]), a band narrower than [`MIN_BAND_BINS`], a baseline of
+/// another length.
+pub fn analyse_with(
+    signal: &[f64],
+    sample_rate_hz: f64,
+    freqs: &CharacteristicFrequencies,
+    options: &EnvelopeOptions,
+) -> Result<EnvelopeAnalysis, EnvelopeError> {
+    check_record(signal, sample_rate_hz)?;
+    if let Some(b) = options.baseline {
+        check_record(b, sample_rate_hz).map_err(|e| EnvelopeError::Baseline(e.to_string()))?;
+    }
     check_resolution(signal.len(), sample_rate_hz, freqs)?;
     let nyquist = 0.5 * sample_rate_hz;
     let df = sample_rate_hz / signal.len() as f64;
-    let band = match band {
-        Some(b) if b.lo_hz >= nyquist => {
+    let min_width = 2.0 * envelope_top(freqs);
+    let mut kg = None;
+    let (band, band_method) = match options.band {
+        BandChoice::Given(b) if b.lo_hz >= nyquist => {
             return Err(EnvelopeError::AboveNyquist {
                 lo_hz: b.lo_hz,
                 hi_hz: b.hi_hz,
                 nyquist_hz: nyquist,
             })
         }
-        Some(b) if b.hi_hz.min(nyquist) - b.lo_hz < MIN_BAND_BINS * df => {
+        BandChoice::Given(b) if b.hi_hz.min(nyquist) - b.lo_hz < MIN_BAND_BINS * df => {
             return Err(EnvelopeError::NarrowBand {
                 lo_hz: b.lo_hz,
                 hi_hz: b.hi_hz,
                 df_hz: df,
             })
         }
-        Some(b) => b,
-        None => auto_band(&amplitude_spectrum(signal, sample_rate_hz), freqs)?,
+        BandChoice::Given(b) => (b, BandMethod::Given),
+        BandChoice::Resonance => (
+            auto_band(&amplitude_spectrum(signal, sample_rate_hz), freqs)?,
+            BandMethod::Resonance,
+        ),
+        BandChoice::Kurtogram | BandChoice::Auto => {
+            match kurtogram(signal, sample_rate_hz, min_width) {
+                Some(k) => {
+                    let b = k.best.band;
+                    kg = Some(k);
+                    (b, BandMethod::Kurtogram)
+                }
+                None if options.band == BandChoice::Auto => (
+                    auto_band(&amplitude_spectrum(signal, sample_rate_hz), freqs)?,
+                    BandMethod::Resonance,
+                ),
+                None => {
+                    return Err(EnvelopeError::NoKurtogramBand {
+                        min_width_hz: min_width,
+                        nyquist_hz: nyquist,
+                    })
+                }
+            }
+        }
     };
-    let env = envelope(signal, sample_rate_hz, band);
+    let z = analytic_signal(signal, sample_rate_hz, band);
+    let band_kurtosis = complex_kurtosis(&z);
+    let env: Vec<f64> = z.iter().map(|z| z.norm()).collect();
+    let n = signal.len();
+    let envelope_mean = env.iter().sum::<f64>() / n as f64;
     let spectrum = amplitude_spectrum(&env, sample_rate_hz);
     let peaks = envelope_peaks(&spectrum, freqs, REPORTED_PEAKS, REPORTED_MIN_RELATIVE);
     let rms = |x: &mut dyn Iterator<Item = f64>, n: usize| {
         (x.map(|v| v * v).sum::<f64>() / n as f64).sqrt()
     };
-    let n = signal.len();
     let mean = signal.iter().sum::<f64>() / n as f64;
     let signal_rms = rms(&mut signal.iter().map(|x| x - mean), n);
     let holds_signal = rms(&mut env.iter().copied(), n) > MIN_BAND_LEVEL * signal_rms;
-    let diagnosis = holds_signal.then(|| diagnose(&spectrum, freqs)).flatten();
+    let baseline = options.baseline.map(|b| {
+        let e = envelope(b, sample_rate_hz, band);
+        let m = e.iter().sum::<f64>() / e.len() as f64;
+        (amplitude_spectrum(&e, sample_rate_hz), m)
+    });
+    let diagnosis = holds_signal
+        .then(|| {
+            let base = baseline.as_ref().map(|(s, m)| EnvelopeLevels {
+                spectrum: s,
+                mean: *m,
+            });
+            let run = EnvelopeLevels {
+                spectrum: &spectrum,
+                mean: envelope_mean,
+            };
+            diagnose(&run, base.as_ref(), freqs, options.thresholds)
+        })
+        .flatten();
     Ok(EnvelopeAnalysis {
         band,
+        band_method,
+        band_kurtosis,
+        kurtogram: kg,
         spectrum,
+        envelope_mean,
         peaks,
         diagnosis,
+        baseline_spectrum: baseline.map(|(s, _)| s),
     })
 }
 
@@ -847,8 +1330,8 @@ mod tests {
             let x = ringing(rate, 5000.0, &[(100.0, 20.0)], fs, n);
             let a = analyse(&x, fs, &freqs, None).unwrap();
             let d = a.diagnosis.unwrap();
-            assert_eq!(d.kind, kind, "{d:?}");
-            assert!(d.margin > 2.0, "{d:?}");
+            assert_eq!(d.points_to(), Some(kind), "{d:?}");
+            assert!(d.margin_db > 6.0, "{d:?}");
             assert!(
                 (a.peaks[0].freq_hz - rate).abs() < 0.02 * a.spectrum.df,
                 "{:?}",
@@ -973,8 +1456,10 @@ mod tests {
 
     #[test]
     fn a_tie_is_undecided() {
-        // Equal lines at BPFO and BPFI (an AM tone at each): margin 1.00, a tie,
-        // named with both; 10 % stronger BPFO lines decide.
+        // AM lines at BPFO and BPFI, 0.1 each in the baseline: both tripled is a
+        // tie (both +9.5 dB, margin 0), named with both; BPFO six times and BPFI
+        // three times decide (+15.6 against +9.5 dB), 3.3 and 3 times do not (+10.4
+        // against +9.5 dB): the margin is 3 dB.
         let freqs = paper_bearing_at(6000.0);
         let (fs, n) = (25600.0, 25600);
         let am = |a_o: f64, a_i: f64| -> Vec<f64> {
@@ -987,24 +1472,147 @@ mod tests {
                 })
                 .collect()
         };
-        let b = Some(band(3000.0, 7000.0));
-        let d = analyse(&am(0.3, 0.3), fs, &freqs, b)
-            .unwrap()
-            .diagnosis
-            .unwrap();
-        assert!((d.margin - 1.0).abs() < 1e-6, "{d:?}");
+        let base = am(0.1, 0.1);
+        let verdict = |a_o, a_i| {
+            let o = EnvelopeOptions {
+                band: BandChoice::Given(band(3000.0, 7000.0)),
+                baseline: Some(&base),
+                thresholds: Thresholds::default(),
+            };
+            analyse_with(&am(a_o, a_i), fs, &freqs, &o)
+                .unwrap()
+                .diagnosis
+                .unwrap()
+        };
+        let d = verdict(0.3, 0.3);
+        assert!(d.margin_db.abs() < 0.1, "{d:?}");
         assert!(!d.decided() && d.points_to().is_none(), "{d:?}");
+        assert_eq!(d.called(), None);
         let v = d.verdict();
         assert!(
             v == "undecided (outer vs inner)" || v == "undecided (inner vs outer)",
             "{v}"
         );
-        let d = analyse(&am(0.33, 0.3), fs, &freqs, b)
+        assert!(!verdict(0.33, 0.3).decided());
+        let d = verdict(0.6, 0.3);
+        assert!(d.margin_db > DECISIVE_MARGIN_DB, "{d:?}");
+        assert_eq!(d.points_to(), Some(DefectKind::Outer));
+        assert_eq!(d.verdict(), "outer");
+    }
+
+    #[test]
+    fn against_a_baseline_only_what_grew_is_named() {
+        // A "healthy" record with BPFO lines (the VC vibration of this model) and
+        // noise; the faulty one adds BPFI lines. Without a baseline the healthy
+        // record points to outer (its BPFO lines stand 20 dB out); against itself,
+        // or against a record of other noise, no defect; the faulty record against
+        // the healthy names inner, and the healthy against the faulty nothing.
+        let freqs = paper_bearing_at(6000.0);
+        let (fs, n) = (25600.0, 25600);
+        let mut s = 99u64;
+        let mut noise = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let rec = |a_i: f64, noise: &mut dyn FnMut() -> f64| -> Vec<f64> {
+            (0..n)
+                .map(|k| {
+                    let t = f64::from(k) / fs;
+                    (1.0 + 0.5 * (2.0 * PI * freqs.bpfo * t).cos()
+                        + a_i * (2.0 * PI * freqs.bpfi * t).cos())
+                        * (2.0 * PI * 5000.0 * t).cos()
+                        + 0.3 * noise()
+                })
+                .collect()
+        };
+        let healthy = rec(0.0, &mut noise);
+        let healthy2 = rec(0.0, &mut noise);
+        let faulty = rec(0.3, &mut noise);
+        let b = BandChoice::Given(band(3000.0, 7000.0));
+        let judge = |x: &[f64], base: Option<&[f64]>| {
+            let o = EnvelopeOptions {
+                band: b,
+                baseline: base,
+                thresholds: Thresholds::default(),
+            };
+            analyse_with(x, fs, &freqs, &o).unwrap().diagnosis.unwrap()
+        };
+        let d = judge(&healthy, None);
+        assert_eq!(d.points_to(), Some(DefectKind::Outer), "{d:?}");
+        for base in [&healthy, &healthy2] {
+            let d = judge(&healthy, Some(base));
+            assert_eq!(d.verdict, Verdict::NoDefect, "{d:?}");
+            assert_eq!(d.verdict(), "no defect found");
+            assert_eq!(d.called(), Some(DefectKind::None));
+        }
+        let d = judge(&faulty, Some(&healthy));
+        assert_eq!(d.points_to(), Some(DefectKind::Inner), "{d:?}");
+        assert!(d.families[1].over_baseline_db.unwrap() > 6.0, "{d:?}");
+        assert_eq!(judge(&healthy, Some(&faulty)).verdict, Verdict::NoDefect);
+        // A stricter alarm than the growth turns the verdict into no defect.
+        let o = EnvelopeOptions {
+            band: b,
+            baseline: Some(&healthy),
+            thresholds: Thresholds {
+                alarm_db: 59.0,
+                ..Thresholds::default()
+            },
+        };
+        let d = analyse_with(&faulty, fs, &freqs, &o)
             .unwrap()
             .diagnosis
             .unwrap();
-        assert!(d.margin > DECISIVE_MARGIN, "{d:?}");
-        assert_eq!(d.points_to(), Some(DefectKind::Outer));
-        assert_eq!(d.verdict(), "outer");
+        assert_eq!(d.verdict, Verdict::NoDefect, "{d:?}");
+    }
+
+    #[test]
+    fn the_default_band_is_the_kurtograms_and_is_stated() {
+        // The impulse train of the test above under strong low lines: the kurtogram
+        // chooses a band holding the 3 kHz resonance, and says so.
+        let (fs, n) = (20480.0, 20480);
+        let x = ringing(37.3, 3000.0, &[(50.0, 50.0), (175.0, 50.0)], fs, n);
+        let freqs = paper_bearing_at(3000.0);
+        let a = analyse(&x, fs, &freqs, None).unwrap();
+        assert_eq!(a.band_method, BandMethod::Kurtogram);
+        // Above the forcing lines (the impacts' sharp onsets reach far above the
+        // resonance, so the band may lie above it), and the rate is the top line.
+        assert!(a.band.lo_hz > 175.0, "{:?}", a.band);
+        assert!((a.peaks[0].freq_hz - 37.3).abs() < 0.05, "{:?}", a.peaks[0]);
+        let k = a.kurtogram.as_ref().unwrap();
+        assert_eq!(k.best.band, a.band);
+        assert!((a.band_kurtosis - k.best.kurtosis).abs() < 1e-9 * k.best.kurtosis.abs().max(1.0));
+        // The resonance rule is kept as an option.
+        let o = EnvelopeOptions {
+            band: BandChoice::Resonance,
+            ..EnvelopeOptions::default()
+        };
+        let r = analyse_with(&x, fs, &freqs, &o).unwrap();
+        assert_eq!(
+            (r.band_method, r.kurtogram.is_none()),
+            (BandMethod::Resonance, true)
+        );
+    }
+
+    #[test]
+    fn one_name_first_and_the_coinciding_ones_after_it() {
+        let f = paper_bearing_at(3000.0);
+        let p = EnvelopePeak {
+            freq_hz: 175.0,
+            amplitude: 1.0,
+            labels: label_envelope_line(175.0, &f, 0.01),
+        };
+        assert_eq!(p.names(), "BPFO = f_vc (also BPFI − f_r, BSF − FTF)");
+        assert_eq!(p.primary(), "BPFO = f_vc");
+        // 2 BPFI is named, to the sixth harmonic.
+        assert_eq!(
+            label_envelope_line(450.0, &f, 0.01)[0].to_string(),
+            "2 BPFI"
+        );
+        assert_eq!(
+            label_envelope_line(6.0 * 225.0, &f, 0.01)[0].to_string(),
+            "6 BPFI"
+        );
     }
 }
