@@ -118,6 +118,8 @@ fn inputs() -> &'static Path {
                 "envelope",
                 "--in",
                 "spall.csv",
+                "--params",
+                concat!(env!("CARGO_MANIFEST_DIR"), "/paper/params.toml"),
                 "--set",
                 "speed_rpm=6000",
                 "--out",
