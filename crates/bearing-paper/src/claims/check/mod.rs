@@ -497,7 +497,7 @@ impl Check {
             } => {
                 positive("min_relative", *min_relative)?;
                 match max_relative {
-                    Some(max) if !(max > min_relative) => Err(format!(
+                    Some(max) if max.is_nan() || max <= min_relative => Err(format!(
                         "`max_relative` = {max} must be above `min_relative` = {min_relative}"
                     )),
                     _ => Ok(()),
