@@ -61,10 +61,13 @@ if plot:
     out.mkdir(exist_ok=True)
     fig.savefig(out / "fig07_python.png", dpi=120, bbox_inches="tight")
 
-# %% A defect: a 20 µm deep spall on the inner race, seen by an accelerometer.
+# %% A defect: a 20 µm deep spall on the inner race, seen by an accelerometer, and
+# judged against the healthy bearing's record (the baseline a measurement lacks and
+# the model gives).
 spall = b.Params.paper().with_(defect_kind="inner", defect_depth_um=20)
 run = b.simulate(spall)
-env = b.envelope(run.ddv, run.sample_rate_hz, spall)
+healthy = b.simulate(spall.with_(defect_kind="none"))
+env = b.envelope(run.ddv, run.sample_rate_hz, spall, baseline=healthy.ddv)
 freqs = env.summary["characteristic_frequencies"]
 print(f"BPFO = {freqs['bpfo_hz']:.2f} Hz, BPFI = {freqs['bpfi_hz']:.2f} Hz, "
       f"band {env.band[0]:.0f}-{env.band[1]:.0f} Hz")

@@ -66,13 +66,17 @@ __all__ = [
 ]
 
 
-def envelope(signal, sample_rate_hz, params, *, band=None, unit="m_per_s2"):
+def envelope(signal, sample_rate_hz, params, *, band=None, baseline=None, unit="m_per_s2"):
     """Envelope analysis of ``signal`` (any 1-D sequence of numbers) sampled at
     ``sample_rate_hz``, for the bearing and speed of ``params``, as ``bearing
-    envelope`` makes it; ``band=(lo, hi)`` in Hz, or automatic."""
+    envelope`` makes it; ``band=(lo, hi)`` in Hz, or the kurtogram's;
+    ``baseline``, a healthy record at the same rate to judge the defect families
+    against (``bearing envelope --baseline``)."""
     x = _np.ascontiguousarray(signal, dtype=_np.float64)
     if x.ndim != 1:
         e = ParameterError(f"signal = an array of shape {x.shape}: allowed: a 1-D sequence of samples")
         e.parameter, e.value, e.allowed = "signal", str(x.shape), "a 1-D sequence of samples"
         raise e
-    return _envelope(x, float(sample_rate_hz), params, band=band, unit=unit)
+    if baseline is not None:
+        baseline = _np.ascontiguousarray(baseline, dtype=_np.float64)
+    return _envelope(x, float(sample_rate_hz), params, band=band, baseline=baseline, unit=unit)

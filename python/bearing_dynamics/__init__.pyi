@@ -22,6 +22,7 @@ def envelope(
     params: Params,
     *,
     band: Optional[Tuple[float, float]] = None,
+    baseline: Optional[Sequence[float]] = None,
     unit: str = "m_per_s2",
 ) -> EnvelopeResult:
     """Envelope analysis of any 1-D sequence of samples, as `bearing envelope` makes it."""

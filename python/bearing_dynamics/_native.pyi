@@ -212,6 +212,7 @@ def envelope(
     params: Params,
     *,
     band: Optional[Tuple[float, float]] = None,
+    baseline: Optional[npt.NDArray[np.float64]] = None,
     unit: str = "m_per_s2",
 ) -> EnvelopeResult:
     """Envelope analysis and defect diagnosis (the package's `envelope` takes any

@@ -8,7 +8,9 @@ use crate::errors::OrPyErr;
 use crate::params::PyParams;
 use bearing_campaign::defect_report as dr;
 use bearing_core::model::RotorBearing;
-use bearing_core::signal::envelope::{analyse, Band, Diagnosis, EnvelopeAnalysis};
+use bearing_core::signal::envelope::{
+    analyse_with, Band, BandChoice, Diagnosis, EnvelopeAnalysis, EnvelopeOptions,
+};
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -56,25 +58,40 @@ impl PyEnvelope {
 }
 
 /// Envelope analysis of `signal` sampled at `sample_rate_hz`, for the bearing and
-/// speed of `params`; `band` = (lo, hi) in Hz, or automatic. `unit` names the
+/// speed of `params`; `band` = (lo, hi) in Hz, or the kurtogram's (the command
+/// line's default); `baseline`, a healthy record at the same rate, to judge the
+/// defect families against (as `bearing envelope --baseline`). `unit` names the
 /// signal's unit in the summary's keys.
 #[pyfunction]
-#[pyo3(name = "envelope", signature = (signal, sample_rate_hz, params, *, band = None, unit = "m_per_s2"))]
+#[pyo3(name = "envelope", signature = (signal, sample_rate_hz, params, *, band = None, baseline = None, unit = "m_per_s2"))]
 pub fn envelope_py(
     py: Python<'_>,
     signal: PyReadonlyArray1<'_, f64>,
     sample_rate_hz: f64,
     params: &PyParams,
     band: Option<(f64, f64)>,
+    baseline: Option<PyReadonlyArray1<'_, f64>>,
     unit: &str,
 ) -> PyResult<PyEnvelope> {
-    let band = band.map(|(lo, hi)| Band::new(lo, hi)).transpose().or_py()?;
+    let band = match band {
+        Some((lo, hi)) => BandChoice::Given(Band::new(lo, hi).or_py()?),
+        None => BandChoice::default(),
+    };
+    let baseline: Option<Vec<f64>> = baseline.map(|b| {
+        b.as_slice()
+            .map_or_else(|_| b.to_vec().unwrap_or_default(), <[f64]>::to_vec)
+    });
     let freqs = RotorBearing::from_params(&params.inner).characteristic_frequencies();
     let x = signal
         .as_slice()
         .map_or_else(|_| signal.to_vec().unwrap_or_default(), <[f64]>::to_vec);
+    let options = EnvelopeOptions {
+        band,
+        baseline: baseline.as_deref(),
+        ..EnvelopeOptions::default()
+    };
     let analysis = py
-        .detach(|| analyse(&x, sample_rate_hz, &freqs, band))
+        .detach(|| analyse_with(&x, sample_rate_hz, &freqs, &options))
         .or_py()?;
     let mut j = serde_json::json!({
         "samples": x.len(),

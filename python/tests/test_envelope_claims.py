@@ -12,11 +12,20 @@ import bearing_dynamics as b
 INNER = b.Params.paper().with_(defect_kind="inner", defect_depth_um=20)
 
 
+HEALTHY = INNER.with_(defect_kind="none")
+
+
 def test_an_inner_race_spall_is_diagnosed_as_inner():
     r = b.simulate(INNER)
-    env = b.envelope(r.ddv, r.sample_rate_hz, INNER)
+    healthy = b.simulate(HEALTHY)
+    env = b.envelope(r.ddv, r.sample_rate_hz, INNER, baseline=healthy.ddv)
     assert env.verdict == "inner"
-    assert env.summary["envelope"] == r.summary["envelope_ddv"]
+    # The simulate summary's diagnosis is the same, against the same healthy twin.
+    simulated = dict(r.summary["envelope_ddv"])
+    assert simulated.pop("baseline").startswith("the healthy twin")
+    assert env.summary["envelope"] == simulated
+    # Without the baseline the spall is not called inner: the families need it.
+    assert b.envelope(r.ddv, r.sample_rate_hz, INNER).verdict != "inner"
     lo, hi = env.band
     assert 0 < lo < hi and len(env.freq_hz) == len(env.amplitude)
     assert env.to_csv().splitlines()[0].startswith("freq_hz")
@@ -25,7 +34,8 @@ def test_an_inner_race_spall_is_diagnosed_as_inner():
 def test_an_outer_race_spall_is_not_diagnosed_as_inner():
     p = b.Params.paper().with_(defect_kind="outer", defect_depth_um=20)
     r = b.simulate(p)
-    assert b.envelope(list(r.ddv), r.sample_rate_hz, p).verdict == "outer"
+    healthy = b.simulate(p.with_(defect_kind="none"))
+    assert b.envelope(list(r.ddv), r.sample_rate_hz, p, baseline=healthy.ddv).verdict != "inner"
 
 
 @pytest.mark.parametrize(

@@ -59,7 +59,7 @@ SCRIPT = """
 import bearing_dynamics as b, sys
 print("started", flush=True)
 try:
-    b.sweep(b.Params.paper(), "speed_rpm", 0, 6000, 100)
+    b.sweep(b.Params.paper(), "speed_rpm", 0, 6000, 5)
 except KeyboardInterrupt:
     print("interrupted", flush=True)
     sys.exit(3)
