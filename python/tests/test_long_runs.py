@@ -55,8 +55,12 @@ def test_an_exception_in_the_callback_stops_a_map_and_a_simulation():
     assert time.monotonic() - started < 5.0
 
 
+# Python's own SIGINT handler, installed even where the test runs with SIGINT
+# ignored (a background job of a non-interactive shell inherits it so, and Python
+# then raises no KeyboardInterrupt at all): the test is of our Ctrl-C handling.
 SCRIPT = """
-import bearing_dynamics as b, sys
+import bearing_dynamics as b, signal, sys
+signal.signal(signal.SIGINT, signal.default_int_handler)
 print("started", flush=True)
 try:
     b.sweep(b.Params.paper(), "speed_rpm", 0, 6000, 5)
