@@ -188,19 +188,7 @@ fn every_number_in_the_calibration_reports_prose_comes_from_data() {
         .iter()
         .map(|(a, b)| (a.as_str(), b.as_str()))
         .collect();
-    let mut sources = read("paper/claims.toml") + &read("paper/params.toml");
-    for (begin, end) in &generated {
-        let a = text.find(begin).unwrap_or_else(|| panic!("no {begin}"));
-        let b = text.find(end).unwrap_or_else(|| panic!("no {end}"));
-        sources.push_str(&text[a..b]);
-    }
-    for s in bearing_core::config::sets::SETS {
-        sources.push_str(s.text);
-    }
-    let unsourced: Vec<String> = prose_numbers(&text, &generated)
-        .into_iter()
-        .filter(|n| !has_number(&sources, n))
-        .collect();
+    let unsourced = unsourced_numbers(&text, &generated);
     assert!(
         unsourced.is_empty(),
         "numbers in the prose of paper/CALIBRATION.md that no data holds: {unsourced:?}"
@@ -338,6 +326,25 @@ fn has_number(source: &str, token: &str) -> bool {
     })
 }
 
+/// The numbers of `text`'s prose (outside the `generated` blocks) that no data holds:
+/// not the generated blocks themselves, the claims (the paper's own numbers are in
+/// their quotes and targets), the paper's parameter set nor the named sets.
+fn unsourced_numbers(text: &str, generated: &[(&str, &str)]) -> Vec<String> {
+    let mut sources = read("paper/claims.toml") + &read("paper/params.toml");
+    for (begin, end) in generated {
+        let a = text.find(begin).unwrap_or_else(|| panic!("no {begin}"));
+        let b = text.find(end).unwrap_or_else(|| panic!("no {end}"));
+        sources.push_str(&text[a..b]);
+    }
+    for s in bearing_core::config::sets::SETS {
+        sources.push_str(s.text);
+    }
+    prose_numbers(text, generated)
+        .into_iter()
+        .filter(|n| !has_number(&sources, n))
+        .collect()
+}
+
 #[test]
 fn every_number_in_the_reproduction_reports_prose_comes_from_data() {
     let text = read("paper/REPRODUCTION.md");
@@ -346,20 +353,7 @@ fn every_number_in_the_reproduction_reports_prose_comes_from_data() {
         (report::VERDICT_BEGIN, report::VERDICT_END),
         (report::FACTS_BEGIN, report::FACTS_END),
     ];
-    // The data a number may come from: the generated blocks, the claims (with the
-    // paper's own numbers in their quotes and targets), the parameter sets.
-    let mut sources = read("paper/claims.toml") + &read("paper/params.toml");
-    for (begin, end) in generated {
-        let (a, b) = (text.find(begin).unwrap(), text.find(end).unwrap());
-        sources.push_str(&text[a..b]);
-    }
-    for s in bearing_core::config::sets::SETS {
-        sources.push_str(s.text);
-    }
-    let unsourced: Vec<String> = prose_numbers(&text, &generated)
-        .into_iter()
-        .filter(|n| !has_number(&sources, n))
-        .collect();
+    let unsourced = unsourced_numbers(&text, &generated);
     assert!(
         unsourced.is_empty(),
         "numbers in the prose of paper/REPRODUCTION.md that no data holds: {unsourced:?}"
@@ -369,7 +363,5 @@ fn every_number_in_the_reproduction_reports_prose_comes_from_data() {
         "## Why we differ",
         "## Why we differ\n\nλ = −63.7 1/s here.\n",
     );
-    assert!(prose_numbers(&stale, &generated)
-        .iter()
-        .any(|n| n == "63.7" && !has_number(&sources, n)));
+    assert!(unsourced_numbers(&stale, &generated).contains(&"63.7".to_string()));
 }

@@ -66,13 +66,7 @@ fn strongest_line(p: &SteadyRun, strongest: &Peak, line: Line) -> Outcome {
 
 /// The line against the strongest peak that is not at the line.
 fn not_strongest_line(p: &SteadyRun, line: Line) -> Outcome {
-    let a = line_amplitude(p, line.0);
-    let other = p
-        .peaks
-        .iter()
-        .find(|pk| !at_line(p, pk.freq_hz, line.0))
-        .map_or(0.0, |pk| pk.amplitude);
-    let ratio = a / other;
+    let ratio = lead(p, line);
     Outcome::new(
         format!(
             "strongest {}; {line} is {ratio:.2} x the strongest other line",
