@@ -9,6 +9,12 @@ figures:
 test:
     cargo test --release
 
+# Everything the suite leaves out for time: every committed figure and every named
+# set's committed claims regenerated at the paper profile and compared byte for byte
+# (a few minutes on 2 cores; run it before committing a change to the model or solver)
+verify:
+    cargo test --release --test it -- --ignored
+
 # Quick-profile figures into target/figures-quick (what the golden tests render)
 figures-quick:
     cargo run --release -- figures --profile quick --out target/figures-quick
@@ -21,12 +27,17 @@ bless:
 tui:
     cargo run --release -- tui
 
-# Speed goals: simulator (criterion), full sweeps, dashboard latency, solver comparison
+# Speed goals: simulator (criterion), full sweeps, dashboard latency, solver
+# comparison, claims, maps, defects (the benches are their own package,
+# crates/bearing-bench, so that `cargo test` never builds them)
 bench:
-    cargo bench --bench simulate
-    cargo bench --bench sweep
-    cargo bench --bench tui_latency
-    cargo bench --bench solver_compare
+    cargo bench -p bearing-bench --bench simulate
+    cargo bench -p bearing-bench --bench sweep
+    cargo bench -p bearing-bench --bench tui_latency
+    cargo bench -p bearing-bench --bench solver_compare
+    cargo bench -p bearing-bench --bench claims
+    cargo bench -p bearing-bench --bench map
+    cargo bench -p bearing-bench --bench defects
 
 # Formatting and lints, as required before a commit
 check:

@@ -27,7 +27,7 @@ if [[ -z "${BEARING:-}" ]]; then
     elif [[ -x "$root/target/release/examples/tui_dev" ]]; then
         BEARING="$root/target/release/examples/tui_dev"
     else
-        echo "build first: cargo build --release (or --example tui_dev)" >&2
+        echo "build first: cargo build --release (or -p bearing-bench --example tui_dev)" >&2
         exit 1
     fi
 fi

@@ -10,7 +10,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def test_the_example_reproduces_fig07_and_diagnoses_the_spall():
-    out = subprocess.run([sys.executable, str(ROOT / "examples" / "python" / "quickstart.py"),
+    out = subprocess.run([sys.executable, str(ROOT / "python" / "examples" / "quickstart.py"),
                           "--no-plot"], check=True, capture_output=True, text=True,
                          timeout=300).stdout
     assert "diagnosis: inner" in out, out

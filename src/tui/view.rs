@@ -401,7 +401,7 @@ mod tests {
             );
             // The work is bounded in solver steps (what the 150 ms budget of the
             // dashboard buys on one core; the time itself is measured by
-            // `cargo bench --bench tui_latency`, not asserted by a test that a
+            // `cargo bench -p bearing-bench --bench tui_latency`, not asserted by a test that a
             // loaded machine could fail).
             let evals = view.stats.rhs_evals;
             assert!(evals < MAX_RHS_EVALS, "{rpm} rpm: {evals} evaluations");

@@ -26,7 +26,7 @@ use std::sync::Arc;
 use std::thread;
 
 /// How long the dashboard's runs at `params` are. Chosen so one run stays well
-/// under the 150 ms budget (Lyapunov shadow included; `benches/tui_latency.rs`
+/// under the 150 ms budget (Lyapunov shadow included; `crates/bearing-bench/benches/tui_latency.rs`
 /// measures it): the transient of the rest start
 /// decays with `c / 2m ≈ 200 /s`, so 0.2 s leaves `e^-40` of it; one second of
 /// steady state at 5 kHz gives 1 Hz bins; 64 VC periods make the section. Above

@@ -8,6 +8,10 @@
 //! ```
 //!
 //! and say in the commit which claims moved.
+//!
+//! The named sets' committed verdicts (`paper/sets/*.claims.json`) are a
+//! full-fidelity run of every set and are checked by `just verify` (`cargo test
+//! --release --test it -- --ignored`), not by every `cargo test`.
 
 use bearing_core::config::Params;
 use bearing_paper::claims::{self, report, ClaimSet, Profile, Readings};
@@ -79,6 +83,7 @@ fn set_json_path(name: &str) -> String {
 }
 
 #[test]
+#[ignore = "full fidelity, every named set at the paper profile: `just verify`"]
 fn every_named_sets_committed_claims_are_current() {
     use bearing_core::config::sets;
     use rayon::prelude::*;

@@ -183,7 +183,7 @@ fn the_solver_steps_through_the_impacts_of_a_deep_spall_at_6000_rpm() {
 #[test]
 fn one_second_with_a_spall_at_3000_rpm_costs_less_than_two_healthy_seconds() {
     // The speed goal, counted in right-hand-side evaluations (wall time on
-    // a shared machine is too noisy for a test; benches/simulate.rs times both and
+    // a shared machine is too noisy for a test; crates/bearing-bench/benches/simulate.rs times both and
     // the RHS itself). The bench puts the defect's RHS at <= 1.3 x the healthy one,
     // so the evaluations must stay below 2 / 1.3 = 1.54 x for the wall time to
     // stay within 2 x. The paper's set at 3000 rpm, gap 10 µm, 50 µm spalls.

@@ -10,6 +10,7 @@ mod cli_errors;
 mod defects;
 mod defects_diagnosis;
 mod defects_wiring;
+mod features;
 mod figures_committed;
 mod figures_golden;
 mod map;

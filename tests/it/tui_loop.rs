@@ -46,7 +46,7 @@ fn scripted_session_changes_speed_and_model_then_quits() {
     }
     let run = app.run_view().unwrap();
     assert_eq!(run.speed_rpm, 300.0);
-    // measured (its budget is checked in benches/tui_latency.rs, not here)
+    // measured (its budget is checked in crates/bearing-bench/benches/tui_latency.rs, not here)
     assert!(app.timing().key_to_draw.is_some());
     let screen: String = terminal
         .backend()

@@ -1,6 +1,6 @@
 //! The dashboard's workers, functionally: a burst of key presses is answered by the
 //! run of the last one (stale jobs are skipped). Its latency is measured in
-//! `benches/tui_latency.rs`.
+//! `crates/bearing-bench/benches/tui_latency.rs`.
 
 use bearing_core::config::Params;
 use bearing_tui::app::App;

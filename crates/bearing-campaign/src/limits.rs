@@ -23,7 +23,7 @@
 //! transient at the start of every block ([`sweep_min_steps`]). The run takes more
 //! steps than the fewest (the step control halves the step in contact, the
 //! Lyapunov shadow doubles the count), so an estimated step costs about
-//! [`SECONDS_PER_ESTIMATED_STEP`] of one core (`benches/simulate.rs` measures a
+//! [`SECONDS_PER_ESTIMATED_STEP`] of one core (`crates/bearing-bench/benches/simulate.rs` measures a
 //! run; the README gives the numbers), which turns the budgets below into times.
 
 use bearing_core::config::Params;

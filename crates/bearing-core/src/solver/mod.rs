@@ -5,11 +5,11 @@
 //!
 //! Why hand-written: the rotor's state is four numbers and its right-hand side is
 //! cheap, so the solver's own overhead decides the speed goal (1 s of rotor time in
-//! 20 ms; the README gives the measured time, `benches/simulate.rs` measures it),
+//! 20 ms; the README gives the measured time, `crates/bearing-bench/benches/simulate.rs` measures it),
 //! and the Poincaré sections need dense output queried at arbitrary instants
 //! `t_0 + k T` with nothing stored per step. Compared with `ode_solvers` 0.6.2's
 //! `Dopri5` on that problem with the same tolerances and h_max
-//! (`benches/solver_compare.rs`): the same steps and RHS evaluations, a speed
+//! (`crates/bearing-bench/benches/solver_compare.rs`): the same steps and RHS evaluations, a speed
 //! within a few per cent, end states in agreement to within the tolerance where
 //! the motion is not chaotic; but its dense output only
 //! samples a grid fixed at construction, keeps every sample (or, for arbitrary

@@ -1,4 +1,4 @@
-//! Speed goals of regime maps and shards (issue 11), run with `cargo bench --bench
+//! Speed goals of regime maps and shards (issue 11), run with `cargo bench -p bearing-bench --bench
 //! map`:
 //!
 //! 1. The 121 × 61 map (50 rpm × 1 µm over 0-6000 rpm × 0-60 µm) at the quick
@@ -69,8 +69,8 @@ fn big_map() {
 }
 
 /// `bearing map` of the shard experiment, with extra arguments.
-fn map_cmd(extra: &[&str]) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_bearing"));
+fn map_cmd(bearing: &Path, extra: &[&str]) -> Command {
+    let mut c = Command::new(bearing);
     c.args([
         "map",
         "speed",
@@ -97,13 +97,15 @@ fn map_cmd(extra: &[&str]) -> Command {
     c
 }
 
-fn shards(dir: &Path) {
+fn shards(bearing: &Path, dir: &Path) {
     let out = |n: &str| dir.join(n).to_str().unwrap().to_string();
     let (t, (_, c)) = (Instant::now(), cpu_s());
-    assert!(map_cmd(&["--threads", "1", "--out", &out("whole.csv")])
-        .status()
-        .unwrap()
-        .success());
+    assert!(
+        map_cmd(bearing, &["--threads", "1", "--out", &out("whole.csv")])
+            .status()
+            .unwrap()
+            .success()
+    );
     let (wall1, cpu1) = (t.elapsed().as_secs_f64(), cpu_s().1 - c);
     println!("shards: 121 x 13 map, one process on one thread: wall {wall1:.1} s, CPU {cpu1:.1} s");
     for n in [1usize, 2, 4] {
@@ -111,16 +113,19 @@ fn shards(dir: &Path) {
         let parts: Vec<String> = (0..n).map(|i| out(&format!("p{i}-of-{n}.json"))).collect();
         let children: Vec<_> = (0..n)
             .map(|i| {
-                map_cmd(&[
-                    "--threads",
-                    "1",
-                    "--shard",
-                    &format!("{i}/{n}"),
-                    "--part",
-                    &parts[i],
-                    "--out",
-                    &out("unused.csv"),
-                ])
+                map_cmd(
+                    bearing,
+                    &[
+                        "--threads",
+                        "1",
+                        "--shard",
+                        &format!("{i}/{n}"),
+                        "--part",
+                        &parts[i],
+                        "--out",
+                        &out("unused.csv"),
+                    ],
+                )
                 .spawn()
                 .unwrap()
             })
@@ -131,7 +136,7 @@ fn shards(dir: &Path) {
         let shards_wall = t.elapsed().as_secs_f64();
         let (tm, (_, cm)) = (Instant::now(), cpu_s());
         let merged = out(&format!("merged-{n}.csv"));
-        let st = Command::new(env!("CARGO_BIN_EXE_bearing"))
+        let st = Command::new(bearing)
             .arg("merge")
             .arg(&merged)
             .args(&parts)
@@ -161,6 +166,6 @@ fn main() {
     }
     let dir = std::env::temp_dir().join(format!("bd-map-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    shards(&dir);
+    shards(&bearing_bench::bearing_binary(), &dir);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,6 +1,6 @@
 //! The measurement issue 2 asks for: our hand-written Dormand-Prince 5(4)
 //! (`bearing_core::solver::Dopri5`) against the `ode_solvers` crate's `Dopri5` on
-//! the speed-goal problem. Run with `cargo bench --bench solver_compare`.
+//! the speed-goal problem. Run with `cargo bench -p bearing-bench --bench solver_compare`.
 //!
 //! Problem: improved model, paper set, gap 10 um, from the static rest position at
 //! rest, 1 s of rotor time, at 3000 rpm (chaotic) and 1200 rpm (periodic). Both

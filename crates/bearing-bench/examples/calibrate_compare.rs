@@ -1,7 +1,7 @@
 //! The measured comparison of refinement methods behind `bearing calibrate` (see
 //! paper/CALIBRATION.md): for each seed one Sobol design, then each method with the
 //! same budget from that design; best score after every evaluation.
-//! `cargo run --release --example calibrate_compare -- DESIGN REFINE SEED...`
+//! `cargo run --release -p bearing-bench --example calibrate_compare -- DESIGN REFINE SEED...`
 
 use bearing_core::config::Params;
 use bearing_paper::calibrate::{self, evaluator, methods::Method, space::Space, Search};

@@ -1,4 +1,4 @@
-//! Speed goals of the claims evaluation (issue 10), run with `cargo bench --bench
+//! Speed goals of the claims evaluation (issue 10), run with `cargo bench -p bearing-bench --bench
 //! claims`: one evaluation of every claim of `paper/claims.toml` with the paper's
 //! parameter set, at the quick profile (goal ≤ 3 s wall on 2 cores; the calibration
 //! search runs this once per candidate) and at the paper profile (goal ≤ 30 s). Each is

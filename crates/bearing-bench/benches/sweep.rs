@@ -1,4 +1,4 @@
-//! Speed goal of the analysis (issue 3), run with `cargo bench --bench sweep`: the
+//! Speed goal of the analysis (issue 3), run with `cargo bench -p bearing-bench --bench sweep`: the
 //! full Fig. 4 sweep, 0-6000 rpm step 50, improved model, gap 10 µm, 100 Poincaré
 //! samples per speed (VC section) after the sweep's default transient, on all cores;
 //! goal ≤ 10 s wall. Timed once per direction setting (a sweep is seconds long, so

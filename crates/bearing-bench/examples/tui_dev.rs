@@ -1,5 +1,5 @@
 //! The dashboard without the CLI:
-//! `cargo run --release --example tui_dev [-- --params PARAMS.toml]`.
+//! `cargo run --release -p bearing-bench --example tui_dev [-- --params PARAMS.toml]`.
 use bearing_core::config::Params;
 use std::path::PathBuf;
 

@@ -5,8 +5,8 @@ acceleration by envelope analysis.
 
 Run it from the repository root after `pip install ./python`:
 
-    python examples/python/quickstart.py           # prints, and draws with matplotlib if installed
-    python examples/python/quickstart.py --no-plot
+    python python/examples/quickstart.py           # prints, and draws with matplotlib if installed
+    python python/examples/quickstart.py --no-plot
 
 Tested by python/tests/test_example.py. Each `# %%` starts a cell (VS Code,
 Jupyter's jupytext, Spyder run them one by one).

@@ -1,4 +1,4 @@
-//! The dashboard's responsiveness, measured (`cargo bench --bench tui_latency`): key →
+//! The dashboard's responsiveness, measured (`cargo bench -p bearing-bench --bench tui_latency`): key →
 //! state update → frame drawn (into `TestBackend`), and key → the new run's report
 //! back from the real worker thread, with the strip worker busy at the same time as
 //! it is on a fresh start. The budgets are the issue's: 50 ms to redraw, 200 ms for

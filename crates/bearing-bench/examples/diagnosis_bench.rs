@@ -18,7 +18,7 @@
 //! correct. Run from the repository's root (a few minutes on two cores):
 //!
 //! ```text
-//! cargo run --release --example diagnosis_bench -- figures/data/fig27-bench.csv
+//! cargo run --release -p bearing-bench --example diagnosis_bench -- figures/data/fig27-bench.csv
 //! ```
 //!
 //! It writes the per-run CSV that fig27 draws and prints the confusion matrix and

@@ -1,5 +1,5 @@
 //! Development driver for the figure generators (until and beside `bearing figures`):
-//! `cargo run --release --example figures_dev -- [quick|paper] [fig01,fig02] [OUT]`.
+//! `cargo run --release -p bearing-bench --example figures_dev -- [quick|paper] [fig01,fig02] [OUT]`.
 //! Writes the figures to OUT (default `target/figures-dev/<profile>`) and a PNG
 //! preview of each SVG beside it.
 use bearing_paper::figures::{self, Options, Profile};

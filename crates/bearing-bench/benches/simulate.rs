@@ -1,4 +1,4 @@
-//! Speed goals of the simulator (issue 2), run with `cargo bench --bench simulate`:
+//! Speed goals of the simulator (issue 2), run with `cargo bench -p bearing-bench --bench simulate`:
 //! - 1 s of rotor time, improved model, paper set, 3000 rpm, gap 10 µm, at the
 //!   paper tolerance (rel 1e-6, abs 1e-3 nm) on one core: goal ≤ 20 ms;
 //! - the same tenfold tighter, for the cost of accuracy;

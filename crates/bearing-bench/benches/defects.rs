@@ -1,5 +1,5 @@
 //! Speed goals of the defect model through the parameter file's `[defect]` keys
-//! (issue 12), run with `cargo bench --bench defects`:
+//! (issue 12), run with `cargo bench -p bearing-bench --bench defects`:
 //! - one evaluation of the right-hand side with a 50 µm spall (outer race at the
 //!   bottom, with and without 1 % slip; inner race; a 20° ball spall) beside the
 //!   healthy one: goal ≤ 1.3 x the healthy right-hand side;
@@ -7,7 +7,7 @@
 //!   each spall, from the static rest position through `Simulation`, as `bearing
 //!   simulate` runs it: goal ≤ 2 x the healthy second.
 //!
-//! The spalls are those of `benches/simulate.rs`, which builds them on the model
+//! The spalls are those of `simulate.rs`, which builds them on the model
 //! directly; here they come from `--set`-style keys, so the bench also covers the
 //! wiring (`RotorBearing::from_params`).
 
