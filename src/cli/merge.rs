@@ -274,6 +274,21 @@ fn refuse_beside_stream<'a>(
     .into())
 }
 
+/// A calibration design's units as its identity plans them: `min(design, budget)`
+/// design points of `identity.search`. Its headers are the search's start record,
+/// which the search directory's own check (`calibrate --resume`) compares, so they
+/// are taken as they are.
+fn calibration_planned(c: &Campaign) -> std::result::Result<(usize, Vec<String>), String> {
+    let search = &c.identity["search"];
+    let field = |k: &str| {
+        search[k]
+            .as_u64()
+            .and_then(|n| usize::try_from(n).ok())
+            .ok_or_else(|| format!("identity.search.{k} is not a count"))
+    };
+    Ok((field("design")?.min(field("budget")?), c.headers.clone()))
+}
+
 /// Read and check every part; nothing is written before all of them pass.
 fn read_parts(paths: &[PathBuf]) -> Result<Vec<(String, Part)>> {
     paths
@@ -295,6 +310,17 @@ pub fn merge_cmd(a: MergeArgs) -> Result<()> {
     let first = parts[0].0.clone();
     let merged = shard::merge(parts)?;
     let c = &merged.campaign;
+    // The campaign must be the one its identity plans: a consistently crafted set
+    // of parts (re-checksummed) cannot merge a smaller map or sweep.
+    let planned = match c.command.as_str() {
+        "map" => Some(bearing_campaign::map::planned(&c.identity)),
+        "sweep" => Some(bearing_campaign::campaign::sweep_planned(&c.identity)),
+        "calibrate" => Some(calibration_planned(c)),
+        _ => None,
+    };
+    if let Some(planned) = planned {
+        shard::check_plan(&first, c, planned)?;
+    }
     let outputs = match c.command.as_str() {
         "sweep" | "map" => {
             if c.command == "map" && a.table.is_some() {

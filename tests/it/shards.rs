@@ -712,6 +712,41 @@ fn crafted_parts_with_a_valid_checksum_are_refused_by_field() {
         },
         &["campaign.headers: 2 header(s), but a map assembles 1 file(s)"],
     );
+    // Consistently crafted: a smaller map than the identity's (one row fewer, its
+    // piece gone, every count in step), another column header, an identity that
+    // plans no map. The merge compares the campaign with what the identity plans.
+    let rows = base["campaign"]["units"].as_u64().unwrap();
+    assert!(
+        rows >= 2,
+        "the crafted cases need a map of two rows or more"
+    );
+    refused(
+        &|v| {
+            v["campaign"]["units"] = (rows - 1).into();
+            v["pieces"].as_array_mut().unwrap().pop();
+        },
+        &[&format!(
+            "campaign.units = {}, but the map its identity describes has {rows} row(s)",
+            rows - 1
+        )],
+    );
+    refused(
+        &|v| {
+            let h = v["campaign"]["headers"][0]
+                .as_str()
+                .unwrap()
+                .replace("class", "klass");
+            v["campaign"]["headers"][0] = h.into();
+        },
+        &[
+            "campaign.headers[0] = \"speed_rpm,gap_um,klass",
+            "but the map its identity describes writes \"speed_rpm,gap_um,class",
+        ],
+    );
+    refused(
+        &|v| v["campaign"]["identity"]["map"]["samples"] = "many".into(),
+        &["identity.map is not a map's spec"],
+    );
     // The same part untouched but resealed merges (exit 0): the checks refuse the
     // edits, not the resealing.
     let mut v = base.clone();

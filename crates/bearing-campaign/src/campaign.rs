@@ -57,6 +57,28 @@ pub fn sweep_campaign(params: &Params, spec: &SweepSpec) -> Campaign {
     }
 }
 
+/// The units and output headers [`sweep_campaign`] plans for the sweep its
+/// `identity` describes (`identity.sweep`), for `bearing merge` to check a part's
+/// campaign against (see [`crate::map::planned`]).
+///
+/// # Errors
+/// `identity.sweep` is missing, is not a sweep spec, or its grid is one no sweep
+/// may have (not finite, descending, more than the most values, no block size).
+pub fn sweep_planned(identity: &Value) -> Result<(usize, Vec<String>), String> {
+    let spec: SweepSpec = serde_json::from_value(identity["sweep"].clone())
+        .map_err(|e| format!("identity.sweep is not a sweep's spec: {e}"))?;
+    spec.check_plan().map_err(|e| {
+        format!(
+            "identity.sweep: {}",
+            e.render(&bearing_core::naming::Fields)
+        )
+    })?;
+    Ok((
+        spec.blocks().len(),
+        vec![samples_header(&spec), table_header(&spec)],
+    ))
+}
+
 /// The piece of block `unit`: its points' sample rows and table rows.
 fn piece(unit: usize, points: &[PointResult]) -> Piece {
     let stats = points
@@ -96,6 +118,35 @@ mod tests {
     use crate::shard::assemble;
     use bearing_core::dynamics::poincare::SectionPeriod;
     use bearing_core::dynamics::sweep::{run_sweep, Direction, SweepParameter};
+
+    #[test]
+    fn a_sweep_identity_plans_its_own_campaign_and_refuses_an_absurd_grid() {
+        let params = Params::paper();
+        let spec = SweepSpec {
+            parameter: SweepParameter::SPEED,
+            from: 2000.0,
+            to: 3000.0,
+            step: 250.0,
+            direction: Direction::Both,
+            transient_s: 0.05,
+            samples: 20,
+            section: SectionPeriod::Vc,
+            block_size: 2,
+            load_follows_weight: false,
+        };
+        let c = sweep_campaign(&params, &spec);
+        assert_eq!(sweep_planned(&c.identity), Ok((c.units, c.headers.clone())));
+        // A crafted identity whose grid would plan 1e303 blocks is refused before
+        // any block is listed.
+        let mut v = c.identity.clone();
+        v["sweep"]["step"] = json!(1e-300);
+        let e = sweep_planned(&v).unwrap_err();
+        assert!(e.contains("identity.sweep") && e.contains("step"), "{e}");
+        v["sweep"] = json!("none");
+        assert!(sweep_planned(&v)
+            .unwrap_err()
+            .contains("not a sweep's spec"));
+    }
 
     #[test]
     fn assembled_blocks_are_the_sweep_s_own_reports() {

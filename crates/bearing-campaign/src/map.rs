@@ -35,7 +35,7 @@ use bearing_core::dynamics::sweep::{
 use bearing_core::naming::{Fields, Naming};
 use bearing_core::solver::Stats;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -44,7 +44,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 pub const MAX_CELLS: usize = 1_000_000;
 
 /// One axis of a map: a sweepable parameter and its values, increasing.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Axis {
     pub parameter: SweepParameter,
     pub values: Vec<f64>,
@@ -250,7 +251,8 @@ impl Axis {
 }
 
 /// What to map and how to sample each cell.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MapSpec {
     /// Across: the warm-started chain of each row runs along it.
     pub x: Axis,
@@ -568,6 +570,23 @@ pub fn identity(params: &Params, spec: &MapSpec) -> Value {
             "abs_tol_nm": params.solver.abs_tol_nm,
         },
     })
+}
+
+/// The units and output headers [`campaign`] plans for the map its `identity`
+/// describes (`identity.map`), for `bearing merge` to check a part's campaign
+/// against: a part re-checksummed with fewer units or another header than its own
+/// map has is refused, not merged into a smaller map.
+///
+/// # Errors
+/// `identity.map` is missing, is not a map spec, or has more than [`MAX_CELLS`]
+/// cells.
+pub fn planned(identity: &Value) -> Result<(usize, Vec<String>), String> {
+    let spec: MapSpec = serde_json::from_value(identity["map"].clone())
+        .map_err(|e| format!("identity.map is not a map's spec: {e}"))?;
+    if spec.x.values.len().saturating_mul(spec.y.values.len()) > MAX_CELLS {
+        return Err(format!("identity.map has more than {MAX_CELLS} cells"));
+    }
+    Ok((spec.y.values.len(), vec![csv_header(&spec)]))
 }
 
 /// The map's campaign: rows as units, the CSV as its one output.

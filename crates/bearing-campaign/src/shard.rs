@@ -533,6 +533,50 @@ pub fn merge(parts: Vec<(String, Part)>) -> Result<Merged, MergeError> {
     })
 }
 
+/// A campaign is the one its identity plans: `planned` is what the command's own
+/// planner makes of `c.identity` (its units and output headers, as
+/// [`crate::map::planned`] and [`crate::campaign::sweep_planned`] give them). A part
+/// re-checksummed with a consistent but smaller campaign (fewer units, every shard
+/// to match) is refused here, naming `part` and the field.
+///
+/// # Errors
+/// [`MergeError::Inconsistent`] when the planner refuses the identity or the units
+/// or headers differ from its plan.
+pub fn check_plan(
+    part: &str,
+    c: &Campaign,
+    planned: Result<(usize, Vec<String>), String>,
+) -> Result<(), MergeError> {
+    let bad = |why: String| MergeError::Inconsistent {
+        part: part.to_string(),
+        why,
+    };
+    let (units, headers) = planned.map_err(bad)?;
+    if c.units != units {
+        return Err(bad(format!(
+            "campaign.units = {}, but the {} its identity describes has {units} {}(s)",
+            c.units, c.command, c.unit
+        )));
+    }
+    if c.headers.len() != headers.len() {
+        return Err(bad(format!(
+            "campaign.headers: {} header(s), but a {} assembles {} file(s)",
+            c.headers.len(),
+            c.command,
+            headers.len()
+        )));
+    }
+    match c.headers.iter().zip(&headers).position(|(a, b)| a != b) {
+        Some(i) => Err(bad(format!(
+            "campaign.headers[{i}] = {}, but the {} its identity describes writes {}",
+            short(&Value::String(c.headers[i].clone())),
+            c.command,
+            short(&Value::String(headers[i].clone()))
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// A part holds exactly the units of its shard, each with one fragment per output.
 /// Checked from the counts, never by listing the units (a crafted part may claim
 /// any number of them).

@@ -338,6 +338,25 @@ impl SweepSpec {
         Ok(())
     }
 
+    /// What the plan of the work needs, without a parameter set: the grid
+    /// ([`SweepSpec::values`] finite, in order, at most [`MAX_VALUES`]) and a block
+    /// size, so that [`SweepSpec::blocks`] is small. [`SweepSpec::validate`] checks
+    /// this and more.
+    ///
+    /// # Errors
+    /// The first field that is not allowed.
+    pub fn check_plan(&self) -> Result<(), SpecError> {
+        self.check_grid()?;
+        if self.block_size == 0 {
+            return Err(SpecError::Bad {
+                name: "block_size",
+                value: "0".into(),
+                allowed: "must be at least 1".into(),
+            });
+        }
+        Ok(())
+    }
+
     /// `from`, `to`, `step`: finite, in order, not too many values.
     fn check_grid(&self) -> Result<(), SpecError> {
         let bad = |name, value: f64, allowed: String| SpecError::Bad {
