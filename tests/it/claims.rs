@@ -6,9 +6,11 @@
 //! and its distance grows as the target moves further. The runs are made once and
 //! judged many times ([`claims::judge_all`]).
 
+use crate::util::bearing;
+
 use bearing_core::config::Params;
 use bearing_paper::claims::{self, ClaimSet, Evaluation, Outputs, Profile, Readings};
-use std::process::{Command, Output};
+
 use std::sync::OnceLock;
 
 /// Cheap runs: about a second of CPU together.
@@ -314,13 +316,6 @@ fn a_check_on_the_wrong_kind_of_run_is_refused() {
     .unwrap_err()
     .to_string();
     assert!(err.contains("nosuch"), "{err}");
-}
-
-fn bearing(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bearing"))
-        .args(args)
-        .output()
-        .expect("run bearing")
 }
 
 /// `bearing claims ARGS --out FILE`: exit 2, every needle in stderr, FILE not written.

@@ -2,21 +2,10 @@
 //! parameter, its value and the allowed range, exit code 2, and no output file is
 //! created or touched.
 
-use std::path::{Path, PathBuf};
+use crate::util::{bearing, scratch};
+
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn bearing(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bearing"))
-        .args(args)
-        .output()
-        .expect("run bearing")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bd-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn paper_toml() -> String {
     std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("paper/params.toml"))
@@ -26,7 +15,7 @@ fn paper_toml() -> String {
 /// Run `simulate` with a parameter file; expect exit 2, every `needles` in stderr,
 /// and neither output file present afterwards.
 fn refused_file(name: &str, toml: &str, needles: &[&str]) {
-    let dir = scratch(name);
+    let dir = scratch("cli", name);
     let params = dir.join("p.toml");
     std::fs::write(&params, toml).unwrap();
     let (csv, json) = (dir.join("run.csv"), dir.join("run.json"));
@@ -108,7 +97,7 @@ fn negative_gap_is_refused() {
 
 #[test]
 fn bad_override_is_refused_and_existing_output_untouched() {
-    let dir = scratch("override");
+    let dir = scratch("cli", "override");
     let csv = dir.join("run.csv");
     std::fs::write(&csv, "precious").unwrap();
     for (set, needles) in [
@@ -130,7 +119,7 @@ fn bad_override_is_refused_and_existing_output_untouched() {
 
 #[test]
 fn bad_sweep_ranges_are_refused_before_work() {
-    let dir = scratch("sweep");
+    let dir = scratch("cli", "sweep");
     let csv = dir.join("s.csv");
     for (args, needle) in [
         (vec!["--from", "100", "--to", "50", "--step", "10"], "--to"),
@@ -154,7 +143,7 @@ fn bad_sweep_ranges_are_refused_before_work() {
 
 #[test]
 fn simulate_writes_csv_and_summary() {
-    let dir = scratch("ok");
+    let dir = scratch("cli", "ok");
     let (csv, json) = (dir.join("run.csv"), dir.join("run.json"));
     let out = bearing(&[
         "simulate",
@@ -192,7 +181,7 @@ fn simulate_writes_csv_and_summary() {
 
 #[test]
 fn unknown_figure_and_profile_are_bad_input() {
-    let dir = scratch("figs");
+    let dir = scratch("cli", "figs");
     for args in [["--only", "fig99"], ["--profile", "nope"]] {
         let out = bearing(&["figures", args[0], args[1], "--out", dir.to_str().unwrap()]);
         let err = String::from_utf8_lossy(&out.stderr);
@@ -211,7 +200,7 @@ fn unknown_figure_and_profile_are_bad_input() {
 fn an_unwritable_output_is_refused_before_the_run_and_nothing_is_written() {
     // `afile/x.json` cannot be created (its directory is a file): the command must
     // say so before simulating, exit 2, and leave the other output unwritten too.
-    let dir = scratch("partial");
+    let dir = scratch("cli", "partial");
     std::fs::write(dir.join("afile"), "x").unwrap();
     let csv = dir.join("ok.csv");
     let bad = dir.join("afile").join("x.json");
@@ -391,7 +380,7 @@ fn the_parameter_file_format_is_unchanged() {
 
 /// `sweep ARGS` into a scratch directory that must stay empty: exit code, stderr.
 fn sweep_refused(args: &[&str]) -> (Option<i32>, String) {
-    let dir = scratch(&format!("sw{}", args.join("").len()));
+    let dir = scratch("cli", &format!("sw{}", args.join("").len()));
     let csv = dir.join("s.csv");
     let mut all = vec!["sweep"];
     all.extend(args);
@@ -464,7 +453,7 @@ fn a_sweep_value_error_is_printed_once() {
 #[test]
 fn the_new_sweepable_parameters_run_and_name_their_key() {
     // Two values each, 16 VC samples without transient: a second of rotor time.
-    let dir = scratch("newsweep");
+    let dir = scratch("cli", "newsweep");
     for (name, key, from, to, step) in [
         ("damping", "damping_ns_per_m", "200", "300", "100"),
         ("load", "radial_load_n", "5", "10", "5"),
@@ -564,7 +553,7 @@ fn a_rate_that_would_alias_is_refused_and_a_low_default_raised() {
     );
     // At 100 000 rpm the default 5 kHz would show f_vc = 5833 Hz as a false 833 Hz
     // line: the default is raised, and the summary has no such image.
-    let dir = scratch("alias");
+    let dir = scratch("cli", "alias");
     let json = dir.join("s.json");
     let out = bearing(&[
         "simulate",
@@ -648,7 +637,7 @@ fn unbounded_work_is_refused_at_once() {
 fn a_rotor_that_left_the_bearing_is_an_escape_everywhere() {
     // The case: 1 cm of eccentricity at 100 000 rpm throws the rotor a
     // millimetre out (λ = +6634/s); it was "period-1".
-    let dir = scratch("escape");
+    let dir = scratch("cli", "escape");
     let json = dir.join("s.json");
     let out = bearing(&[
         "simulate",
@@ -724,7 +713,7 @@ fn help_and_outputs_explain_their_words_and_keys() {
 
     // The summary records the window the CSV covers: 0.5 s at 280 rpm rounds up to
     // two forcing periods of 0.4286 s.
-    let dir = scratch("keys");
+    let dir = scratch("cli", "keys");
     let (csv, json) = (dir.join("s.csv"), dir.join("s.json"));
     let out = bearing(&[
         "simulate",
@@ -826,7 +815,7 @@ fn bounded(script: &str, secs: u64) -> Output {
 /// cap from its size. Exit 2, naming the file and the cap, within seconds.
 #[test]
 fn inputs_have_a_size_cap_and_must_be_files_or_pipes() {
-    let dir = scratch("caps");
+    let dir = scratch("cli", "caps");
     let big = dir.join("big.toml");
     let f = std::fs::File::create(&big).unwrap();
     f.set_len(65 << 20).unwrap(); // sparse: no disk

@@ -4,28 +4,11 @@
 //! and on a "measured" CSV, and results that do not depend on the thread count.
 //! The physics of the lines is tested in tests/it/defects.rs.
 
+use crate::util::{bearing, scratch, stderr};
+
 use bearing_core::config::{DefectKind, Params};
 use bearing_core::dynamics::defect_scan::{self, RecordSpec};
 use bearing_core::dynamics::steady::{self, SteadySpec};
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn bearing(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bearing"))
-        .args(args)
-        .output()
-        .expect("run bearing")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bd-defects-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 #[test]
 fn bad_defect_input_is_refused_naming_key_value_and_range() {
@@ -97,7 +80,7 @@ fn the_defect_table_is_read_from_a_file_and_written_only_when_there_is_one() {
         "{with}"
     );
     // What is written reads back as the same set.
-    let dir = scratch("table");
+    let dir = scratch("defects", "table");
     let file = dir.join("p.toml");
     std::fs::write(&file, &with).unwrap();
     let p = Params::load(&file).unwrap();
@@ -192,7 +175,7 @@ fn results_do_not_depend_on_the_thread_count() {
 fn simulate_reports_the_frequencies_and_the_envelope_and_envelope_reads_its_csv() {
     // The inner-race spall of tests/it/defects.rs under a rotating load (unbalance
     // 100 µm at the spall), where its envelope's strongest line is BPFI.
-    let dir = scratch("simulate");
+    let dir = scratch("defects", "simulate");
     let (csv, json) = (dir.join("run.csv"), dir.join("run.json"));
     let o = bearing(&[
         "simulate",
@@ -292,7 +275,7 @@ fn envelope_reads_a_measured_style_csv_by_its_column_names() {
     // column, a comment line. The signal: a 3 kHz resonance struck at BPFO of the
     // paper's bearing at 3000 rpm (175 Hz) with 20 % modulation: the envelope's
     // strongest line is BPFO, on a bin (1 s record, 1 Hz bins).
-    let dir = scratch("measured");
+    let dir = scratch("defects", "measured");
     let file = dir.join("log.csv");
     let fs = 20_000.0;
     let mut text = String::from("# accelerometer log\ntemp_c,time,acc_g\n");

@@ -30,3 +30,4 @@ mod tui_loop;
 mod tui_render;
 mod tui_snapshot;
 mod tui_workers;
+mod util;

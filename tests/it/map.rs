@@ -2,22 +2,10 @@
 //! a down map that is the up map's rows run the other way, any two sweepable keys,
 //! and bad input (exit 2, naming the flag, nothing written).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use crate::util::{bearing, scratch};
 
-fn bearing(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bearing"))
-        .args(args)
-        .output()
-        .expect("run bearing")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bd-map-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use std::path::Path;
+use std::process::Output;
 
 /// A map of speed × damping (1500-3500 rpm, 100-400 N s/m): 5 × 3 cells.
 fn map(out: &Path, extra: &[&str]) -> Output {
@@ -52,7 +40,7 @@ fn read(p: &Path) -> String {
 
 #[test]
 fn the_map_is_the_same_at_1_and_2_threads_and_down_runs_rows_backwards() {
-    let dir = scratch("threads");
+    let dir = scratch("map", "threads");
     let (one, two, down) = (dir.join("1.csv"), dir.join("2.csv"), dir.join("d.csv"));
     for (out, extra) in [
         (&one, &["--threads", "1"][..]),
@@ -104,7 +92,7 @@ fn the_map_is_the_same_at_1_and_2_threads_and_down_runs_rows_backwards() {
 
 #[test]
 fn bad_maps_exit_2_naming_the_flag_and_write_nothing() {
-    let dir = scratch("bad");
+    let dir = scratch("map", "bad");
     let out = dir.join("m.csv");
     for (extra, needle) in [
         (&["--direction", "both"][..], "--direction = both"),
@@ -164,7 +152,7 @@ fn a_row_of_the_committed_fig24_map_is_this_code_s() {
     // being made again.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let committed = read(&root.join("figures/data/fig24-map.csv"));
-    let dir = scratch("fig24");
+    let dir = scratch("map", "fig24");
     let out = dir.join("row.csv");
     let o = bearing(&[
         "map",

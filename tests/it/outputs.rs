@@ -5,6 +5,8 @@
 //! files of killed runs removed, two runs on the same outputs taking turns, and
 //! missing directories refused. (The dashboard's terminal on a signal: tests/it/tui_e2e.rs.)
 
+use crate::util::scratch;
+
 use std::fs;
 use std::os::unix::fs::{symlink, FileTypeExt};
 use std::path::{Path, PathBuf};
@@ -33,13 +35,6 @@ fn start_in(dir: &Path, args: &[&str]) -> Child {
         .stderr(Stdio::piped())
         .spawn()
         .expect("start bearing")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bd-outputs-{}-{name}", std::process::id()));
-    let _ = fs::remove_dir_all(&dir);
-    fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 /// Every name in `dir`, sorted (temporaries and lock files start with a dot).
@@ -93,7 +88,7 @@ const SHORT: [&str; 4] = ["--transient-s", "0.1", "--duration-s", "0.1"];
 
 #[test]
 fn dev_null_and_dev_full_are_written_into_never_replaced() {
-    let dir = scratch("dev");
+    let dir = scratch("outputs", "dev");
     let mut args = SHORT.to_vec();
     args.extend(["--out", "/dev/null", "--summary", "/dev/null"]);
     let out = run_in(
@@ -126,7 +121,7 @@ fn dev_null_and_dev_full_are_written_into_never_replaced() {
 
 #[test]
 fn a_fifo_gets_the_bytes_and_stays_a_fifo() {
-    let dir = scratch("fifo");
+    let dir = scratch("outputs", "fifo");
     let fifo = dir.join("pipe.csv");
     let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
     // SAFETY: a valid path string; mkfifo only creates a file.
@@ -153,7 +148,7 @@ fn a_fifo_gets_the_bytes_and_stays_a_fifo() {
 
 #[test]
 fn a_symlink_output_replaces_its_target_and_stays_a_link() {
-    let dir = scratch("link");
+    let dir = scratch("outputs", "link");
     fs::create_dir(dir.join("runs")).unwrap();
     fs::write(dir.join("runs/today.csv"), "old").unwrap();
     symlink("runs/today.csv", dir.join("latest.csv")).unwrap();
@@ -176,7 +171,7 @@ fn a_symlink_output_replaces_its_target_and_stays_a_link() {
 #[test]
 fn dev_stdout_appends_to_what_the_shell_opened() {
     // `--summary /dev/stdout >> log` must add to the log, not replace or overwrite it.
-    let dir = scratch("stdout");
+    let dir = scratch("outputs", "stdout");
     let log = dir.join("log.txt");
     fs::write(&log, "earlier line\n").unwrap();
     let file = fs::OpenOptions::new().append(true).open(&log).unwrap();
@@ -230,7 +225,7 @@ fn data_on_stdout_is_intact(dir: &Path, args: &[&str], starts: &str) {
 
 #[test]
 fn data_written_to_dev_stdout_is_not_overwritten_by_the_report() {
-    let dir = scratch("stdout-data");
+    let dir = scratch("outputs", "stdout-data");
     // A record long enough for the envelope to tell the impact rates apart (1 s).
     let args = [
         "simulate",
@@ -283,7 +278,7 @@ fn data_written_to_dev_stdout_is_not_overwritten_by_the_report() {
 /// Run `args` in a directory holding p.toml (with a symlink and a hard link to it);
 /// expect exit 2, every needle in stderr, p.toml unchanged and nothing else made.
 fn refused_same(name: &str, args: &[&str], needles: &[&str]) {
-    let dir = scratch(name);
+    let dir = scratch("outputs", name);
     let params = paper_params(&dir);
     let before = fs::read(&params).unwrap();
     symlink("p.toml", dir.join("link.toml")).unwrap();
@@ -375,7 +370,7 @@ fn two_outputs_of_one_run_that_are_one_file_are_refused() {
 fn a_directory_in_the_way_is_refused_up_front_and_nothing_is_left() {
     // The case: `d.json` is a directory, so the sweep's provenance cannot be
     // written; before, the CSVs were written and the run failed at the end.
-    let dir = scratch("dirway");
+    let dir = scratch("outputs", "dirway");
     fs::create_dir(dir.join("d.json")).unwrap();
     let out = run_in(
         &dir,
@@ -402,7 +397,7 @@ fn a_directory_in_the_way_is_refused_up_front_and_nothing_is_left() {
 
 #[test]
 fn sigint_while_writing_a_200_mb_csv_leaves_nothing() {
-    let dir = scratch("bigint");
+    let dir = scratch("outputs", "bigint");
     // 20 s at 100 kHz: 2 000 001 rows, about 196 MB.
     let child = start_in(
         &dir,
@@ -438,7 +433,7 @@ fn sigint_while_writing_a_200_mb_csv_leaves_nothing() {
 #[test]
 fn sigterm_and_sighup_during_a_sweep_exit_143_and_129_leaving_nothing() {
     for (sig, code) in [(libc::SIGTERM, 143), (libc::SIGHUP, 129)] {
-        let dir = scratch(&format!("sweep-sig{sig}"));
+        let dir = scratch("outputs", &format!("sweep-sig{sig}"));
         fs::write(dir.join("s.csv"), "earlier sweep").unwrap();
         let child = start_in(
             &dir,
@@ -473,7 +468,7 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
     // and nothing else is left.
     let mut interrupted = 0;
     for delay_ms in [0, 150, 300, 450, 600, 900] {
-        let dir = scratch(&format!("figs-{delay_ms}"));
+        let dir = scratch("outputs", &format!("figs-{delay_ms}"));
         let child = start_in(&dir, &["figures", "--profile", "quick", "--out", "out"]);
         fs::create_dir_all(dir.join("out")).unwrap();
         wait_for_name(&dir.join("out"), |n| n.ends_with(".lock"));
@@ -517,7 +512,7 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
 
 #[test]
 fn after_a_sigkill_the_next_run_removes_the_stale_temporary_and_locks() {
-    let dir = scratch("kill");
+    let dir = scratch("outputs", "kill");
     // 20 s at 25 kHz: a 50 MB CSV, long enough to be caught while writing.
     let mut child = start_in(
         &dir,
@@ -603,7 +598,7 @@ fn simulate_pair(dir: &Path, rate: &str, duration: &str) -> Child {
 
 #[test]
 fn a_second_run_waits_for_the_first_and_says_for_whom() {
-    let dir = scratch("wait");
+    let dir = scratch("outputs", "wait");
     let first = simulate_pair(&dir, "20000", "10");
     wait_for_name(&dir, |n| n == ".run.json.lock");
     let second = simulate_pair(&dir, "10000", "0.1");
@@ -633,7 +628,7 @@ fn a_second_run_waits_for_the_first_and_says_for_whom() {
 fn a_waiting_run_stopped_by_sigint_leaves_the_holders_lock_alone() {
     // Only a holder may remove a lock file: a waiter that is interrupted must not,
     // or a third run could write alongside the first.
-    let dir = scratch("waitint");
+    let dir = scratch("outputs", "waitint");
     let first = simulate_pair(&dir, "20000", "10");
     wait_for_name(&dir, |n| n == ".run.json.lock");
     let lock = fs::read_to_string(dir.join(".run.csv.lock")).unwrap();
@@ -665,7 +660,7 @@ fn a_waiting_run_stopped_by_sigint_leaves_the_holders_lock_alone() {
 
 #[test]
 fn a_missing_output_directory_is_refused_and_not_made() {
-    let dir = scratch("nodir");
+    let dir = scratch("outputs", "nodir");
     let out = run_in(&dir, &["simulate", "--out", "nodir/run.csv"]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
@@ -745,7 +740,7 @@ fn os_args(args: &[&str]) -> Vec<OsString> {
 fn a_symlink_planted_at_the_lock_name_is_refused_and_its_target_kept() {
     // Item 1: `ln -s /etc/victim DIR/.result.csv.lock`, then a (root) run writing
     // DIR/result.csv must not write through the link.
-    let dir = scratch("planted");
+    let dir = scratch("outputs", "planted");
     fs::write(dir.join("victim"), "precious\n").unwrap();
     symlink(dir.join("victim"), dir.join(".result.csv.lock")).unwrap();
     let mut args = vec!["simulate"];
@@ -768,7 +763,7 @@ fn a_symlink_planted_at_the_lock_name_is_refused_and_its_target_kept() {
 
 #[test]
 fn a_file_named_like_a_lock_is_kept_and_an_output_at_a_lock_name_refused() {
-    let dir = scratch("lockname");
+    let dir = scratch("outputs", "lockname");
     // A user's file of that name: neither truncated nor deleted.
     fs::write(dir.join(".y.csv.lock"), "not bearing's\n").unwrap();
     let mut args = vec!["simulate"];
@@ -799,7 +794,7 @@ fn a_file_named_like_a_lock_is_kept_and_an_output_at_a_lock_name_refused() {
 fn only_this_runs_own_stale_temporaries_of_this_host_are_swept() {
     // Item 2: none of these is a stale temporary of this run's outputs written on
     // this host, so all stay.
-    let dir = scratch("sweepown");
+    let dir = scratch("outputs", "sweepown");
     let mut child = Command::new("true").spawn().unwrap();
     let dead = child.id();
     child.wait().unwrap();
@@ -838,7 +833,7 @@ fn only_this_runs_own_stale_temporaries_of_this_host_are_swept() {
 fn names_that_are_not_utf8_are_written_and_never_hang() {
     // Item 9: both lock names collapsed to one lossy string, and the run waited for
     // itself.
-    let dir = scratch("bytes");
+    let dir = scratch("outputs", "bytes");
     fs::create_dir(dir.join("o")).unwrap();
     let mut args = os_args(&["simulate"]);
     args.extend(os_args(&SHORT));
@@ -860,7 +855,7 @@ fn names_that_are_not_utf8_are_written_and_never_hang() {
 fn a_name_too_long_for_the_file_system_is_refused_before_the_run() {
     // Item 10: the lock name (251 bytes) fits, the temporary does not; found out
     // at the commit, after the whole run, it cost the run.
-    let dir = scratch("long");
+    let dir = scratch("outputs", "long");
     let long = format!("{}.csv", "n".repeat(241));
     let mut args = vec!["simulate"];
     args.extend(SHORT);
@@ -881,7 +876,7 @@ fn a_name_too_long_for_the_file_system_is_refused_before_the_run() {
 fn a_device_as_out_spawns_no_files_beside_it() {
     // Item 11: the table, provenance and run log are named after OUT; beside a
     // device they would be made in /dev (as root) or refused as unwritable.
-    let dir = scratch("devout");
+    let dir = scratch("outputs", "devout");
     symlink("/dev/null", dir.join("null.csv")).unwrap();
     let sweep = [
         "sweep", "speed", "--from", "100", "--to", "200", "--step", "50",
@@ -934,7 +929,7 @@ fn a_device_as_out_spawns_no_files_beside_it() {
 #[test]
 fn a_read_only_output_is_refused_and_left_as_it_was() {
     // Item 12: as `cp` and `>` would, even for root (judged by the mode bits).
-    let dir = scratch("readonly");
+    let dir = scratch("outputs", "readonly");
     fs::write(dir.join("ro.csv"), "kept\n").unwrap();
     fs::set_permissions(
         dir.join("ro.csv"),
@@ -986,7 +981,7 @@ mod names_props {
         /// and nothing of the run's own (lock, temporary) left behind.
         #[test]
         fn any_output_name_exits_0_or_2(out in name_bytes(), summary in name_bytes()) {
-            let dir = scratch("names-prop");
+            let dir = scratch("outputs", "names-prop");
             fs::create_dir(dir.join("o")).unwrap();
             let mut args = os_args(&["simulate"]);
             args.extend(os_args(&SHORT));

@@ -7,16 +7,11 @@
 //! shard sets (missing, duplicated, foreign, truncated, edited parts) exit 2 naming
 //! the part and write nothing.
 
+use crate::util::{bearing, scratch};
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn bearing(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bearing"))
-        .args(args)
-        .output()
-        .expect("run bearing")
-}
 
 fn ok(args: &[&str]) -> Output {
     let out = bearing(args);
@@ -26,13 +21,6 @@ fn ok(args: &[&str]) -> Output {
         String::from_utf8_lossy(&out.stderr)
     );
     out
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bd-shards-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 fn s(p: &Path) -> String {
@@ -158,7 +146,7 @@ fn merged_equals_whole(base: &[&str], dir: &Path, outputs: &[&str]) {
 
 #[test]
 fn a_merged_map_is_the_whole_map_for_1_to_4_shards() {
-    let dir = scratch("map");
+    let dir = scratch("shards", "map");
     merged_equals_whole(&MAP, &dir, &["whole.csv", "whole.json"]);
     let csv = String::from_utf8(std::fs::read(dir.join("whole/whole.csv")).unwrap()).unwrap();
     assert_eq!(csv.lines().count(), 1 + 5 * 4, "{csv}");
@@ -167,7 +155,7 @@ fn a_merged_map_is_the_whole_map_for_1_to_4_shards() {
 
 #[test]
 fn a_merged_sweep_is_the_whole_sweep_for_1_to_4_shards() {
-    let dir = scratch("sweep");
+    let dir = scratch("shards", "sweep");
     merged_equals_whole(
         &SWEEP,
         &dir,
@@ -193,7 +181,7 @@ fn refused(dir: &Path, args: &[String], needles: &[&str]) {
 
 #[test]
 fn bad_shards_are_refused_before_any_work() {
-    let dir = scratch("bad-shard");
+    let dir = scratch("shards", "bad-shard");
     let out = s(&dir.join("m.csv"));
     for (shard, needle) in [
         ("0/0", "N = 0"),
@@ -219,7 +207,7 @@ fn bad_shards_are_refused_before_any_work() {
 
 #[test]
 fn missing_duplicate_foreign_and_damaged_parts_are_named() {
-    let dir = scratch("bad-merge");
+    let dir = scratch("shards", "bad-merge");
     let part = |name: &str, shard: &str, extra: &[&str]| -> String {
         let p = s(&dir.join(name));
         let mut a = with(&MAP, extra);
@@ -302,7 +290,7 @@ fn calibrate(out: &Path, extra: &[&str]) -> Vec<String> {
 fn a_sharded_design_merged_and_resumed_is_the_whole_search() {
     // Reference: the search run whole in one process (tests/it/calibrate.rs shows it is
     // the same for any thread count and after a resume).
-    let dir = scratch("cal");
+    let dir = scratch("shards", "cal");
     let whole = dir.join("whole");
     run(&calibrate(&whole, &[]));
     let parts: Vec<String> = (0..2)
@@ -347,7 +335,7 @@ fn a_sharded_design_merged_and_resumed_is_the_whole_search() {
 fn the_slurm_scripts_run_by_a_shell_loop_give_the_whole_map() {
     // The array script is what each Slurm task runs with its SLURM_ARRAY_TASK_ID;
     // here a loop plays the scheduler, then the merge script.
-    let dir = scratch("slurm");
+    let dir = scratch("shards", "slurm");
     let camp = dir.join("camp");
     let map_out = s(&dir.join("map.csv"));
     let mut a = vec![
@@ -442,7 +430,7 @@ fn the_slurm_scripts_run_by_a_shell_loop_give_the_whole_map() {
 /// control character in any argument is refused (exit 2, naming the argument).
 #[test]
 fn slurm_scripts_run_no_injected_code() {
-    let dir = scratch("inject");
+    let dir = scratch("shards", "inject");
     // An `sbatch` that prints a job id, so that submit.sh runs through.
     let bin = dir.join("bin");
     std::fs::create_dir_all(&bin).unwrap();
@@ -620,7 +608,7 @@ fn one_part(dir: &Path) -> serde_json::Value {
 /// the field, and nothing is written.
 #[test]
 fn crafted_parts_with_a_valid_checksum_are_refused_by_field() {
-    let dir = scratch("crafted");
+    let dir = scratch("shards", "crafted");
     let base = one_part(&dir);
     let mut n = 0;
     let mut refused = |edit: &dyn Fn(&mut serde_json::Value), needles: &[&str]| {
@@ -826,7 +814,7 @@ mod any_part {
             use std::sync::OnceLock;
             static BASE: OnceLock<(PathBuf, serde_json::Value)> = OnceLock::new();
             let (dir, base) = BASE.get_or_init(|| {
-                let d = scratch("any-part");
+                let d = scratch("shards", "any-part");
                 let v = one_part(&d);
                 (d, v)
             });
