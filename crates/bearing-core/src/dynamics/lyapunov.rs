@@ -22,13 +22,14 @@
 //! comparable to `d0` pulls a negative exponent towards zero (measured on the rotor,
 //! see [`ROTOR_D0`]); while `a / s << d0` it cannot make it positive.
 //!
-//! [`LyapunovTracker`] is the shadow on its own: it follows a main trajectory that
-//! someone else integrates (the observation's [`Simulation`], sampled at Poincaré
-//! instants, [`super::observe`]), and is told the main state at each
-//! renormalisation. The shadow is restarted at each renormalisation as a fresh
-//! Dormand-Prince integrator at `(t_k, y)`, with the last step size as its first: no
-//! allocation, no re-derivation of the model, and the result depends on nothing but
-//! the inputs.
+//! The observation ([`super::observe`]) measures its exponents from the variational
+//! equations ([`super::exponents`]); this module keeps what they share (the scale,
+//! `d0`, the warm-up) and, for the tests only, `LyapunovTracker`: the two-trajectory
+//! estimate above, the independent reference the variational one is checked
+//! against. It is the shadow on its own: it follows a main trajectory that someone
+//! else integrates and is told the main state at each renormalisation, where it is
+//! restarted as a fresh Dormand-Prince integrator at `(t_k, y)`, with the last step
+//! size as its first.
 //!
 //! # Warm-up
 //!
@@ -36,14 +37,18 @@
 //! intervals to turn into the most expanding direction; that turning can show as
 //! growth (measured ln(d/d0) = +1.9 in the first interval at n = 0, where the true
 //! exponent is -0.9/s) and biases a short average by `O(1 / T)`. A tracker built
-//! [`LyapunovTracker::with_warmup`] leaves its first intervals out of the average:
+//! `with_warmup` leaves its first intervals out of the average (so does the
+//! variational estimate, [`warmup_for`]):
 //! the sum and the time base both start after them.
 
-use crate::config::Params;
-use crate::dynamics::run::{solver_params, Simulation};
-use crate::dynamics::AnalysisError;
 use crate::model::RotorBearing;
-use crate::solver::{Dopri5, Dopri5Params, Stats, System};
+#[cfg(test)]
+use crate::{
+    config::Params,
+    dynamics::run::{solver_params, Simulation},
+    dynamics::AnalysisError,
+    solver::{Dopri5, Dopri5Params, Stats, System},
+};
 
 /// Separation at each renormalisation for the rotor, in units of [`rotor_scale`]
 /// (the gap): 1e-3 of a 10 µm gap is 1e-8 m, 1e4 times the default absolute
@@ -80,7 +85,9 @@ pub fn rotor_scale(model: &RotorBearing) -> [f64; 4] {
 }
 
 /// A shadow trajectory that follows a main one at a renormalised distance and
-/// accumulates the log growth of their separation (see the module docs).
+/// accumulates the log growth of their separation (see the module docs); the tests'
+/// reference.
+#[cfg(test)]
 #[derive(Debug, Clone)]
 pub struct LyapunovTracker<S = RotorBearing, const N: usize = 4> {
     sys: S,
@@ -99,6 +106,7 @@ pub struct LyapunovTracker<S = RotorBearing, const N: usize = 4> {
     retired: Stats,
 }
 
+#[cfg(test)]
 impl<S: System<N>, const N: usize> LyapunovTracker<S, N> {
     /// Start a shadow at `d0` from `main_state` at time `t`, displaced equally in
     /// every scaled component; every interval counts (no warm-up).
@@ -225,6 +233,7 @@ impl<S: System<N>, const N: usize> LyapunovTracker<S, N> {
     }
 }
 
+#[cfg(test)]
 impl LyapunovTracker<RotorBearing, 4> {
     /// A tracker for a running rotor simulation, whose main trajectory is at
     /// `main_state` at time `t` (e.g. the first instant of a Poincaré section):
@@ -244,6 +253,7 @@ impl LyapunovTracker<RotorBearing, 4> {
     }
 }
 
+#[cfg(test)]
 fn displaced<const N: usize>(y: &[f64; N], dir: &[f64; N], scale: &[f64; N], d0: f64) -> [f64; N] {
     let mut out = *y;
     for i in 0..N {
