@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # End-to-end test of `bearing tui` in a real terminal (tmux, 80x24): start it,
-# change the speed, toggle the model, save the parameters, quit; then check that the
+# change the speed, toggle the model, set a defect and read the envelope of the
+# vertical acceleration in three bands, save the parameters, quit; then check that the
 # saved TOML holds what was set and that `bearing tui --params` starts from it, that
 # Ctrl-C quits too, and that the terminal is restored (alternate screen left) each
 # time. Then end it with SIGTERM, SIGHUP and SIGINT (sent by kill, as a service
 # manager, a closed terminal or a script would) and check that the pane is usable
 # afterwards: alternate screen left, cursor shown, line editing and echo back, a
 # typed line read by the shell. Writes the captured screen to $SCREEN_OUT (default:
-# e2e dir/screen.txt).
+# e2e dir/screen.txt), and the envelope panel's to $SCREEN_ENV_OUT (default: e2e
+# dir/screen-envelope.txt).
 #
 #   scripts/tui_e2e.sh            # uses target/release/bearing (cargo build --release)
 #   BEARING="target/release/examples/tui_dev" scripts/tui_e2e.sh
@@ -152,6 +154,38 @@ sleep 2
 screen >"$screen_out"
 echo "screen captured to $screen_out"
 
+# 4c. A defect (issue 21): from the speed row, up to the defect kind (the last rows
+#     scroll into view), every kind on screen, step it to outer, 20 µm deep. The
+#     plots turn to the vertical acceleration Y'' in m/s² (what bearing simulate
+#     demodulates); n shows its envelope spectrum with the band the kurtogram chose
+#     and its kurtosis; b moves to the next band rule and says so; B takes a typed
+#     band, and a band that is none is refused with what is allowed.
+keys Up Up Up
+wait_for "▸defect" "none|outer|inner|ball"
+keys Right
+wait_for "▸defect            outer"
+keys Down Enter
+keys -l -- "20"
+keys Enter
+wait_for "▸depth          20 µm" "● live" "Time history Y''(t) m/s²"
+keys n
+wait_for "Envelope of Y'' · kurtogram" "SK" "Hz · m/s²"
+keys b
+wait_for "envelope band: kurtogram" "Envelope of Y'' · kurtogram"
+keys b
+wait_for "envelope band: resonance" "Envelope of Y'' · resonance"
+keys B
+wait_for "Envelope band: auto, kurtogram, resonance or LO:HI"
+keys -l -- "1500:1000"
+keys Enter
+wait_for "1500:1000" "allowed"
+keys C-u
+keys -l -- "1000:1500"
+keys Enter
+wait_for "Envelope of Y'' · given" "band 1000–1500 Hz SK"
+screen >"${SCREEN_ENV_OUT:-$work/screen-envelope.txt}"
+echo "envelope screen captured to ${SCREEN_ENV_OUT:-$work/screen-envelope.txt}"
+
 # 5. Save (the prompt proposes bearing-params.toml), then quit.
 keys s
 wait_for "Save parameters"
@@ -193,4 +227,4 @@ wait_for "traditional · 420 rpm" "keys are not read"
 wait_exit 143
 check_usable
 
-echo "PASS: tui end-to-end (start, speed, model, refused value, save, quit, reload, Ctrl-C, SIGTERM, SIGHUP, SIGINT, under timeout)"
+echo "PASS: tui end-to-end (start, speed, model, refused value, defect envelope of Y'' in three bands, save, quit, reload, Ctrl-C, SIGTERM, SIGHUP, SIGINT, under timeout)"

@@ -10,13 +10,15 @@
 
 use super::fields::{self, fields, Field, MODEL_KEY};
 use super::files::{self, DEFAULT_EXPORT_PATH, DEFAULT_SAVE_PATH};
+use super::state::{band_text, next_band, parse_band};
 pub use super::state::{
     Confirm, Input, InputPurpose, Message, Mode, PlotOptions, Timing, F_MAX_VC, F_MAX_VC_RANGE,
 };
 use super::strip::Strip;
-use super::view::RunView;
+use super::view::{RunView, Variable};
 use super::worker::{Report, RunJob, Workers};
 use bearing_core::config::{table, Params, Value};
+use bearing_core::signal::envelope::BandChoice;
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -28,10 +30,12 @@ pub const KEYS: &[(&str, &str)] = &[
     ("← →", "change it (Shift or < >: coarse)"),
     ("Enter  e", "type a value (replaces it; Esc cancels)"),
     ("m", "toggle model traditional / improved"),
-    ("v", "plotted variable: X, Y, X', Y'"),
+    ("v", "variable: X Y X' Y' X'' Y'' (a defect: Y'')"),
     ("d", "spectrum amplitude: linear / dB"),
     ("+ -", "spectrum frequency range: wider / narrower"),
     ("n", "envelope spectrum instead of the spectrum"),
+    ("b", "envelope band: auto, kurtogram, resonance"),
+    ("B", "envelope band typed: LO:HI in Hz, or a rule"),
     ("[ ]", "move the strip cursor ({ }: coarse)"),
     ("g", "set the speed to the strip cursor"),
     ("space", "pause / resume computing"),
@@ -153,6 +157,11 @@ impl App {
         self.plot
     }
 
+    /// The plotted variable (see [`PlotOptions::variable`]).
+    pub fn variable(&self) -> Variable {
+        self.plot.variable(&self.params)
+    }
+
     /// f_r and f_vc of the parameters on screen (not of the last run: they are
     /// current while paused or computing), Hz.
     pub fn frequencies(&self) -> (f64, f64) {
@@ -207,9 +216,11 @@ impl App {
             KeyCode::Char('}') => self.move_cursor(10),
             KeyCode::Char('{') => self.move_cursor(-10),
             KeyCode::Char('g') => self.jump_to_cursor(at),
-            KeyCode::Char('v') => self.plot.variable = self.plot.variable.next(),
+            KeyCode::Char('v') => self.next_variable(),
             KeyCode::Char('d') => self.plot.db = !self.plot.db,
             KeyCode::Char('n') => self.plot.envelope = !self.plot.envelope,
+            KeyCode::Char('b') => self.set_band(next_band(self.plot.band)),
+            KeyCode::Char('B') => self.start_band_entry(),
             KeyCode::Char('+' | '=') => self.zoom_spectrum(2.0),
             KeyCode::Char('-') => self.zoom_spectrum(0.5),
             _ => {}
@@ -276,6 +287,39 @@ impl App {
             }
             self.continue_strip();
         }
+    }
+
+    /// `v`: the next variable after the one shown, kept from now on.
+    pub fn next_variable(&mut self) {
+        self.plot.chosen = Some(self.variable().next());
+        self.ensure_envelope();
+    }
+
+    /// The run on screen gets the envelope of the variable shown in the band
+    /// chosen, if it has not got it yet (one envelope analysis of its samples).
+    fn ensure_envelope(&mut self) {
+        let (v, band) = (self.variable(), self.plot.band);
+        if let Some(run) = &mut self.run {
+            run.ensure_envelope(v, band);
+        }
+    }
+
+    /// Demodulate in `band` from now on, and show the envelope spectrum: the run
+    /// on screen gets its envelopes again from its samples (no rerun), a run in
+    /// flight gets them when it arrives.
+    pub fn set_band(&mut self, band: BandChoice) {
+        self.plot.band = band;
+        self.plot.envelope = true;
+        self.ensure_envelope();
+        self.info(format!(
+            "envelope band: {} (b: the next method, B: type LO:HI)",
+            band_text(band)
+        ));
+    }
+
+    /// `B`: type the band (pre-filled with the current choice).
+    pub fn start_band_entry(&mut self) {
+        self.mode = Mode::Input(Input::new(InputPurpose::Band, band_text(self.plot.band)));
     }
 
     pub fn move_cursor(&mut self, by: isize) {
@@ -354,6 +398,7 @@ impl App {
     fn submit_input(&mut self, purpose: InputPurpose, text: &str, at: Instant) {
         let outcome = match purpose {
             InputPurpose::Value(i) => self.try_set_text(fields()[i].key, text, at),
+            InputPurpose::Band => parse_band(text).map(|b| self.set_band(b)),
             InputPurpose::SavePath | InputPurpose::ExportPath => {
                 match self.existing_targets(purpose, text) {
                     Ok(existing) if !existing.is_empty() => {
@@ -417,7 +462,7 @@ impl App {
         match purpose {
             InputPurpose::SavePath => self.save_to(Path::new(text)),
             InputPurpose::ExportPath => self.export_to(Path::new(text)),
-            InputPurpose::Value(_) => Ok(()),
+            InputPurpose::Value(_) | InputPurpose::Band => Ok(()),
         }
     }
 
@@ -452,6 +497,9 @@ impl App {
         }
         let speed_changed = params.operating.speed_rpm != self.params.operating.speed_rpm;
         self.params = params;
+        // A defect set or cleared changes the variable shown (paused, the run on
+        // screen shows it).
+        self.ensure_envelope();
         if speed_changed {
             self.strip.cursor = self.strip.nearest(self.params.operating.speed_rpm);
         }
@@ -471,6 +519,7 @@ impl App {
         self.workers.submit_run(RunJob {
             generation: self.generation,
             params: self.params.clone(),
+            envelope: (self.variable(), self.plot.band),
         });
     }
 
@@ -503,6 +552,7 @@ impl App {
                 match result {
                     Ok(view) => {
                         self.run = Some(view);
+                        self.ensure_envelope();
                         self.run_error = None;
                     }
                     Err(e) => self.run_error = Some(e),

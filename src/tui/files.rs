@@ -9,8 +9,8 @@
 //! - `run.csv`: the steady state with the accelerations, the format of `bearing
 //!   simulate --out` ([`report::time_series_with_acceleration_csv`]), so that every
 //!   reader of those (`bearing envelope` among them) reads it;
-//! - `run-spectrum.csv`: `f_hz` and the amplitude spectrum of each of u, v, u', v'
-//!   (m, m/s);
+//! - `run-spectrum.csv`: `f_hz` and the amplitude spectrum of each of u, v, u', v',
+//!   u'', v'' (m, m/s, m/s², the unit in each column's name);
 //! - `run-poincare.csv`: the section points (m, m/s) and whether each is one of
 //!   the once-per-forcing-period points;
 //! - `run-strip.csv`: the speed-bifurcation strip, one row per section value.
@@ -121,10 +121,16 @@ pub fn parameter_header(what: &str, params: &Params) -> String {
 
 fn spectrum_csv(params: &Params, run: &RunView) -> String {
     let mut out = parameter_header(
-        "bearing tui: amplitude spectra of the steady state, m and m/s",
+        "bearing tui: amplitude spectra of the steady state, m, m/s and m/s^2 \
+         (the accelerations are the model's, at the samples)",
         params,
     );
-    out.push_str("f_hz,u_m,v_m,du_m_per_s,dv_m_per_s\n");
+    out.push_str("f_hz");
+    for v in Variable::ALL {
+        out.push(',');
+        out.push_str(v.csv_column());
+    }
+    out.push('\n');
     let bins = run.channels[0].spectrum.len();
     for k in 0..bins {
         let f = run.channels[0].spectrum[k].0;

@@ -12,7 +12,7 @@
 //! [`super::view::analyse_run_until`] (which calls `crate::analysis`), the strip
 //! the sweep's own warm-start chain ([`Chain`]).
 
-use super::view::{analyse_run_until, RunView};
+use super::view::{analyse_run_until, RunView, Variable};
 use bearing_core::config::Params;
 use bearing_core::dynamics::classify::Regime;
 use bearing_core::dynamics::poincare::SectionPeriod;
@@ -20,6 +20,7 @@ use bearing_core::dynamics::steady::SteadySpec;
 use bearing_core::dynamics::sweep::{self, Chain, Direction, Start, SweepParameter, SweepSpec};
 use bearing_core::dynamics::Outcome;
 use bearing_core::model::RotorBearing;
+use bearing_core::signal::envelope::BandChoice;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::Arc;
@@ -115,6 +116,8 @@ pub struct StripJob {
 pub struct RunJob {
     pub generation: u64,
     pub params: Params,
+    /// The variable on screen, whose envelope the run makes, and its band.
+    pub envelope: (Variable, BandChoice),
 }
 
 /// What the workers send back.
@@ -251,9 +254,12 @@ fn run_loop(rx: &Receiver<RunJob>, latest: &AtomicU64, sink: &impl Fn(Report) ->
             continue;
         }
         let result = match guarded("the run", || {
-            analyse_run_until(&job.params, &dashboard_spec(&job.params), &|| {
-                job.generation >= latest.load(Ordering::SeqCst)
-            })
+            analyse_run_until(
+                &job.params,
+                &dashboard_spec(&job.params),
+                job.envelope,
+                &|| job.generation >= latest.load(Ordering::SeqCst),
+            )
         }) {
             Ok(Outcome::Completed(view)) => Ok(Box::new(view)),
             // Stopped because a newer job came: nothing to report.

@@ -1,6 +1,8 @@
 //! The dashboard end to end in a real terminal: `scripts/tui_e2e.sh` drives
 //! `bearing tui` in tmux at 80x24 (start, change speed, toggle model, a refused
-//! value, save, quit, reload the saved file with --params, Ctrl-C; then SIGTERM,
+//! value, a defect set from the panel with every kind on screen, the envelope of
+//! Y'' in the kurtogram's, the resonance rule's and a typed band (a refused one
+//! too), save, quit, reload the saved file with --params, Ctrl-C; then SIGTERM,
 //! SIGHUP and SIGINT sent by kill; then under `timeout`, in the terminal's
 //! background) and checks the terminal is restored each time:
 //! alternate screen left, cursor shown, not raw, a typed line read by the shell.

@@ -48,8 +48,9 @@ fn synthetic_run() -> RunView {
         freq_hz: f,
         amplitude_um: a,
         label: Some(l.to_string()),
+        short: None,
     };
-    let mut channels: [Channel; 4] = Default::default();
+    let mut channels: [Channel; 6] = Default::default();
     channels[1] = Channel {
         history: y_history_um,
         spectrum: spectrum_um,
@@ -142,7 +143,7 @@ const EXPECTED: &str = r#" bearing tui  improved · 280 rpm · f_r 4.67 Hz · f_
 └────────────────────────┘│    f_vc                      ││       ⠂       ⡀    │
 ┌ Peaks Hz · µm ─────────┐│      ⢸                       ││ ⠄                  │
 │  16.3 f_vc        0.100││      ⢸    2f_vc              ││                  ● │
-│  32.7 2f_vc       0.030││      ⢸      ⢠   3f_vc        ││● forcing period    │
+│  32.7 2f_vc       0.030││      ⢸      ⢠    3f_vc       ││● forcing period    │
 │  49.0 3f_vc       0.017││⣀⣀⣀⣀⣀⣀⣸⣀⣀⣀⣀⣀⣀⣸⣀⣀⣀⣀⣀⣀⣇⣀⣀⣀⣀⣀⣀⣀⣀⣀││v -5.71…-5.29 µm    │
 └────────────────────────┘└ 0…73 Hz peak 0.102 µm ───────┘└ u -1.2…1.3 7 pts ──┘
 ┌ Speed bifurcation 60/120 · Y at VC section µm ───────────────────────────────┐
@@ -152,7 +153,7 @@ const EXPECTED: &str = r#" bearing tui  improved · 280 rpm · f_r 4.67 Hz · f_
 │■ chaotic Y -5.85…-5.15 µm [ ] move, g go                                     │
 └ 0…6000 rpm cursor 300 rpm speed 280 rpm ■ periodic ■ quasi-periodic ─────────┘
 period-1 │ VC: 7 pts/forcing period │ λ1 -161.6/s │ peak 16.3 Hz
-↑↓ select ←→ change ⏎ type m model v var d dB n env []g strip ␣ pause s x ? q
+↑↓ row ←→ set ⏎ type m model v var d dB n env b band []g strip ␣ pause s x ? q
 "#;
 
 #[test]

@@ -42,8 +42,8 @@ pub fn border(pieces: Vec<Span<'static>>, outer_width: u16) -> (Line<'static>, V
 }
 
 /// Draw `pieces` on the last rows of `inner` (over the plot), as many whole pieces
-/// as fit, one row after another from the bottom up.
-pub fn overlay(buf: &mut Buffer, inner: Rect, pieces: Vec<Span<'static>>) {
+/// as fit, one row after another from the bottom up; returns the rows taken.
+pub fn overlay(buf: &mut Buffer, inner: Rect, pieces: Vec<Span<'static>>) -> u16 {
     let mut rest = pieces;
     let mut y = inner.bottom();
     while !rest.is_empty() && y > inner.y {
@@ -59,6 +59,7 @@ pub fn overlay(buf: &mut Buffer, inner: Rect, pieces: Vec<Span<'static>>) {
         buf.set_line(inner.x, y, &line, inner.width);
         rest = left;
     }
+    inner.bottom() - y
 }
 
 /// The pieces (`(priority, span)`, lower is more important) that fit in `room`

@@ -158,11 +158,23 @@ fn draw_title(buf: &mut Buffer, app: &App, area: Rect) {
     Line::from(spans).render(area, buf);
 }
 
-/// `0–1e5 rpm` for the panel; a choice's options.
+/// `0–1e5 rpm` for the panel; a choice's options, every one of them.
 fn range_text(key: &str) -> String {
+    range_text_in(key, usize::MAX)
+}
+
+/// [`range_text`] in `room` columns where it can be: a choice's options are
+/// spaced (`none | outer | inner | ball`) where that fits, else packed
+/// (`none|outer|inner|ball`), never cut, so that every option stays visible.
+fn range_text_in(key: &str, room: usize) -> String {
     if let Some(f) = fields().iter().find(|f| f.key == key) {
         if let Some(options) = f.options {
-            return options.join(" | ");
+            let spaced = options.join(" | ");
+            return if fit::width(&spaced) <= room {
+                spaced
+            } else {
+                options.join("|")
+            };
         }
     }
     match ranges::of(key) {
@@ -176,6 +188,28 @@ fn fmt_bound(x: f64) -> String {
         format!("{x:e}")
     } else {
         trim_number(&format!("{x:.3}"))
+    }
+}
+
+/// An amplitude with three significant digits of the largest it is shown with
+/// (`0.114`, `12.3`, `2.1e-4`): an exponent below 0.01 and from 1e5, so that a
+/// small one is never `0`.
+pub(crate) fn fmt_amplitude(x: f64) -> String {
+    fmt_amplitude_like(x, x)
+}
+
+/// `x` with the decimals [`fmt_amplitude`] gives `largest` (a column of a list).
+pub(crate) fn fmt_amplitude_like(x: f64, largest: f64) -> String {
+    let m = largest.abs();
+    if !x.is_finite() {
+        "–".into()
+    } else if x == 0.0 && m == 0.0 {
+        "0".into()
+    } else if !(1e-2..1e5).contains(&m) {
+        format!("{x:.1e}")
+    } else {
+        let decimals = (2.0 - m.log10().floor()).max(0.0) as usize;
+        format!("{x:.decimals$}")
     }
 }
 
@@ -212,9 +246,11 @@ fn draw_params(buf: &mut Buffer, app: &App, area: Rect, wide: bool) {
                 let value = fmt_value(value_of(&app.params, f.key));
                 format!("{mark}{:<8}{value:>9} {:<5}", f.label, unit_of(f.key))
             };
+            let room =
+                usize::from(area.width.saturating_sub(2)).saturating_sub(fit::width(&text) + 1);
             let mut spans = vec![Span::raw(text)];
             if wide {
-                spans.push(Span::raw(format!(" {}", range_text(f.key))).dark_gray());
+                spans.push(Span::raw(format!(" {}", range_text_in(f.key, room))).dark_gray());
             }
             let style = if selected {
                 Style::new().add_modifier(Modifier::REVERSED)
@@ -225,7 +261,8 @@ fn draw_params(buf: &mut Buffer, app: &App, area: Rect, wide: bool) {
         })
         .collect();
     if !wide {
-        lines.push(Line::from(format!(" {}", range_text(app.field().key))).dark_gray());
+        let room = usize::from(area.width.saturating_sub(3));
+        lines.push(Line::from(format!(" {}", range_text_in(app.field().key, room))).dark_gray());
     }
     let title = if scrolled {
         format!(" Parameters {}/{} ↕ ", app.selected + 1, fields().len())
@@ -237,34 +274,53 @@ fn draw_params(buf: &mut Buffer, app: &App, area: Rect, wide: bool) {
 }
 
 /// The lines of the spectrum on screen (those inside its frequency range), or of
-/// the envelope spectrum.
+/// the envelope spectrum, with what the envelope spectrum points to on the bottom
+/// border (or, where it does not fit there, on the list's first row).
 fn draw_peaks(buf: &mut Buffer, app: &App, area: Rect) {
-    let unit = app.plot.variable.unit();
+    let unit = app.variable().unit();
     let what = if app.plot.envelope {
         "Envelope peaks"
     } else {
         "Peaks"
     };
-    let block = Block::bordered().title(format!(" {what} Hz · {unit} "));
-    let lines: Vec<Line> = match app.run.as_ref().map(|r| plots::spectrum_data(app, r)) {
-        Some(Ok(data)) => data
+    let titles = [
+        format!(" {what} Hz · {unit} "),
+        format!(" Peaks Hz · {unit} "),
+        format!(" {unit} "),
+    ];
+    let mut block = Block::bordered().title(fit::title(&titles, area.width));
+    let mut lines: Vec<Line> = vec![];
+    if let Some(Ok(data)) = app.run.as_ref().map(|r| plots::spectrum_data(app, r)) {
+        if let Some(d) = &data.verdict {
+            let (bottom, rest) = fit::border(vec![Span::raw(d.clone()).bold()], area.width);
+            block = block.title_bottom(bottom);
+            lines.extend(rest.into_iter().map(|p| Line::from(p).bold()));
+        }
+        let largest = data
             .peaks
             .iter()
-            .map(|p| {
-                // Frequency and amplitude are never cut; a label longer than the
-                // room between them (`2 BPFO = 2 f_vc` in a narrow panel) is
-                // shortened with an ellipsis instead.
-                let room = (area.width as usize).saturating_sub(2 + 7 + 7).max(1);
-                let label = fit_label(p.label.as_deref().unwrap_or("·"), room);
-                Line::from(vec![
-                    Span::raw(format!("{:>6.1} ", p.freq_hz)),
-                    Span::styled(format!("{label:<room$}"), Style::new().yellow()),
-                    Span::raw(format!(" {:>6.3}", p.amplitude_um)),
-                ])
-            })
-            .collect(),
-        _ => vec![],
-    };
+            .map(|p| p.amplitude_um.abs())
+            .fold(0.0, f64::max);
+        // Frequency and amplitude are never cut; a label longer than the room
+        // between them is given short (`2BPFO` for `2 BPFO = 2 f_vc`), else cut
+        // with an ellipsis.
+        let room = (area.width as usize).saturating_sub(2 + 7 + 7).max(1);
+        lines.extend(data.peaks.iter().map(|p| {
+            let full = p.label.as_deref().unwrap_or("·");
+            let label = match p.short.as_deref() {
+                Some(short) if fit::width(full) > room => fit_label(short, room),
+                _ => fit_label(full, room),
+            };
+            Line::from(vec![
+                Span::raw(format!("{:>6.1} ", p.freq_hz)),
+                Span::styled(format!("{label:<room$}"), Style::new().yellow()),
+                Span::raw(format!(
+                    " {:>6}",
+                    fmt_amplitude_like(p.amplitude_um, largest)
+                )),
+            ])
+        }));
+    }
     Paragraph::new(lines).block(block).render(area, buf);
 }
 
@@ -370,7 +426,7 @@ fn hint_text(app: &App) -> (String, Style) {
         (Some(m), _) => (m.text.clone(), Style::new().green()),
         (None, Some(e)) => (format!("run failed: {e}"), Style::new().red()),
         (None, None) => (
-            "↑↓ select ←→ change ⏎ type m model v var d dB n env []g strip ␣ pause s x ? q".into(),
+            "↑↓ row ←→ set ⏎ type m model v var d dB n env b band []g strip ␣ pause s x ? q".into(),
             Style::new().dark_gray(),
         ),
     }
@@ -411,6 +467,7 @@ fn draw_input(buf: &mut Buffer, app: &App, area: Rect) {
         }
         InputPurpose::SavePath => " Save parameters (TOML) to ".into(),
         InputPurpose::ExportPath => " Export run, spectrum, Poincaré, strip (CSV) to ".into(),
+        InputPurpose::Band => " Envelope band: auto, kurtogram, resonance or LO:HI Hz ".into(),
     };
     // The pre-filled value is shown selected: typing replaces it.
     let text_style = if input.selected {

@@ -4,9 +4,10 @@
 //! pieces ([`fit`]): whole or inside the panel, never cut.
 
 use super::fit;
-use super::{fmt_value, regime_color};
+use super::{fmt_amplitude, fmt_value, regime_color};
 use crate::app::App;
-use crate::view::{PeakView, RunView};
+use crate::view::{EnvelopeView, PeakView, RunView};
+use bearing_core::signal::envelope::BandChoice;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style, Stylize};
@@ -107,8 +108,10 @@ fn framed(titles: &[String], pieces: Vec<Span<'static>>, area: Rect) -> Framed {
 }
 
 impl Framed {
-    fn finish(self, buf: &mut Buffer) {
-        fit::overlay(buf, self.inner, self.overflow);
+    /// Draw the pieces that did not fit on the border inside; returns the rows they
+    /// took at the bottom of the panel.
+    fn finish(self, buf: &mut Buffer) -> u16 {
+        fit::overlay(buf, self.inner, self.overflow)
     }
 }
 
@@ -174,7 +177,7 @@ pub fn draw_orbit(buf: &mut Buffer, app: &App, area: Rect) {
 }
 
 pub fn draw_history(buf: &mut Buffer, app: &App, area: Rect) {
-    let v = app.plot.variable;
+    let v = app.variable();
     let title = format!(" Time history {}(t) {} ", v.name(), v.unit());
     let short = format!(" {}(t) {} ", v.name(), v.unit());
     let Some(ch) = app
@@ -200,39 +203,44 @@ pub struct SpectrumData<'a> {
     pub points: Vec<(f64, f64)>,
     pub peaks: Vec<&'a PeakView>,
     pub f_max: f64,
-    /// Extra footer pieces (the envelope's band and diagnosis).
+    /// Extra footer pieces (the envelope's band and its kurtosis).
     pub notes: Vec<String>,
+    /// What the envelope spectrum points to (`points to outer 105.0 Hz`).
+    pub verdict: Option<String>,
 }
 
 /// The spectrum panel's data for `app` (also the peak list's).
 pub fn spectrum_data<'a>(app: &App, run: &'a RunView) -> Result<SpectrumData<'a>, String> {
     let o = app.plot;
-    let ch = run.channel(o.variable);
-    let name = o.variable.name();
+    let variable = app.variable();
+    let ch = run.channel(variable);
+    let name = variable.name();
     if o.envelope {
         let env = ch
             .envelope
             .as_ref()
-            .map_err(|e| format!("no envelope spectrum: {e}"))?;
+            .map_err(|e| format!("no envelope spectrum of {name}: {e}"))?;
         let f_max = env.spectrum.last().map_or(1.0, |p| p.0).max(1e-9);
+        // How the band was chosen; `auto` says which rule it fell to.
+        let method = env.band_method;
+        let how = if o.band == BandChoice::Auto {
+            format!("auto: {method}")
+        } else {
+            method.to_string()
+        };
         return Ok(SpectrumData {
             titles: vec![
-                format!(" Envelope spectrum of {name} "),
+                format!(" Envelope spectrum of {name} · {how} band "),
+                format!(" Envelope spectrum of {name} · {how} "),
+                format!(" Envelope of {name} · {how} "),
+                format!(" Envelope of {name} · {method} "),
                 format!(" Envelope of {name} "),
             ],
             points: env.spectrum.clone(),
             peaks: env.peaks.iter().collect(),
             f_max,
-            notes: vec![
-                format!(
-                    "band {}–{} Hz",
-                    fmt_value(env.band_hz.0),
-                    fmt_value(env.band_hz.1)
-                ),
-                env.diagnosis
-                    .as_ref()
-                    .map_or(String::new(), |d| format!("points to {d}")),
-            ],
+            notes: envelope_notes(env),
+            verdict: env.diagnosis.clone(),
         });
     }
     let nyquist = ch.spectrum.last().map_or(1.0, |p| p.0);
@@ -256,7 +264,28 @@ pub fn spectrum_data<'a>(app: &App, run: &'a RunView) -> Result<SpectrumData<'a>
         peaks: ch.peaks.iter().filter(|p| p.freq_hz <= f_max).collect(),
         f_max,
         notes: vec![],
+        verdict: None,
     })
+}
+
+/// The envelope panel's note: the band, with the spectral kurtosis of its complex
+/// envelope (the kurtogram's value where the kurtogram chose it; how it was
+/// chosen is in the title). What the spectrum points to is under the peak list.
+pub fn envelope_notes(env: &EnvelopeView) -> Vec<String> {
+    let (lo, hi) = env.band_hz;
+    let hz = |x: f64| {
+        if hi - lo >= 10.0 {
+            format!("{x:.0}")
+        } else {
+            fmt_value(x)
+        }
+    };
+    vec![format!(
+        "band {}–{} Hz SK {:.2}",
+        hz(lo),
+        hz(hi),
+        env.band_kurtosis
+    )]
 }
 
 /// Amplitudes shown 80 dB below the strongest line at most.
@@ -281,7 +310,7 @@ pub fn draw_spectrum(buf: &mut Buffer, app: &App, area: Rect) {
                 .render(area, buf)
         }
     };
-    let unit = app.plot.variable.unit();
+    let unit = app.variable().unit();
     let a_max = data
         .points
         .iter()
@@ -291,27 +320,36 @@ pub fn draw_spectrum(buf: &mut Buffer, app: &App, area: Rect) {
     let db = app.plot.db;
     // dB re 1 unit: 20 log10(a); the floor keeps rounding noise off the plot.
     let scale = move |a: f64| if db { 20.0 * a.max(1e-300).log10() } else { a };
-    let (bottom, top) = if db {
-        let top_db = scale(a_max);
-        (top_db - DB_FLOOR, top_db + 0.25 * DB_FLOOR)
+    let bottom = if db { scale(a_max) - DB_FLOOR } else { 0.0 };
+    // The envelope's band and its kurtosis first: they say what the plot is of.
+    let mut pieces: Vec<Span<'static>> = data
+        .notes
+        .iter()
+        .filter(|n| !n.is_empty())
+        .map(|n| Span::raw(n.clone()).dark_gray())
+        .collect();
+    pieces.push(Span::raw(format!("0…{} Hz", fmt_value(data.f_max))));
+    pieces.push(Span::raw(if db {
+        format!("peak {:.1} dB re 1 {unit}", scale(a_max))
     } else {
-        (0.0, a_max * 1.25)
-    };
-    let mut pieces = vec![
-        Span::raw(format!("0…{} Hz", fmt_value(data.f_max))),
-        Span::raw(if db {
-            format!("peak {:.1} dB re 1 {unit}", scale(a_max))
-        } else {
-            format!("peak {} {unit}", fmt_value(a_max))
-        }),
-    ];
-    for n in data.notes.iter().filter(|n| !n.is_empty()) {
-        pieces.push(Span::raw(n.clone()).dark_gray());
-    }
+        format!("peak {} {unit}", fmt_amplitude(a_max))
+    }));
     let f = framed(&data.titles, pieces, area);
+    f.block.clone().render(area, buf);
+    // The pieces that did not fit on the border go on the bottom rows, the plot
+    // above them (not under them).
+    let inner = f.inner;
+    let taken = f.finish(buf);
+    let plot_area = Rect {
+        height: inner.height.saturating_sub(taken),
+        ..inner
+    };
+    if plot_area.height == 0 {
+        return;
+    }
+    let top = headroom_top(bottom, scale(a_max), plot_area.height);
     let points: Vec<(f64, f64)> = data.points.iter().map(|&(x, a)| (x, scale(a))).collect();
     Canvas::default()
-        .block(f.block.clone())
         .marker(Marker::Braille)
         .x_bounds([0.0, data.f_max])
         .y_bounds([bottom, top])
@@ -322,26 +360,34 @@ pub fn draw_spectrum(buf: &mut Buffer, app: &App, area: Rect) {
                 }
             }
         })
-        .render(area, buf);
+        .render(plot_area, buf);
     let labels: Vec<(f64, f64, String)> = data
         .peaks
         .iter()
         .filter_map(|p| {
-            p.label
-                .clone()
-                .map(|l| (p.freq_hz, scale(p.amplitude_um), l))
+            p.plot_label()
+                .map(|l| (p.freq_hz, scale(p.amplitude_um), l.to_string()))
         })
         .collect();
     let grid = Grid {
-        inner: f.inner,
+        inner: plot_area,
         x: [0.0, data.f_max],
         y: [bottom, top],
     };
-    place_labels(buf, &grid, &labels);
-    f.finish(buf);
+    place_labels(buf, &grid, plot_area, &labels);
 }
 
-/// The cell grid a canvas maps its bounds onto (Braille: 2 × 4 dots a cell).
+/// The top of the amplitude axis for a plot `rows` high whose strongest line
+/// reaches `peak` from `bottom`: a fifth of the height above it, and at least a
+/// row of cells, so that the strongest line's label has a row of its own.
+fn headroom_top(bottom: f64, peak: f64, rows: u16) -> f64 {
+    let dots = 4.0 * f64::from(rows) - 1.0;
+    let free = (4.5 / dots).clamp(0.2, 0.5);
+    bottom + (peak - bottom) / (1.0 - free)
+}
+
+/// The cell grid a canvas maps its bounds onto (Braille: 2 × 4 dots a cell), as
+/// ratatui's canvas maps a point: to the nearest dot.
 struct Grid {
     inner: Rect,
     x: [f64; 2],
@@ -352,40 +398,55 @@ impl Grid {
     fn col(&self, x: f64) -> u16 {
         let dots = f64::from(self.inner.width) * 2.0 - 1.0;
         let d = ((x - self.x[0]) / (self.x[1] - self.x[0]) * dots).clamp(0.0, dots);
-        self.inner.x + (d as u16) / 2
+        self.inner.x + (d.round() as u16) / 2
     }
 
     fn row(&self, y: f64) -> u16 {
         let dots = f64::from(self.inner.height) * 4.0 - 1.0;
         let d = ((self.y[1] - y) / (self.y[1] - self.y[0]) * dots).clamp(0.0, dots);
-        self.inner.y + (d as u16) / 4
+        self.inner.y + (d.round() as u16) / 4
     }
 }
 
-/// Name lines on the plot, strongest first: each label centred above its line,
-/// moved left or right to stay inside the panel, else one row higher; a label that
-/// would touch one already placed is dropped (the peak list has them all).
-fn place_labels(buf: &mut Buffer, grid: &Grid, labels: &[(f64, f64, String)]) {
-    let inner = grid.inner;
-    let mut placed: Vec<(u16, u16, u16)> = vec![]; // row, first column, end column
+/// Name lines on the plot, strongest first (`(frequency, plotted amplitude,
+/// label)`), within `area` (the plot less the rows the axis pieces took). A label
+/// goes above its line and over it: on a row above the line's top, spanning the
+/// line's column, as near centred and as low as it can; only on empty cells, with
+/// an empty cell (or the panel's edge) either side, so that it never covers the
+/// plot, another label or a note, and never touches one. A label with no such
+/// place is dropped, not drawn over anything (the peak list has them all).
+fn place_labels(buf: &mut Buffer, grid: &Grid, area: Rect, labels: &[(f64, f64, String)]) {
+    let blank = |buf: &Buffer, x: u16, y: u16| matches!(buf[(x, y)].symbol(), " " | "\u{2800}");
     for (f, a, text) in labels {
         let w = fit::width(text) as u16;
-        if w == 0 || w > inner.width || inner.height < 2 {
+        if w == 0 || w > area.width || area.height == 0 {
             continue;
         }
-        let centre = grid.col(*f);
-        let x0 = centre
-            .saturating_sub(w / 2)
-            .clamp(inner.x, inner.right() - w);
-        let top_row = grid.row(*a).saturating_sub(1).max(inner.y);
-        let free = |row: u16| {
-            placed
-                .iter()
-                .all(|&(r, s, e)| r != row || x0 + w < s || x0 > e)
+        let line = grid.col(*f);
+        let top = grid.row(*a);
+        if !(area.x..area.right()).contains(&line) {
+            continue;
+        }
+        // Starts that keep the line's column under the label and the label inside,
+        // nearest the centred one first.
+        let lo = (line + 1).saturating_sub(w).max(area.x);
+        let hi = line.min(area.right() - w);
+        let centred = line.saturating_sub(w / 2);
+        let mut starts: Vec<u16> = (lo..=hi).collect();
+        starts.sort_by_key(|&x| (x.abs_diff(centred), x));
+        let fits = |buf: &Buffer, x0: u16, row: u16| {
+            let from = x0.saturating_sub(1).max(area.x);
+            let to = (x0 + w + 1).min(area.right());
+            (from..to).all(|x| blank(buf, x, row))
         };
-        if let Some(row) = (inner.y..=top_row).rev().find(|&r| free(r)) {
+        let spot = (area.y..top.min(area.bottom())).rev().find_map(|row| {
+            starts
+                .iter()
+                .find(|&&x0| fits(buf, x0, row))
+                .map(|&x0| (x0, row))
+        });
+        if let Some((x0, row)) = spot {
             buf.set_string(x0, row, text, Style::new().white().bold());
-            placed.push((row, x0, x0 + w));
         }
     }
 }
@@ -520,6 +581,115 @@ mod tests {
         assert!(x[0] < 0.0 && x[1] > 10.0);
         assert!(y[0] < 5.0 && y[1] > 5.0, "a flat line still gets a height");
         assert_eq!(bounds(&[]), ([0.0, 1.0], [0.0, 1.0]));
+    }
+
+    /// A 20×6 plot with bars at the given (x, height) on a 0..20 × 0..headroom
+    /// axis, and its labels placed.
+    fn labelled(bars: &[(f64, f64, &str)]) -> (Buffer, Buffer) {
+        let area = Rect::new(0, 0, 20, 6);
+        let top = headroom_top(0.0, 1.0, area.height);
+        let draw = |buf: &mut Buffer| {
+            Canvas::default()
+                .marker(Marker::Braille)
+                .x_bounds([0.0, 20.0])
+                .y_bounds([0.0, top])
+                .paint(|ctx| {
+                    for &(x, a, _) in bars {
+                        ctx.draw(&CanvasLine::new(x, 0.0, x, a, Color::Yellow));
+                    }
+                })
+                .render(area, buf);
+        };
+        let mut bare = Buffer::empty(area);
+        draw(&mut bare);
+        let mut buf = bare.clone();
+        let grid = Grid {
+            inner: area,
+            x: [0.0, 20.0],
+            y: [0.0, top],
+        };
+        let labels: Vec<(f64, f64, String)> = bars
+            .iter()
+            .map(|&(x, a, l)| (x, a, l.to_string()))
+            .collect();
+        place_labels(&mut buf, &grid, area, &labels);
+        (bare, buf)
+    }
+
+    fn rows(buf: &Buffer) -> Vec<String> {
+        (0..buf.area.height)
+            .map(|y| (0..buf.area.width).map(|x| buf[(x, y)].symbol()).collect())
+            .collect()
+    }
+
+    #[test]
+    fn a_label_sits_right_above_its_line_and_never_on_the_plot() {
+        let (bare, buf) = labelled(&[(10.0, 1.0, "BPFO"), (2.0, 0.5, "f_r")]);
+        let got = rows(&buf);
+        // The strongest line reaches row 1: its label is on row 0, over its column
+        // (x = 10 of 20 is column 9 or 10).
+        let col = |row: &str, what: &str| row.find(what).map(|b| row[..b].chars().count());
+        let x0 = col(&got[0], "BPFO").unwrap_or_else(|| panic!("{got:#?}"));
+        assert!((7..=10).contains(&x0), "{got:#?}");
+        let x1 = col(got.iter().find(|r| r.contains("f_r")).unwrap(), "f_r").unwrap();
+        assert!((0..=2).contains(&x1), "{got:#?}");
+        // Nothing drawn is covered.
+        for (y, (b, l)) in rows(&bare).iter().zip(&got).enumerate() {
+            for (x, (cb, cl)) in b.chars().zip(l.chars()).enumerate() {
+                if cb != ' ' {
+                    assert_eq!(cb, cl, "({x}, {y}) covered:\n{got:#?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_label_without_room_is_dropped_not_overdrawn() {
+        // Two lines two columns apart with long labels: the second strongest cannot
+        // sit over its column without touching the first's label or bar.
+        let (bare, buf) = labelled(&[
+            (10.0, 1.0, "LONGLABEL"),
+            (11.0, 0.95, "OTHERLABEL"),
+            (19.5, 0.9, "far"),
+        ]);
+        let got = rows(&buf);
+        let all = got.join("\n");
+        assert!(all.contains("LONGLABEL"), "{all}");
+        assert!(!all.contains("OTHER"), "dropped:\n{all}");
+        assert!(all.contains("far"), "{all}");
+        // Every drawn cell of the plot is still there.
+        for (b, l) in rows(&bare).iter().zip(&got) {
+            for (cb, cl) in b.chars().zip(l.chars()) {
+                if cb != ' ' {
+                    assert_eq!(cb, cl, "\n{all}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_grid_maps_points_to_the_cells_the_canvas_draws() {
+        // A dot at every tenth of the axes lands in the cell the grid names.
+        let area = Rect::new(3, 2, 17, 7);
+        let grid = Grid {
+            inner: area,
+            x: [0.0, 1.0],
+            y: [0.0, 1.0],
+        };
+        for i in 0..=10 {
+            for j in 0..=10 {
+                let (x, y) = (f64::from(i) / 10.0, f64::from(j) / 10.0);
+                let mut buf = Buffer::empty(Rect::new(0, 0, 25, 12));
+                Canvas::default()
+                    .marker(Marker::Braille)
+                    .x_bounds([0.0, 1.0])
+                    .y_bounds([0.0, 1.0])
+                    .paint(|ctx| ctx.draw(&Points::new(&[(x, y)], Color::White)))
+                    .render(area, &mut buf);
+                let (c, r) = (grid.col(x), grid.row(y));
+                assert_ne!(buf[(c, r)].symbol(), " ", "({x}, {y}) → ({c}, {r})");
+            }
+        }
     }
 
     #[test]
