@@ -14,15 +14,25 @@
 //! the run is its own baseline, as `simulate` does). Records of 1 s at 12 kHz
 //! after 0.5 s, the paper's other parameters.
 //!
+//! `--holdout` runs a second grid that the diagnosis rules were not designed on:
+//! the paper's bearing at 900 and 1500 rpm, the 6205 at 1200 and 2200 rpm; per kind
+//! a narrow shallow spall (2 µm, slip 1 %: races 1.5° with the outer one at 250°,
+//! the inner one at 120°; ball 6° at 90°) and a wide deep one (10 µm, slip 2 %:
+//! races 3°, the outer one at 290°; ball 15°); SNR inf, 15 and 10 dB with other
+//! noise seeds; 4 healthy seeds.
+//!
 //! "no defect found" counts as correct only on a healthy run; "undecided" is never
-//! correct. Run from the repository's root (a few minutes on two cores):
+//! correct. Run from the repository's root (under a minute on two cores after the
+//! build):
 //!
 //! ```text
 //! cargo run --release -p bearing-bench --example diagnosis_bench -- figures/data/fig27-bench.csv
+//! cargo run --release -p bearing-bench --example diagnosis_bench -- --holdout
 //! ```
 //!
-//! It writes the per-run CSV that fig27 draws and prints the confusion matrix and
-//! the accuracy.
+//! It writes the per-run CSV that fig27 draws (each family's growth over the
+//! baseline, its added line power and its level over the background) and prints
+//! the confusion matrix and the accuracy.
 
 use bearing_campaign::defect_report::vertical_acceleration;
 use bearing_core::config::{DefectKind, Params};
@@ -32,10 +42,64 @@ use bearing_core::signal::envelope::{analyse_with, BandChoice, EnvelopeOptions};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 
-const SNRS_DB: [f64; 3] = [f64::INFINITY, 20.0, 10.0];
-const DEPTHS_UM: [f64; 3] = [1.0, 5.0, 20.0];
-const SLIPS_PERCENT: [f64; 2] = [0.0, 1.5];
-const HEALTHY_SEEDS: u64 = 6;
+/// One grid of the benchmark (module docs).
+struct Grid {
+    points: Vec<(&'static str, f64)>,
+    /// Per kind: (depth um, slip %, width deg, position deg).
+    spalls: fn(DefectKind) -> Vec<(f64, f64, f64, f64)>,
+    snrs_db: Vec<f64>,
+    healthy_seeds: u64,
+    seed_offset: u64,
+}
+
+fn main_grid() -> Grid {
+    Grid {
+        points: vec![
+            ("paper", 600.0),
+            ("paper", 1200.0),
+            ("paper", 1800.0),
+            ("6205", 900.0),
+            ("6205", 1797.0),
+            ("6205", 2700.0),
+        ],
+        spalls: |kind| {
+            let (width, position) = match kind {
+                DefectKind::Ball => (10.0, 0.0),
+                DefectKind::Outer => (2.0, 270.0),
+                _ => (2.0, 0.0),
+            };
+            let mut v = vec![];
+            for depth in [1.0, 5.0, 20.0] {
+                for slip in [0.0, 1.5] {
+                    v.push((depth, slip, width, position));
+                }
+            }
+            v
+        },
+        snrs_db: vec![f64::INFINITY, 20.0, 10.0],
+        healthy_seeds: 6,
+        seed_offset: 0,
+    }
+}
+
+fn holdout_grid() -> Grid {
+    Grid {
+        points: vec![
+            ("paper", 900.0),
+            ("paper", 1500.0),
+            ("6205", 1200.0),
+            ("6205", 2200.0),
+        ],
+        spalls: |kind| match kind {
+            DefectKind::Outer => vec![(2.0, 1.0, 1.5, 250.0), (10.0, 2.0, 3.0, 290.0)],
+            DefectKind::Inner => vec![(2.0, 1.0, 1.5, 120.0), (10.0, 2.0, 3.0, 0.0)],
+            _ => vec![(2.0, 1.0, 6.0, 90.0), (10.0, 2.0, 15.0, 0.0)],
+        },
+        snrs_db: vec![f64::INFINITY, 15.0, 10.0],
+        healthy_seeds: 4,
+        seed_offset: 7_000_000,
+    }
+}
 
 /// A seeded standard normal sequence (splitmix64 and Box-Muller).
 fn gaussian(seed: u64, n: usize) -> Vec<f64> {
@@ -80,7 +144,10 @@ fn acceleration(p: &Params, spec: &SteadySpec) -> Vec<f64> {
 }
 
 fn main() {
-    let out = std::env::args().nth(1);
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let holdout = args.iter().any(|a| a == "--holdout");
+    let out = args.iter().find(|a| !a.starts_with("--"));
+    let grid = if holdout { holdout_grid() } else { main_grid() };
     let spec = SteadySpec {
         transient_s: 0.5,
         duration_s: 1.0,
@@ -97,46 +164,37 @@ fn main() {
             _ => vec![],
         }
     };
-    let mut points = vec![];
-    for (bearing, speeds) in [
-        ("paper", [600.0, 1200.0, 1800.0]),
-        ("6205", [900.0, 1797.0, 2700.0]),
-    ] {
-        for speed in speeds {
+    let points: Vec<Point> = grid
+        .points
+        .iter()
+        .map(|&(bearing, speed)| {
             let mut sets = geometry(bearing);
             sets.push(format!("speed_rpm={speed}"));
-            points.push(Point {
+            Point {
                 bearing,
                 speed_rpm: speed,
                 sets,
-            });
-        }
-    }
+            }
+        })
+        .collect();
     let t0 = std::time::Instant::now();
     // The healthy accelerations, one per operating point.
     let healthy: Vec<Vec<f64>> = points
         .par_iter()
         .map(|pt| acceleration(&Params::paper().with_overrides(&pt.sets).unwrap(), &spec))
         .collect();
-    // (point, kind, depth, slip)
+    // (point, kind, depth, slip, width, position)
     let mut cases = vec![];
     for (i, _) in points.iter().enumerate() {
         for kind in [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball] {
-            for depth in DEPTHS_UM {
-                for slip in SLIPS_PERCENT {
-                    cases.push((i, kind, depth, slip));
-                }
+            for (depth, slip, width, position) in (grid.spalls)(kind) {
+                cases.push((i, kind, depth, slip, width, position));
             }
         }
     }
     let faulty: Vec<Vec<f64>> = cases
         .par_iter()
-        .map(|&(i, kind, depth, slip)| {
-            let (width, position) = match kind {
-                DefectKind::Ball => (10.0, 0.0),
-                DefectKind::Outer => (2.0, 270.0),
-                _ => (2.0, 0.0),
-            };
+        .map(|&(i, kind, depth, slip, width, position)| {
             let mut sets = points[i].sets.clone();
             sets.extend([
                 format!("defect_kind={}", kind.name()),
@@ -155,13 +213,19 @@ fn main() {
         kind: DefectKind,
         depth: f64,
         slip: f64,
+        width: f64,
+        position: f64,
         snr: f64,
         seed: u64,
     }
     let mut rows = vec![];
     for (i, _) in points.iter().enumerate() {
-        for snr in SNRS_DB {
-            let seeds = if snr.is_infinite() { 1 } else { HEALTHY_SEEDS };
+        for &snr in &grid.snrs_db {
+            let seeds = if snr.is_infinite() {
+                1
+            } else {
+                grid.healthy_seeds
+            };
             for seed in 0..seeds {
                 rows.push((
                     Row {
@@ -169,6 +233,8 @@ fn main() {
                         kind: DefectKind::None,
                         depth: 0.0,
                         slip: 0.0,
+                        width: 0.0,
+                        position: 0.0,
                         snr,
                         seed,
                     },
@@ -177,14 +243,16 @@ fn main() {
             }
         }
     }
-    for (c, &(i, kind, depth, slip)) in cases.iter().enumerate() {
-        for snr in SNRS_DB {
+    for (c, &(i, kind, depth, slip, width, position)) in cases.iter().enumerate() {
+        for &snr in &grid.snrs_db {
             rows.push((
                 Row {
                     point: i,
                     kind,
                     depth,
                     slip,
+                    width,
+                    position,
                     snr,
                     seed: 0,
                 },
@@ -199,7 +267,10 @@ fn main() {
             let pt = &points[r.point];
             let p = Params::paper().with_overrides(&pt.sets).unwrap();
             let freqs = RotorBearing::from_params(&p).characteristic_frequencies();
-            let seed = 1000 * r.point as u64 + 10 * r.seed + c.map_or(0, |c| 100_000 + c as u64);
+            let seed = grid.seed_offset
+                + 1000 * r.point as u64
+                + 10 * r.seed
+                + c.map_or(0, |c| 100_000 + c as u64);
             let clean = c.map_or(&healthy[r.point], |c| &faulty[c]);
             let x = noisy(clean, r.snr, 2 * seed + 1);
             let base = noisy(&healthy[r.point], r.snr, 2 * seed + 2);
@@ -213,32 +284,30 @@ fn main() {
             let called = d
                 .and_then(bearing_core::signal::envelope::Diagnosis::called)
                 .map_or("undecided", |k| k.name());
-            let score = |k: usize| {
-                d.and_then(|d| d.families[k].over_baseline_db)
-                    .unwrap_or(f64::NAN)
-            };
-            let more: String = d
+            let families: String = d
                 .map(|d| {
                     d.families
                         .iter()
                         .map(|f| {
                             format!(
                                 ",{:.2},{:.2},{:.2}",
-                                f.line_gain_db.unwrap_or(f64::NAN),
-                                f.floor_gain_db.unwrap_or(f64::NAN),
+                                f.over_baseline_db.unwrap_or(f64::NAN),
+                                f.added_power_db,
                                 f.over_background_db
                             )
                         })
                         .collect()
                 })
-                .unwrap_or_default();
+                .unwrap_or_else(|| ",NaN,NaN,NaN".repeat(3));
             format!(
-                "{},{},{},{},{},{},{},{},{},{:.1},{:.1},{:.3},{:.2},{:.2},{:.2}{more}",
+                "{},{},{},{},{},{},{},{},{},{},{},{:.1},{:.1},{:.3},{:.2}{families}",
                 pt.bearing,
                 pt.speed_rpm,
                 r.kind.name(),
                 r.depth,
                 r.slip,
+                r.width,
+                r.position,
                 if r.snr.is_infinite() {
                     "inf".to_string()
                 } else {
@@ -250,15 +319,13 @@ fn main() {
                 a.band.lo_hz,
                 a.band.hi_hz,
                 a.band_kurtosis,
-                score(0),
-                score(1),
-                score(2),
+                d.map_or(f64::NAN, |d| d.margin_db),
             )
         })
         .collect();
     let diag_s = t1.elapsed().as_secs_f64();
     let mut csv = String::from(
-        "bearing,speed_rpm,kind,depth_um,slip_percent,snr_db,noise_seed,called,correct,band_lo_hz,band_hi_hz,band_kurtosis,outer_db,inner_db,ball_db,outer_line_gain_db,outer_floor_gain_db,outer_over_background_db,inner_line_gain_db,inner_floor_gain_db,inner_over_background_db,ball_line_gain_db,ball_floor_gain_db,ball_over_background_db\n",
+        "bearing,speed_rpm,kind,depth_um,slip_percent,width_deg,position_deg,snr_db,noise_seed,called,correct,band_lo_hz,band_hi_hz,band_kurtosis,margin_db,outer_over_baseline_db,outer_added_power_db,outer_over_background_db,inner_over_baseline_db,inner_added_power_db,inner_over_background_db,ball_over_baseline_db,ball_added_power_db,ball_over_background_db\n",
     );
     for r in &results {
         csv += r;
@@ -270,13 +337,14 @@ fn main() {
     for r in &results {
         let f: Vec<&str> = r.split(',').collect();
         let t = names.iter().position(|n| *n == f[2]).unwrap();
-        let c = names.iter().position(|n| *n == f[7]).unwrap();
+        let c = names.iter().position(|n| *n == f[9]).unwrap();
         m[t][c] += 1;
     }
     let total: usize = m.iter().flatten().sum();
     let correct: usize = (0..4).map(|k| m[k][k]).sum();
     let mut report = format!(
-        "{} runs ({} simulations in {sim_s:.1} s, diagnoses in {diag_s:.1} s): accuracy {:.1} % ({correct} of {total})\ntrue \\ called: {}\n",
+        "{}{} runs ({} simulations in {sim_s:.1} s, diagnoses in {diag_s:.1} s): accuracy {:.1} % ({correct} of {total})\ntrue \\ called: {}\n",
+        if holdout { "held-out grid: " } else { "" },
         total,
         healthy.len() + faulty.len(),
         100.0 * correct as f64 / total as f64,
@@ -287,7 +355,7 @@ fn main() {
     }
     eprint!("{report}");
     if let Some(path) = out {
-        std::fs::write(&path, csv).expect("writes the CSV");
+        std::fs::write(path, csv).expect("writes the CSV");
         eprintln!("wrote {path}");
     }
 }

@@ -165,8 +165,9 @@ fn peak_json(p: &EnvelopePeak, unit: &str) -> serde_json::Value {
     v
 }
 
-/// A diagnosis as JSON: the verdict, each family's level (dB over the background
-/// and over the baseline), the thresholds in force and why.
+/// A diagnosis as JSON: the verdict, each family's level (dB over the background,
+/// over the baseline, and the line power it added, which ranks the families), the
+/// thresholds in force and why.
 pub fn diagnosis_json(d: &Diagnosis) -> serde_json::Value {
     let t = d.thresholds;
     serde_json::json!({
@@ -191,7 +192,9 @@ pub fn diagnosis_json(d: &Diagnosis) -> serde_json::Value {
         "families": d.families.iter().map(|f| (f.kind.name().to_string(), serde_json::json!({
             "impact_rate_hz": f.impact_rate_hz,
             "lines": f.lines,
+            "harmonics": f.harmonics,
             "level_over_mean": f.level,
+            "added_power_db": finite(f.added_power_db),
             "over_background_db": finite(f.over_background_db),
             "over_baseline_db": f.over_baseline_db.and_then(finite),
         }))).collect::<serde_json::Map<_, _>>(),
@@ -243,6 +246,7 @@ pub fn diagnosis_text(d: &Diagnosis) -> String {
         if let Some(b) = f.over_baseline_db {
             let _ = write!(s, ", {b:+7.1} dB over the baseline");
         }
+        let _ = write!(s, ", added power {:+7.1} dB", f.added_power_db);
     }
     let why = match d.verdict {
         Verdict::NoDefect => format!(
@@ -251,13 +255,21 @@ pub fn diagnosis_text(d: &Diagnosis) -> String {
             d.alarm_db(),
             d.thresholds.prominence_db
         ),
-        Verdict::Undecided(..) => format!(
-            "the two highest families lie {:.1} dB apart, less than the {:.1} dB margin \
-             a verdict needs",
-            d.margin_db, d.thresholds.margin_db
+        Verdict::Undecided(_, b) if b == d.runner_up && d.margin_db < d.thresholds.margin_db => {
+            format!(
+                "the two families with the most added power lie {:.1} dB apart, less than \
+             the {:.1} dB margin a verdict needs",
+                d.margin_db, d.thresholds.margin_db
+            )
+        }
+        Verdict::Undecided(a, b) => format!(
+            "{} added the most power but stays below the alarm, which {} reaches",
+            a.name(),
+            b.name()
         ),
         Verdict::Defect(_) => format!(
-            "{} leads by {:.1} dB (margin {:.1} dB), above the alarm of {:.1} dB {against}",
+            "{}'s added power leads by {:.1} dB (margin {:.1} dB), above the alarm of \
+             {:.1} dB {against}",
             d.kind.name(),
             d.margin_db,
             d.thresholds.margin_db,

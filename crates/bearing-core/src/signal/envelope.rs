@@ -64,32 +64,68 @@
 //!
 //! # Diagnosis
 //!
-//! [`diagnose`] reads three families of lines ([`family_lines`]): the outer race's
-//! `k BPFO`; the inner race's `k BPFI ± m f_r`; the ball's `k 2BSF ± m FTF` and the
-//! cage's `m FTF` (the spalled ball carried through the load zone), `k = 1..=`
-//! [`DIAGNOSIS_HARMONICS`], `m <=` [`MAX_SIDEBAND`]; a line lying within
-//! [`LABEL_TOL_BINS`] bins of another family's harmonic is dropped from the family
-//! (it cannot tell the two apart). Each line is the largest bin within
-//! [`LABEL_TOL_BINS`]; a family's level is its mean line energy. Two measures:
+//! [`diagnose`] reads three families of lines ([`family_groups`]), each as groups:
+//! for every harmonic `k f_d` of the impact rate, `k = 1..=` [`DIAGNOSIS_HARMONICS`],
+//! the carrier and its sidebands `k f_d ± m M`, `m <=` [`MAX_SIDEBAND`]; and the
+//! modulation's own lines `m M` as a group `k = 0`. The outer race's `f_d` is BPFO
+//! with no sidebands and no modulation lines (the spall sits still in a load zone
+//! that stands still: every ball hits it alike); the inner race's BPFI with `M =
+//! f_r` (the spall turns through the load zone with the shaft), lines `f_r, 2 f_r`;
+//! the ball's 2 BSF with `M = FTF` (the cage carries the spall through the load
+//! zone), lines `FTF, 2 FTF, 3 FTF`. A line within [`LABEL_TOL_BINS`] bins of another
+//! family's line is dropped from both: a line two families predict cannot tell them
+//! apart. Except that one family's carrier stays with it against the other's
+//! sideband (it is the line's simplest name, which the labels put first): with the
+//! paper's bearing BPFO = BPFI − f_r and 2 BPFO = 2 BPFI − 2 f_r, and without that
+//! exception its outer race would be read on 3 BPFO alone. Each line is the largest
+//! bin within [`LABEL_TOL_BINS`]; its energy above the local floor (the median from 2
+//! to 12 tolerances away) is its excess. Three measures per family:
 //!
 //! - over the background: the lines' energy above the square of the spectrum's
 //!   median amplitude up to `f_top` (summed, so that lines that are only
 //!   background add nothing), plus that square, over it, dB; a family below
 //!   [`Thresholds::prominence_db`] has no lines at all;
 //! - over a baseline (a healthy record of the same machine at the same operating
-//!   point, demodulated in the band chosen on the record): the lines' energy above
-//!   the floor around each (the median from 2 to 12 tolerances away) over the
-//!   baseline's, or over the baseline's floor where it has no line, dB (floored at
-//!   1e-8 of the envelope's mean squared, so that noise-free records stay finite).
+//!   point, demodulated in the band chosen on the record): the lines' mean excess
+//!   over the baseline's, or over the baseline's floor where it has no line, dB
+//!   (floored at 1e-8 of the envelope's mean squared, so that noise-free records
+//!   stay finite). This says whether the family grew: the alarm;
+//! - the added power: each line's excess less the baseline's excess there (without a
+//!   baseline, the excess itself), summed over the family's lines and divided by the
+//!   number of harmonic groups read, over the envelope's mean squared, dB. This says
+//!   where the spall's energy went: it ranks the families.
 //!
-//! The verdict compares the families by the second measure when there is a
-//! baseline, else by the first: no family at the alarm ([`Thresholds::alarm_db`],
-//! or [`Thresholds::alarm_no_baseline_db`] without baseline) is "no defect found";
-//! the highest at the alarm and [`Thresholds::margin_db`] above the runner-up is
-//! named; closer is "undecided (A vs B)". Without a baseline a healthy bearing of
-//! this model points to the outer race: its VC vibration is at BPFO. With one, the
-//! healthy run compared with itself or with its own noise gives no defect:
-//! `bearing simulate` runs the healthy twin for that.
+//! Why the added power ranks, and not the growth over the baseline: the growth is a
+//! ratio whose denominator is whatever the healthy record holds at a family's lines.
+//! Where the healthy record holds next to nothing, the ratios rank the families by
+//! how quiet the healthy record was at their lines. Measured on the paper's bearing
+//! at 1200 rpm with a 20 µm outer-race spall and no noise: in the kurtogram's band
+//! (3-6 kHz, where the spall rings) the healthy twin's envelope mean is 1/140 of
+//! the faulty one's; BPFO's harmonics (also the healthy VC lines) grew by 43-47
+//! dB, the other lines, a fifth of BPFO's amplitude and less, by 33-71 dB, so the
+//! outer and inner families both grew by 44 dB and the verdict was "undecided". The
+//! added power compares the same absolute quantity for every family.
+//!
+//! Why the sum over a group: an amplitude-modulated impact train puts each
+//! harmonic's power into its carrier and sidebands (for a periodic modulation
+//! `a(t)`, their total is the harmonic's power times the mean of `a²`, Parseval),
+//! and the envelope of the train holds the modulation itself (the group `k = 0`). An
+//! inner-race spall of these bearings, switched on and off by the load zone once a
+//! turn, spreads its power over a comb of lines `f_r` apart nearly as strong as its
+//! carriers: read line by line, its power per line is no higher than the outer
+//! race's, whose carriers lie on that comb (the paper's bearing: both combs are the
+//! multiples of `f_r / 2`); summed per harmonic it is several times higher. A
+//! family's power is divided by its harmonics, not by its lines, so that spreading
+//! over sidebands neither helps nor hurts.
+//!
+//! The verdict: no family at the alarm ([`Thresholds::alarm_db`] over the baseline,
+//! or [`Thresholds::alarm_no_baseline_db`] over the background without one) is "no
+//! defect found"; the family with the most added power is named when it is at the
+//! alarm and leads the runner-up by [`Thresholds::margin_db`]; otherwise "undecided
+//! (A vs B)". Without a baseline a healthy bearing of this model points to the outer
+//! race: its VC vibration is at BPFO. With one, the healthy run compared with itself
+//! or with its own noise gives no defect: `bearing simulate` runs the healthy twin
+//! for that.
 
 use crate::model::{CharacteristicFrequencies, DefectKind};
 use crate::signal::kurtogram::{complex_kurtosis, kurtogram, Kurtogram};
@@ -531,7 +567,8 @@ pub struct Thresholds {
     /// Without a baseline: the family this far above the background raises it
     /// (20 dB: ten times the noise floor's amplitude, a line no reader misses).
     pub alarm_no_baseline_db: f64,
-    /// The winner must lead the runner-up by this much, else "undecided (A vs B)".
+    /// The family with the most added line power must lead the runner-up by this
+    /// much (3 dB: twice its power), else "undecided (A vs B)".
     pub margin_db: f64,
 }
 
@@ -555,18 +592,25 @@ pub struct FamilyScore {
     pub kind: DefectKind,
     /// Its impact rate f_d, Hz: BPFO, BPFI or 2 BSF.
     pub impact_rate_hz: f64,
-    /// Lines read (those shared with another family's carriers dropped).
+    /// Lines read (those shared with another family dropped, [`family_groups`]).
     pub lines: usize,
+    /// Harmonics of the impact rate among them (groups `k >= 1`).
+    pub harmonics: usize,
     /// RMS of the lines, over the envelope's mean (a modulation depth, no unit).
     pub level: f64,
     /// The lines' energy above the background (the spectrum's median), plus the
     /// background's, over the background's, dB: 0 dB when no line stands out.
     pub over_background_db: f64,
-    /// What the verdict reads against a baseline: the family's mean line energy
+    /// What the alarm reads against a baseline: the family's mean line energy
     /// above the local floor around each line, over the baseline's (or, where the
     /// baseline has no line there, over the baseline's floor), absolute, in the
     /// same band, dB.
     pub over_baseline_db: Option<f64>,
+    /// What ranks the families: the line power the record adds to the baseline's
+    /// (without one: its line power above the local floor), summed over the
+    /// family's lines and divided by its [`Self::harmonics`], over the envelope's
+    /// mean squared, dB.
+    pub added_power_db: f64,
     /// Mean line energy over the baseline's at the same lines, dB.
     pub line_gain_db: Option<f64>,
     /// The local floor's energy around the lines over the baseline's, dB.
@@ -574,7 +618,7 @@ pub struct FamilyScore {
 }
 
 impl FamilyScore {
-    /// What the verdict compares: over the baseline if there is one, else over the
+    /// What the alarm compares: over the baseline if there is one, else over the
     /// background.
     pub fn score_db(&self) -> f64 {
         self.over_baseline_db.unwrap_or(self.over_background_db)
@@ -586,7 +630,8 @@ impl FamilyScore {
 pub enum Verdict {
     /// No family passes the alarm.
     NoDefect,
-    /// Two families pass it within the margin: the higher first.
+    /// A family passes it, but the leader does not lead by the margin (or is not
+    /// the one that passed): the leader first.
     Undecided(DefectKind, DefectKind),
     /// One family passes it and leads the others by the margin.
     Defect(DefectKind),
@@ -596,15 +641,15 @@ pub enum Verdict {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Diagnosis {
     pub verdict: Verdict,
-    /// The family with the highest score (named whatever the verdict).
+    /// The family with the most added line power (named whatever the verdict).
     pub kind: DefectKind,
-    /// The family with the second highest.
+    /// The family with the second most.
     pub runner_up: DefectKind,
     /// The highest family's impact rate, Hz.
     pub impact_rate_hz: f64,
     /// Outer, inner, ball.
     pub families: [FamilyScore; 3],
-    /// The highest score over the runner-up's, dB.
+    /// The leader's added line power over the runner-up's, dB.
     pub margin_db: f64,
     /// Whether the scores are over a healthy baseline.
     pub baseline: bool,
@@ -654,50 +699,85 @@ impl Diagnosis {
     }
 }
 
-/// The lines of a defect's family, Hz (module docs): harmonics `k f_d`, `k = 1..=`
-/// [`DIAGNOSIS_HARMONICS`], with their sidebands `± m M`, `m = 1..=`
-/// [`MAX_SIDEBAND`] for the inner race (`M = f_r`) and the ball (`M = FTF`), and for
-/// the ball the cage's own harmonics `m FTF`, `m = 1..=3`; without the lines that lie
-/// within `tol_hz` of another family's harmonic, the ball's without those on the
-/// inner race's comb `BPFI + j f_r` (any whole `j`: the shaft harmonics too), and
-/// without those at or below `tol_hz` or above `f_max_hz`.
-pub fn family_lines(
-    kind: DefectKind,
-    freqs: &CharacteristicFrequencies,
-    tol_hz: f64,
-    f_max_hz: f64,
-) -> Vec<f64> {
-    let rate = |k: DefectKind| match k {
+/// Shaft lines `m f_r` read for the inner race, and cage lines `m FTF` for the ball,
+/// `m = 1..=` this ([`family_groups`]): the modulation's own lines.
+pub const INNER_SHAFT_LINES: i32 = MAX_SIDEBAND;
+
+/// Cage lines `m FTF` read for the ball ([`family_groups`]).
+pub const BALL_CAGE_LINES: i32 = 3;
+
+/// One group of a defect family's lines ([`family_groups`]): harmonic `k` of the
+/// impact rate with its sidebands, or (`k = 0`) the modulation's own lines.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FamilyGroup {
+    pub harmonic: u32,
+    pub lines_hz: Vec<f64>,
+}
+
+/// The impact rate of a defect kind, Hz: BPFO, BPFI, 2 BSF (NaN for none).
+fn impact_rate(kind: DefectKind, freqs: &CharacteristicFrequencies) -> f64 {
+    match kind {
         DefectKind::Outer => freqs.bpfo,
         DefectKind::Inner => freqs.bpfi,
         DefectKind::Ball => freqs.ball_defect(),
         DefectKind::None => f64::NAN,
+    }
+}
+
+/// A family's lines before coincidences are removed, by group: `(harmonic, [(Hz,
+/// carrier)])`, the carrier being `k f_d` itself (`k >= 1`).
+fn raw_groups(kind: DefectKind, freqs: &CharacteristicFrequencies) -> Vec<(u32, Vec<(f64, bool)>)> {
+    let f_d = impact_rate(kind, freqs);
+    let (modulator, orders, own) = match kind {
+        DefectKind::Inner => (freqs.f_r, MAX_SIDEBAND, INNER_SHAFT_LINES),
+        DefectKind::Ball => (freqs.ftf, MAX_SIDEBAND, BALL_CAGE_LINES),
+        _ => (0.0, 0, 0),
     };
-    let (modulator, orders) = match kind {
-        DefectKind::Inner => (freqs.f_r, MAX_SIDEBAND),
-        DefectKind::Ball => (freqs.ftf, MAX_SIDEBAND),
-        _ => (0.0, 0),
-    };
-    let mut lines = vec![];
+    let mut groups = vec![];
+    if own > 0 {
+        let lines = (1..=own).map(|m| (f64::from(m) * modulator, false));
+        groups.push((0, lines.collect()));
+    }
     for k in 1..=DIAGNOSIS_HARMONICS {
-        for m in -orders..=orders {
-            lines.push(f64::from(k) * rate(kind) + f64::from(m) * modulator);
-        }
+        let lines =
+            (-orders..=orders).map(|m| (f64::from(k) * f_d + f64::from(m) * modulator, m == 0));
+        groups.push((k, lines.collect()));
     }
-    if kind == DefectKind::Ball {
-        lines.extend((1..=3).map(|m| f64::from(m) * freqs.ftf));
-    }
-    let others: Vec<f64> = [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball]
+    groups
+}
+
+/// The lines of a defect's family by group (module docs, "Diagnosis"): for each
+/// harmonic `k f_d`, `k = 1..=` [`DIAGNOSIS_HARMONICS`], the carrier and, for the
+/// inner race (`M = f_r`) and the ball (`M = FTF`), its sidebands `k f_d ± m M`, `m =
+/// 1..=` [`MAX_SIDEBAND`]; for those two also the group `k = 0` of the modulation's
+/// own lines, `m f_r` to [`INNER_SHAFT_LINES`] and `m FTF` to [`BALL_CAGE_LINES`].
+/// Removed: the lines at or below `tol_hz` or above `f_max_hz`; a line within
+/// `tol_hz` of another family's line, unless it is this family's carrier and the
+/// other's is not (two carriers that coincide are dropped from both); the ball's
+/// lines on the inner race's comb `BPFI + j f_r` and `j f_r` (any whole `j`); and
+/// groups left empty. A family without a harmonic group left has no groups at all.
+pub fn family_groups(
+    kind: DefectKind,
+    freqs: &CharacteristicFrequencies,
+    tol_hz: f64,
+    f_max_hz: f64,
+) -> Vec<FamilyGroup> {
+    let others: Vec<(f64, bool)> = [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball]
         .into_iter()
         .filter(|&o| o != kind)
-        .flat_map(|o| (1..=DIAGNOSIS_HARMONICS).map(move |k| f64::from(k) * rate(o)))
+        .flat_map(|o| raw_groups(o, freqs).into_iter().flat_map(|(_, g)| g))
         .collect();
     // An inner-race spall's envelope is a comb of lines f_r apart through BPFI
     // (BPFI + j f_r for every j, the shaft harmonics among them, as the spall turns
     // through the load zone): the ball's cage lines and sidebands that fall on that
     // comb cannot tell a ball from an inner race, and are dropped from the ball's
-    // family (measured: without this, inner spalls of the 6205 at 900 rpm read as
-    // ball through BPFI - 5 f_r, near FTF).
+    // family, while the inner race keeps its lines on the ball's comb (FTF apart,
+    // which at 1.5 bins either side covers half the spectrum of a 1 s record at low
+    // speed: dropping them leaves the 6205's inner race at 900 rpm no line at all).
+    // The inner comb also runs on further. Measured on the paper's bearing at 600 rpm without
+    // noise (the benchmark's records, power added over the healthy twin): the 1 µm
+    // inner spall's line at 25 f_r is 12 dB below its strongest, the 1 µm ball
+    // spall's cage lines fall by 19 dB from FTF to 6 FTF.
     let on_inner_comb = |f: f64| {
         let r = freqs.f_r;
         let near = |g: f64| (g - f).abs() <= tol_hz;
@@ -706,13 +786,40 @@ pub fn family_lines(
             near(freqs.bpfi + j * r) || near((f / r).round() * r)
         }
     };
-    lines.retain(|&f| {
+    let keep = |&(f, carrier): &(f64, bool)| {
         f > tol_hz
             && f <= f_max_hz
-            && others.iter().all(|&o| (o - f).abs() > tol_hz)
+            && others
+                .iter()
+                .all(|&(o, o_carrier)| (o - f).abs() > tol_hz || (carrier && !o_carrier))
             && !(kind == DefectKind::Ball && on_inner_comb(f))
-    });
-    lines
+    };
+    let groups: Vec<FamilyGroup> = raw_groups(kind, freqs)
+        .into_iter()
+        .map(|(harmonic, lines)| FamilyGroup {
+            harmonic,
+            lines_hz: lines.iter().filter(|l| keep(l)).map(|l| l.0).collect(),
+        })
+        .filter(|g| !g.lines_hz.is_empty())
+        .collect();
+    if groups.iter().any(|g| g.harmonic > 0) {
+        groups
+    } else {
+        vec![]
+    }
+}
+
+/// Every line of [`family_groups`], in one list.
+pub fn family_lines(
+    kind: DefectKind,
+    freqs: &CharacteristicFrequencies,
+    tol_hz: f64,
+    f_max_hz: f64,
+) -> Vec<f64> {
+    family_groups(kind, freqs, tol_hz, f_max_hz)
+        .into_iter()
+        .flat_map(|g| g.lines_hz)
+        .collect()
 }
 
 /// The largest bin of `env` within `tol` of `f`.
@@ -784,28 +891,42 @@ pub fn diagnose(
         return None;
     }
     let bg = background(env, tol, f_max) / run.mean;
-    let kinds = [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball];
-    let rates = [freqs.bpfo, freqs.bpfi, freqs.ball_defect()];
     let db = |num: f64, den: f64| 10.0 * (num / den).log10();
+    // A floor of a ten-thousandth of the mean envelope keeps the ratios finite for
+    // a record without noise (a simulated healthy run has no line at all where a
+    // spall's family lies).
+    let floor = 1e-8;
+    let abs_floor = floor * run.mean * run.mean;
+    let baseline = baseline.filter(|b| b.mean > 0.0);
+    // A line's energy above the floor around it: a continuum that merely rose under
+    // a family's frequencies is no line of it.
+    let excess = |s: &EnvelopeLevels, f: f64| -> f64 {
+        (line_at(s.spectrum, f, tol).powi(2) - local_floor(s.spectrum, f, tol).powi(2)).max(0.0)
+    };
     let mut families = Vec::with_capacity(3);
-    for (kind, rate) in kinds.into_iter().zip(rates) {
-        let lines = family_lines(kind, freqs, tol, f_max);
+    for kind in [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball] {
+        let rate = impact_rate(kind, freqs);
+        let groups = family_groups(kind, freqs, tol, f_max);
+        let lines: Vec<f64> = groups.iter().flat_map(|g| g.lines_hz.clone()).collect();
         if lines.is_empty() {
-            // Every line of it coincides with another family's at this resolution:
-            // it can be no verdict.
+            // Every harmonic of it coincides with another family's lines at this
+            // resolution, or lies above the spectrum: it can be no verdict.
             families.push(FamilyScore {
                 kind,
                 impact_rate_hz: rate,
                 lines: 0,
+                harmonics: 0,
                 level: 0.0,
                 over_background_db: f64::NEG_INFINITY,
                 over_baseline_db: baseline.map(|_| f64::NEG_INFINITY),
+                added_power_db: f64::NEG_INFINITY,
                 line_gain_db: None,
                 floor_gain_db: None,
             });
             continue;
         }
         let n = lines.len() as f64;
+        let harmonics = groups.iter().filter(|g| g.harmonic > 0).count();
         // Mean line energy, relative to the envelope's mean (for the background
         // ratio, where it cancels) or absolute (against a baseline).
         let energy = |s: &EnvelopeLevels, relative: bool| -> f64 {
@@ -823,36 +944,29 @@ pub fn diagnose(
                 .sum::<f64>()
                 / n
         };
-        let e = energy(run, true);
-        // A floor of a ten-thousandth of the mean envelope keeps the ratios finite
-        // for a record without noise (a simulated healthy run has no line at all
-        // where a spall's family lies).
-        let floor = 1e-8;
-        let abs_floor = floor * run.mean * run.mean;
-        // The lines' energy above the floor around them: a continuum that merely
-        // rose under a family's frequencies is no line of it.
-        let excess = |s: &EnvelopeLevels| -> f64 {
-            lines
-                .iter()
-                .map(|&f| {
-                    (line_at(s.spectrum, f, tol).powi(2) - local_floor(s.spectrum, f, tol).powi(2))
-                        .max(0.0)
-                })
-                .sum::<f64>()
-                / n
-        };
-        let gains = baseline.filter(|b| b.mean > 0.0).map(|b| {
+        let mean_excess =
+            |s: &EnvelopeLevels| -> f64 { lines.iter().map(|&f| excess(s, f)).sum::<f64>() / n };
+        let gains = baseline.map(|b| {
             let line_gain = db(
                 energy(run, false).max(abs_floor),
                 energy(b, false).max(abs_floor),
             );
             let floor_gain = db(local(run).max(abs_floor), local(b).max(abs_floor));
             let excess_gain = db(
-                excess(run).max(abs_floor),
-                excess(b).max(local(b)).max(abs_floor),
+                mean_excess(run).max(abs_floor),
+                mean_excess(b).max(local(b)).max(abs_floor),
             );
             (excess_gain, line_gain, floor_gain)
         });
+        // The power the spall added to the family: each line's excess over its
+        // floor less the baseline's there (without a baseline, the excess itself),
+        // summed over the carriers, their sidebands and the modulation's lines, per
+        // harmonic read.
+        let added: f64 = lines
+            .iter()
+            .map(|&f| (excess(run, f) - baseline.map_or(0.0, |b| excess(b, f))).max(0.0))
+            .sum::<f64>()
+            / harmonics as f64;
         // The lines' energy above the background, over it: 0 dB for lines that are
         // all background, whatever their number.
         let above: f64 = lines
@@ -863,21 +977,27 @@ pub fn diagnose(
             kind,
             impact_rate_hz: rate,
             lines: lines.len(),
-            level: e.sqrt(),
+            harmonics,
+            level: energy(run, true).sqrt(),
             over_background_db: db(above + (bg * bg).max(floor), (bg * bg).max(floor)),
             over_baseline_db: gains.map(|(x, _, _)| x),
+            added_power_db: db(added.max(abs_floor), run.mean * run.mean),
             line_gain_db: gains.map(|(_, l, _)| l),
             floor_gain_db: gains.map(|(_, _, f)| f),
         });
     }
     let families: [FamilyScore; 3] = families.try_into().expect("three families");
     let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| families[b].score_db().total_cmp(&families[a].score_db()));
+    order.sort_by(|&a, &b| {
+        families[b]
+            .added_power_db
+            .total_cmp(&families[a].added_power_db)
+    });
     let (best, second) = (families[order[0]], families[order[1]]);
-    if best.score_db().is_nan() || best.lines == 0 {
+    if best.added_power_db.is_nan() || best.lines == 0 {
         return None;
     }
-    let has_baseline = best.over_baseline_db.is_some();
+    let has_baseline = baseline.is_some();
     let alarm = if has_baseline {
         thresholds.alarm_db
     } else {
@@ -885,13 +1005,16 @@ pub fn diagnose(
     };
     let alarmed =
         |f: &FamilyScore| f.score_db() >= alarm && f.over_background_db >= thresholds.prominence_db;
-    let margin_db = best.score_db() - second.score_db();
-    let verdict = if !alarmed(&best) {
-        Verdict::NoDefect
-    } else if margin_db >= thresholds.margin_db {
-        Verdict::Defect(best.kind)
-    } else {
-        Verdict::Undecided(best.kind, second.kind)
+    let margin_db = best.added_power_db - second.added_power_db;
+    let first_alarmed = order.iter().map(|&i| families[i]).find(|f| alarmed(f));
+    let verdict = match first_alarmed {
+        None => Verdict::NoDefect,
+        Some(_) if alarmed(&best) && margin_db >= thresholds.margin_db => {
+            Verdict::Defect(best.kind)
+        }
+        Some(_) if alarmed(&best) => Verdict::Undecided(best.kind, second.kind),
+        // The family that grew past the alarm is not the one that gained the most.
+        Some(a) => Verdict::Undecided(best.kind, a.kind),
     };
     Some(Diagnosis {
         verdict,
@@ -1457,9 +1580,10 @@ mod tests {
     #[test]
     fn a_tie_is_undecided() {
         // AM lines at BPFO and BPFI, 0.1 each in the baseline: both tripled is a
-        // tie (both +9.5 dB, margin 0), named with both; BPFO six times and BPFI
-        // three times decide (+15.6 against +9.5 dB), 3.3 and 3 times do not (+10.4
-        // against +9.5 dB): the margin is 3 dB.
+        // tie (each adds 0.3² - 0.1² = 0.08 to its family, margin 0), named with
+        // both; BPFO six times and BPFI three times decide (0.35 against 0.08 added:
+        // 6.4 dB), 3.3 and 3 times do not (0.0989 against 0.08: 0.9 dB): the margin
+        // is 3 dB.
         let freqs = paper_bearing_at(6000.0);
         let (fs, n) = (25600.0, 25600);
         let am = |a_o: f64, a_i: f64| -> Vec<f64> {
@@ -1493,11 +1617,125 @@ mod tests {
             v == "undecided (outer vs inner)" || v == "undecided (inner vs outer)",
             "{v}"
         );
-        assert!(!verdict(0.33, 0.3).decided());
+        let d = verdict(0.33, 0.3);
+        assert!(!d.decided() && (d.margin_db - 0.921).abs() < 0.01, "{d:?}");
         let d = verdict(0.6, 0.3);
+        assert!((d.margin_db - 6.41).abs() < 0.01, "{d:?}");
         assert!(d.margin_db > DECISIVE_MARGIN_DB, "{d:?}");
         assert_eq!(d.points_to(), Some(DefectKind::Outer));
         assert_eq!(d.verdict(), "outer");
+    }
+
+    /// `(1 + sum a cos(2 pi f t)) cos(2 pi 5000 t)`: envelope lines of amplitude `a`
+    /// at each `f`, 1 s at 25.6 kHz (every line on a bin).
+    fn am_record(lines: &[(f64, f64)]) -> Vec<f64> {
+        let fs = 25600.0;
+        (0..25600)
+            .map(|k| {
+                let t = f64::from(k) / fs;
+                let m: f64 = lines
+                    .iter()
+                    .map(|(f, a)| a * (2.0 * PI * f * t).cos())
+                    .sum();
+                (1.0 + m) * (2.0 * PI * 5000.0 * t).cos()
+            })
+            .collect()
+    }
+
+    fn judged(x: &[f64], base: &[f64], freqs: &CharacteristicFrequencies) -> Diagnosis {
+        let o = EnvelopeOptions {
+            band: BandChoice::Given(band(3000.0, 7000.0)),
+            baseline: Some(base),
+            thresholds: Thresholds::default(),
+        };
+        analyse_with(x, 25600.0, freqs, &o)
+            .unwrap()
+            .diagnosis
+            .unwrap()
+    }
+
+    #[test]
+    fn the_family_that_gained_the_power_is_named_not_the_one_that_was_quietest() {
+        // No noise. The baseline holds a weak VC line at BPFO only; the record a
+        // strong BPFO line with shaft sidebands a fifth as strong, which on the
+        // paper's bearing are BPFI (= BPFO + f_r) and BPFI - 2 f_r: lines where the
+        // baseline holds nothing. Each family grew past the alarm; the inner one
+        // "grew" most (from nothing: +47 dB against the outer's +30), but the
+        // outer gained 0.3² against 2 x 0.06² of power: outer, by 11 dB.
+        let f = paper_bearing_at(6000.0); // f_r 100, BPFO 350, BPFI 450 Hz
+        let base = am_record(&[(f.bpfo, 0.01)]);
+        let x = am_record(&[
+            (f.bpfo, 0.3),
+            (f.bpfo - f.f_r, 0.06),
+            (f.bpfo + f.f_r, 0.06),
+        ]);
+        let d = judged(&x, &base, &f);
+        let [outer, inner, _] = d.families;
+        assert!(
+            inner.over_baseline_db.unwrap() > outer.over_baseline_db.unwrap() + 10.0,
+            "{d:?}"
+        );
+        assert_eq!(d.points_to(), Some(DefectKind::Outer), "{d:?}");
+        assert!(
+            (d.margin_db - 10.0 * (0.09f64 / 0.0072).log10()).abs() < 0.05,
+            "{d:?}"
+        );
+        // Against itself: nothing was added, no defect.
+        assert_eq!(judged(&x, &x, &f).verdict, Verdict::NoDefect);
+    }
+
+    #[test]
+    fn a_modulated_familys_power_is_summed_over_its_sidebands() {
+        // An inner-race spall switched on and off by the load zone: lines of equal
+        // amplitude at BPFI + j f_r, j = -4..=4, on the paper's bearing, where BPFI -
+        // f_r is BPFO. Line by line the outer race (BPFO and nothing at 2, 3 BPFO)
+        // holds as much as the inner race; summed per harmonic the inner race's
+        // carrier and four sidebands hold four times the outer's one line (BPFI - f_r
+        // is BPFO's: a carrier stays with its family): inner, by 6 dB.
+        let f = paper_bearing_at(6000.0);
+        let comb: Vec<(f64, f64)> = (-4..=4)
+            .map(|j| (f.bpfi + f64::from(j) * f.f_r, 0.05))
+            .collect();
+        let d = judged(&am_record(&comb), &am_record(&[]), &f);
+        assert_eq!(d.points_to(), Some(DefectKind::Inner), "{d:?}");
+        assert!((d.margin_db - 10.0 * 4f64.log10()).abs() < 0.05, "{d:?}");
+        let [outer, inner, _] = d.families;
+        assert_eq!((outer.harmonics, inner.harmonics), (3, 3), "{d:?}");
+        // The same comb about BPFO with sidebands a fifth as strong is an outer race.
+        let mut comb: Vec<(f64, f64)> = (-4..=4)
+            .map(|j| (f.bpfo + f64::from(j) * f.f_r, 0.01))
+            .collect();
+        comb[4].1 = 0.05;
+        let d = judged(&am_record(&comb), &am_record(&[]), &f);
+        assert_eq!(d.points_to(), Some(DefectKind::Outer), "{d:?}");
+    }
+
+    #[test]
+    fn a_line_two_families_share_is_read_for_neither_unless_it_is_a_carrier() {
+        // The paper's bearing at 6000 rpm: BPFO = BPFI - f_r (outer carrier, inner
+        // sideband) stays outer; 2 BPFO = 700 Hz = 2 BSF - 2 FTF stays outer too;
+        // and the inner race's shaft lines f_r, 2 f_r are read (no other family
+        // holds 100 or 200 Hz).
+        let f = paper_bearing_at(6000.0);
+        let tol = LABEL_TOL_BINS; // 1 Hz bins
+        let outer = family_lines(DefectKind::Outer, &f, tol, 5000.0);
+        assert_eq!(outer, [350.0, 700.0, 1050.0]);
+        let groups = family_groups(DefectKind::Inner, &f, tol, 5000.0);
+        assert_eq!(groups[0].harmonic, 0);
+        assert_eq!(groups[0].lines_hz, [100.0, 200.0]);
+        assert_eq!(groups[1].lines_hz, [250.0, 450.0, 550.0, 650.0]);
+        let ball = family_lines(DefectKind::Ball, &f, tol, 5000.0);
+        assert!(
+            !ball.contains(&700.0) && ball.contains(&(787.5 - 43.75)),
+            "{ball:?}"
+        );
+        // Two carriers that coincide are dropped from both: at a resolution of 60
+        // Hz (tolerance 90 Hz) 2 BPFO = 700 lies within 90 Hz of 2 BSF = 787.5.
+        let coarse = family_lines(DefectKind::Outer, &f, 90.0, 5000.0);
+        assert!(!coarse.contains(&700.0), "{coarse:?}");
+        // A family with no harmonic left has no lines at all (its shaft lines alone
+        // are no verdict): everything above 60 Hz cut.
+        assert!(family_groups(DefectKind::Inner, &f, tol, 60.0).is_empty());
     }
 
     #[test]
