@@ -1,7 +1,9 @@
 //! The diagnosis an engineer relies on (issue 21), each failure the issue lists as a
 //! test through the command line: the 6205 inner fault named with the default
 //! (kurtogram) band, healthy runs giving no defect, the 1800 rpm ball spall named
-//! ball, `envelope --in` refusing a record without a bearing, WAV, .mat and
+//! ball, and two of the diagnosis benchmark's failure classes (a noise-free
+//! outer-race spall, an inner-race spall whose ball family grew more), `envelope
+//! --in` refusing a record without a bearing, WAV, .mat and
 //! single-column files read, headerless files keeping their first sample, time units
 //! from the header. Each has a counterpart that must fail.
 
@@ -42,6 +44,13 @@ const SKF_6205: [&str; 8] = [
     "pitch_diameter_mm=39.04",
     "--set",
     "speed_rpm=1797",
+];
+
+/// Its geometry as `--set` values.
+const SKF_6205_GEOMETRY: [&str; 3] = [
+    "balls=9",
+    "ball_diameter_mm=7.94",
+    "pitch_diameter_mm=39.04",
 ];
 
 fn simulate(dir: &Path, name: &str, extra: &[&str]) -> (Output, serde_json::Value) {
@@ -161,6 +170,72 @@ fn the_1800_rpm_ball_spall_is_diagnosed_ball() {
         e.contains("--alarm-db = -1") && e.contains("0 to 60 dB"),
         "{e}"
     );
+}
+
+/// `bearing simulate` of a 20 µm, 2° race spall at 12 kHz as the diagnosis
+/// benchmark runs it: the diagnosis and its families' (growth over the healthy
+/// twin, added power), dB.
+fn benchmark_run(dir: &Path, name: &str, sets: &[&str]) -> (serde_json::Value, [(f64, f64); 3]) {
+    let mut args = vec![
+        "--set",
+        "defect_depth_um=20",
+        "--set",
+        "defect_width_deg=2",
+        "--sample-rate-hz",
+        "12000",
+    ];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let (_, j) = simulate(dir, name, &args);
+    let d = j["envelope_ddv"]["diagnosis"].clone();
+    let f = |k: &str| {
+        let g = &d["families"][k];
+        (
+            g["over_baseline_db"].as_f64().unwrap(),
+            g["added_power_db"].as_f64().unwrap_or(f64::NEG_INFINITY),
+        )
+    };
+    let families = [f("outer"), f("inner"), f("ball")];
+    (d, families)
+}
+
+#[test]
+fn a_noise_free_outer_race_spall_is_named_outer() {
+    // Before: "undecided (outer vs inner)" (the benchmark's 25 undecided outer
+    // spalls, most without noise). The healthy twin holds next to nothing where the
+    // spall rings, so every family grows by some 40 dB over it, the inner race's
+    // shaft sidebands as much as BPFO (the healthy VC line): the growth cannot
+    // rank them. The line power the spall added does, by more than 10 dB.
+    let dir = scratch("outer-noise-free");
+    let sk = [SKF_6205_GEOMETRY.as_slice(), &["speed_rpm=1797"]].concat();
+    for (name, bearing) in [("paper-1200", vec!["speed_rpm=1200"]), ("6205-1797", sk)] {
+        let mut sets = bearing.clone();
+        sets.extend(["defect_kind=outer", "defect_position_deg=270"]);
+        let (d, [outer, inner, _]) = benchmark_run(&dir, name, &sets);
+        assert_eq!(d["points_to"], "outer", "{name}: {d}");
+        assert!((outer.0 - inner.0).abs() < 3.0, "{name}: grew alike: {d}");
+        assert!(outer.1 > inner.1 + 10.0, "{name}: {d}");
+    }
+}
+
+#[test]
+fn an_inner_race_spall_is_named_inner_where_the_ball_family_grew_more() {
+    // Before: "ball" (the 6205 at 900 rpm) and "undecided" (the paper's bearing at
+    // 1800 rpm). The spall's comb of lines f_r apart, as strong as its carriers,
+    // lands near the ball's lines, which the healthy twin leaves quieter: the ball
+    // family grew more than the inner one. Summed per harmonic over its carrier,
+    // sidebands and shaft lines, the inner race holds the most added power.
+    let dir = scratch("inner-comb");
+    let sk = [SKF_6205_GEOMETRY.as_slice(), &["speed_rpm=900"]].concat();
+    for (name, bearing) in [("6205-900", sk), ("paper-1800", vec!["speed_rpm=1800"])] {
+        let mut sets = bearing.clone();
+        sets.push("defect_kind=inner");
+        let (d, [_, inner, ball]) = benchmark_run(&dir, name, &sets);
+        assert_eq!(d["points_to"], "inner", "{name}: {d}");
+        assert!(ball.0 > inner.0 + 3.0, "{name}: the ball grew more: {d}");
+        assert!(inner.1 > ball.1 + 3.0, "{name}: {d}");
+    }
 }
 
 /// A record: impacts at `rate` Hz ringing 3 kHz, under a 30 Hz line, `n` samples

@@ -3,16 +3,18 @@
 //! kurtogram band, the healthy twin as baseline, default thresholds), with
 //! measurement noise added at stated SNRs, and count the verdicts.
 //!
-//! The grid: kinds none, outer, inner, ball; depths 1, 5, 20 µm (1 µm is barely
-//! visible, 20 µm severe: a ball enters a 2° race spall of these bearings by at most
-//! ~40 µm); the paper's bearing (8 balls, 6.35 on 50.8 mm) at 600, 1200 and 1800 rpm
-//! and a 6205 (9 balls, 7.94 on 39.04 mm) at 900, 1797 and 2700 rpm; slip 0 and
-//! 1.5 %; white Gaussian noise on the acceleration at SNR = inf, 20 and 10 dB (RMS of
-//! the noiseless signal over the noise's), independent on the record and on its
-//! baseline. Races: 2° spalls (the outer one at 270°, in the load zone); balls: 10°.
-//! Healthy runs: every operating point with 6 noise seeds at each SNR (at SNR = inf
-//! the run is its own baseline, as `simulate` does). Records of 1 s at 12 kHz
-//! after 0.5 s, the paper's other parameters.
+//! The grid: kinds none, outer, inner, ball; depths 1, 5, 20 µm (a ball over a
+//! spall stops carrying load once the drop exceeds its deflection, about 1 µm here,
+//! so the 5 and 20 µm records are the same bit for bit, and 1 µm is no barely
+//! visible spall: `--depths-um` probes below); the paper's bearing (8 balls, 6.35
+//! on 50.8 mm) at 600, 1200 and 1800 rpm and a 6205 (9 balls, 7.94 on 39.04 mm) at
+//! 900, 1797 and 2700 rpm; slip 0 and 1.5 %; white Gaussian noise on the
+//! acceleration at SNR = inf, 20 and 10 dB (RMS of the noiseless signal over the
+//! noise's), independent on the record and on its baseline. Races: 2° spalls (the
+//! outer one at 270°, in the load zone); balls: 10°. Healthy runs: every operating
+//! point with 6 noise seeds at each SNR (at SNR = inf the run is its own baseline,
+//! as `simulate` does). Records of 1 s at 12 kHz after 0.5 s, the paper's other
+//! parameters.
 //!
 //! `--holdout` runs a second grid that the diagnosis rules were not designed on:
 //! the paper's bearing at 900 and 1500 rpm, the 6205 at 1200 and 2200 rpm; per kind
@@ -21,9 +23,11 @@
 //! races 3°, the outer one at 290°; ball 15°); SNR inf, 15 and 10 dB with other
 //! noise seeds; 4 healthy seeds.
 //!
+//! `--snr-db=5,0` replaces the grid's SNRs, `--depths-um=0.05,0.1` its depths (two
+//! with `--holdout`): stress tests; the committed CSV is the main grid's.
+//!
 //! "no defect found" counts as correct only on a healthy run; "undecided" is never
-//! correct. Run from the repository's root (under a minute on two cores after the
-//! build):
+//! correct. Run from the repository's root:
 //!
 //! ```text
 //! cargo run --release -p bearing-bench --example diagnosis_bench -- figures/data/fig27-bench.csv
@@ -45,8 +49,9 @@ use std::fmt::Write as _;
 /// One grid of the benchmark (module docs).
 struct Grid {
     points: Vec<(&'static str, f64)>,
-    /// Per kind: (depth um, slip %, width deg, position deg).
-    spalls: fn(DefectKind) -> Vec<(f64, f64, f64, f64)>,
+    /// Per kind, given the depths: (depth um, slip %, width deg, position deg).
+    spalls: fn(DefectKind, &[f64]) -> Vec<(f64, f64, f64, f64)>,
+    depths_um: Vec<f64>,
     snrs_db: Vec<f64>,
     healthy_seeds: u64,
     seed_offset: u64,
@@ -62,20 +67,21 @@ fn main_grid() -> Grid {
             ("6205", 1797.0),
             ("6205", 2700.0),
         ],
-        spalls: |kind| {
+        spalls: |kind, depths| {
             let (width, position) = match kind {
                 DefectKind::Ball => (10.0, 0.0),
                 DefectKind::Outer => (2.0, 270.0),
                 _ => (2.0, 0.0),
             };
             let mut v = vec![];
-            for depth in [1.0, 5.0, 20.0] {
+            for &depth in depths {
                 for slip in [0.0, 1.5] {
                     v.push((depth, slip, width, position));
                 }
             }
             v
         },
+        depths_um: vec![1.0, 5.0, 20.0],
         snrs_db: vec![f64::INFINITY, 20.0, 10.0],
         healthy_seeds: 6,
         seed_offset: 0,
@@ -90,11 +96,12 @@ fn holdout_grid() -> Grid {
             ("6205", 1200.0),
             ("6205", 2200.0),
         ],
-        spalls: |kind| match kind {
-            DefectKind::Outer => vec![(2.0, 1.0, 1.5, 250.0), (10.0, 2.0, 3.0, 290.0)],
-            DefectKind::Inner => vec![(2.0, 1.0, 1.5, 120.0), (10.0, 2.0, 3.0, 0.0)],
-            _ => vec![(2.0, 1.0, 6.0, 90.0), (10.0, 2.0, 15.0, 0.0)],
+        spalls: |kind, d| match kind {
+            DefectKind::Outer => vec![(d[0], 1.0, 1.5, 250.0), (d[1], 2.0, 3.0, 290.0)],
+            DefectKind::Inner => vec![(d[0], 1.0, 1.5, 120.0), (d[1], 2.0, 3.0, 0.0)],
+            _ => vec![(d[0], 1.0, 6.0, 90.0), (d[1], 2.0, 15.0, 0.0)],
         },
+        depths_um: vec![2.0, 10.0],
         snrs_db: vec![f64::INFINITY, 15.0, 10.0],
         healthy_seeds: 4,
         seed_offset: 7_000_000,
@@ -147,7 +154,32 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let holdout = args.iter().any(|a| a == "--holdout");
     let out = args.iter().find(|a| !a.starts_with("--"));
-    let grid = if holdout { holdout_grid() } else { main_grid() };
+    let mut grid = if holdout { holdout_grid() } else { main_grid() };
+    if let Some(list) = args.iter().find_map(|a| a.strip_prefix("--depths-um=")) {
+        let depths: Vec<f64> = list.split(',').filter_map(|v| v.parse().ok()).collect();
+        if depths.len() != list.split(',').count()
+            || depths.iter().any(|d| !(*d > 0.0 && *d <= 100.0))
+            || (holdout && depths.len() != 2)
+        {
+            eprintln!(
+                "--depths-um = `{list}`: allowed depths in (0, 100] µm, two of them with --holdout"
+            );
+            std::process::exit(2)
+        }
+        grid.depths_um = depths;
+    }
+    if let Some(list) = args.iter().find_map(|a| a.strip_prefix("--snr-db=")) {
+        grid.snrs_db = list
+            .split(',')
+            .map(|v| match v.parse::<f64>() {
+                Ok(x) if x > -40.0 => x,
+                _ => {
+                    eprintln!("--snr-db = `{v}`: allowed numbers above -40 dB, or inf");
+                    std::process::exit(2)
+                }
+            })
+            .collect();
+    }
     let spec = SteadySpec {
         transient_s: 0.5,
         duration_s: 1.0,
@@ -187,7 +219,7 @@ fn main() {
     let mut cases = vec![];
     for (i, _) in points.iter().enumerate() {
         for kind in [DefectKind::Outer, DefectKind::Inner, DefectKind::Ball] {
-            for (depth, slip, width, position) in (grid.spalls)(kind) {
+            for (depth, slip, width, position) in (grid.spalls)(kind, &grid.depths_um) {
                 cases.push((i, kind, depth, slip, width, position));
             }
         }

@@ -1,7 +1,7 @@
 //! The diagnosis figures (beyond the paper): the kurtogram of a record (fig26) and
 //! the confusion matrix of the diagnosis benchmark (fig27). Both draw what the
 //! analysis measured: [`bearing_core::signal::kurtogram`] and the committed output
-//! of `bearing bench-diagnosis`.
+//! of the diagnosis benchmark (`crates/bearing-bench/examples/diagnosis_bench.rs`).
 
 use super::render::{self, palette, plot_err};
 use super::{Ctx, Rendered};
