@@ -46,11 +46,14 @@ use bearing_core::signal::envelope::{analyse_with, BandChoice, EnvelopeOptions};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 
+/// A spall of the grid: (depth um, slip %, width deg, position deg).
+type Spall = (f64, f64, f64, f64);
+
 /// One grid of the benchmark (module docs).
 struct Grid {
     points: Vec<(&'static str, f64)>,
-    /// Per kind, given the depths: (depth um, slip %, width deg, position deg).
-    spalls: fn(DefectKind, &[f64]) -> Vec<(f64, f64, f64, f64)>,
+    /// Per kind, given the depths.
+    spalls: fn(DefectKind, &[f64]) -> Vec<Spall>,
     depths_um: Vec<f64>,
     snrs_db: Vec<f64>,
     healthy_seeds: u64,
