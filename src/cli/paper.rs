@@ -58,6 +58,12 @@ Keys the claims runs set themselves: speed_rpm (every run: it cannot be free); m
 eccentricity_um (the eccentricity sweep of Fig. 12), mass_kg (the mass sweep of Fig.
 13): free values of these hold for every other run.
 
+The refinement stops evaluating a set, cheapest runs first, once it has failed more
+claims than the set it is compared with (the best so far, or the Nelder-Mead vertex it
+competes with): it cannot outrank it. Such a set is pruned (evaluations.csv says so);
+the search visits the same sets and ends at the same best set as with --no-prune. The
+design evaluates every claim of every set.
+
 Every evaluation is appended to DIR/checkpoint.log as it finishes; after an interruption
 the same command with --resume ends exactly where an uninterrupted search would.
 Outputs in DIR: evaluations.csv, best.toml, pareto.csv, conflicts.csv, groups.csv (which
@@ -105,6 +111,9 @@ pub struct CalibrateArgs {
     /// Continue the search in DIR (same free keys, ranges, seed, budget, profile).
     #[arg(long)]
     pub resume: bool,
+    /// Evaluate every claim of every set, also in the refinement (no pruning).
+    #[arg(long)]
+    pub no_prune: bool,
     /// Stop after this many new evaluations, as if killed (tests of --resume).
     #[arg(long, hide = true)]
     pub stop_after: Option<usize>,
@@ -225,7 +234,17 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
         bar.set(done as u64);
     };
     let started = std::time::Instant::now();
-    let job = || calibrate::run(&a.out, &search, &set, known, a.stop_after, &progress);
+    let job = || {
+        calibrate::run(
+            &a.out,
+            &search,
+            &set,
+            known,
+            !a.no_prune,
+            a.stop_after,
+            &progress,
+        )
+    };
     let finished = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n)
@@ -284,6 +303,13 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
         entries.len(),
         finished.fresh,
         rate(finished.fresh)
+    );
+    let pruned = outputs::pruned_count(entries);
+    eprintln!(
+        "{pruned} of {} evaluations pruned (stopped once they could not outrank the set they \
+         were compared with){}",
+        entries.len(),
+        if a.no_prune { "; --no-prune" } else { "" }
     );
     Ok(())
 }

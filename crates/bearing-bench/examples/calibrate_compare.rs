@@ -43,6 +43,7 @@ fn main() {
             &search(Method::Sobol, design),
             &set,
             vec![],
+            true,
             None,
             &|_, _| {},
         )

@@ -199,13 +199,13 @@ impl<const N: usize> Dopri5<N> {
         sys: &S,
         t_target: f64,
     ) -> Result<[f64; N], SolverError> {
-        let mut n = 0u64;
-        while self.t < t_target {
-            self.step(sys)?;
-            n += 1;
-            if n > self.params.max_steps {
-                return Err(SolverError::TooManySteps(self.params.max_steps));
-            }
+        if self.t < t_target {
+            // One clock reading for the steps of a call, not one per step (a steady
+            // run steps a few times between samples; the clock is not free).
+            let start = Instant::now();
+            let stepped = self.steps_to(sys, t_target);
+            self.stats.wall += start.elapsed();
+            stepped?;
         }
         if t_target >= self.t_old {
             Ok(self.dense(t_target))
@@ -216,6 +216,19 @@ impl<const N: usize> Dopri5<N> {
                 t_old: self.t_old,
             })
         }
+    }
+
+    /// Step until `t >= t_target`, at most `max_steps` steps.
+    fn steps_to<S: System<N>>(&mut self, sys: &S, t_target: f64) -> Result<(), SolverError> {
+        let mut n = 0u64;
+        while self.t < t_target {
+            self.step_inner(sys)?;
+            n += 1;
+            if n > self.params.max_steps {
+                return Err(SolverError::TooManySteps(self.params.max_steps));
+            }
+        }
+        Ok(())
     }
 
     /// Take one accepted step (retrying with smaller steps as the control demands).

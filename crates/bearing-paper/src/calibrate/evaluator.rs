@@ -8,6 +8,22 @@
 //! asks for that the log holds is answered from the log, so the search retraces its
 //! steps exactly and goes on where it stopped.
 //!
+//! # Pruning
+//!
+//! In the refinement the search often needs less than a whole evaluation: only
+//! whether a set outranks another one (the incumbent, for the Sobol sequence
+//! continued; the simplex vertex it competes with, for Nelder-Mead). It says so with
+//! [`Need::Outrank`], and the set is then evaluated stage by stage, cheapest runs
+//! first ([`claims::evaluate_until`]), and stopped once it has failed more claims
+//! than that set: since sets rank by failed claims first ([`Record::rank`]), it cannot
+//! outrank it, whatever the claims not judged would give. Such a record is *pruned*:
+//! its unjudged claims are `None` (written `-` in the log), its failed count and
+//! distance are those of the claims judged. A set that fails as many claims as the
+//! other one is not pruned: its distance decides. The design phase, and every
+//! search with pruning off, evaluate every claim ([`Need::All`]). A pruned record
+//! answers a later question only when it suffices ([`Record::suffices`]); otherwise
+//! the set is evaluated again, and the log's later line wins on a resume.
+//!
 //! Order without a clock: the search asks in batches (the design, then one per
 //! generation or iteration). Within a batch the evaluations may finish in any order on
 //! any thread; their index is their place in (batch, order within the batch, point),
@@ -31,30 +47,72 @@ pub struct ClaimResult {
     pub value: f64,
 }
 
+/// What the search needs to know of a set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Need {
+    /// Every claim.
+    All,
+    /// Only whether it outranks a set that failed `failed` claims (fully
+    /// evaluated): the evaluation may stop once it has failed more.
+    Outrank { failed: usize },
+}
+
+impl Need {
+    /// Whether an evaluation that has failed `failed` claims so far may stop: it
+    /// cannot outrank the other set, having failed more claims (sets rank by failed
+    /// claims first, [`Record::rank`]). Failing as many is not enough: the distance
+    /// decides between the two.
+    pub fn stops(self, failed: usize) -> bool {
+        match self {
+            Need::All => false,
+            Need::Outrank { failed: other } => failed > other,
+        }
+    }
+}
+
 /// What one evaluation gave.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Record {
     /// The unit-cube point.
     pub u: Vec<f64>,
-    /// One per claim, in the claims' order.
-    pub claims: Vec<ClaimResult>,
+    /// One per claim, in the claims' order; `None` for a claim a pruned evaluation
+    /// did not judge.
+    pub claims: Vec<Option<ClaimResult>>,
     /// Why the set could not be evaluated (then every claim fails at MAX_DISTANCE).
     pub error: Option<String>,
 }
 
 impl Record {
+    /// Failed claims (of those judged).
     pub fn failed(&self) -> usize {
-        self.claims.iter().filter(|c| !c.pass).count()
+        self.judged().filter(|c| !c.pass).count()
     }
 
-    /// Summed distance, in the claims' order (so a record read back sums the same).
+    /// Summed distance, in the claims' order (so a record read back sums the same),
+    /// of the claims judged.
     pub fn distance(&self) -> f64 {
-        self.claims.iter().map(|c| c.distance).sum()
+        self.judged().map(|c| c.distance).sum()
+    }
+
+    /// The claims judged.
+    pub fn judged(&self) -> impl Iterator<Item = &ClaimResult> {
+        self.claims.iter().flatten()
+    }
+
+    /// Whether the evaluation stopped before judging every claim.
+    pub fn pruned(&self) -> bool {
+        self.claims.iter().any(Option::is_none)
+    }
+
+    /// Whether the record answers `need`: a whole one always; a pruned one when it
+    /// has failed more claims than the set `need` compares with.
+    pub fn suffices(&self, need: Need) -> bool {
+        !self.pruned() || need.stops(self.failed())
     }
 
     /// The objective: fewest failed claims first, then the smallest summed distance.
     /// One more failed claim outweighs any distance (n claims count at most n
-    /// MAX_DISTANCE).
+    /// MAX_DISTANCE). Of a pruned record, a lower bound of the whole evaluation's.
     pub fn score(&self) -> f64 {
         let n = self.claims.len() as f64;
         self.failed() as f64 * (n * MAX_DISTANCE + 1.0) + self.distance()
@@ -71,7 +129,10 @@ impl Record {
         let c: Vec<String> = self
             .claims
             .iter()
-            .map(|c| format!("{}:{:?}:{:?}", u8::from(c.pass), c.distance, c.value))
+            .map(|c| match c {
+                Some(c) => format!("{}:{:?}:{:?}", u8::from(c.pass), c.distance, c.value),
+                None => "-".to_string(),
+            })
             .collect();
         let err = self
             .error
@@ -88,21 +149,24 @@ impl Record {
             .split(' ')
             .map(|x| x.parse().ok())
             .collect::<Option<_>>()?;
-        let c: Vec<ClaimResult> = parts
+        let c: Vec<Option<ClaimResult>> = parts
             .next()?
             .split(' ')
             .map(|c| {
+                if c == "-" {
+                    return Some(None);
+                }
                 let mut f = c.split(':');
                 let pass = match f.next()? {
                     "1" => true,
                     "0" => false,
                     _ => return None,
                 };
-                Some(ClaimResult {
+                Some(Some(ClaimResult {
                     pass,
                     distance: f.next()?.parse().ok()?,
                     value: f.next()?.parse().ok()?,
-                })
+                }))
             })
             .collect::<Option<_>>()?;
         let err = parts.next()?;
@@ -131,6 +195,28 @@ fn key(u: &[f64]) -> Vec<u64> {
 /// Called after each evaluation with it and the number done so far (a progress bar).
 pub type OnDone<'a> = Box<dyn Fn(&Entry, usize) + Sync + 'a>;
 
+/// A set's score as the search sees it, with what ranks it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scored {
+    /// [`Record::score`]; NaN once the search is interrupted.
+    pub score: f64,
+    /// [`Record::failed`].
+    pub failed: usize,
+    /// [`Record::pruned`]: the score is a lower bound, and the set cannot outrank the
+    /// one the question compared it with.
+    pub pruned: bool,
+}
+
+impl Scored {
+    fn of(r: &Record) -> Scored {
+        Scored {
+            score: r.score(),
+            failed: r.failed(),
+            pruned: r.pruned(),
+        }
+    }
+}
+
 /// Everything an evaluation needs, and the log.
 pub struct Evaluator<'a> {
     pub space: &'a Space,
@@ -138,6 +224,9 @@ pub struct Evaluator<'a> {
     pub set: &'a ClaimSet,
     pub profile: Profile,
     pub budget: usize,
+    /// Whether a question that needs less than every claim may stop an evaluation
+    /// early (off: every evaluation is whole).
+    pub prune: bool,
     known: HashMap<Vec<u64>, Record>,
     done: Mutex<BTreeMap<Vec<u64>, Entry>>,
     log: Mutex<std::fs::File>,
@@ -190,7 +279,8 @@ pub fn read_checkpoint(
 }
 
 impl<'a> Evaluator<'a> {
-    /// An evaluator appending to `log`, answering from `known` what it holds.
+    /// An evaluator appending to `log`, answering from `known` what it holds (of
+    /// two records of one point, the later).
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         space: &'a Space,
@@ -198,6 +288,7 @@ impl<'a> Evaluator<'a> {
         set: &'a ClaimSet,
         profile: Profile,
         budget: usize,
+        prune: bool,
         known: Vec<Record>,
         log: std::fs::File,
         stop_after: Option<usize>,
@@ -209,6 +300,7 @@ impl<'a> Evaluator<'a> {
             set,
             profile,
             budget,
+            prune,
             known: known.into_iter().map(|r| (key(&r.u), r)).collect(),
             done: Mutex::new(BTreeMap::new()),
             log: Mutex::new(log),
@@ -227,7 +319,7 @@ impl<'a> Evaluator<'a> {
         *self.phase.lock().unwrap() = phase;
     }
 
-    /// Evaluations left in the budget.
+    /// Evaluations left in the budget (a pruned one counts as one).
     pub fn remaining(&self) -> usize {
         self.budget.saturating_sub(self.done.lock().unwrap().len())
     }
@@ -237,22 +329,50 @@ impl<'a> Evaluator<'a> {
         self.interrupted.load(Ordering::SeqCst)
     }
 
-    /// The score at `u` (a point of the unit cube), `order` its place in the batch
-    /// (0 when the optimiser does not say). NaN once the search is interrupted.
+    /// The failed claims of the best set so far (of the whole evaluations; a pruned
+    /// one never ranks first), if any.
+    pub fn incumbent(&self) -> Option<usize> {
+        self.done
+            .lock()
+            .unwrap()
+            .values()
+            .filter(|e| !e.record.pruned())
+            .map(|e| e.record.failed())
+            .min()
+    }
+
+    /// The score at `u` (a point of the unit cube), every claim evaluated; `order` its
+    /// place in the batch (0 when the optimiser does not say). NaN once the search is
+    /// interrupted.
     pub fn score(&self, u: &[f64], order: usize) -> f64 {
+        self.score_for(u, order, Need::All).score
+    }
+
+    /// The score at `u` as far as `need` asks (every claim when pruning is off).
+    pub fn score_for(&self, u: &[f64], order: usize, need: Need) -> Scored {
+        let need = if self.prune { need } else { Need::All };
         let k = key(u);
-        if let Some(e) = self.done.lock().unwrap().get(&k) {
-            return e.record.score();
-        }
-        let record = match self.known.get(&k) {
+        let seen = {
+            let done = self.done.lock().unwrap();
+            match done.get(&k) {
+                Some(e) if e.record.suffices(need) => return Scored::of(&e.record),
+                Some(_) => true,
+                None => false,
+            }
+        };
+        let record = match self.known.get(&k).filter(|r| r.suffices(need)) {
             Some(r) => r.clone(),
             None => {
                 let n = self.fresh.fetch_add(1, Ordering::SeqCst);
                 if self.interrupted() || self.stop_after.is_some_and(|s| n >= s) {
                     self.interrupted.store(true, Ordering::SeqCst);
-                    return f64::NAN;
+                    return Scored {
+                        score: f64::NAN,
+                        failed: 0,
+                        pruned: false,
+                    };
                 }
-                let r = self.evaluate(u);
+                let r = evaluate_point(self.space, self.base, self.set, self.profile, u, need);
                 let mut log = self.log.lock().unwrap();
                 // A checkpoint line that cannot be written is a lost evaluation, not
                 // a wrong one: the search goes on and a resume evaluates it again.
@@ -262,21 +382,28 @@ impl<'a> Evaluator<'a> {
                 r
             }
         };
-        let score = record.score();
-        let entry = Entry {
-            batch: self.batch.load(Ordering::SeqCst),
-            order,
-            phase: *self.phase.lock().unwrap(),
-            record,
-        };
+        let scored = Scored::of(&record);
         let mut done = self.done.lock().unwrap();
-        done.insert(k, entry.clone());
+        // A point seen before keeps its place in the search (its first question);
+        // only its record grows.
+        let entry = match done.get_mut(&k) {
+            Some(e) if seen => {
+                e.record = record;
+                e.clone()
+            }
+            _ => {
+                let entry = Entry {
+                    batch: self.batch.load(Ordering::SeqCst),
+                    order,
+                    phase: *self.phase.lock().unwrap(),
+                    record,
+                };
+                done.insert(k, entry.clone());
+                entry
+            }
+        };
         (self.on_done)(&entry, done.len());
-        score
-    }
-
-    fn evaluate(&self, u: &[f64]) -> Record {
-        evaluate_point(self.space, self.base, self.set, self.profile, u)
+        scored
     }
 
     /// Every evaluation of this search in index order.
@@ -292,22 +419,26 @@ impl<'a> Evaluator<'a> {
 }
 
 /// Evaluate the claims `set` at `u`, a point of the unit cube of `space` over
-/// `base`; a set that cannot be evaluated fails every claim at [`MAX_DISTANCE`].
+/// `base`, as far as `need` asks: every claim ([`claims::evaluate`], every run at
+/// once), or stage by stage until the set has failed more claims than `need` allows
+/// ([`claims::evaluate_until`]). A set that cannot be evaluated fails every claim at
+/// [`MAX_DISTANCE`]. What is judged is judged the same either way.
 pub fn evaluate_point(
     space: &Space,
     base: &Params,
     set: &ClaimSet,
     profile: Profile,
     u: &[f64],
+    need: Need,
 ) -> Record {
     let failed = |why: String| Record {
         u: u.to_vec(),
         claims: vec![
-            ClaimResult {
+            Some(ClaimResult {
                 pass: false,
                 distance: MAX_DISTANCE,
                 value: f64::NAN,
-            };
+            });
             set.claims.len()
         ],
         error: Some(why),
@@ -316,18 +447,31 @@ pub fn evaluate_point(
         Ok(x) => x,
         Err(e) => return failed(e.to_string()),
     };
-    match claims::evaluate(set, &params, profile, readings) {
-        Ok(e) => Record {
+    let result = |o: &claims::check::Outcome| ClaimResult {
+        pass: o.pass,
+        distance: o.distance,
+        value: o.value,
+    };
+    let claims: Result<Vec<Option<ClaimResult>>, claims::ClaimsError> = match need {
+        Need::All => claims::evaluate(set, &params, profile, readings)
+            .map(|e| e.claims.iter().map(|c| Some(result(&c.outcome))).collect()),
+        Need::Outrank { .. } => {
+            let stop = |judged: &[Option<claims::Judged>]| {
+                let failed = judged.iter().flatten().filter(|c| !c.outcome.pass).count();
+                need.stops(failed)
+            };
+            claims::evaluate_until(set, &params, profile, readings, &stop).map(|p| {
+                p.claims
+                    .iter()
+                    .map(|c| c.as_ref().map(|c| result(&c.outcome)))
+                    .collect()
+            })
+        }
+    };
+    match claims {
+        Ok(claims) => Record {
             u: u.to_vec(),
-            claims: e
-                .claims
-                .iter()
-                .map(|c| ClaimResult {
-                    pass: c.outcome.pass,
-                    distance: c.outcome.distance,
-                    value: c.outcome.value,
-                })
-                .collect(),
+            claims,
             error: None,
         },
         Err(e) => failed(e.to_string()),
@@ -349,28 +493,34 @@ mod tests {
         let r = Record {
             u: vec![0.1, 1.0 / 3.0, 0.0],
             claims: vec![
-                ClaimResult {
+                Some(ClaimResult {
                     pass: true,
                     distance: 0.0,
                     value: f64::NAN,
-                },
-                ClaimResult {
+                }),
+                Some(ClaimResult {
                     pass: false,
                     distance: std::f64::consts::PI,
                     value: -1e-300,
-                },
+                }),
+                None,
             ],
             error: Some("run `x`: failed | badly".into()),
         };
         let line = r.to_line();
-        let back = Record::from_line(line.trim_end(), 3, 2).unwrap();
+        let back = Record::from_line(line.trim_end(), 3, 3).unwrap();
         assert_eq!(back.u, r.u);
         assert_eq!(back.claims[1], r.claims[1]);
-        assert!(back.claims[0].value.is_nan());
+        assert!(back.claims[0].unwrap().value.is_nan());
+        assert_eq!(
+            back.claims[2], None,
+            "a claim a pruned evaluation did not judge"
+        );
+        assert!(back.pruned());
         assert_eq!(back.error, r.error);
         assert_eq!(back.score().to_bits(), r.score().to_bits());
         assert!(
-            Record::from_line(line.trim_end(), 2, 2).is_none(),
+            Record::from_line(line.trim_end(), 2, 3).is_none(),
             "wrong dims"
         );
     }
@@ -381,10 +531,12 @@ mod tests {
             u: vec![],
             claims: passes
                 .iter()
-                .map(|&pass| ClaimResult {
-                    pass,
-                    distance: if pass { 0.0 } else { d },
-                    value: 0.0,
+                .map(|&pass| {
+                    Some(ClaimResult {
+                        pass,
+                        distance: if pass { 0.0 } else { d },
+                        value: 0.0,
+                    })
                 })
                 .collect(),
             error: None,

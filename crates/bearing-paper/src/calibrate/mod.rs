@@ -36,6 +36,18 @@
 //! Nelder-Mead was best on both seeds (and reached its seed-2 result after 12 of the
 //! 48 evaluations), so it is the default.
 //!
+//! # Pruning
+//!
+//! In the refinement a set is evaluated stage by stage, cheapest runs first
+//! ([`crate::claims::evaluate_until`]), and no further once it has failed more claims
+//! than the set the method compares it with: it cannot outrank that set. The Sobol
+//! sequence continued compares with the incumbent; Nelder-Mead ([`methods`]) with the
+//! vertex its step depends on, so that it takes the same steps as with every set
+//! evaluated whole. The search therefore visits the same sets and ends at the same
+//! best set with pruning as without (`run(.., prune: false, ..)`, `--no-prune`); a
+//! pruned set is recorded as such ([`evaluator`], [`outputs`]). The design is never
+//! pruned.
+//!
 //! # Determinism, parallelism, checkpoints
 //!
 //! Candidates are evaluated in parallel (rayon); the result depends on the seed, never
@@ -277,13 +289,16 @@ pub struct Finished {
 }
 
 /// Run `search` (its runs' claims `set`), appending to DIR's checkpoint. `known`: the
-/// checkpoint's records; `stop_after`: stop after this many new evaluations (tests of
-/// a resume); `progress(entry, done)` after each evaluation.
+/// checkpoint's records; `prune`: whether the refinement may stop evaluating a set
+/// that cannot outrank the one it is compared with ([`evaluator`]); `stop_after`:
+/// stop after this many new evaluations (tests of a resume); `progress(entry, done)`
+/// after each evaluation.
 pub fn run(
     dir: &Path,
     search: &Search,
     set: &ClaimSet,
     known: Vec<evaluator::Record>,
+    prune: bool,
     stop_after: Option<usize>,
     progress: &(dyn Fn(&Entry, usize) + Sync),
 ) -> std::io::Result<Finished> {
@@ -299,6 +314,7 @@ pub fn run(
         set,
         search.profile,
         search.budget,
+        prune,
         known,
         log,
         stop_after,

@@ -1,8 +1,11 @@
 //! What a search writes in DIR, all from its evaluations in index order:
 //!
-//! - `evaluations.csv`: every evaluated set: index, phase, the free values, the
-//!   readings, failed count, summed distance, then each claim's pass (1/0) and
-//!   distance, and an error where the set could not be evaluated;
+//! - `evaluations.csv`: every evaluated set: index, phase, whether it was pruned,
+//!   the free values, the readings, failed count, summed distance, then each claim's
+//!   pass (1/0) and distance, and an error where the set could not be evaluated. A
+//!   pruned set ([`super::evaluator`]: it could not outrank the set it was compared
+//!   with) has empty cells for the claims it did not judge, and the failed count and
+//!   distance of those it did;
 //! - `best.toml`: the best set as a complete parameter file, with comments saying where
 //!   it came from, its score and which claims it passes;
 //! - `pareto.csv`: the Pareto front of claim subsets: every distinct set of passed
@@ -14,7 +17,12 @@
 //!   holds when all its claims pass), how many evaluated sets pass it and the best of
 //!   them; then the cover: the fewest sets, chosen greedily, that between them pass
 //!   every group some evaluated set passes (which set reproduces which figures);
-//! - `search.json`: the search's identity, the program revision, and the result.
+//! - `search.json`: the search's identity, the program revision, and the result
+//!   (with the number of pruned sets).
+//!
+//! The best set, the Pareto front, the conflicts and the groups are of the sets
+//! evaluated whole; a pruned set, which ranks below the set it was compared with,
+//! takes no part in them (the design, which they need most, is never pruned).
 
 use super::evaluator::Entry;
 use super::space::{Scale, Value};
@@ -33,13 +41,24 @@ pub const FILES: [&str; 6] = [
     "search.json",
 ];
 
-/// The index of the best entry: fewest failed, then smallest distance, then first.
+/// The index of the best entry evaluated whole: fewest failed, then smallest
+/// distance, then first.
 pub fn best(entries: &[Entry]) -> Option<usize> {
-    (0..entries.len()).min_by(|&a, &b| {
+    whole(entries).min_by(|&a, &b| {
         let (fa, da) = entries[a].record.rank();
         let (fb, db) = entries[b].record.rank();
         fa.cmp(&fb).then(da.total_cmp(&db)).then(a.cmp(&b))
     })
+}
+
+/// The indices of the entries evaluated whole (not pruned).
+pub fn whole(entries: &[Entry]) -> impl Iterator<Item = usize> + '_ {
+    (0..entries.len()).filter(|&i| !entries[i].record.pruned())
+}
+
+/// Entries that were pruned.
+pub fn pruned_count(entries: &[Entry]) -> usize {
+    entries.iter().filter(|e| e.record.pruned()).count()
 }
 
 fn csv_field(s: &str) -> String {
@@ -61,7 +80,7 @@ fn value_cells(search: &Search, e: &Entry) -> Vec<String> {
 }
 
 pub fn evaluations_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
-    let mut s = String::from("index,phase");
+    let mut s = String::from("index,phase,pruned");
     for d in &search.space.dims {
         let _ = write!(s, ",{}", d.key);
     }
@@ -72,7 +91,7 @@ pub fn evaluations_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> St
     s.push_str(",error\n");
     let fixed = search.space.fixed_readings.join(" ");
     for (i, e) in entries.iter().enumerate() {
-        let _ = write!(s, "{i},{}", e.phase.name());
+        let _ = write!(s, "{i},{},{}", e.phase.name(), u8::from(e.record.pruned()));
         for v in value_cells(search, e) {
             let _ = write!(s, ",{}", csv_field(&v));
         }
@@ -85,25 +104,35 @@ pub fn evaluations_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> St
             r.distance()
         );
         for c in &r.claims {
-            let _ = write!(s, ",{},{:?}", u8::from(c.pass), c.distance);
+            match c {
+                Some(c) => {
+                    let _ = write!(s, ",{},{:?}", u8::from(c.pass), c.distance);
+                }
+                None => s.push_str(",,"),
+            }
         }
         let _ = writeln!(s, ",{}", csv_field(r.error.as_deref().unwrap_or("")));
     }
     s
 }
 
+/// Whether claim `i` of an entry was judged and passed.
+fn passes(e: &Entry, i: usize) -> bool {
+    e.record.claims[i].is_some_and(|c| c.pass)
+}
+
 /// The passed claims of an entry, as indices.
 fn passed(e: &Entry) -> Vec<usize> {
     (0..e.record.claims.len())
-        .filter(|&i| e.record.claims[i].pass)
+        .filter(|&i| passes(e, i))
         .collect()
 }
 
 pub fn pareto_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
     // Distinct passed sets, each with its evaluations.
     let mut groups: BTreeMap<Vec<usize>, Vec<usize>> = BTreeMap::new();
-    for (i, e) in entries.iter().enumerate() {
-        groups.entry(passed(e)).or_default().push(i);
+    for i in whole(entries) {
+        groups.entry(passed(&entries[i])).or_default().push(i);
     }
     let subsets: Vec<&Vec<usize>> = groups.keys().collect();
     let strict_subset = |a: &Vec<usize>, b: &Vec<usize>| {
@@ -152,8 +181,8 @@ pub fn pareto_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String 
 pub fn conflicts_csv(set: &ClaimSet, entries: &[Entry]) -> String {
     let n = set.claims.len();
     let mut both = vec![vec![0usize; n]; n];
-    for e in entries {
-        let p = passed(e);
+    for i in whole(entries) {
+        let p = passed(&entries[i]);
         for &a in &p {
             for &b in &p {
                 both[a][b] += 1;
@@ -187,14 +216,15 @@ fn claim_groups(set: &ClaimSet) -> Vec<(&str, Vec<usize>)> {
     groups
 }
 
-/// For every entry, which groups it passes (all of the group's claims pass).
+/// For every entry, which groups it passes (all of the group's claims pass); none
+/// for a pruned entry.
 fn group_passes(groups: &[(&str, Vec<usize>)], entries: &[Entry]) -> Vec<Vec<bool>> {
     entries
         .iter()
         .map(|e| {
             groups
                 .iter()
-                .map(|(_, members)| members.iter().all(|&i| e.record.claims[i].pass))
+                .map(|(_, members)| !e.record.pruned() && members.iter().all(|&i| passes(e, i)))
                 .collect()
         })
         .collect()
@@ -329,7 +359,7 @@ pub fn best_toml(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
         .claims
         .iter()
         .zip(&e.record.claims)
-        .partition(|(_, r)| r.pass);
+        .partition(|(_, r)| r.is_some_and(|r| r.pass));
     let ids = |v: Vec<(&crate::claims::Claim, _)>| {
         v.iter()
             .map(|(c, _)| c.id.as_str())
@@ -357,7 +387,7 @@ pub fn search_json(
             "failed": e.record.failed(),
             "distance": e.record.distance(),
             "values": search.space.values(&e.record.u).iter().map(Value::to_string).collect::<Vec<_>>(),
-            "passes": set.claims.iter().zip(&e.record.claims).filter(|(_, r)| r.pass).map(|(c, _)| c.id.as_str()).collect::<Vec<_>>(),
+            "passes": set.claims.iter().zip(&e.record.claims).filter(|(_, r)| r.is_some_and(|r| r.pass)).map(|(c, _)| c.id.as_str()).collect::<Vec<_>>(),
         })
     });
     let groups = claim_groups(set);
@@ -377,8 +407,8 @@ pub fn search_json(
     // The best score after each improvement: how the search converged.
     let mut trace = vec![];
     let mut best_so_far: Option<(usize, f64)> = None;
-    for (i, e) in entries.iter().enumerate() {
-        let r = e.record.rank();
+    for i in whole(entries) {
+        let r = entries[i].record.rank();
         if best_so_far.is_none_or(|(f, d)| r.0 < f || (r.0 == f && r.1 < d)) {
             best_so_far = Some(r);
             trace.push(serde_json::json!([i, r.0, r.1]));
@@ -403,6 +433,7 @@ pub fn search_json(
         "status": if finished { "finished" } else { "running" },
         "result": {
             "evaluations": entries.len(),
+            "pruned": pruned_count(entries),
             "best": best,
             "improvements": trace,
         },
@@ -441,9 +472,16 @@ pub fn summary_markdown(dir: &str, search_json: &str, groups: &str, conflicts: &
     let r = &j["result"];
     let claims = s["claims"].as_array().map_or(0, Vec::len);
     let mut out = String::new();
+    // Searches written before pruning say nothing of it.
+    let pruned = match r["pruned"].as_u64() {
+        Some(p) if p > 0 => {
+            format!(" ({p} of them pruned: they could not outrank the set they were compared with)")
+        }
+        _ => String::new(),
+    };
     let _ = writeln!(
         out,
-        "`{dir}/`: {} evaluations of {claims} claims ({} profile, seed {}; a Sobol design of {}, then {}), {}.\n",
+        "`{dir}/`: {} evaluations{pruned} of {claims} claims ({} profile, seed {}; a Sobol design of {}, then {}), {}.\n",
         r["evaluations"],
         s["profile"].as_str().unwrap_or("?"),
         s["seed"],
@@ -570,11 +608,11 @@ mod tests {
             .iter()
             .map(|c| {
                 let ok = pass.contains(&c.id);
-                ClaimResult {
+                Some(ClaimResult {
                     pass: ok,
                     distance: if ok { 0.0 } else { distance },
                     value: 0.0,
-                }
+                })
             })
             .collect();
         Entry {

@@ -11,7 +11,7 @@
 //! directory answers the design from the checkpoint and refines, ending byte for
 //! byte where the search run whole ends (`tests/it/shards.rs`).
 
-use super::evaluator::evaluate_point;
+use super::evaluator::{evaluate_point, Need};
 use super::methods::sobol_point;
 use super::{identity_json, outputs, Search};
 use crate::claims::ClaimSet;
@@ -60,7 +60,14 @@ pub fn design_pieces(
         .par_iter()
         .map(|&i| {
             let u = sobol_point(i, dims, search.seed);
-            let r = evaluate_point(&search.space, &search.params, set, search.profile, &u);
+            let r = evaluate_point(
+                &search.space,
+                &search.params,
+                set,
+                search.profile,
+                &u,
+                Need::All,
+            );
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, units.len());
             Piece {
                 unit: i,

@@ -448,6 +448,22 @@ pub fn run_all(set: &ClaimSet, params: &Params, profile: Profile) -> Result<Outp
     Ok(outputs.into_iter().collect())
 }
 
+/// Judge one claim on runs already made.
+fn judge(c: &Claim, outputs: &Outputs, readings: Readings) -> Judged {
+    Judged {
+        id: c.id.clone(),
+        group: c.group.clone(),
+        figure: c.figure.clone(),
+        paper: c.paper.clone(),
+        quote: c.quote.clone(),
+        assumption: c.assumption.clone(),
+        run: c.run.clone(),
+        measure: c.check.name(),
+        regime_reading: c.check.regime_reading(readings),
+        outcome: c.check.judge(&c.run, outputs, readings),
+    }
+}
+
 /// Judge every claim of `set` on runs already made ([`run_all`]) under `readings`.
 pub fn judge_all(
     set: &ClaimSet,
@@ -458,24 +474,111 @@ pub fn judge_all(
     let claims = set
         .claims
         .iter()
-        .map(|c| Judged {
-            id: c.id.clone(),
-            group: c.group.clone(),
-            figure: c.figure.clone(),
-            paper: c.paper.clone(),
-            quote: c.quote.clone(),
-            assumption: c.assumption.clone(),
-            run: c.run.clone(),
-            measure: c.check.name(),
-            regime_reading: c.check.regime_reading(readings),
-            outcome: c.check.judge(&c.run, outputs, readings),
-        })
+        .map(|c| judge(c, outputs, readings))
         .collect();
     Evaluation {
         profile,
         readings,
         claims,
     }
+}
+
+/// The runs the claims of `set` need, in the stages of [`evaluate_until`], cheapest
+/// first: each run costs its [`RunSpec::estimated_steps`] with `params` (ties by
+/// name). A run that spreads over the threads itself (a sweep) is a stage of its
+/// own; the runs that do not (points, comparisons) and come next to each other in
+/// that order make one stage, run in parallel.
+pub fn stages(
+    set: &ClaimSet,
+    params: &Params,
+    profile: Profile,
+) -> Result<Vec<Vec<String>>, ClaimsError> {
+    let mut runs: Vec<(f64, String, bool)> = set
+        .runs_needed()
+        .into_iter()
+        .map(|name| {
+            let spec = set.run_spec(&name, profile)?;
+            Ok((
+                spec.estimated_steps(&name, params),
+                name,
+                spec.parallel_within(),
+            ))
+        })
+        .collect::<Result<_, ClaimsError>>()?;
+    runs.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
+    let mut stages: Vec<(Vec<String>, bool)> = vec![];
+    for (_, name, parallel) in runs {
+        match stages.last_mut() {
+            Some((names, false)) if !parallel => names.push(name),
+            _ => stages.push((vec![name], parallel)),
+        }
+    }
+    Ok(stages.into_iter().map(|(names, _)| names).collect())
+}
+
+/// What [`evaluate_until`] judged: every claim of the set in its order, `None` where
+/// the evaluation stopped before the claim's runs were made.
+#[derive(Debug, Clone)]
+pub struct Partial {
+    pub claims: Vec<Option<Judged>>,
+    /// Stages made, of how many ([`stages`]).
+    pub stages_run: usize,
+    pub stages: usize,
+}
+
+/// Evaluate the claims of `set` stage by stage ([`stages`], cheapest first): each
+/// stage's runs in parallel, then every claim whose runs are all made; `stop` (given
+/// the claims judged so far, in the set's order) is asked after each stage but the
+/// last whether to go on. A claim is judged on the same outputs as by [`evaluate`],
+/// so what is judged is judged the same, and what is judged depends only on the
+/// inputs and `stop`, never on the thread count.
+///
+/// # Errors
+/// As [`evaluate`]; of two runs that fail, the error of the earlier stage (and of
+/// the first run in the stage's order).
+pub fn evaluate_until(
+    set: &ClaimSet,
+    params: &Params,
+    profile: Profile,
+    readings: Readings,
+    stop: &(dyn Fn(&[Option<Judged>]) -> bool + Sync),
+) -> Result<Partial, ClaimsError> {
+    let stages = stages(set, params, profile)?;
+    let mut outputs = Outputs::new();
+    let mut claims: Vec<Option<Judged>> = vec![None; set.claims.len()];
+    let mut stages_run = 0;
+    for stage in &stages {
+        let made: Vec<Result<(String, RunOutput), ClaimsError>> = stage
+            .par_iter()
+            .map(|name| {
+                let out = set.run_spec(name, profile)?.execute(name, params)?;
+                Ok((name.clone(), out))
+            })
+            .collect();
+        for m in made {
+            let (name, out) = m?;
+            outputs.insert(name, out);
+        }
+        stages_run += 1;
+        for (c, slot) in set.claims.iter().zip(claims.iter_mut()) {
+            if slot.is_none()
+                && c.check
+                    .runs(&c.run)
+                    .iter()
+                    .all(|r| outputs.contains_key(*r))
+            {
+                *slot = Some(judge(c, &outputs, readings));
+            }
+        }
+        if stages_run < stages.len() && stop(&claims) {
+            break;
+        }
+    }
+    Ok(Partial {
+        claims,
+        stages_run,
+        stages: stages.len(),
+    })
 }
 
 /// Evaluate every claim of `set` with `params`: each needed run once (in parallel),

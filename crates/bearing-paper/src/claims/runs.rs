@@ -10,8 +10,9 @@
 use super::ClaimsError;
 use bearing_core::config::{table, Origin, Overrides, ParamError, Params, Value};
 use bearing_core::dynamics::poincare::SectionPeriod;
-use bearing_core::dynamics::steady::{self, SteadyRun, SteadySpec};
+use bearing_core::dynamics::steady::{self, RunPlan, SteadyRun, SteadySpec};
 use bearing_core::dynamics::sweep::{self, Direction, SweepParameter, SweepResult, SweepSpec};
+use bearing_core::model::RotorBearing;
 use serde::Deserialize;
 
 /// Which kind of run a check reads (and a claim's run is).
@@ -136,6 +137,40 @@ impl RunSpec {
             }
         }
         keys
+    }
+
+    /// What the run costs with `params`, estimated before it is made: the fewest
+    /// solver steps that cover the rotor time it integrates (the step is bounded by
+    /// the contact mode, [`bearing_campaign::limits::min_steps`]): the transient,
+    /// window and section of a point ([`RunPlan::min_steps`]), twice for a
+    /// comparison (one run per contact model), every value and block start of a
+    /// sweep ([`bearing_campaign::limits::sweep_min_steps`]). It orders the runs of a
+    /// staged evaluation ([`super::stages`]); a run whose parameter set is not valid
+    /// costs nothing (it fails at once).
+    pub fn estimated_steps(&self, name: &str, params: &Params) -> f64 {
+        let point = |p: &PointRun, model: Option<&'static str>| -> f64 {
+            point_params(name, p, params, model).map_or(0.0, |params| {
+                let m = RotorBearing::from_params(&params);
+                RunPlan::new(&m, &steady_spec(p)).min_steps(&m)
+            })
+        };
+        match self {
+            RunSpec::Point(p) => point(p, None),
+            RunSpec::Compare(p) => point(p, Some("improved")) + point(p, Some("traditional")),
+            RunSpec::Sweep(s) => Overrides::parse_from(&s.set, &Origin::Claims(name.to_string()))
+                .and_then(|o| o.apply(params))
+                .ok()
+                .and_then(|params| {
+                    bearing_campaign::limits::sweep_min_steps(&params, &sweep_spec(s)).ok()
+                })
+                .map_or(0.0, |w| w.steps),
+        }
+    }
+
+    /// Whether the run spreads its own work over the threads (a sweep runs its
+    /// blocks in parallel); a point or a comparison runs on one thread (two).
+    pub fn parallel_within(&self) -> bool {
+        matches!(self, RunSpec::Sweep(_))
     }
 
     /// Make the run with `params` (and the run's own `set`).
