@@ -1,17 +1,22 @@
 //! Calibration throughput (issue 20), run with `cargo bench -p bearing-bench --bench
 //! calibrate`: sets evaluated per hour at the quick profile, every claim of
-//! `paper/claims.toml`, three free parameters (those of the measured comparison of
-//! methods in `paper/CALIBRATION.md`), in each phase of a search:
+//! `paper/claims.toml`, in each phase of a search:
 //!
-//! - the design: the first `DESIGN` Sobol points, evaluated whole and in parallel
-//!   (pruning never applies there; timed with it on and off all the same, as a
-//!   check);
-//! - the refinement: `REFINE` evaluations after a design of `KNOWN` points (evaluated
-//!   once, before the timing, and answered from its records as a resumed search
-//!   answers them) by Nelder-Mead (the default method: its first `free + 1` are its
-//!   simplex, evaluated whole) and by the Sobol sequence continued, with pruning and
-//!   with `--no-prune`; the search visits the same sets either way, so the two are the
-//!   same work but for the claims pruning leaves out.
+//! - the design: the first `DESIGN` Sobol points of the three-parameter problem of the
+//!   measured comparison of methods (`paper/CALIBRATION.md`), evaluated whole and in
+//!   parallel (pruning never applies there; timed with it on and off all the same,
+//!   as a check);
+//! - the refinement by Nelder-Mead (the default method), `NM_REFINE` evaluations after
+//!   a design of `NM_DESIGN` points of that problem (evaluated once, before the
+//!   timing, and answered from its records as a resumed search answers them); the
+//!   first `free + 1` are its simplex, evaluated whole;
+//! - the refinement by the Sobol sequence continued, `SOBOL_REFINE` evaluations after
+//!   the committed design of `paper/calibration2/` (256 points in 12 dimensions,
+//!   answered from its checkpoint: a long search's incumbent, which a set must fail
+//!   more claims than to be pruned).
+//!
+//! Each with pruning and with `--no-prune`: the search visits the same sets either
+//! way, so the two are the same work but for the claims pruning leaves out.
 //!
 //! Each is run `RUNS` times, alternating the modes, and reported as min / median /
 //! max of sets per hour of wall time, with the CPU seconds per set (user + system,
@@ -38,8 +43,9 @@ use std::collections::HashSet;
 use std::time::Instant;
 
 const DESIGN: usize = 2;
-const KNOWN: usize = 16;
-const REFINE: usize = 6;
+const NM_DESIGN: usize = 16;
+const NM_REFINE: usize = 6;
+const SOBOL_REFINE: usize = 8;
 const RUNS: usize = 5;
 const SEED: u32 = 1;
 
@@ -109,47 +115,98 @@ fn summary(name: &str, runs: &[(f64, f64, usize)]) {
     );
 }
 
+/// `paper/calibration2/`: its search.json and its checkpoint's records.
+fn calibration2() -> (serde_json::Value, Vec<Record>) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../paper/calibration2");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("search.json")).unwrap()).unwrap();
+    let s = &json["search"];
+    let dims = s["space"]["dims"].as_array().unwrap().len();
+    let claims = s["claims"].as_array().unwrap().len();
+    let records = read_checkpoint(&dir.join("checkpoint.log"), dims, claims).unwrap();
+    (json, records)
+}
+
 fn main() {
     let params = Params::paper();
     let set = ClaimSet::embedded();
-    let free: Vec<String> = [
-        "damping_ns_per_m=log:100..600",
-        "eccentricity_um=2..30",
-        "hertz_constant=log:5e9..2e10",
-    ]
-    .iter()
-    .map(std::string::ToString::to_string)
-    .collect();
-    let space = Space::parse(&free, &[], &params, &set).unwrap();
-    let search = |method, budget| Search {
+    let strings = |v: &[&str]| -> Vec<String> { v.iter().map(|x| x.to_string()).collect() };
+    let small = Space::parse(
+        &strings(&[
+            "damping_ns_per_m=log:100..600",
+            "eccentricity_um=2..30",
+            "hertz_constant=log:5e9..2e10",
+        ]),
+        &[],
+        &params,
+        &set,
+    )
+    .unwrap();
+    // The committed search's space: its free keys, and its regime reading searched.
+    let (json, committed) = calibration2();
+    let (readings, free): (Vec<String>, Vec<String>) = json["free"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap().to_string())
+        .partition(|f| f.starts_with("reading:"));
+    let readings: Vec<String> = readings
+        .iter()
+        .map(|r| r.trim_start_matches("reading:").to_string())
+        .collect();
+    let wide = Space::parse(&free, &readings, &params, &set).unwrap();
+    let wide_design = json["search"]["design"].as_u64().unwrap() as usize;
+    let search = |space: &Space, method, design, budget| Search {
         space: space.clone(),
         claims: set.claims.iter().map(|c| c.id.clone()).collect(),
         seed: SEED,
         budget,
-        design: KNOWN,
+        design,
         method,
         profile: Profile::Quick,
         params: params.clone(),
     };
     let root = std::env::temp_dir().join(format!("bd-bench-calibrate-{}", std::process::id()));
     println!(
-        "calibration throughput, quick profile, {} claims, {} free parameters, {} threads; \
-         load average before: {}",
+        "calibration throughput, quick profile, {} claims, {} threads; load average before: {}",
         set.claims.len(),
-        free.len(),
         rayon::current_num_threads(),
         load()
     );
-    let design = Search {
-        design: DESIGN,
-        ..search(Method::Sobol, DESIGN)
-    };
-    let (_, known) = timed(&search(Method::Sobol, KNOWN), &set, &[], true, &root.join("known"));
+    let design = search(&small, Method::Sobol, DESIGN, DESIGN);
+    let (_, nm_known) = timed(
+        &search(&small, Method::Sobol, NM_DESIGN, NM_DESIGN),
+        &set,
+        &[],
+        true,
+        &root.join("known"),
+    );
+    let sobol_known: Vec<Record> = committed[..wide_design].to_vec();
+    assert!(
+        sobol_known.iter().all(|r| !r.pruned()),
+        "a design is evaluated whole"
+    );
     let refines = [
-        ("Nelder-Mead", search(Method::NelderMead, KNOWN + REFINE)),
-        ("Sobol continued", search(Method::Sobol, KNOWN + REFINE)),
+        (
+            format!("Nelder-Mead, {NM_REFINE} sets after {NM_DESIGN}, 3 free"),
+            search(&small, Method::NelderMead, NM_DESIGN, NM_DESIGN + NM_REFINE),
+            nm_known,
+        ),
+        (
+            format!(
+                "Sobol continued, {SOBOL_REFINE} sets after paper/calibration2's {wide_design}, {} free",
+                wide.dims.len()
+            ),
+            search(
+                &wide,
+                Method::Sobol,
+                wide_design,
+                wide_design + SOBOL_REFINE,
+            ),
+            sobol_known,
+        ),
     ];
-    // [mode][..]: mode 0 with pruning, 1 without.
+    // [mode]: 0 with pruning, 1 without.
     let mut design_runs = [vec![], vec![]];
     let mut refine_runs = [[vec![], vec![]], [vec![], vec![]]];
     let mut refined: [[Option<Vec<Record>>; 2]; 2] = Default::default();
@@ -159,8 +216,8 @@ fn main() {
             let prune = m == 0;
             let (d, _) = timed(&design, &set, &[], prune, &root.join("design"));
             design_runs[m].push(d);
-            for (k, (_, refine)) in refines.iter().enumerate() {
-                let (r, records) = timed(refine, &set, &known, prune, &root.join("refine"));
+            for (k, (_, refine, known)) in refines.iter().enumerate() {
+                let (r, records) = timed(refine, &set, known, prune, &root.join("refine"));
                 refine_runs[k][m].push(r);
                 // Every run of a mode gives the same records (the search is
                 // deterministic).
@@ -173,10 +230,10 @@ fn main() {
             }
         }
     }
-    println!("design, {DESIGN} sets per run, {RUNS} runs per mode:");
+    println!("design, {DESIGN} sets per run, 3 free, {RUNS} runs per mode:");
     summary("pruning on", &design_runs[0]);
     summary("pruning off", &design_runs[1]);
-    for (k, (name, _)) in refines.iter().enumerate() {
+    for (k, (name, _, _)) in refines.iter().enumerate() {
         // The same search either way: the sets evaluated whole with pruning are the
         // no-prune search's records of those sets.
         let with = refined[k][0].as_ref().unwrap();
@@ -188,19 +245,16 @@ fn main() {
                 assert_eq!(a.to_line(), b.to_line(), "a set evaluated whole differs");
             }
         }
-        println!("refinement ({name}), {REFINE} sets per run, {RUNS} runs per mode:");
+        println!("refinement ({name}), {RUNS} runs per mode:");
         summary("pruning on", &refine_runs[k][0]);
         summary("pruning off (--no-prune)", &refine_runs[k][1]);
     }
     println!("load average after: {}", load());
-    replay();
+    replay(&json, &committed);
 }
 
 /// The committed search replayed (see the module docs).
-fn replay() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../paper/calibration2");
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("search.json")).unwrap()).unwrap();
+fn replay(json: &serde_json::Value, records: &[Record]) {
     let s = &json["search"];
     let dims = s["space"]["dims"].as_array().unwrap().len();
     let design = s["design"].as_u64().unwrap() as usize;
@@ -212,7 +266,6 @@ fn replay() {
         .iter()
         .map(|c| c.as_str().unwrap().replace("2970", "2940"))
         .collect();
-    let records = read_checkpoint(&dir.join("checkpoint.log"), dims, ids.len()).unwrap();
     let set = ClaimSet::embedded().select(&ids).unwrap();
     let params = Params::paper();
     let stages = claims::stages(&set, &params, Profile::Quick).unwrap();

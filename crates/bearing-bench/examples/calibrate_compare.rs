@@ -62,6 +62,7 @@ fn main() {
                 &search(method, design + refine),
                 &set,
                 known.clone(),
+                true,
                 None,
                 &|_, _| {},
             )
