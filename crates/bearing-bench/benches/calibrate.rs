@@ -130,7 +130,7 @@ fn calibration2() -> (serde_json::Value, Vec<Record>) {
 fn main() {
     let params = Params::paper();
     let set = ClaimSet::embedded();
-    let strings = |v: &[&str]| -> Vec<String> { v.iter().map(|x| x.to_string()).collect() };
+    let strings = |v: &[&str]| -> Vec<String> { v.iter().map(|x| (*x).to_string()).collect() };
     let small = Space::parse(
         &strings(&[
             "damping_ns_per_m=log:100..600",
@@ -223,7 +223,7 @@ fn main() {
                 // deterministic).
                 match &refined[k][m] {
                     Some(before) => {
-                        assert!(lines(before) == lines(&records), "a run gave other records")
+                        assert!(lines(before) == lines(&records), "a run gave other records");
                     }
                     None => refined[k][m] = Some(records),
                 }
