@@ -6,14 +6,13 @@
 //!   measured comparison of methods (`paper/CALIBRATION.md`), evaluated whole and in
 //!   parallel (pruning never applies there; timed with it on and off all the same,
 //!   as a check);
-//! - the refinement by Nelder-Mead (the default method), `NM_REFINE` evaluations after
-//!   a design of `NM_DESIGN` points of that problem (evaluated once, before the
-//!   timing, and answered from its records as a resumed search answers them); the
-//!   first `free + 1` are its simplex, evaluated whole;
-//! - the refinement by the Sobol sequence continued, `SOBOL_REFINE` evaluations after
-//!   the committed design of `paper/calibration2/` (256 points in 12 dimensions,
-//!   answered from its checkpoint: a long search's incumbent, which a set must fail
-//!   more claims than to be pruned).
+//! - the refinement, `REFINE` evaluations after a design of `KNOWN` points of that
+//!   problem (evaluated once, before the timing, and answered from its records as a
+//!   resumed search answers them), by Nelder-Mead (the default method; its first
+//!   `free + 1` are its simplex, evaluated whole) and by the Sobol sequence continued.
+//!   (The Sobol sequence continued from `paper/calibration2/`'s committed design, a
+//!   long search's incumbent, would prune more, but sets of its 12-dimension space
+//!   cost tens of seconds each: the replay below says what pruning leaves there.)
 //!
 //! Each with pruning and with `--no-prune`: the search visits the same sets either
 //! way, so the two are the same work but for the claims pruning leaves out.
@@ -43,9 +42,8 @@ use std::collections::HashSet;
 use std::time::Instant;
 
 const DESIGN: usize = 2;
-const NM_DESIGN: usize = 16;
-const NM_REFINE: usize = 6;
-const SOBOL_REFINE: usize = 8;
+const KNOWN: usize = 16;
+const REFINE: usize = 6;
 const RUNS: usize = 5;
 const SEED: u32 = 1;
 
@@ -84,6 +82,12 @@ fn timed(
     let (t, c) = (Instant::now(), cpu_s());
     let f = calibrate::run(dir, search, set, known.to_vec(), prune, None, &|_, _| {}).unwrap();
     let (wall, cpu) = (t.elapsed().as_secs_f64(), cpu_s() - c);
+    eprintln!(
+        "  ({} {}: {} sets in {wall:.1} s)",
+        search.method.name(),
+        if prune { "pruning" } else { "whole" },
+        f.fresh
+    );
     let _ = std::fs::remove_dir_all(dir);
     assert!(!f.interrupted);
     let n = f.fresh as f64;
@@ -142,20 +146,7 @@ fn main() {
         &set,
     )
     .unwrap();
-    // The committed search's space: its free keys, and its regime reading searched.
     let (json, committed) = calibration2();
-    let (readings, free): (Vec<String>, Vec<String>) = json["free"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| f.as_str().unwrap().to_string())
-        .partition(|f| f.starts_with("reading:"));
-    let readings: Vec<String> = readings
-        .iter()
-        .map(|r| r.trim_start_matches("reading:").to_string())
-        .collect();
-    let wide = Space::parse(&free, &readings, &params, &set).unwrap();
-    let wide_design = json["search"]["design"].as_u64().unwrap() as usize;
     let search = |space: &Space, method, design, budget| Search {
         space: space.clone(),
         claims: set.claims.iter().map(|c| c.id.clone()).collect(),
@@ -174,36 +165,21 @@ fn main() {
         load()
     );
     let design = search(&small, Method::Sobol, DESIGN, DESIGN);
-    let (_, nm_known) = timed(
-        &search(&small, Method::Sobol, NM_DESIGN, NM_DESIGN),
+    let (_, known) = timed(
+        &search(&small, Method::Sobol, KNOWN, KNOWN),
         &set,
         &[],
         true,
         &root.join("known"),
     );
-    let sobol_known: Vec<Record> = committed[..wide_design].to_vec();
-    assert!(
-        sobol_known.iter().all(|r| !r.pruned()),
-        "a design is evaluated whole"
-    );
     let refines = [
         (
-            format!("Nelder-Mead, {NM_REFINE} sets after {NM_DESIGN}, 3 free"),
-            search(&small, Method::NelderMead, NM_DESIGN, NM_DESIGN + NM_REFINE),
-            nm_known,
+            "Nelder-Mead",
+            search(&small, Method::NelderMead, KNOWN, KNOWN + REFINE),
         ),
         (
-            format!(
-                "Sobol continued, {SOBOL_REFINE} sets after paper/calibration2's {wide_design}, {} free",
-                wide.dims.len()
-            ),
-            search(
-                &wide,
-                Method::Sobol,
-                wide_design,
-                wide_design + SOBOL_REFINE,
-            ),
-            sobol_known,
+            "Sobol continued",
+            search(&small, Method::Sobol, KNOWN, KNOWN + REFINE),
         ),
     ];
     // [mode]: 0 with pruning, 1 without.
@@ -216,8 +192,8 @@ fn main() {
             let prune = m == 0;
             let (d, _) = timed(&design, &set, &[], prune, &root.join("design"));
             design_runs[m].push(d);
-            for (k, (_, refine, known)) in refines.iter().enumerate() {
-                let (r, records) = timed(refine, &set, known, prune, &root.join("refine"));
+            for (k, (_, refine)) in refines.iter().enumerate() {
+                let (r, records) = timed(refine, &set, &known, prune, &root.join("refine"));
                 refine_runs[k][m].push(r);
                 // Every run of a mode gives the same records (the search is
                 // deterministic).
@@ -233,7 +209,7 @@ fn main() {
     println!("design, {DESIGN} sets per run, 3 free, {RUNS} runs per mode:");
     summary("pruning on", &design_runs[0]);
     summary("pruning off", &design_runs[1]);
-    for (k, (name, _, _)) in refines.iter().enumerate() {
+    for (k, (name, _)) in refines.iter().enumerate() {
         // The same search either way: the sets evaluated whole with pruning are the
         // no-prune search's records of those sets.
         let with = refined[k][0].as_ref().unwrap();
@@ -245,7 +221,7 @@ fn main() {
                 assert_eq!(a.to_line(), b.to_line(), "a set evaluated whole differs");
             }
         }
-        println!("refinement ({name}), {RUNS} runs per mode:");
+        println!("refinement ({name}), {REFINE} sets after {KNOWN}, 3 free, {RUNS} runs per mode:");
         summary("pruning on", &refine_runs[k][0]);
         summary("pruning off (--no-prune)", &refine_runs[k][1]);
     }
