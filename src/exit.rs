@@ -175,6 +175,23 @@ impl HasExitKind for MergeError {
     }
 }
 
+/// How `bearing` ends on a signal ([`bearing_campaign::interrupt::install`]): it
+/// says so on standard error and exits with 128 + the signal's number (130 for
+/// SIGINT, 143 for SIGTERM, 129 for SIGHUP, 131 for SIGQUIT), as a shell reports a
+/// process its signal ended.
+pub fn on_signal(e: &bearing_campaign::interrupt::Ending) -> ! {
+    use std::io::{IsTerminal, Write};
+    let mut err = std::io::stderr();
+    // A progress bar may be half drawn on the line.
+    let start = if err.is_terminal() { "\n" } else { "" };
+    let _ = writeln!(
+        err,
+        "{start}bearing: stopped by {} (unfinished files removed: {})",
+        e.name, e.removed
+    );
+    std::process::exit(128 + e.signal)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -21,6 +21,7 @@ use bearing_core::signal::envelope::{
 };
 use bearing_core::signal::mat::{read_mat, MatVar};
 use bearing_core::signal::wav::read_wav;
+use bearing_core::signal::Input;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -160,7 +161,7 @@ fn read_record(a: &EnvelopeArgs, flag: &str, path: &std::path::Path) -> Result<R
     })?;
     let bad = |e: String| BadInput(format!("{flag} {shown}: {e}"));
     if bytes.starts_with(b"RIFF") || bytes.starts_with(b"RIFX") {
-        let w = read_wav(&bytes, a.max_samples).map_err(bad)?;
+        let w = read_wav(&bytes, a.max_samples).map_err(|e| bad(e.naming(flag_of)))?;
         if a.time_column.is_some() {
             return Err(bad("--time-column: a WAV file has no columns".into()).into());
         }
@@ -271,21 +272,33 @@ fn read_record(a: &EnvelopeArgs, flag: &str, path: &std::path::Path) -> Result<R
         a.column.as_deref(),
         a.sample_rate_hz,
     )
-    .map_err(bad)?;
+    .map_err(|e| bad(e.naming(flag_of)))?;
+    let time_name = s.time_name.unwrap_or_else(|| flag_of(Input::SampleRateHz));
     let against = match s.time_unit {
-        Some(u) => format!("`{}` ({u})", s.time_name),
+        Some(u) => format!("`{time_name}` ({u})"),
         None => "the given rate".to_string(),
     };
     let header = if s.header { "" } else { ", no header row" };
     Ok(Record {
         what: format!("CSV column `{}` against {against}{header}", s.name),
-        json: serde_json::json!({"format": "csv", "time_column": s.time_name,
+        json: serde_json::json!({"format": "csv", "time_column": time_name,
             "time_unit": s.time_unit, "column": s.name, "header": s.header}),
         name: s.name,
         samples: s.samples,
         sample_rate_hz: s.sample_rate_hz,
         rpm: None,
     })
+}
+
+/// The flag of a record reader's input.
+fn flag_of(input: Input) -> String {
+    match input {
+        Input::TimeColumn => "--time-column",
+        Input::Column => "--column",
+        Input::SampleRateHz => "--sample-rate-hz",
+        Input::MaxSamples => "--max-samples",
+    }
+    .to_string()
 }
 
 /// The bearing keys `envelope --in` needs from `--params` or `--set`.

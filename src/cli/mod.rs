@@ -370,7 +370,8 @@ pub type Result<T, E = Failure> = std::result::Result<T, E>;
 
 pub fn run(cli: Cli) -> Result<()> {
     // From here on SIGINT, SIGTERM and SIGHUP remove this run's temporaries first.
-    bearing_campaign::interrupt::install().context("installing the signal handlers")?;
+    bearing_campaign::interrupt::install(crate::exit::on_signal)
+        .context("installing the signal handlers")?;
     match cli.command {
         Command::Simulate(a) => simulate::simulate(a),
         Command::Sweep(a) => sweep_cmd(a),

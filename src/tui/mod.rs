@@ -53,7 +53,8 @@ use std::time::{Duration, Instant};
 ///
 /// The terminal is restored on quit, on error, on a panic of the UI thread (a
 /// panic hook) and on a signal that ends the process (SIGTERM, SIGHUP, SIGINT,
-/// SIGQUIT: a [`bearing_campaign::interrupt`] hook); a panic on a worker thread becomes an error
+/// SIGQUIT: a [`bearing_campaign::interrupt`] hook, whose handlers the caller has
+/// installed); a panic on a worker thread becomes an error
 /// on screen instead.
 ///
 /// Started in the background of its terminal (`timeout 5 bearing tui` runs it in a
@@ -66,7 +67,7 @@ pub fn run(params: Params, params_path: Option<PathBuf>) -> anyhow::Result<()> {
     let workers = worker::Workers::spawn(events.report_sink())?;
     let mut app = App::new(params, params_path, workers);
 
-    bearing_campaign::interrupt::install()?;
+    // The binary has installed the signal handlers (`bearing_campaign::interrupt`).
     // SAFETY: setting a signal's disposition to SIG_IGN has no handler to be unsafe.
     unsafe { libc::signal(libc::SIGTTOU, libc::SIG_IGN) };
     let foreground = in_foreground();

@@ -7,9 +7,10 @@
 //! ordinary code: it takes the output registry ([`crate::io::end_of_process`]) —
 //! waiting for a set in the middle of its renames, so a set is never left half
 //! renamed — removes every temporary and held lock file, keeps the registry so no
-//! new temporary is made, runs the hooks, and exits with 128 + the signal's number
-//! (130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP, 131 for SIGQUIT), as a shell
-//! reports a process its signal ended.
+//! new temporary is made, runs the hooks, and hands the process to the binary's
+//! `end_process` ([`install`]), which says what happened and exits (the binary
+//! chooses the exit code; `bearing`'s is 128 + the signal's number, as a shell
+//! reports a process its signal ended).
 //!
 //! The work of the main thread is not waited for: a 200 MB write in progress goes
 //! on into a temporary that is already unlinked, until the exit ends it. SIGKILL
@@ -17,7 +18,6 @@
 
 use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM};
 use signal_hook::iterator::Signals;
-use std::io::{IsTerminal, Write};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, PoisonError};
 
@@ -29,10 +29,21 @@ type Hook = Box<dyn Fn() + Send>;
 static HOOKS: Mutex<Vec<(u64, Hook)>> = Mutex::new(Vec::new());
 static NEXT_HOOK: AtomicU64 = AtomicU64::new(0);
 
-/// Start handling [`ENDING`] signals (once per process; later calls do nothing).
-/// A library never calls this on its own: the binary does, and the dashboard,
-/// which owns the terminal.
-pub fn install() -> std::io::Result<()> {
+/// What a signal ended: the signal and how much was cleaned up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Ending {
+    /// The signal's number.
+    pub signal: i32,
+    /// Its name, `SIGINT`, `SIGTERM`, `SIGHUP` or `SIGQUIT`.
+    pub name: &'static str,
+    /// Unfinished files removed.
+    pub removed: usize,
+}
+
+/// Start handling [`ENDING`] signals (once per process; later calls do nothing):
+/// on one, clean up, run the hooks, then call `end_process`, which must end the
+/// process. A library never calls this on its own: the binary does.
+pub fn install(end_process: fn(&Ending) -> !) -> std::io::Result<()> {
     static INSTALLED: Mutex<bool> = Mutex::new(false);
     let mut installed = INSTALLED.lock().unwrap_or_else(PoisonError::into_inner);
     if *installed {
@@ -43,7 +54,7 @@ pub fn install() -> std::io::Result<()> {
         .name("bearing-signals".into())
         .spawn(move || {
             if let Some(signal) = signals.forever().next() {
-                end(signal)
+                end_process(&clean_up(signal))
             }
         })?;
     *installed = true;
@@ -73,7 +84,8 @@ impl Drop for OnSignal {
     }
 }
 
-fn end(signal: i32) -> ! {
+/// Remove what is half-written and run the hooks.
+fn clean_up(signal: i32) -> Ending {
     let removed = crate::io::end_of_process();
     for (_, hook) in HOOKS.lock().unwrap_or_else(PoisonError::into_inner).iter() {
         hook();
@@ -84,12 +96,9 @@ fn end(signal: i32) -> ! {
         SIGHUP => "SIGHUP",
         _ => "SIGQUIT",
     };
-    let mut err = std::io::stderr();
-    // A progress bar may be half drawn on the line.
-    let start = if err.is_terminal() { "\n" } else { "" };
-    let _ = writeln!(
-        err,
-        "{start}bearing: stopped by {name} (unfinished files removed: {removed})"
-    );
-    std::process::exit(128 + signal)
+    Ending {
+        signal,
+        name,
+        removed,
+    }
 }

@@ -107,8 +107,8 @@ fn a_failing_device_leaves_the_regular_files_of_its_set_unchanged() {
     let csv = dir.join("run.csv");
     fs::write(&csv, "precious").unwrap();
     let mut plan = OutputPlan::new();
-    let a = plan.output("--out", &csv);
-    let b = plan.output("--summary", Path::new("/dev/full"));
+    let a = plan.output("out", &csv);
+    let b = plan.output("summary", Path::new("/dev/full"));
     let set = plan.prepare(wait()).unwrap();
     let err = set.commit(&[(a, b"new"), (b, b"new")]).unwrap_err();
     assert_eq!(err.path, Path::new("/dev/full"));
@@ -126,8 +126,8 @@ fn outputs_that_are_an_input_or_each_other_are_refused_naming_both() {
     fs::hard_link(&params, dir.join("hard.toml")).unwrap();
     for spelled in ["p.toml", "./p.toml", "link.toml", "hard.toml"] {
         let mut plan = OutputPlan::new();
-        plan.input("--params", &params);
-        plan.output("--out", &dir.join(spelled));
+        plan.input("params", &params);
+        plan.output("out", &dir.join(spelled));
         let e = plan.prepare(wait()).unwrap_err();
         assert!(
             matches!(e, PreflightError::SameAsInput { .. }),
@@ -135,17 +135,17 @@ fn outputs_that_are_an_input_or_each_other_are_refused_naming_both() {
         );
         let e = e.to_string();
         assert!(
-            e.contains("--out") && e.contains(spelled) && e.contains("--params"),
+            e.contains("out") && e.contains(spelled) && e.contains("params"),
             "{e}"
         );
     }
     // Two outputs, one not existing yet, spelled differently.
     let mut plan = OutputPlan::new();
-    plan.output("--out", &dir.join("a.csv"));
-    plan.output("--table", &dir.join("./a.csv"));
+    plan.output("out", &dir.join("a.csv"));
+    plan.output("table", &dir.join("./a.csv"));
     let e = plan.prepare(wait()).unwrap_err().to_string();
     assert!(
-        e.contains("--out") && e.contains("--table") && e.contains("same file"),
+        e.contains("out") && e.contains("table") && e.contains("same file"),
         "{e}"
     );
     // Across the sets of one run (the figures).
@@ -162,8 +162,8 @@ fn outputs_that_are_an_input_or_each_other_are_refused_naming_both() {
     ));
     // /dev/null twice loses nothing.
     let mut plan = OutputPlan::new();
-    plan.output("--out", Path::new("/dev/null"));
-    plan.output("--summary", Path::new("/dev/null"));
+    plan.output("out", Path::new("/dev/null"));
+    plan.output("summary", Path::new("/dev/null"));
     assert!(plan.prepare(wait()).is_ok());
     assert_eq!(
         names(&dir),
@@ -193,8 +193,8 @@ fn every_output_is_checked_before_any_is_written() {
     ];
     for (bad, is) in cases {
         let mut plan = OutputPlan::new();
-        plan.output("--out", &dir.join("good.csv"));
-        plan.output("--summary", &dir.join(bad));
+        plan.output("out", &dir.join("good.csv"));
+        plan.output("summary", &dir.join(bad));
         let e = plan.prepare(wait()).unwrap_err();
         assert!(is(&e), "{bad}: {e}");
     }
@@ -215,7 +215,7 @@ fn an_unwritable_directory_is_refused_before_the_work() {
     // Root may write anywhere: the check must then pass, not be skipped.
     let probe = File::create(ro.join("probe")).is_ok();
     let mut plan = OutputPlan::new();
-    plan.output("--out", &ro.join("x.csv"));
+    plan.output("out", &ro.join("x.csv"));
     let r = plan.prepare(wait());
     assert_eq!(r.is_ok(), probe, "{r:?}");
     if let Err(e) = r {
@@ -229,11 +229,11 @@ fn an_unwritable_directory_is_refused_before_the_work() {
 fn a_dropped_set_leaves_nothing_and_a_busy_one_is_named() {
     let dir = scratch("drop");
     let mut plan = OutputPlan::new();
-    plan.output("--out", &dir.join("x.csv"));
+    plan.output("out", &dir.join("x.csv"));
     let held = plan.prepare(wait()).unwrap();
     assert_eq!(names(&dir), [".x.csv.lock"]);
     let mut second = OutputPlan::new();
-    second.output("--out", &dir.join("x.csv"));
+    second.output("out", &dir.join("x.csv"));
     let e = second.prepare(Contention::Refuse).unwrap_err().to_string();
     let pid = format!("pid {}", std::process::id());
     assert!(e.contains(&pid) && e.contains("x.csv"), "{e}");
@@ -273,7 +273,7 @@ fn a_symlink_at_the_lock_name_is_refused_and_its_target_untouched() {
     fs::write(dir.join("victim"), "precious").unwrap();
     symlink(dir.join("victim"), dir.join(".result.csv.lock")).unwrap();
     let mut plan = OutputPlan::new();
-    plan.output("--out", &dir.join("result.csv"));
+    plan.output("out", &dir.join("result.csv"));
     let e = plan.prepare(wait()).unwrap_err();
     assert!(matches!(e, PreflightError::LockNotOurs { .. }), "{e}");
     assert!(e.to_string().contains("symbolic link"), "{e}");
@@ -291,7 +291,7 @@ fn a_users_file_named_like_a_lock_is_neither_truncated_nor_deleted() {
     let dir = scratch("lockfile");
     fs::write(dir.join(".y.csv.lock"), "my own notes\n").unwrap();
     let mut plan = OutputPlan::new();
-    plan.output("--out", &dir.join("y.csv"));
+    plan.output("out", &dir.join("y.csv"));
     let e = plan.prepare(wait()).unwrap_err();
     assert!(matches!(e, PreflightError::LockNotOurs { .. }), "{e}");
     assert_eq!(
@@ -310,21 +310,21 @@ fn an_output_named_as_another_outputs_lock_or_temporary_is_refused() {
         (".x.csv.tmp-1-2", "temporary"),
     ] {
         let mut plan = OutputPlan::new();
-        plan.output("--out", &dir.join("x.csv"));
-        plan.output("--summary", &dir.join(name));
+        plan.output("out", &dir.join("x.csv"));
+        plan.output("summary", &dir.join(name));
         let e = plan.prepare(wait()).unwrap_err();
         assert!(matches!(e, PreflightError::Reserved { .. }), "{e}");
         let e = e.to_string();
         assert!(
-            e.contains(&format!("--summary {}", dir.join(name).display()))
+            e.contains(&format!("summary {}", dir.join(name).display()))
                 && e.contains(what)
-                && e.contains("--out"),
+                && e.contains("out"),
             "{e}"
         );
     }
     // Elsewhere, or for no output of the run, such a name is a name like any other.
     let mut plan = OutputPlan::new();
-    let id = plan.output("--summary", &dir.join(".x.csv.lock"));
+    let id = plan.output("summary", &dir.join(".x.csv.lock"));
     plan.prepare(wait())
         .unwrap()
         .commit(&[(id, b"{}")])
@@ -367,8 +367,8 @@ fn names_that_are_not_utf8_have_locks_and_temporaries_of_their_own() {
     let a = dir.join(OsStr::from_bytes(b"a\xff.csv"));
     let b = dir.join(OsStr::from_bytes(b"a\xfe.csv"));
     let mut plan = OutputPlan::new();
-    let ia = plan.output("--out", &a);
-    let ib = plan.output("--summary", &b);
+    let ia = plan.output("out", &a);
+    let ib = plan.output("summary", &b);
     // Refuse rather than wait: were the two lock names one, this run would be
     // busy with itself.
     let set = plan.prepare(Contention::Refuse).unwrap();
@@ -391,7 +391,7 @@ fn a_name_too_long_for_its_temporary_is_refused_at_the_preflight() {
     let dir = scratch("long");
     let long = format!("{}.csv", "n".repeat(241)); // 245 bytes: the lock fits, the temporary not
     let mut plan = OutputPlan::new();
-    plan.output("--out", &dir.join(&long));
+    plan.output("out", &dir.join(&long));
     let e = plan.prepare(wait()).unwrap_err();
     assert!(matches!(e, PreflightError::NameTooLong { .. }), "{e}");
     assert!(e.to_string().contains("shorten it by"), "{e}");

@@ -12,6 +12,7 @@
 
 use crate::config::table::echo;
 use crate::signal::envelope::{sample_ok, MAX_ABS_SAMPLE};
+use crate::signal::{Input, ReadError};
 
 /// Largest step deviation from the mean step accepted as uniform sampling.
 pub const UNIFORM_TOL: f64 = 0.01;
@@ -20,8 +21,8 @@ pub const UNIFORM_TOL: f64 = 0.01;
 /// ±[`MAX_ABS_SAMPLE`], uniformly sampled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
-    /// The time column's name, or `--sample-rate-hz` when the rate was given.
-    pub time_name: String,
+    /// The time column's name, or `None` when the rate was given.
+    pub time_name: Option<String>,
     /// The time column's unit (`s`, `ms`, ...), when there is one.
     pub time_unit: Option<&'static str>,
     pub name: String,
@@ -38,7 +39,7 @@ pub const TIME_UNITS: [(&str, f64); 4] = [("s", 1.0), ("ms", 1e-3), ("us", 1e-6)
 /// The unit of the time column `name`: `Ok(None)` if the name is no time column's
 /// (it does not start with `t` or `time`), an error for a unit not in
 /// [`TIME_UNITS`].
-pub fn time_unit(name: &str) -> Result<Option<(&'static str, f64)>, String> {
+pub fn time_unit(name: &str) -> Result<Option<(&'static str, f64)>, ReadError> {
     let n = name.trim().to_ascii_lowercase();
     let rest = if let Some(r) = n.strip_prefix("time") {
         r
@@ -63,12 +64,13 @@ pub fn time_unit(name: &str) -> Result<Option<(&'static str, f64)>, String> {
         .find(|(u, _)| *u == unit)
         .map(|&(u, f)| Some((u, f)))
         .ok_or_else(|| {
-            format!(
+            ReadError::from(format!(
                 "time column {}: unknown unit {}; allowed s, ms, us, ns (t_s, t_ms, \
-                 time_us, ...), or give --sample-rate-hz",
+                 time_us, ...), or give {}",
                 echo(name),
-                echo(&unit)
-            )
+                echo(&unit),
+                Input::SampleRateHz.mark()
+            ))
         })
 }
 
@@ -79,7 +81,7 @@ pub fn read_series(
     max_rows: u64,
     time_column: Option<&str>,
     column: Option<&str>,
-) -> Result<Series, String> {
+) -> Result<Series, ReadError> {
     read_series_at(text, max_rows, time_column, column, None)
 }
 
@@ -90,17 +92,22 @@ pub fn read_series_at(
     time_column: Option<&str>,
     column: Option<&str>,
     sample_rate_hz: Option<f64>,
-) -> Result<Series, String> {
+) -> Result<Series, ReadError> {
     let table = CsvTable::parse(text, max_rows)?;
     if let Some(rate) = sample_rate_hz {
         if time_column.is_some() {
-            return Err("--time-column and --sample-rate-hz: give one of them".into());
+            return Err(format!(
+                "{} and {}: give one of them",
+                Input::TimeColumn.mark(),
+                Input::SampleRateHz.mark()
+            )
+            .into());
         }
         let ix = table.signal_index(column, None)?;
         table.finite(ix)?;
         let mut columns = table.columns;
         return Ok(Series {
-            time_name: "--sample-rate-hz".into(),
+            time_name: None,
             time_unit: None,
             name: table.names[ix].clone(),
             header: table.header,
@@ -109,19 +116,22 @@ pub fn read_series_at(
         });
     }
     if table.names.len() == 1 {
-        return Err("one column and no time column: give its sample rate with \
-                    --sample-rate-hz"
-            .into());
+        return Err(format!(
+            "one column and no time column: give its sample rate with {}",
+            Input::SampleRateHz.mark()
+        )
+        .into());
     }
     let it = table.time_index(time_column)?;
     let time_name = table.names[it].clone();
     let (unit, seconds) = if table.header {
         time_unit(&time_name)?.ok_or_else(|| {
-            format!(
+            ReadError::from(format!(
                 "time column {}: its name states no unit; name it t_s, t_ms, t_us or \
-                 t_ns, or give --sample-rate-hz",
-                echo(&time_name)
-            )
+                 t_ns, or give {}",
+                echo(&time_name),
+                Input::SampleRateHz.mark()
+            ))
         })?
     } else {
         TIME_UNITS[0]
@@ -134,7 +144,7 @@ pub fn read_series_at(
     let sample_rate_hz = uniform_rate(&t).map_err(|e| format!("time column `{time_name}`: {e}"))?;
     let mut columns = table.columns;
     Ok(Series {
-        time_name,
+        time_name: Some(time_name),
         time_unit: Some(unit),
         name: table.names[ix].clone(),
         header: table.header,
@@ -184,19 +194,20 @@ pub struct CsvTable {
 impl CsvTable {
     /// Column `c`'s samples are finite and within ±[`MAX_ABS_SAMPLE`]; else the
     /// first that is not, by its line.
-    pub fn finite(&self, c: usize) -> Result<(), String> {
+    pub fn finite(&self, c: usize) -> Result<(), ReadError> {
         match self.columns[c].iter().position(|x| !sample_ok(*x)) {
             None => Ok(()),
             Some(k) => Err(format!(
                 "line {}, column `{}`: {}: every sample must be a finite number within \
                  ±{MAX_ABS_SAMPLE:e}",
                 self.lines[k], self.names[c], self.columns[c][k]
-            )),
+            )
+            .into()),
         }
     }
 
     /// Parse `text`, at most `max_rows` data rows.
-    pub fn parse(text: &str, max_rows: u64) -> Result<CsvTable, String> {
+    pub fn parse(text: &str, max_rows: u64) -> Result<CsvTable, ReadError> {
         let mut rows = text
             .lines()
             .enumerate()
@@ -220,9 +231,11 @@ impl CsvTable {
         for (i, line) in data_first.into_iter().chain(rows) {
             if lines.len() as u64 == max_rows {
                 return Err(format!(
-                    "line {}: more than --max-samples = {max_rows} rows of samples",
-                    i + 1
-                ));
+                    "line {}: more than {} = {max_rows} rows of samples",
+                    i + 1,
+                    Input::MaxSamples.mark()
+                )
+                .into());
             }
             lines.push(i + 1);
             let cells: Vec<&str> = line.split(',').collect();
@@ -232,16 +245,17 @@ impl CsvTable {
                     i + 1,
                     cells.len(),
                     names.len()
-                ));
+                )
+                .into());
             }
             for (c, (cell, col)) in cells.iter().zip(&mut columns).enumerate() {
                 let x: f64 = cell.trim().parse().map_err(|_| {
-                    format!(
+                    ReadError::from(format!(
                         "line {}, column `{}`: `{}` is not a number",
                         i + 1,
                         names[c],
                         echo(cell)
-                    )
+                    ))
                 })?;
                 col.push(x);
             }
@@ -258,21 +272,23 @@ impl CsvTable {
         self.names.iter().position(|n| n == name)
     }
 
-    fn missing(&self, flag: &str, name: &str) -> String {
+    fn missing(&self, input: Input, name: &str) -> ReadError {
         format!(
-            "{flag} = {}: no such column; the columns are {}",
+            "{} = {}: no such column; the columns are {}",
+            input.mark(),
             echo(name),
             self.names.join(", ")
         )
+        .into()
     }
 
     /// The time column: `given`, else the first whose name states a time unit
     /// ([`time_unit`]), else the first column.
-    pub fn time_index(&self, given: Option<&str>) -> Result<usize, String> {
+    pub fn time_index(&self, given: Option<&str>) -> Result<usize, ReadError> {
         if let Some(name) = given {
             return self
                 .find(name)
-                .ok_or_else(|| self.missing("--time-column", name));
+                .ok_or_else(|| self.missing(Input::TimeColumn, name));
         }
         if !self.header {
             return Ok(0);
@@ -286,25 +302,31 @@ impl CsvTable {
 
     /// The signal column: `given` (a name, or for a headerless file its number from
     /// 1), else `ddv_m_per_s2`, else the first column that is not the time.
-    pub fn signal_index(&self, given: Option<&str>, time: Option<usize>) -> Result<usize, String> {
+    pub fn signal_index(
+        &self,
+        given: Option<&str>,
+        time: Option<usize>,
+    ) -> Result<usize, ReadError> {
         let i = match given {
             Some(name) => self
                 .find(name)
-                .ok_or_else(|| self.missing("--column", name))?,
+                .ok_or_else(|| self.missing(Input::Column, name))?,
             None => match self.find("ddv_m_per_s2") {
                 Some(i) => i,
                 None => (0..self.names.len())
                     .find(|&i| Some(i) != time)
                     .ok_or_else(|| {
-                        "one column only; a time and a signal column are needed".to_string()
+                        ReadError::from("one column only; a time and a signal column are needed")
                     })?,
             },
         };
         if Some(i) == time {
             return Err(format!(
-                "--column = {}: that is the time column",
+                "{} = {}: that is the time column",
+                Input::Column.mark(),
                 self.names[i]
-            ));
+            )
+            .into());
         }
         Ok(i)
     }
@@ -322,15 +344,21 @@ mod tests {
         assert_eq!(t.time_index(None).unwrap(), 0);
         assert_eq!(t.signal_index(None, Some(0)).unwrap(), 1);
         assert!(t.signal_index(Some("time"), Some(0)).is_err());
-        let e = t.signal_index(Some("acc"), Some(0)).unwrap_err();
+        let e = t
+            .signal_index(Some("acc"), Some(0))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("acc") && e.contains("time, acc_g"), "{e}");
-        let e = CsvTable::parse("t,x\n0,1\n1,oops\n", 10).unwrap_err();
+        let e = CsvTable::parse("t,x\n0,1\n1,oops\n", 10)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("line 3") && e.contains("`x`") && e.contains("oops"),
             "{e}"
         );
         assert!(CsvTable::parse("t,x\n0\n", 10)
             .unwrap_err()
+            .to_string()
             .contains("1 fields"));
         assert!(t.header);
         assert!(CsvTable::parse("", 10).is_err());
@@ -352,7 +380,7 @@ mod tests {
         assert!(!s.header);
         assert_eq!(s.samples, [1.5, 2.5, -1.0]);
         assert!((s.sample_rate_hz - 1000.0).abs() < 1e-9);
-        assert_eq!((s.time_name.as_str(), s.name.as_str()), ("1", "2"));
+        assert_eq!((s.time_name.as_deref(), s.name.as_str()), (Some("1"), "2"));
         // A header of names is still a header.
         let s = read_series("t_s,x\n0,1.5\n0.001,2.5\n", 10, None, None).unwrap();
         assert!(s.header && s.samples == [1.5, 2.5]);
@@ -365,7 +393,9 @@ mod tests {
         assert_eq!(s.samples, [0.5, -0.25, 1.0]);
         assert_eq!(s.sample_rate_hz, 12000.0);
         let e = read_series(text, 10, None, None).unwrap_err();
-        assert!(e.contains("--sample-rate-hz"), "{e}");
+        assert!(e.to_string().contains("sample_rate_hz"), "{e}");
+        let worded = e.naming(|i| format!("<{}>", i.key()));
+        assert!(worded.contains("<sample_rate_hz>"), "{worded}");
         // With a header too; and a given rate ignores a time column.
         let s = read_series_at("acc_g\n1\n2\n", 10, None, None, Some(10.0)).unwrap();
         assert_eq!((s.name.as_str(), s.samples.len()), ("acc_g", 2));
@@ -391,10 +421,13 @@ mod tests {
         }
         for bad in ["t_min", "time_h", "t_sec"] {
             let e = read_series(&format!("{bad},x\n0,1\n1,2\n"), 10, None, None).unwrap_err();
+            let e = e.to_string();
             assert!(e.contains("unknown unit") && e.contains(bad), "{e}");
         }
         // A first column that names no unit is not taken for seconds.
-        let e = read_series("sample,x\n0,1\n1,2\n", 10, None, None).unwrap_err();
+        let e = read_series("sample,x\n0,1\n1,2\n", 10, None, None)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("states no unit"), "{e}");
         assert_eq!(time_unit("temperature").unwrap(), None);
     }

@@ -3,6 +3,8 @@
 //! samples are scaled to full scale (`x / 2^(bits - 1)`, so ±1 is full scale),
 //! float samples are taken as written; the sample rate is the file's.
 
+use crate::signal::{Input, ReadError};
+
 /// The channels of a WAV file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WavRecord {
@@ -15,7 +17,7 @@ pub struct WavRecord {
 
 /// Read a WAV file's bytes, at most `max_frames` frames (a frame: one sample of
 /// every channel).
-pub fn read_wav(bytes: &[u8], max_frames: u64) -> Result<WavRecord, String> {
+pub fn read_wav(bytes: &[u8], max_frames: u64) -> Result<WavRecord, ReadError> {
     let mut r = hound::WavReader::new(std::io::Cursor::new(bytes))
         .map_err(|e| format!("not a readable WAV file: {e}"))?;
     let spec = r.spec();
@@ -26,8 +28,10 @@ pub fn read_wav(bytes: &[u8], max_frames: u64) -> Result<WavRecord, String> {
     let frames = u64::from(r.duration());
     if frames > max_frames {
         return Err(format!(
-            "{frames} frames, more than --max-samples = {max_frames}"
-        ));
+            "{frames} frames, more than {} = {max_frames}",
+            Input::MaxSamples.mark()
+        )
+        .into());
     }
     let mut channels = vec![Vec::with_capacity(frames as usize); n_ch];
     let format = match spec.sample_format {
@@ -36,7 +40,8 @@ pub fn read_wav(bytes: &[u8], max_frames: u64) -> Result<WavRecord, String> {
                 return Err(format!(
                     "{}-bit float samples: only 32-bit float is read",
                     spec.bits_per_sample
-                ));
+                )
+                .into());
             }
             for (k, s) in r.samples::<f32>().enumerate() {
                 let s = s.map_err(|e| format!("sample {k}: {e}"))?;
@@ -125,8 +130,12 @@ mod tests {
     #[test]
     fn caps_and_garbage_are_refused() {
         let b = write_wav(&[0.1; 10], 1, 8000, 16, false);
-        assert!(read_wav(&b, 9).unwrap_err().contains("--max-samples = 9"));
+        let e = read_wav(&b, 9).unwrap_err();
+        assert!(e.to_string().contains("max_samples = 9"), "{e}");
         assert!(read_wav(&b, 10).is_ok());
-        assert!(read_wav(b"t,x\n0,1\n", 10).unwrap_err().contains("WAV"));
+        assert!(read_wav(b"t,x\n0,1\n", 10)
+            .unwrap_err()
+            .to_string()
+            .contains("WAV"));
     }
 }

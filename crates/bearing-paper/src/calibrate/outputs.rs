@@ -344,8 +344,7 @@ pub fn best_toml(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
     let _ = writeln!(s, "# Free values: {}.", values.join(", "));
     let _ = writeln!(
         s,
-        "# Judged with the regime reading `{}` (bearing claims --reading regime={}).",
-        readings.regime.name(),
+        "# Judged with the regime reading `{}`.",
         readings.regime.name()
     );
     let _ = writeln!(

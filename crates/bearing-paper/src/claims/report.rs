@@ -203,7 +203,8 @@ pub const SETS_BEGIN: &str = "<!-- sets table: generated from paper/claims.json 
 pub const SETS_END: &str = "<!-- end of sets table -->";
 
 /// Markers around the generated table in `paper/REPRODUCTION.md`.
-pub const TABLE_BEGIN: &str = "<!-- claims table: generated from paper/claims.json by `bearing claims --update-report`; do not edit -->";
+pub const TABLE_BEGIN: &str =
+    "<!-- claims table: generated from paper/claims.json; do not edit -->";
 pub const TABLE_END: &str = "<!-- end of claims table -->";
 
 /// `report` with the text between the markers replaced by `table`; `None` when the
