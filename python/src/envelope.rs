@@ -9,7 +9,7 @@ use crate::params::PyParams;
 use bearing_campaign::defect_report as dr;
 use bearing_core::model::RotorBearing;
 use bearing_core::signal::envelope::{
-    analyse_with, Band, BandChoice, Diagnosis, EnvelopeAnalysis, EnvelopeOptions,
+    analyse_with, Band, BandChoice, Diagnosis, EnvelopeAnalysis, EnvelopeError, EnvelopeOptions,
 };
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -74,7 +74,9 @@ pub fn envelope_py(
     unit: &str,
 ) -> PyResult<PyEnvelope> {
     let band = match band {
-        Some((lo, hi)) => BandChoice::Given(Band::new(lo, hi).or_py()?),
+        Some((lo, hi)) => {
+            BandChoice::Given(Band::new(lo, hi).map_err(EnvelopeError::from).or_py()?)
+        }
         None => BandChoice::default(),
     };
     let baseline: Option<Vec<f64>> = baseline.map(|b| {

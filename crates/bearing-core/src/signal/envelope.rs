@@ -128,6 +128,7 @@
 //! for that.
 
 use crate::model::{CharacteristicFrequencies, DefectKind};
+pub use crate::signal::band::{BadBand, Band};
 use crate::signal::kurtogram::{complex_kurtosis, kurtogram, Kurtogram};
 use crate::signal::spectrum::{
     amplitude_spectrum, find_peaks, Spectrum, LABEL_MAX_ORDER, LABEL_TOL_BINS,
@@ -177,18 +178,11 @@ pub const MIN_BAND_BINS: f64 = 4.0;
 /// is a verdict.
 pub const MIN_BAND_LEVEL: f64 = 1e-10;
 
-/// A pass band, Hz; [`Band::new`] checks `0 <= lo < hi`.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Band {
-    pub lo_hz: f64,
-    pub hi_hz: f64,
-}
-
 /// Why an envelope analysis cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EnvelopeError {
-    #[error("envelope band {lo_hz} - {hi_hz} Hz is not a band: allowed 0 ≤ lo < hi")]
-    BadBand { lo_hz: f64, hi_hz: f64 },
+    #[error(transparent)]
+    BadBand(#[from] BadBand),
     #[error(
         "envelope band {lo_hz} - {hi_hz} Hz lies above the Nyquist frequency {nyquist_hz} Hz \
          of the record"
@@ -249,19 +243,6 @@ pub enum EnvelopeError {
     NoKurtogramBand { min_width_hz: f64, nyquist_hz: f64 },
     #[error("the baseline: {0}")]
     Baseline(String),
-}
-
-impl Band {
-    pub fn new(lo_hz: f64, hi_hz: f64) -> Result<Band, EnvelopeError> {
-        if !(lo_hz.is_finite() && hi_hz.is_finite() && lo_hz >= 0.0 && lo_hz < hi_hz) {
-            return Err(EnvelopeError::BadBand { lo_hz, hi_hz });
-        }
-        Ok(Band { lo_hz, hi_hz })
-    }
-
-    pub fn width(&self) -> f64 {
-        self.hi_hz - self.lo_hz
-    }
 }
 
 /// The analytic signal of `signal` band-passed to `band` (module docs).
@@ -1491,18 +1472,9 @@ mod tests {
 
     #[test]
     fn bad_bands_and_records_are_refused() {
-        assert!(matches!(
-            Band::new(5.0, 5.0),
-            Err(EnvelopeError::BadBand { .. })
-        ));
-        assert!(matches!(
-            Band::new(-1.0, 5.0),
-            Err(EnvelopeError::BadBand { .. })
-        ));
-        assert!(matches!(
-            Band::new(0.0, f64::NAN),
-            Err(EnvelopeError::BadBand { .. })
-        ));
+        assert!(matches!(Band::new(5.0, 5.0), Err(BadBand { .. })));
+        assert!(matches!(Band::new(-1.0, 5.0), Err(BadBand { .. })));
+        assert!(matches!(Band::new(0.0, f64::NAN), Err(BadBand { .. })));
         let f = paper_bearing_at(3000.0);
         let x = vec![0.0; 1000];
         let e = analyse(&x, 1000.0, &f, Some(band(600.0, 900.0))).unwrap_err();

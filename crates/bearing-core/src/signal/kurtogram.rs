@@ -30,7 +30,7 @@
 //! [`super::envelope::envelope_top`]. Levels stop where the bands would be
 //! narrower, or at [`MAX_LEVEL`].
 
-use crate::signal::envelope::Band;
+use crate::signal::band::Band;
 use rustfft::{num_complex::Complex, FftPlanner};
 
 /// The deepest binary level tried (Antoni: `log2(N) - 7` at most; 8 gives 256 bands

@@ -3,6 +3,7 @@
 //! ([`envelope`]) and the 0-1 test for chaos ([`zero_one`]). Nothing here runs the
 //! model.
 
+pub mod band;
 pub mod csv_series;
 pub mod envelope;
 pub mod kurtogram;
