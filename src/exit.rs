@@ -14,7 +14,7 @@ use bearing_core::dynamics::AnalysisError;
 use bearing_core::solver::SolverError;
 use bearing_paper::calibrate::{space::SpaceError, CalibrateError};
 use bearing_paper::claims::ClaimsError;
-use bearing_paper::figures::UnknownFigure;
+use bearing_paper::figures::FigureError;
 
 /// How a failed command ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,9 +53,15 @@ impl HasExitKind for SpecError {
     }
 }
 
-impl HasExitKind for UnknownFigure {
+impl HasExitKind for FigureError {
+    /// An unknown figure id and a file `bearing plot` cannot draw are the user's
+    /// input; everything else (a spec, a generator, a drawing, the outputs, whose
+    /// directory `bearing figures` makes itself) is a failure.
     fn exit_kind(&self) -> ExitKind {
-        ExitKind::BadInput
+        match self {
+            FigureError::UnknownFigure { .. } | FigureError::Plot(_) => ExitKind::BadInput,
+            _ => ExitKind::Failure,
+        }
     }
 }
 
@@ -198,11 +204,22 @@ mod tests {
             ExitKind::Failure
         );
         assert_eq!(AnalysisError::from(solver).exit_kind(), ExitKind::Failure);
-        let figure = UnknownFigure {
+        let figure = FigureError::UnknownFigure {
             id: "fig99".into(),
             valid: "fig01".into(),
         };
         assert_eq!(figure.exit_kind(), ExitKind::BadInput);
+        // A generator's failure is a failure, even when it fails on a spec.
+        let generator = FigureError::Generator {
+            id: "fig03",
+            title: "t",
+            source: Box::new(FigureError::SpecNeeds {
+                id: "fig03",
+                field: "speeds_rpm",
+                needs: "takes one speed",
+            }),
+        };
+        assert_eq!(generator.exit_kind(), ExitKind::Failure);
         assert_eq!(
             (ExitKind::BadInput.code(), ExitKind::Failure.code()),
             (2, 1)

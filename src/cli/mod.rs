@@ -25,7 +25,7 @@ use bearing_core::dynamics::sweep::{
     self, Direction, SpecError, SweepError, SweepParameter, SweepSpec,
 };
 use bearing_core::dynamics::AnalysisError;
-use bearing_paper::figures::UnknownFigure;
+use bearing_paper::figures::FigureError;
 use clap::{Args, Parser, Subcommand};
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -310,6 +310,14 @@ impl Failure {
         }
     }
 
+    /// This failure, after what was being done.
+    fn doing(self, doing: &'static str) -> Failure {
+        Failure {
+            kind: self.kind,
+            error: self.error.context(doing),
+        }
+    }
+
     pub fn exit_code(&self) -> u8 {
         self.kind.code()
     }
@@ -327,6 +335,17 @@ impl From<anyhow::Error> for Failure {
         Failure {
             kind: ExitKind::Failure,
             error,
+        }
+    }
+}
+
+impl From<FigureError> for Failure {
+    /// A figure's messages stay the library's own words: its specs come from
+    /// `figures/specs.toml` and its errors name their fields, not flags.
+    fn from(e: FigureError) -> Self {
+        Failure {
+            kind: e.exit_kind(),
+            error: anyhow::Error::msg(bearing_paper::figures::chain(&e)),
         }
     }
 }
@@ -354,7 +373,6 @@ typed_failures!(
     SweepError,
     AnalysisError,
     limits::LimitError,
-    UnknownFigure,
     io::PreflightError,
     io::WriteError,
     io::OutputError,
@@ -402,12 +420,10 @@ fn figures_cmd(a: FiguresArgs) -> Result<()> {
         only: a.only,
         out: a.out,
     };
-    // The figures speak anyhow; an unknown id is the one bad input among their errors.
     let bars = progress::FigureBars::new(&options);
-    let report = bearing_paper::figures::run_observed(&options, &bars).map_err(|e| {
-        e.downcast::<UnknownFigure>()
-            .map_or_else(Failure::from, Failure::from)
-    })?;
+    // An unknown id is the one bad input among the figures' errors (`FigureError`'s
+    // exit kind).
+    let report = bearing_paper::figures::run_observed(&options, &bars)?;
     eprintln!("{report}");
     Ok(())
 }

@@ -4,6 +4,7 @@
 use super::{BadInput, Result};
 use bearing_campaign::io::{self, Contention, OutputPlan};
 use bearing_paper::figures::user::{self, Companions, DrawOptions, PlotError};
+use bearing_paper::figures::FigureError;
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -111,9 +112,9 @@ pub fn plot_cmd(a: PlotArgs) -> Result<()> {
             f_max_hz: a.f_max_hz,
         },
     )
-    .map_err(|e| match e.downcast::<PlotError>() {
-        Ok(p) => p.into(),
-        Err(e) => super::Failure::from(e.context("drawing failed")),
+    .map_err(|e| match e {
+        FigureError::Plot(p) => p.into(),
+        e => super::Failure::from(e).doing("drawing failed"),
     })?;
     let bytes = if png {
         bearing_paper::figures::rasterize_png(&drawn.svg, a.scale)?

@@ -159,7 +159,8 @@ fn diff_image(golden: &Pixmap, mask: &[bool]) -> Pixmap {
 /// module docs); with `bless`, write it there instead. `bearing plot`'s goldens
 /// (`tests/it/plot.rs`) are checked by this too.
 pub(crate) fn check(id: &str, svg: &str, bless: bool) -> Result<(), String> {
-    let new = figures::rasterize(svg, SCALE).map_err(|e| format!("{id}: rasterising: {e:#}"))?;
+    let new = figures::rasterize(svg, SCALE)
+        .map_err(|e| format!("{id}: rasterising: {}", figures::chain(&e)))?;
     let golden_path = root().join("tests/golden").join(format!("{id}.png"));
     if bless {
         let png = new.encode_png().map_err(|e| e.to_string())?;
@@ -222,8 +223,8 @@ fn golden_images_and_data_match() {
     let results: Vec<Result<(), String>> = figures::figures()
         .par_iter()
         .map(|fig| {
-            let r =
-                figures::render(fig, Profile::Quick).map_err(|e| format!("{}: {e:#}", fig.id))?;
+            let r = figures::render(fig, Profile::Quick)
+                .map_err(|e| format!("{}: {}", fig.id, figures::chain(&e)))?;
             let image = check(fig.id, &r.svg, bless);
             let data = check_csv(fig.id, &r.csv, bless);
             match (image, data) {
@@ -293,11 +294,13 @@ fn a_failing_generator_leaves_the_earlier_files_intact() {
         .map(|f| std::fs::read(out.join(f)).unwrap())
         .collect();
 
-    // Same id, a generator that does half its work and then fails.
-    fn broken(ctx: &figures::Ctx) -> anyhow::Result<Rendered> {
+    // Same id, a generator that does its drawing and then fails on a spec `set`
+    // the parameter set refuses.
+    fn broken(ctx: &figures::Ctx) -> figures::Result<Rendered> {
         let good = (by_id("fig01").generate)(ctx)?;
         let _half = &good.svg[..good.svg.len() / 2];
-        anyhow::bail!("simulated failure midway through the generator")
+        ctx.params_with(&["gap_um=-1".to_string()])?;
+        Ok(good)
     }
     let fig = Figure {
         generate: broken,
@@ -306,7 +309,11 @@ fn a_failing_generator_leaves_the_earlier_files_intact() {
     let err = figures::run_figures(&opts, &[fig], &figures::Silent)
         .unwrap_err()
         .to_string();
-    assert!(err.contains("simulated failure"), "{err}");
+    assert!(
+        err.starts_with("1 of 1 figures failed")
+            && err.contains("fig01: spec `set`: `gap_um` = -1"),
+        "{err}"
+    );
     for (f, b) in files.iter().zip(&before) {
         assert_eq!(&std::fs::read(out.join(f)).unwrap(), b, "{f} changed");
     }

@@ -9,7 +9,7 @@
 use super::plot::{self, Axes, Line, LEGEND_ROW};
 use super::render::{self, palette, plot_err, rich_text, TEXT_SMALL};
 use super::{csv_line, Ctx, Rendered};
-use anyhow::{Context, Result};
+use crate::figures::{FigureError, Result};
 use bearing_core::dynamics::modes::{self, Modes};
 use bearing_core::model::RotorBearing;
 use plotters::prelude::*;
@@ -56,7 +56,10 @@ pub fn fig25(ctx: &Ctx) -> Result<Rendered> {
     for (i, &n) in speeds.iter().enumerate() {
         let p = base.set("speed_rpm", &format!("{n}"))?;
         let m = RotorBearing::from_params(&p);
-        let r = modes::modes(&m).with_context(|| format!("modes at {n} rpm"))?;
+        let r = modes::modes(&m).map_err(|source| FigureError::Modes {
+            speed_rpm: n,
+            source,
+        })?;
         rows.push((n, r));
         ctx.progress(i + 1, count);
     }

@@ -6,7 +6,7 @@
 
 use super::render::{self, palette, plot_err};
 use super::{Ctx, Rendered};
-use anyhow::{anyhow, Result};
+use crate::figures::{DataError, Result};
 use plotters::prelude::*;
 use serde::Deserialize;
 use serde_json::json;
@@ -24,38 +24,42 @@ struct ConflictSpec {
 /// Claim ids and the matrix of `conflicts.csv` (`claim,<id>...` then one row per claim).
 pub fn parse(csv: &str) -> Result<(Vec<String>, Vec<Vec<u64>>)> {
     let mut lines = csv.lines();
-    let header = lines
-        .next()
-        .ok_or_else(|| anyhow!("conflicts.csv is empty"))?;
+    let header = lines.next().ok_or(DataError::ConflictsEmpty)?;
     let ids: Vec<String> = header.split(',').skip(1).map(str::to_string).collect();
     let mut rows = vec![];
     for (i, line) in lines.enumerate() {
         let mut cells = line.split(',');
         let id = cells.next().unwrap_or("");
         if ids.get(i).map(String::as_str) != Some(id) {
-            return Err(anyhow!(
-                "conflicts.csv row {}: `{id}` is not column {}",
-                i + 1,
-                i + 1
-            ));
+            return Err(DataError::ConflictsOrder {
+                row: i + 1,
+                claim: id.to_string(),
+            }
+            .into());
         }
         let row: Vec<u64> = cells
             .map(|c| {
-                c.parse()
-                    .map_err(|_| anyhow!("conflicts.csv row {id}: `{c}`"))
+                c.parse().map_err(|_| DataError::ConflictsCell {
+                    claim: id.to_string(),
+                    cell: c.to_string(),
+                })
             })
-            .collect::<Result<_>>()?;
+            .collect::<Result<_, _>>()?;
         if row.len() != ids.len() {
-            return Err(anyhow!("conflicts.csv row {id}: {} cells", row.len()));
+            return Err(DataError::ConflictsRowLength {
+                claim: id.to_string(),
+                cells: row.len(),
+            }
+            .into());
         }
         rows.push(row);
     }
     if rows.len() != ids.len() {
-        return Err(anyhow!(
-            "conflicts.csv: {} rows for {} claims",
-            rows.len(),
-            ids.len()
-        ));
+        return Err(DataError::ConflictsRows {
+            rows: rows.len(),
+            claims: ids.len(),
+        }
+        .into());
     }
     Ok((ids, rows))
 }
@@ -143,6 +147,7 @@ pub fn fig20(ctx: &Ctx) -> Result<Rendered> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::figures::FigureError;
 
     #[test]
     fn the_committed_matrix_reads_and_is_symmetric() {
@@ -157,8 +162,28 @@ mod tests {
                 );
             }
         }
-        assert!(parse("claim,a,b\na,1,0\n").is_err(), "a missing row");
-        assert!(parse("claim,a\nb,1\n").is_err(), "a row for another claim");
+        let data = |csv: &str| match parse(csv) {
+            Err(FigureError::Data(e)) => e,
+            other => panic!("{csv:?}: {other:?}"),
+        };
+        assert_eq!(
+            data("claim,a,b\na,1,0\n"),
+            DataError::ConflictsRows { rows: 1, claims: 2 },
+            "a missing row"
+        );
+        assert_eq!(
+            data("claim,a\nb,1\n").to_string(),
+            "conflicts.csv row 1: `b` is not column 1",
+            "a row for another claim"
+        );
+        assert_eq!(
+            data("claim,a\na,x\n"),
+            DataError::ConflictsCell {
+                claim: "a".into(),
+                cell: "x".into()
+            }
+        );
+        assert_eq!(data(""), DataError::ConflictsEmpty);
     }
 
     #[test]

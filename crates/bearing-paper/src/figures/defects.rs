@@ -17,7 +17,7 @@
 use super::plot::{self, Area, Axes, Line, PeakMark};
 use super::render::{self, padded_range, palette, plot_err};
 use super::{csv_line, Ctx, Rendered};
-use anyhow::{anyhow, Result};
+use crate::figures::{FigureError, Result};
 use bearing_core::config::Params;
 use bearing_core::dynamics::defect_scan::{self, AccelerationRecord, LinePoint, RecordSpec};
 use bearing_core::model::DefectKind;
@@ -225,7 +225,11 @@ fn common_provenance(s: &CasesSpec, base: &Params, runs: &[Value]) -> Map<String
 /// fig21: acceleration time histories and spectra of the four bearings.
 pub fn fig21(ctx: &Ctx) -> Result<Rendered> {
     let s: CasesSpec = ctx.spec()?;
-    let window = s.window_s.ok_or_else(|| anyhow!("fig21 needs window_s"))?;
+    let window = s.window_s.ok_or(FigureError::SpecNeeds {
+        id: ctx.id,
+        field: "window_s",
+        needs: "needs window_s",
+    })?;
     let recs = records(ctx, &s)?;
     let letters = ['a', 'b', 'c', 'd', 'e', 'f', 'g', 'h'];
     let mut series = vec![];

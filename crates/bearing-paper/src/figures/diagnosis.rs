@@ -5,7 +5,7 @@
 
 use super::render::{self, palette, plot_err};
 use super::{Ctx, Rendered};
-use anyhow::{anyhow, Result};
+use crate::figures::{DataError, FigureError, Result};
 use bearing_core::dynamics::defect_scan::{self, RecordSpec};
 use bearing_core::signal::kurtogram::Kurtogram;
 use plotters::prelude::*;
@@ -39,14 +39,14 @@ pub fn fig26(ctx: &Ctx) -> Result<Rendered> {
     let spec: KurtogramSpec = ctx.spec()?;
     let params = ctx.params_with(&spec.set)?;
     let rec = defect_scan::record(&params, &spec.record)?;
-    let env = rec
-        .envelope
-        .as_ref()
-        .map_err(|e| anyhow!("fig26: envelope: {e}"))?;
+    let env = rec.envelope.as_ref().map_err(|e| FigureError::Envelope {
+        id: ctx.id,
+        source: e.clone(),
+    })?;
     let k = env
         .kurtogram
         .as_ref()
-        .ok_or_else(|| anyhow!("fig26: the kurtogram chose no band"))?;
+        .ok_or(FigureError::NoKurtogramBand { id: ctx.id })?;
     let verdict = env.diagnosis.as_ref().map_or(
         "none".to_string(),
         bearing_core::signal::envelope::Diagnosis::verdict,
@@ -92,14 +92,14 @@ pub fn confusion(csv: &str) -> Result<[[usize; 5]; 4]> {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines
         .next()
-        .ok_or_else(|| anyhow!("empty benchmark CSV"))?
+        .ok_or(DataError::BenchEmpty)?
         .split(',')
         .collect();
-    let col = |name: &str| {
+    let col = |name: &'static str| {
         header
             .iter()
             .position(|h| *h == name)
-            .ok_or_else(|| anyhow!("no column {name}"))
+            .ok_or(DataError::BenchColumn { column: name })
     };
     let (kind, called) = (col("kind")?, col("called")?);
     let mut m = [[0usize; 5]; 4];
@@ -109,7 +109,13 @@ pub fn confusion(csv: &str) -> Result<[[usize; 5]; 4]> {
         let (t, c) = (idx(kind), idx(called));
         match (t, c) {
             (Some(t), Some(c)) if t < 4 => m[t][c] += 1,
-            _ => return Err(anyhow!("benchmark CSV row {}: `{line}`", i + 2)),
+            _ => {
+                return Err(DataError::BenchRow {
+                    row: i + 2,
+                    line: line.to_string(),
+                }
+                .into())
+            }
         }
     }
     Ok(m)

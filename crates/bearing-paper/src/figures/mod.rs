@@ -35,6 +35,7 @@ pub mod classes;
 pub mod conflicts;
 pub mod defects;
 pub mod diagnosis;
+pub mod error;
 pub mod labels;
 pub mod plot;
 pub mod record;
@@ -46,12 +47,12 @@ pub mod sheet;
 pub mod spec;
 pub mod user;
 
+pub use error::{chain, DataError, FigureError, Result};
 pub use record::{RUN_LOG, VOLATILE_KEYS};
 pub use render::{rasterize, rasterize_png};
 
 use record::LogEntry;
 
-use anyhow::{anyhow, bail, Context, Result};
 use bearing_core::config::Params;
 use serde_json::{Map, Value};
 use std::fmt;
@@ -128,7 +129,10 @@ impl Ctx<'_> {
     pub fn params_with(&self, sets: &[String]) -> Result<Params> {
         self.params
             .with_overrides(sets)
-            .with_context(|| format!("{}: spec `set`", self.id))
+            .map_err(|source| FigureError::Overrides {
+                id: self.id,
+                source,
+            })
     }
 }
 
@@ -353,25 +357,19 @@ pub fn figures() -> &'static [Figure] {
     &FIGURES
 }
 
-/// A figure id that is not one of [`figures`]: bad input (the CLI's exit code 2; find
-/// it with `err.downcast_ref::<UnknownFigure>()`).
-#[derive(Debug, Clone, thiserror::Error)]
-#[error("figure `{id}` is not known; valid ids: {valid}")]
-pub struct UnknownFigure {
-    pub id: String,
-    pub valid: String,
-}
-
 /// The figures `only` names, in id order; all when `only` is empty.
+///
+/// # Errors
+/// [`FigureError::UnknownFigure`] for an id that is not one of [`figures`] (bad
+/// input), listing the valid ones.
 pub fn select(only: &[String]) -> Result<Vec<Figure>> {
     let all = figures();
     for id in only {
         if !all.iter().any(|f| f.id == id) {
-            return Err(UnknownFigure {
+            return Err(FigureError::UnknownFigure {
                 id: id.clone(),
                 valid: all.iter().map(|f| f.id).collect::<Vec<_>>().join(", "),
-            }
-            .into());
+            });
         }
     }
     Ok(all
@@ -399,15 +397,12 @@ fn render_with(
     // paper's; the provenance says which.
     let set_name = match table.remove("params") {
         Some(toml::Value::String(name)) => Some(name),
-        Some(other) => bail!(
-            "figures/specs.toml [{}]: params = {other}: expected a set name",
-            fig.id
-        ),
+        Some(value) => return Err(FigureError::SetName { id: fig.id, value }),
         None => None,
     };
     let params = match &set_name {
         Some(name) => bearing_core::config::sets::named(name)
-            .with_context(|| format!("figures/specs.toml [{}]", fig.id))?,
+            .map_err(|source| FigureError::Set { id: fig.id, source })?,
         None => Params::paper(),
     };
     let ctx = Ctx {
@@ -417,8 +412,11 @@ fn render_with(
         params,
         progress,
     };
-    let mut rendered =
-        (fig.generate)(&ctx).with_context(|| format!("{} ({})", fig.id, fig.title))?;
+    let mut rendered = (fig.generate)(&ctx).map_err(|e| FigureError::Generator {
+        id: fig.id,
+        title: fig.title,
+        source: Box::new(e),
+    })?;
     if let Some(name) = set_name {
         rendered.provenance.insert(
             "parameter_set".into(),
@@ -448,7 +446,7 @@ impl Observer for Silent {}
 /// Make the figures `opts` asks for and write them under `opts.out`.
 ///
 /// # Errors
-/// An unknown figure id ([`UnknownFigure`]), an output that cannot be written, or a
+/// An unknown figure id ([`FigureError::UnknownFigure`]), an output that cannot be written, or a
 /// figure whose generator failed (the others are still written).
 pub fn run(opts: &Options) -> Result<Report> {
     run_observed(opts, &Silent)
@@ -510,7 +508,7 @@ pub fn run_figures(opts: &Options, figs: &[Figure], observer: &dyn Observer) -> 
                 report.figures.push(fr);
                 log.push(entry);
             }
-            Err(e) => failures.push(format!("{}: {e:#}", fig.id)),
+            Err(e) => failures.push((fig.id, e)),
         }
     }
     if !log.is_empty() {
@@ -518,12 +516,10 @@ pub fn run_figures(opts: &Options, figs: &[Figure], observer: &dyn Observer) -> 
     }
     report.wall = start.elapsed();
     if !failures.is_empty() {
-        return Err(anyhow!(
-            "{} of {} figures failed (the others were written; a failed figure's earlier files are untouched):\n{}",
-            failures.len(),
-            figs.len(),
-            failures.join("\n")
-        ));
+        return Err(FigureError::Failed {
+            total: figs.len(),
+            failures,
+        });
     }
     Ok(report)
 }
@@ -541,7 +537,7 @@ mod tests {
     #[test]
     fn unknown_figure_ids_are_listed_with_the_valid_ones() {
         let err = select(&["fig99".to_string()]).unwrap_err();
-        assert!(err.downcast_ref::<UnknownFigure>().is_some());
+        assert!(matches!(err, FigureError::UnknownFigure { .. }), "{err:?}");
         let e = err.to_string();
         assert!(
             e.contains("fig99") && e.contains("fig01") && e.contains("fig13"),

@@ -4,7 +4,7 @@
 
 use super::labels::{self, Rect};
 use super::render::{self, palette, plot_err, rich_text, rich_width, Band, TEXT, TEXT_SMALL};
-use anyhow::Result;
+use crate::figures::Result;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::{DashedPathElement, IntoDynElement};

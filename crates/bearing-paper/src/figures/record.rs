@@ -21,8 +21,7 @@
 //! these bytes" true at every commit. For a figure written elsewhere the run log
 //! records the revision (with `+dirty`) it was made from.
 
-use super::{spec, Figure, Profile, Rendered};
-use anyhow::{Context, Result};
+use super::{spec, Figure, FigureError, Profile, Rendered, Result};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
@@ -213,8 +212,12 @@ pub fn update_run_log(out: &Path, profile: Profile, entries: &[LogEntry]) -> Res
     });
     let mut text = serde_json::to_string_pretty(&log)?;
     text.push('\n');
-    bearing_campaign::io::write_atomic(&path, text.as_bytes())
-        .with_context(|| format!("writing {}", path.display()))?;
+    bearing_campaign::io::write_atomic(&path, text.as_bytes()).map_err(|source| {
+        FigureError::Write {
+            path: path.clone(),
+            source,
+        }
+    })?;
     Ok(path)
 }
 

@@ -7,7 +7,8 @@
 //! database that holds only it, so a figure looks the same on every machine and the
 //! golden images do not depend on the fonts installed.
 
-use anyhow::{anyhow, Context, Result};
+pub use super::error::plot_err;
+use super::{FigureError, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -69,11 +70,6 @@ where
         root.present().map_err(plot_err)?;
     }
     Ok(out)
-}
-
-/// plotters' errors carry the backend's error type; flatten them for `anyhow`.
-pub fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("drawing: {e:?}")
 }
 
 pub fn font(size: f64) -> TextStyle<'static> {
@@ -355,14 +351,14 @@ fn usvg_options() -> &'static resvg::usvg::Options<'static> {
 
 /// Rasterise an SVG at `scale` (1.0 = one pixel per SVG px) with the embedded font.
 pub fn rasterize(svg: &str, scale: f32) -> Result<resvg::tiny_skia::Pixmap> {
-    let tree = resvg::usvg::Tree::from_str(svg, usvg_options()).context("parsing SVG")?;
+    let tree = resvg::usvg::Tree::from_str(svg, usvg_options()).map_err(FigureError::ParseSvg)?;
     let size = tree
         .size()
         .to_int_size()
         .scale_by(scale)
-        .context("empty SVG")?;
-    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height())
-        .context("allocating the pixmap")?;
+        .ok_or(FigureError::EmptySvg)?;
+    let mut pixmap =
+        resvg::tiny_skia::Pixmap::new(size.width(), size.height()).ok_or(FigureError::Pixmap)?;
     pixmap.fill(resvg::tiny_skia::Color::WHITE);
     resvg::render(
         &tree,
@@ -376,7 +372,7 @@ pub fn rasterize(svg: &str, scale: f32) -> Result<resvg::tiny_skia::Pixmap> {
 pub fn rasterize_png(svg: &str, scale: f32) -> Result<Vec<u8>> {
     rasterize(svg, scale)?
         .encode_png()
-        .map_err(|e| anyhow!("encoding PNG: {e}"))
+        .map_err(|e| FigureError::EncodePng(Box::new(e)))
 }
 
 #[cfg(test)]

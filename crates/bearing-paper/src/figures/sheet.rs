@@ -4,7 +4,7 @@
 //! dashed lines, arrows, arcs, labelled points and angle marks. It knows no bearing.
 
 use super::render::{palette, plot_err, rich_text, TEXT};
-use anyhow::Result;
+use crate::figures::Result;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;

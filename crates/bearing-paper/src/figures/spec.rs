@@ -3,8 +3,7 @@
 //! sub-tables add to or override them. A generator reads its merged table into its
 //! own typed spec struct (`deny_unknown_fields`, so a misspelt key is an error).
 
-use super::Profile;
-use anyhow::{anyhow, Context, Result};
+use super::{FigureError, Profile, Result};
 use serde::de::DeserializeOwned;
 
 /// The specs as committed, compiled in so the binary runs from any directory.
@@ -22,7 +21,7 @@ impl Specs {
     }
 
     pub fn parse(text: &str) -> Result<Specs> {
-        let table: toml::Table = toml::from_str(text).context("figures/specs.toml")?;
+        let table: toml::Table = toml::from_str(text).map_err(FigureError::SpecsToml)?;
         Ok(Specs { table })
     }
 
@@ -32,7 +31,7 @@ impl Specs {
             .table
             .get(id)
             .and_then(|v| v.as_table())
-            .ok_or_else(|| anyhow!("figures/specs.toml has no table [{id}]"))?;
+            .ok_or_else(|| FigureError::NoSpecTable { id: id.to_string() })?;
         let mut out = toml::Table::new();
         for (k, v) in entry {
             if k != "quick" && k != "paper" {
@@ -42,7 +41,10 @@ impl Specs {
         if let Some(over) = entry.get(profile.name()) {
             let over = over
                 .as_table()
-                .ok_or_else(|| anyhow!("[{id}.{}] must be a table", profile.name()))?;
+                .ok_or_else(|| FigureError::ProfileNotTable {
+                    id: id.to_string(),
+                    profile: profile.name(),
+                })?;
             for (k, v) in over {
                 out.insert(k.clone(), v.clone());
             }
@@ -56,7 +58,11 @@ pub fn typed<T: DeserializeOwned>(id: &str, profile: Profile, table: &toml::Tabl
     table
         .clone()
         .try_into()
-        .with_context(|| format!("figures/specs.toml [{id}] ({} profile)", profile.name()))
+        .map_err(|source| FigureError::SpecFields {
+            id: id.to_string(),
+            profile: profile.name(),
+            source: Box::new(source),
+        })
 }
 
 #[cfg(test)]

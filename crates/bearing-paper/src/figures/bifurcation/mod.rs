@@ -20,7 +20,7 @@ use super::classes::{self, CLASSES};
 use super::plot::{self, Area, Axes, Chart};
 use super::render::{self, bands, padded_range, palette, rich_text, TEXT_SMALL};
 use super::{sections, Ctx, Rendered};
-use anyhow::{ensure, Result};
+use crate::figures::{FigureError, Result};
 use bearing_campaign::report::SweepReport;
 use bearing_core::config::Params;
 use bearing_core::dynamics::classify::Regime;
@@ -69,13 +69,13 @@ impl SweepToml {
     /// The figure's spec, refusing keys that neither the sweep nor the figure knows.
     fn read(ctx: &Ctx) -> Result<SweepToml> {
         let t: SweepToml = ctx.spec()?;
-        ensure!(
-            t.unknown.is_empty(),
-            "figures/specs.toml [{}] ({} profile): unknown key(s) {}",
-            ctx.id,
-            ctx.profile,
-            t.unknown.keys().cloned().collect::<Vec<_>>().join(", ")
-        );
+        if !t.unknown.is_empty() {
+            return Err(FigureError::UnknownSpecKeys {
+                id: ctx.id,
+                profile: ctx.profile.name(),
+                keys: t.unknown.keys().cloned().collect(),
+            });
+        }
         Ok(t)
     }
 
@@ -467,10 +467,13 @@ fn up_down_differ(points: &[PointResult]) -> Vec<f64> {
 /// Fig. 15: the same speed range swept up and down, warm-started each way.
 pub fn fig15(ctx: &Ctx) -> Result<Rendered> {
     let t = SweepToml::read(ctx)?;
-    ensure!(
-        t.sweep.direction == Direction::Both,
-        "fig15 needs direction = \"both\""
-    );
+    if t.sweep.direction != Direction::Both {
+        return Err(FigureError::SpecNeeds {
+            id: ctx.id,
+            field: "direction",
+            needs: "needs direction = \"both\"",
+        });
+    }
     let params = ctx.params_with(&t.set)?;
     let result = sweep(ctx, &t, &params)?;
     let layers = [
@@ -674,7 +677,7 @@ pub fn sweep_svg(p: &SweepPicture) -> Result<String> {
 mod tests {
     use super::*;
     use crate::figures::spec::Specs;
-    use crate::figures::Profile;
+    use crate::figures::{chain, Profile};
 
     const GAP_SWEEP: &str = "[figX]\nparameter = \"gap\"\nfrom = 0.0\nto = 60.0\n\
         step = 0.5\ntransient_s = 0.3\nsamples = 100\nblock_size = 8\n";
@@ -705,12 +708,12 @@ mod tests {
     #[test]
     fn a_misspelt_key_or_unknown_value_is_an_error() {
         let e = read(&format!("{GAP_SWEEP}marks_lable = \"x\"\n")).unwrap_err();
-        assert!(format!("{e:#}").contains("marks_lable"), "{e:#}");
+        assert!(chain(&e).contains("marks_lable"), "{}", chain(&e));
         let e = read(&GAP_SWEEP.replace("\"gap\"", "\"gapp\"")).unwrap_err();
-        assert!(format!("{e:#}").contains("gapp"), "{e:#}");
+        assert!(chain(&e).contains("gapp"), "{}", chain(&e));
         let e = read(&format!("{GAP_SWEEP}direction = \"sideways\"\n")).unwrap_err();
-        assert!(format!("{e:#}").contains("sideways"), "{e:#}");
+        assert!(chain(&e).contains("sideways"), "{}", chain(&e));
         let e = read(&GAP_SWEEP.replace("samples = 100\n", "")).unwrap_err();
-        assert!(format!("{e:#}").contains("samples"), "{e:#}");
+        assert!(chain(&e).contains("samples"), "{}", chain(&e));
     }
 }

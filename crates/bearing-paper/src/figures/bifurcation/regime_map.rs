@@ -11,7 +11,7 @@ use crate::figures::classes::{self, CLASSES};
 use crate::figures::plot::{self, Chart};
 use crate::figures::render;
 use crate::figures::{csv_line, Ctx, Rendered};
-use anyhow::{anyhow, ensure, Result};
+use crate::figures::{DataError, Result};
 use bearing_campaign::map::{self, Axis, MapSpec};
 use bearing_core::config::table;
 use bearing_core::dynamics::classify::Regime;
@@ -162,35 +162,37 @@ pub fn fig24(ctx: &Ctx) -> Result<Rendered> {
 /// A map CSV as a full grid (every row has every X, rows by increasing Y, cells by
 /// increasing X, as `bearing map` writes them).
 fn grid_from_csv(text: &str) -> Result<Grid> {
-    let (x_key, y_key, cells) = map::read_csv(text).map_err(|e| anyhow!(e))?;
+    let (x_key, y_key, cells) = map::read_csv(text).map_err(DataError::MapCsv)?;
     let mut xs: Vec<f64> = vec![];
     for c in cells.iter().take_while(|c| c.y == cells[0].y) {
         xs.push(c.x);
     }
-    ensure!(!xs.is_empty(), "the map has no cells");
-    ensure!(
-        cells.len() % xs.len() == 0,
-        "the map has {} cells, not whole rows of {}",
-        cells.len(),
-        xs.len()
-    );
+    if xs.is_empty() {
+        return Err(DataError::MapEmpty.into());
+    }
+    if cells.len() % xs.len() != 0 {
+        return Err(DataError::MapRagged {
+            cells: cells.len(),
+            row: xs.len(),
+        }
+        .into());
+    }
     let mut ys = vec![];
     let mut classes = vec![];
     for row in cells.chunks(xs.len()) {
-        ensure!(
-            row.iter()
-                .zip(&xs)
-                .all(|(c, &x)| c.x == x && c.y == row[0].y),
-            "the map's row at {y_key} = {} is not a full row of X",
-            row[0].y
-        );
+        if !row
+            .iter()
+            .zip(&xs)
+            .all(|(c, &x)| c.x == x && c.y == row[0].y)
+        {
+            return Err(DataError::MapRow { y_key, y: row[0].y }.into());
+        }
         ys.push(row[0].y);
         classes.push(row.iter().map(|c| class(&c.regime)).collect());
     }
-    ensure!(
-        ys.windows(2).all(|w| w[0] < w[1]),
-        "the map's rows are not by increasing {y_key}"
-    );
+    if !ys.windows(2).all(|w| w[0] < w[1]) {
+        return Err(DataError::MapOrder { y_key }.into());
+    }
     Ok(Grid {
         x_key,
         y_key,
@@ -325,8 +327,19 @@ mod tests {
         let csv =
             "speed_rpm,gap_um,class,period,k01,lyapunov_per_s,lyapunov_2_per_s,y_min_m,y_max_m\n\
                    0,0,E,,0,0,0,0,0\n50,0,E,,0,0,0,0,0\n0,1,E,,0,0,0,0,0\n";
-        assert!(grid_from_csv(csv).is_err());
-        let csv = csv.to_string() + "100,1,E,,0,0,0,0,0\n";
-        assert!(grid_from_csv(&csv).is_err(), "a row of other X");
+        let data = |csv: &str| match grid_from_csv(csv) {
+            Err(crate::figures::FigureError::Data(e)) => e,
+            other => panic!("{csv:?}: {:?}", other.map(|g| g.xs)),
+        };
+        assert_eq!(data(csv), DataError::MapRagged { cells: 3, row: 2 });
+        let full = csv.to_string() + "100,1,E,,0,0,0,0,0\n";
+        assert_eq!(
+            data(&full).to_string(),
+            "the map's row at gap_um = 1 is not a full row of X",
+            "a row of other X"
+        );
+        let header = csv.lines().next().unwrap();
+        assert_eq!(data(&format!("{header}\n")), DataError::MapEmpty);
+        assert!(matches!(data("x\n"), DataError::MapCsv(_)));
     }
 }

@@ -17,7 +17,7 @@ pub use regimes::fig05;
 use super::plot::{self, PeakMark};
 use super::render::{self, palette};
 use super::{csv_line, Ctx, Rendered};
-use anyhow::{ensure, Result};
+use crate::figures::{FigureError, Result};
 use bearing_core::config::Params;
 use bearing_core::dynamics::compare::amplitude_at;
 use bearing_core::dynamics::poincare::SectionPeriod;
@@ -230,7 +230,13 @@ const LONG_HEADER: &str = "panel,speed_rpm,x_name,x,y_name,y\n";
 /// Fig. 6: 280 rpm, (a) Y(t), (b) the spectrum: f_vc and its multiples only.
 pub fn fig06(ctx: &Ctx) -> Result<Rendered> {
     let s: ResponseSpec = ctx.spec()?;
-    ensure!(s.speeds_rpm.len() == 1, "fig06 takes one speed");
+    if s.speeds_rpm.len() != 1 {
+        return Err(FigureError::SpecNeeds {
+            id: ctx.id,
+            field: "speeds_rpm",
+            needs: "takes one speed",
+        });
+    }
     let speed = s.speeds_rpm[0];
     let (p, run) = s.run(ctx, speed, None)?;
     ctx.progress(1, 1);
@@ -273,7 +279,13 @@ pub fn fig06(ctx: &Ctx) -> Result<Rendered> {
 /// Figs. 7-10: the spectrum at one speed, peaks labelled.
 fn spectrum_figure(ctx: &Ctx) -> Result<Rendered> {
     let s: ResponseSpec = ctx.spec()?;
-    ensure!(s.speeds_rpm.len() == 1, "{} takes one speed", ctx.id);
+    if s.speeds_rpm.len() != 1 {
+        return Err(FigureError::SpecNeeds {
+            id: ctx.id,
+            field: "speeds_rpm",
+            needs: "takes one speed",
+        });
+    }
     let speed = s.speeds_rpm[0];
     let (p, run) = s.run(ctx, speed, None)?;
     ctx.progress(1, 1);

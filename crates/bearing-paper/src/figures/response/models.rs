@@ -11,7 +11,7 @@ use super::{
 use crate::figures::plot::{self, PeakMark};
 use crate::figures::render::{self, palette};
 use crate::figures::{Ctx, Rendered};
-use anyhow::{ensure, Result};
+use crate::figures::{FigureError, Result};
 use bearing_core::config::Params;
 use bearing_core::dynamics::compare::{best_lag, rms_difference};
 use bearing_core::dynamics::steady::SteadyRun;
@@ -151,7 +151,13 @@ fn caption(speed: f64, imp: &SteadyRun, m: &Measured) -> String {
 /// difference.
 pub fn fig03(ctx: &Ctx) -> Result<Rendered> {
     let s: ResponseSpec = ctx.spec()?;
-    ensure!(s.speeds_rpm.len() == 1, "fig03 takes one speed");
+    if s.speeds_rpm.len() != 1 {
+        return Err(FigureError::SpecNeeds {
+            id: ctx.id,
+            field: "speeds_rpm",
+            needs: "takes one speed",
+        });
+    }
     let speed = s.speeds_rpm[0];
     let (p_imp, imp) = s.run(ctx, speed, Some("improved"))?;
     let (p_trad, trad) = s.run(ctx, speed, Some("traditional"))?;

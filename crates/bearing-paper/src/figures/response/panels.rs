@@ -3,7 +3,7 @@
 
 use crate::figures::plot::{self, Area, Axes, Line, PeakMark};
 use crate::figures::render::{padded_range, palette};
-use anyhow::Result;
+use crate::figures::Result;
 use plotters::style::RGBColor;
 
 /// Margin of a time history's Y axis, as a share of the data's span.

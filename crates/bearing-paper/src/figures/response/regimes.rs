@@ -10,7 +10,7 @@ use super::{
 use crate::figures::plot::{Area, PeakMark};
 use crate::figures::{render, sections};
 use crate::figures::{Ctx, Rendered};
-use anyhow::{ensure, Result};
+use crate::figures::{FigureError, Result};
 use bearing_core::config::Params;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::steady::SteadyRun;
@@ -131,7 +131,13 @@ impl Column {
 /// (g-i) its spectrum, (j-l) the Poincaré section (VC period).
 pub fn fig05(ctx: &Ctx) -> Result<Rendered> {
     let s: ResponseSpec = ctx.spec()?;
-    ensure!(s.speeds_rpm.len() == SPEEDS, "fig05 takes three speeds");
+    if s.speeds_rpm.len() != SPEEDS {
+        return Err(FigureError::SpecNeeds {
+            id: ctx.id,
+            field: "speeds_rpm",
+            needs: "takes three speeds",
+        });
+    }
     let mut columns = Vec::new();
     for (k, &speed) in s.speeds_rpm.iter().enumerate() {
         columns.push(Column::new(ctx, &s, speed)?);

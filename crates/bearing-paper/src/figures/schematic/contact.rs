@@ -10,7 +10,7 @@ use crate::figures::plot::Area;
 use crate::figures::render::{self, palette, plot_err, rich_text, TEXT_SMALL};
 use crate::figures::sheet::{construction, signed, Sheet};
 use crate::figures::{Ctx, Rendered};
-use anyhow::Result;
+use crate::figures::{FigureError, Result};
 use bearing_core::config::ContactModel;
 use bearing_core::model::{BallContact, RotorBearing};
 use plotters::prelude::*;
@@ -50,11 +50,13 @@ fn fig02_ball(s: &SchematicSpec, balls: &[BallContact]) -> Result<usize> {
             .map(|(i, _)| i)
             .unwrap_or(0)
     });
-    anyhow::ensure!(
-        i < balls.len(),
-        "spec `ball` = {i}: the bearing has {} balls",
-        balls.len()
-    );
+    if i >= balls.len() {
+        return Err(FigureError::SpecValue {
+            field: "ball",
+            value: i.to_string(),
+            why: format!("the bearing has {} balls", balls.len()),
+        });
+    }
     Ok(i)
 }
 

@@ -14,7 +14,7 @@ use super::plot::Area;
 use super::render::{self, palette, rich_text, TEXT, TEXT_SMALL};
 use super::sheet::{construction, Sheet};
 use super::{csv_line, Ctx, Rendered};
-use anyhow::Result;
+use crate::figures::Result;
 use bearing_core::config::{ContactModel, Params};
 use bearing_core::dynamics::run::Simulation;
 use bearing_core::model::{BallContact, RotorBearing};

@@ -19,7 +19,7 @@
 
 mod read;
 
-use super::{bifurcation, defects, response, sections};
+use super::{bifurcation, chain, defects, response, sections, FigureError};
 use bearing_core::config::read::read_capped_text;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use serde_json::Value;
@@ -402,16 +402,16 @@ pub struct DrawOptions {
 /// Draw what [`locate`] found.
 ///
 /// # Errors
-/// [`PlotError::Bad`] for content that is not as its writer writes it; a drawing
-/// error otherwise (`anyhow`).
-pub fn draw(l: &Located, o: &DrawOptions) -> anyhow::Result<Plotted> {
+/// [`FigureError::Plot`] (a [`PlotError::Bad`]) for content that is not as its writer
+/// writes it; another [`FigureError`] when the drawing fails.
+pub fn draw(l: &Located, o: &DrawOptions) -> Result<Plotted, FigureError> {
     match l.kind {
         Kind::Sweep => draw_sweep(l),
         Kind::Map => {
             let (svg, counts) =
                 bifurcation::map_table_svg(&l.data.text).map_err(|e| PlotError::Bad {
                     file: shown(&l.data.path),
-                    why: format!("{e:#}"),
+                    why: chain(&e),
                 })?;
             let listed: Vec<String> = super::classes::CLASSES
                 .iter()
@@ -440,7 +440,7 @@ fn bad(input: &Input, why: impl Into<String>) -> PlotError {
     }
 }
 
-fn draw_sweep(l: &Located) -> anyhow::Result<Plotted> {
+fn draw_sweep(l: &Located) -> Result<Plotted, FigureError> {
     let (parameter, samples) = read::sweep_samples(&l.data.text).map_err(|e| bad(&l.data, e))?;
     let verdicts = match &l.table {
         Some(t) => {
@@ -510,7 +510,7 @@ fn number(r: &Input, v: &Value, pointer: &str) -> Result<f64, PlotError> {
         .ok_or_else(|| bad(r, format!("no number at `{pointer}`")))
 }
 
-fn draw_run(l: &Located, o: &DrawOptions) -> anyhow::Result<Plotted> {
+fn draw_run(l: &Located, o: &DrawOptions) -> Result<Plotted, FigureError> {
     use bearing_core::model::RotorBearing;
     use bearing_core::signal::spectrum::{amplitude_spectrum, find_peaks, Spectrum};
     let r = l.record.as_ref().expect("located with its summary");
@@ -605,7 +605,7 @@ const PEAK_MIN_RELATIVE: f64 = 0.02;
 /// impact rate (fig22: 1200 Hz at 6000 rpm, BPFI = 450 Hz): three harmonics.
 const DEFAULT_ENVELOPE_RATES: f64 = 2.7;
 
-fn draw_envelope(l: &Located, o: &DrawOptions) -> anyhow::Result<Plotted> {
+fn draw_envelope(l: &Located, o: &DrawOptions) -> Result<Plotted, FigureError> {
     let r = l.record.as_ref().expect("located with its summary");
     let s: Value = serde_json::from_str(&r.text).map_err(|e| bad(r, e.to_string()))?;
     let env = s
