@@ -43,6 +43,7 @@ fn main() {
             &search(Method::Sobol, design),
             &set,
             vec![],
+            true,
             None,
             &|_, _| {},
         )
@@ -61,6 +62,7 @@ fn main() {
                 &search(method, design + refine),
                 &set,
                 known.clone(),
+                true,
                 None,
                 &|_, _| {},
             )
