@@ -2,7 +2,7 @@
 //! parameter, its value and the allowed range, exit code 2, and no output file is
 //! created or touched.
 
-use crate::util::{bearing, scratch};
+use crate::util::{bearing, Scratch};
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -15,7 +15,7 @@ fn paper_toml() -> String {
 /// Run `simulate` with a parameter file; expect exit 2, every `needles` in stderr,
 /// and neither output file present afterwards.
 fn refused_file(name: &str, toml: &str, needles: &[&str]) {
-    let dir = scratch("cli", name);
+    let dir = Scratch::new("cli", name);
     let params = dir.join("p.toml");
     std::fs::write(&params, toml).unwrap();
     let (csv, json) = (dir.join("run.csv"), dir.join("run.json"));
@@ -36,7 +36,6 @@ fn refused_file(name: &str, toml: &str, needles: &[&str]) {
         assert!(err.contains(n), "{name}: `{n}` not in: {err}");
     }
     assert!(!csv.exists() && !json.exists(), "{name}: output written");
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -97,7 +96,7 @@ fn negative_gap_is_refused() {
 
 #[test]
 fn bad_override_is_refused_and_existing_output_untouched() {
-    let dir = scratch("cli", "override");
+    let dir = Scratch::new("cli", "override");
     let csv = dir.join("run.csv");
     std::fs::write(&csv, "precious").unwrap();
     for (set, needles) in [
@@ -114,12 +113,11 @@ fn bad_override_is_refused_and_existing_output_untouched() {
         }
         assert_eq!(std::fs::read_to_string(&csv).unwrap(), "precious");
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn bad_sweep_ranges_are_refused_before_work() {
-    let dir = scratch("cli", "sweep");
+    let dir = Scratch::new("cli", "sweep");
     let csv = dir.join("s.csv");
     for (args, needle) in [
         (vec!["--from", "100", "--to", "50", "--step", "10"], "--to"),
@@ -138,12 +136,11 @@ fn bad_sweep_ranges_are_refused_before_work() {
         assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
         assert!(!csv.exists());
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn simulate_writes_csv_and_summary() {
-    let dir = scratch("cli", "ok");
+    let dir = Scratch::new("cli", "ok");
     let (csv, json) = (dir.join("run.csv"), dir.join("run.json"));
     let out = bearing(&[
         "simulate",
@@ -176,12 +173,11 @@ fn simulate_writes_csv_and_summary() {
     assert_eq!(f["bpfo_hz"].as_f64(), summary["f_vc_hz"].as_f64());
     assert!(f["bpfi_hz"].as_f64().unwrap() > f["bpfo_hz"].as_f64().unwrap());
     assert!(summary["envelope_ddv"].is_object());
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn unknown_figure_and_profile_are_bad_input() {
-    let dir = scratch("cli", "figs");
+    let dir = Scratch::new("cli", "figs");
     for args in [["--only", "fig99"], ["--profile", "nope"]] {
         let out = bearing(&["figures", args[0], args[1], "--out", dir.to_str().unwrap()]);
         let err = String::from_utf8_lossy(&out.stderr);
@@ -193,14 +189,13 @@ fn unknown_figure_and_profile_are_bad_input() {
         0,
         "nothing written"
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn an_unwritable_output_is_refused_before_the_run_and_nothing_is_written() {
     // `afile/x.json` cannot be created (its directory is a file): the command must
     // say so before simulating, exit 2, and leave the other output unwritten too.
-    let dir = scratch("cli", "partial");
+    let dir = Scratch::new("cli", "partial");
     std::fs::write(dir.join("afile"), "x").unwrap();
     let csv = dir.join("ok.csv");
     let bad = dir.join("afile").join("x.json");
@@ -234,7 +229,6 @@ fn an_unwritable_output_is_refused_before_the_run_and_nothing_is_written() {
     ]);
     assert_eq!(sweep.status.code(), Some(2));
     assert!(!csv.exists());
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 /// Run `bearing params ARGS` (no work, no files): exit code and stderr.
@@ -380,7 +374,7 @@ fn the_parameter_file_format_is_unchanged() {
 
 /// `sweep ARGS` into a scratch directory that must stay empty: exit code, stderr.
 fn sweep_refused(args: &[&str]) -> (Option<i32>, String) {
-    let dir = scratch("cli", &format!("sw{}", args.join("").len()));
+    let dir = Scratch::new("cli", &format!("sw{}", args.join("").len()));
     let csv = dir.join("s.csv");
     let mut all = vec!["sweep"];
     all.extend(args);
@@ -391,7 +385,6 @@ fn sweep_refused(args: &[&str]) -> (Option<i32>, String) {
         0,
         "{args:?} wrote"
     );
-    std::fs::remove_dir_all(dir).unwrap();
     (
         out.status.code(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
@@ -453,7 +446,7 @@ fn a_sweep_value_error_is_printed_once() {
 #[test]
 fn the_new_sweepable_parameters_run_and_name_their_key() {
     // Two values each, 16 VC samples without transient: a second of rotor time.
-    let dir = scratch("cli", "newsweep");
+    let dir = Scratch::new("cli", "newsweep");
     for (name, key, from, to, step) in [
         ("damping", "damping_ns_per_m", "200", "300", "100"),
         ("load", "radial_load_n", "5", "10", "5"),
@@ -486,7 +479,6 @@ fn the_new_sweepable_parameters_run_and_name_their_key() {
         );
         assert_eq!(text.lines().count(), 1 + 2 * 16, "{name}");
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 // ---- Limits of what a run may ask for (issue 9 items 10, 11) and what the
@@ -553,7 +545,7 @@ fn a_rate_that_would_alias_is_refused_and_a_low_default_raised() {
     );
     // At 100 000 rpm the default 5 kHz would show f_vc = 5833 Hz as a false 833 Hz
     // line: the default is raised, and the summary has no such image.
-    let dir = scratch("cli", "alias");
+    let dir = Scratch::new("cli", "alias");
     let json = dir.join("s.json");
     let out = bearing(&[
         "simulate",
@@ -592,7 +584,6 @@ fn a_rate_that_would_alias_is_refused_and_a_low_default_raised() {
         "5000",
     ]);
     assert_eq!(out.status.code(), Some(2));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -637,7 +628,7 @@ fn unbounded_work_is_refused_at_once() {
 fn a_rotor_that_left_the_bearing_is_an_escape_everywhere() {
     // The issue's case: 1 cm of eccentricity at 100 000 rpm throws the rotor a
     // millimetre out (λ = +6634/s); it was "period-1".
-    let dir = scratch("cli", "escape");
+    let dir = Scratch::new("cli", "escape");
     let json = dir.join("s.json");
     let out = bearing(&[
         "simulate",
@@ -687,7 +678,6 @@ fn a_rotor_that_left_the_bearing_is_an_escape_everywhere() {
     for row in table.lines().skip(1) {
         assert_eq!(row.split(',').nth(2), Some("ESC"), "{table}");
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -713,7 +703,7 @@ fn help_and_outputs_explain_their_words_and_keys() {
 
     // The summary records the window the CSV covers: 0.5 s at 280 rpm rounds up to
     // two forcing periods of 0.4286 s.
-    let dir = scratch("cli", "keys");
+    let dir = Scratch::new("cli", "keys");
     let (csv, json) = (dir.join("s.csv"), dir.join("s.json"));
     let out = bearing(&[
         "simulate",
@@ -784,7 +774,6 @@ fn help_and_outputs_explain_their_words_and_keys() {
     assert_eq!(undocumented(&p), Vec::<String>::new());
     let table = std::fs::read_to_string(dir.join("w-table.csv")).unwrap();
     assert!(!table.contains('#'), "plain CSV: {table}");
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 /// Run bearing (through `bash -c`, so that a test can hand it a pipe) with a
@@ -815,7 +804,7 @@ fn bounded(script: &str, secs: u64) -> Output {
 /// cap from its size. Exit 2, naming the file and the cap, within seconds.
 #[test]
 fn inputs_have_a_size_cap_and_must_be_files_or_pipes() {
-    let dir = scratch("cli", "caps");
+    let dir = Scratch::new("cli", "caps");
     let big = dir.join("big.toml");
     let f = std::fs::File::create(&big).unwrap();
     f.set_len(65 << 20).unwrap(); // sparse: no disk
@@ -916,5 +905,4 @@ fn inputs_have_a_size_cap_and_must_be_files_or_pipes() {
         "{}",
         String::from_utf8_lossy(&r.stderr)
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -12,6 +12,7 @@
 //! as exp(-208 t)): every combination of f_r / 64 lies on a bin (df = 1.5625 Hz),
 //! which all the lines here are (FTF = 7/16 f_r, BSF = 63/16 f_r).
 
+use crate::util::bearing;
 use bearing_core::config::{ContactModel, Params};
 use bearing_core::dynamics::run::{solver_params, static_equilibrium};
 use bearing_core::model::{CharacteristicFrequencies, DefectKind, DefectParams, RotorBearing};
@@ -477,14 +478,6 @@ fn the_acceleration_is_the_derivative_of_the_velocity() {
     assert!(worst < 1e-3, "{worst}");
 }
 
-/// `bearing` itself, for the cases of "no verdict from garbage".
-fn bearing_cli(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_bearing"))
-        .args(args)
-        .output()
-        .expect("run bearing")
-}
-
 /// A logger's CSV `t,x`: `x(t)` at `fs` Hz, `n` rows, times printed exactly.
 fn csv_of(dir: &std::path::Path, name: &str, fs: f64, n: usize, x: &dyn Fn(f64) -> f64) -> String {
     let mut text = String::from("t,x\n");
@@ -526,7 +519,7 @@ fn no_verdict_from_garbage() {
             "speed_rpm=3000",
         ];
         a.extend_from_slice(extra);
-        let o = bearing_cli(&a);
+        let o = bearing(&a);
         (
             o.status.code(),
             String::from_utf8_lossy(&o.stderr).into_owned(),
@@ -599,7 +592,7 @@ fn no_verdict_from_garbage() {
         serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
     assert_eq!(j["envelope"]["diagnosis"]["points_to"], "undecided", "{j}");
     // A shaft at rest, with a spall: no diagnosis.
-    let o = bearing_cli(&[
+    let o = bearing(&[
         "simulate",
         "--set",
         "speed_rpm=0",

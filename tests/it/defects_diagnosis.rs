@@ -7,7 +7,7 @@
 //! single-column files read, headerless files keeping their first sample, time units
 //! from the header. Each has a counterpart that must fail.
 
-use crate::util::{bearing, scratch, stderr};
+use crate::util::{bearing, stderr, Scratch};
 
 use bearing_core::signal::mat::{write_mat, MatVar};
 use bearing_core::signal::wav::write_wav;
@@ -50,7 +50,7 @@ fn simulate(dir: &Path, name: &str, extra: &[&str]) -> (Output, serde_json::Valu
 #[test]
 fn the_6205_inner_fault_at_20_um_is_diagnosed_inner_with_the_default_band() {
     // Before: band 691-1784 Hz (the resonance rule) and "outer defect (1.34x)".
-    let dir = scratch("diag", "6205-inner");
+    let dir = Scratch::new("diag", "6205-inner");
     let mut args: Vec<&str> = SKF_6205.to_vec();
     args.extend([
         "--set",
@@ -85,7 +85,7 @@ fn every_healthy_run_gives_no_defect_found() {
     // Before: "outer" at 9.70x (280 rpm) and 22.19x (the 6205). The run is its own
     // baseline; without one its BPFO (the VC line) stands far out, which is why
     // the verdict needs it.
-    let dir = scratch("diag", "healthy");
+    let dir = Scratch::new("diag", "healthy");
     for (name, args) in [
         ("paper-280", vec![]),
         ("paper-1800", vec!["--set", "speed_rpm=1800"]),
@@ -110,7 +110,7 @@ fn every_healthy_run_gives_no_defect_found() {
 #[test]
 fn the_1800_rpm_ball_spall_is_diagnosed_ball() {
     // Before: the cage family in the envelope, and "outer defect (4.19x)".
-    let dir = scratch("diag", "ball");
+    let dir = Scratch::new("diag", "ball");
     let (_, j) = simulate(
         &dir,
         "ball",
@@ -192,7 +192,7 @@ fn a_noise_free_outer_race_spall_is_named_outer() {
     // spall rings, so every family grows by some 40 dB over it, the inner race's
     // shaft sidebands as much as BPFO (the healthy VC line): the growth cannot
     // rank them. The line power the spall added does, by more than 10 dB.
-    let dir = scratch("diag", "outer-noise-free");
+    let dir = Scratch::new("diag", "outer-noise-free");
     let sk = [SKF_6205_GEOMETRY.as_slice(), &["speed_rpm=1797"]].concat();
     for (name, bearing) in [("paper-1200", vec!["speed_rpm=1200"]), ("6205-1797", sk)] {
         let mut sets = bearing.clone();
@@ -211,7 +211,7 @@ fn an_inner_race_spall_is_named_inner_where_the_ball_family_grew_more() {
     // lands near the ball's lines, which the healthy twin leaves quieter: the ball
     // family grew more than the inner one. Summed per harmonic over its carrier,
     // sidebands and shaft lines, the inner race holds the most added power.
-    let dir = scratch("diag", "inner-comb");
+    let dir = Scratch::new("diag", "inner-comb");
     let sk = [SKF_6205_GEOMETRY.as_slice(), &["speed_rpm=900"]].concat();
     for (name, bearing) in [("6205-900", sk), ("paper-1800", vec!["speed_rpm=1800"])] {
         let mut sets = bearing.clone();
@@ -249,7 +249,7 @@ const BPFI_6205: f64 = 162.1857;
 #[test]
 fn envelope_in_without_a_bearing_is_refused_and_states_the_one_it_used() {
     // Before: the paper's bearing at 280 rpm, silently, and "inner (1.02x)".
-    let dir = scratch("diag", "geometry");
+    let dir = Scratch::new("diag", "geometry");
     let x = impacts(BPFI_6205, 12000.0, 12000);
     let mut csv = String::from("t_s,acc_g\n");
     for (k, v) in x.iter().enumerate() {
@@ -302,7 +302,7 @@ fn envelope_in_without_a_bearing_is_refused_and_states_the_one_it_used() {
 #[test]
 fn wav_files_of_every_sample_format_are_read() {
     // Before: "stream did not contain valid UTF-8".
-    let dir = scratch("diag", "wav");
+    let dir = Scratch::new("diag", "wav");
     let x = impacts(BPFI_6205, 12000.0, 12000);
     let peak = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scaled: Vec<f64> = x.iter().map(|v| 0.9 * v / peak).collect();
@@ -344,7 +344,7 @@ fn wav_files_of_every_sample_format_are_read() {
 
 #[test]
 fn a_cwru_style_mat_file_is_read_with_its_rpm() {
-    let dir = scratch("diag", "mat");
+    let dir = Scratch::new("diag", "mat");
     let x = impacts(BPFI_6205, 12000.0, 12000);
     let vars = vec![
         MatVar {
@@ -419,7 +419,7 @@ fn a_cwru_style_mat_file_is_read_with_its_rpm() {
 
 #[test]
 fn single_column_headerless_and_millisecond_files_are_read_as_written() {
-    let dir = scratch("diag", "csv");
+    let dir = Scratch::new("diag", "csv");
     let fs = 12000.0;
     let x = impacts(BPFI_6205, fs, 12000);
     let run = |name: &str, text: String, extra: &[&str]| -> (Output, Option<serde_json::Value>) {
@@ -493,7 +493,7 @@ fn a_baseline_file_turns_the_healthy_outer_verdict_into_no_defect() {
     // bearing simulate's own CSVs: the healthy run alone points to outer (its VC
     // line); against a healthy baseline it is no defect; an inner spall against
     // the same baseline is inner.
-    let dir = scratch("diag", "baseline");
+    let dir = Scratch::new("diag", "baseline");
     let healthy = dir.join("healthy.csv");
     let inner = dir.join("inner.csv");
     let speed = ["--set", "speed_rpm=1200", "--sample-rate-hz", "12000"];
@@ -544,7 +544,7 @@ fn a_baseline_file_turns_the_healthy_outer_verdict_into_no_defect() {
 
 #[test]
 fn the_contact_angle_and_the_material_are_set_by_keys() {
-    let dir = scratch("diag", "keys");
+    let dir = Scratch::new("diag", "keys");
     let (_, j) = simulate(
         &dir,
         "angle",

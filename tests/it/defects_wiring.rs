@@ -4,7 +4,7 @@
 //! and on a "measured" CSV, and results that do not depend on the thread count.
 //! The physics of the lines is tested in tests/it/defects.rs.
 
-use crate::util::{bearing, scratch, stderr};
+use crate::util::{bearing, stderr, Scratch};
 
 use bearing_core::config::{DefectKind, Params};
 use bearing_core::dynamics::defect_scan::{self, RecordSpec};
@@ -80,7 +80,7 @@ fn the_defect_table_is_read_from_a_file_and_written_only_when_there_is_one() {
         "{with}"
     );
     // What is written reads back as the same set.
-    let dir = scratch("defects", "table");
+    let dir = Scratch::new("defects", "table");
     let file = dir.join("p.toml");
     std::fs::write(&file, &with).unwrap();
     let p = Params::load(&file).unwrap();
@@ -96,7 +96,6 @@ fn the_defect_table_is_read_from_a_file_and_written_only_when_there_is_one() {
         assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
         assert!(stderr(&o).contains(needle), "{bad}: {}", stderr(&o));
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -175,7 +174,7 @@ fn results_do_not_depend_on_the_thread_count() {
 fn simulate_reports_the_frequencies_and_the_envelope_and_envelope_reads_its_csv() {
     // The inner-race spall of tests/it/defects.rs under a rotating load (unbalance
     // 100 µm at the spall), where its envelope's strongest line is BPFI.
-    let dir = scratch("defects", "simulate");
+    let dir = Scratch::new("defects", "simulate");
     let (csv, json) = (dir.join("run.csv"), dir.join("run.json"));
     let o = bearing(&[
         "simulate",
@@ -266,7 +265,6 @@ fn simulate_reports_the_frequencies_and_the_envelope_and_envelope_reads_its_csv(
     let o = bearing(&["envelope", "--in", csv.to_str().unwrap(), "--column", "acc"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("ddv_m_per_s2"), "{}", stderr(&o));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -275,7 +273,7 @@ fn envelope_reads_a_measured_style_csv_by_its_column_names() {
     // column, a comment line. The signal: a 3 kHz resonance struck at BPFO of the
     // paper's bearing at 3000 rpm (175 Hz) with 20 % modulation: the envelope's
     // strongest line is BPFO, on a bin (1 s record, 1 Hz bins).
-    let dir = scratch("defects", "measured");
+    let dir = Scratch::new("defects", "measured");
     let file = dir.join("log.csv");
     let fs = 20_000.0;
     let mut text = String::from("# accelerometer log\ntemp_c,time,acc_g\n");
@@ -323,5 +321,4 @@ fn envelope_reads_a_measured_style_csv_by_its_column_names() {
         "{}",
         stderr(&o)
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -2,7 +2,7 @@
 //! a down map that is the up map's rows run the other way, any two sweepable keys,
 //! and bad input (exit 2, naming the flag, nothing written).
 
-use crate::util::{bearing, scratch};
+use crate::util::{bearing, Scratch};
 
 use std::path::Path;
 use std::process::Output;
@@ -40,7 +40,7 @@ fn read(p: &Path) -> String {
 
 #[test]
 fn the_map_is_the_same_at_1_and_2_threads_and_down_runs_rows_backwards() {
-    let dir = scratch("map", "threads");
+    let dir = Scratch::new("map", "threads");
     let (one, two, down) = (dir.join("1.csv"), dir.join("2.csv"), dir.join("d.csv"));
     for (out, extra) in [
         (&one, &["--threads", "1"][..]),
@@ -87,12 +87,11 @@ fn the_map_is_the_same_at_1_and_2_threads_and_down_runs_rows_backwards() {
     let log: serde_json::Value = serde_json::from_str(&read(&dir.join("1.run.json"))).unwrap();
     assert_eq!(log["run"]["threads"], 1);
     assert!(prov.get("wall_s").is_none() && prov.get("threads").is_none());
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn bad_maps_exit_2_naming_the_flag_and_write_nothing() {
-    let dir = scratch("map", "bad");
+    let dir = Scratch::new("map", "bad");
     let out = dir.join("m.csv");
     for (extra, needle) in [
         (&["--direction", "both"][..], "--direction = both"),
@@ -140,7 +139,6 @@ fn bad_maps_exit_2_naming_the_flag_and_write_nothing() {
         0,
         "nothing written"
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -152,7 +150,7 @@ fn a_row_of_the_committed_fig24_map_is_this_code_s() {
     // being made again.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let committed = read(&root.join("figures/data/fig24-map.csv"));
-    let dir = scratch("map", "fig24");
+    let dir = Scratch::new("map", "fig24");
     let out = dir.join("row.csv");
     let o = bearing(&[
         "map",
@@ -186,5 +184,4 @@ fn a_row_of_the_committed_fig24_map_is_this_code_s() {
     assert_eq!(want.len(), 121);
     assert_eq!(row.lines().skip(1).collect::<Vec<_>>(), want);
     assert_eq!(row.lines().next(), committed.lines().next());
-    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -1,22 +1,11 @@
 //! `bearing modes` end to end, and the reading keys `angle_reading` and
 //! `traditional_clearance` through the binary (issue 18, parts 3 and 4).
 
-use std::process::{Command, Output};
-
-fn bearing(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bearing"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use crate::util::{bearing, stderr};
 
 fn json_of(args: &[&str]) -> serde_json::Value {
     let out = bearing(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", stderr(&out));
     serde_json::from_slice(&out.stdout).expect("JSON on stdout")
 }
 
@@ -70,7 +59,7 @@ fn modes_reports_on_stderr_and_floquet_multipliers_where_bn_is_rational() {
     let out = bearing(&["modes", "--set", "speed_rpm=1200"]);
     assert!(out.status.success());
     assert!(out.stdout.is_empty(), "data only to files");
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = stderr(&out);
     assert!(
         err.contains("natural Hz") && err.contains("Floquet multipliers over T_F"),
         "{err}"

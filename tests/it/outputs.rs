@@ -5,7 +5,7 @@
 //! files of killed runs removed, two runs on the same outputs taking turns, and
 //! missing directories refused. (The dashboard's terminal on a signal: tests/it/tui_e2e.rs.)
 
-use crate::util::scratch;
+use crate::util::{bearing_command, bearing_in, stderr, Scratch};
 
 use std::fs;
 use std::os::unix::fs::{symlink, FileTypeExt};
@@ -13,22 +13,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn bearing() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_bearing"))
-}
-
-/// Run in `dir` and wait.
-fn run_in(dir: &Path, args: &[&str]) -> Output {
-    bearing()
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("run bearing")
-}
-
 /// Start in `dir`, stderr captured.
 fn start_in(dir: &Path, args: &[&str]) -> Child {
-    bearing()
+    bearing_command()
         .current_dir(dir)
         .args(args)
         .stdout(Stdio::null())
@@ -45,10 +32,6 @@ fn names(dir: &Path) -> Vec<String> {
         .collect();
     v.sort();
     v
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 fn paper_params(dir: &Path) -> PathBuf {
@@ -88,10 +71,10 @@ const SHORT: [&str; 4] = ["--transient-s", "0.1", "--duration-s", "0.1"];
 
 #[test]
 fn dev_null_and_dev_full_are_written_into_never_replaced() {
-    let dir = scratch("outputs", "dev");
+    let dir = Scratch::new("outputs", "dev");
     let mut args = SHORT.to_vec();
     args.extend(["--out", "/dev/null", "--summary", "/dev/null"]);
-    let out = run_in(
+    let out = bearing_in(
         &dir,
         &["simulate"].into_iter().chain(args).collect::<Vec<_>>(),
     );
@@ -107,7 +90,7 @@ fn dev_null_and_dev_full_are_written_into_never_replaced() {
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--out", "run.csv", "--summary", "/dev/full"]);
-    let out = run_in(&dir, &args);
+    let out = bearing_in(&dir, &args);
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     assert!(stderr(&out).contains("/dev/full"), "{}", stderr(&out));
     assert!(fs::metadata("/dev/full")
@@ -116,12 +99,11 @@ fn dev_null_and_dev_full_are_written_into_never_replaced() {
         .is_char_device());
     assert_eq!(fs::read_to_string(dir.join("run.csv")).unwrap(), "precious");
     assert_eq!(names(&dir), ["run.csv"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_fifo_gets_the_bytes_and_stays_a_fifo() {
-    let dir = scratch("outputs", "fifo");
+    let dir = Scratch::new("outputs", "fifo");
     let fifo = dir.join("pipe.csv");
     let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
     // SAFETY: a valid path string; mkfifo only creates a file.
@@ -133,7 +115,7 @@ fn a_fifo_gets_the_bytes_and_stays_a_fifo() {
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--out", "pipe.csv"]);
-    let out = run_in(&dir, &args);
+    let out = bearing_in(&dir, &args);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = reader.join().unwrap();
     assert!(
@@ -143,19 +125,18 @@ fn a_fifo_gets_the_bytes_and_stays_a_fifo() {
     );
     assert!(fs::metadata(&fifo).unwrap().file_type().is_fifo());
     assert_eq!(names(&dir), ["pipe.csv"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_symlink_output_replaces_its_target_and_stays_a_link() {
-    let dir = scratch("outputs", "link");
+    let dir = Scratch::new("outputs", "link");
     fs::create_dir(dir.join("runs")).unwrap();
     fs::write(dir.join("runs/today.csv"), "old").unwrap();
     symlink("runs/today.csv", dir.join("latest.csv")).unwrap();
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--out", "latest.csv"]);
-    let out = run_in(&dir, &args);
+    let out = bearing_in(&dir, &args);
     assert!(out.status.success(), "{}", stderr(&out));
     let link = fs::symlink_metadata(dir.join("latest.csv")).unwrap();
     assert!(
@@ -165,20 +146,19 @@ fn a_symlink_output_replaces_its_target_and_stays_a_link() {
     let text = fs::read_to_string(dir.join("runs/today.csv")).unwrap();
     assert!(text.starts_with("t_s,"), "target not written");
     assert_eq!(names(&dir.join("runs")), ["today.csv"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn dev_stdout_appends_to_what_the_shell_opened() {
     // `--summary /dev/stdout >> log` must add to the log, not replace or overwrite it.
-    let dir = scratch("outputs", "stdout");
+    let dir = Scratch::new("outputs", "stdout");
     let log = dir.join("log.txt");
     fs::write(&log, "earlier line\n").unwrap();
     let file = fs::OpenOptions::new().append(true).open(&log).unwrap();
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--summary", "/dev/stdout"]);
-    let status = bearing()
+    let status = bearing_command()
         .current_dir(&dir)
         .args(&args)
         .stdout(file)
@@ -194,7 +174,6 @@ fn dev_stdout_appends_to_what_the_shell_opened() {
     );
     assert!(text.contains("\"f_vc_hz\""));
     assert_eq!(names(&dir), ["log.txt"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 /// `bearing COMMAND ... --out /dev/stdout > f`, the shell's `>` (no O_APPEND on the
@@ -203,7 +182,7 @@ fn dev_stdout_appends_to_what_the_shell_opened() {
 fn data_on_stdout_is_intact(dir: &Path, args: &[&str], starts: &str) {
     let captured = dir.join("captured.out");
     let file = fs::File::create(&captured).unwrap();
-    let out = bearing()
+    let out = bearing_command()
         .current_dir(dir)
         .args(args)
         .stdout(file)
@@ -225,7 +204,7 @@ fn data_on_stdout_is_intact(dir: &Path, args: &[&str], starts: &str) {
 
 #[test]
 fn data_written_to_dev_stdout_is_not_overwritten_by_the_report() {
-    let dir = scratch("outputs", "stdout-data");
+    let dir = Scratch::new("outputs", "stdout-data");
     // A record long enough for the envelope to tell the impact rates apart (1 s).
     let args = [
         "simulate",
@@ -238,7 +217,7 @@ fn data_written_to_dev_stdout_is_not_overwritten_by_the_report() {
         "--out",
         "run.csv",
     ];
-    let made = run_in(&dir, &args);
+    let made = bearing_in(&dir, &args);
     assert!(made.status.success(), "{}", stderr(&made));
     data_on_stdout_is_intact(
         &dir,
@@ -270,7 +249,6 @@ fn data_written_to_dev_stdout_is_not_overwritten_by_the_report() {
     args.extend(SHORT);
     args.extend(["--out", "/dev/stdout"]);
     data_on_stdout_is_intact(&dir, &args, "t_s,");
-    fs::remove_dir_all(dir).unwrap();
 }
 
 // ---- 2. an output that is an input, or another output ----------------------------
@@ -278,12 +256,12 @@ fn data_written_to_dev_stdout_is_not_overwritten_by_the_report() {
 /// Run `args` in a directory holding p.toml (with a symlink and a hard link to it);
 /// expect exit 2, every needle in stderr, p.toml unchanged and nothing else made.
 fn refused_same(name: &str, args: &[&str], needles: &[&str]) {
-    let dir = scratch("outputs", name);
+    let dir = Scratch::new("outputs", name);
     let params = paper_params(&dir);
     let before = fs::read(&params).unwrap();
     symlink("p.toml", dir.join("link.toml")).unwrap();
     fs::hard_link(&params, dir.join("hard.toml")).unwrap();
-    let out = run_in(&dir, args);
+    let out = bearing_in(&dir, args);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
     for n in needles {
@@ -300,7 +278,6 @@ fn refused_same(name: &str, args: &[&str], needles: &[&str]) {
         ["hard.toml", "link.toml", "p.toml"],
         "{args:?}"
     );
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -370,9 +347,9 @@ fn two_outputs_of_one_run_that_are_one_file_are_refused() {
 fn a_directory_in_the_way_is_refused_up_front_and_nothing_is_left() {
     // The issue's case: `d.json` is a directory, so the sweep's provenance cannot be
     // written; before, the CSVs were written and the run failed at the end.
-    let dir = scratch("outputs", "dirway");
+    let dir = Scratch::new("outputs", "dirway");
     fs::create_dir(dir.join("d.json")).unwrap();
-    let out = run_in(
+    let out = bearing_in(
         &dir,
         &[
             "sweep", "speed", "--from", "100", "--to", "200", "--step", "50", "--out", "d.csv",
@@ -387,17 +364,16 @@ fn a_directory_in_the_way_is_refused_up_front_and_nothing_is_left() {
     assert_eq!(names(&dir), ["d.json"]);
     // --summary DIR leaves no CSV.
     fs::create_dir(dir.join("sum")).unwrap();
-    let out = run_in(&dir, &["simulate", "--out", "run.csv", "--summary", "sum"]);
+    let out = bearing_in(&dir, &["simulate", "--out", "run.csv", "--summary", "sum"]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert_eq!(names(&dir), ["d.json", "sum"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 // ---- 4. signals, and what a SIGKILL leaves ---------------------------------------
 
 #[test]
 fn sigint_while_writing_a_200_mb_csv_leaves_nothing() {
-    let dir = scratch("outputs", "bigint");
+    let dir = Scratch::new("outputs", "bigint");
     // 20 s at 100 kHz: 2 000 001 rows, about 196 MB.
     let child = start_in(
         &dir,
@@ -427,13 +403,12 @@ fn sigint_while_writing_a_200_mb_csv_leaves_nothing() {
         "left after SIGINT (temp was {temp}): {:?}",
         names(&dir)
     );
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn sigterm_and_sighup_during_a_sweep_exit_143_and_129_leaving_nothing() {
     for (sig, code) in [(libc::SIGTERM, 143), (libc::SIGHUP, 129)] {
-        let dir = scratch("outputs", &format!("sweep-sig{sig}"));
+        let dir = Scratch::new("outputs", &format!("sweep-sig{sig}"));
         fs::write(dir.join("s.csv"), "earlier sweep").unwrap();
         let child = start_in(
             &dir,
@@ -457,7 +432,6 @@ fn sigterm_and_sighup_during_a_sweep_exit_143_and_129_leaving_nothing() {
             fs::read_to_string(dir.join("s.csv")).unwrap(),
             "earlier sweep"
         );
-        fs::remove_dir_all(dir).unwrap();
     }
 }
 
@@ -468,7 +442,7 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
     // and nothing else is left.
     let mut interrupted = 0;
     for delay_ms in [0, 150, 300, 450, 600, 900] {
-        let dir = scratch("outputs", &format!("figs-{delay_ms}"));
+        let dir = Scratch::new("outputs", &format!("figs-{delay_ms}"));
         let child = start_in(&dir, &["figures", "--profile", "quick", "--out", "out"]);
         fs::create_dir_all(dir.join("out")).unwrap();
         wait_for_name(&dir.join("out"), |n| n.ends_with(".lock"));
@@ -501,7 +475,6 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
         }
         let figure_files = left.iter().filter(|n| !n.starts_with('.')).count();
         assert_eq!(figure_files % 3, 0, "{left:?}");
-        fs::remove_dir_all(dir).unwrap();
     }
     // The whole quick set takes about a second: the signal at 0 ms always lands.
     assert!(
@@ -512,7 +485,7 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
 
 #[test]
 fn after_a_sigkill_the_next_run_removes_the_stale_temporary_and_locks() {
-    let dir = scratch("outputs", "kill");
+    let dir = Scratch::new("outputs", "kill");
     // 20 s at 25 kHz: a 50 MB CSV, long enough to be caught while writing.
     let mut child = start_in(
         &dir,
@@ -544,12 +517,11 @@ fn after_a_sigkill_the_next_run_removes_the_stale_temporary_and_locks() {
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--out", "run.csv", "--summary", "run.json"]);
-    let out = run_in(&dir, &args);
+    let out = bearing_in(&dir, &args);
     assert!(out.status.success(), "{}", stderr(&out));
     let mut want = vec![live.clone(), "run.csv".into(), "run.json".into()];
     want.sort();
     assert_eq!(names(&dir), want);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 // ---- 5. two runs on the same outputs ---------------------------------------------
@@ -598,7 +570,7 @@ fn simulate_pair(dir: &Path, rate: &str, duration: &str) -> Child {
 
 #[test]
 fn a_second_run_waits_for_the_first_and_says_for_whom() {
-    let dir = scratch("outputs", "wait");
+    let dir = Scratch::new("outputs", "wait");
     let first = simulate_pair(&dir, "20000", "10");
     wait_for_name(&dir, |n| n == ".run.json.lock");
     let second = simulate_pair(&dir, "10000", "0.1");
@@ -621,18 +593,17 @@ fn a_second_run_waits_for_the_first_and_says_for_whom() {
     // The second waited, so its pair is the one left, whole.
     assert_eq!(rate_of_pair(&dir), 10000.0);
     assert_eq!(names(&dir), ["run.csv", "run.json"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_waiting_run_stopped_by_sigint_leaves_the_holders_lock_alone() {
     // Only a holder may remove a lock file: a waiter that is interrupted must not,
     // or a third run could write alongside the first.
-    let dir = scratch("outputs", "waitint");
+    let dir = Scratch::new("outputs", "waitint");
     let first = simulate_pair(&dir, "20000", "10");
     wait_for_name(&dir, |n| n == ".run.json.lock");
     let lock = fs::read_to_string(dir.join(".run.csv.lock")).unwrap();
-    let mut second = bearing()
+    let mut second = bearing_command()
         .current_dir(&dir)
         .args(["simulate", "--out", "run.csv", "--summary", "run.json"])
         .stderr(Stdio::piped())
@@ -653,19 +624,18 @@ fn a_waiting_run_stopped_by_sigint_leaves_the_holders_lock_alone() {
     assert!(a.status.success(), "{}", stderr(&a));
     assert_eq!(rate_of_pair(&dir), 20000.0);
     assert_eq!(names(&dir), ["run.csv", "run.json"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 // ---- 6. a missing directory ------------------------------------------------------
 
 #[test]
 fn a_missing_output_directory_is_refused_and_not_made() {
-    let dir = scratch("outputs", "nodir");
-    let out = run_in(&dir, &["simulate", "--out", "nodir/run.csv"]);
+    let dir = Scratch::new("outputs", "nodir");
+    let out = bearing_in(&dir, &["simulate", "--out", "nodir/run.csv"]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("directory nodir does not exist"), "{err}");
-    let out = run_in(
+    let out = bearing_in(
         &dir,
         &[
             "sweep",
@@ -685,7 +655,7 @@ fn a_missing_output_directory_is_refused_and_not_made() {
     assert!(err.contains("directory a/b does not exist"), "{err}");
     assert!(names(&dir).is_empty());
     // An output directory proper is still made.
-    let out = run_in(
+    let out = bearing_in(
         &dir,
         &[
             "figures",
@@ -702,7 +672,6 @@ fn a_missing_output_directory_is_refused_and_not_made() {
         names(&dir.join("new/figs")),
         [".run-log.json", "fig01.csv", "fig01.json", "fig01.svg"]
     );
-    fs::remove_dir_all(dir).unwrap();
 }
 
 // ---- 7. planted files and odd names (issue 17, items 1, 2, 9-12) ----------------
@@ -713,7 +682,7 @@ use std::os::unix::ffi::OsStrExt;
 /// Run `bearing args` in `dir` with a deadline: a run that hangs fails the test
 /// instead of the suite.
 fn run_within(dir: &Path, args: &[OsString], limit: Duration) -> Output {
-    let mut child = bearing()
+    let mut child = bearing_command()
         .current_dir(dir)
         .args(args)
         .stdout(Stdio::null())
@@ -740,13 +709,13 @@ fn os_args(args: &[&str]) -> Vec<OsString> {
 fn a_symlink_planted_at_the_lock_name_is_refused_and_its_target_kept() {
     // Item 1: `ln -s /etc/victim DIR/.result.csv.lock`, then a (root) run writing
     // DIR/result.csv must not write through the link.
-    let dir = scratch("outputs", "planted");
+    let dir = Scratch::new("outputs", "planted");
     fs::write(dir.join("victim"), "precious\n").unwrap();
     symlink(dir.join("victim"), dir.join(".result.csv.lock")).unwrap();
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--out", "result.csv"]);
-    let out = run_in(&dir, &args);
+    let out = bearing_in(&dir, &args);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
@@ -758,18 +727,17 @@ fn a_symlink_planted_at_the_lock_name_is_refused_and_its_target_kept() {
         "precious\n"
     );
     assert_eq!(names(&dir), [".result.csv.lock", "victim"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_file_named_like_a_lock_is_kept_and_an_output_at_a_lock_name_refused() {
-    let dir = scratch("outputs", "lockname");
+    let dir = Scratch::new("outputs", "lockname");
     // A user's file of that name: neither truncated nor deleted.
     fs::write(dir.join(".y.csv.lock"), "not bearing's\n").unwrap();
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--out", "y.csv"]);
-    let out = run_in(&dir, &args);
+    let out = bearing_in(&dir, &args);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert_eq!(
         fs::read_to_string(dir.join(".y.csv.lock")).unwrap(),
@@ -779,7 +747,7 @@ fn a_file_named_like_a_lock_is_kept_and_an_output_at_a_lock_name_refused() {
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--out", "x.csv", "--summary", ".x.csv.lock"]);
-    let out = run_in(&dir, &args);
+    let out = bearing_in(&dir, &args);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
@@ -787,14 +755,13 @@ fn a_file_named_like_a_lock_is_kept_and_an_output_at_a_lock_name_refused() {
         "{err}"
     );
     assert_eq!(names(&dir), [".y.csv.lock"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn only_this_runs_own_stale_temporaries_of_this_host_are_swept() {
     // Item 2: none of these is a stale temporary of this run's outputs written on
     // this host, so all stay.
-    let dir = scratch("outputs", "sweepown");
+    let dir = Scratch::new("outputs", "sweepown");
     let mut child = Command::new("true").spawn().unwrap();
     let dead = child.id();
     child.wait().unwrap();
@@ -817,7 +784,7 @@ fn only_this_runs_own_stale_temporaries_of_this_host_are_swept() {
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--out", "run.csv"]);
-    let out = run_in(&dir, &args);
+    let out = bearing_in(&dir, &args);
     assert!(out.status.success(), "{}", stderr(&out));
     let mut want: Vec<String> = kept.to_vec();
     want.push("run.csv".into());
@@ -826,14 +793,13 @@ fn only_this_runs_own_stale_temporaries_of_this_host_are_swept() {
     for n in &kept {
         assert_eq!(fs::read_to_string(dir.join(n)).unwrap(), "someone's data");
     }
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn names_that_are_not_utf8_are_written_and_never_hang() {
     // Item 9: both lock names collapsed to one lossy string, and the run waited for
     // itself.
-    let dir = scratch("outputs", "bytes");
+    let dir = Scratch::new("outputs", "bytes");
     fs::create_dir(dir.join("o")).unwrap();
     let mut args = os_args(&["simulate"]);
     args.extend(os_args(&SHORT));
@@ -848,19 +814,18 @@ fn names_that_are_not_utf8_are_written_and_never_hang() {
     let json = fs::read(dir.join(OsStr::from_bytes(b"o/a\xfe.csv"))).unwrap();
     assert!(json.starts_with(b"{"));
     assert_eq!(fs::read_dir(dir.join("o")).unwrap().count(), 2);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_name_too_long_for_the_file_system_is_refused_before_the_run() {
     // Item 10: the lock name (251 bytes) fits, the temporary does not; found out
     // at the commit, after the whole run, it cost the run.
-    let dir = scratch("outputs", "long");
+    let dir = Scratch::new("outputs", "long");
     let long = format!("{}.csv", "n".repeat(241));
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--out", &long]);
-    let out = run_in(&dir, &args);
+    let out = bearing_in(&dir, &args);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
@@ -869,14 +834,13 @@ fn a_name_too_long_for_the_file_system_is_refused_before_the_run() {
     );
     assert!(!err.contains("solver:"), "the run started: {err}");
     assert!(names(&dir).is_empty(), "{:?}", names(&dir));
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_device_as_out_spawns_no_files_beside_it() {
     // Item 11: the table, provenance and run log are named after OUT; beside a
     // device they would be made in /dev (as root) or refused as unwritable.
-    let dir = scratch("outputs", "devout");
+    let dir = Scratch::new("outputs", "devout");
     symlink("/dev/null", dir.join("null.csv")).unwrap();
     let sweep = [
         "sweep", "speed", "--from", "100", "--to", "200", "--step", "50",
@@ -884,7 +848,7 @@ fn a_device_as_out_spawns_no_files_beside_it() {
     for out in ["/dev/null", "null.csv"] {
         let mut args = sweep.to_vec();
         args.extend(["--out", out]);
-        let run = run_in(&dir, &args);
+        let run = bearing_in(&dir, &args);
         let err = stderr(&run);
         assert_eq!(run.status.code(), Some(2), "{out}: {err}");
         assert!(
@@ -894,7 +858,7 @@ fn a_device_as_out_spawns_no_files_beside_it() {
         // A shard's part file too.
         let mut args = sweep.to_vec();
         args.extend(["--out", out, "--shard", "0/1"]);
-        let run = run_in(&dir, &args);
+        let run = bearing_in(&dir, &args);
         let err = stderr(&run);
         assert_eq!(run.status.code(), Some(2), "{out}: {err}");
         assert!(err.contains("--part FILE"), "{out}: {err}");
@@ -920,16 +884,15 @@ fn a_device_as_out_spawns_no_files_beside_it() {
         "--run-log",
         "/dev/null",
     ]);
-    let run = run_in(&dir, &args);
+    let run = bearing_in(&dir, &args);
     assert!(run.status.success(), "{}", stderr(&run));
     assert_eq!(names(&dir), ["null.csv", "t.csv"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_read_only_output_is_refused_and_left_as_it_was() {
     // Item 12: as `cp` and `>` would, even for root (judged by the mode bits).
-    let dir = scratch("outputs", "readonly");
+    let dir = Scratch::new("outputs", "readonly");
     fs::write(dir.join("ro.csv"), "kept\n").unwrap();
     fs::set_permissions(
         dir.join("ro.csv"),
@@ -939,7 +902,7 @@ fn a_read_only_output_is_refused_and_left_as_it_was() {
     let mut args = vec!["simulate"];
     args.extend(SHORT);
     args.extend(["--out", "ro.csv"]);
-    let out = run_in(&dir, &args);
+    let out = bearing_in(&dir, &args);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
@@ -950,7 +913,6 @@ fn a_read_only_output_is_refused_and_left_as_it_was() {
     );
     assert_eq!(fs::read_to_string(dir.join("ro.csv")).unwrap(), "kept\n");
     assert_eq!(names(&dir), ["ro.csv"]);
-    fs::remove_dir_all(dir).unwrap();
 }
 
 mod names_props {
@@ -981,7 +943,7 @@ mod names_props {
         /// and nothing of the run's own (lock, temporary) left behind.
         #[test]
         fn any_output_name_exits_0_or_2(out in name_bytes(), summary in name_bytes()) {
-            let dir = scratch("outputs", "names-prop");
+            let dir = Scratch::new("outputs", "names-prop");
             fs::create_dir(dir.join("o")).unwrap();
             let mut args = os_args(&["simulate"]);
             args.extend(os_args(&SHORT));
@@ -999,7 +961,6 @@ mod names_props {
                 .filter(|n| n.contains(".tmp-") || n.ends_with(".lock"))
                 .collect();
             prop_assert!(left.is_empty(), "{:?}", left);
-            fs::remove_dir_all(dir).unwrap();
         }
     }
 }

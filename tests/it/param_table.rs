@@ -10,13 +10,10 @@ use bearing_core::config::{ranges, table, Params, PARAMS};
 use bearing_core::dynamics::sweep::SweepParameter;
 use bearing_tui::fields::{fields, PANEL};
 use std::collections::BTreeSet;
-use std::process::Command;
 
-fn bearing(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_bearing"))
-        .args(args)
-        .output()
-        .expect("run bearing");
+/// The standard output of `bearing ARGS`, which must succeed.
+fn stdout_of(args: &[&str]) -> String {
+    let out = crate::util::bearing(args);
     assert!(out.status.success(), "{args:?}");
     String::from_utf8(out.stdout).unwrap()
 }
@@ -27,7 +24,7 @@ fn table_keys() -> BTreeSet<&'static str> {
 
 #[test]
 fn help_lists_exactly_the_table_keys_with_their_ranges() {
-    let help = bearing(&["--help"]);
+    let help = stdout_of(&["--help"]);
     // The key list: lines indented by four spaces whose first word is a key name.
     let listed: BTreeSet<&str> = help
         .lines()
@@ -134,7 +131,7 @@ fn sweepable_parameters_are_the_table_entries_marked_so() {
     }
     assert!("balls".parse::<SweepParameter>().is_err(), "a count");
     assert!("model".parse::<SweepParameter>().is_err(), "a choice");
-    let help = bearing(&["sweep", "--help"]);
+    let help = stdout_of(&["sweep", "--help"]);
     for p in table::sweepable() {
         assert!(
             help.contains(&format!("- {}:", p.sweep.unwrap())) && help.contains(&p.allowed()),

@@ -8,33 +8,26 @@
 //! 13 x 3 map, 0.2 s runs), about a second in all. After an intended change to the
 //! drawing, `BLESS=1 cargo test --release --test it plot_` rewrites the goldens.
 
+use crate::util::{bearing_in, stderr, Scratch};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::sync::OnceLock;
 
-fn bearing(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bearing"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run bearing")
-}
-
 fn ok(dir: &Path, args: &[&str]) -> Output {
-    let o = bearing(dir, args);
+    let o = bearing_in(dir, args);
     assert!(
         o.status.success(),
         "bearing {}: {}",
         args.join(" "),
-        String::from_utf8_lossy(&o.stderr)
+        stderr(&o)
     );
     o
 }
 
 /// Run `args` and expect bad input (exit 2); returns stderr.
 fn refused(dir: &Path, args: &[&str]) -> String {
-    let o = bearing(dir, args);
-    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    let o = bearing_in(dir, args);
+    let err = stderr(&o);
     assert_eq!(
         o.status.code(),
         Some(2),
@@ -44,15 +37,12 @@ fn refused(dir: &Path, args: &[&str]) -> String {
     err
 }
 
-/// The inputs, made once for every test of this module.
+/// The inputs, made once for every test of this module (a static is never dropped:
+/// the next run removes the directory).
 fn inputs() -> &'static Path {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    static DIR: OnceLock<Scratch> = OnceLock::new();
     DIR.get_or_init(|| {
-        let d = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("target/plot-test")
-            .join(std::process::id().to_string());
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
+        let d = Scratch::new("plot", "inputs");
         let small = ["--transient-s", "0.1", "--samples", "20"];
         let sweep = [
             "sweep",
@@ -137,7 +127,7 @@ fn plot(file: &str, name: &str, extra: &[&str]) -> (String, String) {
     let d = inputs();
     let o = ok(d, &[&["plot", file, "--out", name][..], extra].concat());
     let svg = std::fs::read_to_string(d.join(name)).unwrap();
-    (svg, String::from_utf8_lossy(&o.stderr).into_owned())
+    (svg, stderr(&o))
 }
 
 /// Whether some `<text>` of `svg` contains `text` (no-break spaces read as spaces).

@@ -7,10 +7,10 @@
 //! shard sets (missing, duplicated, foreign, truncated, edited parts) exit 2 naming
 //! the part and write nothing.
 
-use crate::util::{bearing, scratch};
+use crate::util::{bearing, Scratch};
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn ok(args: &[&str]) -> Output {
@@ -146,22 +146,20 @@ fn merged_equals_whole(base: &[&str], dir: &Path, outputs: &[&str]) {
 
 #[test]
 fn a_merged_map_is_the_whole_map_for_1_to_4_shards() {
-    let dir = scratch("shards", "map");
+    let dir = Scratch::new("shards", "map");
     merged_equals_whole(&MAP, &dir, &["whole.csv", "whole.json"]);
     let csv = String::from_utf8(std::fs::read(dir.join("whole/whole.csv")).unwrap()).unwrap();
     assert_eq!(csv.lines().count(), 1 + 5 * 4, "{csv}");
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_merged_sweep_is_the_whole_sweep_for_1_to_4_shards() {
-    let dir = scratch("shards", "sweep");
+    let dir = Scratch::new("shards", "sweep");
     merged_equals_whole(
         &SWEEP,
         &dir,
         &["whole.csv", "whole-table.csv", "whole.json"],
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 /// Exit 2, every needle in stderr, and DIR's files as before.
@@ -181,7 +179,7 @@ fn refused(dir: &Path, args: &[String], needles: &[&str]) {
 
 #[test]
 fn bad_shards_are_refused_before_any_work() {
-    let dir = scratch("shards", "bad-shard");
+    let dir = Scratch::new("shards", "bad-shard");
     let out = s(&dir.join("m.csv"));
     for (shard, needle) in [
         ("0/0", "N = 0"),
@@ -202,12 +200,11 @@ fn bad_shards_are_refused_before_any_work() {
         &with(&SWEEP, &["--shard", "0/11", "--out", &out]),
         &["only 10 block"],
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn missing_duplicate_foreign_and_damaged_parts_are_named() {
-    let dir = scratch("shards", "bad-merge");
+    let dir = Scratch::new("shards", "bad-merge");
     let part = |name: &str, shard: &str, extra: &[&str]| -> String {
         let p = s(&dir.join(name));
         let mut a = with(&MAP, extra);
@@ -260,7 +257,6 @@ fn missing_duplicate_foreign_and_damaged_parts_are_named() {
     // new directories).
     std::fs::create_dir(dir.join("out")).unwrap();
     run(&merge(&[&p2, &p0, &p1]));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 const ONLY: &str = "fig06-vc-strongest,fig06-no-fr,fig07-fr-appears,fig05-900-periodic";
@@ -290,7 +286,7 @@ fn calibrate(out: &Path, extra: &[&str]) -> Vec<String> {
 fn a_sharded_design_merged_and_resumed_is_the_whole_search() {
     // Reference: the search run whole in one process (tests/it/calibrate.rs shows it is
     // the same for any thread count and after a resume).
-    let dir = scratch("shards", "cal");
+    let dir = Scratch::new("shards", "cal");
     let whole = dir.join("whole");
     run(&calibrate(&whole, &[]));
     let parts: Vec<String> = (0..2)
@@ -328,14 +324,13 @@ fn a_sharded_design_merged_and_resumed_is_the_whole_search() {
     );
     assert_eq!(e.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&e.stderr).contains("only 5 design point"));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn the_slurm_scripts_run_by_a_shell_loop_give_the_whole_map() {
     // The array script is what each Slurm task runs with its SLURM_ARRAY_TASK_ID;
     // here a loop plays the scheduler, then the merge script.
-    let dir = scratch("shards", "slurm");
+    let dir = Scratch::new("shards", "slurm");
     let camp = dir.join("camp");
     let map_out = s(&dir.join("map.csv"));
     let mut a = vec![
@@ -418,7 +413,6 @@ fn the_slurm_scripts_run_by_a_shell_loop_give_the_whole_map() {
     refuse(&MAP, "5", "only 4 row");
     refuse(&MAP, "0", "--shards = 0");
     refuse(&["simulate"], "2", "cannot be sharded");
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 /// Hostile values in `campaign slurm`: whatever `--out` (the campaign's, or the
@@ -430,7 +424,7 @@ fn the_slurm_scripts_run_by_a_shell_loop_give_the_whole_map() {
 /// control character in any argument is refused (exit 2, naming the argument).
 #[test]
 fn slurm_scripts_run_no_injected_code() {
-    let dir = scratch("shards", "inject");
+    let dir = Scratch::new("shards", "inject");
     // An `sbatch` that prints a job id, so that submit.sh runs through.
     let bin = dir.join("bin");
     std::fs::create_dir_all(&bin).unwrap();
@@ -552,7 +546,6 @@ fn slurm_scripts_run_no_injected_code() {
             "{place}: something was written"
         );
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 /// `v` with the checksum of its content, as `bearing` computes it (SHA-256 of the
@@ -571,7 +564,7 @@ fn reseal(v: &mut serde_json::Value) {
 
 /// Run `bearing merge OUT PART` with a deadline; its exit code and stderr.
 fn merge_bounded(out: &Path, part: &Path) -> (Option<i32>, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_bearing"))
+    let mut child = crate::util::bearing_command()
         .args(["merge", &s(out), &s(part)])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
@@ -608,7 +601,7 @@ fn one_part(dir: &Path) -> serde_json::Value {
 /// the field, and nothing is written.
 #[test]
 fn crafted_parts_with_a_valid_checksum_are_refused_by_field() {
-    let dir = scratch("shards", "crafted");
+    let dir = Scratch::new("shards", "crafted");
     let base = one_part(&dir);
     let mut n = 0;
     let mut refused = |edit: &dyn Fn(&mut serde_json::Value), needles: &[&str]| {
@@ -743,7 +736,6 @@ fn crafted_parts_with_a_valid_checksum_are_refused_by_field() {
     std::fs::write(&part, serde_json::to_string(&v).unwrap()).unwrap();
     let (code, err) = merge_bounded(&dir.join("ok.csv"), &part);
     assert_eq!(code, Some(0), "{err}");
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 mod any_part {
@@ -812,9 +804,10 @@ mod any_part {
             edits in prop::collection::vec((any::<prop::sample::Index>(), value()), 1..4)
         ) {
             use std::sync::OnceLock;
-            static BASE: OnceLock<(PathBuf, serde_json::Value)> = OnceLock::new();
+            // A static is never dropped: the next run removes the directory.
+            static BASE: OnceLock<(Scratch, serde_json::Value)> = OnceLock::new();
             let (dir, base) = BASE.get_or_init(|| {
-                let d = scratch("shards", "any-part");
+                let d = Scratch::new("shards", "any-part");
                 let v = one_part(&d);
                 (d, v)
             });

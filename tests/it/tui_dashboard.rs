@@ -8,15 +8,14 @@
 //! strip's legend and range, the plotted variable, Shift-Tab in the help, and the
 //! envelope-spectrum panel.
 
+use crate::util::{press, screen, Scratch};
 use bearing_core::config::Params;
 use bearing_core::dynamics::classify::Regime;
 use bearing_tui::app::{App, Mode};
 use bearing_tui::view::{analyse_run, Channel, PeakView, RunView};
 use bearing_tui::worker::{dashboard_spec, Report, StripValue, Workers};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-use ratatui::backend::TestBackend;
-use ratatui::Terminal;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
 
 /// The paper's run at 280 rpm, computed once for all tests here.
@@ -56,21 +55,8 @@ fn app_with(run: RunView) -> App {
     app
 }
 
-fn screen(app: &App, w: u16, h: u16) -> Vec<String> {
-    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
-    terminal.draw(|f| f.render_widget(app, f.area())).unwrap();
-    let buf = terminal.backend().buffer().clone();
-    (0..h)
-        .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect())
-        .collect()
-}
-
 fn text(lines: &[String]) -> String {
     lines.join("\n")
-}
-
-fn press(app: &mut App, code: KeyCode) {
-    app.on_key(KeyEvent::new(code, KeyModifiers::NONE));
 }
 
 fn type_text(app: &mut App, s: &str) {
@@ -281,7 +267,7 @@ fn footers_status_and_messages_are_whole_at_80_and_120_columns() {
     let s120 = text(&screen(&timed, 120, 40));
     assert!(s120.contains("key→plot"), "{s120}");
     // A save message names its absolute path whole, even at 80 columns.
-    let dir = temp_dir("msg");
+    let dir = Scratch::new("tui", "msg");
     let path = dir.join("a-rather-long-file-name-for-the-parameters.toml");
     app.save_to(&path).unwrap();
     let s = text(&screen(&app, 80, 24));
@@ -295,7 +281,6 @@ fn footers_status_and_messages_are_whole_at_80_and_120_columns() {
         .collect();
     assert!(joined.contains("parameters.toml"), "{s}");
     let _ = s;
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 // ---- item 11: paused ---------------------------------------------------------------
@@ -318,13 +303,6 @@ fn while_paused_the_header_shows_the_f_r_of_the_speed_set() {
 
 // ---- item 12: save and export ------------------------------------------------------
 
-fn temp_dir(what: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bd-tui-{what}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn prompt_path(app: &mut App, key: char, path: &Path) {
     press(app, KeyCode::Char(key));
     type_text(app, &path.display().to_string());
@@ -334,7 +312,7 @@ fn prompt_path(app: &mut App, key: char, path: &Path) {
 #[test]
 fn save_names_the_absolute_path_and_asks_before_overwriting() {
     let mut app = app_with(paper_run());
-    let dir = temp_dir("overwrite");
+    let dir = Scratch::new("tui", "overwrite");
     let path = dir.join("p.toml");
     std::fs::write(&path, "old").unwrap();
     prompt_path(&mut app, 's', &path);
@@ -360,13 +338,12 @@ fn save_names_the_absolute_path_and_asks_before_overwriting() {
     let abs = cwd.join(&rel);
     assert!(s.contains(&abs.display().to_string()), "{s}");
     std::fs::remove_file(abs).unwrap();
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_missing_directory_is_refused_not_made() {
     let mut app = app_with(paper_run());
-    let dir = temp_dir("missing");
+    let dir = Scratch::new("tui", "missing");
     let path = dir.join("no/such/dir/run.csv");
     prompt_path(&mut app, 'x', &path);
     let Mode::Input(input) = app.mode() else {
@@ -375,13 +352,12 @@ fn a_missing_directory_is_refused_not_made() {
     let e = input.error.clone().unwrap();
     assert!(e.contains("does not exist"), "{e}");
     assert!(!dir.join("no").exists());
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn export_writes_run_spectrum_poincare_and_strip_with_the_parameters() {
     let mut app = app_with(paper_run());
-    let dir = temp_dir("export");
+    let dir = Scratch::new("tui", "export");
     let path = dir.join("run.csv");
     prompt_path(&mut app, 'x', &path);
     assert_eq!(app.mode(), &Mode::Normal);
@@ -421,7 +397,6 @@ fn export_writes_run_spectrum_poincare_and_strip_with_the_parameters() {
         panic!("{:?}", app.mode())
     };
     assert_eq!(c.existing.len(), 4);
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 // ---- item 13: what users expect ------------------------------------------------------
@@ -896,11 +871,10 @@ fn every_defect_kind_is_on_screen_at_every_size() {
 fn the_exported_spectra_include_the_accelerations_in_si() {
     use bearing_tui::view::Variable;
     let (mut app, _) = app_at(outer_params(), outer_run());
-    let dir = temp_dir("export-acc");
+    let dir = Scratch::new("tui", "export-acc");
     let path = dir.join("run.csv");
     prompt_path(&mut app, 'x', &path);
     let csv = std::fs::read_to_string(dir.join("run-spectrum.csv")).unwrap();
-    std::fs::remove_dir_all(dir).unwrap();
     let mut data = csv.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<&str> = data.next().unwrap().split(',').collect();
     assert_eq!(header[5..], ["ddu_m_per_s2", "ddv_m_per_s2"]);

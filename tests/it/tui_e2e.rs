@@ -46,7 +46,7 @@ fn dashboard_end_to_end_in_tmux() {
 /// message on stderr, and not one byte (no escape sequence) on stdout.
 #[test]
 fn without_a_terminal_the_dashboard_refuses_and_writes_nothing() {
-    let out = Command::new(env!("CARGO_BIN_EXE_bearing"))
+    let out = crate::util::bearing_command()
         .arg("tui")
         .stdin(std::process::Stdio::null())
         .output()

@@ -4,14 +4,13 @@
 //! one (`worker::analyse_run` at the paper's 280 rpm), so these also guard that the
 //! analysis fills every panel.
 
+use crate::util::{self, press};
 use bearing_core::config::Params;
 use bearing_core::dynamics::classify::Regime;
 use bearing_tui::app::{App, Mode};
 use bearing_tui::view::analyse_run;
 use bearing_tui::worker::{dashboard_spec, Report, StripValue, Workers};
-use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-use ratatui::backend::TestBackend;
-use ratatui::Terminal;
+use crossterm::event::KeyCode;
 
 fn app_with_run() -> App {
     let (workers, _runs, _strips) = Workers::detached();
@@ -36,22 +35,12 @@ fn app_with_run() -> App {
     app
 }
 
+/// The dashboard at `w` x `h`, every row followed by a newline.
 fn screen(app: &App, w: u16, h: u16) -> String {
-    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
-    terminal.draw(|f| f.render_widget(app, f.area())).unwrap();
-    let buf = terminal.backend().buffer().clone();
-    let mut out = String::new();
-    for y in 0..h {
-        for x in 0..w {
-            out.push_str(buf[(x, y)].symbol());
-        }
-        out.push('\n');
-    }
-    out
-}
-
-fn press(app: &mut App, code: KeyCode) {
-    app.on_key(KeyEvent::new(code, KeyModifiers::NONE));
+    util::screen(app, w, h)
+        .into_iter()
+        .map(|row| row + "\n")
+        .collect()
 }
 
 const PANELS: &[&str] = &[

@@ -14,8 +14,6 @@ use bearing_core::solver::Stats;
 use bearing_tui::app::App;
 use bearing_tui::view::{Channel, PeakView, RunView};
 use bearing_tui::worker::{Report, StripValue, Workers};
-use ratatui::backend::TestBackend;
-use ratatui::Terminal;
 use std::f64::consts::PI;
 use std::time::Duration;
 
@@ -118,16 +116,10 @@ fn screen() -> String {
     }
     // The measured latencies are the one thing that varies between runs.
     app.clear_timing();
-    let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
-    terminal.draw(|f| f.render_widget(&app, f.area())).unwrap();
-    let buf = terminal.backend().buffer();
-    let mut out = String::new();
-    for y in 0..24 {
-        let line: String = (0..80).map(|x| buf[(x, y)].symbol()).collect();
-        out.push_str(line.trim_end());
-        out.push('\n');
-    }
-    out
+    crate::util::screen(&app, 80, 24)
+        .iter()
+        .map(|row| format!("{}\n", row.trim_end()))
+        .collect()
 }
 
 const EXPECTED: &str = r#" bearing tui  improved · 280 rpm · f_r 4.67 Hz · f_vc 16.33 Hz  ● live
