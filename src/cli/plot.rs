@@ -3,7 +3,7 @@
 
 use super::{BadInput, Result};
 use bearing_campaign::io::{self, Contention, OutputPlan};
-use bearing_paper::figures::user::{self, Companions, DrawOptions, PlotError};
+use bearing_paper::figures::user::{self, Companions, DrawOptions, Kind, Note, PlotError, Remedy};
 use bearing_paper::figures::FigureError;
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -65,7 +65,43 @@ pub struct PlotArgs {
 
 impl From<PlotError> for super::Failure {
     fn from(e: PlotError) -> Self {
-        BadInput(e.to_string()).into()
+        let remedy = match &e {
+            PlotError::Missing {
+                remedy: Remedy::DrawTheData,
+                ..
+            } => "; plot the CSV itself (with --summary or --table naming this file)".to_string(),
+            PlotError::Missing {
+                remedy: Remedy::WriteOrNameTheSummary,
+                kind,
+                ..
+            } => format!(
+                "; write it with `bearing {} --summary` or name it with --summary",
+                if *kind == Kind::Run {
+                    "simulate"
+                } else {
+                    "envelope"
+                }
+            ),
+            PlotError::Missing {
+                remedy: Remedy::DrawTheSamples,
+                ..
+            } => "; plot the samples file (`bearing sweep --out`) and name this one with --table"
+                .to_string(),
+            _ => String::new(),
+        };
+        BadInput(format!("{e}{remedy}")).into()
+    }
+}
+
+/// A note of [`user::locate`], with the flag that would change it.
+fn note_text(n: &Note) -> String {
+    match n {
+        Note::NoClassTable { looked } => {
+            format!(
+                "no class table ({looked} not found; --table names it): the diagram is not shaded"
+            )
+        }
+        Note::NoProvenance => n.to_string(),
     }
 }
 
@@ -128,7 +164,7 @@ pub fn plot_cmd(a: PlotArgs) -> Result<()> {
         .map(|p| p.display().to_string())
         .collect();
     for n in &located.notes {
-        eprintln!("note: {n}");
+        eprintln!("note: {}", note_text(n));
     }
     eprintln!(
         "{}: {}; from {}; wrote {}",

@@ -105,10 +105,10 @@ mod read_error {
                 e.to_string(),
                 "time_column and sample_rate_hz: give one of them"
             );
-            let flags = e.naming(|i| format!("--{}", i.key().replace('_', "-")));
+            let worded = e.naming(|i| format!("<{}>", i.key().to_uppercase()));
             assert_eq!(
-                flags,
-                "--time-column and --sample-rate-hz: give one of them"
+                worded,
+                "<TIME_COLUMN> and <SAMPLE_RATE_HZ>: give one of them"
             );
         }
     }

@@ -6,7 +6,7 @@
 //! (the binary: [`FigureError::UnknownFigure`] and [`FigureError::Plot`] are the
 //! user's input, anything else a failure).
 
-use super::user::PlotError;
+use super::plot_error::PlotError;
 use bearing_campaign::io::{OutputError, PreflightError, WriteError};
 use bearing_core::config::ParamError;
 use bearing_core::dynamics::modes::ModesError;

@@ -38,6 +38,7 @@ pub mod diagnosis;
 pub mod error;
 pub mod labels;
 pub mod plot;
+pub mod plot_error;
 pub mod record;
 pub mod render;
 pub mod response;

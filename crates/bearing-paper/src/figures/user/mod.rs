@@ -32,56 +32,33 @@ pub use read::hermite;
 /// --in` allows by default (2 000 000 rows of 256 bytes plus 1 MiB).
 pub const INPUT_CAP: u64 = 512 << 20;
 
-/// What `bearing plot` draws.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// A bifurcation sweep (`bearing sweep`).
-    Sweep,
-    /// A regime map (`bearing map`).
-    Map,
-    /// One operating point (`bearing simulate`).
-    Run,
-    /// An envelope spectrum (`bearing envelope`).
-    Envelope,
+pub use super::plot_error::{Kind, PlotError, Remedy, EXPECTED};
+
+/// Something [`locate`] noticed that does not stop the drawing.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Note {
+    /// No class table beside a sweep (`looked`, the file looked for): the diagram is
+    /// not shaded.
+    NoClassTable { looked: String },
+    /// No provenance record beside a sweep: the legend does not say how many dots a
+    /// period-k value shows.
+    NoProvenance,
 }
 
-impl fmt::Display for Kind {
+impl fmt::Display for Note {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Kind::Sweep => "sweep (bifurcation diagram)",
-            Kind::Map => "map (regime map)",
-            Kind::Run => "simulate run (time history, orbit, spectrum, Poincaré section)",
-            Kind::Envelope => "envelope spectrum",
-        })
+        match self {
+            Note::NoClassTable { looked } => write!(
+                f,
+                "no class table ({looked} not found): the diagram is not shaded"
+            ),
+            Note::NoProvenance => f.write_str(
+                "no provenance record beside it: the legend does not say how many dots a \
+                 period-k value shows",
+            ),
+        }
     }
 }
-
-/// What the files `bearing plot` was given could not be drawn: bad input (the
-/// command line's exit code 2), whichever variant.
-#[derive(Debug, thiserror::Error)]
-pub enum PlotError {
-    /// The file is none of the kinds.
-    #[error("{file}: {found}; expected {EXPECTED}")]
-    Unknown { file: String, found: String },
-    /// A file the kind needs is not there.
-    #[error("{file} is a {kind}, drawn with {needs}; {looked}")]
-    Missing {
-        file: String,
-        kind: Kind,
-        needs: &'static str,
-        looked: String,
-    },
-    /// A file of the right kind whose content is not as its writer writes it.
-    #[error("{file}: {why}")]
-    Bad { file: String, why: String },
-}
-
-/// What [`PlotError::Unknown`] says the command draws.
-pub const EXPECTED: &str = "one of the files bearing writes: a sweep (`bearing sweep --out`: \
-    header KEY,direction,sample,y_m; or its table KEY,direction,class,...), a map (`bearing \
-    map --out`: X,Y,class,period,...), a simulate run (`bearing simulate --out`: \
-    t_s,u_m,v_m,du_m_per_s,dv_m_per_s,...), an envelope spectrum (`bearing envelope --out`: \
-    freq_hz,envelope_amplitude_...), or the JSON summary or record written beside one of them";
 
 /// Files named by the caller instead of found beside the one given.
 #[derive(Debug, Clone, Default)]
@@ -108,7 +85,7 @@ pub struct Located {
     pub table: Option<Input>,
     pub record: Option<Input>,
     /// Said on the report: a companion not found, and what that leaves out.
-    pub notes: Vec<String>,
+    pub notes: Vec<Note>,
 }
 
 impl Located {
@@ -242,11 +219,8 @@ pub fn locate(path: &Path, named: &Companions) -> Result<Located, PlotError> {
                     file: shown(path),
                     kind,
                     needs: "the data it describes",
-                    looked: format!(
-                        "looked for {} beside it; plot the CSV itself (with --summary or \
-                         --table naming this file)",
-                        shown(&csv)
-                    ),
+                    looked: shown(&csv),
+                    remedy: Remedy::DrawTheData,
                 });
             }
             let data = read(&csv)?;
@@ -263,14 +237,11 @@ pub fn locate(path: &Path, named: &Companions) -> Result<Located, PlotError> {
                     file: shown(path),
                     kind: Kind::Sweep,
                     needs: "its Poincaré samples",
-                    looked: format!(
-                        "looked for {} beside it; plot the samples file (`bearing sweep \
-                         --out`) and name this one with --table",
-                        samples_of_table(path).map_or_else(
-                            || "S.csv for a table named S-table.csv".into(),
-                            |p| shown(&p)
-                        )
+                    looked: samples_of_table(path).map_or_else(
+                        || "S.csv for a table named S-table.csv".into(),
+                        |p| shown(&p),
                     ),
+                    remedy: Remedy::DrawTheSamples,
                 });
             };
             let data = read(&samples)?;
@@ -307,20 +278,12 @@ pub fn locate(path: &Path, named: &Companions) -> Result<Located, PlotError> {
                 (None, None) => {
                     let p = beside(&data.path, "", "json");
                     if !p.is_file() {
-                        let writer = if kind == Kind::Run {
-                            "bearing simulate --summary"
-                        } else {
-                            "bearing envelope --summary"
-                        };
                         return Err(PlotError::Missing {
                             file: shown(&data.path),
                             kind,
                             needs: "its JSON summary",
-                            looked: format!(
-                                "looked for {} beside it; write it with `{writer}` or name it \
-                                 with --summary",
-                                shown(&p)
-                            ),
+                            looked: shown(&p),
+                            remedy: Remedy::WriteOrNameTheSummary,
                         });
                     }
                     read(&p)?
@@ -365,10 +328,7 @@ fn finish_sweep(
             if p.is_file() {
                 Some(read(&p)?)
             } else {
-                notes.push(format!(
-                    "no class table ({} not found; --table names it): the diagram is not shaded",
-                    shown(&p)
-                ));
+                notes.push(Note::NoClassTable { looked: shown(&p) });
                 None
             }
         }
@@ -381,7 +341,7 @@ fn finish_sweep(
         }
     };
     if record.is_none() {
-        notes.push("no provenance record beside it: the legend does not say how many dots a period-k value shows".into());
+        notes.push(Note::NoProvenance);
     }
     Ok(Located {
         kind: Kind::Sweep,
