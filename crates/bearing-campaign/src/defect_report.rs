@@ -46,6 +46,10 @@ pub enum Twin {
 /// The healthy twin's v'' for a run of `params` under `spec`: the same parameters
 /// and record with `defect_kind = none` (`None` when the run is healthy: it is its
 /// own baseline).
+///
+/// # Errors
+///
+/// The healthy twin's run failing ([`AnalysisError`]).
 pub fn healthy_twin_acceleration(
     params: &Params,
     spec: &SteadySpec,
@@ -168,7 +172,7 @@ fn peak_json(p: &EnvelopePeak, unit: &str) -> serde_json::Value {
 /// A diagnosis as JSON: the verdict, each family's level (dB over the background,
 /// over the baseline, and the line power it added, which ranks the families), the
 /// thresholds in force and why.
-pub fn diagnosis_json(d: &Diagnosis) -> serde_json::Value {
+pub(crate) fn diagnosis_json(d: &Diagnosis) -> serde_json::Value {
     let t = d.thresholds;
     serde_json::json!({
         "verdict": d.verdict(),
@@ -227,7 +231,7 @@ pub fn envelope_json(a: &Result<EnvelopeAnalysis, EnvelopeError>, unit: &str) ->
 
 /// A diagnosis for a terminal: the verdict, the families' levels, the thresholds
 /// and why.
-pub fn diagnosis_text(d: &Diagnosis) -> String {
+pub(crate) fn diagnosis_text(d: &Diagnosis) -> String {
     let against = if d.baseline {
         "over the healthy baseline"
     } else {

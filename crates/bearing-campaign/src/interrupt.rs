@@ -43,6 +43,11 @@ pub struct Ending {
 /// Start handling [`ENDING`] signals (once per process; later calls do nothing):
 /// on one, clean up, run the hooks, then call `end_process`, which must end the
 /// process. A library never calls this on its own: the binary does.
+///
+/// # Errors
+///
+/// The signal handlers cannot be registered, or the thread that waits for
+/// them cannot be started.
 pub fn install(end_process: fn(&Ending) -> !) -> std::io::Result<()> {
     static INSTALLED: Mutex<bool> = Mutex::new(false);
     let mut installed = INSTALLED.lock().unwrap_or_else(PoisonError::into_inner);

@@ -138,10 +138,15 @@ pub fn min_steps(m: &RotorBearing, rotor_time_s: f64) -> f64 {
 }
 
 /// Most uniform samples one steady run keeps (40 bytes each in memory, ~80 in CSV).
-pub const MAX_SAMPLES: usize = 5_000_000;
+pub(crate) const MAX_SAMPLES: usize = 5_000_000;
 
 /// Refuse, before any work, a steady run ([`bearing_core::dynamics::steady::analyse`]) that would
 /// not fit in memory or in `max_steps`.
+///
+/// # Errors
+///
+/// A record of more than 5 000 000 samples ([`LimitError::TooManySamples`]),
+/// or a budget that is not a positive number or is exceeded ([`check_budget`]).
 pub fn check_steady_run(
     model: &RotorBearing,
     spec: &SteadySpec,
@@ -222,6 +227,11 @@ pub struct SweepWork {
 
 /// The work of `spec` on `params` (see the module docs); the spec's values must be
 /// valid ([`SweepSpec::validate`]).
+///
+/// # Errors
+///
+/// A value of the sweep that is not valid for its parameter
+/// ([`SweepSpec::params_at`]).
 pub fn sweep_min_steps(params: &Params, spec: &SweepSpec) -> Result<SweepWork, SpecError> {
     let values = spec.values();
     let directions = match spec.direction {
@@ -248,6 +258,11 @@ pub fn sweep_min_steps(params: &Params, spec: &SweepSpec) -> Result<SweepWork, S
 
 /// Refuse `steps` beyond `budget` (or a budget that is not a positive number);
 /// `what` says what needs them, for the message.
+///
+/// # Errors
+///
+/// `budget` not finite and positive ([`LimitError::BadBudget`]), or `steps`
+/// NaN or above it ([`LimitError::OverBudget`]).
 pub fn check_budget(steps: f64, budget: f64, what: &str) -> Result<(), LimitError> {
     if !(budget.is_finite() && budget > 0.0) {
         return Err(LimitError::BadBudget { budget });
@@ -263,7 +278,7 @@ pub fn check_budget(steps: f64, budget: f64, what: &str) -> Result<(), LimitErro
 }
 
 /// Threads one run may use, per core: beyond a few per core they only share it.
-pub const THREADS_PER_CORE: usize = 4;
+pub(crate) const THREADS_PER_CORE: usize = 4;
 
 /// The most threads a run may ask for on this machine.
 pub fn max_threads() -> usize {
@@ -272,6 +287,10 @@ pub fn max_threads() -> usize {
 }
 
 /// `threads` when it is between 1 and [`max_threads`].
+///
+/// # Errors
+///
+/// `threads` 0 or above [`max_threads`] ([`LimitError::Threads`]).
 pub fn check_threads(threads: usize) -> Result<usize, LimitError> {
     let max = max_threads();
     if (1..=max).contains(&threads) {

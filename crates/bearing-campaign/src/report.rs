@@ -15,16 +15,6 @@ use bearing_core::model::RotorBearing;
 use bearing_core::signal::spectrum::Peak;
 use std::fmt::Write as _;
 
-/// CSV of a time series: `t_s,u_m,v_m,du_m_per_s,dv_m_per_s`.
-pub fn time_series_csv(ts: &TimeSeries) -> String {
-    let mut s = String::with_capacity(ts.t.len() * 80);
-    s.push_str("t_s,u_m,v_m,du_m_per_s,dv_m_per_s\n");
-    for (t, y) in ts.t.iter().zip(&ts.states) {
-        let _ = writeln!(s, "{t:.9},{:e},{:e},{:e},{:e}", y[0], y[1], y[2], y[3]);
-    }
-    s
-}
-
 /// CSV of a time series with the rotor's accelerations from the equations of
 /// motion of `model`: `t_s,u_m,v_m,du_m_per_s,dv_m_per_s,ddu_m_per_s2,ddv_m_per_s2`
 /// (`bearing simulate`'s output; accelerometers are what engineers have).
@@ -90,7 +80,7 @@ pub fn summary_json(params: &Params, spec: &SteadySpec, run: &SteadyRun) -> serd
 /// The window the CSV covers, as run: the transient rounded up to the next whole
 /// forcing period `T_F`, the duration down to whole forcing periods (at least one),
 /// so that the spectrum's lines fall on bins ([`bearing_core::dynamics::steady::RunPlan`]).
-pub fn csv_window_json(run: &SteadyRun) -> serde_json::Value {
+pub(crate) fn csv_window_json(run: &SteadyRun) -> serde_json::Value {
     let t = &run.steady.t;
     let dt = if t.len() > 1 { t[1] - t[0] } else { f64::NAN };
     let duration = dt * t.len() as f64;
@@ -107,7 +97,7 @@ pub fn csv_window_json(run: &SteadyRun) -> serde_json::Value {
 
 /// A regime the exponent contradicts, for JSON: its numbers, the code of the
 /// table's `flag` column and why, in words; null when they agree.
-pub fn inconsistency_json(i: Option<&Inconsistency>) -> serde_json::Value {
+pub(crate) fn inconsistency_json(i: Option<&Inconsistency>) -> serde_json::Value {
     match i {
         None => serde_json::Value::Null,
         Some(i) => serde_json::json!({
@@ -121,7 +111,7 @@ pub fn inconsistency_json(i: Option<&Inconsistency>) -> serde_json::Value {
 
 /// The regime in words, with what made it an escape: how far the rotor went or
 /// how long it flew free.
-pub fn regime_text(obs: &Observation) -> String {
+pub(crate) fn regime_text(obs: &Observation) -> String {
     let (w, forcing_period_s) = (&obs.whereabouts, obs.forcing_period_s);
     if obs.regime != Regime::Escape {
         return obs.regime.to_string();
@@ -176,7 +166,7 @@ pub fn summary_text(run: &SteadyRun) -> String {
 /// What the columns and class codes of [`SweepResult::table_csv`] mean, for the
 /// provenance JSON beside the CSV: the CSV itself stays plain (one header row, no
 /// comment lines), so that every CSV reader takes it as it is.
-pub fn table_legend_json() -> serde_json::Value {
+pub(crate) fn table_legend_json() -> serde_json::Value {
     let codes: serde_json::Map<String, serde_json::Value> =
         bearing_core::dynamics::classify::CLASS_CODES
             .iter()

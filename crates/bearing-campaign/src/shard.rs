@@ -63,7 +63,9 @@ pub const FORMAT: &str = "bearing-part/1";
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Shard {
+    /// Which shard, from 0; below `count` in a valid shard.
     pub index: usize,
+    /// How many shards the campaign is split into; at least 1 in a valid shard.
     pub count: usize,
 }
 
@@ -74,7 +76,7 @@ impl Shard {
     /// How many units of `total` this shard holds (`index, index + count, ...`),
     /// without listing them; `None` for a shard that is not one (`count` 0, or
     /// `index` not below it).
-    pub fn unit_count(self, total: usize) -> Option<usize> {
+    pub(crate) fn unit_count(self, total: usize) -> Option<usize> {
         if self.count == 0 || self.index >= self.count {
             return None;
         }
@@ -88,6 +90,10 @@ impl Shard {
     /// The units of this shard among `total`, increasing: `index, index + count, ...`.
     /// More shards than units is refused (a shard would be empty, which is always a
     /// mistake in a campaign's size); `unit` names them (`block`, `row`).
+    ///
+    /// # Errors
+    ///
+    /// More shards than units ([`ShardError::TooMany`]).
     pub fn units(self, total: usize, unit: &str) -> Result<Vec<usize>, ShardError> {
         if self.count > total {
             return Err(ShardError::TooMany {
@@ -211,6 +217,7 @@ pub struct Campaign {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Piece {
+    /// The unit's index in the campaign, from 0.
     pub unit: usize,
     /// One fragment per output file (whole lines).
     pub texts: Vec<String>,
@@ -222,8 +229,11 @@ pub struct Piece {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Part {
+    /// The part file format ([`FORMAT`]).
     pub format: String,
+    /// The campaign the shard belongs to.
     pub campaign: Campaign,
+    /// Which shard this is.
     pub shard: Shard,
     /// The shard's units' pieces, in unit order.
     pub pieces: Vec<Piece>,
@@ -265,6 +275,14 @@ impl Part {
 
     /// A part file's content, checked: complete JSON, this format, the checksum of
     /// its content. `name` is how messages call it (its path).
+    ///
+    /// # Errors
+    ///
+    /// Bytes that are not a whole JSON object ([`MergeError::Truncated`],
+    /// [`MergeError::NotAPart`]), of another format or without its checksum
+    /// ([`MergeError::NotAPart`]), whose checksum does not match
+    /// ([`MergeError::Checksum`]), or whose shard, identity or texts are malformed
+    /// ([`MergeError::Inconsistent`]).
     pub fn from_text(name: &str, bytes: &[u8]) -> Result<Part, MergeError> {
         let bad = |why: String| MergeError::NotAPart {
             part: name.to_string(),
@@ -352,44 +370,88 @@ impl Part {
 /// named), and no output is written.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MergeError {
+    /// A part file could not be read.
     #[error("part {part}: cannot be read: {why}")]
-    Unreadable { part: String, why: String },
+    Unreadable {
+        /// The part, as named.
+        part: String,
+        /// The reading error.
+        why: String,
+    },
+    /// A part file's JSON ends early.
     #[error("part {part} is truncated (its JSON ends early): run its shard again")]
-    Truncated { part: String },
+    Truncated {
+        /// The part, as named.
+        part: String,
+    },
+    /// A file is no part file of this program (other JSON, another format).
     #[error("part {part} is not a part file of this program: {why}")]
-    NotAPart { part: String, why: String },
+    NotAPart {
+        /// The part, as named.
+        part: String,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// A part's checksum does not match its content.
     #[error(
         "part {part}: its checksum does not match its content (edited or damaged): \
          run its shard again"
     )]
-    Checksum { part: String },
+    Checksum {
+        /// The part, as named.
+        part: String,
+    },
+    /// A part belongs to another campaign than the first part given.
     #[error(
         "part {part} belongs to another campaign than {first}: its {field} differs \
          (there: {here}; in {first}: {there})"
     )]
     Foreign {
+        /// The part, as named.
         part: String,
+        /// The first part given, as named.
         first: String,
+        /// The campaign's field that differs.
         field: String,
+        /// That field in `part`, shortened for the message.
         here: String,
+        /// That field in `first`, shortened for the message.
         there: String,
     },
+    /// Two parts are the same shard.
     #[error("part {part} is shard {shard}, and so is {other}: give every shard once")]
     Duplicate {
+        /// The later part, as named.
         part: String,
+        /// The earlier part of the same shard, as named.
         other: String,
+        /// The shard both are.
         shard: Shard,
     },
+    /// Shards of the campaign are not among the parts.
     #[error("shard(s) {missing} of {count} missing: every shard 0 to {} must be given", count - 1)]
-    Missing { missing: String, count: usize },
+    Missing {
+        /// The missing shards' indices listed for the message, or "all".
+        missing: String,
+        /// How many shards the campaign has.
+        count: usize,
+    },
+    /// A part's content does not fit its campaign or the other parts (see `why`).
     #[error("part {part}: {why}")]
-    Inconsistent { part: String, why: String },
+    Inconsistent {
+        /// The part, as named.
+        part: String,
+        /// What does not fit.
+        why: String,
+    },
 }
 
 /// Parts checked to be one whole campaign: its pieces in unit order.
 #[derive(Debug, Clone)]
 pub struct Merged {
+    /// The campaign the parts share.
     pub campaign: Campaign,
+    /// Every unit's piece, in unit order.
     pub pieces: Vec<Piece>,
     /// Each part's `run`, in shard order.
     pub runs: Vec<Value>,
@@ -448,6 +510,11 @@ fn first_difference(a: &Campaign, b: &Campaign) -> Option<(String, String, Strin
 /// Check that `parts` (each with the name messages call it by) are every shard of
 /// one campaign exactly once, each holding exactly its units, and return the
 /// pieces in unit order.
+///
+/// # Errors
+///
+/// Parts of different campaigns, a shard given twice or missing, or a part
+/// that does not hold its shard's units ([`MergeError`]).
 pub fn merge(parts: Vec<(String, Part)>) -> Result<Merged, MergeError> {
     let Some((first_name, first)) = parts.first() else {
         return Err(MergeError::Missing {
@@ -643,7 +710,9 @@ fn check_units(name: &str, part: &Part) -> Result<(), MergeError> {
 /// header and then every piece's fragment, and the counts summed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assembled {
+    /// Each output file's whole text, in the order of the campaign's headers.
     pub texts: Vec<String>,
+    /// Each count of the pieces, summed.
     pub totals: BTreeMap<String, u64>,
 }
 

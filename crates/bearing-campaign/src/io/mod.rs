@@ -128,6 +128,7 @@ pub struct OutputPlan {
 }
 
 impl OutputPlan {
+    /// A plan with no inputs and no outputs yet.
     pub fn new() -> OutputPlan {
         OutputPlan::default()
     }
@@ -166,56 +167,137 @@ impl OutputPlan {
 /// Why a run's outputs were refused before it started (bad input: exit code 2).
 #[derive(Debug, thiserror::Error)]
 pub enum PreflightError {
+    /// The output's directory does not exist.
     #[error("cannot write {output}: directory {} does not exist (outputs are not put in new directories: make it first)", dir.display())]
-    MissingDirectory { output: String, dir: PathBuf },
+    MissingDirectory {
+        /// The output, as declared (its label, then its path).
+        output: String,
+        /// The directory the output would be written in.
+        dir: PathBuf,
+    },
+    /// What should be the output's directory is something else.
     #[error("cannot write {output}: {} is not a directory", dir.display())]
-    NotADirectory { output: String, dir: PathBuf },
+    NotADirectory {
+        /// The output, as declared.
+        output: String,
+        /// The path that is no directory.
+        dir: PathBuf,
+    },
+    /// The output is a directory.
     #[error("cannot write {output}: it is a directory")]
-    IsDirectory { output: String },
+    IsDirectory {
+        /// The output, as declared.
+        output: String,
+    },
+    /// The output is a socket.
     #[error("cannot write {output}: it is a socket")]
-    Socket { output: String },
+    Socket {
+        /// The output, as declared.
+        output: String,
+    },
+    /// The output's path ends in no file name (`..`, `/`).
     #[error("cannot write {output}: it names no file")]
-    NoFileName { output: String },
+    NoFileName {
+        /// The output, as declared.
+        output: String,
+    },
+    /// Resolving the output's symbolic links did not end.
     #[error("cannot write {output}: too many levels of symbolic links")]
-    TooManyLinks { output: String },
+    TooManyLinks {
+        /// The output, as declared.
+        output: String,
+    },
+    /// The output's directory does not take the run's temporary.
     #[error("cannot write {output}: cannot create files in {}: {error}", dir.display())]
     NotWritable {
+        /// The output, as declared.
         output: String,
+        /// The output's directory.
         dir: PathBuf,
+        /// Why creating the temporary there failed.
         error: io::Error,
     },
+    /// Another failure of the file system while checking the output.
     #[error("cannot write {output}: {error}")]
-    Io { output: String, error: io::Error },
+    Io {
+        /// The output, as declared.
+        output: String,
+        /// The failure.
+        error: io::Error,
+    },
+    /// The output is the same file as one of the run's inputs.
     #[error("{output} is the same file as {input}: refusing to overwrite an input")]
-    SameAsInput { output: String, input: String },
+    SameAsInput {
+        /// The output, as declared.
+        output: String,
+        /// The input it would overwrite, as declared.
+        input: String,
+    },
+    /// Two outputs of the run are the same file.
     #[error("{first} and {second} are the same file: one run cannot write it twice")]
-    SameOutput { first: String, second: String },
+    SameOutput {
+        /// The output declared first.
+        first: String,
+        /// The output declared later, naming the same file.
+        second: String,
+    },
+    /// Another process holds the output's lock, and [`Contention::Refuse`] was asked.
     #[error("cannot write {output} now: {holder}")]
-    Busy { output: String, holder: String },
+    Busy {
+        /// The output, as declared.
+        output: String,
+        /// Who holds the lock ("pid N is writing X").
+        holder: String,
+    },
+    /// An output directory could not be made ([`create_output_dir`]).
     #[error("cannot make the output directory {}: {error}", dir.display())]
-    OutputDirectory { dir: PathBuf, error: io::Error },
+    OutputDirectory {
+        /// The directory.
+        dir: PathBuf,
+        /// Why making it failed.
+        error: io::Error,
+    },
+    /// What is at the output's lock-file name is no lock file of this program's
+    /// runs on this host (see the module docs); it is left alone.
     #[error("cannot write {output}: {} {why}; bearing leaves it alone: remove or rename it if it is not needed", lock.display())]
     LockNotOurs {
+        /// The output, as declared.
         output: String,
+        /// The lock file's path.
         lock: PathBuf,
+        /// What it is instead ("is a symbolic link", ...).
         why: String,
     },
+    /// The output is named as another output's lock file or temporary.
     #[error("cannot write {output}: that name is the {what} of {other}")]
     Reserved {
+        /// The output, as declared.
         output: String,
+        /// The other output, as declared.
         other: String,
+        /// Which of its files the name is ("lock file", "temporary").
         what: &'static str,
     },
+    /// The temporary written beside the output would have a name longer than its
+    /// file system takes.
     #[error("cannot write {output}: its name is too long for the file system (the temporary written beside it, {} bytes, is longer than the {max} bytes a name may have there): shorten it by {} bytes", temp_len, temp_len - max)]
     NameTooLong {
+        /// The output, as declared.
         output: String,
+        /// The length of the temporary's name, in bytes.
         temp_len: usize,
+        /// The longest name the output's directory takes, in bytes.
         max: usize,
     },
+    /// The output exists and its mode bits give the user no write permission.
     #[error("cannot write {output}: it is read-only (mode {mode:04o}{for_whom}); remove it or change its mode")]
     ReadOnly {
+        /// The output, as declared.
         output: String,
+        /// Its permission bits.
         mode: u32,
+        /// Whose write bit is missing, as words added to the message: "" when no
+        /// write bit is set, else ", owner uid N, not writable by uid M".
         for_whom: String,
     },
 }
@@ -225,21 +307,29 @@ pub enum PreflightError {
 #[derive(Debug, thiserror::Error)]
 #[error("writing {}: {error}", path.display())]
 pub struct WriteError {
+    /// The file being written.
     pub path: PathBuf,
+    /// The failure.
     pub error: io::Error,
 }
 
 /// Either failure of a one-call write ([`write_atomic`]).
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
+    /// The output was refused before anything was written.
     #[error(transparent)]
     Preflight(#[from] PreflightError),
+    /// Writing it failed.
     #[error(transparent)]
     Write(#[from] WriteError),
 }
 
 /// Make an output directory (and its parents) if missing: for outputs that are
 /// directories by nature (`figures --out DIR`), unlike a file's directory.
+///
+/// # Errors
+///
+/// The directory or a parent cannot be made ([`PreflightError::OutputDirectory`]).
 pub fn create_output_dir(dir: &Path) -> Result<(), PreflightError> {
     fs::create_dir_all(dir).map_err(|error| PreflightError::OutputDirectory {
         dir: dir.to_path_buf(),
@@ -269,6 +359,11 @@ pub struct OutputSet {
 
 /// Preflight several plans at once (the figures: one set per figure), so that no
 /// two of them write the same file and their locks are taken in one order.
+///
+/// # Errors
+///
+/// As [`OutputPlan::prepare`], over the outputs of all the plans together (two
+/// plans writing the same file: [`PreflightError::SameOutput`]).
 pub fn prepare_all(
     plans: Vec<OutputPlan>,
     contention: Contention,
