@@ -461,7 +461,7 @@ fn sigint_during_figures_leaves_whole_sets_and_no_temporaries() {
         // finished run leaves; temporaries and locks are not.
         assert!(
             left.iter()
-                .all(|n| !n.starts_with('.') || n == bearing_paper::figures::record::RUN_LOG),
+                .all(|n| !n.starts_with('.') || n == bearing_paper::figures::RUN_LOG),
             "after {delay_ms} ms: {left:?}"
         );
         for svg in left.iter().filter(|n| n.ends_with(".svg")) {

@@ -10,9 +10,12 @@
 //! (outputs, shards, reports).
 //!
 //! ```
-//! use bearing_paper::figures::spec::SPECS_TOML;
-//! assert!(SPECS_TOML.contains("fig04"));
+//! use bearing_paper::figures::figures;
+//! let fig04 = figures().iter().find(|f| f.id == "fig04").expect("fig04 is drawn");
+//! assert_eq!(fig04.paper, "Fig. 4");
 //! ```
+
+#![warn(missing_docs, clippy::missing_errors_doc)]
 
 pub mod calibrate;
 pub mod claims;

@@ -42,8 +42,11 @@ use std::sync::Mutex;
 /// One claim's result at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClaimResult {
+    /// Whether the claim holds at the point.
     pub pass: bool,
+    /// How far it is from holding (0 when it holds; see [`crate::claims::check`]).
     pub distance: f64,
+    /// The statistic the claim tests (NaN when it could not be measured).
     pub value: f64,
 }
 
@@ -54,7 +57,10 @@ pub enum Need {
     All,
     /// Only whether it outranks a set that failed `failed` claims (fully
     /// evaluated): the evaluation may stop once it has failed more.
-    Outrank { failed: usize },
+    Outrank {
+        /// The claims the other set failed.
+        failed: usize,
+    },
 }
 
 impl Need {
@@ -181,9 +187,13 @@ impl Record {
 /// An evaluation as the search made it: its batch, its place in the batch, its phase.
 #[derive(Debug, Clone)]
 pub struct Entry {
+    /// The batch the evaluation was made in, from 0.
     pub batch: usize,
+    /// Its place in that batch, from 0.
     pub order: usize,
+    /// The part of the search it belongs to.
     pub phase: Phase,
+    /// What it gave.
     pub record: Record,
 }
 
@@ -193,7 +203,7 @@ fn key(u: &[f64]) -> Vec<u64> {
 }
 
 /// Called after each evaluation with it and the number done so far (a progress bar).
-pub type OnDone<'a> = Box<dyn Fn(&Entry, usize) + Sync + 'a>;
+pub(crate) type OnDone<'a> = Box<dyn Fn(&Entry, usize) + Sync + 'a>;
 
 /// A set's score as the search sees it, with what ranks it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -219,10 +229,15 @@ impl Scored {
 
 /// Everything an evaluation needs, and the log.
 pub struct Evaluator<'a> {
+    /// The free dimensions, which map unit-cube points to parameter sets.
     pub space: &'a Space,
+    /// The parameter set the free dimensions are set on.
     pub base: &'a Params,
+    /// The claims judged at every point.
     pub set: &'a ClaimSet,
+    /// The runs' profile.
     pub profile: Profile,
+    /// How many evaluations the search may make.
     pub budget: usize,
     /// Whether a question that needs less than every claim may stop an evaluation
     /// early (off: every evaluation is whole).
@@ -242,15 +257,23 @@ pub struct Evaluator<'a> {
 #[derive(Debug, thiserror::Error)]
 #[error("{path}: line {line} is not an evaluation of this search")]
 pub struct BadCheckpoint {
+    /// The checkpoint file, as named.
     pub path: String,
+    /// The first line that is not an evaluation, from 1.
     pub line: usize,
 }
 
 /// The size cap of a checkpoint read back: 1 GiB.
-pub const CHECKPOINT_CAP_BYTES: u64 = 1 << 30;
+pub(crate) const CHECKPOINT_CAP_BYTES: u64 = 1 << 30;
 
 /// The records of a checkpoint; a last line cut short (the search was killed while
 /// writing it) is dropped.
+/// # Errors
+///
+/// A line other than the last that is not an evaluation of a search of `dims`
+/// dimensions and `claims` claims. A checkpoint that cannot be read at all is
+/// taken as empty.
+///
 pub fn read_checkpoint(
     path: &Path,
     dims: usize,
@@ -314,7 +337,7 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Start the next batch, in `phase`.
-    pub fn next_batch(&self, phase: Phase) {
+    pub(crate) fn next_batch(&self, phase: Phase) {
         self.batch.fetch_add(1, Ordering::SeqCst);
         *self.phase.lock().unwrap() = phase;
     }
@@ -349,7 +372,7 @@ impl<'a> Evaluator<'a> {
     }
 
     /// The score at `u` as far as `need` asks (every claim when pruning is off).
-    pub fn score_for(&self, u: &[f64], order: usize, need: Need) -> Scored {
+    pub(crate) fn score_for(&self, u: &[f64], order: usize, need: Need) -> Scored {
         let need = if self.prune { need } else { Need::All };
         let k = key(u);
         let seen = {
@@ -423,7 +446,7 @@ impl<'a> Evaluator<'a> {
 /// once), or stage by stage until the set has failed more claims than `need` allows
 /// ([`claims::evaluate_until`]). A set that cannot be evaluated fails every claim at
 /// [`MAX_DISTANCE`]. What is judged is judged the same either way.
-pub fn evaluate_point(
+pub(crate) fn evaluate_point(
     space: &Space,
     base: &Params,
     set: &ClaimSet,

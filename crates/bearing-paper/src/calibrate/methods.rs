@@ -35,13 +35,18 @@ use rayon::prelude::*;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
+    /// CMA-ES (the `cmaes` crate).
     Cmaes,
+    /// The scrambled Sobol design continued: no refinement.
     Sobol,
+    /// Particle swarm (argmin).
     Pso,
+    /// Nelder-Mead (argmin), from the best design points.
     NelderMead,
 }
 
 impl Method {
+    /// Every method, in the order the command line lists them.
     pub const ALL: [Method; 4] = [
         Method::Cmaes,
         Method::Sobol,
@@ -49,6 +54,7 @@ impl Method {
         Method::NelderMead,
     ];
 
+    /// The method's name on the command line and in `search.json`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Cmaes => "cmaes",
@@ -72,7 +78,7 @@ impl std::str::FromStr for Method {
 }
 
 /// Point `i` of the scrambled Sobol sequence in `dims` dimensions.
-pub fn sobol_point(i: usize, dims: usize, seed: u32) -> Vec<f64> {
+pub(crate) fn sobol_point(i: usize, dims: usize, seed: u32) -> Vec<f64> {
     (0..dims)
         .map(|d| f64::from(sobol_burley::sample(i as u32, d as u32, seed)))
         .collect()
@@ -156,7 +162,7 @@ fn sobol_continued(ev: &Evaluator, dims: usize, design_n: usize, seed: u32) {
 }
 
 /// CMA-ES population for `dims` dimensions (the usual 4 + 3 ln n).
-pub fn cmaes_population(dims: usize) -> usize {
+pub(crate) fn cmaes_population(dims: usize) -> usize {
     4 + (3.0 * (dims as f64).ln()).floor() as usize
 }
 

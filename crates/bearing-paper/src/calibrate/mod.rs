@@ -81,11 +81,14 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Phase {
+    /// The space-filling design (scrambled Sobol points).
     Design,
+    /// The refinement by the search's [`methods::Method`].
     Refine,
 }
 
 impl Phase {
+    /// The phase's name in the checkpoint and the outputs.
     pub fn name(self) -> &'static str {
         match self {
             Phase::Design => "design",
@@ -97,18 +100,27 @@ impl Phase {
 /// What identifies a search: a resumed search must give the same.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Search {
+    /// The free dimensions.
     pub space: Space,
+    /// The ids of the claims judged, in file order.
     pub claims: Vec<String>,
+    /// The seed of the Sobol scrambling and of the refinement.
     pub seed: u32,
+    /// How many evaluations the search may make.
     pub budget: usize,
+    /// How many of them the design takes.
     pub design: usize,
+    /// The refinement method.
     pub method: Method,
+    /// The runs' profile.
     pub profile: Profile,
+    /// The parameter set the free dimensions are set on.
     pub params: Params,
 }
 
 /// The files of a search in DIR.
 pub const CHECKPOINT: &str = "checkpoint.log";
+/// The file in DIR that identifies the search (a resume must give the same).
 pub const SEARCH_JSON: &str = "search.json";
 
 /// Bad input to a search (exit code 2). Its messages name the fields (`budget`,
@@ -221,12 +233,19 @@ impl From<evaluator::BadCheckpoint> for CalibrateError {
 }
 
 /// The identity of `search` as JSON (what `search.json` holds under "search").
-pub fn identity_json(search: &Search) -> serde_json::Value {
+pub(crate) fn identity_json(search: &Search) -> serde_json::Value {
     serde_json::to_value(search).expect("a search serialises")
 }
 
 /// Check DIR before any work: a fresh search needs a DIR without a search, a resume
 /// one with the same search. Returns the records of the checkpoint to answer from.
+/// # Errors
+///
+/// A fresh search in a DIR that holds one ([`CalibrateError::Exists`]); a resume
+/// with no `search.json` in DIR ([`CalibrateError::NothingToResume`]), or with a
+/// different search there ([`CalibrateError::Different`]), or with a checkpoint
+/// that cannot be read back ([`CalibrateError::Checkpoint`]).
+///
 pub fn prepare(
     dir: &Path,
     search: &Search,
@@ -282,7 +301,10 @@ pub fn default_design(budget: usize) -> usize {
 
 /// What a finished (or stopped) search gives.
 pub struct Finished {
+    /// Every evaluation of the search (those answered from the checkpoint too), in
+    /// the order the search made them.
     pub entries: Vec<Entry>,
+    /// Whether the search stopped before its budget (a signal, or `stop_after`).
     pub interrupted: bool,
     /// Evaluations made by this process (not answered from the checkpoint).
     pub fresh: usize,
@@ -293,6 +315,10 @@ pub struct Finished {
 /// that cannot outrank the one it is compared with ([`evaluator`]); `stop_after`:
 /// stop after this many new evaluations (tests of a resume); `progress(entry, done)`
 /// after each evaluation.
+/// # Errors
+///
+/// DIR or its checkpoint cannot be made, opened or written.
+///
 pub fn run(
     dir: &Path,
     search: &Search,

@@ -79,7 +79,7 @@ fn value_cells(search: &Search, e: &Entry) -> Vec<String> {
         .collect()
 }
 
-pub fn evaluations_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
+pub(crate) fn evaluations_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
     let mut s = String::from("index,phase,pruned");
     for d in &search.space.dims {
         let _ = write!(s, ",{}", d.key);
@@ -128,7 +128,7 @@ fn passed(e: &Entry) -> Vec<usize> {
         .collect()
 }
 
-pub fn pareto_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
+pub(crate) fn pareto_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
     // Distinct passed sets, each with its evaluations.
     let mut groups: BTreeMap<Vec<usize>, Vec<usize>> = BTreeMap::new();
     for i in whole(entries) {
@@ -178,7 +178,7 @@ pub fn pareto_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String 
 }
 
 /// `claim,<id>...` then one row per claim: how many sets passed both.
-pub fn conflicts_csv(set: &ClaimSet, entries: &[Entry]) -> String {
+pub(crate) fn conflicts_csv(set: &ClaimSet, entries: &[Entry]) -> String {
     let n = set.claims.len();
     let mut both = vec![vec![0usize; n]; n];
     for i in whole(entries) {
@@ -241,7 +241,7 @@ fn better(entries: &[Entry], a: usize, b: usize) -> std::cmp::Ordering {
 /// A greedy cover of the groups: repeatedly the entry that passes the most groups
 /// not yet covered (ties: the better entry). Greedy is within a factor ln(groups) of
 /// the smallest cover; with ten groups it is what a reader would pick by hand.
-pub fn group_cover(set: &ClaimSet, entries: &[Entry]) -> Vec<(usize, Vec<usize>)> {
+pub(crate) fn group_cover(set: &ClaimSet, entries: &[Entry]) -> Vec<(usize, Vec<usize>)> {
     let groups = claim_groups(set);
     let passes = group_passes(&groups, entries);
     let mut covered = vec![false; groups.len()];
@@ -268,7 +268,7 @@ pub fn group_cover(set: &ClaimSet, entries: &[Entry]) -> Vec<(usize, Vec<usize>)
 }
 
 /// `groups.csv`: one row per group, then one row per set of the cover.
-pub fn groups_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
+pub(crate) fn groups_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
     let groups = claim_groups(set);
     let passes = group_passes(&groups, entries);
     let mut s = String::from("row,group,claims,evaluations_passing,index,failed,distance");
@@ -315,7 +315,7 @@ pub fn groups_csv(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String 
     s
 }
 
-pub fn best_toml(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
+pub(crate) fn best_toml(search: &Search, set: &ClaimSet, entries: &[Entry]) -> String {
     let Some(b) = best(entries) else {
         return "# no evaluation\n".into();
     };

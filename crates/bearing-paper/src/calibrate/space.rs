@@ -20,9 +20,25 @@ use std::collections::BTreeMap;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "scale", rename_all = "lowercase")]
 pub enum Scale {
-    Linear { lo: f64, hi: f64 },
-    Log { lo: f64, hi: f64 },
-    Choice { values: Vec<String> },
+    /// `lo + u (hi - lo)`.
+    Linear {
+        /// The value at u = 0, in the key's units.
+        lo: f64,
+        /// The value at u = 1, in the key's units.
+        hi: f64,
+    },
+    /// `lo (hi / lo)^u`.
+    Log {
+        /// The value at u = 0, in the key's units (> 0).
+        lo: f64,
+        /// The value at u = 1, in the key's units.
+        hi: f64,
+    },
+    /// One of `values`, the unit interval cut into as many equal parts.
+    Choice {
+        /// The choices, as given.
+        values: Vec<String>,
+    },
 }
 
 /// One free dimension: a parameter key or a reading, and its scale.
@@ -31,13 +47,16 @@ pub struct Dim {
     /// A parameter key (`damping_ns_per_m`) or `reading:regime`.
     pub key: String,
     #[serde(flatten)]
+    /// How its unit interval maps to its values.
     pub scale: Scale,
 }
 
 /// A value of one dimension at a point.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {
+    /// A number: a parameter's value in its key's units.
     Number(f64),
+    /// A choice: a parameter's text value or a reading.
     Text(String),
 }
 
@@ -51,7 +70,7 @@ impl std::fmt::Display for Value {
 }
 
 /// Prefix of the dimension keys that are readings, not parameters.
-pub const READING_PREFIX: &str = "reading:";
+pub(crate) const READING_PREFIX: &str = "reading:";
 
 /// Bad search input: which field (`free`, `reading`), what was given, why.
 /// [`SpaceError::render`] names the fields otherwise.
@@ -121,6 +140,12 @@ fn free_err(given: &str, reason: impl Into<String>) -> SpaceError {
 
 impl Dim {
     /// Parse `KEY=LO..HI`, `KEY=log:LO..HI` or `KEY=a|b|c`.
+    /// # Errors
+    ///
+    /// Text of none of these forms, bounds that are not finite numbers with
+    /// `LO < HI` (LO > 0 for `log:`), or fewer than two non-empty choices
+    /// ([`SpaceError::Free`]).
+    ///
     pub fn parse(given: &str) -> Result<Dim, SpaceError> {
         let (key, spec) = given
             .split_once('=')
@@ -196,6 +221,7 @@ impl Dim {
 /// The free dimensions and the fixed readings of a search.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Space {
+    /// The free dimensions, parameters first, then the readings with several choices.
     pub dims: Vec<Dim>,
     /// `reading` values with one choice, as given.
     pub fixed_readings: Vec<String>,
@@ -204,6 +230,12 @@ pub struct Space {
 impl Space {
     /// Parse `free` items and `reading` items, and check each against the base
     /// parameter set and the claims' runs.
+    /// # Errors
+    ///
+    /// No free parameter, a key given twice or that is not a parameter the claims'
+    /// runs can vary, or a reading that is malformed or that the claims do not take
+    /// ([`SpaceError`]).
+    ///
     pub fn parse(
         free: &[String],
         readings: &[String],
@@ -256,6 +288,10 @@ impl Space {
     }
 
     /// The parameter set and readings at the unit-cube point `u`.
+    /// # Errors
+    ///
+    /// A value the parameter table refuses for its key ([`ParamError`]).
+    ///
     pub fn at(&self, base: &Params, u: &[f64]) -> Result<(Params, Readings), ParamError> {
         let mut params = base.clone();
         let mut readings = Readings::default();
@@ -282,7 +318,7 @@ impl Space {
 
 /// Set one parameter from a search value, typed: integer parameters (`balls`)
 /// take the number rounded; a choice is read by the parameter table.
-pub fn set_param(params: &Params, key: &str, value: &Value) -> Result<Params, ParamError> {
+pub(crate) fn set_param(params: &Params, key: &str, value: &Value) -> Result<Params, ParamError> {
     let param = table::param(key).ok_or_else(|| ParamError::UnknownKey {
         key: table::echo(key),
         known: table::keys().join(", "),
@@ -337,7 +373,7 @@ fn check_key(d: &Dim, given: &str, base: &Params, set: &ClaimSet) -> Result<(), 
 }
 
 /// For each parameter key some claims run sets itself, the runs that set it.
-pub fn overridden_keys(set: &ClaimSet) -> BTreeMap<String, Vec<String>> {
+pub(crate) fn overridden_keys(set: &ClaimSet) -> BTreeMap<String, Vec<String>> {
     let mut out: BTreeMap<String, Vec<String>> = BTreeMap::new();
     for run in set.runs_needed() {
         let spec = set

@@ -37,7 +37,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
 /// The claims as committed, compiled in so that the binary runs from any directory.
-pub const CLAIMS_TOML: &str = include_str!("../../../../paper/claims.toml");
+pub(crate) const CLAIMS_TOML: &str = include_str!("../../../../paper/claims.toml");
 
 /// Largest distance one claim contributes: a claim that cannot be measured at all (no
 /// spectral line where one is asked for) counts this much, and no single far miss
@@ -61,13 +61,17 @@ pub use crate::Profile;
 #[serde(rename_all = "lowercase")]
 pub enum RegimeReading {
     #[default]
+    /// The classifier's class, as it is.
     Strict,
+    /// What the bifurcation diagram shows at the value (see the module docs).
     Visual,
 }
 
 impl RegimeReading {
+    /// Both readings, strict first.
     pub const ALL: [RegimeReading; 2] = [RegimeReading::Strict, RegimeReading::Visual];
 
+    /// The reading's name (`strict`, `visual`), as a `reading` value gives it.
     pub fn name(self) -> &'static str {
         match self {
             RegimeReading::Strict => "strict",
@@ -92,11 +96,17 @@ impl std::str::FromStr for RegimeReading {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Readings {
+    /// What "periodic", "quasi-periodic" and "chaotic" mean for a value of a sweep.
     pub regime: RegimeReading,
 }
 
 impl Readings {
     /// Apply `NAME=VALUE` (`regime=visual`), a field `reading`.
+    /// # Errors
+    ///
+    /// Text that is not `NAME=VALUE` ([`ClaimsError::ReadingSyntax`]), or a
+    /// reading or value that does not exist ([`ClaimsError::Reading`]).
+    ///
     pub fn set(&mut self, assignment: &str) -> Result<(), ClaimsError> {
         let bad = |reason: String| ClaimsError::Reading {
             given: report::shorten(assignment),
@@ -125,10 +135,12 @@ impl Readings {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Claim {
+    /// A unique id (`fig03-same-dominant`).
     pub id: String,
     /// The figure or phenomenon the claim belongs to; a group holds when all its
     /// claims hold.
     pub group: String,
+    /// Where in the paper the claim is read ("Fig. 3b", "Fig. 3b; abstract").
     pub figure: String,
     /// The claim in a few words of ours.
     pub paper: String,
@@ -139,6 +151,7 @@ pub struct Claim {
     pub assumption: Option<String>,
     /// The run that measures it (a key of `[runs]`).
     pub run: String,
+    /// How the claim is measured and judged (`[claim.check]`).
     pub check: Check,
 }
 
@@ -154,6 +167,7 @@ struct ClaimsFile {
 #[derive(Debug, Clone)]
 pub struct ClaimSet {
     runs: BTreeMap<String, toml::Table>,
+    /// The claims, in file order.
     pub claims: Vec<Claim>,
 }
 
@@ -256,6 +270,11 @@ impl ClaimSet {
 
     /// Parse and check a claims file: every claim names a run that exists, every run
     /// reads under both profiles, ids are unique, and every check is well formed.
+    /// # Errors
+    ///
+    /// Text that is not a claims file, or one that breaks a rule above
+    /// ([`ClaimsError::File`]; `origin` names it).
+    ///
     pub fn parse(text: &str, origin: &str) -> Result<ClaimSet, ClaimsError> {
         let file_err = |message: String| ClaimsError::File {
             origin: origin.to_string(),
@@ -311,6 +330,10 @@ impl ClaimSet {
     }
 
     /// Only the claims with these ids (all when `ids` is empty), in file order.
+    /// # Errors
+    ///
+    /// An id that names no claim ([`ClaimsError::UnknownClaim`]).
+    ///
     pub fn select(&self, ids: &[String]) -> Result<ClaimSet, ClaimsError> {
         for id in ids {
             if !self.claims.iter().any(|c| &c.id == id) {
@@ -338,6 +361,11 @@ impl ClaimSet {
     }
 
     /// The run `name` under `profile`: the shared keys, then the profile's table.
+    /// # Errors
+    ///
+    /// No run `name` ([`ClaimsError::Run`]), or a run whose table does not read
+    /// under `profile` ([`ClaimsError::File`]).
+    ///
     pub fn run_spec(&self, name: &str, profile: Profile) -> Result<RunSpec, ClaimsError> {
         let table = self.runs.get(name).ok_or_else(|| ClaimsError::Run {
             run: name.to_string(),
@@ -374,42 +402,56 @@ impl ClaimSet {
 /// One claim, judged.
 #[derive(Debug, Clone, Serialize)]
 pub struct Judged {
+    /// The claim's [`Claim::id`].
     pub id: String,
+    /// Its [`Claim::group`].
     pub group: String,
+    /// Its [`Claim::figure`].
     pub figure: String,
+    /// Its [`Claim::paper`].
     pub paper: String,
+    /// Its [`Claim::quote`].
     pub quote: String,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Its [`Claim::assumption`].
     pub assumption: Option<String>,
+    /// Its [`Claim::run`].
     pub run: String,
+    /// The name of its check's statistic (its `measure` in `[claim.check]`).
     pub measure: &'static str,
     /// The regime reading the verdict used: `strict` for a point's class, the
     /// evaluation's for a sweep's classes, none for a spectrum or a response.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub regime_reading: Option<RegimeReading>,
     #[serde(flatten)]
+    /// What was measured, and the verdict.
     pub outcome: Outcome,
 }
 
 /// A whole evaluation: every selected claim judged, with what it was judged under.
 #[derive(Debug, Clone, Serialize)]
 pub struct Evaluation {
+    /// The profile the runs were made under.
     pub profile: Profile,
+    /// The readings the claims were judged under.
     pub readings: Readings,
+    /// Every claim judged, in the set's order.
     pub claims: Vec<Judged>,
 }
 
 impl Evaluation {
+    /// How many claims hold.
     pub fn passed(&self) -> usize {
         self.claims.iter().filter(|c| c.outcome.pass).count()
     }
 
+    /// How many claims fail.
     pub fn failed(&self) -> usize {
         self.claims.len() - self.passed()
     }
 
     /// Summed distance of all claims (0 when all hold).
-    pub fn total_distance(&self) -> f64 {
+    pub(crate) fn total_distance(&self) -> f64 {
         self.claims.iter().map(|c| c.outcome.distance).sum()
     }
 
@@ -425,7 +467,7 @@ impl Evaluation {
         out
     }
 
-    pub fn groups_passed(&self) -> usize {
+    pub(crate) fn groups_passed(&self) -> usize {
         self.groups().iter().filter(|(_, ok)| *ok).count()
     }
 }
@@ -435,6 +477,11 @@ pub type Outputs = BTreeMap<String, RunOutput>;
 
 /// Make every run the claims of `set` need, once each and in parallel. The outputs
 /// depend only on the inputs, never on the thread count.
+/// # Errors
+///
+/// A run whose table does not read ([`ClaimSet::run_spec`]), whose parameter
+/// set is not valid ([`ClaimsError::Param`]), or which fails ([`ClaimsError::Run`]).
+///
 pub fn run_all(set: &ClaimSet, params: &Params, profile: Profile) -> Result<Outputs, ClaimsError> {
     let names = set.runs_needed();
     let outputs: Vec<(String, RunOutput)> = names
@@ -488,6 +535,10 @@ pub fn judge_all(
 /// name). A run that spreads over the threads itself (a sweep) is a stage of its
 /// own; the runs that do not (points, comparisons) and come next to each other in
 /// that order make one stage, run in parallel.
+/// # Errors
+///
+/// A run the claims need that does not read ([`ClaimSet::run_spec`]).
+///
 pub fn stages(
     set: &ClaimSet,
     params: &Params,
@@ -520,9 +571,11 @@ pub fn stages(
 /// the evaluation stopped before the claim's runs were made.
 #[derive(Debug, Clone)]
 pub struct Partial {
+    /// Every claim of the set in its order; `None` where its runs were not made.
     pub claims: Vec<Option<Judged>>,
     /// Stages made, of how many ([`stages`]).
     pub stages_run: usize,
+    /// How many stages there are.
     pub stages: usize,
 }
 
@@ -583,6 +636,10 @@ pub fn evaluate_until(
 
 /// Evaluate every claim of `set` with `params`: each needed run once (in parallel),
 /// then each claim. The result depends only on the inputs, never on the thread count.
+/// # Errors
+///
+/// As [`run_all`].
+///
 pub fn evaluate(
     set: &ClaimSet,
     params: &Params,

@@ -200,11 +200,13 @@ pub fn sets_table(columns: &[(&str, serde_json::Value)]) -> String {
 
 /// Markers around the generated sets table in `paper/CALIBRATION.md`.
 pub const SETS_BEGIN: &str = "<!-- sets table: generated from paper/claims.json and paper/sets/*.claims.json; do not edit -->";
+/// The marker after the generated sets table ([`SETS_BEGIN`] is the one before).
 pub const SETS_END: &str = "<!-- end of sets table -->";
 
 /// Markers around the generated table in `paper/REPRODUCTION.md`.
 pub const TABLE_BEGIN: &str =
     "<!-- claims table: generated from paper/claims.json; do not edit -->";
+/// The marker after the generated claims table ([`TABLE_BEGIN`] is the one before).
 pub const TABLE_END: &str = "<!-- end of claims table -->";
 
 /// `report` with the text between the markers replaced by `table`; `None` when the
@@ -223,11 +225,13 @@ pub fn replace_between(text: &str, begin: &str, end: &str, table: &str) -> Optio
 /// Markers around the generated verdict in `paper/REPRODUCTION.md`.
 pub const VERDICT_BEGIN: &str =
     "<!-- verdict: generated from paper/claims.json and paper/sets/*.claims.json; do not edit -->";
+/// The marker after the generated verdict ([`VERDICT_BEGIN`] is the one before).
 pub const VERDICT_END: &str = "<!-- end of verdict -->";
 
 /// Markers around the generated model facts in `paper/REPRODUCTION.md`.
 pub const FACTS_BEGIN: &str =
     "<!-- model facts: generated from paper/params.toml and paper/sets/*.toml; do not edit -->";
+/// The marker after the generated model facts ([`FACTS_BEGIN`] is the one before).
 pub const FACTS_END: &str = "<!-- end of model facts -->";
 
 fn claims_of(e: &serde_json::Value) -> impl Iterator<Item = &serde_json::Value> {

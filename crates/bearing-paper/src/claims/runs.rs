@@ -18,8 +18,11 @@ use serde::Deserialize;
 /// Which kind of run a check reads (and a claim's run is).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RunKind {
+    /// A steady run at one speed.
     Point,
+    /// The steady runs of both contact models at one speed.
     Compare,
+    /// A sweep of one parameter.
     Sweep,
 }
 
@@ -27,11 +30,16 @@ pub enum RunKind {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PointRun {
+    /// The rotor speed, rpm.
     pub speed_rpm: f64,
+    /// Time dropped from the static rest position, s.
     pub transient_s: f64,
+    /// The steady-state window sampled, s.
     pub duration_s: f64,
+    /// The uniform sampling rate of the window, Hz.
     pub sample_rate_hz: f64,
     #[serde(default = "default_section_samples")]
+    /// Poincaré section points kept.
     pub section_samples: usize,
     /// Overrides of the parameter set for this run only.
     #[serde(default)]
@@ -46,33 +54,49 @@ fn default_section_samples() -> usize {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepRun {
+    /// The swept parameter's key (`speed_rpm`).
     pub parameter: String,
+    /// The first value, in the parameter's units.
     pub from: f64,
+    /// The last value, in the parameter's units.
     pub to: f64,
+    /// The step between values, in the parameter's units.
     pub step: f64,
+    /// The direction: `up`, `down` or `both`.
     pub direction: String,
+    /// Time dropped at each value before sampling, s.
     pub transient_s: f64,
+    /// Poincaré samples per value.
     pub samples: usize,
     #[serde(default)]
+    /// Overrides of the parameter set for this run only.
     pub set: Vec<String>,
 }
 
 /// A run's spec for one profile.
 #[derive(Debug, Clone)]
 pub enum RunSpec {
+    /// A `point` run.
     Point(PointRun),
+    /// A `compare` run.
     Compare(PointRun),
+    /// A `sweep` run.
     Sweep(SweepRun),
 }
 
 /// What a run produced.
 #[derive(Debug, Clone)]
 pub enum RunOutput {
+    /// The steady run of a `point`.
     Point(Box<SteadyRun>),
+    /// The steady runs of a `compare`.
     Compare {
+        /// With the improved contact model.
         improved: Box<SteadyRun>,
+        /// With the traditional one.
         traditional: Box<SteadyRun>,
     },
+    /// The sweep of a `sweep`.
     Sweep(Box<SweepResult>),
 }
 
@@ -87,7 +111,7 @@ impl RunSpec {
     }
 
     /// Read a merged `[runs.NAME]` table; `kind` selects the variant.
-    pub fn from_table(mut table: toml::Table) -> Result<RunSpec, String> {
+    pub(crate) fn from_table(mut table: toml::Table) -> Result<RunSpec, String> {
         let kind = match table.remove("kind") {
             Some(toml::Value::String(s)) => s,
             Some(other) => return Err(format!("`kind` = {other}: must be a string")),
@@ -116,7 +140,7 @@ impl RunSpec {
     /// The parameter keys the run sets itself, whatever the parameter set says: the
     /// speed of a point, the model of a compare run, the swept parameter, and the
     /// run's own `set`.
-    pub fn overridden_keys(&self) -> Vec<String> {
+    pub(crate) fn overridden_keys(&self) -> Vec<String> {
         let (own, sets): (Vec<&str>, &[String]) = match self {
             RunSpec::Point(p) => (vec!["speed_rpm"], &p.set),
             RunSpec::Compare(p) => (vec!["speed_rpm", "model"], &p.set),
@@ -169,11 +193,16 @@ impl RunSpec {
 
     /// Whether the run spreads its own work over the threads (a sweep runs its
     /// blocks in parallel); a point or a comparison runs on one thread (two).
-    pub fn parallel_within(&self) -> bool {
+    pub(crate) fn parallel_within(&self) -> bool {
         matches!(self, RunSpec::Sweep(_))
     }
 
     /// Make the run with `params` (and the run's own `set`).
+    /// # Errors
+    ///
+    /// A parameter set that is not valid with the run's overrides
+    /// ([`ClaimsError::Param`]), or a run that fails ([`ClaimsError::Run`]).
+    ///
     pub fn execute(&self, name: &str, params: &Params) -> Result<RunOutput, ClaimsError> {
         let param_err = |source| ClaimsError::Param {
             run: name.to_string(),

@@ -12,7 +12,7 @@ use serde::Deserialize;
 use serde_json::json;
 
 /// The committed conflict matrix, compiled in like the specs.
-pub const CONFLICTS_CSV: &str = include_str!("../../../../paper/calibration/conflicts.csv");
+pub(crate) const CONFLICTS_CSV: &str = include_str!("../../../../paper/calibration/conflicts.csv");
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

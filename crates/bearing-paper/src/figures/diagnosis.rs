@@ -14,7 +14,7 @@ use serde_json::json;
 
 /// The committed per-run results of the diagnosis benchmark
 /// (`examples/diagnosis_bench.rs`), compiled in like the specs.
-pub const BENCH_CSV: &str = include_str!("../../../../figures/data/fig27-bench.csv");
+pub(crate) const BENCH_CSV: &str = include_str!("../../../../figures/data/fig27-bench.csv");
 
 /// The spec of fig26.
 #[derive(Debug, Deserialize)]
@@ -35,6 +35,11 @@ struct BenchSpec {
 
 /// fig26: the kurtogram of a spalled bearing's acceleration, as `bearing envelope
 /// --kurtogram` draws it, with the band the diagnosis uses.
+/// # Errors
+///
+/// Its spec or parameter set does not read, the run fails, or the drawing
+/// fails ([`FigureError`]).
+///
 pub fn fig26(ctx: &Ctx) -> Result<Rendered> {
     let spec: KurtogramSpec = ctx.spec()?;
     let params = ctx.params_with(&spec.set)?;
@@ -88,6 +93,11 @@ pub fn fig26(ctx: &Ctx) -> Result<Rendered> {
 const KINDS: [&str; 5] = ["none", "outer", "inner", "ball", "undecided"];
 
 /// The confusion matrix of the benchmark's CSV: `m[true][called]`.
+/// # Errors
+///
+/// An empty CSV, one without the `kind` and `called` columns, or a row whose
+/// kinds are not ones of the matrix ([`DataError`]).
+///
 pub fn confusion(csv: &str) -> Result<[[usize; 5]; 4]> {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines
@@ -122,6 +132,11 @@ pub fn confusion(csv: &str) -> Result<[[usize; 5]; 4]> {
 }
 
 /// fig27: the confusion matrix of the diagnosis benchmark.
+/// # Errors
+///
+/// Its spec does not read, the committed benchmark CSV is not one
+/// ([`confusion`]), or the drawing fails ([`FigureError`]).
+///
 pub fn fig27(ctx: &Ctx) -> Result<Rendered> {
     let spec: BenchSpec = ctx.spec()?;
     let m = confusion(BENCH_CSV)?;
@@ -304,7 +319,7 @@ fn kurtogram_svg_result(k: &Kurtogram, title: &str) -> Result<String> {
 }
 
 /// The kurtogram as CSV: level, band, kurtosis.
-pub fn kurtogram_csv(k: &Kurtogram) -> String {
+pub(crate) fn kurtogram_csv(k: &Kurtogram) -> String {
     let mut s = String::from("level,band_lo_hz,band_hi_hz,kurtosis\n");
     for c in k.levels.iter().flatten() {
         s += &format!(

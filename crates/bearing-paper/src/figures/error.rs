@@ -331,7 +331,7 @@ pub fn chain(e: &(dyn Error + 'static)) -> String {
 }
 
 /// plotters' errors carry the backend's error type; keep their debug text.
-pub fn plot_err<E: std::fmt::Debug>(e: E) -> FigureError {
+pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> FigureError {
     FigureError::Drawing(format!("{e:?}"))
 }
 

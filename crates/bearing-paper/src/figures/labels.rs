@@ -11,13 +11,13 @@
 //! left out (its marker stays): the weaker line yields, and nothing overlaps.
 
 /// Height of a label row, px (a small label with its subscripts).
-pub const ROW_PX: i32 = 18;
+pub(crate) const ROW_PX: i32 = 18;
 /// Centre of a label straight above its marker, above the marker's centre, px.
-pub const RISE_PX: i32 = 14;
+pub(crate) const RISE_PX: i32 = 14;
 /// Clearance kept between a label and anything else, px.
-pub const GAP_PX: i32 = 4;
+pub(crate) const GAP_PX: i32 = 4;
 /// Radius of a marker, px.
-pub const MARKER_PX: i32 = 3;
+pub(crate) const MARKER_PX: i32 = 3;
 /// A label farther than this from its marker gets a leader line, px.
 pub const LEADER_MIN_PX: i32 = 8;
 /// Rows tried above a marker.
@@ -55,7 +55,7 @@ impl Rect {
 
     /// Does the segment from `a` to `b` pass through the interior? Sampled at every
     /// pixel of its length: exact enough for boxes at least a pixel wide.
-    pub fn crossed_by(&self, (a, b): Segment) -> bool {
+    pub(crate) fn crossed_by(&self, (a, b): Segment) -> bool {
         let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
         let n = dx.abs().max(dy.abs()).ceil().max(1.0) as i32;
         (0..=n).any(|k| {
@@ -70,7 +70,7 @@ impl Rect {
 }
 
 /// A straight line between two pixels.
-pub type Segment = ((i32, i32), (i32, i32));
+pub(crate) type Segment = ((i32, i32), (i32, i32));
 
 /// Where a label went: its centre, its box, and its leader line if it has one.
 #[derive(Clone, Copy, Debug, PartialEq)]

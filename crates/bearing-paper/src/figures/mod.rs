@@ -10,42 +10,42 @@
 //!
 //! All three are deterministic (no time, no path, no machine in them): the same spec
 //! and program give them byte for byte. Wall times, thread counts, the host and the
-//! git revision go to the run log beside them instead ([`record`]).
+//! git revision go to the run log beside them instead (`record`).
 //!
 //! | id | paper | generator |
 //! |---|---|---|
-//! | fig01, fig02 | Figs. 1-2 | [`schematic`] |
-//! | fig03, fig05-fig10 | Figs. 3, 5-10 | [`response`] |
-//! | fig04, fig11-fig13 | Figs. 4, 11-13 | [`bifurcation`] |
-//! | fig14-fig19 | beyond the paper | [`bifurcation`] |
-//! | fig20 | beyond the paper: the calibration's conflict matrix | [`conflicts`] |
-//! | fig21-fig23 | beyond the paper: localized defects, envelope analysis | [`defects`] |
-//! | fig24 | beyond the paper: the paper-profile regime map (committed data) | [`bifurcation`] |
-//! | fig25 | beyond the paper: the Campbell diagram (modes against speed) | [`campbell`] |
+//! | fig01, fig02 | Figs. 1-2 | `schematic` |
+//! | fig03, fig05-fig10 | Figs. 3, 5-10 | `response` |
+//! | fig04, fig11-fig13 | Figs. 4, 11-13 | `bifurcation` |
+//! | fig14-fig19 | beyond the paper | `bifurcation` |
+//! | fig20 | beyond the paper: the calibration's conflict matrix | `conflicts` |
+//! | fig21-fig23 | beyond the paper: localized defects, envelope analysis | `defects` |
+//! | fig24 | beyond the paper: the paper-profile regime map (committed data) | `bifurcation` |
+//! | fig25 | beyond the paper: the Campbell diagram (modes against speed) | `campbell` |
 //! | fig26, fig27 | beyond the paper: the kurtogram, the diagnosis benchmark's confusion matrix (committed runs) | [`diagnosis`] |
 //!
-//! The generators draw what [`crate::analysis`] measured; the drawing kits are
-//! [`render`] (canvas, font, text with subscripts, palette), [`plot`] (charts: axes,
-//! lines, labelled peaks, S/U shading, legends) and [`sheet`] (the schematics'
+//! The generators draw what `bearing_core::dynamics` measured; the drawing kits are
+//! `render` (canvas, font, text with subscripts, palette), `plot` (charts: axes,
+//! lines, labelled peaks, S/U shading, legends) and `sheet` (the schematics'
 //! model-coordinate drawing).
 
-pub mod bifurcation;
-pub mod campbell;
-pub mod classes;
-pub mod conflicts;
-pub mod defects;
+pub(crate) mod bifurcation;
+pub(crate) mod campbell;
+pub(crate) mod classes;
+pub(crate) mod conflicts;
+pub(crate) mod defects;
 pub mod diagnosis;
-pub mod error;
-pub mod labels;
-pub mod plot;
-pub mod plot_error;
-pub mod record;
-pub mod render;
-pub mod response;
-pub mod schematic;
-pub mod sections;
-pub mod sheet;
-pub mod spec;
+pub(crate) mod error;
+pub(crate) mod labels;
+pub(crate) mod plot;
+pub(crate) mod plot_error;
+pub(crate) mod record;
+pub(crate) mod render;
+pub(crate) mod response;
+pub(crate) mod schematic;
+pub(crate) mod sections;
+pub(crate) mod sheet;
+pub(crate) mod spec;
 pub mod user;
 
 pub use error::{chain, DataError, FigureError, Result};
@@ -65,6 +65,7 @@ pub use crate::Profile;
 /// What `bearing figures` was asked to do.
 #[derive(Debug, Clone)]
 pub struct Options {
+    /// How long and fine the runs are.
     pub profile: Profile,
     /// Figure ids to make (`fig04`, ...); empty means all.
     pub only: Vec<String>,
@@ -85,10 +86,18 @@ impl Default for Options {
 /// One figure: its stable id, the paper's figure it reproduces, and its generator.
 #[derive(Clone, Copy)]
 pub struct Figure {
+    /// The figure's stable id (`fig04`): its files' stem and its key in
+    /// `figures/specs.toml`.
     pub id: &'static str,
     /// "Fig. 4", or "beyond the paper".
     pub paper: &'static str,
+    /// # Errors
+    ///
+    /// An empty CSV, one without the `kind` and `called` columns, or a row whose
+    /// kinds are not ones of the matrix ([`DataError`]).
+    ///
     pub title: &'static str,
+    /// Draws it.
     pub generate: fn(&Ctx) -> Result<Rendered>,
 }
 
@@ -100,7 +109,9 @@ impl fmt::Debug for Figure {
 
 /// What a generator is given: its merged spec, the parameter set, and a progress hook.
 pub struct Ctx<'a> {
+    /// The figure's id.
     pub id: &'static str,
+    /// The runs' profile.
     pub profile: Profile,
     /// The figure's entry in `figures/specs.toml`, profile merged.
     pub table: toml::Table,
@@ -112,6 +123,10 @@ pub struct Ctx<'a> {
 
 impl Ctx<'_> {
     /// The merged spec as the generator's typed struct.
+    /// # Errors
+    ///
+    /// A field missing, of the wrong type or not known ([`FigureError`]).
+    ///
     pub fn spec<T: serde::de::DeserializeOwned>(&self) -> Result<T> {
         spec::typed(self.id, self.profile, &self.table)
     }
@@ -122,11 +137,16 @@ impl Ctx<'_> {
     }
 
     /// The progress hook, for passing on to a sweep.
-    pub fn progress_hook(&self) -> &(dyn Fn(usize, usize) + Sync) {
+    pub(crate) fn progress_hook(&self) -> &(dyn Fn(usize, usize) + Sync) {
         self.progress
     }
 
     /// The paper's set with `KEY=VALUE` overrides.
+    /// # Errors
+    ///
+    /// An override that is not a `KEY=VALUE` the parameter table takes
+    /// ([`FigureError::Overrides`]).
+    ///
     pub fn params_with(&self, sets: &[String]) -> Result<Params> {
         self.params
             .with_overrides(sets)
@@ -140,6 +160,7 @@ impl Ctx<'_> {
 /// A generator's output: the drawing, its data, and what the provenance adds.
 #[derive(Debug, Clone, Default)]
 pub struct Rendered {
+    /// The figure, as SVG.
     pub svg: String,
     /// The plotted data; first line a header with units.
     pub csv: String,
@@ -152,17 +173,24 @@ pub struct Rendered {
 /// What [`run`] did for one figure.
 #[derive(Debug, Clone)]
 pub struct FigureReport {
+    /// The figure's id.
     pub id: &'static str,
+    /// The files written, SVG first.
     pub files: Vec<PathBuf>,
+    /// The time it took.
     pub wall: Duration,
 }
 
 /// What [`run`] did.
 #[derive(Debug, Clone)]
 pub struct Report {
+    /// The runs' profile.
     pub profile: Profile,
+    /// The output directory.
     pub out: PathBuf,
+    /// Each figure made, in the order of [`figures`].
     pub figures: Vec<FigureReport>,
+    /// The time all of it took.
     pub wall: Duration,
 }
 
@@ -382,6 +410,10 @@ pub fn select(only: &[String]) -> Result<Vec<Figure>> {
 
 /// Run one generator with the embedded specs, writing nothing. For tests and for
 /// callers that want the SVG in memory.
+/// # Errors
+///
+/// The embedded specs do not read, or the generator fails ([`FigureError`]).
+///
 pub fn render(fig: &Figure, profile: Profile) -> Result<Rendered> {
     let specs = spec::Specs::embedded()?;
     render_with(fig, profile, &specs, &|_, _| {})

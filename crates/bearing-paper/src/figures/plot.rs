@@ -11,7 +11,7 @@ use plotters::element::{DashedPathElement, IntoDynElement};
 use plotters::prelude::*;
 use plotters::style::text_anchor::HPos;
 
-pub type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
+pub(crate) type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
 pub type Chart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
@@ -25,7 +25,7 @@ pub struct Axes {
 }
 
 /// Tick label with as many decimals as the axis span needs (about 5 ticks).
-pub fn tick_label(v: f64, span: f64) -> String {
+pub(crate) fn tick_label(v: f64, span: f64) -> String {
     let step = (span / 5.0).abs().max(1e-300);
     let decimals = (-step.log10().floor()).clamp(0.0, 6.0) as usize;
     let s = format!("{:.*}", decimals, v);
@@ -50,7 +50,7 @@ pub fn chart<'a, 'b>(
 }
 
 /// [`chart`] with `extra_top` px more above the plot (for a [`legend_row`]).
-pub fn chart_with<'a, 'b>(
+pub(crate) fn chart_with<'a, 'b>(
     area: &'a Area<'b>,
     axes: &Axes,
     letter: Option<char>,
@@ -139,7 +139,7 @@ pub struct Line<'s> {
     pub label: Option<&'s str>,
 }
 
-pub fn draw_lines<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, lines: &[Line]) -> Result<()> {
+pub(crate) fn draw_lines<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, lines: &[Line]) -> Result<()> {
     let mut labelled = false;
     for l in lines {
         let style = l.color.stroke_width(l.width);
@@ -185,7 +185,7 @@ pub fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> Result<()> {
 }
 
 /// A spectral line to annotate: frequency, amplitude (plot units), label markup.
-pub struct PeakMark {
+pub(crate) struct PeakMark {
     pub freq: f64,
     pub amp: f64,
     pub label: String,
@@ -196,7 +196,7 @@ pub struct PeakMark {
 /// them; a label lifted or moved away gets a grey leader line to its marker. Labels
 /// stay inside the plot and out of `avoid` (a corner note, say); a label that finds
 /// no free spot is left out, its marker stays. Returns how many labels were drawn.
-pub fn label_peaks(
+pub(crate) fn label_peaks(
     root: &Area,
     chart: &Chart,
     peaks: &[PeakMark],
@@ -246,7 +246,12 @@ pub fn label_peaks(
 
 /// Shade S/U bands behind a bifurcation diagram (call before drawing the points)
 /// and mark each band wide enough with its letter at the top.
-pub fn shade_bands(root: &Area, chart: &mut Chart, bands: &[Band], y: (f64, f64)) -> Result<()> {
+pub(crate) fn shade_bands(
+    root: &Area,
+    chart: &mut Chart,
+    bands: &[Band],
+    y: (f64, f64),
+) -> Result<()> {
     for b in bands {
         let color = if b.stable {
             palette::STABLE_BG
@@ -304,48 +309,6 @@ pub fn dots(
         )
         .map_err(plot_err)?;
     Ok(n)
-}
-
-/// A legend drawn by hand in the top-right of the plot: swatches (filled squares or
-/// dots) with rich-text labels. For charts whose series are not plotters series.
-pub fn manual_legend(root: &Area, chart: &Chart, entries: &[(RGBColor, &str)]) -> Result<()> {
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
-    let w = entries
-        .iter()
-        .map(|(_, l)| rich_width(l, TEXT_SMALL))
-        .max()
-        .unwrap_or(0)
-        + 40;
-    let h = entries.len() as i32 * 20 + 10;
-    let x0 = xr.end - w - 8;
-    let y0 = yr.start + 8;
-    root.draw(&Rectangle::new(
-        [(x0, y0), (x0 + w, y0 + h)],
-        WHITE.mix(0.9).filled(),
-    ))
-    .map_err(plot_err)?;
-    root.draw(&Rectangle::new(
-        [(x0, y0), (x0 + w, y0 + h)],
-        palette::LIGHT_GREY.stroke_width(1),
-    ))
-    .map_err(plot_err)?;
-    for (k, (c, l)) in entries.iter().enumerate() {
-        let y = y0 + 15 + 20 * k as i32;
-        root.draw(&Rectangle::new(
-            [(x0 + 10, y - 6), (x0 + 22, y + 6)],
-            c.filled(),
-        ))
-        .map_err(plot_err)?;
-        rich_text(
-            root,
-            l,
-            (x0 + 30, y),
-            TEXT_SMALL,
-            &palette::BLACK,
-            HPos::Left,
-        )?;
-    }
-    Ok(())
 }
 
 /// Height [`legend_row`] needs above the plot.
@@ -448,7 +411,7 @@ pub fn corner_note(root: &Area, chart: &Chart, text: &str) -> Result<()> {
 }
 
 /// The box [`corner_note`] covers, to keep labels out of it.
-pub fn corner_note_rect(chart: &Chart, text: &str) -> Rect {
+pub(crate) fn corner_note_rect(chart: &Chart, text: &str) -> Rect {
     let (xr, yr) = chart.plotting_area().get_pixel_range();
     let (x, y) = (xr.start + NOTE_INSET_PX.0, yr.start + NOTE_INSET_PX.1);
     let lines: Vec<&str> = text.lines().collect();

@@ -34,12 +34,20 @@ impl fmt::Display for Kind {
 pub enum PlotError {
     /// The file is none of the kinds.
     #[error("{file}: {found}; expected {EXPECTED}")]
-    Unknown { file: String, found: String },
+    Unknown {
+        /// The file given.
+        file: String,
+        /// What its first line or keys are instead, for the message.
+        found: String,
+    },
     /// A file the kind needs is not there.
     #[error("{file} is a {kind}, drawn with {needs}; looked for {looked} beside it")]
     Missing {
+        /// The file given.
         file: String,
+        /// The kind it was recognised as.
         kind: Kind,
+        /// What draws it, for the message.
         needs: &'static str,
         /// The file looked for.
         looked: String,
@@ -48,7 +56,12 @@ pub enum PlotError {
     },
     /// A file of the right kind whose content is not as its writer writes it.
     #[error("{file}: {why}")]
-    Bad { file: String, why: String },
+    Bad {
+        /// The file given.
+        file: String,
+        /// What is wrong with it.
+        why: String,
+    },
 }
 
 /// What can be done about a file [`PlotError::Missing`] did not find.

@@ -133,7 +133,7 @@ pub fn prepare_outputs(out: &Path, figs: &[Figure]) -> Result<Vec<FigureFiles>> 
 
 /// Write `<id>.svg`, `<id>.csv`, `<id>.json` as one set; returns their paths and
 /// what goes to the run log instead.
-pub fn write_figure(
+pub(crate) fn write_figure(
     files: FigureFiles,
     fig: &Figure,
     profile: Profile,
@@ -154,7 +154,7 @@ pub fn write_figure(
 }
 
 /// One figure's entry in the run log.
-pub struct LogEntry {
+pub(crate) struct LogEntry {
     pub id: &'static str,
     pub wall: Duration,
     /// What [`split_volatile`] took out of its record.
@@ -173,7 +173,11 @@ fn host() -> String {
 
 /// Add this run's figures to the run log in `out` (entries of figures not run this
 /// time stay), written atomically. An unreadable earlier log is replaced.
-pub fn update_run_log(out: &Path, profile: Profile, entries: &[LogEntry]) -> Result<PathBuf> {
+pub(crate) fn update_run_log(
+    out: &Path,
+    profile: Profile,
+    entries: &[LogEntry],
+) -> Result<PathBuf> {
     let path = out.join(RUN_LOG);
     let mut figures =
         bearing_core::config::read::read_capped(&path, bearing_core::config::read::TEXT_CAP_BYTES)

@@ -7,7 +7,7 @@
 //! database that holds only it, so a figure looks the same on every machine and the
 //! golden images do not depend on the fonts installed.
 
-pub use super::error::plot_err;
+pub(crate) use super::error::plot_err;
 use super::{FigureError, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -18,15 +18,15 @@ use std::sync::{Arc, Once, OnceLock};
 pub static DEJAVU_SANS: &[u8] = include_bytes!("../../../../assets/DejaVuSans.ttf");
 
 /// The family name every figure asks for; mapped to [`DEJAVU_SANS`] on both sides.
-pub const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// Text sizes in px (plotters sizes; the SVG gets them divided by 1.24).
-pub const TEXT: f64 = 17.0;
-pub const TEXT_SMALL: f64 = 14.0;
-pub const TEXT_PANEL: f64 = 19.0;
+pub(crate) const TEXT: f64 = 17.0;
+pub(crate) const TEXT_SMALL: f64 = 14.0;
+pub(crate) const TEXT_PANEL: f64 = 19.0;
 
 /// Register the embedded font with plotters for every style we use. Idempotent.
-pub fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         for style in [FontStyle::Normal, FontStyle::Bold, FontStyle::Italic] {
@@ -40,19 +40,19 @@ pub fn register_font() {
 /// Colours: Okabe-Ito, distinguishable in colour-blind vision and in greyscale order.
 pub mod palette {
     use plotters::style::RGBColor;
-    pub const BLACK: RGBColor = RGBColor(0, 0, 0);
-    pub const BLUE: RGBColor = RGBColor(0, 114, 178);
-    pub const RED: RGBColor = RGBColor(213, 94, 0);
-    pub const GREEN: RGBColor = RGBColor(0, 158, 115);
-    pub const ORANGE: RGBColor = RGBColor(230, 159, 0);
-    pub const SKY: RGBColor = RGBColor(86, 180, 233);
-    pub const PURPLE: RGBColor = RGBColor(204, 121, 167);
-    pub const GREY: RGBColor = RGBColor(120, 120, 120);
-    pub const LIGHT_GREY: RGBColor = RGBColor(200, 200, 200);
+    pub(crate) const BLACK: RGBColor = RGBColor(0, 0, 0);
+    pub(crate) const BLUE: RGBColor = RGBColor(0, 114, 178);
+    pub(crate) const RED: RGBColor = RGBColor(213, 94, 0);
+    pub(crate) const GREEN: RGBColor = RGBColor(0, 158, 115);
+    pub(crate) const ORANGE: RGBColor = RGBColor(230, 159, 0);
+    pub(crate) const SKY: RGBColor = RGBColor(86, 180, 233);
+    pub(crate) const PURPLE: RGBColor = RGBColor(204, 121, 167);
+    pub(crate) const GREY: RGBColor = RGBColor(120, 120, 120);
+    pub(crate) const LIGHT_GREY: RGBColor = RGBColor(200, 200, 200);
     /// Background of stable (S) regions.
-    pub const STABLE_BG: RGBColor = RGBColor(222, 238, 250);
+    pub(crate) const STABLE_BG: RGBColor = RGBColor(222, 238, 250);
     /// Background of unstable (U) regions.
-    pub const UNSTABLE_BG: RGBColor = RGBColor(252, 226, 214);
+    pub(crate) const UNSTABLE_BG: RGBColor = RGBColor(252, 226, 214);
 }
 
 /// Draw into an SVG of `size` px and return its text. The canvas is filled white
@@ -81,16 +81,19 @@ fn font_desc(size: f64, style: FontStyle) -> FontDesc<'static> {
 }
 
 /// The axis-label style all charts use.
-pub fn label_font() -> TextStyle<'static> {
+pub(crate) fn label_font() -> TextStyle<'static> {
     font(TEXT)
 }
 
-pub fn tick_font() -> TextStyle<'static> {
+pub(crate) fn tick_font() -> TextStyle<'static> {
     font(TEXT_SMALL)
 }
 
 /// A panel letter "(a)" in the top-left corner of `area`.
-pub fn panel_letter<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, letter: char) -> Result<()> {
+pub(crate) fn panel_letter<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    letter: char,
+) -> Result<()> {
     area.draw_text(&format!("({letter})"), &font(TEXT_PANEL), (6, 4))
         .map_err(plot_err)
 }
@@ -189,7 +192,7 @@ fn draw_run<DB: DrawingBackend>(
 }
 
 /// Width in px of a label with sub/superscripts at `size`.
-pub fn rich_width(text: &str, size: f64) -> i32 {
+pub(crate) fn rich_width(text: &str, size: f64) -> i32 {
     runs(text)
         .iter()
         .map(|r| match r {
@@ -201,7 +204,7 @@ pub fn rich_width(text: &str, size: f64) -> i32 {
 
 /// Draw a label with sub/superscripts (see [`runs`]) at pixel `pos` of `area`,
 /// anchored horizontally by `h` and vertically centred.
-pub fn rich_text<DB: DrawingBackend>(
+pub(crate) fn rich_text<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
     pos: (i32, i32),
@@ -244,7 +247,7 @@ pub fn rich_text<DB: DrawingBackend>(
 
 /// Points in data space whose pixels coincide add nothing to a scatter plot but size;
 /// keep the first of each half-pixel cell, in input order (deterministic).
-pub fn dedupe_pixels(
+pub(crate) fn dedupe_pixels(
     points: impl IntoIterator<Item = (f64, f64)>,
     x_range: (f64, f64),
     y_range: (f64, f64),
@@ -268,7 +271,7 @@ pub fn dedupe_pixels(
 
 /// Axis range covering `values` with a margin of `pad` of the span on each side; a
 /// degenerate range is widened to ±1 around its value.
-pub fn padded_range(values: impl IntoIterator<Item = f64>, pad: f64) -> (f64, f64) {
+pub(crate) fn padded_range(values: impl IntoIterator<Item = f64>, pad: f64) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values {
         if v.is_finite() {
@@ -307,7 +310,7 @@ pub fn bands(values_stable: &[(f64, bool)], clamp: (f64, f64)) -> Vec<Band> {
 /// Group the sweep values (sorted increasing) into runs of equal keys `(from, to,
 /// key)`; each run extends half a step beyond its outer points, so neighbouring runs
 /// meet midway, and the outer runs reach `clamp`.
-pub fn value_runs<K: PartialEq + Copy>(
+pub(crate) fn value_runs<K: PartialEq + Copy>(
     values: &[(f64, K)],
     clamp: (f64, f64),
 ) -> Vec<(f64, f64, K)> {
@@ -350,6 +353,11 @@ fn usvg_options() -> &'static resvg::usvg::Options<'static> {
 }
 
 /// Rasterise an SVG at `scale` (1.0 = one pixel per SVG px) with the embedded font.
+/// # Errors
+///
+/// Text that is not SVG, an SVG of no size at `scale`, or a canvas that cannot
+/// be allocated ([`FigureError`]).
+///
 pub fn rasterize(svg: &str, scale: f32) -> Result<resvg::tiny_skia::Pixmap> {
     let tree = resvg::usvg::Tree::from_str(svg, usvg_options()).map_err(FigureError::ParseSvg)?;
     let size = tree
@@ -369,6 +377,10 @@ pub fn rasterize(svg: &str, scale: f32) -> Result<resvg::tiny_skia::Pixmap> {
 }
 
 /// [`rasterize`], encoded as PNG.
+/// # Errors
+///
+/// As [`rasterize`], or a PNG that cannot be encoded.
+///
 pub fn rasterize_png(svg: &str, scale: f32) -> Result<Vec<u8>> {
     rasterize(svg, scale)?
         .encode_png()

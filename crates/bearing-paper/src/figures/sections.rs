@@ -12,7 +12,10 @@ use bearing_core::model::RotorBearing;
 
 /// Section points per forcing period, and the `Bn` that makes it so; `None` when the
 /// section does not divide the forcing period (irrational `Bn`, or no rotation).
-pub fn points_per_forcing_period(params: &Params, section: SectionPeriod) -> Option<(u32, f64)> {
+pub(crate) fn points_per_forcing_period(
+    params: &Params,
+    section: SectionPeriod,
+) -> Option<(u32, f64)> {
     let model = RotorBearing::from_params(params);
     let bn = model.bearing.bn();
     rational_bn(bn)?;

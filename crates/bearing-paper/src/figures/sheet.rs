@@ -136,7 +136,7 @@ impl Sheet<'_, '_> {
 
     /// An angle from the x axis at `at`: an arc of radius `arc_px` drawn the short
     /// way, and its label at `label_px` on the bisector.
-    pub fn angle_mark(
+    pub(crate) fn angle_mark(
         &self,
         at: [f64; 2],
         (arc_px, label_px): (f64, f64),
@@ -162,7 +162,7 @@ impl Sheet<'_, '_> {
 }
 
 /// An angle in (-π, π], for arcs drawn the short way from the x axis.
-pub fn signed(a: f64) -> f64 {
+pub(crate) fn signed(a: f64) -> f64 {
     let a = a.rem_euclid(2.0 * PI);
     if a > PI {
         a - 2.0 * PI

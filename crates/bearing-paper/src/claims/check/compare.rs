@@ -11,7 +11,7 @@ use super::{pct, Check, Outcome};
 use bearing_core::dynamics::steady::SteadyRun;
 
 /// Judge a check that reads a compare run (`imp`: improved model, `trad`: traditional).
-pub fn judge_compare(check: &Check, imp: &SteadyRun, trad: &SteadyRun) -> Outcome {
+pub(crate) fn judge_compare(check: &Check, imp: &SteadyRun, trad: &SteadyRun) -> Outcome {
     let (Some(pi), Some(pt)) = (imp.peaks.first(), trad.peaks.first()) else {
         return Outcome::unmeasurable("a model shows no spectral line".into());
     };
@@ -65,14 +65,14 @@ pub fn judge_compare(check: &Check, imp: &SteadyRun, trad: &SteadyRun) -> Outcom
 }
 
 /// An angle in degrees, wrapped into `[-180, 180)`.
-pub fn wrap_degrees(d: f64) -> f64 {
+pub(crate) fn wrap_degrees(d: f64) -> f64 {
     (d + 180.0).rem_euclid(360.0) - 180.0
 }
 
 /// Phase of the steady Y at frequency `f`, rad: the argument of its Fourier
 /// coefficient over the steady window (a whole number of forcing periods, so a line
 /// of the forcing sits on it exactly). The phase of `cos(2 pi f t + phi)` is `phi`.
-pub fn phase_at(p: &SteadyRun, f: f64) -> f64 {
+pub(crate) fn phase_at(p: &SteadyRun, f: f64) -> f64 {
     let y = p.steady.y();
     let mean = y.iter().sum::<f64>() / y.len().max(1) as f64;
     let (mut re, mut im) = (0.0, 0.0);

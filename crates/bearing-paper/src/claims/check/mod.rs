@@ -71,7 +71,9 @@ impl fmt::Display for Line {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Class {
+    /// At rest ([`Regime::Equilibrium`]).
     Equilibrium,
+    /// A periodic orbit ([`Regime::Periodic`]), whatever its period.
     Periodic,
     /// The plain response to the two incommensurate forcings
     /// ([`Regime::ForcedTwoFrequency`]): what the paper, reading by eye with a
@@ -82,12 +84,14 @@ pub enum Class {
     Torus,
     /// The visual reading's band (see above); never a strict class.
     QuasiPeriodic,
+    /// Chaotic ([`Regime::Chaotic`]).
     Chaotic,
     /// The rotor left the bearing ([`Regime::Escape`]); no claim of the paper wants it.
     Escape,
 }
 
 impl Class {
+    /// A regime's class in the strict reading.
     pub fn of(r: Regime) -> Class {
         match r {
             Regime::Equilibrium => Class::Equilibrium,
@@ -107,6 +111,7 @@ impl Class {
         )
     }
 
+    /// The class's name as the claims file and the report write it.
     pub fn name(self) -> &'static str {
         match self {
             Class::Equilibrium => "equilibrium",
@@ -124,11 +129,14 @@ impl Class {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Way {
+    /// Increasing values.
     Up,
+    /// Decreasing values.
     Down,
 }
 
 impl Way {
+    /// The sweep direction this is.
     pub fn direction(self) -> Direction {
         match self {
             Way::Up => Direction::Up,
@@ -142,62 +150,118 @@ impl Way {
 #[serde(tag = "measure", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Check {
     /// The spectrum's strongest line is `line`.
-    StrongestLine { line: Line },
+    StrongestLine {
+        /// The line.
+        line: Line,
+    },
     /// The spectrum's strongest line is not `line`.
-    NotStrongestLine { line: Line },
+    NotStrongestLine {
+        /// The line.
+        line: Line,
+    },
     /// Every line reaches `min_relative` of the strongest.
-    LinesPresent { lines: Vec<Line>, min_relative: f64 },
+    LinesPresent {
+        /// The lines.
+        lines: Vec<Line>,
+        /// The least amplitude of each, as a fraction of the strongest line's.
+        min_relative: f64,
+    },
     /// The line stays below `max_relative` of the strongest.
-    LineAbsent { line: Line, max_relative: f64 },
+    LineAbsent {
+        /// The line.
+        line: Line,
+        /// The amplitude it must stay below, as a fraction of the strongest line's.
+        max_relative: f64,
+    },
     /// The line's relative amplitude grows strictly along `runs` (point runs).
-    LineGrows { line: Line, runs: Vec<String> },
+    LineGrows {
+        /// The line.
+        line: Line,
+        /// The point runs, in the order of growth.
+        runs: Vec<String>,
+    },
     /// The summed relative amplitude of the combination lines (`a f_vc + b f_r`, a
     /// and b both non-zero, among the spectrum's peaks) grows strictly along `runs`.
-    CombinationsGrow { runs: Vec<String> },
+    CombinationsGrow {
+        /// The point runs, in the order of growth.
+        runs: Vec<String>,
+    },
     /// The line's lead over the strongest other line (their amplitude ratio) falls
     /// strictly along `runs`.
-    DominanceFalls { line: Line, runs: Vec<String> },
+    DominanceFalls {
+        /// The line.
+        line: Line,
+        /// The point runs, in the order of the fall.
+        runs: Vec<String>,
+    },
     /// The strongest line is a combination `a f_vc + b f_r` with `a, b` both non-zero.
     StrongestIsCombination {},
     /// The strongest peak lies below the frequency of `line`.
-    StrongestBelow { line: Line },
+    StrongestBelow {
+        /// The line.
+        line: Line,
+    },
     /// Every peak reaching `min_relative` of the strongest is a whole multiple of
     /// `line`.
-    OnlyMultiples { line: Line, min_relative: f64 },
+    OnlyMultiples {
+        /// The fundamental.
+        line: Line,
+        /// The peaks counted: those reaching this fraction of the strongest.
+        min_relative: f64,
+    },
     /// A peak reaching `min_relative` of the strongest sits at a fraction `k / q` of
     /// f_r below f_r (`1 <= k < q <= max_denominator`): a subharmonic, the paper's
     /// "frequency division".
     FractionalLine {
+        /// The largest denominator `q`.
         max_denominator: u32,
+        /// The peaks counted: those reaching this fraction of the strongest.
         min_relative: f64,
     },
     /// A point's regime is one of `classes`.
-    Class { classes: Vec<Class> },
+    Class {
+        /// The classes allowed.
+        classes: Vec<Class>,
+    },
     /// The first value of a sweep direction whose class is not in `from_classes` lies
     /// within `tolerance` of `target`.
     FirstDeparture {
+        /// The sweep direction read.
         direction: Way,
+        /// The classes the sweep starts in.
         from_classes: Vec<Class>,
+        /// The expected value, in the swept parameter's units.
         target: f64,
+        /// The largest distance from `target` that holds, in the same units.
         tolerance: f64,
     },
     /// The first value whose class is in `classes`, and stays so for `sustain` (in
     /// the parameter's units; 0: the first such value), lies within `tolerance` of
     /// `target`.
     FirstClass {
+        /// The sweep direction read.
         direction: Way,
+        /// The classes looked for.
         classes: Vec<Class>,
+        /// The expected value, in the swept parameter's units.
         target: f64,
+        /// The largest distance from `target` that holds, in the same units.
         tolerance: f64,
         #[serde(default)]
+        /// How long the class must last, in the swept parameter's units.
         sustain: f64,
     },
     /// Of the values in `[from, to]`, at least `min_fraction` have a class in `classes`.
     Fraction {
+        /// The sweep direction read.
         direction: Way,
+        /// The first value counted, in the swept parameter's units.
         from: f64,
+        /// The last value counted, in the same units.
         to: f64,
+        /// The classes counted.
         classes: Vec<Class>,
+        /// The least fraction of the values that must have them.
         min_fraction: f64,
     },
     /// Between `min_jumps` and `max_jumps` (when given) jumps among the values in
@@ -205,49 +269,77 @@ pub enum Check {
     /// peak-to-peak Y differ by a factor `min_ratio` and by `min_step` of the
     /// direction's largest peak-to-peak Y.
     Jumps {
+        /// The sweep direction read.
         direction: Way,
+        /// The first value counted, in the swept parameter's units.
         from: f64,
+        /// The last value counted, in the same units.
         to: f64,
+        /// The fewest jumps that hold.
         min_jumps: usize,
         #[serde(default)]
+        /// The most jumps that hold, when given.
         max_jumps: Option<usize>,
+        /// The least ratio of the two peak-to-peak Y of a jump.
         min_ratio: f64,
+        /// The least change of a jump, as a fraction of the direction's largest
+        /// peak-to-peak Y.
         min_step: f64,
     },
     /// The section's spread at some value of `band` departs from the median spread
     /// of the values of `reference` outside the band by `min_deviation` of it.
     LocalFluctuation {
+        /// The sweep direction read.
         direction: Way,
+        /// The values looked in, `[from, to]`, in the swept parameter's units.
         band: [f64; 2],
+        /// The values the median spread is taken over (outside `band`), `[from, to]`.
         reference: [f64; 2],
+        /// The least departure from the median spread, as a fraction of it.
         min_deviation: f64,
     },
     /// Mean peak-to-peak Y over `band` is `min_ratio` times that over `reference`.
     ResponseRatio {
+        /// The sweep direction read.
         direction: Way,
+        /// The values of the response, `[from, to]`, in the swept parameter's units.
         band: [f64; 2],
+        /// The values it is compared with, `[from, to]`.
         reference: [f64; 2],
+        /// The least ratio of the two means.
         min_ratio: f64,
     },
     /// At least `min_windows` runs of stable values, and at most
     /// `max_stable_fraction` of the values stable.
     /// Only values from `from` on count, when it is given.
     StableWindows {
+        /// The sweep direction read.
         direction: Way,
         #[serde(default)]
+        /// The first value counted, in the swept parameter's units, when given.
         from: Option<f64>,
+        /// The fewest runs of stable values.
         min_windows: usize,
+        /// The largest fraction of the values that may be stable.
         max_stable_fraction: f64,
     },
     /// Both models' strongest lines within `tolerance_bins` bins.
-    SameDominant { tolerance_bins: f64 },
+    SameDominant {
+        /// The largest distance between the two lines, in spectrum bins.
+        tolerance_bins: f64,
+    },
     /// The phase of Y at the dominant line differs by `min_degrees` at least.
-    PhaseDifference { min_degrees: f64 },
+    PhaseDifference {
+        /// The least phase difference, degrees.
+        min_degrees: f64,
+    },
     /// The dominant line's amplitudes differ by `min_relative` at least, and by
     /// `max_relative` at most when it is given.
     AmplitudeDifference {
+        /// The least difference, as a fraction of the traditional model's amplitude.
         min_relative: f64,
         #[serde(default)]
+        /// The largest difference, as the same fraction, when given.
         max_relative: Option<f64>,
     },
 }
@@ -265,6 +357,7 @@ pub struct Outcome {
     /// The strict classes behind a regime claim, where the reading was not strict.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub strict: Option<String>,
+    /// Whether the claim holds.
     pub pass: bool,
     /// 0 when the claim holds; see the module docs.
     pub distance: f64,
@@ -292,6 +385,8 @@ impl Outcome {
         }
     }
 
+    /// The outcome of a claim that could not be measured: it fails at
+    /// [`MAX_DISTANCE`], its value NaN, `why` its measurement.
     pub fn unmeasurable(why: String) -> Outcome {
         Outcome::new(why, f64::NAN, false, MAX_DISTANCE)
     }
@@ -374,6 +469,10 @@ impl Check {
     }
 
     /// Targets and tolerances that make sense, as a message naming the key.
+    /// # Errors
+    ///
+    /// A target or tolerance out of its range, as a message naming its key.
+    ///
     pub fn validate(&self) -> Result<(), String> {
         match self {
             Check::LinesPresent {

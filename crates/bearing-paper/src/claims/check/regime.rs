@@ -26,7 +26,7 @@ use bearing_core::dynamics::classify::{
 use bearing_core::dynamics::steady::SteadyRun;
 
 /// The regime of a point against the wanted classes (see the module docs).
-pub fn class_outcome(p: &SteadyRun, classes: &[Class]) -> Outcome {
+pub(crate) fn class_outcome(p: &SteadyRun, classes: &[Class]) -> Outcome {
     let class = Class::of(p.obs.regime);
     let residual = periodicity_residual(p);
     let per_period = p.obs.lyapunov * forcing_period(p);
@@ -60,7 +60,7 @@ pub fn class_outcome(p: &SteadyRun, classes: &[Class]) -> Outcome {
 
 /// Distance of a point of class `class` (periodicity `residual`, Lyapunov exponent
 /// `per_period` per forcing period) from the class `want`.
-pub fn class_distance(want: Class, class: Class, residual: f64, per_period: f64) -> f64 {
+pub(crate) fn class_distance(want: Class, class: Class, residual: f64, per_period: f64) -> f64 {
     match (want, class) {
         (w, c) if w == c => 0.0,
         // A rotor out of its bearing is no nearer any class than another.
@@ -83,7 +83,7 @@ pub fn class_distance(want: Class, class: Class, residual: f64, per_period: f64)
 }
 
 /// How far a point's forcing-period section is from repeating (see the module docs).
-pub fn periodicity_residual(p: &SteadyRun) -> f64 {
+pub(crate) fn periodicity_residual(p: &SteadyRun) -> f64 {
     section_residual(
         &forcing_section_y(p),
         cluster_tolerance(p.obs.y_max - p.obs.y_min),
@@ -93,7 +93,7 @@ pub fn periodicity_residual(p: &SteadyRun) -> f64 {
 /// The smallest, over periods k up to [`MAX_PERIOD`] with at least two returns, of
 /// the widest spread of one phase's points of `section` over `tol`; infinite when the
 /// section is too short for any period.
-pub fn section_residual(section: &[f64], tol: f64) -> f64 {
+pub(crate) fn section_residual(section: &[f64], tol: f64) -> f64 {
     (1..=MAX_PERIOD)
         .take_while(|k| section.len() >= 2 * k)
         .map(|k| {
@@ -129,7 +129,7 @@ pub fn forcing_period(p: &SteadyRun) -> f64 {
 
 /// Y of a point's section thinned to the forcing period (every m-th VC-section point
 /// when the forcing period is m section periods).
-pub fn forcing_section_y(p: &SteadyRun) -> Vec<f64> {
+pub(crate) fn forcing_section_y(p: &SteadyRun) -> Vec<f64> {
     let ratio = forcing_period(p) / p.obs.section_period_s;
     let m = ratio.round();
     let step = if m >= 1.0 && (ratio - m).abs() < 1e-6 {

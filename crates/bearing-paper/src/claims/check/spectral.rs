@@ -21,7 +21,7 @@ use bearing_core::signal::spectrum::{Label, Peak, LABEL_TOL_BINS};
 use std::collections::BTreeMap;
 
 /// Judge a check that reads one point run.
-pub fn judge_point(check: &Check, p: &SteadyRun) -> Outcome {
+pub(crate) fn judge_point(check: &Check, p: &SteadyRun) -> Outcome {
     if let Check::Class { classes } = check {
         return regime::class_outcome(p, classes);
     }
@@ -135,7 +135,7 @@ fn strongest_is_combination(p: &SteadyRun, strongest: &Peak) -> Outcome {
 
 /// A check that reads several point runs, in order (`line_grows`,
 /// `combinations_grow`, `dominance_falls`); unmeasurable when one is missing.
-pub fn judge_points(
+pub(crate) fn judge_points(
     check: &Check,
     runs: &[String],
     outputs: &BTreeMap<String, RunOutput>,

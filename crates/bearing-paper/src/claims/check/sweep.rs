@@ -22,7 +22,7 @@ use crate::claims::{RegimeReading, VISUAL_LINE_FRACTION, VISUAL_MAX_DOTS};
 use bearing_core::dynamics::sweep::{PointResult, SweepResult};
 
 /// Judge a check that reads a sweep run.
-pub fn judge_sweep(check: &Check, s: &SweepResult, reading: RegimeReading) -> Outcome {
+pub(crate) fn judge_sweep(check: &Check, s: &SweepResult, reading: RegimeReading) -> Outcome {
     let unit = s.spec.parameter.unit();
     let seq = |way: Way| Sequence::new(s, way, reading);
     match check {
@@ -294,7 +294,7 @@ fn stable_windows(
 
 /// One direction of a sweep in sweep order, each value with its class under the
 /// reading.
-pub struct Sequence<'a> {
+pub(crate) struct Sequence<'a> {
     pub values: Vec<f64>,
     pub classes: Vec<Class>,
     points: Vec<&'a PointResult>,
@@ -336,7 +336,11 @@ impl<'a> Sequence<'a> {
 
     /// The first value (in sweep order) from which `pred` holds for every value
     /// within `sustain` of it, the sweep reaching that far.
-    pub fn first_sustained(&self, pred: impl Fn(Class) -> bool, sustain: f64) -> Option<f64> {
+    pub(crate) fn first_sustained(
+        &self,
+        pred: impl Fn(Class) -> bool,
+        sustain: f64,
+    ) -> Option<f64> {
         (0..self.values.len()).find_map(|i| {
             let v = self.values[i];
             let mut reached = sustain <= 0.0;
@@ -359,7 +363,7 @@ impl<'a> Sequence<'a> {
             .collect()
     }
 
-    pub fn classes_in(&self, from: f64, to: f64) -> Vec<Class> {
+    pub(crate) fn classes_in(&self, from: f64, to: f64) -> Vec<Class> {
         self.indices_in(from, to)
             .into_iter()
             .map(|i| self.classes[i])
@@ -385,7 +389,7 @@ impl<'a> Sequence<'a> {
     }
 
     /// Mean peak-to-peak Y of the values in `range`, m (NaN when there are none).
-    pub fn mean_ptp(&self, range: [f64; 2]) -> f64 {
+    pub(crate) fn mean_ptp(&self, range: [f64; 2]) -> f64 {
         let idx = self.indices_in(range[0], range[1]);
         idx.iter()
             .map(|&i| self.points[i].obs.y_max - self.points[i].obs.y_min)

@@ -25,8 +25,8 @@ use super::DIAGRAM_SIZE;
 
 /// The committed paper-profile map of fig24 and its provenance record (`bearing
 /// map`'s), compiled in like the specs.
-pub const FIG24_MAP_CSV: &str = include_str!("../../../../../figures/data/fig24-map.csv");
-pub const FIG24_MAP_JSON: &str = include_str!("../../../../../figures/data/fig24-map.json");
+pub(crate) const FIG24_MAP_CSV: &str = include_str!("../../../../../figures/data/fig24-map.csv");
+pub(crate) const FIG24_MAP_JSON: &str = include_str!("../../../../../figures/data/fig24-map.json");
 
 /// The index of a regime's class in [`classes::CLASSES`].
 fn class(r: &Regime) -> usize {

@@ -53,7 +53,7 @@ pub fn history(root: &Area, area: &Area, lines: &[Line], letter: char, note: &st
 }
 
 /// Lines against t (s), labelled `y_desc`, with an optional note in the corner.
-pub fn time_panel(
+pub(crate) fn time_panel(
     root: &Area,
     area: &Area,
     lines: &[Line],

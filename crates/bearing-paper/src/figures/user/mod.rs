@@ -4,10 +4,10 @@
 //!
 //! | kind | the file given | read beside it | drawn by |
 //! |---|---|---|---|
-//! | sweep | `bearing sweep --out S.csv` (`KEY,direction,sample,y_m`), its table `S-table.csv` or its record `S.json` | the table `S-table.csv` (classes; `--table`), the record `S.json` (the section) | [`super::bifurcation::sweep_svg`], as Figs. 4, 11-13 |
-//! | map | `bearing map --out M.csv` (`X,Y,class,period,...`) or its record `M.json` | | [`super::bifurcation::map_table_svg`], as fig14 |
-//! | run | `bearing simulate --out R.csv` (`t_s,u_m,v_m,...`) or its summary | the summary `R.json` (`--summary`) | [`super::response::run_svg`], the panels of Fig. 5 |
-//! | envelope | `bearing envelope --out E.csv` (`freq_hz,envelope_amplitude_...`) or its summary | the summary `E.json` (`--summary`) | [`super::defects::envelope_svg`], as fig22 |
+//! | sweep | `bearing sweep --out S.csv` (`KEY,direction,sample,y_m`), its table `S-table.csv` or its record `S.json` | the table `S-table.csv` (classes; `--table`), the record `S.json` (the section) | `bifurcation::sweep_svg`, as Figs. 4, 11-13 |
+//! | map | `bearing map --out M.csv` (`X,Y,class,period,...`) or its record `M.json` | | `bifurcation::map_table_svg`, as fig14 |
+//! | run | `bearing simulate --out R.csv` (`t_s,u_m,v_m,...`) or its summary | the summary `R.json` (`--summary`) | `response::run_svg`, the panels of Fig. 5 |
+//! | envelope | `bearing envelope --out E.csv` (`freq_hz,envelope_amplitude_...`) or its summary | the summary `E.json` (`--summary`) | `defects::envelope_svg`, as fig22 |
 //!
 //! [`locate`] reads the file and finds the others (reading only: nothing is
 //! written), so that the caller can check its output against every input before
@@ -30,7 +30,7 @@ pub use read::hermite;
 
 /// The largest file `bearing plot` reads, bytes: 512 MiB, what `bearing envelope
 /// --in` allows by default (2 000 000 rows of 256 bytes plus 1 MiB).
-pub const INPUT_CAP: u64 = 512 << 20;
+pub(crate) const INPUT_CAP: u64 = 512 << 20;
 
 pub use super::plot_error::{Kind, PlotError, Remedy, EXPECTED};
 
@@ -39,7 +39,10 @@ pub use super::plot_error::{Kind, PlotError, Remedy, EXPECTED};
 pub enum Note {
     /// No class table beside a sweep (`looked`, the file looked for): the diagram is
     /// not shaded.
-    NoClassTable { looked: String },
+    NoClassTable {
+        /// The class table looked for.
+        looked: String,
+    },
     /// No provenance record beside a sweep: the legend does not say how many dots a
     /// period-k value shows.
     NoProvenance,
@@ -72,17 +75,22 @@ pub struct Companions {
 /// A file read, and where it came from.
 #[derive(Debug, Clone)]
 pub struct Input {
+    /// The path, as given or found.
     pub path: PathBuf,
+    /// Its content.
     pub text: String,
 }
 
 /// The files of one plot, read and recognised, not yet drawn.
 #[derive(Debug, Clone)]
 pub struct Located {
+    /// What the files draw.
     pub kind: Kind,
     /// The data file (the CSV), its companions, and what is absent and why.
     pub data: Input,
+    /// A sweep's class table, when one was read.
     pub table: Option<Input>,
+    /// The JSON summary or record beside the data, when one was read.
     pub record: Option<Input>,
     /// Said on the report: a companion not found, and what that leaves out.
     pub notes: Vec<Note>,
@@ -102,6 +110,7 @@ impl Located {
 /// What [`draw`] made.
 #[derive(Debug, Clone)]
 pub struct Plotted {
+    /// The drawing, as SVG.
     pub svg: String,
     /// One line for the report: what was drawn ("13 values, classes P1, T, C").
     pub what: String,

@@ -54,7 +54,7 @@ fn first_key(text: &str) -> Result<SweepParameter, String> {
 /// A sweep's section samples: `(value, direction, Y in m)`.
 pub type Samples = Vec<(f64, Direction, f64)>;
 /// A sweep's classes: `(value, direction, class)`.
-pub type Verdicts = Vec<(f64, Direction, Regime)>;
+pub(crate) type Verdicts = Vec<(f64, Direction, Regime)>;
 
 /// `bearing sweep --out`: `(value, direction, Y in m)` of every sample.
 pub fn sweep_samples(text: &str) -> Result<(SweepParameter, Samples), String> {
@@ -86,14 +86,14 @@ pub fn sweep_table(text: &str) -> Result<(SweepParameter, Verdicts), String> {
 }
 
 /// A record's section period (`"vc"`, `"shaft"`, `"forcing"`).
-pub fn section_of(v: &Value) -> Result<SectionPeriod, String> {
+pub(crate) fn section_of(v: &Value) -> Result<SectionPeriod, String> {
     serde_json::from_value(v.clone()).map_err(|e| format!("section {v}: {e}"))
 }
 
 /// A record's parameter set. A sweep's record leaves the swept key out (it changes
 /// at every value): the keys it has are laid over the paper's set, whose value of
 /// the swept key is then a stand-in, used for nothing that depends on it.
-pub fn params_of(v: &Value) -> Result<Params, String> {
+pub(crate) fn params_of(v: &Value) -> Result<Params, String> {
     fn overlay(base: &mut Value, top: &Value) {
         match (base, top) {
             (Value::Object(b), Value::Object(t)) => {
@@ -120,7 +120,7 @@ pub fn params_of(v: &Value) -> Result<Params, String> {
 /// A run's CSV: time, X, Y, their velocities and, when written, the vertical
 /// acceleration.
 #[derive(Debug, Clone, Default)]
-pub struct RunSeries {
+pub(crate) struct RunSeries {
     pub t: Vec<f64>,
     pub u: Vec<f64>,
     pub v: Vec<f64>,
@@ -130,7 +130,7 @@ pub struct RunSeries {
 
 /// `bearing simulate --out`: `t_s,u_m,v_m,du_m_per_s,dv_m_per_s[,ddu..,ddv..]`,
 /// uniformly sampled.
-pub fn run_csv(text: &str) -> Result<RunSeries, String> {
+pub(crate) fn run_csv(text: &str) -> Result<RunSeries, String> {
     let header: Vec<&str> = text.lines().next().unwrap_or("").split(',').collect();
     let ddv_col = header.iter().position(|c| c.trim_end() == "ddv_m_per_s2");
     let mut s = RunSeries {
@@ -255,7 +255,7 @@ const MAX_NAME_ORDER: u32 = 12;
 /// `2BSF+FTF`) in the figures' spelling (`BPFI − f_r`, `2 BSF + FTF`, fig22's): the
 /// label whose ASCII form it is, written as the figures write it; a name of no
 /// label (a newer writer's) is kept as it is.
-pub fn envelope_label_markup(ascii: &str) -> String {
+pub(crate) fn envelope_label_markup(ascii: &str) -> String {
     let orders = || 1..=MAX_NAME_ORDER;
     for family in Family::ALL {
         for harmonic in orders() {
