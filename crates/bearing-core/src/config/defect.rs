@@ -121,7 +121,7 @@ impl Default for Defect {
 
 impl Defect {
     /// Whether the table is all defaults (it is then left out of a written file).
-    pub fn is_default(&self) -> bool {
+    pub(crate) fn is_default(&self) -> bool {
         *self == Defect::default()
     }
 
@@ -139,7 +139,7 @@ impl Defect {
 /// `deg / 360 · 2π`: exact at 360° (2π) and at the ball spacings of powers of two
 /// (45° is π/4), where `to_radians` may be off by an ulp and a width equal to the
 /// spacing would be refused.
-pub fn degrees_to_radians(deg: f64) -> f64 {
+pub(crate) fn degrees_to_radians(deg: f64) -> f64 {
     deg / 360.0 * (2.0 * PI)
 }
 

@@ -141,7 +141,7 @@ impl GapReading {
     }
 
     /// The model's diametral gap c per unit of `gap_um`.
-    pub fn diametral_factor(self) -> f64 {
+    pub(crate) fn diametral_factor(self) -> f64 {
         match self {
             GapReading::Diametral => 1.0,
             GapReading::Radial => 2.0,
@@ -192,7 +192,7 @@ impl AngleReading {
         }
     }
 
-    pub fn is_default(&self) -> bool {
+    pub(crate) fn is_default(&self) -> bool {
         *self == AngleReading::default()
     }
 }
@@ -239,15 +239,7 @@ impl TraditionalClearance {
         }
     }
 
-    /// The clearance subtracted, in units of the model's diametral gap c.
-    pub fn gap_fraction(self) -> f64 {
-        match self {
-            TraditionalClearance::Half => 0.5,
-            TraditionalClearance::Full => 1.0,
-        }
-    }
-
-    pub fn is_default(&self) -> bool {
+    pub(crate) fn is_default(&self) -> bool {
         *self == TraditionalClearance::default()
     }
 }
@@ -613,7 +605,7 @@ impl std::fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 /// Largest damping rate c/m the solver is asked to resolve, 1/s.
-pub const MAX_DAMPING_RATE: f64 = 1.0e6;
+pub(crate) const MAX_DAMPING_RATE: f64 = 1.0e6;
 
 /// Most characters of one line of a TOML parser message (it quotes the offending
 /// line, which may be megabytes long).
@@ -706,11 +698,6 @@ impl Params {
             }
             None => unreachable!("[bearing] always has gap_reading"),
         }
-    }
-
-    /// Apply one `KEY=VALUE` override and validate the result.
-    pub fn set_override(&self, assignment: &str) -> Result<Params, ParamError> {
-        Overrides::parse(&[assignment])?.apply(self)
     }
 
     /// Apply several overrides (`KEY=VALUE` each): all parsed, all applied, then

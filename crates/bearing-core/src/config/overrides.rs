@@ -61,7 +61,7 @@ impl Overrides {
     /// # Errors
     ///
     /// Text that is not `KEY=VALUE`, or a value that cannot be added ([`Overrides::push`]).
-    pub fn push_assignment(&mut self, assignment: &str) -> Result<(), ParamError> {
+    pub(crate) fn push_assignment(&mut self, assignment: &str) -> Result<(), ParamError> {
         let (key, value) = split_assignment(assignment)?;
         self.push(key, value, Origin::Assignment(clip(assignment)))
     }

@@ -36,7 +36,8 @@ pub enum Why {
 
 impl ReadError {
     /// Whether the file does not exist (some readers treat that as empty).
-    pub fn is_not_found(&self) -> bool {
+    #[cfg(test)]
+    pub(crate) fn is_not_found(&self) -> bool {
         matches!(
             self.why,
             Why::Io {

@@ -42,7 +42,7 @@ pub fn sweepable() -> impl Iterator<Item = &'static Param> {
 
 /// Index of `key` in [`PARAMS`], at compile time (panics in const evaluation if
 /// the key is not in the table, so a typo cannot build).
-pub const fn index_of(key: &str) -> usize {
+pub(crate) const fn index_of(key: &str) -> usize {
     let mut i = 0;
     while i < PARAMS.len() {
         if const_str_eq(PARAMS[i].key, key) {

@@ -199,7 +199,8 @@ pub const CLASS_CODES: &[(&str, &str)] = &[
 ];
 
 /// [`CLASS_CODES`] on one line: `ESC = escape / ...; E = ...`.
-pub fn class_codes_text() -> String {
+#[cfg(test)]
+pub(crate) fn class_codes_text() -> String {
     CLASS_CODES
         .iter()
         .map(|(code, what)| format!("{code} = {what}"))
@@ -245,7 +246,8 @@ pub fn poincare_period(points: &[f64], tol: f64, max_period: usize) -> Option<us
 }
 
 /// Peak-to-peak range of a signal (0 for an empty one).
-pub fn peak_to_peak(x: &[f64]) -> f64 {
+#[cfg(test)]
+pub(crate) fn peak_to_peak(x: &[f64]) -> f64 {
     if x.is_empty() {
         return 0.0;
     }
@@ -375,7 +377,7 @@ pub fn classify(e: &Evidence) -> Regime {
 /// beyond what a finite average does to an exponent that is <= 0 (at a bifurcation,
 /// where the exponent crosses 0, the estimate stays within about the threshold),
 /// yet below any real chaos of the rotor (1.4 per period at 3000 rpm).
-pub const INCONSISTENT_PER_PERIOD: f64 = 10.0 * LYAPUNOV_CHAOS_PER_PERIOD;
+pub(crate) const INCONSISTENT_PER_PERIOD: f64 = 10.0 * LYAPUNOV_CHAOS_PER_PERIOD;
 
 /// [`Inconsistency::solver_noise_ratio`] above which the exponent may be the
 /// solver's noise: the errors the step control allows, 1/100 of the shadow's
@@ -402,7 +404,7 @@ impl Inconsistency {
     pub const CODE: &'static str = "regular-but-lambda-positive";
 
     /// Whether the solver's noise may explain the exponent.
-    pub fn noise_suspected(&self) -> bool {
+    pub(crate) fn noise_suspected(&self) -> bool {
         self.solver_noise_ratio > NOISE_RATIO_SUSPECT
     }
 }

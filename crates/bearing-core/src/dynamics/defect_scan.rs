@@ -83,7 +83,7 @@ pub fn record(params: &Params, spec: &RecordSpec) -> Result<AccelerationRecord, 
 }
 
 /// The impact rate of a defect kind, Hz (`None` for no defect).
-pub fn impact_rate(kind: DefectKind, f: &CharacteristicFrequencies) -> Option<f64> {
+pub(crate) fn impact_rate(kind: DefectKind, f: &CharacteristicFrequencies) -> Option<f64> {
     match kind {
         DefectKind::None => None,
         DefectKind::Outer => Some(f.bpfo),

@@ -86,7 +86,7 @@ fn distance(lattice: &[f64], f: f64) -> f64 {
 
 /// The lattice test of `spec` for forcing frequencies `f_vc` and `f_r`, Hz (see the
 /// module docs). A spectrum without bins tests nothing: no lines, coverage 1.
-pub fn lattice_test(spec: &Spectrum, f_vc: f64, f_r: f64) -> LatticeTest {
+pub(crate) fn lattice_test(spec: &Spectrum, f_vc: f64, f_r: f64) -> LatticeTest {
     let peaks = find_peaks(spec, f_vc, f_r, usize::MAX, LATTICE_STRONG_REL);
     if spec.amp.len() < 3 || peaks.is_empty() {
         return LatticeTest {

@@ -146,7 +146,7 @@ fn contact_stiffness(m: &RotorBearing, t: f64, q: Vector2<f64>, h: f64) -> Matri
 /// stiffness, steps limited to one Hertz deflection, from the support spring's
 /// own equilibrium when that has no contact, else from the rest position of
 /// [`crate::dynamics::run::static_equilibrium`]'s start.
-pub fn averaged_equilibrium(model: &RotorBearing) -> Result<[f64; 2], ModesError> {
+pub(crate) fn averaged_equilibrium(model: &RotorBearing) -> Result<[f64; 2], ModesError> {
     let (m, times) = averaging_model(model);
     let (k, w) = (m.stiffness, m.load);
     let residual = |q: Vector2<f64>| mean_force(&m, &times, q) - k * q + Vector2::new(0.0, -w);

@@ -28,9 +28,9 @@ use std::fmt;
 use std::str::FromStr;
 
 /// Largest denominator tried by [`rational_bn`].
-pub const MAX_BN_DENOMINATOR: u32 = 64;
+pub(crate) const MAX_BN_DENOMINATOR: u32 = 64;
 /// How close `p / q` must be to `Bn` to count as equal.
-pub const BN_RATIONAL_TOL: f64 = 1e-9;
+pub(crate) const BN_RATIONAL_TOL: f64 = 1e-9;
 
 /// Which period the section is taken at.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

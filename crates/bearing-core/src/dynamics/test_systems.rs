@@ -25,7 +25,7 @@ pub fn logistic(r: f64, x0: f64, n: usize, skip: usize) -> Vec<f64> {
 
 /// The result of [`largest_lyapunov`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LyapunovEstimate {
+pub(crate) struct LyapunovEstimate {
     /// The largest exponent, 1/s.
     pub exponent: f64,
     /// Time averaged over, s.
@@ -122,7 +122,7 @@ pub struct Floquet {
 /// response at an aligned instant): the variational equations above over one
 /// forcing period at tight tolerances (rel 1e-11), independent of any tracker: no
 /// second trajectory, no renormalisation.
-pub fn rotor_floquet(m: &RotorBearing, t0: f64, y0: [f64; 4]) -> Floquet {
+pub(crate) fn rotor_floquet(m: &RotorBearing, t0: f64, y0: [f64; 4]) -> Floquet {
     let t_f = SectionPeriod::Forcing.seconds(m);
     let sc = rotor_scale(m);
     let mut abs = [0.0; 20];
@@ -168,7 +168,7 @@ pub struct Forced2 {
 
 /// The unforced part `g(x, x')` of a [`Forced2`].
 #[derive(Clone, Copy, Debug)]
-pub enum Oscillator {
+pub(crate) enum Oscillator {
     /// `x'' + 2 zeta w x' + w^2 x`: exponents `-zeta w` twice (zeta < 1).
     Linear { zeta: f64, w: f64 },
     /// `x'' - mu (1 - x^2) x' + x` (van der Pol).
@@ -217,7 +217,7 @@ impl Linearised<2> for Forced2 {
 /// [`ExponentTracker`]: a main trajectory of `sys` from `(t0, y0)` integrated here,
 /// renormalised `n_intervals` times `interval` apart, a tenth of them (at most ten)
 /// as warm-up.
-pub fn lyapunov_exponents<S: Linearised<N> + Clone, const N: usize, const M: usize>(
+pub(crate) fn lyapunov_exponents<S: Linearised<N> + Clone, const N: usize, const M: usize>(
     sys: &S,
     params: Dopri5Params<N>,
     (t0, y0): (f64, [f64; N]),

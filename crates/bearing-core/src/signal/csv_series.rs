@@ -15,7 +15,7 @@ use crate::signal::envelope::{sample_ok, MAX_ABS_SAMPLE};
 use crate::signal::{Input, ReadError};
 
 /// Largest step deviation from the mean step accepted as uniform sampling.
-pub const UNIFORM_TOL: f64 = 0.01;
+pub(crate) const UNIFORM_TOL: f64 = 0.01;
 
 /// A signal column with its time column, checked: finite samples within
 /// ±[`MAX_ABS_SAMPLE`], uniformly sampled.
@@ -154,7 +154,7 @@ pub fn read_series_at(
 }
 
 /// The sample rate of uniformly spaced times, 1 / mean step, Hz.
-pub fn uniform_rate(t: &[f64]) -> Result<f64, String> {
+pub(crate) fn uniform_rate(t: &[f64]) -> Result<f64, String> {
     if t.len() < 2 {
         return Err(format!("{} sample(s); at least 2 needed", t.len()));
     }
@@ -182,7 +182,7 @@ pub fn uniform_rate(t: &[f64]) -> Result<f64, String> {
 
 /// A CSV of numbers with a header row.
 #[derive(Debug, PartialEq)]
-pub struct CsvTable {
+pub(crate) struct CsvTable {
     pub names: Vec<String>,
     pub columns: Vec<Vec<f64>>,
     /// The line (from 1) of each data row.
@@ -284,7 +284,7 @@ impl CsvTable {
 
     /// The time column: `given`, else the first whose name states a time unit
     /// ([`time_unit`]), else the first column.
-    pub fn time_index(&self, given: Option<&str>) -> Result<usize, ReadError> {
+    pub(crate) fn time_index(&self, given: Option<&str>) -> Result<usize, ReadError> {
         if let Some(name) = given {
             return self
                 .find(name)
@@ -302,7 +302,7 @@ impl CsvTable {
 
     /// The signal column: `given` (a name, or for a headerless file its number from
     /// 1), else `ddv_m_per_s2`, else the first column that is not the time.
-    pub fn signal_index(
+    pub(crate) fn signal_index(
         &self,
         given: Option<&str>,
         time: Option<usize>,

@@ -153,7 +153,7 @@ pub const DIAGNOSIS_HARMONICS: u32 = 3;
 pub const MAX_ABS_SAMPLE: f64 = 1e100;
 
 /// Whether `x` is a sample that can be analysed: finite, within ±[`MAX_ABS_SAMPLE`].
-pub fn sample_ok(x: f64) -> bool {
+pub(crate) fn sample_ok(x: f64) -> bool {
     x.abs() <= MAX_ABS_SAMPLE
 }
 
@@ -176,7 +176,7 @@ pub const MIN_BAND_BINS: f64 = 4.0;
 /// The band must hold signal: the envelope's RMS at least this fraction of the
 /// signal's (mean removed). Below, the band holds round-off only, and no line in it
 /// is a verdict.
-pub const MIN_BAND_LEVEL: f64 = 1e-10;
+pub(crate) const MIN_BAND_LEVEL: f64 = 1e-10;
 
 /// Why an envelope analysis cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -281,7 +281,8 @@ pub fn envelope(signal: &[f64], sample_rate_hz: f64, band: Band) -> Vec<f64> {
 
 /// The amplitude spectrum of the envelope ([`amplitude_spectrum`]: mean removed,
 /// Hann window, amplitude-corrected).
-pub fn envelope_spectrum(signal: &[f64], sample_rate_hz: f64, band: Band) -> Spectrum {
+#[cfg(test)]
+pub(crate) fn envelope_spectrum(signal: &[f64], sample_rate_hz: f64, band: Band) -> Spectrum {
     amplitude_spectrum(&envelope(signal, sample_rate_hz, band), sample_rate_hz)
 }
 
@@ -518,7 +519,7 @@ impl EnvelopePeak {
 /// The strongest lines of an envelope spectrum, strongest first, at most
 /// `max_peaks`, at least `min_relative` of the largest; maxima and their refined
 /// frequencies as [`find_peaks`] finds them, named by [`label_envelope_line`].
-pub fn envelope_peaks(
+pub(crate) fn envelope_peaks(
     env: &Spectrum,
     freqs: &CharacteristicFrequencies,
     max_peaks: usize,
@@ -565,7 +566,8 @@ impl Default for Thresholds {
 }
 
 /// The margin a verdict needs by default, dB ([`Thresholds::margin_db`]).
-pub const DECISIVE_MARGIN_DB: f64 = 3.0;
+#[cfg(test)]
+pub(crate) const DECISIVE_MARGIN_DB: f64 = 3.0;
 
 /// One defect family's level in the envelope spectrum (module docs, "Diagnosis").
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -791,7 +793,8 @@ pub fn family_groups(
 }
 
 /// Every line of [`family_groups`], in one list.
-pub fn family_lines(
+#[cfg(test)]
+pub(crate) fn family_lines(
     kind: DefectKind,
     freqs: &CharacteristicFrequencies,
     tol_hz: f64,
@@ -1079,8 +1082,8 @@ pub struct EnvelopeAnalysis {
 }
 
 /// Lines reported by [`analyse`], and their floor relative to the strongest.
-pub const REPORTED_PEAKS: usize = 12;
-pub const REPORTED_MIN_RELATIVE: f64 = 0.05;
+pub(crate) const REPORTED_PEAKS: usize = 12;
+pub(crate) const REPORTED_MIN_RELATIVE: f64 = 0.05;
 
 /// The impact rates must be told apart at the record's resolution `f_s / N`
 /// ([`MIN_SEPARATION_BINS`] between any two, and between the lowest and 0 Hz), and

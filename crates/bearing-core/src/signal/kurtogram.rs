@@ -77,7 +77,7 @@ fn tree(nyquist_hz: f64, min_width_hz: f64) -> Vec<(f64, usize)> {
 
 /// Spectral kurtosis `<|c|^4> / <|c|^2>^2 - 2` of a complex envelope; `NaN` for a
 /// band that holds nothing.
-pub fn complex_kurtosis(c: &[Complex<f64>]) -> f64 {
+pub(crate) fn complex_kurtosis(c: &[Complex<f64>]) -> f64 {
     let n = c.len() as f64;
     let m2 = c.iter().map(Complex::norm_sqr).sum::<f64>() / n;
     let m4 = c.iter().map(|z| z.norm_sqr() * z.norm_sqr()).sum::<f64>() / n;

@@ -38,16 +38,16 @@ use rustfft::{num_complex::Complex, FftPlanner};
 use std::f64::consts::PI;
 
 /// Number of values of `c` whose `K_c` are medianed.
-pub const N_C: usize = 100;
+pub(crate) const N_C: usize = 100;
 /// Seed of the generator drawing `c`; fixed so that `K` is reproducible.
-pub const C_SEED: u64 = 0x0123_4567_89ab_cdef;
+pub(crate) const C_SEED: u64 = 0x0123_4567_89ab_cdef;
 /// Shortest series the test accepts (`n_cut = 10`).
 pub const MIN_LEN: usize = 100;
 
 /// `K` of the 0-1 test for `series` (see the module docs); `NaN` for fewer than
 /// [`MIN_LEN`] values or a non-finite value, `0` for a constant series (its `D_c` is
 /// identically zero: the most regular series there is).
-pub fn zero_one_test(series: &[f64]) -> f64 {
+pub(crate) fn zero_one_test(series: &[f64]) -> f64 {
     let n = series.len();
     if n < MIN_LEN || series.iter().any(|x| !x.is_finite()) {
         return f64::NAN;
@@ -64,11 +64,6 @@ pub fn zero_one_test(series: &[f64]) -> f64 {
         })
         .collect();
     median(&mut ks)
-}
-
-/// `K_c` for one `c` (see the module docs).
-pub fn k_c(series: &[f64], c: f64) -> f64 {
-    k_c_with(series, c, &mut Workspace::new(series.len()))
 }
 
 /// The modified mean-square displacement `D_c(n)`, `n = 1 ..= n_cut`.
@@ -177,7 +172,7 @@ fn median(v: &mut [f64]) -> f64 {
 pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
-    pub fn next_u64(&mut self) -> u64 {
+    pub(crate) fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -186,7 +181,7 @@ impl SplitMix64 {
     }
 
     /// Uniform in `[0, 1)` with 53 random bits.
-    pub fn next_unit(&mut self) -> f64 {
+    pub(crate) fn next_unit(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
 }
