@@ -43,6 +43,7 @@ pub enum DefectKind {
 }
 
 impl DefectKind {
+    /// Every kind, in the order of [`DefectKind::NAMES`].
     pub const ALL: [DefectKind; 4] = [
         DefectKind::None,
         DefectKind::Outer,
@@ -53,6 +54,7 @@ impl DefectKind {
     /// The names, in [`DefectKind::ALL`]'s order.
     pub const NAMES: &'static [&'static str] = &["none", "outer", "inner", "ball"];
 
+    /// The kind's name in a parameter file (`outer`).
     pub fn name(self) -> &'static str {
         match self {
             DefectKind::None => "none",
@@ -88,6 +90,7 @@ impl std::str::FromStr for DefectKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Defect {
+    /// Where the spall is (`none`: no defect, the other keys unused).
     pub defect_kind: DefectKind,
     /// Spall depth h, µm.
     pub defect_depth_um: f64,

@@ -82,6 +82,7 @@ impl ContactModel {
     /// The names a parameter file and overrides use, in the order messages list them.
     pub const NAMES: &'static [&'static str] = &["traditional", "improved"];
 
+    /// The model's name in a parameter file (`improved`).
     pub fn name(self) -> &'static str {
         match self {
             ContactModel::Traditional => "traditional",
@@ -89,6 +90,7 @@ impl ContactModel {
         }
     }
 
+    /// The other model.
     pub fn toggled(self) -> Self {
         match self {
             ContactModel::Traditional => ContactModel::Improved,
@@ -133,6 +135,7 @@ impl GapReading {
     /// The names a parameter file and overrides use.
     pub const NAMES: &'static [&'static str] = &["diametral", "radial"];
 
+    /// The reading's name in a parameter file (`diametral`).
     pub fn name(self) -> &'static str {
         match self {
             GapReading::Diametral => "diametral",
@@ -185,6 +188,7 @@ impl AngleReading {
     /// The names a parameter file and `--set` use.
     pub const NAMES: &'static [&'static str] = &["atan2", "atan"];
 
+    /// The reading's name in a parameter file (`atan2`).
     pub fn name(self) -> &'static str {
         match self {
             AngleReading::Atan2 => "atan2",
@@ -232,6 +236,7 @@ impl TraditionalClearance {
     /// The names a parameter file and `--set` use.
     pub const NAMES: &'static [&'static str] = &["half", "full"];
 
+    /// The clearance's name in a parameter file (`half`).
     pub fn name(self) -> &'static str {
         match self {
             TraditionalClearance::Half => "half",
@@ -273,6 +278,7 @@ impl LoadReading {
     /// The names a parameter file and overrides use.
     pub const NAMES: &'static [&'static str] = &["given", "weight"];
 
+    /// The reading's name in a parameter file (`given`).
     pub fn name(self) -> &'static str {
         match self {
             LoadReading::Given => "given",
@@ -294,6 +300,7 @@ impl std::str::FromStr for LoadReading {
     }
 }
 
+/// `[operating]`: speed, load and contact model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Operating {
@@ -304,12 +311,15 @@ pub struct Operating {
     /// Whether W is `radial_load_n` or the rotor's weight (absent: given).
     #[serde(default)]
     pub load_reading: LoadReading,
+    /// Which contact geometry computes the ball deformations.
     pub model: ContactModel,
 }
 
+/// `[rotor]`: the rotor's mass, support and unbalance.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Rotor {
+    /// Rotor mass m.
     pub mass_kg: f64,
     /// c_x = c_y (eq. 4).
     pub damping_ns_per_m: f64,
@@ -323,7 +333,9 @@ pub struct Rotor {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
+    /// Young's modulus E of balls and races, GPa.
     pub youngs_modulus_gpa: f64,
+    /// Poisson's ratio ν of balls and races.
     pub poisson_ratio: f64,
     /// Groove radius over ball diameter, inner race (f_i, typically 0.51-0.53).
     pub inner_groove_curvature: f64,
@@ -344,11 +356,15 @@ impl Material {
     };
 }
 
+/// `[bearing]`: geometry, clearance and contact stiffness.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Bearing {
+    /// Number of balls N_b.
     pub balls: u32,
+    /// Pitch diameter D (ball-centre circle).
     pub pitch_diameter_mm: f64,
+    /// Ball diameter d.
     pub ball_diameter_mm: f64,
     /// The gap as stated: the diametral gap c (eq. 17), or the radial clearance c/2,
     /// as `gap_reading` says.
@@ -378,6 +394,7 @@ pub struct Bearing {
     pub material: Option<Material>,
 }
 
+/// `[solver]`: the integrator's tolerances.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Solver {
@@ -393,9 +410,13 @@ pub struct Solver {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
+    /// `[operating]`.
     pub operating: Operating,
+    /// `[rotor]`.
     pub rotor: Rotor,
+    /// `[bearing]`.
     pub bearing: Bearing,
+    /// `[solver]`.
     pub solver: Solver,
     /// A localized defect (beyond the paper); none when the file has no `[defect]`.
     #[serde(default, skip_serializing_if = "Defect::is_default")]
@@ -702,6 +723,12 @@ impl Params {
 
     /// Apply several overrides (`KEY=VALUE` each): all parsed, all applied, then
     /// validated once, so the order does not matter. A key given twice is refused.
+    /// # Errors
+    ///
+    /// An override that is not `KEY=VALUE`, an unknown key, a value not of its
+    /// key's kind, a key given twice, or a set that is not valid with them
+    /// ([`ParamError`]).
+    ///
     pub fn with_overrides<S: AsRef<str>>(&self, sets: &[S]) -> Result<Params, ParamError> {
         Overrides::parse(sets)?.apply(self)
     }
@@ -749,6 +776,11 @@ impl Params {
 
     /// Check every value against its range in the table, then the constraints
     /// between keys. Depends only on the final values, never on how they were set.
+    /// # Errors
+    ///
+    /// The first value out of its range, or the first constraint between keys
+    /// that does not hold ([`ParamError`]).
+    ///
     pub fn validate(&self) -> Result<(), ParamError> {
         if self.bearing.hertz_constant.is_some() == self.bearing.material.is_some() {
             return Err(ParamError::HertzSource);

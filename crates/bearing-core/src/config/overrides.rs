@@ -14,7 +14,9 @@ use super::{Origin, OverrideFault, ParamError, Params};
 /// One parsed override.
 #[derive(Debug, Clone)]
 pub struct Override {
+    /// The parameter it sets.
     pub param: &'static Param,
+    /// The value, typed.
     pub value: Value,
     /// How the user gave it, for messages (`gap_um=20`, the field `model`).
     pub origin: Origin,
@@ -133,15 +135,22 @@ impl Overrides {
         self.items.iter().find(|o| o.param.key == key)
     }
 
+    /// The overrides, in the order given.
     pub fn iter(&self) -> impl Iterator<Item = &Override> {
         self.items.iter()
     }
 
+    /// Whether there is none.
     pub fn is_empty(&self) -> bool {
         self.items.is_empty()
     }
 
     /// `base` with every override written in, validated once.
+    /// # Errors
+    ///
+    /// A value the parameter's field cannot take, or a set that is not valid
+    /// with them ([`ParamError`]).
+    ///
     pub fn apply(&self, base: &Params) -> Result<Params, ParamError> {
         let mut p = base.clone();
         for o in &self.items {

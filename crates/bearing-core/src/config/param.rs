@@ -8,11 +8,15 @@ use super::{ParamError, Params};
 /// The file section that holds a key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Section {
+    /// `[operating]`.
     Operating,
+    /// `[rotor]`.
     Rotor,
+    /// `[bearing]`.
     Bearing,
     /// `[bearing.material]`, present only when C_b is computed from it.
     Material,
+    /// `[solver]`.
     Solver,
     /// `[defect]`, optional: a localized spall (beyond the paper).
     Defect,
@@ -35,7 +39,9 @@ impl Section {
 /// A typed parameter value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Value {
+    /// A real number, in the key's unit.
     Real(f64),
+    /// A whole number (`balls`).
     Count(u32),
     /// One of a key's named options (`improved`, `radial`).
     Choice(&'static str),
@@ -47,18 +53,27 @@ pub enum Value {
 /// from the material.
 #[derive(Clone, Copy)]
 pub enum Access {
+    /// A real number, `None` where the section is absent.
     Real {
+        /// Reads the field (`None` where its section is absent).
         get: fn(&Params) -> Option<f64>,
+        /// Writes the field (`Err(Absent)` where its section is absent).
         set: fn(&mut Params, f64) -> Result<(), Absent>,
     },
+    /// A whole number.
     Count {
+        /// Reads the field.
         get: fn(&Params) -> u32,
+        /// Writes the field.
         set: fn(&mut Params, u32),
     },
     /// One of `options`, by name (the contact model, the readings).
     Choice {
+        /// The names allowed.
         options: &'static [&'static str],
+        /// Reads the field, as one of `options`.
         get: fn(&Params) -> &'static str,
+        /// Writes the field from one of `options`.
         set: fn(&mut Params, &'static str),
     },
 }
@@ -71,11 +86,14 @@ pub struct Absent;
 /// the least pitch diameter is a millimetre, not "> 0".)
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Range {
+    /// The least value allowed.
     pub min: f64,
+    /// The largest value allowed.
     pub max: f64,
 }
 
 impl Range {
+    /// Whether `x` lies in the interval (bounds included).
     pub fn contains(&self, x: f64) -> bool {
         (self.min..=self.max).contains(&x)
     }
@@ -97,6 +115,7 @@ impl Range {
 pub struct Param {
     /// The flat key, as in the file and in an override (`gap_um`).
     pub key: &'static str,
+    /// The file section that holds it.
     pub section: Section,
     /// Display unit of the values (`µm`); empty for counts and ratios.
     pub unit: &'static str,
@@ -110,6 +129,7 @@ pub struct Param {
     pub axis: &'static str,
     /// Short name for `bearing sweep NAME`, if the key can be swept.
     pub sweep: Option<&'static str>,
+    /// How to read and write its field of [`Params`].
     pub access: Access,
 }
 
@@ -183,6 +203,11 @@ impl Param {
     /// real is accepted for a count; any other kind mismatch is refused.
     /// Setting `hertz_constant` on a set whose C_b comes from the material switches
     /// the source to the given C_b.
+    /// # Errors
+    ///
+    /// A value of another kind ([`ParamError`]), or a key whose section is absent
+    /// from `p` ([`ParamError::NoMaterial`]).
+    ///
     pub fn set(&self, p: &mut Params, v: Value) -> Result<(), ParamError> {
         match (self.access, v) {
             (Access::Real { set, .. }, Value::Real(x)) => {
@@ -214,6 +239,11 @@ impl Param {
 
     /// Read an override's value written for this key: a number (`20`, `1.5e-6`) or a
     /// model name. Plain messages for what is not one, naming the allowed values.
+    /// # Errors
+    ///
+    /// Text that is not a number (a whole one for a count) or not one of the
+    /// key's names ([`ParamError`]).
+    ///
     pub fn parse(&self, text: &str) -> Result<Value, ParamError> {
         let shown = echo(text);
         match self.access {
@@ -246,6 +276,10 @@ impl Param {
     }
 
     /// Check a value against the range (not the cross-constraints).
+    /// # Errors
+    ///
+    /// A value out of the key's range ([`ParamError`]).
+    ///
     pub fn check(&self, x: f64) -> Result<(), ParamError> {
         let Some(range) = self.range else {
             return Ok(());

@@ -21,17 +21,34 @@ pub const TEXT_CAP_BYTES: u64 = 64 << 20;
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{path}: {}", self.reason())]
 pub struct ReadError {
+    /// The input, as named.
     pub path: String,
+    /// What was wrong with it.
     pub why: Why,
 }
 
 /// What was wrong with an input ([`ReadError`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Why {
+    /// Neither a regular file nor a pipe: what it is instead (`a directory`).
     NotAFile(&'static str),
-    TooLarge { cap: u64 },
-    NotText { offset: usize },
-    Io { reason: String, not_found: bool },
+    /// Larger than the cap.
+    TooLarge {
+        /// The cap, bytes.
+        cap: u64,
+    },
+    /// Not UTF-8 text.
+    NotText {
+        /// The byte offset of the first invalid byte.
+        offset: usize,
+    },
+    /// The file system refused.
+    Io {
+        /// Its message.
+        reason: String,
+        /// Whether the file does not exist.
+        not_found: bool,
+    },
 }
 
 impl ReadError {
@@ -90,6 +107,11 @@ fn kind_of(t: std::fs::FileType) -> Option<&'static str> {
 
 /// The bytes of `path`, a regular file or a pipe, at most `cap` of them (module
 /// docs).
+/// # Errors
+///
+/// A path that is no regular file or pipe, larger than `cap` bytes, or that
+/// cannot be read ([`ReadError`]).
+///
 pub fn read_capped(path: &Path, cap: u64) -> Result<Vec<u8>, ReadError> {
     let fail = |why: Why| ReadError {
         path: path.display().to_string(),
@@ -125,6 +147,10 @@ pub fn read_capped(path: &Path, cap: u64) -> Result<Vec<u8>, ReadError> {
 }
 
 /// [`read_capped`], as UTF-8 text.
+/// # Errors
+///
+/// As [`read_capped`], and bytes that are not UTF-8 ([`Why::NotText`]).
+///
 pub fn read_capped_text(path: &Path, cap: u64) -> Result<String, ReadError> {
     String::from_utf8(read_capped(path, cap)?).map_err(|e| ReadError {
         path: path.display().to_string(),

@@ -12,6 +12,7 @@ use super::{ParamError, Params};
 /// A named set: its file, and the regime reading its claims were judged with.
 #[derive(Debug, Clone, Copy)]
 pub struct NamedSet {
+    /// The set's name (`NAME` of `paper/sets/NAME.toml`).
     pub name: &'static str,
     /// The text of `paper/sets/NAME.toml`.
     pub text: &'static str,
@@ -45,6 +46,10 @@ pub fn names() -> Vec<&'static str> {
 }
 
 /// The set `name` (`paper` is the paper's set), parsed and validated.
+/// # Errors
+///
+/// A name that is no set ([`ParamError::UnknownSet`]).
+///
 pub fn named(name: &str) -> Result<Params, ParamError> {
     if name == "paper" {
         return Ok(Params::paper());

@@ -131,9 +131,11 @@ pub enum Regime {
     /// [`ESCAPE_DEFORMATION_OF_BALL`]) or flew free of every ball for a whole
     /// forcing period: not a state of the bearing the model describes.
     Escape,
+    /// At rest: the motion settles on the static equilibrium.
     Equilibrium,
     /// Period `period` forcing periods.
     Periodic {
+        /// The period, in forcing periods.
         period: u32,
     },
     /// The plain response to two incommensurate forcings: quasi-periodic, every
@@ -142,6 +144,7 @@ pub enum Regime {
     /// A torus of the rotor's own: quasi-periodic with a frequency that is no
     /// combination of the forcing's, or a largest exponent about 0.
     Torus,
+    /// Chaotic: a largest Lyapunov exponent clearly positive.
     Chaotic,
 }
 

@@ -30,6 +30,7 @@ pub struct RecordSpec {
     pub transient_s: f64,
     /// Length of the record in shaft revolutions.
     pub revolutions: f64,
+    /// The uniform sampling rate of the record, Hz.
     pub sample_rate_hz: f64,
 }
 
@@ -40,16 +41,24 @@ pub struct AccelerationRecord {
     pub t: Vec<f64>,
     /// Vertical acceleration v'', m/s^2.
     pub acc: Vec<f64>,
+    /// The sampling rate, Hz.
     pub sample_rate_hz: f64,
+    /// The bearing's characteristic frequencies at the run's speed.
     pub freqs: CharacteristicFrequencies,
     /// Amplitude spectrum of v'' (m/s^2).
     pub raw: Spectrum,
     /// Envelope analysis of v'' in the automatic band.
     pub envelope: Result<EnvelopeAnalysis, EnvelopeError>,
+    /// The run's cost.
     pub stats: Stats,
 }
 
 /// Record and analyse one run of `params` (its `[defect]` included).
+/// # Errors
+///
+/// A shaft that does not turn ([`AnalysisError::BadArgument`]), or a run that
+/// fails ([`AnalysisError`]).
+///
 pub fn record(params: &Params, spec: &RecordSpec) -> Result<AccelerationRecord, AnalysisError> {
     let mut sim = Simulation::new(params);
     let freqs = sim.model.characteristic_frequencies();
@@ -104,6 +113,7 @@ pub fn line_amplitude(spec: &Spectrum, f_hz: f64) -> f64 {
 /// One speed of a scan.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LinePoint {
+    /// The shaft speed, rpm.
     pub speed_rpm: f64,
     /// The impact rate of the scanned kind at this speed, Hz.
     pub impact_rate_hz: f64,
@@ -112,12 +122,17 @@ pub struct LinePoint {
     /// The defect the envelope points to against the healthy twin at the same
     /// speed, if any (none for a tie or no defect found).
     pub points_to: Option<DefectKind>,
+    /// The right-hand-side evaluations of the speed's record run.
     pub rhs_evals: u64,
 }
 
 /// The envelope line at the impact rate of `kind` against speed: `params` at each
 /// of `speeds_rpm` (its own `[defect]`, which may be none: the healthy baseline at
 /// the same frequency).
+/// # Errors
+///
+/// The first speed whose run fails ([`record`]).
+///
 pub fn line_vs_speed(
     params: &Params,
     kind: DefectKind,

@@ -58,6 +58,7 @@ pub struct LatticeTest {
 /// A strong line that is no combination of the two forcing frequencies.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct OffLattice {
+    /// Its frequency, Hz.
     pub freq_hz: f64,
     /// Amplitude relative to the strongest line.
     pub relative: f64,

@@ -158,7 +158,11 @@ impl<S: System<N>, const N: usize> LyapunovTracker<S, N> {
     /// Advance the shadow to `t`, where the main trajectory is at `main_state`;
     /// add `ln(d / d0)` (after the warm-up) and restart the shadow at `d0` along the
     /// separation. Returns `ln(d / d0)` of this interval.
-    pub(crate) fn renormalise_at(&mut self, main_state: &[f64; N], t: f64) -> Result<f64, AnalysisError> {
+    pub(crate) fn renormalise_at(
+        &mut self,
+        main_state: &[f64; N],
+        t: f64,
+    ) -> Result<f64, AnalysisError> {
         if t.is_nan() || t <= self.t_last {
             return Err(AnalysisError::BadArgument {
                 what: "Lyapunov tracker",

@@ -49,14 +49,24 @@ pub enum AnalysisError {
     /// command line and the figures validate their input before it gets here).
     #[error("{what}: {name} = {value} is not allowed; {allowed}")]
     BadArgument {
+        /// The routine that refused it.
         what: &'static str,
+        /// The argument's name.
         name: &'static str,
+        /// Its value.
         value: f64,
+        /// What is allowed, in words.
         allowed: &'static str,
     },
     /// A measured quantity stopped being a finite number at rotor time `t`, s.
     #[error("{what} is no longer finite at t = {t} s")]
-    NonFinite { what: &'static str, t: f64 },
+    NonFinite {
+        /// The quantity.
+        what: &'static str,
+        /// The rotor time, s.
+        t: f64,
+    },
+    /// The integration failed ([`SolverError`]).
     #[error(transparent)]
     Solver(#[from] SolverError),
 }
@@ -71,7 +81,10 @@ pub enum Outcome<T> {
     Completed(T),
     /// The caller's progress callback asked the run to stop; it had reached rotor
     /// time `t_s`, s.
-    Interrupted { t_s: f64 },
+    Interrupted {
+        /// The rotor time reached, s.
+        t_s: f64,
+    },
 }
 
 impl<T> Outcome<T> {
@@ -83,6 +96,7 @@ impl<T> Outcome<T> {
         }
     }
 
+    /// The result mapped by `f`; an interruption stays one.
     pub fn map<U>(self, f: impl FnOnce(T) -> U) -> Outcome<U> {
         match self {
             Outcome::Completed(v) => Outcome::Completed(f(v)),

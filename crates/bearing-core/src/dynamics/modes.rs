@@ -51,12 +51,21 @@ pub const PHASES: usize = 64;
 /// Why there are no modes.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModesError {
+    /// The cage-averaged system has no static equilibrium: Newton's method does not
+    /// balance the load.
     #[error(
         "no static equilibrium: the cage-averaged bearing force and the support stiffness \
          {k} N/m do not balance the load {w} N (residual {residual:.3e} N after Newton); \
          a support stiffness (stiffness_n_per_m) or a contact in every direction is needed"
     )]
-    NoEquilibrium { k: f64, w: f64, residual: f64 },
+    NoEquilibrium {
+        /// The support stiffness, N/m.
+        k: f64,
+        /// The radial load, N.
+        w: f64,
+        /// The force left after Newton, N.
+        residual: f64,
+    },
 }
 
 /// One mode of the averaged system.
@@ -250,6 +259,10 @@ fn state_matrix_modes(
 
 /// The linearisation of the model about the static equilibrium of its
 /// cage-averaged system (see the module docs).
+/// # Errors
+///
+/// No static equilibrium of the cage-averaged system ([`ModesError`]).
+///
 pub fn modes(model: &RotorBearing) -> Result<Modes, ModesError> {
     let q0 = averaged_equilibrium(model)?;
     let (m, times) = averaging_model(model);
@@ -372,6 +385,11 @@ impl crate::solver::System<20> for Variational<'_> {
 /// to whole forcing periods), when Bn is rational (None otherwise, or at speed 0):
 /// the monodromy matrix over T_F from the variational equations, integrated with
 /// the orbit at the set's relative tolerance (at most 1e-9).
+/// # Errors
+///
+/// The integration of the orbit or of its variational equations fails
+/// ([`crate::solver::SolverError`]).
+///
 pub fn floquet(
     params: &Params,
     transient_s: f64,

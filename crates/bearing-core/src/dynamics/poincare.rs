@@ -47,12 +47,14 @@ pub enum SectionPeriod {
 }
 
 impl SectionPeriod {
+    /// Every section period, in the order of the variants.
     pub const ALL: [SectionPeriod; 3] = [
         SectionPeriod::Shaft,
         SectionPeriod::Vc,
         SectionPeriod::Forcing,
     ];
 
+    /// The period's name in specs and outputs (`vc`).
     pub fn name(self) -> &'static str {
         match self {
             SectionPeriod::Shaft => "shaft",
@@ -143,6 +145,11 @@ pub struct Strobe {
 impl Strobe {
     /// `n` instants `period` apart from `t0`; `period` must be a finite number > 0
     /// and `t0` finite.
+    /// # Errors
+    ///
+    /// `period` not finite and positive, or `t0` not finite
+    /// ([`AnalysisError::BadArgument`]).
+    ///
     pub fn new(t0: f64, period: f64, n: usize) -> Result<Strobe, AnalysisError> {
         let bad = |name, value, allowed| AnalysisError::BadArgument {
             what: "Poincaré section",
@@ -175,18 +182,22 @@ impl Strobe {
         (0..self.n).map(|k| self.at(k as f64))
     }
 
+    /// The first instant `t_0`, s.
     pub fn t0(&self) -> f64 {
         self.t0
     }
 
+    /// The period `T`, s.
     pub fn period(&self) -> f64 {
         self.period
     }
 
+    /// How many instants, `n`.
     pub fn len(&self) -> usize {
         self.n
     }
 
+    /// Whether there is no instant.
     pub fn is_empty(&self) -> bool {
         self.n == 0
     }
@@ -197,6 +208,11 @@ impl Strobe {
 /// `t0` must not lie before the integrator's last step (any `t0 >= sim.t()` is
 /// safe, and so is the time just returned by [`Simulation::advance_to`]): the
 /// integrator cannot go back. `period` must be a finite number > 0.
+/// # Errors
+///
+/// `period` not finite and positive ([`Strobe::new`]), or an integration that
+/// fails on the way ([`AnalysisError::Solver`]).
+///
 pub fn section(
     sim: &mut Simulation,
     t0: f64,

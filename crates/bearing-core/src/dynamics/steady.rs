@@ -28,8 +28,11 @@ pub struct SteadySpec {
     pub transient_s: f64,
     /// Steady-state window, s (rounded down to whole forcing periods).
     pub duration_s: f64,
+    /// The uniform sampling rate of the steady window, Hz.
     pub sample_rate_hz: f64,
+    /// Which period the Poincaré section samples at.
     pub section: SectionPeriod,
+    /// Poincaré section points.
     pub section_samples: usize,
     /// Points kept of the full history from t = 0 (decimated evenly).
     pub full_points: usize,
@@ -55,10 +58,13 @@ pub struct SteadyRun {
     pub full: TimeSeries,
     /// The steady window, uniformly sampled.
     pub steady: TimeSeries,
+    /// The amplitude spectrum of Y over the steady window.
     pub spectrum: Spectrum,
     /// The spectrum's lines, strongest first (none at rest).
     pub peaks: Vec<Peak>,
+    /// The rotation frequency f_r, Hz.
     pub f_r: f64,
+    /// The varying-compliance frequency f_vc, Hz.
     pub f_vc: f64,
     /// The section and what was measured on it; its range of Y covers the uniform
     /// samples too.
@@ -76,6 +82,7 @@ impl SteadyRun {
 
 /// Peaks kept in a run's list, and the smallest kept relative to the largest.
 pub const MAX_PEAKS: usize = 12;
+/// See [`MAX_PEAKS`].
 pub const MIN_RELATIVE_PEAK: f64 = 0.01;
 
 /// What a run of [`analyse`] will do, known before it starts.
@@ -93,6 +100,7 @@ pub struct RunPlan {
 }
 
 impl RunPlan {
+    /// The plan of `spec` on `model`.
     pub fn new(model: &RotorBearing, spec: &SteadySpec) -> RunPlan {
         let t0 = aligned_start(model, spec.transient_s);
         let window = whole_periods_duration(spec.duration_s, forcing_period(model));

@@ -4,7 +4,9 @@
 /// A pass band, Hz; [`Band::new`] checks `0 <= lo < hi`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Band {
+    /// The lower edge, Hz.
     pub lo_hz: f64,
+    /// The upper edge, Hz.
     pub hi_hz: f64,
 }
 
@@ -12,7 +14,9 @@ pub struct Band {
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error("envelope band {lo_hz} - {hi_hz} Hz is not a band: allowed 0 ≤ lo < hi")]
 pub struct BadBand {
+    /// The lower frequency given, Hz.
     pub lo_hz: f64,
+    /// The upper frequency given, Hz.
     pub hi_hz: f64,
 }
 
@@ -28,6 +32,7 @@ impl Band {
         Ok(Band { lo_hz, hi_hz })
     }
 
+    /// `hi_hz - lo_hz`, Hz.
     pub fn width(&self) -> f64 {
         self.hi_hz - self.lo_hz
     }

@@ -25,9 +25,11 @@ pub struct Series {
     pub time_name: Option<String>,
     /// The time column's unit (`s`, `ms`, ...), when there is one.
     pub time_unit: Option<&'static str>,
+    /// The signal column's name.
     pub name: String,
     /// Whether the file had a header row.
     pub header: bool,
+    /// The signal's samples, in its own units.
     pub samples: Vec<f64>,
     /// 1 / the mean step, Hz (or as given).
     pub sample_rate_hz: f64,
@@ -39,6 +41,10 @@ pub const TIME_UNITS: [(&str, f64); 4] = [("s", 1.0), ("ms", 1e-3), ("us", 1e-6)
 /// The unit of the time column `name`: `Ok(None)` if the name is no time column's
 /// (it does not start with `t` or `time`), an error for a unit not in
 /// [`TIME_UNITS`].
+/// # Errors
+///
+/// A time column whose unit is not one of [`TIME_UNITS`] ([`ReadError`]).
+///
 pub fn time_unit(name: &str) -> Result<Option<(&'static str, f64)>, ReadError> {
     let n = name.trim().to_ascii_lowercase();
     let rest = if let Some(r) = n.strip_prefix("time") {
@@ -76,6 +82,10 @@ pub fn time_unit(name: &str) -> Result<Option<(&'static str, f64)>, ReadError> {
 
 /// Parse `text` (at most `max_rows` data rows) and take the signal `column` against
 /// the time `time_column` (module docs; `None`: the defaults of `bearing envelope`).
+/// # Errors
+///
+/// As [`read_series_at`].
+///
 pub fn read_series(
     text: &str,
     max_rows: u64,
@@ -86,6 +96,12 @@ pub fn read_series(
 }
 
 /// [`read_series`], with the sample rate given or not (module docs).
+/// # Errors
+///
+/// Text that is not a table of numbers, a column that is not there, a time
+/// column that is not uniform or a sample that is not finite within
+/// [`MAX_ABS_SAMPLE`] ([`ReadError`]).
+///
 pub fn read_series_at(
     text: &str,
     max_rows: u64,

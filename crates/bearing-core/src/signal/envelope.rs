@@ -181,40 +181,68 @@ pub(crate) const MIN_BAND_LEVEL: f64 = 1e-10;
 /// Why an envelope analysis cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EnvelopeError {
+    /// A band that is not one ([`BadBand`]).
     #[error(transparent)]
     BadBand(#[from] BadBand),
+    /// The band given lies above the Nyquist frequency.
     #[error(
         "envelope band {lo_hz} - {hi_hz} Hz lies above the Nyquist frequency {nyquist_hz} Hz \
          of the record"
     )]
     AboveNyquist {
+        /// The band's lower edge, Hz.
         lo_hz: f64,
+        /// Its upper edge, Hz.
         hi_hz: f64,
+        /// Half the sampling rate, Hz.
         nyquist_hz: f64,
     },
+    /// The automatic band finds no room between the forcing lines and the Nyquist
+    /// frequency.
     #[error(
         "no automatic envelope band: the forcing lines reach {floor_hz} Hz, at or above the \
          Nyquist frequency {nyquist_hz} Hz; sample faster or give a band"
     )]
-    NoRoomForBand { floor_hz: f64, nyquist_hz: f64 },
+    NoRoomForBand {
+        /// Where the band could start, above the forcing lines, Hz.
+        floor_hz: f64,
+        /// Half the sampling rate, Hz.
+        nyquist_hz: f64,
+    },
+    /// Fewer than 16 samples (the count given).
     #[error("envelope analysis needs at least 16 samples, got {0}")]
     TooShort(usize),
+    /// A sample that is not finite or beyond [`MAX_ABS_SAMPLE`].
     #[error(
         "sample {index} is {value:e}: every sample must be a finite number within ±{:e}",
         MAX_ABS_SAMPLE
     )]
-    BadSample { index: usize, value: f64 },
+    BadSample {
+        /// Its index, from 0.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A sampling rate outside [`SAMPLE_RATE_RANGE_HZ`].
     #[error(
         "sample rate {rate_hz:e} Hz lies outside {:e} - {:e} Hz (the time column in seconds?)",
         SAMPLE_RATE_RANGE_HZ.0,
         SAMPLE_RATE_RANGE_HZ.1
     )]
-    RateOutOfRange { rate_hz: f64 },
+    RateOutOfRange {
+        /// The rate, Hz.
+        rate_hz: f64,
+    },
+    /// A shaft that does not turn: no defect frequencies.
     #[error(
         "the shaft does not turn (f_r = {f_r_hz} Hz): no defect frequencies, so no envelope \
          diagnosis"
     )]
-    NoShaft { f_r_hz: f64 },
+    NoShaft {
+        /// The rotation frequency, Hz.
+        f_r_hz: f64,
+    },
+    /// A record too short to tell the impact rates apart ([`MIN_SEPARATION_BINS`]).
     #[error(
         "the record is too short to tell the defects apart: its resolution {df_hz:.4} Hz \
          ({samples} samples) is coarser than 1/{} of {separation_hz:.4} Hz, the closest \
@@ -223,24 +251,45 @@ pub enum EnvelopeError {
         MIN_SEPARATION_BINS
     )]
     Unresolved {
+        /// The record's frequency resolution, Hz.
         df_hz: f64,
+        /// Its length, samples.
         samples: usize,
+        /// The distance of the two closest impact rates, Hz.
         separation_hz: f64,
+        /// The shortest record that would do, s.
         need_s: f64,
+        /// The same, in samples at this rate.
         need_samples: f64,
     },
+    /// A band narrower than [`MIN_BAND_BINS`] frequency bins.
     #[error(
         "envelope band {lo_hz} - {hi_hz} Hz is narrower than {} frequency bins of \
          {df_hz:.4} Hz: it holds no lines to read",
         MIN_BAND_BINS
     )]
-    NarrowBand { lo_hz: f64, hi_hz: f64, df_hz: f64 },
+    NarrowBand {
+        /// The band's lower edge, Hz.
+        lo_hz: f64,
+        /// Its upper edge, Hz.
+        hi_hz: f64,
+        /// The record's frequency resolution, Hz.
+        df_hz: f64,
+    },
+    /// The kurtogram has no band as wide as the diagnosis needs below the Nyquist
+    /// frequency.
     #[error(
         "no kurtogram band: the envelope needs a band at least {min_width_hz:.1} Hz wide \
          (twice the highest line the diagnosis reads), wider than the Nyquist frequency \
          {nyquist_hz} Hz; sample faster, or give --band resonance or LO:HI"
     )]
-    NoKurtogramBand { min_width_hz: f64, nyquist_hz: f64 },
+    NoKurtogramBand {
+        /// The least band width, Hz (twice the highest line read).
+        min_width_hz: f64,
+        /// Half the sampling rate, Hz.
+        nyquist_hz: f64,
+    },
+    /// The baseline record is refused, for the reason given.
     #[error("the baseline: {0}")]
     Baseline(String),
 }
@@ -297,6 +346,11 @@ pub fn envelope_top(freqs: &CharacteristicFrequencies) -> f64 {
 /// The automatic band (module docs): width `2 f_top`, the most energetic such band
 /// of `raw` (the amplitude spectrum of the signal) above `L (f_vc + f_r)`; clipped
 /// at the spectrum's end when the record is sampled too slowly for the full width.
+/// # Errors
+///
+/// No room for a band above the forcing lines below the Nyquist frequency
+/// ([`EnvelopeError::NoRoomForBand`]).
+///
 pub fn auto_band(raw: &Spectrum, freqs: &CharacteristicFrequencies) -> Result<Band, EnvelopeError> {
     let floor = f64::from(LABEL_MAX_ORDER) * (freqs.bpfo + freqs.f_r);
     let width = 2.0 * envelope_top(freqs);
@@ -335,14 +389,20 @@ pub fn auto_band(raw: &Spectrum, freqs: &CharacteristicFrequencies) -> Result<Ba
 /// A frequency a line is named after.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
 pub enum Family {
+    /// The ball pass frequency of the outer race.
     Bpfo,
+    /// The ball pass frequency of the inner race.
     Bpfi,
+    /// The ball spin frequency.
     Bsf,
+    /// The fundamental train (cage) frequency.
     Ftf,
+    /// The rotation frequency f_r.
     Shaft,
 }
 
 impl Family {
+    /// This family's frequency among `f`, Hz.
     pub fn frequency(self, f: &CharacteristicFrequencies) -> f64 {
         match self {
             Family::Bpfo => f.bpfo,
@@ -353,6 +413,7 @@ impl Family {
         }
     }
 
+    /// The symbol lines are labelled with (`BPFO`, `f_r`).
     pub fn symbol(self) -> &'static str {
         match self {
             Family::Bpfo => "BPFO",
@@ -363,6 +424,7 @@ impl Family {
         }
     }
 
+    /// Every family, in the order of its variants.
     pub const ALL: [Family; 5] = [
         Family::Bpfo,
         Family::Bpfi,
@@ -396,7 +458,9 @@ impl Family {
 /// `harmonic x family + order x modulator`, e.g. `2 BSF − FTF`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct EnvelopeLabel {
+    /// The frequency the line is a harmonic of.
     pub family: Family,
+    /// Which harmonic (1: the frequency itself).
     pub harmonic: u32,
     /// The sideband: modulating frequency (f_r or FTF) and order (non-zero), if any.
     pub sideband: Option<(Family, i32)>,
@@ -486,7 +550,9 @@ pub fn label_envelope_line(
 /// A line of the envelope spectrum with all its names.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct EnvelopePeak {
+    /// Its frequency, Hz.
     pub freq_hz: f64,
+    /// Its amplitude in the envelope spectrum (the envelope's units).
     pub amplitude: f64,
     /// Simplest first; empty when no combination is that close.
     pub labels: Vec<EnvelopeLabel>,
@@ -572,6 +638,7 @@ pub(crate) const DECISIVE_MARGIN_DB: f64 = 3.0;
 /// One defect family's level in the envelope spectrum (module docs, "Diagnosis").
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct FamilyScore {
+    /// The defect the family points to.
     pub kind: DefectKind,
     /// Its impact rate f_d, Hz: BPFO, BPFI or 2 BSF.
     pub impact_rate_hz: f64,
@@ -623,6 +690,7 @@ pub enum Verdict {
 /// What the envelope spectrum points to, and why.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Diagnosis {
+    /// What the spectrum points to.
     pub verdict: Verdict,
     /// The family with the most added line power (named whatever the verdict).
     pub kind: DefectKind,
@@ -636,6 +704,7 @@ pub struct Diagnosis {
     pub margin_db: f64,
     /// Whether the scores are over a healthy baseline.
     pub baseline: bool,
+    /// The thresholds the verdict used.
     pub thresholds: Thresholds,
 }
 
@@ -693,7 +762,9 @@ pub const BALL_CAGE_LINES: i32 = 3;
 /// impact rate with its sidebands, or (`k = 0`) the modulation's own lines.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FamilyGroup {
+    /// The harmonic `k` of the impact rate (0: the modulation's own lines).
     pub harmonic: u32,
+    /// The lines' frequencies, Hz.
     pub lines_hz: Vec<f64>,
 }
 
@@ -854,6 +925,7 @@ fn local_floor(env: &Spectrum, f: f64, tol: f64) -> f64 {
 /// level is read from, for the record and for its baseline alike.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvelopeLevels<'a> {
+    /// The envelope spectrum.
     pub spectrum: &'a Spectrum,
     /// The envelope's mean: the lines are read relative to it.
     pub mean: f64,
@@ -1027,6 +1099,7 @@ pub enum BandMethod {
 }
 
 impl BandMethod {
+    /// The method's name in outputs (`kurtogram`).
     pub fn name(self) -> &'static str {
         match self {
             BandMethod::Kurtogram => "kurtogram",
@@ -1055,10 +1128,12 @@ pub enum BandChoice {
 /// What [`analyse_with`] is asked.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EnvelopeOptions<'a> {
+    /// Which band to demodulate.
     pub band: BandChoice,
     /// A healthy record at the same rate to compare the families with, in the band
     /// chosen on the record.
     pub baseline: Option<&'a [f64]>,
+    /// The thresholds of the verdict.
     pub thresholds: Thresholds,
 }
 
@@ -1066,16 +1141,23 @@ pub struct EnvelopeOptions<'a> {
 /// labelled peaks and the diagnosis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvelopeAnalysis {
+    /// The band demodulated.
     pub band: Band,
+    /// How it was chosen.
     pub band_method: BandMethod,
     /// Spectral kurtosis of the band's complex envelope, whatever chose it.
     pub band_kurtosis: f64,
     /// The kurtogram, when it chose the band.
     pub kurtogram: Option<Kurtogram>,
+    /// The envelope spectrum (its amplitude).
     pub spectrum: Spectrum,
     /// The envelope's mean (the lines are read relative to it).
     pub envelope_mean: f64,
+    /// Its strongest lines (at most 12, each reaching 5 % of the strongest), with
+    /// their names.
     pub peaks: Vec<EnvelopePeak>,
+    /// What they point to; `None` when no family has a line inside the spectrum or
+    /// the envelope is 0 ([`diagnose`]).
     pub diagnosis: Option<Diagnosis>,
     /// The baseline's envelope spectrum in the same band, if there was one.
     pub baseline_spectrum: Option<Spectrum>,
@@ -1119,6 +1201,10 @@ fn check_resolution(
 
 /// Envelope analysis of `signal` in `band`, or the default band choice
 /// ([`BandChoice::Kurtogram`]) if `None`, without a baseline: [`analyse_with`].
+/// # Errors
+///
+/// As [`analyse_with`].
+///
 pub fn analyse(
     signal: &[f64],
     sample_rate_hz: f64,
@@ -1155,6 +1241,11 @@ fn check_record(signal: &[f64], sample_rate_hz: f64) -> Result<(), EnvelopeError
 /// turn, a record too short to tell the impact rates apart
 /// ([`MIN_SEPARATION_BINS`]), a band narrower than [`MIN_BAND_BINS`], a baseline of
 /// another length.
+/// # Errors
+///
+/// Each refusal above ([`EnvelopeError`]), and a band that does not fit the
+/// record ([`EnvelopeError::AboveNyquist`], [`EnvelopeError::NoKurtogramBand`]).
+///
 pub fn analyse_with(
     signal: &[f64],
     sample_rate_hz: f64,

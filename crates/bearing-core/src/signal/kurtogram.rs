@@ -42,6 +42,7 @@ pub const MAX_LEVEL: u32 = 8;
 pub struct KurtogramCell {
     /// The level as Antoni prints it: 0, 1, 1.6, 2, 2.6, ... (`log2(f_s / 2 / width)`).
     pub level: f64,
+    /// The band.
     pub band: Band,
     /// Spectral kurtosis of the band's complex envelope.
     pub kurtosis: f64,

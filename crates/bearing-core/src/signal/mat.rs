@@ -23,8 +23,11 @@ use std::io::Read;
 /// (column-major, converted to f64).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatVar {
+    /// The variable's name.
     pub name: String,
+    /// Its dimensions (rows, columns, ...).
     pub dims: Vec<usize>,
+    /// Its values, column-major.
     pub values: Vec<f64>,
 }
 
@@ -170,6 +173,11 @@ fn matrix(data: &[u8], big: bool) -> Result<Option<MatVar>, String> {
 
 /// Every real numeric variable of the MAT-file `bytes`, in file order; at most
 /// `max_bytes` of decompressed data per compressed variable.
+/// # Errors
+///
+/// Bytes that are not a level-5 MAT-file, a variable that cannot be read, or
+/// one beyond `max_bytes` decompressed, as a message.
+///
 pub fn read_mat(bytes: &[u8], max_bytes: u64) -> Result<Vec<MatVar>, String> {
     if bytes.len() < 128 {
         return Err("not a MAT-file: shorter than its 128-byte header".into());

@@ -32,6 +32,7 @@ mod read_error {
     }
 
     impl Input {
+        /// Every input, in the order of the variants.
         pub const ALL: [Input; 4] = [
             Input::TimeColumn,
             Input::Column,

@@ -49,7 +49,9 @@ use std::fmt;
 /// A one-sided amplitude spectrum: `amp[k]` (signal units) at `freq[k] = k df` (Hz).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spectrum {
+    /// The bins' frequencies, Hz (`k df`).
     pub freq: Vec<f64>,
+    /// The bins' amplitudes, in the signal's units.
     pub amp: Vec<f64>,
     /// Bin spacing `f_s / N`, Hz.
     pub df: f64,
@@ -130,7 +132,9 @@ pub fn whole_periods_duration(duration_s: f64, period_s: f64) -> f64 {
 /// A combination frequency `a f_vc + b f_r`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct Label {
+    /// The multiple of f_vc.
     pub a: i32,
+    /// The multiple of f_r.
     pub b: i32,
 }
 
@@ -208,8 +212,11 @@ pub fn label_frequency(f: f64, f_vc: f64, f_r: f64, tol_hz: f64, max_order: i32)
 /// A spectral line: refined frequency, bin amplitude, and its name if it has one.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Peak {
+    /// The line's frequency, refined between bins, Hz.
     pub freq_hz: f64,
+    /// Its bin's amplitude, in the signal's units.
     pub amplitude: f64,
+    /// Its name `a f_vc + b f_r`, when one lies close enough.
     pub label: Option<Label>,
 }
 

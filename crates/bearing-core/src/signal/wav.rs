@@ -8,6 +8,7 @@ use crate::signal::{Input, ReadError};
 /// The channels of a WAV file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WavRecord {
+    /// The sampling rate, Hz.
     pub sample_rate_hz: f64,
     /// `int16`, `int24`, `float32`, ...
     pub format: String,
@@ -17,6 +18,11 @@ pub struct WavRecord {
 
 /// Read a WAV file's bytes, at most `max_frames` frames (a frame: one sample of
 /// every channel).
+/// # Errors
+///
+/// Bytes that are not a WAV file hound can read, or more than `max_frames`
+/// frames ([`ReadError`]).
+///
 pub fn read_wav(bytes: &[u8], max_frames: u64) -> Result<WavRecord, ReadError> {
     let mut r = hound::WavReader::new(std::io::Cursor::new(bytes))
         .map_err(|e| format!("not a readable WAV file: {e}"))?;

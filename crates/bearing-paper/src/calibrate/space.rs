@@ -46,8 +46,8 @@ pub enum Scale {
 pub struct Dim {
     /// A parameter key (`damping_ns_per_m`) or `reading:regime`.
     pub key: String,
-    #[serde(flatten)]
     /// How its unit interval maps to its values.
+    #[serde(flatten)]
     pub scale: Scale,
 }
 

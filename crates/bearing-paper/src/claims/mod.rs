@@ -60,8 +60,8 @@ pub use crate::Profile;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum RegimeReading {
-    #[default]
     /// The classifier's class, as it is.
+    #[default]
     Strict,
     /// What the bifurcation diagram shows at the value (see the module docs).
     Visual,
@@ -412,8 +412,8 @@ pub struct Judged {
     pub paper: String,
     /// Its [`Claim::quote`].
     pub quote: String,
-    #[serde(skip_serializing_if = "Option::is_none")]
     /// Its [`Claim::assumption`].
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub assumption: Option<String>,
     /// Its [`Claim::run`].
     pub run: String,
@@ -423,8 +423,8 @@ pub struct Judged {
     /// evaluation's for a sweep's classes, none for a spectrum or a response.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub regime_reading: Option<RegimeReading>,
-    #[serde(flatten)]
     /// What was measured, and the verdict.
+    #[serde(flatten)]
     pub outcome: Outcome,
 }
 

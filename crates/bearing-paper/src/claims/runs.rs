@@ -38,8 +38,8 @@ pub struct PointRun {
     pub duration_s: f64,
     /// The uniform sampling rate of the window, Hz.
     pub sample_rate_hz: f64,
-    #[serde(default = "default_section_samples")]
     /// Poincaré section points kept.
+    #[serde(default = "default_section_samples")]
     pub section_samples: usize,
     /// Overrides of the parameter set for this run only.
     #[serde(default)]
@@ -68,8 +68,8 @@ pub struct SweepRun {
     pub transient_s: f64,
     /// Poincaré samples per value.
     pub samples: usize,
-    #[serde(default)]
     /// Overrides of the parameter set for this run only.
+    #[serde(default)]
     pub set: Vec<String>,
 }
 

@@ -247,8 +247,8 @@ pub enum Check {
         target: f64,
         /// The largest distance from `target` that holds, in the same units.
         tolerance: f64,
-        #[serde(default)]
         /// How long the class must last, in the swept parameter's units.
+        #[serde(default)]
         sustain: f64,
     },
     /// Of the values in `[from, to]`, at least `min_fraction` have a class in `classes`.
@@ -277,8 +277,8 @@ pub enum Check {
         to: f64,
         /// The fewest jumps that hold.
         min_jumps: usize,
-        #[serde(default)]
         /// The most jumps that hold, when given.
+        #[serde(default)]
         max_jumps: Option<usize>,
         /// The least ratio of the two peak-to-peak Y of a jump.
         min_ratio: f64,
@@ -315,8 +315,8 @@ pub enum Check {
     StableWindows {
         /// The sweep direction read.
         direction: Way,
-        #[serde(default)]
         /// The first value counted, in the swept parameter's units, when given.
+        #[serde(default)]
         from: Option<f64>,
         /// The fewest runs of stable values.
         min_windows: usize,
@@ -338,8 +338,8 @@ pub enum Check {
     AmplitudeDifference {
         /// The least difference, as a fraction of the traditional model's amplitude.
         min_relative: f64,
-        #[serde(default)]
         /// The largest difference, as the same fraction, when given.
+        #[serde(default)]
         max_relative: Option<f64>,
     },
 }
