@@ -1,5 +1,5 @@
 //! The reports of a bearing's defect frequencies and of an envelope analysis
-//! ([`super::envelope`]), in the formats `bearing simulate` and `bearing envelope`
+//! ([`bearing_core::signal::envelope`]), in the formats `bearing simulate` and `bearing envelope`
 //! write: text for a terminal, JSON for the summary (units in the key names), CSV
 //! for the envelope spectrum. Beyond the paper.
 //!

@@ -6,11 +6,11 @@
 //! row's parameter set holds Y at the row's value, and the chain runs along X in the
 //! map's direction (up: low to high X; down: high to low), each cell starting from
 //! the previous cell's hand-over state (phase-continuous, as in a sweep: see
-//! [`super::sweep`]), the row's first cell from the static rest position (a cold
+//! [`bearing_core::dynamics::sweep`]), the row's first cell from the static rest position (a cold
 //! start). So each row is the bifurcation sweep a test rig would run at that Y, and
 //! the hysteresis along X (up and down maps differ where several attractors
 //! coexist) is kept over the whole row. Each cell reports what a sweep point does
-//! ([`super::observe`]): the class, the 0-1 test's K, the largest Lyapunov exponent
+//! ([`bearing_core::dynamics::observe`]): the class, the 0-1 test's K, the largest Lyapunov exponent
 //! and the range of Y at the section.
 //!
 //! Rows are independent, so rayon runs them in parallel, and a shard

@@ -1,7 +1,7 @@
 //! The parameter table: every key of a parameter file once, with its section, unit,
 //! allowed range (and where the range comes from), a one-line doc, whether and
 //! under which short name it can be swept, how a figure labels its axis, and
-//! typed access to its field of [`Params`].
+//! typed access to its field of [`super::Params`].
 //!
 //! Everything that lists parameters is derived from [`PARAMS`]: the keys an
 //! override accepts and the key list of the command line's help

@@ -6,7 +6,7 @@
 //! Y at the forcing period `T_F` ([`crate::dynamics::poincare::SectionPeriod::Forcing`]), the
 //! two largest Lyapunov exponents `lambda_1 >= lambda_2` of the `(q, q')` flow and
 //! the error bar of `lambda_1` ([`super::exponents`]: QR on the variational
-//! equations), the 0-1 test's `K` ([`super::zero_one`]), the lattice test of the
+//! equations), the 0-1 test's `K` ([`crate::signal::zero_one`]), the lattice test of the
 //! spectrum of Y ([`super::lattice`]: is every strong line a combination `a f_vc + b
 //! f_r`?), and where the rotor was: its largest displacement `|q|` and the longest
 //! stretch without a ball in contact. In this order:

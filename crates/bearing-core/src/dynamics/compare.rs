@@ -25,7 +25,7 @@
 //! # Amplitude at a frequency
 //!
 //! The amplitude of the bin nearest `f` (bin `round(f / df)`); with a record of whole
-//! forcing periods every combination line lies on a bin (see [`super::spectrum`]).
+//! forcing periods every combination line lies on a bin (see [`crate::signal::spectrum`]).
 
 use crate::signal::spectrum::Spectrum;
 

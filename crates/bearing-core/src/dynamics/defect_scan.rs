@@ -1,5 +1,5 @@
 //! Acceleration records of a bearing with or without a defect, their raw and
-//! envelope spectra ([`super::envelope`]), and the envelope's defect line against
+//! envelope spectra ([`crate::signal::envelope`]), and the envelope's defect line against
 //! the shaft speed: what the defect figures draw. Beyond the paper.
 //!
 //! A record starts at the static rest position at t = 0, drops `transient_s`, and

@@ -24,7 +24,7 @@
 //!
 //! Then the response is classified ([`super::classify`]) from the section at the
 //! forcing period ([`forcing_subsection`]), the range of Y, the 0-1 test of the
-//! section ([`super::zero_one`]), the Lyapunov exponents, the lattice test (made only
+//! section ([`crate::signal::zero_one`]), the Lyapunov exponents, the lattice test (made only
 //! when the section does not repeat: a periodic response needs none) and the
 //! whereabouts, and a regular verdict the exponent contradicts is flagged
 //! ([`crate::dynamics::classify::check`]).

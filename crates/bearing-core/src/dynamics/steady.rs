@@ -6,7 +6,7 @@
 //! the steady state ([`super::observe`]) while it samples `[u, v, u', v']`
 //! uniformly over a window of whole forcing periods (so that the shaft and VC lines
 //! fall on FFT bins, [`whole_periods_duration`]); the spectrum of Y and its labelled
-//! lines ([`super::spectrum`]) complete the [`SteadyRun`].
+//! lines ([`crate::signal::spectrum`]) complete the [`SteadyRun`].
 
 use super::{AnalysisError, Outcome};
 use crate::config::Params;

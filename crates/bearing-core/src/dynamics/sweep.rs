@@ -427,7 +427,7 @@ pub struct PointResult {
 
 /// A finished sweep: the points in output order (up then down, each in its own
 /// sweep order), the parameters and spec, and what it cost. Its reports (CSV,
-/// provenance JSON) are in [`super::report`].
+/// provenance JSON) are in `bearing_campaign::report`.
 #[derive(Debug, Clone)]
 pub struct SweepResult {
     pub params: Params,

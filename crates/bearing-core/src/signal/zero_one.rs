@@ -32,7 +32,7 @@
 //! Caveats (the paper's): the series must not be oversampled (a stroboscopic section
 //! is ideal), and noise makes `p, q` diffuse too, so a periodic section blurred by
 //! solver error would score high. Rule out period-k by clustering first
-//! ([`super::classify`] does).
+//! ([`crate::dynamics::classify`] does).
 
 use rustfft::{num_complex::Complex, FftPlanner};
 use std::f64::consts::PI;

@@ -24,8 +24,8 @@
 //! | fig25 | beyond the paper: the Campbell diagram (modes against speed) | [`campbell`] |
 //! | fig26, fig27 | beyond the paper: the kurtogram, the diagnosis benchmark's confusion matrix (committed runs) | [`diagnosis`] |
 //!
-//! The generators draw what [`crate::analysis`] measured; the drawing kits are
-//! [`render`] (canvas, font, text with subscripts, palette), [`plot`] (charts: axes,
+//! The generators draw what [`bearing_core::dynamics`] measured; the drawing kits are
+//! [`render`](mod@render) (canvas, font, text with subscripts, palette), [`plot`] (charts: axes,
 //! lines, labelled peaks, S/U shading, legends) and [`sheet`] (the schematics'
 //! model-coordinate drawing).
 
