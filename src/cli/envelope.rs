@@ -10,6 +10,7 @@
 //! verdict's thresholds are flags ([`DiagnosisArgs`]).
 
 use super::{BadInput, ParamArgs, Result};
+use crate::flags::Flags;
 use bearing_campaign::defect_report::{self as dr, envelope_spectrum_csv};
 use bearing_campaign::io::{self, Contention, OutputId, OutputPlan};
 use bearing_core::config::read::{read_capped, Why};
@@ -161,7 +162,7 @@ fn read_record(a: &EnvelopeArgs, flag: &str, path: &std::path::Path) -> Result<R
     })?;
     let bad = |e: String| BadInput(format!("{flag} {shown}: {e}"));
     if bytes.starts_with(b"RIFF") || bytes.starts_with(b"RIFX") {
-        let w = read_wav(&bytes, a.max_samples).map_err(|e| bad(e.naming(flag_of)))?;
+        let w = read_wav(&bytes, a.max_samples).map_err(|e| bad(e.render(&Flags)))?;
         if a.time_column.is_some() {
             return Err(bad("--time-column: a WAV file has no columns".into()).into());
         }
@@ -272,8 +273,10 @@ fn read_record(a: &EnvelopeArgs, flag: &str, path: &std::path::Path) -> Result<R
         a.column.as_deref(),
         a.sample_rate_hz,
     )
-    .map_err(|e| bad(e.naming(flag_of)))?;
-    let time_name = s.time_name.unwrap_or_else(|| flag_of(Input::SampleRateHz));
+    .map_err(|e| bad(e.render(&Flags)))?;
+    let time_name = s
+        .time_name
+        .unwrap_or_else(|| crate::flags::flag(Input::SampleRateHz.key()));
     let against = match s.time_unit {
         Some(u) => format!("`{time_name}` ({u})"),
         None => "the given rate".to_string(),
@@ -288,17 +291,6 @@ fn read_record(a: &EnvelopeArgs, flag: &str, path: &std::path::Path) -> Result<R
         sample_rate_hz: s.sample_rate_hz,
         rpm: None,
     })
-}
-
-/// The flag of a record reader's input.
-fn flag_of(input: Input) -> String {
-    match input {
-        Input::TimeColumn => "--time-column",
-        Input::Column => "--column",
-        Input::SampleRateHz => "--sample-rate-hz",
-        Input::MaxSamples => "--max-samples",
-    }
-    .to_string()
 }
 
 /// The bearing keys `envelope --in` needs from `--params` or `--set`.

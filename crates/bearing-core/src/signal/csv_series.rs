@@ -410,8 +410,8 @@ mod tests {
         assert_eq!(s.sample_rate_hz, 12000.0);
         let e = read_series(text, 10, None, None).unwrap_err();
         assert!(e.to_string().contains("sample_rate_hz"), "{e}");
-        let worded = e.naming(|i| format!("<{}>", i.key()));
-        assert!(worded.contains("<sample_rate_hz>"), "{worded}");
+        let worded = e.render(&crate::signal::read_error::tests::Shout);
+        assert!(worded.contains("<SAMPLE_RATE_HZ>"), "{worded}");
         // With a header too; and a given rate ignores a time column.
         let s = read_series_at("acc_g\n1\n2\n", 10, None, None, Some(10.0)).unwrap();
         assert_eq!((s.name.as_str(), s.samples.len()), ("acc_g", 2));

@@ -15,10 +15,12 @@ pub mod zero_one;
 pub use read_error::{Input, ReadError};
 
 mod read_error {
+    use crate::naming::{Fields, Naming};
     use std::fmt;
 
     /// An input of a record reader that its caller chose, and that an error may name
-    /// ([`ReadError`]): the caller words it (a command-line flag, a Python keyword).
+    /// ([`ReadError`]) by its field name ([`Input::key`]), which the caller's
+    /// [`Naming`] words (a command-line flag).
     #[derive(Debug, Clone, Copy, PartialEq, Eq)]
     pub enum Input {
         /// The time column's name.
@@ -32,7 +34,7 @@ mod read_error {
     }
 
     impl Input {
-        /// Every input, in the order of the variants.
+        /// Every input, in the order messages are rendered.
         pub const ALL: [Input; 4] = [
             Input::TimeColumn,
             Input::Column,
@@ -57,23 +59,23 @@ mod read_error {
     }
 
     /// Why a record could not be read: a sentence that may name the caller's inputs
-    /// ([`Input`]). Displayed, it names them by their keys; [`ReadError::naming`]
-    /// words them as the caller does.
+    /// ([`Input`]). Its `Display` names them as fields ([`Fields`]);
+    /// [`ReadError::render`] in the caller's words (`crate::naming`).
     #[derive(Debug, Clone, PartialEq, Eq)]
     pub struct ReadError(String);
 
     impl ReadError {
-        /// The text with each input worded by `word`.
-        pub fn naming(&self, word: impl Fn(Input) -> String) -> String {
-            Input::ALL
-                .iter()
-                .fold(self.0.clone(), |s, &i| s.replace(&i.mark(), &word(i)))
+        /// The message with each input named by `naming`.
+        pub fn render(&self, naming: &dyn Naming) -> String {
+            Input::ALL.iter().fold(self.0.clone(), |s, &i| {
+                s.replace(&i.mark(), &naming.field(i.key()))
+            })
         }
     }
 
     impl fmt::Display for ReadError {
         fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-            f.write_str(&self.naming(|i| i.key().to_string()))
+            f.write_str(&self.render(&Fields))
         }
     }
 
@@ -92,11 +94,33 @@ mod read_error {
     }
 
     #[cfg(test)]
-    mod tests {
+    pub(crate) mod tests {
         use super::*;
 
+        /// A naming that shouts: `<TIME_COLUMN>`.
+        pub(crate) struct Shout;
+
+        impl Naming for Shout {
+            fn field(&self, field: &str) -> String {
+                format!("<{}>", field.to_uppercase())
+            }
+            fn setting(&self, field: &str, value: &str) -> String {
+                format!("{} {value}", self.field(field))
+            }
+            fn settings(&self, settings: &[(&str, &str)]) -> String {
+                settings
+                    .iter()
+                    .map(|(f, v)| self.setting(f, v))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            }
+            fn assignment(&self, text: &str) -> String {
+                text.to_string()
+            }
+        }
+
         #[test]
-        fn inputs_are_named_by_key_or_as_the_caller_words_them() {
+        fn inputs_are_named_as_fields_or_in_the_callers_words() {
             let e = ReadError::from(format!(
                 "{} and {}: give one of them",
                 Input::TimeColumn.mark(),
@@ -106,9 +130,8 @@ mod read_error {
                 e.to_string(),
                 "time_column and sample_rate_hz: give one of them"
             );
-            let worded = e.naming(|i| format!("<{}>", i.key().to_uppercase()));
             assert_eq!(
-                worded,
+                e.render(&Shout),
                 "<TIME_COLUMN> and <SAMPLE_RATE_HZ>: give one of them"
             );
         }
