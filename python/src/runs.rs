@@ -33,9 +33,8 @@ fn sweep_parameter(name: &str) -> PyResult<SweepParameter> {
         })
 }
 
-fn parse<T: std::str::FromStr<Err = String>>(name: &str, text: &str, allowed: &str) -> PyResult<T> {
-    text.parse()
-        .map_err(|_: String| bad_argument(name, text, allowed))
+fn parse<T: std::str::FromStr>(name: &str, text: &str, allowed: &str) -> PyResult<T> {
+    text.parse().map_err(|_| bad_argument(name, text, allowed))
 }
 
 /// Run `f` on `threads` worker threads (the current pool when `None`).

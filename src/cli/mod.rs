@@ -415,7 +415,10 @@ pub fn run(cli: Cli) -> Result<()> {
 }
 
 fn figures_cmd(a: FiguresArgs) -> Result<()> {
-    let profile = a.profile.parse().map_err(BadInput)?;
+    let profile = a
+        .profile
+        .parse()
+        .map_err(|e: bearing_core::naming::UnknownName| BadInput(e.to_string()))?;
     let options = bearing_paper::figures::Options {
         profile,
         only: a.only,

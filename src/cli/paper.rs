@@ -134,7 +134,10 @@ pub fn calibrate_setup(
     use bearing_paper::calibrate::{self, methods::Method, space::Space, Search};
     use bearing_paper::claims::ClaimSet;
     let params = a.params.resolve()?;
-    let profile: bearing_paper::claims::Profile = a.profile.parse().map_err(BadInput)?;
+    let profile: bearing_paper::claims::Profile = a
+        .profile
+        .parse()
+        .map_err(|e: bearing_core::naming::UnknownName| BadInput(e.to_string()))?;
     let method: Method = a.method.parse().map_err(BadInput)?;
     let set = ClaimSet::embedded().select(&a.only)?;
     let space = Space::parse(&a.free, &a.readings, &params, &set)?;
@@ -317,7 +320,10 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
 pub fn claims_cmd(a: ClaimsArgs) -> Result<()> {
     use bearing_paper::claims::{self, report, ClaimSet, Readings};
     let params = a.params.resolve()?;
-    let profile: claims::Profile = a.profile.parse().map_err(BadInput)?;
+    let profile: claims::Profile = a
+        .profile
+        .parse()
+        .map_err(|e: bearing_core::naming::UnknownName| BadInput(e.to_string()))?;
     let mut readings = Readings::default();
     for r in &a.readings {
         readings.set(r)?;

@@ -34,31 +34,4 @@ pub enum Profile {
     Paper,
 }
 
-impl Profile {
-    /// The name a profile is given by (`quick`, `paper`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Profile::Quick => "quick",
-            Profile::Paper => "paper",
-        }
-    }
-}
-
-impl std::fmt::Display for Profile {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Profile {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "quick" => Ok(Profile::Quick),
-            "paper" => Ok(Profile::Paper),
-            other => Err(format!(
-                "profile `{other}` is not known: allowed are `quick` and `paper`"
-            )),
-        }
-    }
-}
+bearing_core::named_enum!(Profile, "profile", { Quick => "quick", Paper => "paper" });

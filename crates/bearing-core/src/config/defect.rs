@@ -25,7 +25,6 @@
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-use std::fmt;
 
 /// Where the spall is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -42,6 +41,8 @@ pub enum DefectKind {
     Ball,
 }
 
+crate::named_enum!(DefectKind, "defect kind", { None => "none", Outer => "outer", Inner => "inner", Ball => "ball" });
+
 impl DefectKind {
     /// Every kind, in the order of [`DefectKind::NAMES`].
     pub const ALL: [DefectKind; 4] = [
@@ -50,40 +51,6 @@ impl DefectKind {
         DefectKind::Inner,
         DefectKind::Ball,
     ];
-
-    /// The names, in [`DefectKind::ALL`]'s order.
-    pub const NAMES: &'static [&'static str] = &["none", "outer", "inner", "ball"];
-
-    /// The kind's name in a parameter file (`outer`).
-    pub fn name(self) -> &'static str {
-        match self {
-            DefectKind::None => "none",
-            DefectKind::Outer => "outer",
-            DefectKind::Inner => "inner",
-            DefectKind::Ball => "ball",
-        }
-    }
-}
-
-impl fmt::Display for DefectKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for DefectKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        DefectKind::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| {
-                format!(
-                    "defect kind `{s}` is not known: allowed are `none`, `outer`, `inner` and \
-                     `ball`"
-                )
-            })
-    }
 }
 
 /// `[defect]`, in the units of its keys.
@@ -182,7 +149,7 @@ mod tests {
             DefectKind::ALL.map(DefectKind::name),
             "NAMES in ALL's order"
         );
-        let e = "cracked".parse::<DefectKind>().unwrap_err();
+        let e = "cracked".parse::<DefectKind>().unwrap_err().to_string();
         assert!(e.contains("cracked") && e.contains("`ball`"), "{e}");
     }
 }

@@ -58,7 +58,6 @@ pub use overrides::{Override, Overrides};
 pub use table::{fmt_num, Param, Value, PARAMS};
 
 use serde::{Deserialize, Serialize};
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 use crate::naming::{Fields, Naming};
@@ -78,42 +77,14 @@ pub enum ContactModel {
     Improved,
 }
 
+crate::named_enum!(ContactModel, "model", { Traditional => "traditional", Improved => "improved" });
+
 impl ContactModel {
-    /// The names a parameter file and overrides use, in the order messages list them.
-    pub const NAMES: &'static [&'static str] = &["traditional", "improved"];
-
-    /// The model's name in a parameter file (`improved`).
-    pub fn name(self) -> &'static str {
-        match self {
-            ContactModel::Traditional => "traditional",
-            ContactModel::Improved => "improved",
-        }
-    }
-
     /// The other model.
     pub fn toggled(self) -> Self {
         match self {
             ContactModel::Traditional => ContactModel::Improved,
             ContactModel::Improved => ContactModel::Traditional,
-        }
-    }
-}
-
-impl fmt::Display for ContactModel {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for ContactModel {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "traditional" => Ok(ContactModel::Traditional),
-            "improved" => Ok(ContactModel::Improved),
-            other => Err(format!(
-                "model `{other}` is not known: allowed are `traditional` and `improved`"
-            )),
         }
     }
 }
@@ -131,36 +102,14 @@ pub enum GapReading {
     Radial,
 }
 
+crate::named_enum!(GapReading, "gap reading", { Diametral => "diametral", Radial => "radial" });
+
 impl GapReading {
-    /// The names a parameter file and overrides use.
-    pub const NAMES: &'static [&'static str] = &["diametral", "radial"];
-
-    /// The reading's name in a parameter file (`diametral`).
-    pub fn name(self) -> &'static str {
-        match self {
-            GapReading::Diametral => "diametral",
-            GapReading::Radial => "radial",
-        }
-    }
-
     /// The model's diametral gap c per unit of `gap_um`.
     pub(crate) fn diametral_factor(self) -> f64 {
         match self {
             GapReading::Diametral => 1.0,
             GapReading::Radial => 2.0,
-        }
-    }
-}
-
-impl std::str::FromStr for GapReading {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "diametral" => Ok(GapReading::Diametral),
-            "radial" => Ok(GapReading::Radial),
-            other => Err(format!(
-                "gap reading `{other}` is not known: allowed are `diametral` and `radial`"
-            )),
         }
     }
 }
@@ -184,33 +133,11 @@ pub enum AngleReading {
     Atan,
 }
 
+crate::named_enum!(AngleReading, "angle reading", { Atan2 => "atan2", Atan => "atan" });
+
 impl AngleReading {
-    /// The names a parameter file and `--set` use.
-    pub const NAMES: &'static [&'static str] = &["atan2", "atan"];
-
-    /// The reading's name in a parameter file (`atan2`).
-    pub fn name(self) -> &'static str {
-        match self {
-            AngleReading::Atan2 => "atan2",
-            AngleReading::Atan => "atan",
-        }
-    }
-
     pub(crate) fn is_default(&self) -> bool {
         *self == AngleReading::default()
-    }
-}
-
-impl std::str::FromStr for AngleReading {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "atan2" => Ok(AngleReading::Atan2),
-            "atan" => Ok(AngleReading::Atan),
-            other => Err(format!(
-                "angle reading `{other}` is not known: allowed are `atan2` and `atan`"
-            )),
-        }
     }
 }
 
@@ -232,33 +159,11 @@ pub enum TraditionalClearance {
     Full,
 }
 
+crate::named_enum!(TraditionalClearance, "traditional clearance", { Half => "half", Full => "full" });
+
 impl TraditionalClearance {
-    /// The names a parameter file and `--set` use.
-    pub const NAMES: &'static [&'static str] = &["half", "full"];
-
-    /// The clearance's name in a parameter file (`half`).
-    pub fn name(self) -> &'static str {
-        match self {
-            TraditionalClearance::Half => "half",
-            TraditionalClearance::Full => "full",
-        }
-    }
-
     pub(crate) fn is_default(&self) -> bool {
         *self == TraditionalClearance::default()
-    }
-}
-
-impl std::str::FromStr for TraditionalClearance {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "half" => Ok(TraditionalClearance::Half),
-            "full" => Ok(TraditionalClearance::Full),
-            other => Err(format!(
-                "traditional clearance `{other}` is not known: allowed are `half` and `full`"
-            )),
-        }
     }
 }
 
@@ -274,31 +179,7 @@ pub enum LoadReading {
     Weight,
 }
 
-impl LoadReading {
-    /// The names a parameter file and overrides use.
-    pub const NAMES: &'static [&'static str] = &["given", "weight"];
-
-    /// The reading's name in a parameter file (`given`).
-    pub fn name(self) -> &'static str {
-        match self {
-            LoadReading::Given => "given",
-            LoadReading::Weight => "weight",
-        }
-    }
-}
-
-impl std::str::FromStr for LoadReading {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "given" => Ok(LoadReading::Given),
-            "weight" => Ok(LoadReading::Weight),
-            other => Err(format!(
-                "load reading `{other}` is not known: allowed are `given` and `weight`"
-            )),
-        }
-    }
-}
+crate::named_enum!(LoadReading, "load reading", { Given => "given", Weight => "weight" });
 
 /// `[operating]`: speed, load and contact model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

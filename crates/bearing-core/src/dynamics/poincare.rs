@@ -24,8 +24,6 @@
 use crate::dynamics::run::Simulation;
 use crate::dynamics::AnalysisError;
 use crate::model::RotorBearing;
-use std::fmt;
-use std::str::FromStr;
 
 /// Largest denominator tried by [`rational_bn`].
 pub(crate) const MAX_BN_DENOMINATOR: u32 = 64;
@@ -46,6 +44,8 @@ pub enum SectionPeriod {
     Forcing,
 }
 
+crate::named_enum!(SectionPeriod, "section period", { Shaft => "shaft", Vc => "vc", Forcing => "forcing" });
+
 impl SectionPeriod {
     /// Every section period, in the order of the variants.
     pub const ALL: [SectionPeriod; 3] = [
@@ -53,15 +53,6 @@ impl SectionPeriod {
         SectionPeriod::Vc,
         SectionPeriod::Forcing,
     ];
-
-    /// The period's name in specs and outputs (`vc`).
-    pub fn name(self) -> &'static str {
-        match self {
-            SectionPeriod::Shaft => "shaft",
-            SectionPeriod::Vc => "vc",
-            SectionPeriod::Forcing => "forcing",
-        }
-    }
 
     /// The period in s; `f64::INFINITY` when the shaft stands still.
     pub fn seconds(&self, model: &RotorBearing) -> f64 {
@@ -77,26 +68,6 @@ impl SectionPeriod {
                 None => 1.0 / f_r,
             },
         }
-    }
-}
-
-impl fmt::Display for SectionPeriod {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for SectionPeriod {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        SectionPeriod::ALL
-            .into_iter()
-            .find(|p| p.name() == s)
-            .ok_or_else(|| {
-                format!(
-                    "section period `{s}` is not known: allowed are `shaft`, `vc` and `forcing`"
-                )
-            })
     }
 }
 
@@ -369,7 +340,7 @@ mod tests {
         for p in SectionPeriod::ALL {
             assert_eq!(p.to_string().parse::<SectionPeriod>(), Ok(p));
         }
-        let err = "daily".parse::<SectionPeriod>().unwrap_err();
+        let err = "daily".parse::<SectionPeriod>().unwrap_err().to_string();
         assert!(err.contains("daily") && err.contains("forcing"), "{err}");
         // serde uses the same names.
         let toml: SectionPeriod = serde_json::from_str("\"vc\"").unwrap();

@@ -132,27 +132,7 @@ pub enum Direction {
     Both,
 }
 
-impl Direction {
-    pub fn name(self) -> &'static str {
-        match self {
-            Direction::Up => "up",
-            Direction::Down => "down",
-            Direction::Both => "both",
-        }
-    }
-}
-
-impl std::str::FromStr for Direction {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "up" => Ok(Direction::Up),
-            "down" => Ok(Direction::Down),
-            "both" => Ok(Direction::Both),
-            _ => Err(format!("direction `{s}`: allowed are up, down, both")),
-        }
-    }
-}
+crate::named_enum!(Direction, "direction", { Up => "up", Down => "down", Both => "both" });
 
 /// What to sweep and how to sample each value. Deserialised from the figure specs
 /// (`figures/specs.toml`), with the CLI's defaults: up, the VC section, a fixed load.

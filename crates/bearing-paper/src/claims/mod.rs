@@ -67,29 +67,11 @@ pub enum RegimeReading {
     Visual,
 }
 
+bearing_core::named_enum!(RegimeReading, "regime reading", { Strict => "strict", Visual => "visual" });
+
 impl RegimeReading {
     /// Both readings, strict first.
     pub const ALL: [RegimeReading; 2] = [RegimeReading::Strict, RegimeReading::Visual];
-
-    /// The reading's name (`strict`, `visual`), as a `reading` value gives it.
-    pub fn name(self) -> &'static str {
-        match self {
-            RegimeReading::Strict => "strict",
-            RegimeReading::Visual => "visual",
-        }
-    }
-}
-
-impl std::str::FromStr for RegimeReading {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        RegimeReading::ALL
-            .into_iter()
-            .find(|r| r.name() == s)
-            .ok_or_else(|| {
-                format!("regime reading `{s}` is not known: allowed are `strict` and `visual`")
-            })
-    }
 }
 
 /// The readings of the paper's words an evaluation uses.
@@ -119,7 +101,12 @@ impl Readings {
                     given: report::shorten(assignment),
                 })?;
         match name.trim() {
-            "regime" => self.regime = value.trim().parse().map_err(bad)?,
+            "regime" => {
+                self.regime = value
+                    .trim()
+                    .parse()
+                    .map_err(|e: bearing_core::naming::UnknownName| bad(e.to_string()))?;
+            }
             other => {
                 return Err(bad(format!(
                     "no reading `{}`; known: regime (strict|visual)",

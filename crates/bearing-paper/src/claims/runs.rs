@@ -125,7 +125,7 @@ impl RunSpec {
                 let s: SweepRun = value.try_into().map_err(|e| e.to_string())?;
                 s.parameter
                     .parse::<SweepParameter>()
-                    .and(s.direction.parse::<Direction>())?;
+                    .and(s.direction.parse::<Direction>().map_err(|e| e.to_string()))?;
                 return Ok(RunSpec::Sweep(s));
             }
             other => {

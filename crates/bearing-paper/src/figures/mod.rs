@@ -593,6 +593,10 @@ mod tests {
     #[test]
     fn profile_parses() {
         assert_eq!("quick".parse::<Profile>(), Ok(Profile::Quick));
-        assert!("fast".parse::<Profile>().unwrap_err().contains("quick"));
+        assert!("fast"
+            .parse::<Profile>()
+            .unwrap_err()
+            .to_string()
+            .contains("quick"));
     }
 }
