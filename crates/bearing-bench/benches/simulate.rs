@@ -81,7 +81,9 @@ fn rhs(c: &mut Criterion) {
     let y = [1.0e-6, -5.5e-6, 1e-3, 2e-4];
     let mut dy = [0.0; 4];
     for model in ["improved", "traditional"] {
-        let p = at_3000(&[&format!("model={model}")]);
+        let p = Params::paper()
+            .with_overrides(&["speed_rpm=3000", "gap_um=10", &format!("model={model}")])
+            .unwrap();
         let m = RotorBearing::from_params(&p);
         let mut t = 0.0;
         c.bench_function(&format!("rhs_{model}"), |b| {

@@ -497,7 +497,7 @@ impl RotorBearing {
 
 /// The equations of motion (eqs. 1-2), state `[u, v, u', v']`.
 impl System<4> for RotorBearing {
-    #[inline]
+    #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
         let fb = self.bearing_force(t, [y[0], y[1]]);
         let fe = self.external_force(t);

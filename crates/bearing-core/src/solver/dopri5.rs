@@ -8,7 +8,16 @@
 //! `h * clamp(0.9 * err^-(0.2 - 0.75 beta) * err_prev^beta)` with `beta = 0.04`.
 //! After each accepted step [`Dopri5::dense`] evaluates the continuous extension
 //! anywhere on that step.
+//!
+//! One implementation, [`LaneDopri5`], integrates `K` independent trajectories in
+//! lanes ([`super::lanes`]): each lane has its own time, step, error history,
+//! tolerances and statistics, and accepts or rejects its own steps; one attempt
+//! evaluates the stages of every active lane together, and a lane that rejects
+//! retries on the next attempt while the others go on. [`Dopri5`] is its one-lane
+//! instance, so a lane gives, bit for bit, what the one-trajectory run of its
+//! system gives (the tests check it).
 
+use super::lanes::{self, LaneSystem, Lanes, One};
 use super::{SolverError, Stats, System};
 use std::time::Instant;
 
@@ -103,91 +112,501 @@ impl<const N: usize> Dopri5Params<N> {
     }
 }
 
+/// What one attempted step did in a lane.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Attempt {
+    /// The lane was not asked to step.
+    Idle,
+    /// The step was accepted: the lane stands at its end, with its dense output.
+    Accepted,
+    /// The step was rejected: the lane stays, with a smaller step for next time.
+    Rejected,
+    /// The lane cannot go on (its step underflowed or its state is not finite).
+    Failed(SolverError),
+}
+
+/// `K` Dormand-Prince integrators in lanes (see the module docs), lane `l`
+/// positioned at `(t[l], y[l])` with the dense output of its last accepted step.
+#[derive(Debug, Clone)]
+pub struct LaneDopri5<const N: usize, const K: usize> {
+    params: [Dopri5Params<N>; K],
+    /// The tolerances of the lanes, component-major, for the error norm.
+    rel_tol: Lanes<K>,
+    abs_tol: [Lanes<K>; N],
+    t: Lanes<K>,
+    y: [Lanes<K>; N],
+    /// f(t, y): the first stage of the next step (FSAL).
+    f: [Lanes<K>; N],
+    h: Lanes<K>,
+    t_old: Lanes<K>,
+    h_old: Lanes<K>,
+    /// Coefficients of the continuous extension on `[t_old, t]`.
+    cont: [[Lanes<K>; N]; 5],
+    err_old: Lanes<K>,
+    last_rejected: [bool; K],
+    stats: [Stats; K],
+}
+
+impl<const N: usize, const K: usize> LaneDopri5<N, K> {
+    /// Start lane `l` at `(t0[l], y0[l])` with `params[l]`.
+    pub fn new<S: LaneSystem<N, K>>(
+        sys: &S,
+        params: [Dopri5Params<N>; K],
+        t0: Lanes<K>,
+        y0: [[f64; N]; K],
+    ) -> Self {
+        let mut s = LaneDopri5 {
+            params,
+            rel_tol: [0.0; K],
+            abs_tol: [[0.0; K]; N],
+            t: [0.0; K],
+            y: [[0.0; K]; N],
+            f: [[0.0; K]; N],
+            h: [0.0; K],
+            t_old: [0.0; K],
+            h_old: [0.0; K],
+            cont: [[[0.0; K]; N]; 5],
+            err_old: [0.0; K],
+            last_rejected: [false; K],
+            stats: [Stats::default(); K],
+        };
+        s.restart(sys, &[true; K], params, t0, y0);
+        s
+    }
+
+    /// Start the lanes in `which` afresh at `(t0[l], y0[l])` with `params[l]`, as
+    /// [`Self::new`] would (the others keep going; their entries are ignored).
+    pub fn restart<S: LaneSystem<N, K>>(
+        &mut self,
+        sys: &S,
+        which: &[bool; K],
+        params: [Dopri5Params<N>; K],
+        t0: Lanes<K>,
+        y0: [[f64; N]; K],
+    ) {
+        for l in (0..K).filter(|&l| which[l]) {
+            let p = params[l];
+            self.params[l] = p;
+            self.rel_tol[l] = p.rel_tol;
+            for i in 0..N {
+                self.abs_tol[i][l] = p.abs_tol[i];
+                self.y[i][l] = y0[l][i];
+                self.cont[0][i][l] = y0[l][i];
+                for c in &mut self.cont[1..] {
+                    c[i][l] = 0.0;
+                }
+            }
+            self.t[l] = t0[l];
+            self.t_old[l] = t0[l];
+            self.h[l] = 0.0;
+            self.h_old[l] = 0.0;
+            self.err_old[l] = 1e-4;
+            self.last_rejected[l] = false;
+            self.stats[l] = Stats {
+                rhs_evals: 1,
+                ..Stats::default()
+            };
+        }
+        let mut f = self.f;
+        sys.rhs_lanes(which, &self.t, &self.y, &mut f);
+        for l in (0..K).filter(|&l| which[l]) {
+            for (mine, new) in self.f.iter_mut().zip(&f) {
+                mine[l] = new[l];
+            }
+        }
+        let hinit: [bool; K] = std::array::from_fn(|l| which[l] && params[l].h_init.is_none());
+        let mut h = [0.0; K];
+        if hinit.contains(&true) {
+            h = self.initial_step(sys, &hinit);
+        }
+        for l in (0..K).filter(|&l| which[l]) {
+            let p = &self.params[l];
+            self.h[l] = p.h_init.unwrap_or(h[l]).min(p.h_max);
+        }
+    }
+
+    pub fn t(&self) -> &Lanes<K> {
+        &self.t
+    }
+
+    /// The state of lane `l`.
+    pub fn y_lane(&self, l: usize) -> [f64; N] {
+        std::array::from_fn(|i| self.y[i][l])
+    }
+
+    /// `[t_old, t]` of lane `l`'s last accepted step.
+    pub fn last_step(&self, l: usize) -> (f64, f64) {
+        (self.t_old[l], self.t[l])
+    }
+
+    /// Lane `l`'s statistics so far.
+    pub fn stats(&self, l: usize) -> Stats {
+        self.stats[l]
+    }
+
+    /// Add `wall` to lane `l`'s solver time (the time of an attempt is shared out
+    /// by whoever drives the lanes).
+    pub fn add_wall(&mut self, l: usize, wall: std::time::Duration) {
+        self.stats[l].wall += wall;
+    }
+
+    pub fn params(&self, l: usize) -> &Dopri5Params<N> {
+        &self.params[l]
+    }
+
+    /// The continuous extension of lane `l` at `t` in its `[t_old, t]` (4th order).
+    #[inline]
+    pub fn dense_lane(&self, l: usize, t: f64) -> [f64; N] {
+        if self.h_old[l] == 0.0 {
+            return self.y_lane(l);
+        }
+        let theta = (t - self.t_old[l]) / self.h_old[l];
+        let theta1 = 1.0 - theta;
+        let c = &self.cont;
+        let mut out = [0.0; N];
+        for i in 0..N {
+            out[i] = c[0][i][l]
+                + theta
+                    * (c[1][i][l]
+                        + theta1 * (c[2][i][l] + theta * (c[3][i][l] + theta1 * c[4][i][l])));
+        }
+        out
+    }
+
+    /// One attempted step of every lane in `active`: the stages of all of them
+    /// evaluated together, then each lane's own error test. What each lane did.
+    pub fn attempt<S: LaneSystem<N, K>>(&mut self, sys: &S, active: &[bool; K]) -> [Attempt; K] {
+        lanes::dispatch::<K, _>(|| self.attempt_body(sys, active))
+    }
+
+    /// Step the lanes in `active` until `t[l] >= t_target[l]`, each as
+    /// [`Dopri5::advance_to`] would, and return each one's state at its target from
+    /// the dense output (`None` for the lanes not asked).
+    pub fn advance_lanes_to<S: LaneSystem<N, K>>(
+        &mut self,
+        sys: &S,
+        active: &[bool; K],
+        t_target: &Lanes<K>,
+    ) -> [Option<Result<[f64; N], SolverError>>; K] {
+        let mut out: [Option<Result<[f64; N], SolverError>>; K] = std::array::from_fn(|_| None);
+        let mut steps = [0u64; K];
+        loop {
+            let go: [bool; K] =
+                std::array::from_fn(|l| active[l] && out[l].is_none() && self.t[l] < t_target[l]);
+            let n_go = go.iter().filter(|&&g| g).count();
+            if n_go == 0 {
+                break;
+            }
+            let start = Instant::now();
+            let done = self.attempt(sys, &go);
+            let share = start.elapsed() / n_go as u32;
+            for l in (0..K).filter(|&l| go[l]) {
+                self.stats[l].wall += share;
+                match &done[l] {
+                    Attempt::Accepted => {
+                        steps[l] += 1;
+                        if steps[l] > self.params[l].max_steps {
+                            out[l] = Some(Err(SolverError::TooManySteps(self.params[l].max_steps)));
+                        }
+                    }
+                    Attempt::Failed(e) => out[l] = Some(Err(e.clone())),
+                    Attempt::Rejected | Attempt::Idle => {}
+                }
+            }
+        }
+        for l in 0..K {
+            if active[l] && out[l].is_none() {
+                out[l] = Some(self.dense_at(l, t_target[l]));
+            }
+        }
+        out
+    }
+
+    /// Lane `l`'s state at `t_target` once it stands at or beyond it.
+    #[inline]
+    fn dense_at(&self, l: usize, t_target: f64) -> Result<[f64; N], SolverError> {
+        if t_target >= self.t_old[l] {
+            Ok(self.dense_lane(l, t_target))
+        } else {
+            // The dense output covers the last step only; earlier states are gone.
+            Err(SolverError::BeforeLastStep {
+                t: t_target,
+                t_old: self.t_old[l],
+            })
+        }
+    }
+
+    #[inline(always)]
+    fn attempt_body<S: LaneSystem<N, K>>(&mut self, sys: &S, active: &[bool; K]) -> [Attempt; K] {
+        let mut out: [Attempt; K] = std::array::from_fn(|_| Attempt::Idle);
+        let (t, y, k1, h) = (self.t, self.y, self.f, self.h);
+        let mut run = *active;
+        for l in (0..K).filter(|&l| active[l]) {
+            if h[l].abs() <= 16.0 * f64::EPSILON * t[l].abs().max(1e-300) {
+                out[l] = Attempt::Failed(SolverError::StepTooSmall { t: t[l], h: h[l] });
+                run[l] = false;
+            }
+        }
+        if !run.contains(&true) {
+            return out;
+        }
+        let z = [[0.0; K]; N];
+        let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = (z, z, z, z, z, z);
+        let mut yt = z;
+        let mut y_new = z;
+        let mut ts = [0.0; K];
+        for l in 0..K {
+            ts[l] = t[l] + C2 * h[l];
+        }
+        for i in 0..N {
+            for l in 0..K {
+                yt[i][l] = y[i][l] + h[l] * A21 * k1[i][l];
+            }
+        }
+        sys.rhs_lanes(&run, &ts, &yt, &mut k2);
+        for l in 0..K {
+            ts[l] = t[l] + C3 * h[l];
+        }
+        for i in 0..N {
+            for l in 0..K {
+                yt[i][l] = y[i][l] + h[l] * (A31 * k1[i][l] + A32 * k2[i][l]);
+            }
+        }
+        sys.rhs_lanes(&run, &ts, &yt, &mut k3);
+        for l in 0..K {
+            ts[l] = t[l] + C4 * h[l];
+        }
+        for i in 0..N {
+            for l in 0..K {
+                yt[i][l] = y[i][l] + h[l] * (A41 * k1[i][l] + A42 * k2[i][l] + A43 * k3[i][l]);
+            }
+        }
+        sys.rhs_lanes(&run, &ts, &yt, &mut k4);
+        for l in 0..K {
+            ts[l] = t[l] + C5 * h[l];
+        }
+        for i in 0..N {
+            for l in 0..K {
+                yt[i][l] = y[i][l]
+                    + h[l] * (A51 * k1[i][l] + A52 * k2[i][l] + A53 * k3[i][l] + A54 * k4[i][l]);
+            }
+        }
+        sys.rhs_lanes(&run, &ts, &yt, &mut k5);
+        for l in 0..K {
+            ts[l] = t[l] + h[l];
+        }
+        for i in 0..N {
+            for l in 0..K {
+                yt[i][l] = y[i][l]
+                    + h[l]
+                        * (A61 * k1[i][l]
+                            + A62 * k2[i][l]
+                            + A63 * k3[i][l]
+                            + A64 * k4[i][l]
+                            + A65 * k5[i][l]);
+            }
+        }
+        sys.rhs_lanes(&run, &ts, &yt, &mut k6);
+        for i in 0..N {
+            for l in 0..K {
+                y_new[i][l] = y[i][l]
+                    + h[l]
+                        * (A71 * k1[i][l]
+                            + A73 * k3[i][l]
+                            + A74 * k4[i][l]
+                            + A75 * k5[i][l]
+                            + A76 * k6[i][l]);
+            }
+        }
+        sys.rhs_lanes(&run, &ts, &y_new, &mut k7);
+
+        let mut sum = [0.0; K];
+        for i in 0..N {
+            for l in 0..K {
+                let sk =
+                    self.abs_tol[i][l] + self.rel_tol[l] * y[i][l].abs().max(y_new[i][l].abs());
+                let e = h[l]
+                    * (E1 * k1[i][l]
+                        + E3 * k3[i][l]
+                        + E4 * k4[i][l]
+                        + E5 * k5[i][l]
+                        + E6 * k6[i][l]
+                        + E7 * k7[i][l]);
+                sum[l] += (e / sk) * (e / sk);
+            }
+        }
+        let mut err = [0.0; K];
+        for l in 0..K {
+            err[l] = (sum[l] / N as f64).sqrt();
+        }
+        // Dense output coefficients (Hairer's CONTD5 preparation), for the lanes
+        // that accept.
+        let mut cont = [z; 5];
+        for i in 0..N {
+            for l in 0..K {
+                let ydiff = y_new[i][l] - y[i][l];
+                let bspl = h[l] * k1[i][l] - ydiff;
+                cont[0][i][l] = y[i][l];
+                cont[1][i][l] = ydiff;
+                cont[2][i][l] = bspl;
+                cont[3][i][l] = ydiff - h[l] * k7[i][l] - bspl;
+                cont[4][i][l] = h[l]
+                    * (D1 * k1[i][l]
+                        + D3 * k3[i][l]
+                        + D4 * k4[i][l]
+                        + D5 * k5[i][l]
+                        + D6 * k6[i][l]
+                        + D7 * k7[i][l]);
+            }
+        }
+
+        for l in (0..K).filter(|&l| run[l]) {
+            self.stats[l].rhs_evals += 6;
+            let (h, err) = (h[l], err[l]);
+            if !err.is_finite() {
+                if (0..N).all(|i| y_new[i][l].is_finite()) && h > 0.0 {
+                    self.h[l] = h * FAC_MIN;
+                    self.stats[l].rejected_steps += 1;
+                    self.last_rejected[l] = true;
+                    out[l] = Attempt::Rejected;
+                } else {
+                    out[l] = Attempt::Failed(SolverError::NonFinite(t[l]));
+                }
+                continue;
+            }
+            let fac11 = err.powf(0.2 - BETA * 0.75);
+            if err <= 1.0 {
+                // PI controller (Gustafsson), as in Hairer's DOPRI5.
+                let fac = (fac11 / self.err_old[l].powf(BETA) / SAFETY)
+                    .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                let mut h_new = (h / fac).min(self.params[l].h_max);
+                if self.last_rejected[l] {
+                    h_new = h_new.min(h);
+                }
+                self.err_old[l] = err.max(1e-4);
+                for i in 0..N {
+                    for (c, new) in self.cont.iter_mut().zip(&cont) {
+                        c[i][l] = new[i][l];
+                    }
+                    self.y[i][l] = y_new[i][l];
+                    self.f[i][l] = k7[i][l];
+                }
+                self.t_old[l] = t[l];
+                self.h_old[l] = h;
+                self.t[l] = t[l] + h;
+                self.h[l] = h_new;
+                self.last_rejected[l] = false;
+                self.stats[l].accepted_steps += 1;
+                out[l] = Attempt::Accepted;
+            } else {
+                self.h[l] = h / (fac11 / SAFETY).min(1.0 / FAC_MIN);
+                self.stats[l].rejected_steps += 1;
+                self.last_rejected[l] = true;
+                out[l] = Attempt::Rejected;
+            }
+        }
+        out
+    }
+
+    /// Hairer's `HINIT` for the lanes in `which`: a first step from the sizes of y,
+    /// f and an Euler-step estimate of f'.
+    fn initial_step<S: LaneSystem<N, K>>(&mut self, sys: &S, which: &[bool; K]) -> Lanes<K> {
+        let mut h = [0.0; K];
+        let mut dnf = [0.0; K];
+        let mut y1 = self.y;
+        let mut t1 = self.t;
+        for l in (0..K).filter(|&l| which[l]) {
+            let p = &self.params[l];
+            let (y, f) = (self.y_lane(l), self.f_lane(l));
+            let sk = |i: usize| p.abs_tol[i] + p.rel_tol * y[i].abs();
+            let rms = |v: &dyn Fn(usize) -> f64| {
+                ((0..N).map(|i| (v(i) / sk(i)).powi(2)).sum::<f64>() / N as f64).sqrt()
+            };
+            dnf[l] = rms(&|i| f[i]);
+            let dny = rms(&|i| y[i]);
+            h[l] = if dnf[l] <= 1e-10 || dny <= 1e-10 {
+                1e-6
+            } else {
+                0.01 * dny / dnf[l]
+            };
+            h[l] = h[l].min(p.h_max);
+            for i in 0..N {
+                y1[i][l] = y[i] + h[l] * f[i];
+            }
+            t1[l] = self.t[l] + h[l];
+        }
+        let mut f1 = [[0.0; K]; N];
+        sys.rhs_lanes(which, &t1, &y1, &mut f1);
+        for l in (0..K).filter(|&l| which[l]) {
+            self.stats[l].rhs_evals += 1;
+            let p = &self.params[l];
+            let (y, f) = (self.y_lane(l), self.f_lane(l));
+            let sk = |i: usize| p.abs_tol[i] + p.rel_tol * y[i].abs();
+            let rms = |v: &dyn Fn(usize) -> f64| {
+                ((0..N).map(|i| (v(i) / sk(i)).powi(2)).sum::<f64>() / N as f64).sqrt()
+            };
+            let der2 = rms(&|i| f1[i][l] - f[i]) / h[l];
+            let der12 = der2.max(dnf[l]);
+            let h1 = if der12 <= 1e-15 {
+                (h[l] * 1e-3).max(1e-6)
+            } else {
+                (0.01 / der12).powf(0.2)
+            };
+            h[l] = (100.0 * h[l]).min(h1).min(p.h_max);
+        }
+        h
+    }
+
+    fn f_lane(&self, l: usize) -> [f64; N] {
+        std::array::from_fn(|i| self.f[i][l])
+    }
+}
+
 /// A Dormand-Prince integrator positioned at `(t, y)`, with the dense output of its
-/// last accepted step `[t_old, t]`.
+/// last accepted step `[t_old, t]`: [`LaneDopri5`] with one lane.
 #[derive(Debug, Clone)]
 pub struct Dopri5<const N: usize> {
-    params: Dopri5Params<N>,
-    t: f64,
-    y: [f64; N],
-    /// f(t, y): the first stage of the next step (FSAL).
-    f: [f64; N],
-    h: f64,
-    t_old: f64,
-    h_old: f64,
-    /// Coefficients of the continuous extension on `[t_old, t]`.
-    cont: [[f64; N]; 5],
-    err_old: f64,
-    last_rejected: bool,
-    stats: Stats,
+    lane: LaneDopri5<N, 1>,
 }
 
 impl<const N: usize> Dopri5<N> {
     /// Start at `(t0, y0)`.
     pub fn new<S: System<N>>(sys: &S, params: Dopri5Params<N>, t0: f64, y0: [f64; N]) -> Self {
-        let mut f = [0.0; N];
-        sys.rhs(t0, &y0, &mut f);
-        let mut s = Dopri5 {
-            params,
-            t: t0,
-            y: y0,
-            f,
-            h: 0.0,
-            t_old: t0,
-            h_old: 0.0,
-            cont: [y0, [0.0; N], [0.0; N], [0.0; N], [0.0; N]],
-            err_old: 1e-4,
-            last_rejected: false,
-            stats: Stats {
-                rhs_evals: 1,
-                ..Stats::default()
-            },
-        };
-        s.h = match params.h_init {
-            Some(h) => h,
-            None => s.initial_step(sys),
+        Dopri5 {
+            lane: LaneDopri5::new(&One(sys), [params], [t0], [y0]),
         }
-        .min(params.h_max);
-        s
     }
 
     pub fn t(&self) -> f64 {
-        self.t
+        self.lane.t[0]
     }
 
     pub fn y(&self) -> &[f64; N] {
-        &self.y
+        self.lane
+            .y
+            .as_flattened()
+            .try_into()
+            .expect("one lane of N components")
     }
 
     /// `[t_old, t]` of the last accepted step.
     pub fn last_step(&self) -> (f64, f64) {
-        (self.t_old, self.t)
+        self.lane.last_step(0)
     }
 
     /// Statistics so far; wall time is the time spent inside [`Self::step`].
     pub fn stats(&self) -> Stats {
-        self.stats
+        self.lane.stats[0]
     }
 
     pub fn params(&self) -> &Dopri5Params<N> {
-        &self.params
+        &self.lane.params[0]
     }
 
     /// The continuous extension at `t` in `[t_old, t]` (4th order).
     #[inline]
     pub fn dense(&self, t: f64) -> [f64; N] {
-        if self.h_old == 0.0 {
-            return self.y;
-        }
-        let theta = (t - self.t_old) / self.h_old;
-        let theta1 = 1.0 - theta;
-        let c = &self.cont;
-        let mut out = [0.0; N];
-        for i in 0..N {
-            out[i] = c[0][i]
-                + theta * (c[1][i] + theta1 * (c[2][i] + theta * (c[3][i] + theta1 * c[4][i])));
-        }
-        out
+        self.lane.dense_lane(0, t)
     }
 
     /// Step until `t >= t_target` and return the state at `t_target` from the dense
@@ -200,159 +619,27 @@ impl<const N: usize> Dopri5<N> {
         t_target: f64,
     ) -> Result<[f64; N], SolverError> {
         let mut n = 0u64;
-        while self.t < t_target {
+        while self.t() < t_target {
             self.step(sys)?;
             n += 1;
-            if n > self.params.max_steps {
-                return Err(SolverError::TooManySteps(self.params.max_steps));
+            if n > self.params().max_steps {
+                return Err(SolverError::TooManySteps(self.params().max_steps));
             }
         }
-        if t_target >= self.t_old {
-            Ok(self.dense(t_target))
-        } else {
-            // The dense output covers the last step only; earlier states are gone.
-            Err(SolverError::BeforeLastStep {
-                t: t_target,
-                t_old: self.t_old,
-            })
-        }
+        self.lane.dense_at(0, t_target)
     }
 
     /// Take one accepted step (retrying with smaller steps as the control demands).
     pub fn step<S: System<N>>(&mut self, sys: &S) -> Result<(), SolverError> {
         let start = Instant::now();
-        let r = self.step_inner(sys);
-        self.stats.wall += start.elapsed();
+        let r = loop {
+            match self.lane.attempt_body(&One(sys), &[true]) {
+                [Attempt::Accepted] => break Ok(()),
+                [Attempt::Failed(e)] => break Err(e),
+                [Attempt::Rejected | Attempt::Idle] => {}
+            }
+        };
+        self.lane.stats[0].wall += start.elapsed();
         r
-    }
-
-    fn step_inner<S: System<N>>(&mut self, sys: &S) -> Result<(), SolverError> {
-        let (t, y, k1) = (self.t, self.y, self.f);
-        let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) =
-            ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
-        let mut yt = [0.0; N];
-        let mut y_new = [0.0; N];
-        loop {
-            let h = self.h;
-            if h.abs() <= 16.0 * f64::EPSILON * t.abs().max(1e-300) {
-                return Err(SolverError::StepTooSmall { t, h });
-            }
-            for i in 0..N {
-                yt[i] = y[i] + h * A21 * k1[i];
-            }
-            sys.rhs(t + C2 * h, &yt, &mut k2);
-            for i in 0..N {
-                yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-            }
-            sys.rhs(t + C3 * h, &yt, &mut k3);
-            for i in 0..N {
-                yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-            }
-            sys.rhs(t + C4 * h, &yt, &mut k4);
-            for i in 0..N {
-                yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-            }
-            sys.rhs(t + C5 * h, &yt, &mut k5);
-            for i in 0..N {
-                yt[i] = y[i]
-                    + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-            }
-            sys.rhs(t + h, &yt, &mut k6);
-            for i in 0..N {
-                y_new[i] = y[i]
-                    + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-            }
-            sys.rhs(t + h, &y_new, &mut k7);
-            self.stats.rhs_evals += 6;
-
-            let mut sum = 0.0;
-            for i in 0..N {
-                let sk =
-                    self.params.abs_tol[i] + self.params.rel_tol * y[i].abs().max(y_new[i].abs());
-                let e = h
-                    * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-                sum += (e / sk) * (e / sk);
-            }
-            let err = (sum / N as f64).sqrt();
-            if !err.is_finite() {
-                if y_new.iter().all(|v| v.is_finite()) && self.h > 0.0 {
-                    self.h *= FAC_MIN;
-                    self.stats.rejected_steps += 1;
-                    self.last_rejected = true;
-                    continue;
-                }
-                return Err(SolverError::NonFinite(t));
-            }
-
-            let fac11 = err.powf(0.2 - BETA * 0.75);
-            if err <= 1.0 {
-                // PI controller (Gustafsson), as in Hairer's DOPRI5.
-                let fac =
-                    (fac11 / self.err_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                let mut h_new = (h / fac).min(self.params.h_max);
-                if self.last_rejected {
-                    h_new = h_new.min(h);
-                }
-                self.err_old = err.max(1e-4);
-                // Dense output coefficients (Hairer's CONTD5 preparation).
-                for i in 0..N {
-                    let ydiff = y_new[i] - y[i];
-                    let bspl = h * k1[i] - ydiff;
-                    self.cont[0][i] = y[i];
-                    self.cont[1][i] = ydiff;
-                    self.cont[2][i] = bspl;
-                    self.cont[3][i] = ydiff - h * k7[i] - bspl;
-                    self.cont[4][i] = h
-                        * (D1 * k1[i]
-                            + D3 * k3[i]
-                            + D4 * k4[i]
-                            + D5 * k5[i]
-                            + D6 * k6[i]
-                            + D7 * k7[i]);
-                }
-                self.t_old = t;
-                self.h_old = h;
-                self.t = t + h;
-                self.y = y_new;
-                self.f = k7;
-                self.h = h_new;
-                self.last_rejected = false;
-                self.stats.accepted_steps += 1;
-                return Ok(());
-            }
-            self.h = h / (fac11 / SAFETY).min(1.0 / FAC_MIN);
-            self.stats.rejected_steps += 1;
-            self.last_rejected = true;
-        }
-    }
-
-    /// Hairer's `HINIT`: a first step from the sizes of y, f and an Euler-step estimate
-    /// of f'.
-    fn initial_step<S: System<N>>(&mut self, sys: &S) -> f64 {
-        let p = &self.params;
-        let sk = |i: usize| p.abs_tol[i] + p.rel_tol * self.y[i].abs();
-        let rms = |v: &dyn Fn(usize) -> f64| {
-            ((0..N).map(|i| (v(i) / sk(i)).powi(2)).sum::<f64>() / N as f64).sqrt()
-        };
-        let dnf = rms(&|i| self.f[i]);
-        let dny = rms(&|i| self.y[i]);
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            0.01 * dny / dnf
-        };
-        h = h.min(p.h_max);
-        let y1: [f64; N] = std::array::from_fn(|i| self.y[i] + h * self.f[i]);
-        let mut f1 = [0.0; N];
-        sys.rhs(self.t + h, &y1, &mut f1);
-        self.stats.rhs_evals += 1;
-        let der2 = rms(&|i| f1[i] - self.f[i]) / h;
-        let der12 = der2.max(dnf);
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(0.2)
-        };
-        (100.0 * h).min(h1).min(p.h_max)
     }
 }

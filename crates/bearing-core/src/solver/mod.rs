@@ -1,6 +1,7 @@
 //! ODE solvers for `y' = f(t, y)` on fixed-size states: Dormand-Prince 5(4) with PI
-//! step control and dense output ([`Dopri5`]), and classical fixed-step RK4 ([`rk4`])
-//! for cross-checks. The solver knows no bearing: a [`System`] writes its derivative
+//! step control and dense output ([`Dopri5`]; [`LaneDopri5`] integrates `K`
+//! independent trajectories together in SIMD lanes, and `Dopri5` is its one-lane
+//! instance, see [`lanes`]), and classical fixed-step RK4 ([`rk4`]) for cross-checks. The solver knows no bearing: a [`System`] writes its derivative
 //! into a buffer, and nothing allocates per step.
 //!
 //! Why hand-written: the rotor's state is four numbers and its right-hand side is
@@ -17,9 +18,12 @@
 //! the last sample wrong, so we keep this one.
 
 mod dopri5;
+pub mod lanes;
+#[cfg(test)]
+mod reference;
 mod rk4;
 
-pub use dopri5::{Dopri5, Dopri5Params};
+pub use dopri5::{Attempt, Dopri5, Dopri5Params, LaneDopri5};
 pub use rk4::rk4;
 
 use std::fmt;
@@ -237,5 +241,242 @@ mod tests {
         assert!(err.contains("rel_tol") && err.contains("-1"), "{err}");
         let err = Dopri5Params::new(1e-6, [0.0]).unwrap_err().to_string();
         assert!(err.contains("abs_tol"), "{err}");
+    }
+}
+
+/// The lane kernel against today's one-trajectory solver ([`reference`], the code
+/// as it was before the lanes): every lane's steps, states, dense output and
+/// statistics, bit for bit.
+#[cfg(test)]
+mod lane_tests {
+    use super::lanes::PerLane;
+    use super::reference::Reference;
+    use super::*;
+
+    /// Test systems of two states: Van der Pol `x'' = mu (1 - x^2) x' - x`, whose
+    /// steps shrink and grow along the relaxation cycle (and are rejected where it
+    /// turns, at loose tolerances), and `x' = x^2` from 1, which blows up at t = 1.
+    #[derive(Clone, Copy)]
+    enum Sys {
+        VdP(f64),
+        BlowUp,
+    }
+
+    impl System<2> for Sys {
+        fn rhs(&self, t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+            match *self {
+                Sys::VdP(mu) => {
+                    dy[0] = y[1];
+                    dy[1] = mu * (1.0 - y[0] * y[0]) * y[1] - y[0] + 0.1 * t.sin();
+                }
+                Sys::BlowUp => {
+                    dy[0] = y[0] * y[0];
+                    dy[1] = -y[1];
+                }
+            }
+        }
+    }
+
+    fn params(tol: f64) -> Dopri5Params<2> {
+        Dopri5Params::new(tol, [tol * 1e-2, tol]).unwrap()
+    }
+
+    fn bits<const N: usize>(y: &[f64; N]) -> [u64; N] {
+        y.map(f64::to_bits)
+    }
+
+    /// Statistics without the wall time.
+    fn counts(s: Stats) -> (u64, u64, u64) {
+        (s.accepted_steps, s.rejected_steps, s.rhs_evals)
+    }
+
+    #[test]
+    fn one_lane_is_the_one_trajectory_solver_of_before_the_lanes() {
+        for (sys, tol, h_init) in [
+            (Sys::VdP(0.5), 1e-9, None),
+            (Sys::VdP(8.0), 1e-4, None),
+            (Sys::VdP(3.0), 1e-6, Some(0.3)),
+        ] {
+            let mut p = params(tol);
+            if let Some(h) = h_init {
+                p = p.with_h_init(h);
+            }
+            let (mut a, mut b) = (
+                Dopri5::new(&sys, p, 0.1, [2.0, 0.0]),
+                Reference::new(&sys, p, 0.1, [2.0, 0.0]),
+            );
+            let mut rejected = 0;
+            for _ in 0..3000 {
+                a.step(&sys).unwrap();
+                b.step(&sys).unwrap();
+                assert_eq!(a.t().to_bits(), b.t().to_bits());
+                assert_eq!(bits(a.y()), bits(b.y()));
+                assert_eq!(counts(a.stats()), counts(b.stats()));
+                let (t0, t1) = b.last_step();
+                assert_eq!(a.last_step(), (t0, t1));
+                let mid = t0 + 0.37 * (t1 - t0);
+                assert_eq!(bits(&a.dense(mid)), bits(&b.dense(mid)));
+                rejected = b.stats().rejected_steps;
+            }
+            if tol >= 1e-4 {
+                assert!(rejected > 10, "the loose run must reject steps: {rejected}");
+            }
+            // advance_to's targets and errors too.
+            for k in 1..50 {
+                let t = a.t() + 0.013 * f64::from(k);
+                assert_eq!(
+                    bits(&a.advance_to(&sys, t).unwrap()),
+                    bits(&b.advance_to(&sys, t).unwrap())
+                );
+            }
+        }
+        let p = params(1e-8);
+        let (mut a, mut b) = (
+            Dopri5::new(&Sys::BlowUp, p, 0.0, [1.0, 1.0]),
+            Reference::new(&Sys::BlowUp, p, 0.0, [1.0, 1.0]),
+        );
+        let (ea, eb) = (
+            a.advance_to(&Sys::BlowUp, 2.0),
+            b.advance_to(&Sys::BlowUp, 2.0),
+        );
+        assert!(eb.is_err(), "{eb:?}");
+        assert_eq!(ea, eb);
+        assert_eq!(counts(a.stats()), counts(b.stats()));
+    }
+
+    /// Four different trajectories in four lanes, stepped attempt by attempt: each
+    /// lane's accepted steps are its one-trajectory run's, though its neighbours
+    /// accept while it rejects; and one that blows up fails alone.
+    #[test]
+    fn four_lanes_give_each_lane_its_own_run_bit_for_bit() {
+        let systems = [Sys::VdP(8.0), Sys::VdP(0.5), Sys::BlowUp, Sys::VdP(3.0)];
+        let ps = [
+            params(1e-4),
+            params(1e-9),
+            params(1e-8),
+            params(1e-6).with_h_init(0.2),
+        ];
+        let t0 = [0.0, 0.25, 0.0, -1.0];
+        let y0 = [[2.0, 0.0], [1.0, -1.0], [1.0, 1.0], [0.5, 0.5]];
+        let t_end = [6.0, 3.0, 2.0, 9.0];
+        let lanes = PerLane(std::array::from_fn(|l| &systems[l]));
+        let mut k = LaneDopri5::<2, 4>::new(&lanes, ps, t0, y0);
+        let mut solo: Vec<Reference<2>> = (0..4)
+            .map(|l| Reference::new(&systems[l], ps[l], t0[l], y0[l]))
+            .collect();
+        let mut mixed = 0;
+        let mut failed = [None, None, None, None];
+        loop {
+            let go: [bool; 4] = std::array::from_fn(|l| failed[l].is_none() && k.t()[l] < t_end[l]);
+            if !go.contains(&true) {
+                break;
+            }
+            let out = k.attempt(&lanes, &go);
+            if out.contains(&Attempt::Rejected) && out.contains(&Attempt::Accepted) {
+                mixed += 1;
+            }
+            for l in 0..4 {
+                match &out[l] {
+                    Attempt::Accepted => {
+                        solo[l].step(&systems[l]).unwrap();
+                        assert_eq!(k.t()[l].to_bits(), solo[l].t().to_bits(), "lane {l}");
+                        assert_eq!(bits(&k.y_lane(l)), bits(solo[l].y()), "lane {l}");
+                        assert_eq!(counts(k.stats(l)), counts(solo[l].stats()), "lane {l}");
+                        let (a, b) = solo[l].last_step();
+                        for theta in [0.1, 0.5, 0.9] {
+                            let t = a + theta * (b - a);
+                            assert_eq!(bits(&k.dense_lane(l, t)), bits(&solo[l].dense(t)));
+                        }
+                    }
+                    Attempt::Failed(e) => {
+                        assert_eq!(solo[l].step(&systems[l]), Err(e.clone()), "lane {l}");
+                        failed[l] = Some(e.clone());
+                    }
+                    Attempt::Rejected => assert!(go[l]),
+                    Attempt::Idle => assert!(!go[l]),
+                }
+            }
+        }
+        assert!(
+            mixed > 10,
+            "lanes must have rejected while others accepted: {mixed}"
+        );
+        assert!(failed[2].is_some() && failed.iter().filter(|f| f.is_some()).count() == 1);
+        for l in [0, 1, 3] {
+            assert!(k.t()[l] >= t_end[l]);
+            assert_eq!(counts(k.stats(l)), counts(solo[l].stats()));
+        }
+    }
+
+    /// `advance_lanes_to` over schedules of different instants per lane gives each
+    /// lane's `advance_to`, and restarting one lane leaves the others' bits alone.
+    #[test]
+    fn lanes_advance_to_their_own_instants_and_restart_alone() {
+        let systems = [Sys::VdP(2.0), Sys::VdP(5.0), Sys::VdP(0.1)];
+        let ps = [params(1e-7), params(1e-5), params(1e-10)];
+        let lanes = PerLane(std::array::from_fn(|l| &systems[l]));
+        let t0 = [0.0, 0.5, 1.0];
+        let y0 = [[2.0, 0.0], [-1.0, 1.0], [0.3, 0.0]];
+        let mut k = LaneDopri5::<2, 3>::new(&lanes, ps, t0, y0);
+        let mut solo: Vec<Reference<2>> = (0..3)
+            .map(|l| Reference::new(&systems[l], ps[l], t0[l], y0[l]))
+            .collect();
+        let dt = [0.05, 0.31, 0.017];
+        for n in 1..120 {
+            // Lane 1 sits out every third round.
+            let active = [true, n % 3 != 0, true];
+            let target: [f64; 3] = std::array::from_fn(|l| t0[l] + dt[l] * f64::from(n));
+            let out = k.advance_lanes_to(&lanes, &active, &target);
+            for l in 0..3 {
+                if !active[l] {
+                    assert!(out[l].is_none());
+                    continue;
+                }
+                let want = solo[l].advance_to(&systems[l], target[l]).unwrap();
+                assert_eq!(
+                    bits(out[l].as_ref().unwrap().as_ref().unwrap()),
+                    bits(&want),
+                    "lane {l} n {n}"
+                );
+            }
+            if n == 60 {
+                // Lane 0 starts again from where lane 2 stands, with lane 2's system
+                // and tolerances (as a lane taking the next unit of work would).
+                let (t, y) = (k.t()[2], k.y_lane(2));
+                let mut np = ps;
+                np[0] = ps[2];
+                let mut ny = y0;
+                ny[0] = y;
+                let swapped = PerLane([&systems[2], &systems[1], &systems[2]]);
+                k.restart(&swapped, &[true, false, false], np, [t, 0.0, 0.0], ny);
+                solo[0] = Reference::new(&systems[2], ps[2], t, y);
+                for (l, s) in solo.iter().enumerate() {
+                    assert_eq!(counts(k.stats(l)), counts(s.stats()), "lane {l}");
+                }
+                // From here lane 0 follows system 2's schedule shifted to its start.
+                let mut rest = Vec::new();
+                for m in 1..40 {
+                    let active = [true, true, true];
+                    let target = [
+                        t + 0.011 * f64::from(m),
+                        t0[1] + dt[1] * f64::from(n + m),
+                        t0[2] + dt[2] * f64::from(n + m),
+                    ];
+                    let out = k.advance_lanes_to(&swapped, &active, &target);
+                    let solo_sys = [&systems[2], &systems[1], &systems[2]];
+                    for l in 0..3 {
+                        let want = solo[l].advance_to(solo_sys[l], target[l]).unwrap();
+                        assert_eq!(
+                            bits(out[l].as_ref().unwrap().as_ref().unwrap()),
+                            bits(&want),
+                            "lane {l} m {m}"
+                        );
+                    }
+                    rest.push(out[0].clone());
+                }
+                assert_eq!(rest.len(), 39);
+                break;
+            }
+        }
     }
 }
