@@ -51,7 +51,8 @@ use crate::config::Params;
 use crate::dynamics::lyapunov::rotor_scale;
 use crate::dynamics::run::{solver_params, Simulation};
 use crate::dynamics::AnalysisError;
-use crate::model::RotorBearing;
+use crate::model::{RotorBearing, RotorLanes};
+use crate::solver::lanes::{use_avx2, Lane, LaneSystem, Lanes, L};
 use crate::solver::{Dopri5, Dopri5Params, Stats, System};
 
 /// Batches the error bar of `lambda_1` is estimated from (see the module docs): ten,
@@ -111,6 +112,70 @@ impl<S: Linearised<N>, const N: usize, const M: usize> System<M> for Tangent<S, 
                 dy[k + r] = (0..N).map(|c| j[r][c] * y[k + c]).sum();
             }
         }
+    }
+}
+
+/// The rotor's tangent system ([`Tangent`] of [`RotorBearing`] with two vectors)
+/// for `K` trajectories in lanes: lane `l` gives, bit for bit, lane `l`'s
+/// `Tangent` (the model's laned [`RotorLanes`] pass over the balls, then the
+/// vectors' products with the Jacobian summed in `Tangent`'s order).
+#[derive(Debug, Clone)]
+pub struct RotorTangentLanes<'a, const K: usize>(pub RotorLanes<'a, K>);
+
+impl<const K: usize> RotorTangentLanes<'_, K> {
+    #[inline(always)]
+    fn rhs_body(
+        &self,
+        active: &[bool; K],
+        t: &Lanes<K>,
+        y: &[Lanes<K>; 12],
+        dy: &mut [Lanes<K>; 12],
+    ) {
+        let s: [Lanes<K>; 4] = std::array::from_fn(|i| y[i]);
+        let mut ds = [[0.0; K]; 4];
+        let j = self.0.rhs_and_jacobian_body(active, t, &s, &mut ds);
+        dy[..4].copy_from_slice(&ds);
+        // `Tangent` sums with `Iterator::sum`, a fold from the empty sum's value.
+        let start = L::<K>::splat(std::iter::empty::<f64>().sum());
+        for k in (4..12).step_by(4) {
+            for r in 0..4 {
+                let mut acc = start;
+                for c in 0..4 {
+                    acc = acc + j[r][c] * L(y[k + c]);
+                }
+                dy[k + r] = acc.0;
+            }
+        }
+    }
+
+    /// [`Self::rhs_body`] compiled for AVX2 (see [`crate::solver::lanes`]).
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn rhs_avx2(
+        &self,
+        active: &[bool; K],
+        t: &Lanes<K>,
+        y: &[Lanes<K>; 12],
+        dy: &mut [Lanes<K>; 12],
+    ) {
+        self.rhs_body(active, t, y, dy);
+    }
+}
+
+impl<const K: usize> LaneSystem<12, K> for RotorTangentLanes<'_, K> {
+    fn rhs_lanes(
+        &self,
+        active: &[bool; K],
+        t: &Lanes<K>,
+        y: &[Lanes<K>; 12],
+        dy: &mut [Lanes<K>; 12],
+    ) {
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        if use_avx2::<K>() {
+            // SAFETY: the CPU has AVX2 (use_avx2 detected it at run time).
+            return unsafe { self.rhs_avx2(active, t, y, dy) };
+        }
+        self.rhs_body(active, t, y, dy);
     }
 }
 
@@ -175,22 +240,9 @@ impl<S: Linearised<N>, const N: usize, const M: usize> ExponentTracker<S, N, M> 
                 allowed: "finite numbers > 0 for every component",
             });
         }
-        let mut abs = [0.0; M];
-        abs[..N].copy_from_slice(&params.abs_tol);
-        for (i, a) in abs.iter_mut().enumerate().skip(N) {
-            *a = TANGENT_TOL_FACTOR * params.rel_tol * scale[i % N];
-        }
-        let mut p = Dopri5Params::new(params.rel_tol, abs)?.with_h_max(params.h_max);
-        p.max_steps = params.max_steps;
-        let q: Vec<[f64; N]> = (0..k - 1)
-            .map(|j| {
-                let mut v = [0.0; N];
-                v[j] = 1.0;
-                v
-            })
-            .collect();
+        let p = tangent_params(&params, &scale)?;
         let sys = Tangent(sys);
-        let solver = Dopri5::new(&sys, p, t, packed(main_state, &q, &scale));
+        let solver = Dopri5::new(&sys, p, t, tangent_start(main_state, &scale));
         Ok(ExponentTracker {
             sys,
             params: p,
@@ -357,6 +409,35 @@ fn norm<const N: usize>(v: &[f64; N]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
+/// The tolerances of the tangent system `M = N (K + 1)` from the state's `params`
+/// and the vectors' `scale` (see the module docs).
+pub fn tangent_params<const N: usize, const M: usize>(
+    params: &Dopri5Params<N>,
+    scale: &[f64; N],
+) -> Result<Dopri5Params<M>, crate::solver::SolverError> {
+    let mut abs = [0.0; M];
+    abs[..N].copy_from_slice(&params.abs_tol);
+    for (i, a) in abs.iter_mut().enumerate().skip(N) {
+        *a = TANGENT_TOL_FACTOR * params.rel_tol * scale[i % N];
+    }
+    let mut p = Dopri5Params::new(params.rel_tol, abs)?.with_h_max(params.h_max);
+    p.max_steps = params.max_steps;
+    Ok(p)
+}
+
+/// The start of the tangent system at `y`: the first `K` unit vectors of the scaled
+/// norm.
+pub fn tangent_start<const N: usize, const M: usize>(y: &[f64; N], scale: &[f64; N]) -> [f64; M] {
+    let q: Vec<[f64; N]> = (0..M / N - 1)
+        .map(|j| {
+            let mut v = [0.0; N];
+            v[j] = 1.0;
+            v
+        })
+        .collect();
+    packed(y, &q, scale)
+}
+
 /// The state and the vectors `q_j` (scaled norm) as one state of the tangent system.
 fn packed<const N: usize, const M: usize>(
     y: &[f64; N],
@@ -454,6 +535,77 @@ mod tests {
         assert!((e - (4.0 / 9.0f64).sqrt()).abs() < 1e-12, "{e}");
         assert!(batch_error(&g[..9], 0.5).is_nan());
         assert!(batch_error(&[0.3; 40], 1.0) < 1e-15);
+    }
+
+    /// Four rotors' tangent systems in lanes: each lane's right-hand side and
+    /// integration are its own `Tangent`'s, bit for bit.
+    #[test]
+    fn the_tangent_in_lanes_is_each_lanes_tangent() {
+        use crate::dynamics::run::static_equilibrium;
+        use crate::solver::{Attempt, LaneDopri5};
+        let sets: Vec<(Params, RotorBearing)> = [
+            vec!["speed_rpm=3000", "gap_um=10"],
+            vec![
+                "speed_rpm=1200",
+                "gap_um=25",
+                "mass_kg=0.9",
+                "defect_kind=outer",
+                "defect_depth_um=5",
+                "defect_width_deg=6",
+                "defect_position_deg=270",
+            ],
+            vec!["speed_rpm=4500", "gap_um=2", "radial_load_n=20"],
+            vec!["speed_rpm=700", "gap_um=40", "model=traditional"],
+        ]
+        .into_iter()
+        .map(|o| {
+            let p = Params::paper().with_overrides(&o).unwrap();
+            let m = RotorBearing::from_params(&p);
+            (p, m)
+        })
+        .collect();
+        for group in [&sets[..3], &sets[3..]] {
+            let models: Vec<&RotorBearing> = group.iter().map(|(_, m)| m).collect();
+            let n = models.len();
+            let lanes = RotorTangentLanes::<4>(RotorLanes::new(&models).unwrap());
+            let scalar: Vec<Tangent<RotorBearing, 4, 12>> =
+                models.iter().map(|m| Tangent((*m).clone())).collect();
+            let ps: [Dopri5Params<12>; 4] = std::array::from_fn(|l| {
+                let (p, m) = &group[l % n];
+                tangent_params(&solver_params(m, p), &rotor_scale(m)).unwrap()
+            });
+            let y0: [[f64; 12]; 4] = std::array::from_fn(|l| {
+                let m = models[l % n];
+                let q = static_equilibrium(m, 0.0);
+                tangent_start(&[q[0], q[1], 0.0, 0.0], &rotor_scale(m))
+            });
+            let active: [bool; 4] = std::array::from_fn(|l| l < n);
+            let mut k = LaneDopri5::<12, 4>::new(&lanes, ps, [0.0; 4], y0);
+            let mut solo: Vec<Dopri5<12>> = (0..n)
+                .map(|l| Dopri5::new(&scalar[l], ps[l], 0.0, y0[l]))
+                .collect();
+            let t_end = 0.02;
+            while (0..n).any(|l| k.t()[l] < t_end) {
+                let go: [bool; 4] = std::array::from_fn(|l| active[l] && k.t()[l] < t_end);
+                let out = k.attempt(&lanes, &go);
+                for l in (0..n).filter(|&l| out[l] == Attempt::Accepted) {
+                    solo[l].step(&scalar[l]).unwrap();
+                    assert_eq!(
+                        k.y_lane(l).map(f64::to_bits),
+                        solo[l].y().map(f64::to_bits),
+                        "lane {l}"
+                    );
+                }
+            }
+            for (l, s) in solo.iter().enumerate() {
+                let (a, b) = (k.stats(l), s.stats());
+                assert_eq!(
+                    (a.accepted_steps, a.rejected_steps),
+                    (b.accepted_steps, b.rejected_steps)
+                );
+                assert!(a.accepted_steps > 50, "{a}");
+            }
+        }
     }
 
     #[test]

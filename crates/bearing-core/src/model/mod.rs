@@ -19,6 +19,10 @@
 //! |R_c| - r_mean - c/2`, evaluated without cancellation (delta is micrometres on a
 //! radius of centimetres).
 //!
+//! The physics below is written once, generic over [`Lane`]: for one trajectory
+//! (`f64`, what [`RotorBearing`] evaluates) and for `K` trajectories in SIMD lanes
+//! ([`lanes`], bit for bit each lane's one-trajectory result).
+//!
 //! Beyond the paper, an optional localized defect ([`defect`]) lowers the
 //! deformation of the balls over a spall, in either contact model; with none (the
 //! default) the model is the paper's. [`kinematics`] gives the defect frequencies.
@@ -26,12 +30,15 @@
 pub mod defect;
 pub mod hertz;
 pub mod kinematics;
+pub mod lanes;
 
 pub use crate::config::ContactModel;
 use crate::config::{AngleReading, LoadReading, Params, TraditionalClearance};
+use crate::solver::lanes::Lane;
 use crate::solver::System;
 pub use defect::{DefectError, DefectKind, DefectModel, DefectParams};
 pub use kinematics::CharacteristicFrequencies;
+pub use lanes::{lane_groups, LaneError, RotorLanes};
 use std::f64::consts::PI;
 
 /// Standard gravity, for the rotor's weight.
@@ -78,9 +85,256 @@ impl Bearing {
     /// Unit vectors (cos theta_i, sin theta_i) for cage angle `phi = w_c t` (eq. 14).
     #[inline]
     fn ball_direction(&self, i: usize, cos_phi: f64, sin_phi: f64) -> [f64; 2] {
-        let [c, s] = self.base[i];
-        [c * cos_phi - s * sin_phi, s * cos_phi + c * sin_phi]
+        ball_direction(self.base[i], cos_phi, sin_phi)
     }
+
+    /// (cos, sin) of the balls' base angles 2 pi i / N.
+    pub(crate) fn base(&self) -> &[[f64; 2]] {
+        &self.base
+    }
+}
+
+/// Ball `i`'s direction (cos theta_i, sin theta_i) from its base angle's (cos, sin)
+/// and the cage angle's (eq. 14): one rotation.
+#[inline(always)]
+fn ball_direction<V: Lane>([c, s]: [f64; 2], cos_phi: V, sin_phi: V) -> [V; 2] {
+    let (c, s) = (V::splat(c), V::splat(s));
+    [c * cos_phi - s * sin_phi, s * cos_phi + c * sin_phi]
+}
+
+/// What the contact of a ball reads of a trajectory's bearing, in SI: one
+/// trajectory's numbers (`V = f64`) or `K` lanes' ([`lanes`]). The physics below is
+/// written once over [`Lane`], for both.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Contact<V: Lane> {
+    pub(crate) r_mean: V,
+    /// c / 2.
+    pub(crate) half_gap: V,
+    /// What the traditional model subtracts: c / 2, or c under
+    /// `traditional_clearance = "full"`.
+    pub(crate) clearance: V,
+    /// 2 r_bearing.
+    pub(crate) rb2: V,
+    pub(crate) c_b: V,
+    /// Eq. (20) read as a principal-value arctangent (`angle_reading = "atan"`).
+    pub(crate) atan: V::Mask,
+}
+
+/// Deformation of a ball with direction `e`, and the unit vector along which its
+/// force acts (pointing from O outwards; the force on the inner ring is minus this
+/// times `C_b delta^1.5`).
+#[inline(always)]
+fn deformation<V: Lane>(model: ContactModel, c: &Contact<V>, q: [V; 2], e: [V; 2]) -> (V, [V; 2]) {
+    match (model, V::any(c.atan)) {
+        (ContactModel::Traditional, _) => deformation_in::<V, false, false>(c, q, e),
+        (ContactModel::Improved, false) => deformation_in::<V, true, false>(c, q, e),
+        (ContactModel::Improved, true) => deformation_in::<V, true, true>(c, q, e),
+    }
+}
+
+/// Call `$f::<V, IMPROVED, ATAN>($args)` for the model and angle reading of `$c`
+/// (`ATAN`: any lane reads eq. 20 as `atan`): the ball loops are compiled once per
+/// case, so that no branch on the model or the reading is left inside them.
+macro_rules! by_case {
+    ($model:expr, $c:expr, $f:ident ($($arg:expr),*)) => {
+        match ($model, V::any($c.atan)) {
+            (ContactModel::Traditional, _) => $f::<V, false, false>($($arg),*),
+            (ContactModel::Improved, false) => $f::<V, true, false>($($arg),*),
+            (ContactModel::Improved, true) => $f::<V, true, true>($($arg),*),
+        }
+    };
+}
+
+/// [`deformation`] for the improved model or not and the `atan` reading or not.
+#[inline(always)]
+fn deformation_in<V: Lane, const IMPROVED: bool, const ATAN: bool>(
+    c: &Contact<V>,
+    q: [V; 2],
+    e: [V; 2],
+) -> (V, [V; 2]) {
+    match IMPROVED {
+        // Traditional: O, I and the contact collinear along e_i; the clearance
+        // c/2 of eq. (17), or c under `traditional_clearance = "full"`.
+        false => (q[0] * e[0] + q[1] * e[1] - c.clearance, e),
+        // Improved, eqs. (18)-(23): R_c = q + r_mean e_i; delta = |R_c| - r_mean - c/2
+        // written as (2 r_mean q.e + |q|^2) / (|R_c| + r_mean) - c/2 to avoid
+        // cancellation; the force acts along R_c / |R_c| = (cos, sin) theta~_i.
+        true => {
+            let r = c.r_mean;
+            let rc = [q[0] + r * e[0], q[1] + r * e[1]];
+            let norm = (rc[0] * rc[0] + rc[1] * rc[1]).sqrt();
+            let qe = q[0] * e[0] + q[1] * e[1];
+            let qq = q[0] * q[0] + q[1] * q[1];
+            let delta = (V::splat(2.0) * r * qe + qq) / (norm + r) - c.half_gap;
+            let dir = [rc[0] / norm, rc[1] / norm];
+            let flip = V::and(c.atan, rc[0].negative());
+            if ATAN && V::any(flip) {
+                // atan(R_y/R_x) = theta~ - pi: R_t = R_c - r_b R_c/|R_c| (eqs.
+                // 21-22), so |R_t| - r_outer = delta - 2 r_b, along -R_c/|R_c|.
+                return (
+                    V::select(flip, delta - c.rb2, delta),
+                    [
+                        V::select(flip, -rc[0] / norm, dir[0]),
+                        V::select(flip, -rc[1] / norm, dir[1]),
+                    ],
+                );
+            }
+            (delta, dir)
+        }
+    }
+}
+
+/// Sum of the ball forces on the inner ring, eqs. (7)-(9), the cage at
+/// `(cos, sin) phi`, ball `i`'s deformation lowered by `drop(i, where)` (asked only
+/// where the ball touches).
+#[inline(always)]
+fn force_sum<V: Lane>(
+    model: ContactModel,
+    c: &Contact<V>,
+    base: &[[f64; 2]],
+    cage: (V, V),
+    q: [V; 2],
+    drop: impl Fn(usize, V::Mask) -> V,
+) -> [V; 2] {
+    by_case!(model, c, force_sum_in(c, base, cage, q, drop))
+}
+
+/// [`force_sum`] for one case of [`deformation_in`].
+#[inline(always)]
+fn force_sum_in<V: Lane, const IMPROVED: bool, const ATAN: bool>(
+    c: &Contact<V>,
+    base: &[[f64; 2]],
+    (cp, sp): (V, V),
+    q: [V; 2],
+    drop: impl Fn(usize, V::Mask) -> V,
+) -> [V; 2] {
+    let mut f = [V::splat(0.0); 2];
+    for (i, &b) in base.iter().enumerate() {
+        let e = ball_direction(b, cp, sp);
+        let (delta, dir) = deformation_in::<V, IMPROVED, ATAN>(c, q, e);
+        // A drop only ever lowers delta: balls out of contact need no look-up.
+        let touch = delta.positive();
+        if V::any(touch) {
+            let delta = delta - drop(i, touch);
+            let on = V::and(touch, delta.positive());
+            if V::any(on) {
+                // eq. (9) with the Heaviside switch of eq. (13)
+                let mag = c.c_b * delta * delta.sqrt();
+                f[0] = V::select(on, f[0] - mag * dir[0], f[0]);
+                f[1] = V::select(on, f[1] - mag * dir[1], f[1]);
+            }
+        }
+    }
+    f
+}
+
+/// The bearing force and its stiffness matrix `dF_b/dq` in one pass over the balls
+/// (see [`RotorBearing::bearing_stiffness`]).
+#[inline(always)]
+fn force_and_stiffness<V: Lane>(
+    model: ContactModel,
+    c: &Contact<V>,
+    base: &[[f64; 2]],
+    cage: (V, V),
+    q: [V; 2],
+    drop: impl Fn(usize, V::Mask) -> V,
+) -> ([V; 2], [[V; 2]; 2]) {
+    by_case!(model, c, force_and_stiffness_in(c, base, cage, q, drop))
+}
+
+/// [`force_and_stiffness`] for one case of [`deformation_in`].
+#[inline(always)]
+fn force_and_stiffness_in<V: Lane, const IMPROVED: bool, const ATAN: bool>(
+    c: &Contact<V>,
+    base: &[[f64; 2]],
+    (cp, sp): (V, V),
+    q: [V; 2],
+    drop: impl Fn(usize, V::Mask) -> V,
+) -> ([V; 2], [[V; 2]; 2]) {
+    let zero = V::splat(0.0);
+    let mut f = [zero; 2];
+    let mut j = [[zero; 2]; 2];
+    for (i, &b) in base.iter().enumerate() {
+        let e = ball_direction(b, cp, sp);
+        let (delta, n) = deformation_in::<V, IMPROVED, ATAN>(c, q, e);
+        let go = delta.not_at_most_zero();
+        if !V::any(go) {
+            continue;
+        }
+        let delta = delta - drop(i, go);
+        let go = V::and(go, delta.not_at_most_zero());
+        if !V::any(go) {
+            continue;
+        }
+        let root = delta.sqrt();
+        let mag = c.c_b * delta * root;
+        f[0] = V::select(go, f[0] - mag * n[0], f[0]);
+        f[1] = V::select(go, f[1] - mag * n[1], f[1]);
+        // The turning of the force direction: only the improved model's turns.
+        let turn = match IMPROVED {
+            false => zero,
+            true => {
+                let r = c.r_mean;
+                let (x, y) = (q[0] + r * e[0], q[1] + r * e[1]);
+                mag / x.hypot_where(y, go)
+            }
+        };
+        let radial = V::splat(1.5) * c.c_b * root;
+        for (a, row) in j.iter_mut().enumerate() {
+            for (k, v) in row.iter_mut().enumerate() {
+                let eye = V::splat(if a == k { 1.0 } else { 0.0 });
+                *v = V::select(
+                    go,
+                    *v - (radial * n[a] * n[k] + turn * (eye - n[a] * n[k])),
+                    *v,
+                );
+            }
+        }
+    }
+    (f, j)
+}
+
+/// The external forcing for the unbalance force `fu = m e w^2` and the load, the
+/// unbalance at `(sin, cos) w t` (eq. 6).
+#[inline(always)]
+fn external_force<V: Lane>(fu: V, load: V, (s, c): (V, V)) -> [V; 2] {
+    [fu * c, fu * s - load]
+}
+
+/// The equations of motion (eqs. 1-2) for the bearing force `fb` and the external
+/// force `fe`: `dy` of the state `y = [u, v, u', v']`.
+#[inline(always)]
+fn motion<V: Lane>(
+    fb: [V; 2],
+    fe: [V; 2],
+    y: [V; 4],
+    damping: V,
+    stiffness: V,
+    inv_m: V,
+) -> [V; 4] {
+    [
+        y[2],
+        y[3],
+        (fb[0] + fe[0] - damping * y[2] - stiffness * y[0]) * inv_m,
+        (fb[1] + fe[1] - damping * y[3] - stiffness * y[1]) * inv_m,
+    ]
+}
+
+/// The Jacobian of [`motion`] for the bearing's stiffness `kb`, N/m.
+#[inline(always)]
+fn jacobian_from<V: Lane>(kb: [[V; 2]; 2], damping: V, stiffness: V, inv_m: V) -> [[V; 4]; 4] {
+    let (zero, one) = (V::splat(0.0), V::splat(1.0));
+    let mut a = [[zero; 4]; 4];
+    a[0][2] = one;
+    a[1][3] = one;
+    for r in 0..2 {
+        for c in 0..2 {
+            let eye = if r == c { one } else { zero };
+            a[2 + r][c] = (kb[r][c] - stiffness * eye) * inv_m;
+            a[2 + r][2 + c] = -damping * inv_m * eye;
+        }
+    }
+    a
 }
 
 /// What one ball does at one instant: for drawing the geometry (Figs. 1-2) and for
@@ -220,41 +474,28 @@ impl RotorBearing {
         self.omega * self.bearing.cage_ratio
     }
 
-    /// Deformation of ball `i` with direction `e_i`, and the unit vector along which
-    /// its force acts (pointing from O outwards; the force on the inner ring is minus
-    /// this times `C_b delta^1.5`).
+    /// What the contact of a ball reads of this bearing ([`Contact`]).
+    #[inline(always)]
+    fn contact(&self) -> Contact<f64> {
+        let half_gap = 0.5 * self.bearing.gap;
+        Contact {
+            r_mean: self.bearing.r_mean,
+            half_gap,
+            clearance: match self.traditional_clearance {
+                TraditionalClearance::Half => half_gap,
+                TraditionalClearance::Full => self.bearing.gap,
+            },
+            rb2: 2.0 * self.bearing.r_ball,
+            c_b: self.bearing.c_b,
+            atan: self.angle_reading == AngleReading::Atan,
+        }
+    }
+
+    /// Deformation of a ball with direction `e`, and the unit vector along which its
+    /// force acts (the model's [`deformation`]).
     #[inline(always)]
     fn deformation(&self, q: [f64; 2], e: [f64; 2]) -> (f64, [f64; 2]) {
-        let half_gap = 0.5 * self.bearing.gap;
-        match self.model {
-            // Traditional: O, I and the contact collinear along e_i; the clearance
-            // c/2 of eq. (17), or c under `traditional_clearance = "full"`.
-            ContactModel::Traditional => {
-                let clearance = match self.traditional_clearance {
-                    TraditionalClearance::Half => half_gap,
-                    TraditionalClearance::Full => self.bearing.gap,
-                };
-                (q[0] * e[0] + q[1] * e[1] - clearance, e)
-            }
-            // Improved, eqs. (18)-(23): R_c = q + r_mean e_i; delta = |R_c| - r_mean - c/2
-            // written as (2 r_mean q.e + |q|^2) / (|R_c| + r_mean) - c/2 to avoid
-            // cancellation; the force acts along R_c / |R_c| = (cos, sin) theta~_i.
-            ContactModel::Improved => {
-                let r = self.bearing.r_mean;
-                let rc = [q[0] + r * e[0], q[1] + r * e[1]];
-                let norm = (rc[0] * rc[0] + rc[1] * rc[1]).sqrt();
-                let qe = q[0] * e[0] + q[1] * e[1];
-                let qq = q[0] * q[0] + q[1] * q[1];
-                let delta = (2.0 * r * qe + qq) / (norm + r) - half_gap;
-                if self.angle_reading == AngleReading::Atan && rc[0] < 0.0 {
-                    // atan(R_y/R_x) = theta~ - pi: R_t = R_c - r_b R_c/|R_c| (eqs.
-                    // 21-22), so |R_t| - r_outer = delta - 2 r_b, along -R_c/|R_c|.
-                    let rb2 = 2.0 * self.bearing.r_ball;
-                    return (delta - rb2, [-rc[0] / norm, -rc[1] / norm]);
-                }
-                (delta, [rc[0] / norm, rc[1] / norm])
-            }
-        }
+        deformation(self.model, &self.contact(), q, e)
     }
 
     /// (cos, sin) of the cage angle w_c t.
@@ -267,33 +508,34 @@ impl RotorBearing {
     /// Resultant bearing force F_b on the inner ring at time `t`, eqs. (7)-(9).
     #[inline]
     pub fn bearing_force(&self, t: f64, q: [f64; 2]) -> [f64; 2] {
+        let (x, y) = self.bearing_force_xy(t, q);
+        [x, y]
+    }
+
+    /// [`Self::bearing_force`] as a pair, which a call returns in two registers
+    /// (an array it returns through memory, in two halves that the caller's
+    /// vector load then waits for: measured 4 % of a run).
+    #[inline]
+    fn bearing_force_xy(&self, t: f64, q: [f64; 2]) -> (f64, f64) {
         // Two instances of one loop, so that the healthy one carries no defect test.
-        match self.defect_phase(t) {
+        let [x, y] = match self.defect_phase(t) {
             None => self.force_sum(t, q, |_| 0.0),
             Some(ph) => self.force_sum(t, q, |i| ph.drop(i)),
-        }
+        };
+        (x, y)
     }
 
     /// Sum of the ball forces, ball `i`'s deformation lowered by `drop(i)`.
     #[inline(always)]
     fn force_sum(&self, t: f64, q: [f64; 2], drop: impl Fn(usize) -> f64) -> [f64; 2] {
-        let (cp, sp) = self.cage_phase(t);
-        let mut f = [0.0, 0.0];
-        for i in 0..self.bearing.n_balls {
-            let e = self.bearing.ball_direction(i, cp, sp);
-            let (delta, dir) = self.deformation(q, e);
-            // A drop only ever lowers delta: balls out of contact need no look-up.
-            if delta > 0.0 {
-                let delta = delta - drop(i);
-                if delta > 0.0 {
-                    // eq. (9) with the Heaviside switch of eq. (13)
-                    let mag = self.bearing.c_b * delta * delta.sqrt();
-                    f[0] -= mag * dir[0];
-                    f[1] -= mag * dir[1];
-                }
-            }
-        }
-        f
+        force_sum(
+            self.model,
+            &self.contact(),
+            &self.bearing.base,
+            self.cage_phase(t),
+            q,
+            |i, _| drop(i),
+        )
     }
 
     /// The bearing's stiffness matrix `dF_b/dq` at time `t` and position `q`, N/m
@@ -313,41 +555,15 @@ impl RotorBearing {
     /// [`Self::bearing_force`] and [`Self::bearing_stiffness`] in one pass over the
     /// balls (what the variational equations evaluate at every stage).
     pub fn force_and_stiffness(&self, t: f64, q: [f64; 2]) -> ([f64; 2], [[f64; 2]; 2]) {
-        let (cp, sp) = self.cage_phase(t);
         let phase = self.defect_phase(t);
-        let mut f = [0.0; 2];
-        let mut j = [[0.0; 2]; 2];
-        for i in 0..self.bearing.n_balls {
-            let e = self.bearing.ball_direction(i, cp, sp);
-            let (delta, n) = self.deformation(q, e);
-            if delta <= 0.0 {
-                continue;
-            }
-            let delta = delta - phase.as_ref().map_or(0.0, |ph| ph.drop(i));
-            if delta <= 0.0 {
-                continue;
-            }
-            let root = delta.sqrt();
-            let mag = self.bearing.c_b * delta * root;
-            f[0] -= mag * n[0];
-            f[1] -= mag * n[1];
-            // The turning of the force direction: only the improved model's turns.
-            let turn = match self.model {
-                ContactModel::Traditional => 0.0,
-                ContactModel::Improved => {
-                    let r = self.bearing.r_mean;
-                    mag / (q[0] + r * e[0]).hypot(q[1] + r * e[1])
-                }
-            };
-            let radial = 1.5 * self.bearing.c_b * root;
-            for (a, row) in j.iter_mut().enumerate() {
-                for (c, v) in row.iter_mut().enumerate() {
-                    let eye = if a == c { 1.0 } else { 0.0 };
-                    *v -= radial * n[a] * n[c] + turn * (eye - n[a] * n[c]);
-                }
-            }
-        }
-        (f, j)
+        force_and_stiffness(
+            self.model,
+            &self.contact(),
+            &self.bearing.base,
+            self.cage_phase(t),
+            q,
+            |i, _| phase.as_ref().map_or(0.0, |ph| ph.drop(i)),
+        )
     }
 
     /// The equations of motion and their Jacobian at `(t, y)` in one pass over the
@@ -355,11 +571,7 @@ impl RotorBearing {
     pub fn rhs_and_jacobian(&self, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) -> [[f64; 4]; 4] {
         let (fb, kb) = self.force_and_stiffness(t, [y[0], y[1]]);
         let fe = self.external_force(t);
-        let inv_m = 1.0 / self.mass;
-        dy[0] = y[2];
-        dy[1] = y[3];
-        dy[2] = (fb[0] + fe[0] - self.damping * y[2] - self.stiffness * y[0]) * inv_m;
-        dy[3] = (fb[1] + fe[1] - self.damping * y[3] - self.stiffness * y[1]) * inv_m;
+        *dy = motion(fb, fe, *y, self.damping, self.stiffness, 1.0 / self.mass);
         self.jacobian_from(kb)
     }
 
@@ -372,18 +584,7 @@ impl RotorBearing {
 
     /// The Jacobian for the bearing's stiffness `kb`, N/m.
     fn jacobian_from(&self, kb: [[f64; 2]; 2]) -> [[f64; 4]; 4] {
-        let inv_m = 1.0 / self.mass;
-        let mut a = [[0.0; 4]; 4];
-        a[0][2] = 1.0;
-        a[1][3] = 1.0;
-        for r in 0..2 {
-            for c in 0..2 {
-                let eye = if r == c { 1.0 } else { 0.0 };
-                a[2 + r][c] = (kb[r][c] - self.stiffness * eye) * inv_m;
-                a[2 + r][2 + c] = -self.damping * inv_m * eye;
-            }
-        }
-        a
+        jacobian_from(kb, self.damping, self.stiffness, 1.0 / self.mass)
     }
 
     /// Hertz potential of the balls, sum of 0.4 C_b delta^2.5 over loaded balls, plus
@@ -469,9 +670,17 @@ impl RotorBearing {
     /// The external forcing at time `t`: unbalance (eq. 6) and the radial load.
     #[inline]
     pub fn external_force(&self, t: f64) -> [f64; 2] {
-        let fu = self.mass * self.eccentricity * self.omega * self.omega;
-        let (s, c) = (self.omega * t).sin_cos();
-        [fu * c, fu * s - self.load]
+        external_force(
+            self.unbalance_force(),
+            self.load,
+            (self.omega * t).sin_cos(),
+        )
+    }
+
+    /// The unbalance force m e w^2, N.
+    #[inline]
+    pub(crate) fn unbalance_force(&self) -> f64 {
+        self.mass * self.eccentricity * self.omega * self.omega
     }
 
     /// Angular frequency of the contact mode at the static rest position, rad/s:
@@ -499,13 +708,10 @@ impl RotorBearing {
 impl System<4> for RotorBearing {
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
-        let fb = self.bearing_force(t, [y[0], y[1]]);
+        let (x, z) = self.bearing_force_xy(t, [y[0], y[1]]);
+        let fb = [x, z];
         let fe = self.external_force(t);
-        let inv_m = 1.0 / self.mass;
-        dy[0] = y[2];
-        dy[1] = y[3];
-        dy[2] = (fb[0] + fe[0] - self.damping * y[2] - self.stiffness * y[0]) * inv_m;
-        dy[3] = (fb[1] + fe[1] - self.damping * y[3] - self.stiffness * y[1]) * inv_m;
+        *dy = motion(fb, fe, *y, self.damping, self.stiffness, 1.0 / self.mass);
     }
 }
 

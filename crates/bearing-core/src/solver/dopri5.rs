@@ -276,7 +276,19 @@ impl<const N: usize, const K: usize> LaneDopri5<N, K> {
     /// One attempted step of every lane in `active`: the stages of all of them
     /// evaluated together, then each lane's own error test. What each lane did.
     pub fn attempt<S: LaneSystem<N, K>>(&mut self, sys: &S, active: &[bool; K]) -> [Attempt; K] {
-        lanes::dispatch::<K, _>(|| self.attempt_body(sys, active))
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        if lanes::use_avx2::<K>() {
+            // SAFETY: the CPU has AVX2 (use_avx2 detected it at run time).
+            return unsafe { self.attempt_avx2(sys, active) };
+        }
+        self.attempt_body(sys, active)
+    }
+
+    /// [`Self::attempt_body`] compiled for AVX2 (see [`lanes`]).
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn attempt_avx2<S: LaneSystem<N, K>>(&mut self, sys: &S, active: &[bool; K]) -> [Attempt; K] {
+        self.attempt_body(sys, active)
     }
 
     /// Step the lanes in `active` until `t[l] >= t_target[l]`, each as
@@ -439,27 +451,7 @@ impl<const N: usize, const K: usize> LaneDopri5<N, K> {
         for l in 0..K {
             err[l] = (sum[l] / N as f64).sqrt();
         }
-        // Dense output coefficients (Hairer's CONTD5 preparation), for the lanes
-        // that accept.
-        let mut cont = [z; 5];
-        for i in 0..N {
-            for l in 0..K {
-                let ydiff = y_new[i][l] - y[i][l];
-                let bspl = h[l] * k1[i][l] - ydiff;
-                cont[0][i][l] = y[i][l];
-                cont[1][i][l] = ydiff;
-                cont[2][i][l] = bspl;
-                cont[3][i][l] = ydiff - h[l] * k7[i][l] - bspl;
-                cont[4][i][l] = h[l]
-                    * (D1 * k1[i][l]
-                        + D3 * k3[i][l]
-                        + D4 * k4[i][l]
-                        + D5 * k5[i][l]
-                        + D6 * k6[i][l]
-                        + D7 * k7[i][l]);
-            }
-        }
-
+        let mut accepted = [false; K];
         for l in (0..K).filter(|&l| run[l]) {
             self.stats[l].rhs_evals += 6;
             let (h, err) = (h[l], err[l]);
@@ -484,13 +476,7 @@ impl<const N: usize, const K: usize> LaneDopri5<N, K> {
                     h_new = h_new.min(h);
                 }
                 self.err_old[l] = err.max(1e-4);
-                for i in 0..N {
-                    for (c, new) in self.cont.iter_mut().zip(&cont) {
-                        c[i][l] = new[i][l];
-                    }
-                    self.y[i][l] = y_new[i][l];
-                    self.f[i][l] = k7[i][l];
-                }
+                accepted[l] = true;
                 self.t_old[l] = t[l];
                 self.h_old[l] = h;
                 self.t[l] = t[l] + h;
@@ -503,6 +489,30 @@ impl<const N: usize, const K: usize> LaneDopri5<N, K> {
                 self.stats[l].rejected_steps += 1;
                 self.last_rejected[l] = true;
                 out[l] = Attempt::Rejected;
+            }
+        }
+        // The lanes that accepted stand at the step's end, with the dense output
+        // coefficients of the step (Hairer's CONTD5 preparation).
+        for i in 0..N {
+            for l in 0..K {
+                if !accepted[l] {
+                    continue;
+                }
+                let ydiff = y_new[i][l] - y[i][l];
+                let bspl = h[l] * k1[i][l] - ydiff;
+                self.cont[0][i][l] = y[i][l];
+                self.cont[1][i][l] = ydiff;
+                self.cont[2][i][l] = bspl;
+                self.cont[3][i][l] = ydiff - h[l] * k7[i][l] - bspl;
+                self.cont[4][i][l] = h[l]
+                    * (D1 * k1[i][l]
+                        + D3 * k3[i][l]
+                        + D4 * k4[i][l]
+                        + D5 * k5[i][l]
+                        + D6 * k6[i][l]
+                        + D7 * k7[i][l]);
+                self.y[i][l] = y_new[i][l];
+                self.f[i][l] = k7[i][l];
             }
         }
         out

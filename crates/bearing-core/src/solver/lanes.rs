@@ -28,10 +28,10 @@
 //! LLVM vectorises. Without target-cpu flags rustc targets x86-64's baseline, SSE2,
 //! whose vectors hold two f64: the loops would run in f64x2. So each hot entry
 //! point (one attempted step of [`super::LaneDopri5`], one laned right-hand side of
-//! the model) exists twice, the same generic body compiled once as is (the
-//! portable fallback) and once inside a `#[target_feature(enable = "avx2")]`
-//! function, chosen at run time by [`avx2`] (`is_x86_feature_detected!`, cached by
-//! std). The build needs no `-C target-cpu` and runs on any x86-64 (or any other
+//! the model) exists twice, the same `#[inline(always)]` generic body compiled once
+//! as is (the portable fallback) and once inlined into a
+//! `#[target_feature(enable = "avx2")]` function, chosen at run time by
+//! [`use_avx2`] (`is_x86_feature_detected!`, cached by std). The build needs no `-C target-cpu` and runs on any x86-64 (or any other
 //! architecture, on the fallback). Why not a crate: `wide` selects its f64x4 by
 //! compile-time target features (so it is f64x2 in a default build), and `pulp`'s
 //! AVX2 level includes FMA, whose `mul_add` the kernel must never reach; plain
@@ -125,26 +125,12 @@ pub fn native_lanes() -> usize {
     }
 }
 
-/// Run `body` in a context compiled for AVX2 when the machine has it and `K > 1`,
-/// else as is: the same code either way (see the module docs). `body` should be
-/// `#[inline(always)]` so that it is compiled into the AVX2 context.
+/// Whether the lane kernels take their AVX2 instance: `K > 1` on a machine with
+/// AVX2. (With one lane there is nothing to spread over a vector: the one-trajectory
+/// path stays the baseline build's code.)
 #[inline(always)]
-pub fn dispatch<const K: usize, R>(body: impl FnOnce() -> R) -> R {
-    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-    {
-        if K > 1 && avx2() {
-            // SAFETY: the CPU has AVX2, checked at run time just above.
-            return unsafe { in_avx2(body) };
-        }
-    }
-    body()
-}
-
-#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-#[target_feature(enable = "avx2")]
-#[inline]
-fn in_avx2<R>(body: impl FnOnce() -> R) -> R {
-    body()
+pub fn use_avx2<const K: usize>() -> bool {
+    K > 1 && avx2()
 }
 
 /// What the model's physics computes with ([`crate::model`] writes it once, generic
@@ -182,8 +168,8 @@ pub trait Lane:
     /// scalar (a libm call, a defect's drop), evaluated only where the one-trajectory
     /// code evaluates it.
     fn map_where(self, m: Self::Mask, f: impl FnMut(usize, f64) -> f64) -> Self;
-    /// `f(a, b)` lane by lane where `m` holds (`a` elsewhere), as [`Lane::map_where`].
-    fn map2_where(self, b: Self, m: Self::Mask, f: impl Fn(f64, f64) -> f64) -> Self;
+    /// `self.hypot(b)` (libm's) lane by lane where `m` holds, `self` elsewhere.
+    fn hypot_where(self, b: Self, m: Self::Mask) -> Self;
     /// `(sin, cos)` lane by lane where `m` holds (libm's, as `f64::sin_cos`), the
     /// value itself elsewhere.
     fn sin_cos_where(self, m: Self::Mask) -> (Self, Self);
@@ -242,9 +228,9 @@ impl Lane for f64 {
         }
     }
     #[inline(always)]
-    fn map2_where(self, b: f64, m: bool, f: impl Fn(f64, f64) -> f64) -> f64 {
+    fn hypot_where(self, b: f64, m: bool) -> f64 {
         if m {
-            f(self, b)
+            self.hypot(b)
         } else {
             self
         }
@@ -253,6 +239,19 @@ impl Lane for f64 {
     fn sin_cos_where(self, _m: bool) -> (f64, f64) {
         self.sin_cos()
     }
+}
+
+/// [`Lane::hypot_where`] of lanes, out of line: one call for all the lanes, so that
+/// the vector code around it is not cut by one call per lane.
+#[inline(never)]
+fn hypot_lanes<const K: usize>(a: &[f64; K], b: &[f64; K], m: &[bool; K]) -> [f64; K] {
+    let mut r = *a;
+    for l in 0..K {
+        if m[l] {
+            r[l] = a[l].hypot(b[l]);
+        }
+    }
+    r
 }
 
 /// `K` lanes of f64 as one value of the physics ([`Lane`]); every operation is lane
@@ -352,14 +351,8 @@ impl<const K: usize> Lane for L<K> {
         L(r)
     }
     #[inline(always)]
-    fn map2_where(self, b: L<K>, m: [bool; K], f: impl Fn(f64, f64) -> f64) -> L<K> {
-        let mut r = self.0;
-        for l in 0..K {
-            if m[l] {
-                r[l] = f(self.0[l], b.0[l]);
-            }
-        }
-        L(r)
+    fn hypot_where(self, b: L<K>, m: [bool; K]) -> L<K> {
+        L(hypot_lanes(&self.0, &b.0, &m))
     }
     #[inline(always)]
     fn sin_cos_where(self, m: [bool; K]) -> (L<K>, L<K>) {
