@@ -16,7 +16,7 @@
 use super::defect::DefectPhase;
 use super::{external_force, force_and_stiffness, force_sum, jacobian_from, motion, Contact};
 use super::{ContactModel, RotorBearing};
-use crate::solver::lanes::{use_avx2, Lane, LaneSystem, Lanes, L};
+use crate::solver::lanes::{use_avx2, Lane, LaneSystem, Lanes, Mask, L};
 use std::cell::Cell;
 
 /// Why models cannot share one group of lanes.
@@ -93,7 +93,7 @@ pub struct RotorLanes<'a, const K: usize> {
     stiffness: L<K>,
     inv_mass: L<K>,
     /// Lanes with a defect.
-    defect: [bool; K],
+    defect: Mask<K>,
     /// The phases of each lane's last evaluation: stages 6 and 7 of a step are at
     /// the same instant, whose `sin_cos` need not be computed twice.
     last: Cell<Phases<K>>,
@@ -145,7 +145,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
                 clearance: z,
                 rb2: z,
                 c_b: z,
-                atan: [false; K],
+                atan: Mask([0; K]),
             },
             cage_speed: z,
             omega: z,
@@ -154,7 +154,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
             damping: z,
             stiffness: z,
             inv_mass: z,
-            defect: [false; K],
+            defect: Mask([0; K]),
             last: Cell::new(Phases {
                 t: [f64::NAN; K],
                 cage: ([0.0; K], [0.0; K]),
@@ -198,7 +198,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
         self.contact.clearance.0[l] = c.clearance;
         self.contact.rb2.0[l] = c.rb2;
         self.contact.c_b.0[l] = c.c_b;
-        self.contact.atan[l] = c.atan;
+        self.contact.atan.set(l, c.atan);
         self.cage_speed.0[l] = m.cage_speed();
         self.omega.0[l] = m.omega;
         self.unbalance.0[l] = m.unbalance_force();
@@ -206,7 +206,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
         self.damping.0[l] = m.damping;
         self.stiffness.0[l] = m.stiffness;
         self.inv_mass.0[l] = 1.0 / m.mass;
-        self.defect[l] = m.defect.is_some();
+        self.defect.set(l, m.defect.is_some());
         let mut last = self.last.get();
         last.t[l] = f64::NAN;
         self.last.set(last);
@@ -236,12 +236,13 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
         t: L<K>,
     ) -> (Pair<K>, Pair<K>, [Option<DefectPhase<'a>>; K]) {
         let mut last = self.last.get();
-        let fresh: [bool; K] =
-            std::array::from_fn(|l| active[l] && last.t[l].to_bits() != t.0[l].to_bits());
+        let fresh = Mask::from_bools(std::array::from_fn(|l| {
+            active[l] && last.t[l].to_bits() != t.0[l].to_bits()
+        }));
         if L::<K>::any(fresh) {
             let (cs, cc) = (self.cage_speed * t).sin_cos_where(fresh);
             let (us, uc) = (self.omega * t).sin_cos_where(fresh);
-            for l in (0..K).filter(|&l| fresh[l]) {
+            for l in (0..K).filter(|&l| fresh.get(l)) {
                 last.t[l] = t.0[l];
                 (last.cage.0[l], last.cage.1[l]) = (cs.0[l], cc.0[l]);
                 (last.unbalance.0[l], last.unbalance.1[l]) = (us.0[l], uc.0[l]);
@@ -251,7 +252,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
         let (s, c) = (L(last.cage.0), L(last.cage.1));
         let unbalance = (L(last.unbalance.0), L(last.unbalance.1));
         let phases = std::array::from_fn(|l| {
-            if active[l] && self.defect[l] {
+            if active[l] && self.defect.get(l) {
                 let m = self.models[l];
                 m.defect
                     .as_ref()
@@ -275,7 +276,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
         let q = [y[0], y[1]];
         let base = self.models[0].bearing.base();
         let (cage, unbalance, phases) = self.cage_and_drops(active, t);
-        let with_defect = L::<K>::and(*active, self.defect);
+        let with_defect = L::<K>::and(Mask::from_bools(*active), self.defect);
         let fb = if L::<K>::any(with_defect) {
             force_sum(self.model, &self.contact, base, cage, q, |i, touch| {
                 L::splat(0.0).map_where(L::<K>::and(touch, with_defect), |l, _| {
@@ -319,7 +320,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
         let q = [y[0], y[1]];
         let base = self.models[0].bearing.base();
         let (cage, unbalance, phases) = self.cage_and_drops(active, t);
-        let with_defect = L::<K>::and(*active, self.defect);
+        let with_defect = L::<K>::and(Mask::from_bools(*active), self.defect);
         // Two instances of one loop, so that the healthy one makes no call.
         let (fb, kb) = if L::<K>::any(with_defect) {
             force_and_stiffness(self.model, &self.contact, base, cage, q, |i, go| {

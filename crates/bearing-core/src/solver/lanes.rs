@@ -244,10 +244,10 @@ impl Lane for f64 {
 /// [`Lane::hypot_where`] of lanes, out of line: one call for all the lanes, so that
 /// the vector code around it is not cut by one call per lane.
 #[inline(never)]
-fn hypot_lanes<const K: usize>(a: &[f64; K], b: &[f64; K], m: &[bool; K]) -> [f64; K] {
+fn hypot_lanes<const K: usize>(a: &[f64; K], b: &[f64; K], m: &[u64; K]) -> [f64; K] {
     let mut r = *a;
     for l in 0..K {
-        if m[l] {
+        if m[l] != 0 {
             r[l] = a[l].hypot(b[l]);
         }
     }
@@ -287,15 +287,38 @@ impl<const K: usize> std::ops::Neg for L<K> {
     }
 }
 
+/// A condition per lane of [`L`]: all ones (true) or zero, as a vector compare
+/// leaves it, so that masks stay in vector registers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Mask<const K: usize>(pub [u64; K]);
+
+impl<const K: usize> Mask<K> {
+    #[inline(always)]
+    pub fn from_bools(b: [bool; K]) -> Mask<K> {
+        Mask(b.map(|x| u64::from(x).wrapping_neg()))
+    }
+
+    /// Lane `l`'s condition.
+    #[inline(always)]
+    pub fn get(&self, l: usize) -> bool {
+        self.0[l] != 0
+    }
+
+    #[inline(always)]
+    pub fn set(&mut self, l: usize, v: bool) {
+        self.0[l] = u64::from(v).wrapping_neg();
+    }
+}
+
 impl<const K: usize> L<K> {
     #[inline(always)]
-    fn cmp(self, f: impl Fn(f64) -> bool) -> [bool; K] {
-        self.0.map(f)
+    fn cmp(self, f: impl Fn(f64) -> bool) -> Mask<K> {
+        Mask(self.0.map(|x| u64::from(f(x)).wrapping_neg()))
     }
 }
 
 impl<const K: usize> Lane for L<K> {
-    type Mask = [bool; K];
+    type Mask = Mask<K>;
     #[inline(always)]
     fn splat(x: f64) -> L<K> {
         L([x; K])
@@ -305,60 +328,64 @@ impl<const K: usize> Lane for L<K> {
         L(self.0.map(f64::sqrt))
     }
     #[inline(always)]
-    fn positive(self) -> [bool; K] {
+    fn positive(self) -> Mask<K> {
         self.cmp(|x| x > 0.0)
     }
     #[inline(always)]
-    fn negative(self) -> [bool; K] {
+    fn negative(self) -> Mask<K> {
         self.cmp(|x| x < 0.0)
     }
     #[inline(always)]
-    fn not_at_most_zero(self) -> [bool; K] {
+    fn not_at_most_zero(self) -> Mask<K> {
         self.cmp(<f64 as Lane>::not_at_most_zero)
     }
     #[inline(always)]
-    fn and(a: [bool; K], b: [bool; K]) -> [bool; K] {
+    fn and(a: Mask<K>, b: Mask<K>) -> Mask<K> {
         let mut m = a;
         for l in 0..K {
-            m[l] = a[l] & b[l];
+            m.0[l] = a.0[l] & b.0[l];
         }
         m
     }
     #[inline(always)]
-    fn mask(m: bool) -> [bool; K] {
-        [m; K]
+    fn mask(m: bool) -> Mask<K> {
+        Mask([u64::from(m).wrapping_neg(); K])
     }
     #[inline(always)]
-    fn select(m: [bool; K], a: L<K>, b: L<K>) -> L<K> {
+    // An index loop over the lanes with a conditional expression: the form LLVM
+    // turns into one blend (a conditional store instead measured the tangent
+    // system in 4 lanes 28 % slower).
+    #[allow(clippy::needless_range_loop)]
+    fn select(m: Mask<K>, a: L<K>, b: L<K>) -> L<K> {
         let mut r = b.0;
         for l in 0..K {
-            r[l] = if m[l] { a.0[l] } else { b.0[l] };
+            r[l] = if m.0[l] != 0 { a.0[l] } else { b.0[l] };
         }
         L(r)
     }
     #[inline(always)]
-    fn any(m: [bool; K]) -> bool {
-        m.iter().fold(false, |a, &b| a | b)
+    fn any(m: Mask<K>) -> bool {
+        m.0.iter().fold(0, |a, &b| a | b) != 0
     }
     #[inline(always)]
-    fn map_where(self, m: [bool; K], mut f: impl FnMut(usize, f64) -> f64) -> L<K> {
+    fn map_where(self, m: Mask<K>, mut f: impl FnMut(usize, f64) -> f64) -> L<K> {
         let mut r = self.0;
-        for l in 0..K {
-            if m[l] {
-                r[l] = f(l, self.0[l]);
+        for (l, r) in r.iter_mut().enumerate() {
+            if m.0[l] != 0 {
+                *r = f(l, *r);
             }
         }
         L(r)
     }
     #[inline(always)]
-    fn hypot_where(self, b: L<K>, m: [bool; K]) -> L<K> {
-        L(hypot_lanes(&self.0, &b.0, &m))
+    fn hypot_where(self, b: L<K>, m: Mask<K>) -> L<K> {
+        L(hypot_lanes(&self.0, &b.0, &m.0))
     }
     #[inline(always)]
-    fn sin_cos_where(self, m: [bool; K]) -> (L<K>, L<K>) {
+    fn sin_cos_where(self, m: Mask<K>) -> (L<K>, L<K>) {
         let (mut s, mut c) = (self.0, self.0);
         for l in 0..K {
-            if m[l] {
+            if m.0[l] != 0 {
                 (s[l], c[l]) = self.0[l].sin_cos();
             }
         }
