@@ -302,18 +302,19 @@ impl<const N: usize, const K: usize> LaneDopri5<N, K> {
     ) -> [Option<Result<[f64; N], SolverError>>; K] {
         let mut out: [Option<Result<[f64; N], SolverError>>; K] = std::array::from_fn(|_| None);
         let mut steps = [0u64; K];
+        // The time of the call is shared out by the lanes' attempts (one reading of
+        // the clock per call).
+        let mut attempts = [0u32; K];
+        let start = Instant::now();
         loop {
             let go: [bool; K] =
                 std::array::from_fn(|l| active[l] && out[l].is_none() && self.t[l] < t_target[l]);
-            let n_go = go.iter().filter(|&&g| g).count();
-            if n_go == 0 {
+            if !go.contains(&true) {
                 break;
             }
-            let start = Instant::now();
             let done = self.attempt(sys, &go);
-            let share = start.elapsed() / n_go as u32;
             for l in (0..K).filter(|&l| go[l]) {
-                self.stats[l].wall += share;
+                attempts[l] += 1;
                 match &done[l] {
                     Attempt::Accepted => {
                         steps[l] += 1;
@@ -324,6 +325,13 @@ impl<const N: usize, const K: usize> LaneDopri5<N, K> {
                     Attempt::Failed(e) => out[l] = Some(Err(e.clone())),
                     Attempt::Rejected | Attempt::Idle => {}
                 }
+            }
+        }
+        let total: u32 = attempts.iter().sum();
+        if total > 0 {
+            let wall = start.elapsed();
+            for (s, a) in self.stats.iter_mut().zip(attempts) {
+                s.wall += wall * a / total;
             }
         }
         for l in 0..K {
@@ -604,7 +612,8 @@ impl<const N: usize> Dopri5<N> {
         self.lane.last_step(0)
     }
 
-    /// Statistics so far; wall time is the time spent inside [`Self::step`].
+    /// Statistics so far; wall time is the time spent stepping (inside
+    /// [`Self::step`] and [`Self::advance_to`]).
     pub fn stats(&self) -> Stats {
         self.lane.stats[0]
     }
@@ -628,28 +637,45 @@ impl<const N: usize> Dopri5<N> {
         sys: &S,
         t_target: f64,
     ) -> Result<[f64; N], SolverError> {
+        if self.t() < t_target {
+            // One reading of the clock for the steps of the call, not two a step
+            // (those were 7 % of a one-trajectory run).
+            let start = Instant::now();
+            let r = self.steps_to(sys, t_target);
+            self.lane.stats[0].wall += start.elapsed();
+            r?;
+        }
+        self.lane.dense_at(0, t_target)
+    }
+
+    fn steps_to<S: System<N>>(&mut self, sys: &S, t_target: f64) -> Result<(), SolverError> {
         let mut n = 0u64;
         while self.t() < t_target {
-            self.step(sys)?;
+            self.step_untimed(sys)?;
             n += 1;
             if n > self.params().max_steps {
                 return Err(SolverError::TooManySteps(self.params().max_steps));
             }
         }
-        self.lane.dense_at(0, t_target)
+        Ok(())
     }
 
     /// Take one accepted step (retrying with smaller steps as the control demands).
     pub fn step<S: System<N>>(&mut self, sys: &S) -> Result<(), SolverError> {
         let start = Instant::now();
-        let r = loop {
-            match self.lane.attempt_body(&One(sys), &[true]) {
-                [Attempt::Accepted] => break Ok(()),
-                [Attempt::Failed(e)] => break Err(e),
-                [Attempt::Rejected | Attempt::Idle] => {}
-            }
-        };
+        let r = self.step_untimed(sys);
         self.lane.stats[0].wall += start.elapsed();
         r
+    }
+
+    #[inline]
+    fn step_untimed<S: System<N>>(&mut self, sys: &S) -> Result<(), SolverError> {
+        loop {
+            match self.lane.attempt_body(&One(sys), &[true]) {
+                [Attempt::Accepted] => return Ok(()),
+                [Attempt::Failed(e)] => return Err(e),
+                [Attempt::Rejected | Attempt::Idle] => {}
+            }
+        }
     }
 }
