@@ -514,7 +514,7 @@ impl RotorBearing {
 
     /// [`Self::bearing_force`] as a pair, which a call returns in two registers
     /// (an array it returns through memory, in two halves that the caller's
-    /// vector load then waits for: measured 4 % of a run).
+    /// vector load then waits for).
     #[inline]
     fn bearing_force_xy(&self, t: f64, q: [f64; 2]) -> (f64, f64) {
         // Two instances of one loop, so that the healthy one carries no defect test.

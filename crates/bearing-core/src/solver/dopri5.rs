@@ -639,7 +639,7 @@ impl<const N: usize> Dopri5<N> {
     ) -> Result<[f64; N], SolverError> {
         if self.t() < t_target {
             // One reading of the clock for the steps of the call, not two a step
-            // (those were 7 % of a one-trajectory run).
+            // (a visible share of a one-trajectory run: see the commit).
             let start = Instant::now();
             let r = self.steps_to(sys, t_target);
             self.lane.stats[0].wall += start.elapsed();

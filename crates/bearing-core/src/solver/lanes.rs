@@ -353,8 +353,8 @@ impl<const K: usize> Lane for L<K> {
     }
     #[inline(always)]
     // An index loop over the lanes with a conditional expression: the form LLVM
-    // turns into one blend (a conditional store instead measured the tangent
-    // system in 4 lanes 28 % slower).
+    // turns into one blend (written as a conditional store, it made the tangent
+    // system in lanes slower: see the commit that chose this form).
     #[allow(clippy::needless_range_loop)]
     fn select(m: Mask<K>, a: L<K>, b: L<K>) -> L<K> {
         let mut r = b.0;
