@@ -47,21 +47,9 @@ const REFINE: usize = 6;
 const RUNS: usize = 5;
 const SEED: u32 = 1;
 
-/// CPU seconds (user + system) this process has used; NaN where /proc is missing.
+/// CPU seconds (user + system) this process has used ([`bearing_bench::cpu_s`]).
 fn cpu_s() -> f64 {
-    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
-        return f64::NAN;
-    };
-    // Fields after the command name (in parentheses, may hold spaces): utime and
-    // stime are the 12th and 13th, in clock ticks (100 per second on Linux).
-    let rest = &stat[stat.rfind(')').map_or(0, |i| i + 1)..];
-    let f: Vec<f64> = rest
-        .split_whitespace()
-        .skip(11)
-        .take(2)
-        .filter_map(|x| x.parse().ok())
-        .collect();
-    f.iter().sum::<f64>() / 100.0
+    bearing_bench::cpu_s().0
 }
 
 fn load() -> String {

@@ -25,24 +25,6 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
-/// CPU seconds (user + system) of this process and of its waited-for children;
-/// NaN where /proc is missing.
-fn cpu_s() -> (f64, f64) {
-    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
-        return (f64::NAN, f64::NAN);
-    };
-    // Fields after the command name (in parentheses, may hold spaces): utime, stime,
-    // cutime, cstime are the 12th to 15th, in clock ticks (100 per second on Linux).
-    let rest = &stat[stat.rfind(')').map_or(0, |i| i + 1)..];
-    let f: Vec<f64> = rest
-        .split_whitespace()
-        .skip(11)
-        .take(4)
-        .filter_map(|x| x.parse().ok())
-        .collect();
-    ((f[0] + f[1]) / 100.0, (f[2] + f[3]) / 100.0)
-}
-
 const TRANSIENT_S: &str = "0.1";
 const SAMPLES: &str = "20";
 
@@ -55,9 +37,9 @@ fn big_map() {
         samples: SAMPLES.parse().unwrap(),
         section: SectionPeriod::Vc,
     };
-    let (t, (c, _)) = (Instant::now(), cpu_s());
+    let (t, (c, _)) = (Instant::now(), bearing_bench::cpu_s());
     let m = run_map(&Params::paper(), &spec, &|_, _| {}).unwrap();
-    let (wall, cpu) = (t.elapsed().as_secs_f64(), cpu_s().0 - c);
+    let (wall, cpu) = (t.elapsed().as_secs_f64(), bearing_bench::cpu_s().0 - c);
     let cells = spec.cells();
     assert_eq!(m.rows.iter().map(|r| r.cells.len()).sum::<usize>(), cells);
     println!(
@@ -99,17 +81,17 @@ fn map_cmd(bearing: &Path, extra: &[&str]) -> Command {
 
 fn shards(bearing: &Path, dir: &Path) {
     let out = |n: &str| dir.join(n).to_str().unwrap().to_string();
-    let (t, (_, c)) = (Instant::now(), cpu_s());
+    let (t, (_, c)) = (Instant::now(), bearing_bench::cpu_s());
     assert!(
         map_cmd(bearing, &["--threads", "1", "--out", &out("whole.csv")])
             .status()
             .unwrap()
             .success()
     );
-    let (wall1, cpu1) = (t.elapsed().as_secs_f64(), cpu_s().1 - c);
+    let (wall1, cpu1) = (t.elapsed().as_secs_f64(), bearing_bench::cpu_s().1 - c);
     println!("shards: 121 x 13 map, one process on one thread: wall {wall1:.1} s, CPU {cpu1:.1} s");
     for n in [1usize, 2, 4] {
-        let (t, (_, c)) = (Instant::now(), cpu_s());
+        let (t, (_, c)) = (Instant::now(), bearing_bench::cpu_s());
         let parts: Vec<String> = (0..n).map(|i| out(&format!("p{i}-of-{n}.json"))).collect();
         let children: Vec<_> = (0..n)
             .map(|i| {
@@ -134,7 +116,7 @@ fn shards(bearing: &Path, dir: &Path) {
             assert!(ch.wait().unwrap().success());
         }
         let shards_wall = t.elapsed().as_secs_f64();
-        let (tm, (_, cm)) = (Instant::now(), cpu_s());
+        let (tm, (_, cm)) = (Instant::now(), bearing_bench::cpu_s());
         let merged = out(&format!("merged-{n}.csv"));
         let st = Command::new(bearing)
             .arg("merge")
@@ -144,8 +126,8 @@ fn shards(bearing: &Path, dir: &Path) {
             .status()
             .unwrap();
         assert!(st.success());
-        let (merge_wall, merge_cpu) = (tm.elapsed().as_secs_f64(), cpu_s().1 - cm);
-        let (wall, cpu) = (t.elapsed().as_secs_f64(), cpu_s().1 - c);
+        let (merge_wall, merge_cpu) = (tm.elapsed().as_secs_f64(), bearing_bench::cpu_s().1 - cm);
+        let (wall, cpu) = (t.elapsed().as_secs_f64(), bearing_bench::cpu_s().1 - c);
         assert!(
             std::fs::read(&merged).unwrap() == std::fs::read(out("whole.csv")).unwrap(),
             "N = {n}: the merge differs from the whole run"

@@ -45,3 +45,24 @@ pub fn bearing_binary() -> PathBuf {
     assert!(bin.is_file(), "{} is not built", bin.display());
     bin
 }
+
+/// CPU seconds (user + system) of this process, and of its waited-for children,
+/// from `/proc/self/stat`; NaN where /proc is missing.
+pub fn cpu_s() -> (f64, f64) {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return (f64::NAN, f64::NAN);
+    };
+    // Fields after the command name (in parentheses, may hold spaces): utime, stime,
+    // cutime, cstime are the 12th to 15th, in clock ticks (100 per second on Linux).
+    let rest = &stat[stat.rfind(')').map_or(0, |i| i + 1)..];
+    let f: Vec<f64> = rest
+        .split_whitespace()
+        .skip(11)
+        .take(4)
+        .filter_map(|x| x.parse().ok())
+        .collect();
+    match f[..] {
+        [u, s, cu, cs] => ((u + s) / 100.0, (cu + cs) / 100.0),
+        _ => (f64::NAN, f64::NAN),
+    }
+}
