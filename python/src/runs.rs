@@ -11,6 +11,7 @@ use bearing_campaign::defect_report::{self, SimulateReport};
 use bearing_campaign::map::{self, Axis, MapRow, MapSpec};
 use bearing_campaign::{limits, report};
 use bearing_core::config::Params;
+use bearing_core::dynamics::lanes::default_lanes;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::steady::{self, SteadyRun};
 use bearing_core::dynamics::sweep::{self, Direction, PointResult, SweepParameter, SweepSpec};
@@ -391,9 +392,14 @@ pub fn sweep_py(
     let units: Vec<usize> = (0..spec.blocks().len()).collect();
     let points = run_long(py, progress, |c: &Control| {
         with_threads(threads, || {
-            sweep::run_blocks_until(&p, &spec, &units, &|d, t| c.report_count(d, t), &|| {
-                c.stopped()
-            })
+            sweep::run_blocks_until(
+                &p,
+                &spec,
+                &units,
+                default_lanes(),
+                &|d, t| c.report_count(d, t),
+                &|| c.stopped(),
+            )
         })
     })??
     .or_py()?
@@ -497,9 +503,14 @@ pub fn map_py(
     let all: Vec<usize> = (0..spec.y.values.len()).collect();
     let rows = run_long(py, progress, |c: &Control| {
         with_threads(threads, || {
-            map::run_rows_until(&p, &spec, &all, &|d, t| c.report_count(d, t), &|| {
-                c.stopped()
-            })
+            map::run_rows_until(
+                &p,
+                &spec,
+                &all,
+                default_lanes(),
+                &|d, t| c.report_count(d, t),
+                &|| c.stopped(),
+            )
         })
     })??
     .or_py()?

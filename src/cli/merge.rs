@@ -62,6 +62,27 @@ pub struct Job<'a> {
 pub type Compute<'a> =
     dyn Fn(&[usize], &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<Piece>> + Sync + 'a;
 
+/// `--lanes`: one of the lane counts the executor runs
+/// ([`bearing_core::dynamics::lanes::LANE_COUNTS`]).
+///
+/// # Errors
+///
+/// Anything else, named with the allowed counts.
+pub fn parse_lanes(s: &str) -> std::result::Result<usize, String> {
+    use bearing_core::dynamics::lanes::LANE_COUNTS;
+    let allowed = || {
+        LANE_COUNTS
+            .iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    match s.parse::<usize>() {
+        Ok(n) if LANE_COUNTS.contains(&n) => Ok(n),
+        _ => Err(format!("`{s}` lanes: allowed are {}", allowed())),
+    }
+}
+
 /// Run `f` on `threads` worker threads (all cores by default).
 pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T> {
     match threads {

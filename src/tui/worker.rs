@@ -370,7 +370,7 @@ mod tests {
             block_size: 8,
             ..strip_spec(6000.0)
         };
-        let swept = sweep::run_sweep(&Params::paper(), &spec, &|_, _| {}).unwrap();
+        let swept = sweep::run_sweep(&Params::paper(), &spec, 1, &|_, _| {}).unwrap();
         for (s, p) in strip.iter().zip(&swept.points) {
             let y_um: Vec<f64> = p.obs.section_y().map(|y| y * 1e6).collect();
             assert_eq!(

@@ -26,20 +26,18 @@ fn small_speed_sweep() -> SweepSpec {
 }
 
 #[test]
-fn sweep_output_is_byte_identical_for_one_and_two_threads() {
+fn sweep_output_is_byte_identical_for_any_threads_and_lanes() {
     let params = Params::paper();
     let spec = small_speed_sweep();
-    let run = |threads| {
+    let run = |threads, lanes| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| run_sweep(&params, &spec, &|_, _| {}).unwrap())
+            .install(|| run_sweep(&params, &spec, lanes, &|_, _| {}).unwrap())
     };
-    let (one, two) = (run(1), run(2));
+    let one = run(1, 1);
     assert_eq!(one.points.len(), 18);
-    assert_eq!(one.samples_csv(), two.samples_csv());
-    assert_eq!(one.table_csv(), two.table_csv());
     // and the provenance differs only in wall time and thread count
     let strip = |mut v: serde_json::Value| {
         v["wall_s"] = serde_json::Value::Null;
@@ -47,7 +45,17 @@ fn sweep_output_is_byte_identical_for_one_and_two_threads() {
         v["solver"]["statistics"]["wall_s"] = serde_json::Value::Null;
         v
     };
-    assert_eq!(strip(one.provenance_json()), strip(two.provenance_json()));
+    for (threads, lanes) in [(2, 1), (1, 4), (2, 4), (1, 8), (2, 8), (2, 2)] {
+        let other = run(threads, lanes);
+        let case = format!("{threads} threads, {lanes} lanes");
+        assert_eq!(one.samples_csv(), other.samples_csv(), "{case}");
+        assert_eq!(one.table_csv(), other.table_csv(), "{case}");
+        assert_eq!(
+            strip(one.provenance_json()),
+            strip(other.provenance_json()),
+            "{case}"
+        );
+    }
 }
 
 #[test]
@@ -59,7 +67,7 @@ fn sweep_csv_headers_state_units_and_rows_are_complete() {
         to: 1000.0,
         ..small_speed_sweep()
     };
-    let r = run_sweep(&params, &spec, &|_, _| {}).unwrap();
+    let r = run_sweep(&params, &spec, 4, &|_, _| {}).unwrap();
     let samples = r.samples_csv();
     assert!(samples.starts_with("speed_rpm,direction,sample,y_m\n"));
     assert_eq!(samples.lines().count(), 1 + 3 * 100);
@@ -98,7 +106,7 @@ fn warm_start_continues_from_the_previous_value() {
         block_size: 8,
         ..small_speed_sweep()
     };
-    let swept = run_sweep(&params, &spec, &|_, _| {}).unwrap();
+    let swept = run_sweep(&params, &spec, 4, &|_, _| {}).unwrap();
     let mut state = cold_start(&params, &spec, 2800.0).unwrap();
     let mut chained = vec![];
     for v in spec.values() {

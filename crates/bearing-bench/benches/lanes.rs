@@ -23,12 +23,10 @@
 //! `LANES_BENCH_PART=main` (or `tangent`) only that part, for `perf record`.
 
 use bearing_core::config::Params;
-use bearing_core::dynamics::exponents::{
-    tangent_params, tangent_start, RotorTangentLanes, Tangent,
-};
+use bearing_core::dynamics::exponents::{tangent_params, tangent_start, Tangent};
 use bearing_core::dynamics::lyapunov::rotor_scale;
 use bearing_core::dynamics::run::{solver_params, static_equilibrium};
-use bearing_core::model::{RotorBearing, RotorLanes};
+use bearing_core::model::{RotorBearing, RotorLanes, RotorTangentLanes};
 use bearing_core::solver::lanes::{native_lanes, LaneSystem};
 use bearing_core::solver::{Attempt, Dopri5, Dopri5Params, LaneDopri5, System};
 use std::hint::black_box;
@@ -93,7 +91,7 @@ trait Group<'a, const N: usize, const K: usize>: LaneSystem<N, K> {
     fn put(&mut self, l: usize, m: &'a RotorBearing);
 }
 
-impl<'a, const K: usize> Group<'a, 4, K> for RotorLanes<'a, K> {
+impl<'a, const K: usize> Group<'a, 4, K> for RotorLanes<K> {
     fn of(models: &[&'a RotorBearing]) -> Self {
         RotorLanes::new(models).unwrap()
     }
@@ -102,7 +100,7 @@ impl<'a, const K: usize> Group<'a, 4, K> for RotorLanes<'a, K> {
     }
 }
 
-impl<'a, const K: usize> Group<'a, 12, K> for RotorTangentLanes<'a, K> {
+impl<'a, const K: usize> Group<'a, 12, K> for RotorTangentLanes<K> {
     fn of(models: &[&'a RotorBearing]) -> Self {
         RotorTangentLanes(RotorLanes::new(models).unwrap())
     }

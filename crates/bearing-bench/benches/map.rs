@@ -16,9 +16,16 @@
 //! minutes. CPU times come from /proc (this process's and its waited-for
 //! children's): on a machine shared with other work the wall time says little, the
 //! CPU time is what the work costs. `MAP_BENCH_SKIP_BIG=1` skips part 1.
+//!
+//! 0. First, the lanes (issue 20): a 23 × 9 map at 1, 2, 4 and 8 lanes,
+//!    `MAP_BENCH_RUNS` runs each (default 5), min/median/max wall and CPU time, and
+//!    each lane count's CPU speed-up over one lane's; every CSV must be the first's.
+//!    Part 1 runs at 1 lane and at the default lanes. `MAP_BENCH_LANES_ONLY=1`
+//!    stops after part 0.
 
 use bearing_campaign::map::{run_map, Axis, MapSpec};
 use bearing_core::config::Params;
+use bearing_core::dynamics::lanes::{default_lanes, LANE_COUNTS};
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{Direction, SweepParameter};
 use std::path::Path;
@@ -37,17 +44,72 @@ fn big_map() {
         samples: SAMPLES.parse().unwrap(),
         section: SectionPeriod::Vc,
     };
-    let (t, (c, _)) = (Instant::now(), bearing_bench::cpu_s());
-    let m = run_map(&Params::paper(), &spec, &|_, _| {}).unwrap();
-    let (wall, cpu) = (t.elapsed().as_secs_f64(), bearing_bench::cpu_s().0 - c);
-    let cells = spec.cells();
-    assert_eq!(m.rows.iter().map(|r| r.cells.len()).sum::<usize>(), cells);
-    println!(
-        "map 121 x 61, quick profile: {cells} cells, wall {wall:.1} s (goal <= 90 s on 2 cores), \
-         CPU {cpu:.1} s, {:.2} ms CPU per cell, {} threads",
-        1e3 * cpu / cells as f64,
-        rayon::current_num_threads()
-    );
+    let mut csv = None;
+    for lanes in [1, default_lanes()] {
+        let (t, (c, _)) = (Instant::now(), bearing_bench::cpu_s());
+        let m = run_map(&Params::paper(), &spec, lanes, &|_, _| {}).unwrap();
+        let (wall, cpu) = (t.elapsed().as_secs_f64(), bearing_bench::cpu_s().0 - c);
+        let cells = spec.cells();
+        assert_eq!(m.rows.iter().map(|r| r.cells.len()).sum::<usize>(), cells);
+        println!(
+            "map 121 x 61, quick profile, {lanes} lanes: {cells} cells, wall {wall:.1} s \
+             (goal <= 25 s at the default lanes on 2 cores), CPU {cpu:.1} s, {:.2} ms CPU per \
+             cell, {} threads",
+            1e3 * cpu / cells as f64,
+            rayon::current_num_threads()
+        );
+        let this = m.csv();
+        assert!(
+            csv.get_or_insert_with(|| this.clone()) == &this,
+            "lanes change the map's bytes"
+        );
+    }
+}
+
+/// The 23 x 9 map of issue 20's first goal (0-5500 rpm by 250 rpm, 0-40 um by
+/// 5 um, quick profile), in process on all cores, at every lane count: min, median
+/// and max wall and CPU time of `runs` runs each, and the speed-up of each lane
+/// count's median CPU time over one lane's. Every run's CSV must be the first's.
+fn lanes_map(runs: usize) {
+    let spec = MapSpec {
+        x: Axis::grid(SweepParameter::SPEED, (0.0, 5500.0, 250.0), "x").unwrap(),
+        y: Axis::grid(SweepParameter::GAP, (0.0, 40.0, 5.0), "y").unwrap(),
+        direction: Direction::Up,
+        transient_s: TRANSIENT_S.parse().unwrap(),
+        samples: SAMPLES.parse().unwrap(),
+        section: SectionPeriod::Vc,
+    };
+    let mut csv: Option<String> = None;
+    let mut one_lane = None;
+    for lanes in LANE_COUNTS {
+        let (mut walls, mut cpus) = (vec![], vec![]);
+        for _ in 0..runs {
+            let (t, (c, _)) = (Instant::now(), bearing_bench::cpu_s());
+            let m = run_map(&Params::paper(), &spec, lanes, &|_, _| {}).unwrap();
+            walls.push(t.elapsed().as_secs_f64());
+            cpus.push(bearing_bench::cpu_s().0 - c);
+            let this = m.csv();
+            assert!(
+                csv.get_or_insert_with(|| this.clone()) == &this,
+                "{lanes} lanes change the map's bytes"
+            );
+        }
+        let spread = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            (v[0], v[v.len() / 2], v[v.len() - 1])
+        };
+        let ((w0, w, w1), (c0, c, c1)) = (spread(&mut walls), spread(&mut cpus));
+        let base = *one_lane.get_or_insert(c);
+        println!(
+            "map 23 x 9, quick profile, {lanes} lanes, {runs} runs, {} threads: wall \
+             {w0:.2} / {w:.2} / {w1:.2} s, CPU {c0:.2} / {c:.2} / {c1:.2} s (min / median / \
+             max); CPU speed-up over 1 lane {:.2}x (goal >= 2.5x at the default {})",
+            rayon::current_num_threads(),
+            base / c,
+            default_lanes()
+        );
+    }
+    println!("map 23 x 9: the CSV is byte-identical at every lane count and run");
 }
 
 /// `bearing map` of the shard experiment, with extra arguments.
@@ -143,6 +205,12 @@ fn shards(bearing: &Path, dir: &Path) {
 }
 
 fn main() {
+    let runs =
+        std::env::var("MAP_BENCH_RUNS").map_or(5, |r| r.parse().expect("MAP_BENCH_RUNS: a count"));
+    lanes_map(runs);
+    if std::env::var_os("MAP_BENCH_LANES_ONLY").is_some() {
+        return;
+    }
     if std::env::var_os("MAP_BENCH_SKIP_BIG").is_none() {
         big_map();
     }

@@ -5,6 +5,7 @@
 //! criterion's repetitions would add nothing but minutes); the best of `REPEATS`.
 
 use bearing_core::config::Params;
+use bearing_core::dynamics::lanes::default_lanes;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{run_sweep, Direction, SweepParameter, SweepSpec};
 
@@ -29,7 +30,7 @@ fn main() {
         let mut best = f64::INFINITY;
         let mut last = None;
         for _ in 0..REPEATS {
-            let r = run_sweep(&params, &spec, &|_, _| {}).unwrap();
+            let r = run_sweep(&params, &spec, default_lanes(), &|_, _| {}).unwrap();
             best = best.min(r.wall.as_secs_f64());
             last = Some(r);
         }

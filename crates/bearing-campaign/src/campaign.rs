@@ -92,7 +92,8 @@ fn piece(unit: usize, points: &[PointResult]) -> Piece {
 }
 
 /// Compute the blocks `units` (indices into [`SweepSpec::blocks`], increasing) with
-/// the sweep's own loop ([`run_blocks`]) and write each as a piece;
+/// the sweep's own loop ([`run_blocks`], `lanes` blocks per thread) and write each
+/// as a piece;
 /// `progress(done, total)` as points finish. The spec must have been validated.
 ///
 /// # Errors
@@ -101,9 +102,10 @@ pub fn sweep_pieces(
     params: &Params,
     spec: &SweepSpec,
     units: &[usize],
+    lanes: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Piece>, SweepError> {
-    let blocks = run_blocks(params, spec, units, progress)?;
+    let blocks = run_blocks(params, spec, units, lanes, progress)?;
     Ok(units
         .iter()
         .zip(&blocks)
@@ -166,11 +168,11 @@ mod tests {
             block_size: 2,
             load_follows_weight: false,
         };
-        let r = run_sweep(&params, &spec, &|_, _| {}).unwrap();
+        let r = run_sweep(&params, &spec, 1, &|_, _| {}).unwrap();
         let c = sweep_campaign(&params, &spec);
         assert_eq!(c.units, 6);
         let all: Vec<usize> = (0..c.units).collect();
-        let pieces = sweep_pieces(&params, &spec, &all, &|_, _| {}).unwrap();
+        let pieces = sweep_pieces(&params, &spec, &all, 4, &|_, _| {}).unwrap();
         let a = assemble(&c, &pieces);
         assert_eq!(a.texts, vec![r.samples_csv(), r.table_csv()]);
         let mut want = r.provenance_json();

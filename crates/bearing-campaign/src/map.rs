@@ -29,12 +29,11 @@ use bearing_core::config::{fmt_num, table, ParamError, Params, Value as ParamVal
 use bearing_core::dynamics::classify::Regime;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{
-    Chain, Direction, PointResult, Start, SweepError, SweepParameter, SweepSpec, MAX_VALUES,
-    MIN_SAMPLES,
+    run_chains, ChainJob, Direction, PointResult, Start, SweepError, SweepParameter, SweepSpec,
+    MAX_VALUES, MIN_SAMPLES,
 };
 use bearing_core::naming::{Fields, Naming};
 use bearing_core::solver::Stats;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -464,58 +463,25 @@ impl MapRow {
 }
 
 /// Run row `row` of the map: one chain along X. `progress()` after each cell.
+///
+/// # Errors
+///
+/// The cell whose run failed ([`MapError::Failed`]).
 pub fn run_row(
     params: &Params,
     spec: &MapSpec,
     row: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<MapRow, MapError> {
-    Ok(run_row_until(params, spec, row, progress, &|| false)?
-        .expect("a row that is never stopped completes"))
+    let mut rows = run_rows_until(params, spec, &[row], 1, &|_, _| progress(), &|| false)?
+        .expect("a row that is never stopped completes");
+    Ok(rows.remove(0))
 }
 
-/// [`run_row`] that its caller can stop: `stop()` is asked before each cell, and
-/// `None` returned when it says so.
-fn run_row_until(
-    params: &Params,
-    spec: &MapSpec,
-    row: usize,
-    progress: &(dyn Fn() + Sync),
-    stop: &(dyn Fn() -> bool + Sync),
-) -> Result<Option<MapRow>, MapError> {
-    let y = spec.y.values[row];
-    let xs = spec.chain_values();
-    let p = spec
-        .row_params(params, row)
-        .map_err(|e| spec.cell_error(xs[0], y, e))?;
-    let chain_spec = spec.chain_spec();
-    let mut chain = Chain::new(&p, &chain_spec, spec.direction, xs.clone(), Start::Cold);
-    let mut cells = Vec::with_capacity(xs.len());
-    for &x in &xs {
-        // Asked before the cell is computed, so that a stop costs no cell.
-        if stop() {
-            return Ok(None);
-        }
-        let Some(point) = chain.next() else { break };
-        let point = point.map_err(|error| MapError::Failed {
-            x_key: spec.x.parameter.key(),
-            x,
-            y_key: spec.y.parameter.key(),
-            y,
-            error: Box::new(error),
-        })?;
-        cells.push(Cell::from(&point));
-        progress();
-    }
-    if spec.direction == Direction::Down {
-        cells.reverse();
-    }
-    Ok(Some(MapRow { y, cells }))
-}
-
-/// Run the rows `rows` (increasing) in parallel on the current rayon pool;
-/// `progress(done, total)` as cells finish, `total` the cells of these rows. The
-/// spec must have been validated.
+/// Run the rows `rows` (increasing) in parallel on the current rayon pool, `lanes`
+/// rows per thread ([`run_chains`]; the same bits for any); `progress(done,
+/// total)` as cells finish, `total` the cells of these rows. The spec must have
+/// been validated.
 ///
 /// # Errors
 ///
@@ -524,10 +490,13 @@ pub fn run_rows(
     params: &Params,
     spec: &MapSpec,
     rows: &[usize],
+    lanes: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<MapRow>, MapError> {
-    Ok(run_rows_until(params, spec, rows, progress, &|| false)?
-        .expect("a map that is never stopped completes"))
+    Ok(
+        run_rows_until(params, spec, rows, lanes, progress, &|| false)?
+            .expect("a map that is never stopped completes"),
+    )
 }
 
 /// [`run_rows`] that its caller can stop: every row asks `stop()` before each
@@ -535,22 +504,60 @@ pub fn run_rows(
 ///
 /// # Errors
 ///
-/// As [`run_rows`].
+/// As [`run_rows`], the first failed row in the order of `rows`.
 pub fn run_rows_until(
     params: &Params,
     spec: &MapSpec,
     rows: &[usize],
+    lanes: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Option<Vec<MapRow>>, MapError> {
     let total = rows.len() * spec.x.values.len();
     let done = AtomicUsize::new(0);
     let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-    let rows: Vec<Option<MapRow>> = rows
-        .par_iter()
-        .map(|&r| run_row_until(params, spec, r, &tick, stop))
+    let xs = spec.chain_values();
+    let chain_spec = spec.chain_spec();
+    let row_params: Vec<Params> = rows
+        .iter()
+        .map(|&r| {
+            spec.row_params(params, r)
+                .map_err(|e| spec.cell_error(xs[0], spec.y.values[r], e))
+        })
         .collect::<Result<_, _>>()?;
-    Ok(rows.into_iter().collect())
+    let jobs: Vec<ChainJob<'_>> = row_params
+        .iter()
+        .map(|p| ChainJob {
+            params: p,
+            spec: &chain_spec,
+            direction: spec.direction,
+            values: &xs,
+            start: Start::Cold,
+        })
+        .collect();
+    let mut out = Vec::with_capacity(rows.len());
+    for (&r, outcome) in rows.iter().zip(run_chains(&jobs, lanes, &tick, stop)) {
+        let y = spec.y.values[r];
+        let points = match outcome {
+            None => return Ok(None),
+            Some(Ok(points)) => points,
+            Some(Err((done, error))) => {
+                return Err(MapError::Failed {
+                    x_key: spec.x.parameter.key(),
+                    x: xs[done.len()],
+                    y_key: spec.y.parameter.key(),
+                    y,
+                    error: Box::new(error),
+                })
+            }
+        };
+        let mut cells: Vec<Cell> = points.iter().map(Cell::from).collect();
+        if spec.direction == Direction::Down {
+            cells.reverse();
+        }
+        out.push(MapRow { y, cells });
+    }
+    Ok(Some(out))
 }
 
 /// What determines a map's result: program, version, revision, parameters, spec,
@@ -634,7 +641,7 @@ impl MapResult {
     }
 }
 
-/// Validate and run the whole map.
+/// Validate and run the whole map, `lanes` rows per thread ([`run_rows`]).
 ///
 /// # Errors
 ///
@@ -644,13 +651,14 @@ impl MapResult {
 pub fn run_map(
     params: &Params,
     spec: &MapSpec,
+    lanes: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<MapResult, MapError> {
     spec.validate(params)?;
     let all: Vec<usize> = (0..spec.y.values.len()).collect();
     Ok(MapResult {
         spec: spec.clone(),
-        rows: run_rows(params, spec, &all, progress)?,
+        rows: run_rows(params, spec, &all, lanes, progress)?,
         campaign: campaign(params, spec),
     })
 }
@@ -737,7 +745,7 @@ mod tests {
         let params = Params::paper();
         for direction in [Direction::Up, Direction::Down] {
             let spec = small(direction);
-            let map = run_map(&params, &spec, &|_, _| {}).unwrap();
+            let map = run_map(&params, &spec, 4, &|_, _| {}).unwrap();
             for (row, &gap) in map.rows.iter().zip(&spec.y.values) {
                 let sweep = SweepSpec {
                     parameter: SweepParameter::SPEED,
@@ -752,7 +760,7 @@ mod tests {
                     load_follows_weight: false,
                 };
                 let p = params.set("gap_um", &gap.to_string()).unwrap();
-                let mut want: Vec<Cell> = run_sweep(&p, &sweep, &|_, _| {})
+                let mut want: Vec<Cell> = run_sweep(&p, &sweep, 1, &|_, _| {})
                     .unwrap()
                     .points
                     .iter()
@@ -770,19 +778,22 @@ mod tests {
     }
 
     #[test]
-    fn the_csv_reads_back_and_the_thread_count_does_not_matter() {
+    fn the_csv_reads_back_and_neither_threads_nor_lanes_matter() {
         let params = Params::paper();
         let spec = small(Direction::Up);
-        let run = |threads| {
+        let run = |threads, lanes| {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap()
-                .install(|| run_map(&params, &spec, &|_, _| {}).unwrap())
+                .install(|| run_map(&params, &spec, lanes, &|_, _| {}).unwrap())
         };
-        let (one, two) = (run(1), run(2));
-        assert_eq!(one.csv(), two.csv());
-        assert_eq!(one.provenance(), two.provenance());
+        let one = run(1, 1);
+        for (threads, lanes) in [(2, 1), (1, 2), (1, 4), (2, 4), (1, 8), (2, 8)] {
+            let other = run(threads, lanes);
+            assert_eq!(one.csv(), other.csv(), "{threads} threads, {lanes} lanes");
+            assert_eq!(one.provenance(), other.provenance());
+        }
         let csv = one.csv();
         assert!(csv.starts_with("speed_rpm,gap_um,class,"), "{csv}");
         let (xk, yk, cells) = read_csv(&csv).unwrap();

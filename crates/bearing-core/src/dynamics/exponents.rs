@@ -48,11 +48,11 @@
 //! contact), so held to the state's tolerance it would take the steps.
 
 use crate::config::Params;
+use crate::dynamics::lanes::{now, Steps};
 use crate::dynamics::lyapunov::rotor_scale;
 use crate::dynamics::run::{solver_params, Simulation};
 use crate::dynamics::AnalysisError;
-use crate::model::{RotorBearing, RotorLanes};
-use crate::solver::lanes::{use_avx2, Lane, LaneSystem, Lanes, L};
+use crate::model::RotorBearing;
 use crate::solver::{Dopri5, Dopri5Params, Stats, System};
 
 /// Batches the error bar of `lambda_1` is estimated from (see the module docs): ten,
@@ -115,70 +115,6 @@ impl<S: Linearised<N>, const N: usize, const M: usize> System<M> for Tangent<S, 
     }
 }
 
-/// The rotor's tangent system ([`Tangent`] of [`RotorBearing`] with two vectors)
-/// for `K` trajectories in lanes: lane `l` gives, bit for bit, lane `l`'s
-/// `Tangent` (the model's laned [`RotorLanes`] pass over the balls, then the
-/// vectors' products with the Jacobian summed in `Tangent`'s order).
-#[derive(Debug, Clone)]
-pub struct RotorTangentLanes<'a, const K: usize>(pub RotorLanes<'a, K>);
-
-impl<const K: usize> RotorTangentLanes<'_, K> {
-    #[inline(always)]
-    fn rhs_body(
-        &self,
-        active: &[bool; K],
-        t: &Lanes<K>,
-        y: &[Lanes<K>; 12],
-        dy: &mut [Lanes<K>; 12],
-    ) {
-        let s: [Lanes<K>; 4] = std::array::from_fn(|i| y[i]);
-        let mut ds = [[0.0; K]; 4];
-        let j = self.0.rhs_and_jacobian_body(active, t, &s, &mut ds);
-        dy[..4].copy_from_slice(&ds);
-        // `Tangent` sums with `Iterator::sum`, a fold from the empty sum's value.
-        let start = L::<K>::splat(std::iter::empty::<f64>().sum());
-        for k in (4..12).step_by(4) {
-            for r in 0..4 {
-                let mut acc = start;
-                for c in 0..4 {
-                    acc = acc + j[r][c] * L(y[k + c]);
-                }
-                dy[k + r] = acc.0;
-            }
-        }
-    }
-
-    /// [`Self::rhs_body`] compiled for AVX2 (see [`crate::solver::lanes`]).
-    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-    #[target_feature(enable = "avx2")]
-    fn rhs_avx2(
-        &self,
-        active: &[bool; K],
-        t: &Lanes<K>,
-        y: &[Lanes<K>; 12],
-        dy: &mut [Lanes<K>; 12],
-    ) {
-        self.rhs_body(active, t, y, dy);
-    }
-}
-
-impl<const K: usize> LaneSystem<12, K> for RotorTangentLanes<'_, K> {
-    fn rhs_lanes(
-        &self,
-        active: &[bool; K],
-        t: &Lanes<K>,
-        y: &[Lanes<K>; 12],
-        dy: &mut [Lanes<K>; 12],
-    ) {
-        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-        if use_avx2::<K>() {
-            // SAFETY: the CPU has AVX2 (use_avx2 detected it at run time).
-            return unsafe { self.rhs_avx2(active, t, y, dy) };
-        }
-        self.rhs_body(active, t, y, dy);
-    }
-}
-
 /// The exponents measured so far, and their error bar.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Exponents {
@@ -198,7 +134,7 @@ pub struct Exponents {
 pub struct ExponentTracker<S, const N: usize, const M: usize> {
     sys: Tangent<S, N, M>,
     params: Dopri5Params<M>,
-    solver: Dopri5<M>,
+    solver: Steps<M>,
     scale: [f64; N],
     /// `sum ln R_jj` after the warm-up.
     log_sums: Vec<f64>,
@@ -242,7 +178,7 @@ impl<S: Linearised<N>, const N: usize, const M: usize> ExponentTracker<S, N, M> 
         }
         let p = tangent_params(&params, &scale)?;
         let sys = Tangent(sys);
-        let solver = Dopri5::new(&sys, p, t, tangent_start(main_state, &scale));
+        let solver = Steps::Own(Dopri5::new(&sys, p, t, tangent_start(main_state, &scale)));
         Ok(ExponentTracker {
             sys,
             params: p,
@@ -267,7 +203,26 @@ impl<S: Linearised<N>, const N: usize, const M: usize> ExponentTracker<S, N, M> 
     /// Integrate the vectors to `t`, where the main trajectory is at `main_state`;
     /// orthonormalise them, add their `ln R_jj` (after the warm-up), and restart the
     /// state copy at `main_state`. Returns the interval's `ln R_jj`.
+    ///
+    /// # Errors
+    ///
+    /// A `t` not after the previous renormalisation, the solver's error, or
+    /// vectors that are no longer finite.
+    ///
+    /// # Panics
+    ///
+    /// For a tracker seated in a lane ([`Self::renormalise`]).
     pub fn renormalise_at(
+        &mut self,
+        main_state: &[f64; N],
+        t: f64,
+    ) -> Result<Vec<f64>, AnalysisError> {
+        now(self.renormalise(main_state, t))
+    }
+
+    /// [`Self::renormalise_at`], waiting for the lane's steps if the tracker sits in
+    /// one.
+    pub(crate) async fn renormalise(
         &mut self,
         main_state: &[f64; N],
         t: f64,
@@ -280,7 +235,7 @@ impl<S: Linearised<N>, const N: usize, const M: usize> ExponentTracker<S, N, M> 
                 allowed: "a time after the previous renormalisation",
             });
         }
-        let y = self.solver.advance_to(&self.sys, t)?;
+        let y = self.solver.advance(&self.sys, t).await?;
         let k = M / N - 1;
         // Gram-Schmidt, twice (modified, with one re-orthogonalisation: the vectors
         // of a strongly contracting flow turn nearly parallel in one interval).
@@ -325,7 +280,8 @@ impl<S: Linearised<N>, const N: usize, const M: usize> ExponentTracker<S, N, M> 
             p = p.with_h_init(b - a);
         }
         self.retired = self.retired.merged(self.solver.stats());
-        self.solver = Dopri5::new(&self.sys, p, t, packed(main_state, &q, &self.scale));
+        self.solver
+            .restart(&self.sys, p, t, packed(main_state, &q, &self.scale));
         self.intervals += 1;
         if self.intervals <= self.warmup {
             self.t_start = t;
@@ -382,7 +338,13 @@ impl RotorExponents {
         let model = sim.model.clone();
         let sp = solver_params(&model, params);
         let scale = rotor_scale(&model);
-        ExponentTracker::new(model, sp, t, main_state, scale)
+        let mut tracker = ExponentTracker::new(model, sp, t, main_state, scale)?;
+        if let Some(seat) = sim.seat() {
+            // The same start, in the run's lane.
+            let y0 = tangent_start(main_state, &scale);
+            tracker.solver = seat.tangent(&tracker.sys.0, &tracker.sys, tracker.params, t, y0);
+        }
+        Ok(tracker)
     }
 }
 
@@ -542,6 +504,7 @@ mod tests {
     #[test]
     fn the_tangent_in_lanes_is_each_lanes_tangent() {
         use crate::dynamics::run::static_equilibrium;
+        use crate::model::{RotorLanes, RotorTangentLanes};
         use crate::solver::{Attempt, LaneDopri5};
         let sets: Vec<(Params, RotorBearing)> = [
             vec!["speed_rpm=3000", "gap_um=10"],

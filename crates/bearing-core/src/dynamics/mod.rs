@@ -29,6 +29,7 @@ pub mod classify;
 pub mod compare;
 pub mod defect_scan;
 pub mod exponents;
+pub mod lanes;
 pub mod lattice;
 pub mod lyapunov;
 pub mod modes;

@@ -35,6 +35,7 @@ use crate::dynamics::classify::{
     self, classify, escape_radius, Evidence, Inconsistency, Regime, Whereabouts,
 };
 use crate::dynamics::exponents::RotorExponents;
+use crate::dynamics::lanes::now;
 use crate::dynamics::lattice::{lattice_test, LatticeTest};
 use crate::dynamics::lyapunov::{rotor_scale, warmup_for, ROTOR_D0};
 use crate::dynamics::poincare::{forcing_subsection, SectionPeriod, Strobe};
@@ -126,6 +127,10 @@ pub struct Window {
 /// Drop `transient_s`, then observe `samples` section instants of period `section`
 /// (no time series). The simulation is left at the last section instant (or a
 /// little beyond).
+///
+/// # Errors
+///
+/// A run that failed, or a `section` or `samples` the strobe refuses.
 pub fn observe(
     sim: &mut Simulation,
     params: &Params,
@@ -133,14 +138,26 @@ pub fn observe(
     section: SectionPeriod,
     samples: usize,
 ) -> Result<Observation, AnalysisError> {
+    now(observe_seated(sim, params, transient_s, section, samples))
+}
+
+/// [`observe`] of a run that may sit in a lane ([`crate::dynamics::lanes`]).
+pub(crate) async fn observe_seated(
+    sim: &mut Simulation,
+    params: &Params,
+    transient_s: f64,
+    section: SectionPeriod,
+    samples: usize,
+) -> Result<Observation, AnalysisError> {
     let t0 = aligned_start(&sim.model, sim.t() + transient_s);
-    let y0 = sim.advance_to(t0)?;
+    let y0 = sim.advance(t0).await?;
     let window = Window {
         section,
         samples,
         uniform: None,
     };
-    let (obs, _) = never_stopped(observe_from(sim, params, (t0, y0), &window, &|_| true)?);
+    let (obs, _) =
+        never_stopped(observe_from_seated(sim, params, (t0, y0), &window, &|_| true).await?);
     Ok(obs)
 }
 
@@ -148,7 +165,22 @@ pub fn observe(
 /// uniform series of `window` if it asks for one. `progress` gets the rotor time
 /// reached, s, at every sample and at least every [`PROGRESS_INTERVAL_S`] of rotor
 /// time, and stops the run by returning false ([`Outcome::Interrupted`]).
+///
+/// # Errors
+///
+/// As [`observe`].
 pub fn observe_from(
+    sim: &mut Simulation,
+    params: &Params,
+    start: (f64, [f64; 4]),
+    window: &Window,
+    progress: &dyn Fn(f64) -> bool,
+) -> Result<Outcome<(Observation, TimeSeries)>, AnalysisError> {
+    now(observe_from_seated(sim, params, start, window, progress))
+}
+
+/// [`observe_from`] of a run that may sit in a lane.
+async fn observe_from_seated(
     sim: &mut Simulation,
     params: &Params,
     (t0, y0): (f64, [f64; 4]),
@@ -165,11 +197,11 @@ pub fn observe_from(
         RotorExponents::for_rotor(sim, params, t0, &y0)?.with_warmup(warmup_for(window.samples));
     let mut rec = Recorder::new(tracker, t0, window);
     for (t, kind) in schedule(&strobe, window.uniform) {
-        let y = try_completed!(advance_checked(sim, t, progress)?);
+        let y = try_completed!(advance_checked(sim, t, progress).await?);
         if !progress(t) {
             return Ok(Outcome::Interrupted { t_s: t });
         }
-        rec.record(&sim.model, kind, t, &y)?;
+        rec.record(&sim.model, kind, t, &y).await?;
     }
     let main = stats_between(main_before, sim.stats());
     let rel_tol = params.solver.rel_tol;
@@ -189,19 +221,19 @@ pub(crate) fn never_stopped<T>(outcome: Outcome<T>) -> T {
 
 /// `sim.advance_to(t)` in slices of at most [`PROGRESS_INTERVAL_S`], asking
 /// `progress` after each whether to go on.
-pub(crate) fn advance_checked(
+pub(crate) async fn advance_checked(
     sim: &mut Simulation,
     t: f64,
     progress: &dyn Fn(f64) -> bool,
 ) -> Result<Outcome<[f64; 4]>, AnalysisError> {
     while sim.t() + PROGRESS_INTERVAL_S < t {
         let next = sim.t() + PROGRESS_INTERVAL_S;
-        sim.advance_to(next)?;
+        sim.advance(next).await?;
         if !progress(next) {
             return Ok(Outcome::Interrupted { t_s: next });
         }
     }
-    Ok(Outcome::Completed(sim.advance_to(t)?))
+    Ok(Outcome::Completed(sim.advance(t).await?))
 }
 
 /// What an instant of the pass is sampled for; at equal times the section comes
@@ -337,7 +369,7 @@ impl Recorder {
         }
     }
 
-    fn record(
+    async fn record(
         &mut self,
         model: &RotorBearing,
         kind: Sample,
@@ -348,7 +380,7 @@ impl Recorder {
             Sample::Section => {
                 // The shadow starts at t_0; every later instant closes an interval.
                 if t > self.t0 {
-                    self.tracker.renormalise_at(y, t)?;
+                    self.tracker.renormalise(y, t).await?;
                 }
                 self.section.push(*y);
                 self.widen(y[1]);

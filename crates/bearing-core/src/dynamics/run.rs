@@ -5,15 +5,19 @@
 //! never the steps.
 
 use crate::config::Params;
+use crate::dynamics::lanes::{now, Seat, Steps};
 use crate::model::RotorBearing;
 use crate::solver::{Dopri5, Dopri5Params, SolverError, Stats};
 use nalgebra::{Matrix2, Vector2};
 
-/// A model together with its integrator, positioned at some `(t, y)`.
+/// A model together with its integrator, positioned at some `(t, y)`: its own
+/// integrator, or a lane of an executor ([`crate::dynamics::lanes`]), where the
+/// exponents' tangent system of the run sits too.
 #[derive(Debug, Clone)]
 pub struct Simulation {
     pub model: RotorBearing,
-    solver: Dopri5<4>,
+    solver: Steps<4>,
+    seat: Option<Seat>,
 }
 
 /// Uniform samples of a run: `t` in s, `states` `[u, v, u', v']` in m and m/s.
@@ -106,10 +110,32 @@ impl Simulation {
 
     /// Start from a given state (a warm start from another run's end).
     pub fn from_state(params: &Params, t0: f64, y0: [f64; 4]) -> Simulation {
+        Simulation::seated(params, t0, y0, None)
+    }
+
+    /// [`Self::from_state`] in the lane `seat` if there is one.
+    pub(crate) fn seated(
+        params: &Params,
+        t0: f64,
+        y0: [f64; 4],
+        seat: Option<&Seat>,
+    ) -> Simulation {
         let model = RotorBearing::from_params(params);
         let sp = solver_params(&model, params);
-        let solver = Dopri5::new(&model, sp, t0, y0);
-        Simulation { model, solver }
+        let solver = match seat {
+            Some(seat) => seat.main(&model, sp, t0, y0),
+            None => Steps::Own(Dopri5::new(&model, sp, t0, y0)),
+        };
+        Simulation {
+            model,
+            solver,
+            seat: seat.cloned(),
+        }
+    }
+
+    /// The lane the run sits in, if any.
+    pub(crate) fn seat(&self) -> Option<&Seat> {
+        self.seat.as_ref()
     }
 
     pub fn t(&self) -> f64 {
@@ -117,7 +143,7 @@ impl Simulation {
     }
 
     pub fn state(&self) -> [f64; 4] {
-        *self.solver.y()
+        self.solver.state()
     }
 
     pub fn stats(&self) -> Stats {
@@ -125,8 +151,25 @@ impl Simulation {
     }
 
     /// Integrate to `t_end` and return the state there (from dense output).
+    ///
+    /// # Errors
+    ///
+    /// The solver's ([`crate::solver::Dopri5::advance_to`]).
+    ///
+    /// # Panics
+    ///
+    /// For a run seated in a lane, which its executor drives ([`Self::advance`]).
     pub fn advance_to(&mut self, t_end: f64) -> Result<[f64; 4], SolverError> {
-        self.solver.advance_to(&self.model, t_end)
+        now(self.advance(t_end))
+    }
+
+    /// [`Self::advance_to`], waiting for the lane's steps if the run sits in one.
+    ///
+    /// # Errors
+    ///
+    /// As [`Self::advance_to`].
+    pub(crate) async fn advance(&mut self, t_end: f64) -> Result<[f64; 4], SolverError> {
+        self.solver.advance(&self.model, t_end).await
     }
 
     /// Integrate through the instants `times` (increasing, not before the current
@@ -137,7 +180,7 @@ impl Simulation {
         mut f: impl FnMut(f64, &[f64; 4]),
     ) -> Result<(), SolverError> {
         for t in times {
-            let y = self.solver.advance_to(&self.model, t)?;
+            let y = self.advance_to(t)?;
             f(t, &y);
         }
         Ok(())

@@ -11,6 +11,7 @@
 use super::{AnalysisError, Outcome};
 use crate::config::Params;
 use crate::dynamics::classify::Regime;
+use crate::dynamics::lanes::now;
 use crate::dynamics::observe::{advance_checked, aligned_start, forcing_period, never_stopped};
 use crate::dynamics::observe::{observe_from, Observation, Window};
 use crate::dynamics::poincare::SectionPeriod;
@@ -201,7 +202,7 @@ fn history(
         let t = k as f64 * dt;
         full.t.push(t);
         full.states
-            .push(try_completed!(advance_checked(sim, t, progress)?));
+            .push(try_completed!(now(advance_checked(sim, t, progress))?));
         if !progress(t) {
             return Ok(Outcome::Interrupted { t_s: t });
         }

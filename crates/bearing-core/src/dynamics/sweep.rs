@@ -25,7 +25,8 @@
 //! whole blocks is the same sweep).
 
 use crate::config::{fmt_num, table, ParamError, Params, Value};
-use crate::dynamics::observe::{aligned_start, observe, Observation};
+use crate::dynamics::lanes::{now, run_in_lanes, Seat};
+use crate::dynamics::observe::{aligned_start, observe_seated, Observation};
 use crate::dynamics::poincare::SectionPeriod;
 use crate::dynamics::run::{static_equilibrium, Simulation};
 use crate::dynamics::AnalysisError;
@@ -34,7 +35,7 @@ use crate::naming::{Fields, Naming};
 use crate::solver::{SolverError, Stats};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// The parameter a sweep varies: a handle on a sweepable entry of the parameter
@@ -450,6 +451,10 @@ impl From<SolverError> for SweepError {
 /// Evaluate one value: warm-start from state `start` at t = 0, drop the transient,
 /// observe the section ([`observe`]), and run on to the hand-over state for the
 /// next value.
+///
+/// # Errors
+///
+/// A value the spec refuses, or a run that failed.
 pub fn sweep_point(
     params: &Params,
     spec: &SweepSpec,
@@ -457,10 +462,22 @@ pub fn sweep_point(
     direction: Direction,
     start: [f64; 4],
 ) -> Result<PointResult, SweepError> {
+    now(point_seated(params, spec, value, direction, start, None))
+}
+
+/// [`sweep_point`] in the lane `seat` if there is one.
+async fn point_seated(
+    params: &Params,
+    spec: &SweepSpec,
+    value: f64,
+    direction: Direction,
+    start: [f64; 4],
+    seat: Option<&Seat>,
+) -> Result<PointResult, SweepError> {
     let p = spec.params_at(params, value)?;
-    let mut sim = Simulation::from_state(&p, 0.0, start);
-    let obs = observe(&mut sim, &p, spec.transient_s, spec.section, spec.samples)?;
-    let handover = hand_over(&mut sim)?;
+    let mut sim = Simulation::seated(&p, 0.0, start, seat);
+    let obs = observe_seated(&mut sim, &p, spec.transient_s, spec.section, spec.samples).await?;
+    let handover = hand_over(&mut sim).await?;
     Ok(PointResult {
         value,
         direction,
@@ -470,12 +487,16 @@ pub fn sweep_point(
 }
 
 /// Run on to the next whole forcing period and return the state there.
-fn hand_over(sim: &mut Simulation) -> Result<[f64; 4], SolverError> {
+async fn hand_over(sim: &mut Simulation) -> Result<[f64; 4], SolverError> {
     let t = aligned_start(&sim.model, sim.t());
-    sim.advance_to(t)
+    sim.advance(t).await
 }
 
 /// A cold start at `value`: the static rest position, at rest (at t = 0).
+///
+/// # Errors
+///
+/// A value the spec refuses.
 pub fn cold_start(params: &Params, spec: &SweepSpec, value: f64) -> Result<[f64; 4], SweepError> {
     let p = spec.params_at(params, value)?;
     let q = static_equilibrium(&RotorBearing::from_params(&p), 0.0);
@@ -490,25 +511,35 @@ pub enum Start {
     /// The lead-in of a block: a cold start at `before`, the value just before the
     /// block, settled for one transient and handed over. It depends only on the
     /// block, so blocks can run in any order, on any thread.
-    LeadIn { before: f64 },
+    LeadIn {
+        /// The value just before the block.
+        before: f64,
+    },
     /// A hand-over state ([`PointResult::handover`]): the chain goes on from an
     /// earlier point.
     Warm([f64; 4]),
 }
 
 impl Start {
-    /// The state at t = 0 of `value`.
-    fn state(self, params: &Params, spec: &SweepSpec, value: f64) -> Result<[f64; 4], SweepError> {
+    /// The state at t = 0 of `value`, the lead-in run in the lane `seat` if any.
+    async fn state(
+        self,
+        params: &Params,
+        spec: &SweepSpec,
+        value: f64,
+        seat: Option<&Seat>,
+    ) -> Result<[f64; 4], SweepError> {
         match self {
             Start::Cold => cold_start(params, spec, value),
             Start::LeadIn { before } => {
-                let mut sim = Simulation::from_state(
+                let mut sim = Simulation::seated(
                     &spec.params_at(params, before)?,
                     0.0,
                     cold_start(params, spec, before)?,
+                    seat,
                 );
-                sim.advance_to(spec.transient_s)?;
-                Ok(hand_over(&mut sim)?)
+                sim.advance(spec.transient_s).await?;
+                Ok(hand_over(&mut sim).await?)
             }
             Start::Warm(state) => Ok(state),
         }
@@ -532,6 +563,7 @@ pub struct Chain<'a> {
     direction: Direction,
     values: std::vec::IntoIter<f64>,
     start: Start,
+    seat: Option<Seat>,
 }
 
 impl<'a> Chain<'a> {
@@ -553,7 +585,14 @@ impl<'a> Chain<'a> {
             direction,
             values: values.into_iter(),
             start,
+            seat: None,
         }
+    }
+
+    /// The chain with its runs in the lane `seat` (none: their own integrators).
+    pub(crate) fn seated(mut self, seat: Option<Seat>) -> Chain<'a> {
+        self.seat = seat;
+        self
     }
 
     /// Where the next value will start from.
@@ -565,23 +604,31 @@ impl<'a> Chain<'a> {
     pub fn remaining(&self) -> &[f64] {
         self.values.as_slice()
     }
+
+    /// The next point, waiting for the lane's steps if the chain sits in one: the
+    /// one body of [`Iterator::next`] and of the chains in lanes.
+    pub(crate) async fn next_point(&mut self) -> Option<Result<PointResult, SweepError>> {
+        let value = self.values.next()?;
+        // Cold unless this point succeeds (also when it panics, for a caller that
+        // catches panics and goes on).
+        let start = std::mem::replace(&mut self.start, Start::Cold);
+        let seat = self.seat.as_ref();
+        let point = match start.state(self.params, self.spec, value, seat).await {
+            Ok(s) => point_seated(self.params, self.spec, value, self.direction, s, seat).await,
+            Err(e) => Err(e),
+        };
+        if let Ok(p) = &point {
+            self.start = Start::Warm(p.handover);
+        }
+        Some(point)
+    }
 }
 
 impl Iterator for Chain<'_> {
     type Item = Result<PointResult, SweepError>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        let value = self.values.next()?;
-        // Cold unless this point succeeds (also when it panics, for a caller that
-        // catches panics and goes on).
-        let start = std::mem::replace(&mut self.start, Start::Cold);
-        let point = start
-            .state(self.params, self.spec, value)
-            .and_then(|s| sweep_point(self.params, self.spec, value, self.direction, s));
-        if let Ok(p) = &point {
-            self.start = Start::Warm(p.handover);
-        }
-        Some(point)
+        now(self.next_point())
     }
 
     fn size_hint(&self) -> (usize, Option<usize>) {
@@ -643,8 +690,86 @@ impl SweepSpec {
     }
 }
 
+/// One warm-started chain to run: a sweep's block or a map's row.
+#[derive(Debug, Clone)]
+pub struct ChainJob<'a> {
+    /// Everything but the swept parameter.
+    pub params: &'a Params,
+    /// How the values are sampled (its range and direction are not used).
+    pub spec: &'a SweepSpec,
+    /// The sweep order the values are in.
+    pub direction: Direction,
+    /// The values, in the order they run.
+    pub values: &'a [f64],
+    /// Where the first starts.
+    pub start: Start,
+}
+
+/// What a chain gave: its points, up to the first that failed (with its error),
+/// or `None` if `stop()` stopped it.
+pub type ChainOutcome = Option<Result<Vec<PointResult>, (Vec<PointResult>, SweepError)>>;
+
+/// Run `jobs` on the current rayon pool, `lanes` chains per thread (one of
+/// [`LANE_COUNTS`]; 1 is the one-trajectory path, a chain per rayon task), and give
+/// each chain's outcome in the order of `jobs`. `progress()` after each point that
+/// succeeded; `stop()` is asked before each point, and a chain it stops ends there.
+/// The outcomes are the same bits for any `lanes` and any thread count.
+///
+/// # Panics
+///
+/// If `lanes` is not one of [`LANE_COUNTS`] (the callers validate it).
+pub fn run_chains(
+    jobs: &[ChainJob<'_>],
+    lanes: usize,
+    progress: &(dyn Fn() + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Vec<ChainOutcome> {
+    if lanes == 1 {
+        return jobs
+            .par_iter()
+            .map(|job| now(chain_points(job, None, progress, stop)))
+            .collect();
+    }
+    run_in_lanes(jobs.len(), lanes, &|j, seat| {
+        Box::pin(chain_points(&jobs[j], Some(seat), progress, stop))
+    })
+}
+
+/// A chain's points, one after the other; the one body of every chain, in a lane
+/// or not.
+async fn chain_points(
+    job: &ChainJob<'_>,
+    seat: Option<Seat>,
+    progress: &(dyn Fn() + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> ChainOutcome {
+    let mut chain = Chain::new(
+        job.params,
+        job.spec,
+        job.direction,
+        job.values.iter().copied(),
+        job.start,
+    )
+    .seated(seat);
+    let mut points = Vec::with_capacity(job.values.len());
+    while !chain.remaining().is_empty() {
+        if stop() {
+            return None;
+        }
+        match chain.next_point().await? {
+            Ok(p) => {
+                points.push(p);
+                progress();
+            }
+            Err(e) => return Some(Err((points, e))),
+        }
+    }
+    Some(Ok(points))
+}
+
 /// Run the sweep; `progress(done, total)` is called as values finish (from any
-/// thread). Uses the current rayon pool, one block per task.
+/// thread). Uses the current rayon pool, one block per task, `lanes` blocks per
+/// thread ([`crate::dynamics::lanes::run_chains`]; the same bits for any).
 ///
 /// # Errors
 ///
@@ -653,12 +778,13 @@ impl SweepSpec {
 pub fn run_sweep(
     params: &Params,
     spec: &SweepSpec,
+    lanes: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<SweepResult, SweepError> {
     spec.validate(params)?;
     let started = Instant::now();
     let all: Vec<usize> = (0..spec.blocks().len()).collect();
-    let points: Vec<PointResult> = run_blocks(params, spec, &all, progress)?
+    let points: Vec<PointResult> = run_blocks(params, spec, &all, lanes, progress)?
         .into_iter()
         .flatten()
         .collect();
@@ -675,9 +801,9 @@ pub fn run_sweep(
     })
 }
 
-/// The one parallel loop of every sweep: the blocks `units` (indices into
-/// [`SweepSpec::blocks`], increasing), each a warm-started [`Chain`], computed in
-/// parallel, their points returned per block in the order of `units`;
+/// The blocks `units` (indices into [`SweepSpec::blocks`], increasing), each a
+/// warm-started [`Chain`], computed in parallel ([`run_chains`], `lanes` per
+/// thread), their points returned per block in the order of `units`;
 /// `progress(done, total)` as points finish, `total` the points of these blocks.
 /// [`run_sweep`] runs every block; a shard of a campaign runs its own. The spec
 /// must have been validated.
@@ -688,10 +814,13 @@ pub fn run_blocks(
     params: &Params,
     spec: &SweepSpec,
     units: &[usize],
+    lanes: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Vec<PointResult>>, SweepError> {
-    Ok(run_blocks_until(params, spec, units, progress, &|| false)?
-        .expect("a run that is never stopped completes"))
+    Ok(
+        run_blocks_until(params, spec, units, lanes, progress, &|| false)?
+            .expect("a run that is never stopped completes"),
+    )
 }
 
 /// [`run_blocks`] that its caller can stop: each chain asks `stop()` before each
@@ -700,38 +829,38 @@ pub fn run_blocks(
 /// the blocks of a stopped run are incomplete.
 ///
 /// # Errors
-/// As [`run_blocks`].
+/// As [`run_blocks`]: the first failed block in the order of `units`.
 pub fn run_blocks_until(
     params: &Params,
     spec: &SweepSpec,
     units: &[usize],
+    lanes: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Option<Vec<Vec<PointResult>>>, SweepError> {
     let blocks = spec.blocks();
     let total: usize = units.iter().map(|&u| blocks[u].values.len()).sum();
     let done = AtomicUsize::new(0);
-    let stopped = AtomicBool::new(false);
-    let points: Vec<Vec<PointResult>> = units
-        .par_iter()
-        .map(|&u| {
-            let mut chain = blocks[u].chain(params, spec);
-            std::iter::from_fn(|| {
-                if stop() {
-                    stopped.store(true, Ordering::Relaxed);
-                    return None;
-                }
-                chain.next()
-            })
-            .inspect(|point| {
-                if point.is_ok() {
-                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                }
-            })
-            .collect::<Result<Vec<PointResult>, SweepError>>()
+    let jobs: Vec<ChainJob<'_>> = units
+        .iter()
+        .map(|&u| ChainJob {
+            params,
+            spec,
+            direction: blocks[u].direction,
+            values: &blocks[u].values,
+            start: blocks[u].start,
         })
-        .collect::<Result<_, _>>()?;
-    Ok((!stopped.load(Ordering::Relaxed)).then_some(points))
+        .collect();
+    let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+    let mut points = Vec::with_capacity(jobs.len());
+    for outcome in run_chains(&jobs, lanes, &tick, stop) {
+        match outcome {
+            None => return Ok(None),
+            Some(Ok(p)) => points.push(p),
+            Some(Err((_, e))) => return Err(e),
+        }
+    }
+    Ok(Some(points))
 }
 
 #[cfg(test)]
@@ -770,8 +899,8 @@ mod tests {
             ..speeds(1000.0, 1300.0, 2, Direction::Up)
         };
         let units: Vec<usize> = (0..spec.blocks().len()).collect();
-        let whole = run_blocks(&params, &spec, &units, &|_, _| {}).unwrap();
-        let never = run_blocks_until(&params, &spec, &units, &|_, _| {}, &|| false).unwrap();
+        let whole = run_blocks(&params, &spec, &units, 1, &|_, _| {}).unwrap();
+        let never = run_blocks_until(&params, &spec, &units, 1, &|_, _| {}, &|| false).unwrap();
         let points = |blocks: &[Vec<PointResult>]| -> Vec<(f64, f64)> {
             blocks
                 .iter()
@@ -785,6 +914,7 @@ mod tests {
             &params,
             &spec,
             &units,
+            1,
             &|d, _| done.store(d, Ordering::Relaxed),
             &|| done.load(Ordering::Relaxed) >= 1,
         )
@@ -828,6 +958,7 @@ mod tests {
         let r = run_sweep(
             &params,
             &speeds(1150.0, 1200.0, 8, Direction::Up),
+            1,
             &|_, _| {},
         )
         .unwrap();
@@ -933,7 +1064,7 @@ mod tests {
         let p = spec.params_at(&params, 1050.0).unwrap();
         let mut sim = Simulation::from_state(&p, 0.0, cold_start(&params, &spec, 1050.0).unwrap());
         sim.advance_to(spec.transient_s).unwrap();
-        let state = hand_over(&mut sim).unwrap();
+        let state = now(hand_over(&mut sim)).unwrap();
         let by_hand = sweep_point(&params, &spec, 1100.0, Direction::Up, state).unwrap();
         assert_eq!(from_block.obs.section, by_hand.obs.section);
         assert_eq!(from_block.handover, by_hand.handover);

@@ -76,10 +76,14 @@ fn compatible(a: &RotorBearing, b: &RotorBearing) -> Option<(&'static str, Strin
 
 /// Up to `K` rotor models side by side, one per lane: a [`LaneSystem`] of the
 /// equations of motion. Lanes beyond the models given repeat the first model and
-/// are never asked for (a driver leaves them inactive).
+/// are never asked for (a driver leaves them inactive). It keeps a copy of each
+/// lane's model, so that a lane can take its next unit of work ([`Self::replace`])
+/// while the others go on.
 #[derive(Debug, Clone)]
-pub struct RotorLanes<'a, const K: usize> {
-    models: [&'a RotorBearing; K],
+pub struct RotorLanes<const K: usize> {
+    /// The model the group was made with: the shape every lane shares.
+    group: RotorBearing,
+    models: [RotorBearing; K],
     len: usize,
     model: ContactModel,
     contact: Contact<L<K>>,
@@ -113,10 +117,10 @@ struct Phases<const K: usize> {
     unbalance: ([f64; K], [f64; K]),
 }
 
-impl<'a, const K: usize> RotorLanes<'a, K> {
+impl<const K: usize> RotorLanes<K> {
     /// Put `models` (1 to `K` of them, able to share lanes: see [`lane_groups`]) in
     /// lanes `0..models.len()`.
-    pub fn new(models: &[&'a RotorBearing]) -> Result<Self, LaneError> {
+    pub fn new(models: &[&RotorBearing]) -> Result<Self, LaneError> {
         if models.is_empty() || models.len() > K {
             return Err(LaneError::Count {
                 models: models.len(),
@@ -136,7 +140,8 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
         let first = models[0];
         let z = L([0.0; K]);
         let mut lanes = RotorLanes {
-            models: [first; K],
+            group: first.clone(),
+            models: std::array::from_fn(|_| first.clone()),
             len: models.len(),
             model: first.model,
             contact: Contact {
@@ -169,14 +174,14 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
 
     /// Put `model` in lane `l` in place of what it held (a lane taking its next
     /// unit of work), if it can share the group's lanes.
-    pub fn replace(&mut self, l: usize, model: &'a RotorBearing) -> Result<(), LaneError> {
+    pub fn replace(&mut self, l: usize, model: &RotorBearing) -> Result<(), LaneError> {
         if l >= K {
             return Err(LaneError::Count {
                 models: l + 1,
                 lanes: K,
             });
         }
-        if let Some((what, first, other)) = compatible(self.models[0], model) {
+        if let Some((what, first, other)) = compatible(&self.group, model) {
             return Err(LaneError::Mismatch {
                 lane: l,
                 what,
@@ -190,8 +195,8 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
     }
 
     /// Lane `l`'s numbers from `m` (which shares the group's contact model and balls).
-    fn fill(&mut self, l: usize, m: &'a RotorBearing) {
-        self.models[l] = m;
+    fn fill(&mut self, l: usize, m: &RotorBearing) {
+        self.models[l] = m.clone();
         let c = m.contact();
         self.contact.r_mean.0[l] = c.r_mean;
         self.contact.half_gap.0[l] = c.half_gap;
@@ -223,8 +228,8 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
     }
 
     /// The model of lane `l`.
-    pub fn model(&self, l: usize) -> &'a RotorBearing {
-        self.models[l]
+    pub fn model(&self, l: usize) -> &RotorBearing {
+        &self.models[l]
     }
 
     /// The cage phase `(cos, sin) w_c t`, the unbalance phase `(sin, cos) w t` and
@@ -234,7 +239,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
         &self,
         active: &[bool; K],
         t: L<K>,
-    ) -> (Pair<K>, Pair<K>, [Option<DefectPhase<'a>>; K]) {
+    ) -> (Pair<K>, Pair<K>, [Option<DefectPhase<'_>>; K]) {
         let mut last = self.last.get();
         let fresh = Mask::from_bools(std::array::from_fn(|l| {
             active[l] && last.t[l].to_bits() != t.0[l].to_bits()
@@ -253,7 +258,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
         let unbalance = (L(last.unbalance.0), L(last.unbalance.1));
         let phases = std::array::from_fn(|l| {
             if active[l] && self.defect.get(l) {
-                let m = self.models[l];
+                let m = &self.models[l];
                 m.defect
                     .as_ref()
                     .map(|d| d.phase(t.0[l], m.omega, m.bearing.cage_ratio))
@@ -274,7 +279,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
     ) {
         let (t, y) = (L(*t), y.map(L));
         let q = [y[0], y[1]];
-        let base = self.models[0].bearing.base();
+        let base = self.group.bearing.base();
         let (cage, unbalance, phases) = self.cage_and_drops(active, t);
         let with_defect = L::<K>::and(Mask::from_bools(*active), self.defect);
         let fb = if L::<K>::any(with_defect) {
@@ -318,7 +323,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
     ) -> [[L<K>; 4]; 4] {
         let (t, y) = (L(*t), y.map(L));
         let q = [y[0], y[1]];
-        let base = self.models[0].bearing.base();
+        let base = self.group.bearing.base();
         let (cage, unbalance, phases) = self.cage_and_drops(active, t);
         let with_defect = L::<K>::and(Mask::from_bools(*active), self.defect);
         // Two instances of one loop, so that the healthy one makes no call.
@@ -339,7 +344,7 @@ impl<'a, const K: usize> RotorLanes<'a, K> {
     }
 }
 
-impl<const K: usize> LaneSystem<4, K> for RotorLanes<'_, K> {
+impl<const K: usize> LaneSystem<4, K> for RotorLanes<K> {
     #[inline]
     fn rhs_lanes(
         &self,
@@ -347,6 +352,70 @@ impl<const K: usize> LaneSystem<4, K> for RotorLanes<'_, K> {
         t: &Lanes<K>,
         y: &[Lanes<K>; 4],
         dy: &mut [Lanes<K>; 4],
+    ) {
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        if use_avx2::<K>() {
+            // SAFETY: the CPU has AVX2 (use_avx2 detected it at run time).
+            return unsafe { self.rhs_avx2(active, t, y, dy) };
+        }
+        self.rhs_body(active, t, y, dy);
+    }
+}
+
+/// The rotor's tangent system ([`Tangent`](crate::dynamics::exponents::Tangent) of [`RotorBearing`] with two vectors)
+/// for `K` trajectories in lanes: lane `l` gives, bit for bit, lane `l`'s
+/// `Tangent` (the model's laned [`RotorLanes`] pass over the balls, then the
+/// vectors' products with the Jacobian summed in `Tangent`'s order).
+#[derive(Debug, Clone)]
+pub struct RotorTangentLanes<const K: usize>(pub RotorLanes<K>);
+
+impl<const K: usize> RotorTangentLanes<K> {
+    #[inline(always)]
+    fn rhs_body(
+        &self,
+        active: &[bool; K],
+        t: &Lanes<K>,
+        y: &[Lanes<K>; 12],
+        dy: &mut [Lanes<K>; 12],
+    ) {
+        let s: [Lanes<K>; 4] = std::array::from_fn(|i| y[i]);
+        let mut ds = [[0.0; K]; 4];
+        let j = self.0.rhs_and_jacobian_body(active, t, &s, &mut ds);
+        dy[..4].copy_from_slice(&ds);
+        // `Tangent` sums with `Iterator::sum`, a fold from the empty sum's value.
+        let start = L::<K>::splat(std::iter::empty::<f64>().sum());
+        for k in (4..12).step_by(4) {
+            for r in 0..4 {
+                let mut acc = start;
+                for c in 0..4 {
+                    acc = acc + j[r][c] * L(y[k + c]);
+                }
+                dy[k + r] = acc.0;
+            }
+        }
+    }
+
+    /// [`Self::rhs_body`] compiled for AVX2 (see [`crate::solver::lanes`]).
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn rhs_avx2(
+        &self,
+        active: &[bool; K],
+        t: &Lanes<K>,
+        y: &[Lanes<K>; 12],
+        dy: &mut [Lanes<K>; 12],
+    ) {
+        self.rhs_body(active, t, y, dy);
+    }
+}
+
+impl<const K: usize> LaneSystem<12, K> for RotorTangentLanes<K> {
+    fn rhs_lanes(
+        &self,
+        active: &[bool; K],
+        t: &Lanes<K>,
+        y: &[Lanes<K>; 12],
+        dy: &mut [Lanes<K>; 12],
     ) {
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         if use_avx2::<K>() {

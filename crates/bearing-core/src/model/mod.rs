@@ -38,7 +38,7 @@ use crate::solver::lanes::Lane;
 use crate::solver::System;
 pub use defect::{DefectError, DefectKind, DefectModel, DefectParams};
 pub use kinematics::CharacteristicFrequencies;
-pub use lanes::{lane_groups, LaneError, RotorLanes};
+pub use lanes::{lane_groups, LaneError, RotorLanes, RotorTangentLanes};
 use std::f64::consts::PI;
 
 /// Standard gravity, for the rotor's weight.

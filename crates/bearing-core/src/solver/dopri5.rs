@@ -343,8 +343,12 @@ impl<const N: usize, const K: usize> LaneDopri5<N, K> {
     }
 
     /// Lane `l`'s state at `t_target` once it stands at or beyond it.
+    ///
+    /// # Errors
+    ///
+    /// A `t_target` before the lane's last step ([`SolverError::BeforeLastStep`]).
     #[inline]
-    fn dense_at(&self, l: usize, t_target: f64) -> Result<[f64; N], SolverError> {
+    pub fn dense_at(&self, l: usize, t_target: f64) -> Result<[f64; N], SolverError> {
         if t_target >= self.t_old[l] {
             Ok(self.dense_lane(l, t_target))
         } else {

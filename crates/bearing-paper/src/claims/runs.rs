@@ -9,6 +9,7 @@
 
 use super::ClaimsError;
 use bearing_core::config::{table, Origin, Overrides, ParamError, Params, Value};
+use bearing_core::dynamics::lanes::default_lanes;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::steady::{self, RunPlan, SteadyRun, SteadySpec};
 use bearing_core::dynamics::sweep::{self, Direction, SweepParameter, SweepResult, SweepSpec};
@@ -235,8 +236,8 @@ impl RunSpec {
                     .and_then(|o| o.apply(params))
                     .map_err(param_err)?;
                 let spec = sweep_spec(s);
-                let result =
-                    sweep::run_sweep(&params, &spec, &|_, _| {}).map_err(|e| run_err(&e))?;
+                let result = sweep::run_sweep(&params, &spec, default_lanes(), &|_, _| {})
+                    .map_err(|e| run_err(&e))?;
                 Ok(RunOutput::Sweep(Box::new(result)))
             }
         }

@@ -24,6 +24,7 @@ use crate::figures::{FigureError, Result};
 use bearing_campaign::report::SweepReport;
 use bearing_core::config::Params;
 use bearing_core::dynamics::classify::Regime;
+use bearing_core::dynamics::lanes::default_lanes;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{
     run_sweep, Direction, PointResult, SweepParameter, SweepResult, SweepSpec,
@@ -338,7 +339,12 @@ fn fmt_value(v: f64) -> String {
 }
 
 fn sweep(ctx: &Ctx, t: &SweepToml, params: &Params) -> Result<SweepResult> {
-    Ok(run_sweep(params, &t.sweep, ctx.progress_hook())?)
+    Ok(run_sweep(
+        params,
+        &t.sweep,
+        default_lanes(),
+        ctx.progress_hook(),
+    )?)
 }
 
 fn point_json(points: &[PointResult]) -> Value {

@@ -15,6 +15,7 @@ use crate::figures::{DataError, Result};
 use bearing_campaign::map::{self, Axis, MapSpec};
 use bearing_core::config::table;
 use bearing_core::dynamics::classify::Regime;
+use bearing_core::dynamics::lanes::default_lanes;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{Direction, SweepParameter};
 use plotters::prelude::*;
@@ -102,7 +103,7 @@ fn computed_map(ctx: &Ctx) -> Result<Rendered> {
         samples: t.samples,
         section: t.section,
     };
-    let result = map::run_map(&base, &spec, ctx.progress_hook())?;
+    let result = map::run_map(&base, &spec, default_lanes(), ctx.progress_hook())?;
     let grid = Grid {
         x_key: t.x.key().into(),
         y_key: t.y.key().into(),
