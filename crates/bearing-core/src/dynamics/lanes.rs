@@ -450,6 +450,9 @@ fn in_lanes<'a, const K: usize, T: Send>(
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<T>>> = Mutex::new((0..n).map(|_| None).collect());
     let threads = rayon::current_num_threads().min(n.div_ceil(K)).max(1);
+    // Lanes per thread: no more than the units spread evenly over the threads, so
+    // that no thread's lanes take units another thread's would sit idle without.
+    let width = K.min(n.div_ceil(threads)).max(1);
     (0..threads).into_par_iter().for_each(|_| {
         let main: Shared<4> = Arc::new(Mutex::new(Track::<4, K, RotorLanes<K>>::new()));
         let tangent: Shared<12> = Arc::new(Mutex::new(Track::<12, K, RotorTangentLanes<K>>::new()));
@@ -462,7 +465,7 @@ fn in_lanes<'a, const K: usize, T: Send>(
         let mut cx = Context::from_waker(Waker::noop());
         loop {
             let mut live = false;
-            for (l, slot) in lanes.iter_mut().enumerate() {
+            for (l, slot) in lanes.iter_mut().enumerate().take(width) {
                 loop {
                     if slot.is_none() {
                         let Some(j) = take() else { break };
@@ -494,8 +497,15 @@ fn in_lanes<'a, const K: usize, T: Send>(
             if !live {
                 break;
             }
-            lock(&main).step();
-            lock(&tangent).step();
+            // Step the track more lanes wait on: the others wait until theirs is the
+            // fuller, so that an attempt's vector holds as many lanes as it can.
+            let count = |t: &Shared<4>| (0..width).filter(|&l| lock(t).waiting(l)).count();
+            let on_tangent = (0..width).filter(|&l| lock(&tangent).waiting(l)).count();
+            if count(&main) >= on_tangent {
+                lock(&main).step();
+            } else {
+                lock(&tangent).step();
+            }
         }
     });
     results

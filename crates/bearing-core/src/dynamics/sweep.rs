@@ -25,7 +25,7 @@
 //! whole blocks is the same sweep).
 
 use crate::config::{fmt_num, table, ParamError, Params, Value};
-use crate::dynamics::lanes::{now, run_in_lanes, Seat};
+use crate::dynamics::lanes::{now, run_in_lanes, Seat, LANE_COUNTS};
 use crate::dynamics::observe::{aligned_start, observe_seated, Observation};
 use crate::dynamics::poincare::SectionPeriod;
 use crate::dynamics::run::{static_equilibrium, Simulation};
@@ -713,7 +713,8 @@ pub type ChainOutcome = Option<Result<Vec<PointResult>, (Vec<PointResult>, Sweep
 /// [`LANE_COUNTS`]; 1 is the one-trajectory path, a chain per rayon task), and give
 /// each chain's outcome in the order of `jobs`. `progress()` after each point that
 /// succeeded; `stop()` is asked before each point, and a chain it stops ends there.
-/// The outcomes are the same bits for any `lanes` and any thread count.
+/// The outcomes are the same bits for any `lanes` and any thread count. With fewer
+/// chains per thread than `lanes`, it runs the largest lane count they fill.
 ///
 /// # Panics
 ///
@@ -724,6 +725,13 @@ pub fn run_chains(
     progress: &(dyn Fn() + Sync),
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Vec<ChainOutcome> {
+    // More lanes than a thread has chains would compute empty lanes.
+    let per_thread = jobs.len().div_ceil(rayon::current_num_threads());
+    let lanes = LANE_COUNTS
+        .into_iter()
+        .filter(|&k| k <= lanes.min(per_thread))
+        .max()
+        .unwrap_or(1);
     if lanes == 1 {
         return jobs
             .par_iter()
