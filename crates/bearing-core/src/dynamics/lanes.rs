@@ -117,6 +117,8 @@ pub(crate) trait LaneTrack<const N: usize>: Send {
     fn take(&mut self, l: usize) -> Option<Result<[f64; N], SolverError>>;
     /// Whether lane `l` waits for steps.
     fn waiting(&self, l: usize) -> bool;
+    /// How many lanes wait for steps.
+    fn waiting_lanes(&self) -> usize;
     /// One attempted step of every waiting lane; answer those that got there.
     fn step(&mut self);
     fn t(&self, l: usize) -> f64;
@@ -191,6 +193,10 @@ impl<const N: usize, const K: usize, S: Seats<N, K>> LaneTrack<N> for Track<N, K
 
     fn waiting(&self, l: usize) -> bool {
         matches!(self.slots[l], Slot::Waiting { .. })
+    }
+
+    fn waiting_lanes(&self) -> usize {
+        (0..K).filter(|&l| self.waiting(l)).count()
     }
 
     fn step(&mut self) {
@@ -423,36 +429,43 @@ impl<const N: usize> Future for Answer<'_, N> {
 /// A lane's work: a future run by the executor, seated in its lane.
 pub(crate) type Driver<'a, T> = Pin<Box<dyn Future<Output = T> + 'a>>;
 
-/// Run `n` units on the current rayon pool, `lanes` per thread (2, 4 or 8), each
-/// thread an executor whose lanes take the next unit when theirs ends: unit `j` is
-/// the future `make(j, seat)`. The outputs in unit order.
+/// Run `n` units on the current rayon pool and give their outputs in unit order:
+/// unit `j` is the future `make(j, seat)`. With one lane each unit is a rayon task
+/// on its own integrators (`seat` is `None`, and [`now`] runs it); with more, each
+/// thread is an executor of `lanes` lanes whose lanes take the next unit when theirs
+/// ends. Fewer units per thread than `lanes` run at the largest lane count of
+/// [`LANE_COUNTS`] they fill (more would compute empty lanes).
 ///
 /// # Panics
 ///
-/// If `lanes` is not 2, 4 or 8.
+/// If `lanes` is not one of [`LANE_COUNTS`].
 pub(crate) fn run_in_lanes<'a, T: Send>(
     n: usize,
     lanes: usize,
-    make: &(dyn Fn(usize, Seat) -> Driver<'a, T> + Sync),
+    make: &(dyn Fn(usize, Option<Seat>) -> Driver<'a, T> + Sync),
 ) -> Vec<T> {
-    match lanes {
-        2 => in_lanes::<2, T>(n, make),
-        4 => in_lanes::<4, T>(n, make),
-        8 => in_lanes::<8, T>(n, make),
-        _ => panic!("lanes = {lanes}: the executor runs {:?}", &LANE_COUNTS[1..]),
+    assert!(
+        LANE_COUNTS.contains(&lanes),
+        "lanes = {lanes}: allowed are {LANE_COUNTS:?}"
+    );
+    let per_thread = n.div_ceil(rayon::current_num_threads());
+    let fill = lanes.min(per_thread);
+    match LANE_COUNTS.into_iter().filter(|&k| k <= fill).max() {
+        Some(8) => in_lanes::<8, T>(n, make),
+        Some(4) => in_lanes::<4, T>(n, make),
+        Some(2) => in_lanes::<2, T>(n, make),
+        _ => (0..n).into_par_iter().map(|j| now(make(j, None))).collect(),
     }
 }
 
+/// The executors of [`run_in_lanes`], `K` lanes each.
 fn in_lanes<'a, const K: usize, T: Send>(
     n: usize,
-    make: &(dyn Fn(usize, Seat) -> Driver<'a, T> + Sync),
+    make: &(dyn Fn(usize, Option<Seat>) -> Driver<'a, T> + Sync),
 ) -> Vec<T> {
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<T>>> = Mutex::new((0..n).map(|_| None).collect());
     let threads = rayon::current_num_threads().min(n.div_ceil(K)).max(1);
-    // Lanes per thread: no more than the units spread evenly over the threads, so
-    // that no thread's lanes take units another thread's would sit idle without.
-    let width = K.min(n.div_ceil(threads)).max(1);
     (0..threads).into_par_iter().for_each(|_| {
         let main: Shared<4> = Arc::new(Mutex::new(Track::<4, K, RotorLanes<K>>::new()));
         let tangent: Shared<12> = Arc::new(Mutex::new(Track::<12, K, RotorTangentLanes<K>>::new()));
@@ -465,7 +478,7 @@ fn in_lanes<'a, const K: usize, T: Send>(
         let mut cx = Context::from_waker(Waker::noop());
         loop {
             let mut live = false;
-            for (l, slot) in lanes.iter_mut().enumerate().take(width) {
+            for (l, slot) in lanes.iter_mut().enumerate() {
                 loop {
                     if slot.is_none() {
                         let Some(j) = take() else { break };
@@ -474,7 +487,7 @@ fn in_lanes<'a, const K: usize, T: Send>(
                             main: main.clone(),
                             tangent: tangent.clone(),
                         };
-                        *slot = Some((j, make(j, seat)));
+                        *slot = Some((j, make(j, Some(seat))));
                     }
                     if waits(l) {
                         live = true;
@@ -499,9 +512,7 @@ fn in_lanes<'a, const K: usize, T: Send>(
             }
             // Step the track more lanes wait on: the others wait until theirs is the
             // fuller, so that an attempt's vector holds as many lanes as it can.
-            let count = |t: &Shared<4>| (0..width).filter(|&l| lock(t).waiting(l)).count();
-            let on_tangent = (0..width).filter(|&l| lock(&tangent).waiting(l)).count();
-            if count(&main) >= on_tangent {
+            if lock(&main).waiting_lanes() >= lock(&tangent).waiting_lanes() {
                 lock(&main).step();
             } else {
                 lock(&tangent).step();

@@ -25,7 +25,7 @@
 //! whole blocks is the same sweep).
 
 use crate::config::{fmt_num, table, ParamError, Params, Value};
-use crate::dynamics::lanes::{now, run_in_lanes, Seat, LANE_COUNTS};
+use crate::dynamics::lanes::{now, run_in_lanes, Seat};
 use crate::dynamics::observe::{aligned_start, observe_seated, Observation};
 use crate::dynamics::poincare::SectionPeriod;
 use crate::dynamics::run::{static_equilibrium, Simulation};
@@ -33,7 +33,6 @@ use crate::dynamics::AnalysisError;
 use crate::model::RotorBearing;
 use crate::naming::{Fields, Naming};
 use crate::solver::{SolverError, Stats};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
@@ -710,36 +709,24 @@ pub struct ChainJob<'a> {
 pub type ChainOutcome = Option<Result<Vec<PointResult>, (Vec<PointResult>, SweepError)>>;
 
 /// Run `jobs` on the current rayon pool, `lanes` chains per thread (one of
-/// [`LANE_COUNTS`]; 1 is the one-trajectory path, a chain per rayon task), and give
-/// each chain's outcome in the order of `jobs`. `progress()` after each point that
+/// [`crate::dynamics::lanes::LANE_COUNTS`]; 1 is the one-trajectory path, a chain
+/// per rayon task), and give each chain's outcome in the order of `jobs`. `progress()` after each point that
 /// succeeded; `stop()` is asked before each point, and a chain it stops ends there.
-/// The outcomes are the same bits for any `lanes` and any thread count. With fewer
-/// chains per thread than `lanes`, it runs the largest lane count they fill.
+/// The outcomes are the same bits for any `lanes` and any thread count
+/// ([`crate::dynamics::lanes::run_in_lanes`] says how the lanes are filled).
 ///
 /// # Panics
 ///
-/// If `lanes` is not one of [`LANE_COUNTS`] (the callers validate it).
+/// If `lanes` is not one of [`crate::dynamics::lanes::LANE_COUNTS`] (the callers
+/// validate it).
 pub fn run_chains(
     jobs: &[ChainJob<'_>],
     lanes: usize,
     progress: &(dyn Fn() + Sync),
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Vec<ChainOutcome> {
-    // More lanes than a thread has chains would compute empty lanes.
-    let per_thread = jobs.len().div_ceil(rayon::current_num_threads());
-    let lanes = LANE_COUNTS
-        .into_iter()
-        .filter(|&k| k <= lanes.min(per_thread))
-        .max()
-        .unwrap_or(1);
-    if lanes == 1 {
-        return jobs
-            .par_iter()
-            .map(|job| now(chain_points(job, None, progress, stop)))
-            .collect();
-    }
     run_in_lanes(jobs.len(), lanes, &|j, seat| {
-        Box::pin(chain_points(&jobs[j], Some(seat), progress, stop))
+        Box::pin(chain_points(&jobs[j], seat, progress, stop))
     })
 }
 
