@@ -152,12 +152,32 @@ impl<S: Linearised<N>, const N: usize, const M: usize> ExponentTracker<S, N, M> 
     /// first `K` unit vectors of the scaled norm; `params` are the tolerances of the
     /// state (see the module docs for the vectors'); every interval counts until
     /// [`Self::with_warmup`].
+    ///
+    /// # Errors
+    ///
+    /// `M` not `N (K + 1)` for `1 <= K <= N`, a scale that is not finite and
+    /// positive, or tolerances the solver refuses.
     pub fn new(
         sys: S,
         params: Dopri5Params<N>,
         t: f64,
         main_state: &[f64; N],
         scale: [f64; N],
+    ) -> Result<Self, AnalysisError> {
+        Self::started(sys, params, t, main_state, scale, |sys, p, y0| {
+            Steps::Own(Dopri5::new(sys, p, t, y0))
+        })
+    }
+
+    /// [`Self::new`] with the tangent integrator that `start(system, tolerances,
+    /// start state)` makes.
+    fn started(
+        sys: S,
+        params: Dopri5Params<N>,
+        t: f64,
+        main_state: &[f64; N],
+        scale: [f64; N],
+        start: impl FnOnce(&Tangent<S, N, M>, Dopri5Params<M>, [f64; M]) -> Steps<M>,
     ) -> Result<Self, AnalysisError> {
         let k = M / N;
         if N == 0 || !M.is_multiple_of(N) || k < 2 || k > N + 1 {
@@ -178,7 +198,7 @@ impl<S: Linearised<N>, const N: usize, const M: usize> ExponentTracker<S, N, M> 
         }
         let p = tangent_params(&params, &scale)?;
         let sys = Tangent(sys);
-        let solver = Steps::Own(Dopri5::new(&sys, p, t, tangent_start(main_state, &scale)));
+        let solver = start(&sys, p, tangent_start(main_state, &scale));
         Ok(ExponentTracker {
             sys,
             params: p,
@@ -338,13 +358,13 @@ impl RotorExponents {
         let model = sim.model.clone();
         let sp = solver_params(&model, params);
         let scale = rotor_scale(&model);
-        let mut tracker = ExponentTracker::new(model, sp, t, main_state, scale)?;
-        if let Some(seat) = sim.seat() {
-            // The same start, in the run's lane.
-            let y0 = tangent_start(main_state, &scale);
-            tracker.solver = seat.tangent(&tracker.sys.0, &tracker.sys, tracker.params, t, y0);
-        }
-        Ok(tracker)
+        // In the run's lane if it sits in one.
+        ExponentTracker::started(model, sp, t, main_state, scale, |sys, p, y0| {
+            match sim.seat() {
+                Some(seat) => seat.tangent(&sys.0, sys, p, t, y0),
+                None => Steps::Own(Dopri5::new(sys, p, t, y0)),
+            }
+        })
     }
 }
 
