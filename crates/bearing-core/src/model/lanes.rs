@@ -74,6 +74,46 @@ fn compatible(a: &RotorBearing, b: &RotorBearing) -> Option<(&'static str, Strin
     None
 }
 
+/// The [`LaneSystem`] of a type whose `#[inline(always)] fn rhs_body` evaluates its
+/// `$n` states in lanes: the body compiled twice, as is (the portable fallback) and
+/// inlined into an AVX2 function, chosen at run time (see [`crate::solver::lanes`]).
+macro_rules! lane_system {
+    ($ty:ident, $n:literal) => {
+        impl<const K: usize> $ty<K> {
+            /// `rhs_body` compiled for AVX2 (see [`crate::solver::lanes`]).
+            #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+            #[target_feature(enable = "avx2")]
+            fn rhs_avx2(
+                &self,
+                active: &[bool; K],
+                t: &Lanes<K>,
+                y: &[Lanes<K>; $n],
+                dy: &mut [Lanes<K>; $n],
+            ) {
+                self.rhs_body(active, t, y, dy);
+            }
+        }
+
+        impl<const K: usize> LaneSystem<$n, K> for $ty<K> {
+            #[inline]
+            fn rhs_lanes(
+                &self,
+                active: &[bool; K],
+                t: &Lanes<K>,
+                y: &[Lanes<K>; $n],
+                dy: &mut [Lanes<K>; $n],
+            ) {
+                #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+                if use_avx2::<K>() {
+                    // SAFETY: the CPU has AVX2 (use_avx2 detected it at run time).
+                    return unsafe { self.rhs_avx2(active, t, y, dy) };
+                }
+                self.rhs_body(active, t, y, dy);
+            }
+        }
+    };
+}
+
 /// Up to `K` rotor models side by side, one per lane: a [`LaneSystem`] of the
 /// equations of motion. Lanes beyond the models given repeat the first model and
 /// are never asked for (a driver leaves them inactive). It keeps a copy of each
@@ -298,19 +338,6 @@ impl<const K: usize> RotorLanes<K> {
         *dy = d.map(|v| v.0);
     }
 
-    /// [`Self::rhs_body`] compiled for AVX2 (see [`crate::solver::lanes`]).
-    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-    #[target_feature(enable = "avx2")]
-    fn rhs_avx2(
-        &self,
-        active: &[bool; K],
-        t: &Lanes<K>,
-        y: &[Lanes<K>; 4],
-        dy: &mut [Lanes<K>; 4],
-    ) {
-        self.rhs_body(active, t, y, dy);
-    }
-
     /// The equations of motion into `dy` and their Jacobian, in the lanes of
     /// `active`: each lane's [`RotorBearing::rhs_and_jacobian`].
     #[inline(always)]
@@ -344,27 +371,11 @@ impl<const K: usize> RotorLanes<K> {
     }
 }
 
-impl<const K: usize> LaneSystem<4, K> for RotorLanes<K> {
-    #[inline]
-    fn rhs_lanes(
-        &self,
-        active: &[bool; K],
-        t: &Lanes<K>,
-        y: &[Lanes<K>; 4],
-        dy: &mut [Lanes<K>; 4],
-    ) {
-        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-        if use_avx2::<K>() {
-            // SAFETY: the CPU has AVX2 (use_avx2 detected it at run time).
-            return unsafe { self.rhs_avx2(active, t, y, dy) };
-        }
-        self.rhs_body(active, t, y, dy);
-    }
-}
+lane_system!(RotorLanes, 4);
 
-/// The rotor's tangent system ([`Tangent`](crate::dynamics::exponents::Tangent) of [`RotorBearing`] with two vectors)
-/// for `K` trajectories in lanes: lane `l` gives, bit for bit, lane `l`'s
-/// `Tangent` (the model's laned [`RotorLanes`] pass over the balls, then the
+/// The rotor's tangent system ([`Tangent`](crate::dynamics::exponents::Tangent) of
+/// [`RotorBearing`] with two vectors) for `K` trajectories in lanes: lane `l` gives,
+/// bit for bit, lane `l`'s `Tangent` (the model's laned [`RotorLanes`] pass over the balls, then the
 /// vectors' products with the Jacobian summed in `Tangent`'s order).
 #[derive(Debug, Clone)]
 pub struct RotorTangentLanes<const K: usize>(pub RotorLanes<K>);
@@ -394,37 +405,9 @@ impl<const K: usize> RotorTangentLanes<K> {
             }
         }
     }
-
-    /// [`Self::rhs_body`] compiled for AVX2 (see [`crate::solver::lanes`]).
-    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-    #[target_feature(enable = "avx2")]
-    fn rhs_avx2(
-        &self,
-        active: &[bool; K],
-        t: &Lanes<K>,
-        y: &[Lanes<K>; 12],
-        dy: &mut [Lanes<K>; 12],
-    ) {
-        self.rhs_body(active, t, y, dy);
-    }
 }
 
-impl<const K: usize> LaneSystem<12, K> for RotorTangentLanes<K> {
-    fn rhs_lanes(
-        &self,
-        active: &[bool; K],
-        t: &Lanes<K>,
-        y: &[Lanes<K>; 12],
-        dy: &mut [Lanes<K>; 12],
-    ) {
-        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-        if use_avx2::<K>() {
-            // SAFETY: the CPU has AVX2 (use_avx2 detected it at run time).
-            return unsafe { self.rhs_avx2(active, t, y, dy) };
-        }
-        self.rhs_body(active, t, y, dy);
-    }
-}
+lane_system!(RotorTangentLanes, 12);
 
 #[cfg(test)]
 mod tests {
