@@ -5,7 +5,6 @@ use super::merge::{checked_outputs, run_job, Job, ShardArgs};
 use super::{sweep_parameter_parser, ParamArgs, Result};
 use bearing_campaign::map::{self, Axis, MapSpec};
 use bearing_core::config::{Origin, ParamError, Params};
-use bearing_core::dynamics::lanes::default_lanes;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{self, Direction, SweepParameter};
 use clap::Args;
@@ -64,11 +63,8 @@ pub struct MapArgs {
     /// Worker threads (default: all cores). The output does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Trajectories integrated together per thread, in SIMD lanes: 1, 2, 4 or 8
-    /// (default: this machine's f64 vector width, 4 with AVX2, else 2). 1 runs each
-    /// trajectory on its own. The output does not depend on it, bit for bit.
-    #[arg(long, value_parser = super::merge::parse_lanes, value_name = "N")]
-    pub lanes: Option<usize>,
+    #[command(flatten)]
+    pub lanes: super::merge::LanesArgs,
     #[command(flatten)]
     pub params: ParamArgs,
     #[command(flatten)]
@@ -139,8 +135,7 @@ pub fn map_cmd(a: MapArgs) -> Result<()> {
         counting: "cells",
     };
     run_job(job, &|rows| rows.len() * width, &|units, progress| {
-        let lanes = a.lanes.unwrap_or_else(default_lanes);
-        let rows = map::run_rows(&params, &spec, units, lanes, progress)
+        let rows = map::run_rows(&params, &spec, units, a.lanes.lanes(), progress)
             .map_err(|e| super::Failure::context(e, "map failed"))?;
         // Rows come back in the order they were asked for.
         Ok(units.iter().zip(&rows).map(|(&u, r)| r.piece(u)).collect())

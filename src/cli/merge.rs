@@ -62,13 +62,27 @@ pub struct Job<'a> {
 pub type Compute<'a> =
     dyn Fn(&[usize], &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<Piece>> + Sync + 'a;
 
+/// `--lanes`, shared by the commands that run warm-started chains.
+#[derive(Debug, Clone, Default, Args)]
+pub struct LanesArgs {
+    /// Trajectories integrated together per thread, in SIMD lanes: 1, 2, 4 or 8
+    /// (default: this machine's f64 vector width, 4 with AVX2, else 2). 1 runs each
+    /// trajectory on its own. The output does not depend on it, bit for bit.
+    #[arg(long, value_parser = parse_lanes, value_name = "N")]
+    lanes: Option<usize>,
+}
+
+impl LanesArgs {
+    /// The lanes asked for, or the machine's default.
+    pub fn lanes(&self) -> usize {
+        self.lanes
+            .unwrap_or_else(bearing_core::dynamics::lanes::default_lanes)
+    }
+}
+
 /// `--lanes`: one of the lane counts the executor runs
 /// ([`bearing_core::dynamics::lanes::LANE_COUNTS`]).
-///
-/// # Errors
-///
-/// Anything else, named with the allowed counts.
-pub fn parse_lanes(s: &str) -> std::result::Result<usize, String> {
+fn parse_lanes(s: &str) -> std::result::Result<usize, String> {
     use bearing_core::dynamics::lanes::LANE_COUNTS;
     let allowed = || {
         LANE_COUNTS

@@ -20,7 +20,6 @@ use anyhow::Context;
 use bearing_campaign::io::{self, Contention, OutputId, OutputPlan, OutputSet};
 use bearing_campaign::limits;
 use bearing_core::config::{table, ContactModel, Origin, Overrides, ParamError, Params};
-use bearing_core::dynamics::lanes::default_lanes;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{
     self, Direction, SpecError, SweepError, SweepParameter, SweepSpec,
@@ -214,11 +213,8 @@ pub struct SweepArgs {
     /// depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Trajectories integrated together per thread, in SIMD lanes: 1, 2, 4 or 8
-    /// (default: this machine's f64 vector width, 4 with AVX2, else 2). 1 runs each
-    /// trajectory on its own. The output does not depend on it, bit for bit.
-    #[arg(long, value_parser = merge::parse_lanes, value_name = "N")]
-    pub lanes: Option<usize>,
+    #[command(flatten)]
+    pub lanes: merge::LanesArgs,
     /// Most solver steps the sweep may need, estimated before it starts from the
     /// values, transient and samples (default 1e8, about ten minutes of one core).
     #[arg(long, value_name = "N")]
@@ -562,8 +558,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         job,
         &|units| units.iter().map(|&u| blocks[u].values.len()).sum(),
         &|units, progress| {
-            let lanes = a.lanes.unwrap_or_else(default_lanes);
-            sweep_pieces(&params, &spec, units, lanes, progress)
+            sweep_pieces(&params, &spec, units, a.lanes.lanes(), progress)
                 .map_err(|e| Failure::context(e, "sweep failed"))
         },
     )

@@ -139,6 +139,60 @@ fn bad_sweep_ranges_are_refused_before_work() {
 }
 
 #[test]
+fn lanes_other_than_1_2_4_8_are_refused_and_the_allowed_ones_agree() {
+    let dir = Scratch::new("cli", "lanes");
+    let csv = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let sweep = |lanes: &str, out: &str| {
+        bearing(&[
+            "sweep",
+            "speed",
+            "--from",
+            "1000",
+            "--to",
+            "1350",
+            "--step",
+            "50",
+            "--transient-s",
+            "0.05",
+            "--block-size",
+            "1",
+            "--threads",
+            "1",
+            "--lanes",
+            lanes,
+            "--out",
+            out,
+        ])
+    };
+    for lanes in ["0", "3", "16", "four"] {
+        let out = sweep(lanes, &csv("bad.csv"));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "--lanes {lanes}: {err}");
+        assert!(
+            err.contains("--lanes") && err.contains("allowed are 1, 2, 4, 8"),
+            "{err}"
+        );
+        assert!(
+            !dir.join("bad.csv").exists(),
+            "--lanes {lanes}: output written"
+        );
+    }
+    // Eight one-value blocks on one thread fill eight lanes, which give the bytes
+    // of one lane (the map's and the sweep's libraries test every count).
+    let one = csv("one.csv");
+    let eight = csv("eight.csv");
+    for (lanes, out) in [("1", &one), ("8", &eight)] {
+        let run = sweep(lanes, out);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    }
+    assert_eq!(std::fs::read(&one).unwrap(), std::fs::read(&eight).unwrap());
+}
+
+#[test]
 fn simulate_writes_csv_and_summary() {
     let dir = Scratch::new("cli", "ok");
     let (csv, json) = (dir.join("run.csv"), dir.join("run.json"));
