@@ -35,15 +35,20 @@ use std::time::Instant;
 const TRANSIENT_S: &str = "0.1";
 const SAMPLES: &str = "20";
 
-fn big_map() {
-    let spec = MapSpec {
-        x: Axis::grid(SweepParameter::SPEED, (0.0, 6000.0, 50.0), "x").unwrap(),
-        y: Axis::grid(SweepParameter::GAP, (0.0, 60.0, 1.0), "y").unwrap(),
+/// A speed (rpm, `(from, to, step)`) x gap (um) map at the quick profile.
+fn speed_gap_map(speed: (f64, f64, f64), gap: (f64, f64, f64)) -> MapSpec {
+    MapSpec {
+        x: Axis::grid(SweepParameter::SPEED, speed, "x").unwrap(),
+        y: Axis::grid(SweepParameter::GAP, gap, "y").unwrap(),
         direction: Direction::Up,
         transient_s: TRANSIENT_S.parse().unwrap(),
         samples: SAMPLES.parse().unwrap(),
         section: SectionPeriod::Vc,
-    };
+    }
+}
+
+fn big_map() {
+    let spec = speed_gap_map((0.0, 6000.0, 50.0), (0.0, 60.0, 1.0));
     let mut csv = None;
     for lanes in [1, default_lanes()] {
         let (t, (c, _)) = (Instant::now(), bearing_bench::cpu_s());
@@ -71,14 +76,7 @@ fn big_map() {
 /// and max wall and CPU time of `runs` runs each, and the speed-up of each lane
 /// count's median CPU time over one lane's. Every run's CSV must be the first's.
 fn lanes_map(runs: usize) {
-    let spec = MapSpec {
-        x: Axis::grid(SweepParameter::SPEED, (0.0, 5500.0, 250.0), "x").unwrap(),
-        y: Axis::grid(SweepParameter::GAP, (0.0, 40.0, 5.0), "y").unwrap(),
-        direction: Direction::Up,
-        transient_s: TRANSIENT_S.parse().unwrap(),
-        samples: SAMPLES.parse().unwrap(),
-        section: SectionPeriod::Vc,
-    };
+    let spec = speed_gap_map((0.0, 5500.0, 250.0), (0.0, 40.0, 5.0));
     let mut csv: Option<String> = None;
     let mut one_lane = None;
     for lanes in LANE_COUNTS {
