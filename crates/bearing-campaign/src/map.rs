@@ -2,7 +2,7 @@
 //! speed × damping, ...), the picture of where the rotor is periodic,
 //! quasi-periodic or chaotic.
 //!
-//! A map over X (across) and Y (up) is one warm-started [`Chain`] per Y row: the
+//! A map over X (across) and Y (up) is one warm-started [`Chain`](bearing_core::dynamics::sweep::Chain) per Y row: the
 //! row's parameter set holds Y at the row's value, and the chain runs along X in the
 //! map's direction (up: low to high X; down: high to low), each cell starting from
 //! the previous cell's hand-over state (phase-continuous, as in a sweep: see

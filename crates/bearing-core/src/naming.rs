@@ -52,7 +52,7 @@ impl Naming for Fields {
     }
 }
 
-/// A name that is none of a named enum's ([`named_enum!`]): `what` is the kind of
+/// A name that is none of a named enum's ([`named_enum!`](crate::named_enum)): `what` is the kind of
 /// thing named (`model`), `allowed` the names it may be.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{what} `{given}` is not known: allowed are {}", listed(allowed))]

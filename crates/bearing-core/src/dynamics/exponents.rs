@@ -231,7 +231,7 @@ impl<S: Linearised<N>, const N: usize, const M: usize> ExponentTracker<S, N, M> 
     ///
     /// # Panics
     ///
-    /// For a tracker seated in a lane ([`Self::renormalise`]).
+    /// For a tracker seated in a lane, which its executor drives.
     pub fn renormalise_at(
         &mut self,
         main_state: &[f64; N],

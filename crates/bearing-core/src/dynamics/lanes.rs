@@ -6,18 +6,18 @@
 //!
 //! The code that runs a point ([`super::sweep`], [`super::observe`],
 //! [`super::exponents`]) is written once, as `async` functions whose only waits are
-//! the integrator's `advance` ([`Steps::advance`]). A trajectory either owns its
-//! integrator ([`Steps::Own`], the one-trajectory path: the wait is over at once,
-//! and [`now`] runs the function to its end) or sits in a lane ([`Steps::Seated`]):
-//! `advance` posts its target to the lane's [`Track`] and waits. The executor
-//! ([`run_chains`]) polls each lane's chain until it waits, then lets every track
-//! take one attempted step with all its waiting lanes at once, hands each lane that
-//! reached its target its state, and polls that lane again (the chains' side is
-//! [`super::sweep::run_chains`]). Nothing but the steps
-//! is shared: each lane's driver computes what the one-trajectory code computes,
-//! in the same order, and each attempt is lane by lane the one-trajectory attempt
-//! (the kernel's guarantee), so a chain gives the same bits in any lane, beside any
-//! other chains, on any thread.
+//! the integrator's `advance` (`Steps::advance`). A trajectory either owns its
+//! integrator (`Steps::Own`, the one-trajectory path: the wait is over at once,
+//! and [`now`] runs the function to its end) or sits in a lane (`Steps::Seated`):
+//! `advance` posts its target to the lane's track and waits. The executor
+//! (`run_in_lanes`, under [`super::sweep::run_chains`]) polls each lane's chain
+//! until it waits, then lets the track more lanes wait on (the main trajectory's or
+//! the tangent system's) take one attempted step with all its waiting lanes at
+//! once, hands each lane that reached its target its state, and polls that lane
+//! again. Nothing but the steps is shared: each lane's driver computes what the
+//! one-trajectory code computes, in the same order, and each attempt is lane by
+//! lane the one-trajectory attempt (the kernel's guarantee), so a chain gives the
+//! same bits in any lane, beside any other chains, on any thread.
 //!
 //! Each lane has two tracks: its main trajectory (4 states, [`RotorLanes`]) and the
 //! Lyapunov exponents' tangent system (12 states, [`RotorTangentLanes`]), which

@@ -158,7 +158,7 @@ impl Simulation {
     ///
     /// # Panics
     ///
-    /// For a run seated in a lane, which its executor drives ([`Self::advance`]).
+    /// For a run seated in a lane, which its executor drives.
     pub fn advance_to(&mut self, t_end: f64) -> Result<[f64; 4], SolverError> {
         now(self.advance(t_end))
     }

@@ -448,7 +448,7 @@ impl From<SolverError> for SweepError {
 }
 
 /// Evaluate one value: warm-start from state `start` at t = 0, drop the transient,
-/// observe the section ([`observe`]), and run on to the hand-over state for the
+/// observe the section ([`crate::dynamics::observe::observe`]), and run on to the hand-over state for the
 /// next value.
 ///
 /// # Errors
@@ -713,7 +713,8 @@ pub type ChainOutcome = Option<Result<Vec<PointResult>, (Vec<PointResult>, Sweep
 /// per rayon task), and give each chain's outcome in the order of `jobs`. `progress()` after each point that
 /// succeeded; `stop()` is asked before each point, and a chain it stops ends there.
 /// The outcomes are the same bits for any `lanes` and any thread count
-/// ([`crate::dynamics::lanes::run_in_lanes`] says how the lanes are filled).
+/// (with fewer chains per thread than `lanes`, at the largest lane count of
+/// [`crate::dynamics::lanes::LANE_COUNTS`] they fill).
 ///
 /// # Panics
 ///
@@ -764,7 +765,7 @@ async fn chain_points(
 
 /// Run the sweep; `progress(done, total)` is called as values finish (from any
 /// thread). Uses the current rayon pool, one block per task, `lanes` blocks per
-/// thread ([`crate::dynamics::lanes::run_chains`]; the same bits for any).
+/// thread ([`run_chains`]; the same bits for any).
 ///
 /// # Errors
 ///
