@@ -38,12 +38,9 @@ impl Naming for Flags {
         format!("{} {value}", flag(field))
     }
 
-    fn settings(&self, settings: &[(&str, &str)]) -> String {
-        settings
-            .iter()
-            .map(|(f, v)| self.setting(f, v))
-            .collect::<Vec<_>>()
-            .join(" ")
+    /// Flags stand side by side, as typed: `--x-from 50 --x-to 100`.
+    fn between_settings(&self) -> &'static str {
+        " "
     }
 
     fn assignment(&self, text: &str) -> String {

@@ -55,14 +55,6 @@ impl Naming for PyNames {
         format!("{}={value}", self.field(field))
     }
 
-    fn settings(&self, settings: &[(&str, &str)]) -> String {
-        settings
-            .iter()
-            .map(|(f, v)| self.setting(f, v))
-            .collect::<Vec<_>>()
-            .join(", ")
-    }
-
     fn assignment(&self, text: &str) -> String {
         format!("Params.with_({text})")
     }

@@ -18,8 +18,20 @@ pub trait Naming {
     /// `field` given the value `value`, as one would write it: `from = 50`.
     fn setting(&self, field: &str, value: &str) -> String;
 
-    /// Several settings together: `from = 50, to = 100`.
-    fn settings(&self, settings: &[(&str, &str)]) -> String;
+    /// Several settings together, each a [`Self::setting`], joined by
+    /// [`Self::between_settings`]: `from = 50, to = 100`.
+    fn settings(&self, settings: &[(&str, &str)]) -> String {
+        settings
+            .iter()
+            .map(|(f, v)| self.setting(f, v))
+            .collect::<Vec<_>>()
+            .join(self.between_settings())
+    }
+
+    /// What stands between two settings of [`Self::settings`]: `, `.
+    fn between_settings(&self) -> &'static str {
+        ", "
+    }
 
     /// A parameter override `KEY=VALUE` (or a key alone), as given: `override
     /// gap_um=20`.
@@ -37,14 +49,6 @@ impl Naming for Fields {
 
     fn setting(&self, field: &str, value: &str) -> String {
         format!("{field} = {value}")
-    }
-
-    fn settings(&self, settings: &[(&str, &str)]) -> String {
-        settings
-            .iter()
-            .map(|(f, v)| self.setting(f, v))
-            .collect::<Vec<_>>()
-            .join(", ")
     }
 
     fn assignment(&self, text: &str) -> String {

@@ -107,12 +107,8 @@ mod read_error {
             fn setting(&self, field: &str, value: &str) -> String {
                 format!("{} {value}", self.field(field))
             }
-            fn settings(&self, settings: &[(&str, &str)]) -> String {
-                settings
-                    .iter()
-                    .map(|(f, v)| self.setting(f, v))
-                    .collect::<Vec<_>>()
-                    .join(" ")
+            fn between_settings(&self) -> &'static str {
+                " "
             }
             fn assignment(&self, text: &str) -> String {
                 text.to_string()
