@@ -121,10 +121,9 @@ mod tests {
     use bearing_core::dynamics::poincare::SectionPeriod;
     use bearing_core::dynamics::sweep::{run_sweep, Direction, SweepParameter};
 
-    #[test]
-    fn a_sweep_identity_plans_its_own_campaign_and_refuses_an_absurd_grid() {
-        let params = Params::paper();
-        let spec = SweepSpec {
+    /// 2000-3000 rpm by 250 both ways at a short transient, in blocks of 2.
+    fn small_sweep() -> SweepSpec {
+        SweepSpec {
             parameter: SweepParameter::SPEED,
             from: 2000.0,
             to: 3000.0,
@@ -135,7 +134,13 @@ mod tests {
             section: SectionPeriod::Vc,
             block_size: 2,
             load_follows_weight: false,
-        };
+        }
+    }
+
+    #[test]
+    fn a_sweep_identity_plans_its_own_campaign_and_refuses_an_absurd_grid() {
+        let params = Params::paper();
+        let spec = small_sweep();
         let c = sweep_campaign(&params, &spec);
         assert_eq!(sweep_planned(&c.identity), Ok((c.units, c.headers.clone())));
         // A crafted identity whose grid would plan 1e303 blocks is refused before
@@ -156,18 +161,7 @@ mod tests {
         // the campaign's assembly of all blocks must give the same bytes and the
         // same statistics.
         let params = Params::paper();
-        let spec = SweepSpec {
-            parameter: SweepParameter::SPEED,
-            from: 2000.0,
-            to: 3000.0,
-            step: 250.0,
-            direction: Direction::Both,
-            transient_s: 0.05,
-            samples: 20,
-            section: SectionPeriod::Vc,
-            block_size: 2,
-            load_follows_weight: false,
-        };
+        let spec = small_sweep();
         let r = run_sweep(&params, &spec, 1, &|_, _| {}).unwrap();
         let c = sweep_campaign(&params, &spec);
         assert_eq!(c.units, 6);
