@@ -12,9 +12,9 @@
 //! `advance` posts its target to the lane's track and waits. The executor
 //! (`run_in_lanes`, under [`super::sweep::run_chains`]) polls each lane's chain
 //! until it waits, then lets the track more lanes wait on (the main trajectory's or
-//! the tangent system's) take one attempted step with all its waiting lanes at
-//! once, hands each lane that reached its target its state, and polls that lane
-//! again. Nothing but the steps is shared: each lane's driver computes what the
+//! the tangent system's) take attempted steps with all its waiting lanes at once
+//! until one of them is answered, hands each lane that reached its target its
+//! state, and polls that lane again. Nothing but the steps is shared: each lane's driver computes what the
 //! one-trajectory code computes, in the same order, and each attempt is lane by
 //! lane the one-trajectory attempt (the kernel's guarantee), so a chain gives the
 //! same bits in any lane, beside any other chains, on any thread.
@@ -119,7 +119,8 @@ pub(crate) trait LaneTrack<const N: usize>: Send {
     fn waiting(&self, l: usize) -> bool;
     /// How many lanes wait for steps.
     fn waiting_lanes(&self) -> usize;
-    /// One attempted step of every waiting lane; answer those that got there.
+    /// Attempted steps of every waiting lane, together, until one of them is
+    /// answered (it got to its target, or failed); answer those that got there.
     fn step(&mut self);
     fn t(&self, l: usize) -> f64;
     fn state(&self, l: usize) -> [f64; N];
@@ -201,34 +202,45 @@ impl<const N: usize, const K: usize, S: Seats<N, K>> LaneTrack<N> for Track<N, K
 
     fn step(&mut self) {
         let go: [bool; K] = std::array::from_fn(|l| self.waiting(l));
-        if !go.contains(&true) {
+        let lanes = go.iter().filter(|&&g| g).count();
+        if lanes == 0 {
             return;
         }
         let (solver, sys) = self.lanes.as_mut().expect("a waiting lane is seated");
+        // Until a lane is answered the same lanes wait, so the executor would choose
+        // this track again: the attempts of that stretch are made here, and the
+        // clock is read once for all of them.
         let start = Instant::now();
-        let done = solver.attempt(sys, &go);
-        // The attempt's time, shared out by the lanes that took part.
-        let wall = start.elapsed() / go.iter().filter(|&&g| g).count() as u32;
+        let mut answered = false;
+        while !answered {
+            let done = solver.attempt(sys, &go);
+            for l in (0..K).filter(|&l| go[l]) {
+                let Slot::Waiting { target, steps } = &mut self.slots[l] else {
+                    unreachable!("only waiting lanes step")
+                };
+                let target = *target;
+                let failed = match &done[l] {
+                    Attempt::Accepted => {
+                        *steps += 1;
+                        let max = solver.params(l).max_steps;
+                        (*steps > max).then_some(SolverError::TooManySteps(max))
+                    }
+                    Attempt::Failed(e) => Some(e.clone()),
+                    Attempt::Rejected | Attempt::Idle => None,
+                };
+                if let Some(e) = failed {
+                    self.slots[l] = Slot::Ready(Err(e));
+                    answered = true;
+                } else if solver.t()[l] >= target {
+                    self.slots[l] = Slot::Ready(solver.dense_at(l, target));
+                    answered = true;
+                }
+            }
+        }
+        // The stretch's time, shared out by the lanes that took part.
+        let wall = start.elapsed() / lanes as u32;
         for l in (0..K).filter(|&l| go[l]) {
             solver.add_wall(l, wall);
-            let Slot::Waiting { target, steps } = &mut self.slots[l] else {
-                unreachable!("only waiting lanes step")
-            };
-            let target = *target;
-            let failed = match &done[l] {
-                Attempt::Accepted => {
-                    *steps += 1;
-                    let max = solver.params(l).max_steps;
-                    (*steps > max).then_some(SolverError::TooManySteps(max))
-                }
-                Attempt::Failed(e) => Some(e.clone()),
-                Attempt::Rejected | Attempt::Idle => None,
-            };
-            if let Some(e) = failed {
-                self.slots[l] = Slot::Ready(Err(e));
-            } else if solver.t()[l] >= target {
-                self.slots[l] = Slot::Ready(solver.dense_at(l, target));
-            }
         }
     }
 
