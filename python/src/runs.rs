@@ -567,7 +567,7 @@ pub fn claims_py(
         .select(&only.unwrap_or_default())
         .or_py()?;
     let evaluation = run_long(py, progress, |c: &Control| {
-        let e = claims::evaluate(&set, &p, profile, r);
+        let e = claims::evaluate(&set, &p, profile, r, default_lanes());
         c.report(1.0);
         e
     })?

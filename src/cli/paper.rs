@@ -31,6 +31,8 @@ pub struct ClaimsArgs {
     /// Only these claim ids, comma-separated.
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
+    #[command(flatten)]
+    pub lanes: super::merge::LanesArgs,
     /// A reading of the paper's words, NAME=VALUE (repeatable): regime=strict (the
     /// classifier's classes) or regime=visual (what the bifurcation diagram shows).
     #[arg(long = "reading", value_name = "NAME=VALUE")]
@@ -51,7 +53,8 @@ The search minimises the number of failed claims, then their summed distance (as
 `bearing claims`). Every free dimension maps to the unit interval: KEY=LO..HI
 (linear), KEY=log:LO..HI (logarithmic, LO > 0), KEY=a|b (a choice, e.g.
 model=improved|traditional). A Sobol design comes first (--design points), then
-Nelder-Mead refines (--method). The result depends on --seed, never on --threads.
+Nelder-Mead refines (--method). The result depends on --seed, never on --threads or
+--lanes.
 
 Keys the claims runs set themselves: speed_rpm (every run: it cannot be free); model
 (the compare run of Fig. 3 runs both models); gap_um (the gap sweep of Fig. 11),
@@ -105,6 +108,8 @@ pub struct CalibrateArgs {
     /// Worker threads (default: all cores). The result does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    #[command(flatten)]
+    pub lanes: super::merge::LanesArgs,
     /// Output directory.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -193,7 +198,13 @@ fn calibrate_shard(
         counting: "evaluations",
     };
     super::merge::run_job(job, &|units| units.len(), &|units, progress| {
-        Ok(shard::design_pieces(search, set, units, progress))
+        Ok(shard::design_pieces(
+            search,
+            set,
+            a.lanes.lanes(),
+            units,
+            progress,
+        ))
     })
 }
 
@@ -243,7 +254,10 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
             &search,
             &set,
             known,
-            !a.no_prune,
+            calibrate::Effort {
+                prune: !a.no_prune,
+                lanes: a.lanes.lanes(),
+            },
             a.stop_after,
             &progress,
         )
@@ -365,7 +379,7 @@ pub fn claims_cmd(a: ClaimsArgs) -> Result<()> {
         profile
     ));
     let started = std::time::Instant::now();
-    let evaluation = claims::evaluate(&set, &params, profile, readings)?;
+    let evaluation = claims::evaluate(&set, &params, profile, readings, a.lanes.lanes())?;
     progress.finish();
     let json = report::json(&evaluation, &params);
     let json_text = serde_json::to_string_pretty(&json)? + "\n";

@@ -538,3 +538,74 @@ fn nelder_mead_retraces_the_committed_search() {
         "the points differ from the committed search's"
     );
 }
+
+/// A search of the cheap claims of `claims::LANES_CLAIMS` (a sweep of 16 blocks
+/// and a point), two free parameters: a design of 3 and one set of the Sobol
+/// sequence continued (the refinement, where pruning applies).
+fn lanes_search() -> (
+    bearing_paper::calibrate::Search,
+    bearing_paper::claims::ClaimSet,
+) {
+    use bearing_paper::calibrate::{methods::Method, space::Space, Search};
+    use bearing_paper::claims::{ClaimSet, Profile};
+    let set = ClaimSet::parse(super::claims::LANES_CLAIMS, "test").unwrap();
+    let params = bearing_core::config::Params::paper();
+    let free: Vec<String> = FREE.split(',').map(str::to_string).collect();
+    let space = Space::parse(&free, &[], &params, &set).unwrap();
+    let search = Search {
+        space,
+        claims: set.claims.iter().map(|c| c.id.clone()).collect(),
+        seed: 3,
+        budget: 4,
+        design: 3,
+        method: Method::Sobol,
+        profile: Profile::Quick,
+        params,
+    };
+    (search, set)
+}
+
+#[test]
+fn searches_and_design_shards_are_the_same_bits_at_any_lanes_and_threads() {
+    use bearing_paper::calibrate::{self, shard, Effort};
+    let (search, set) = lanes_search();
+    let dir = crate::util::Scratch::new("cal", "lanes");
+    // The checkpoint's lines (every claim's distance and value, bit for bit) of the
+    // search run at `threads` and `lanes`.
+    let at = |threads: usize, lanes: usize| -> String {
+        let out = dir.join(format!("t{threads}-l{lanes}"));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let effort = Effort { prune: true, lanes };
+        let f = pool
+            .install(|| calibrate::run(&out, &search, &set, vec![], effort, None, &|_, _| {}))
+            .unwrap();
+        assert_eq!(f.fresh, 4);
+        calibrate::evaluator::canonical_checkpoint(&f.entries)
+    };
+    let want = at(1, 1);
+    assert_eq!(want.lines().count(), 4, "{want}");
+    for threads in [1, 2] {
+        for lanes in [1, 4, 8] {
+            assert!(
+                at(threads, lanes) == want,
+                "{threads} threads, {lanes} lanes"
+            );
+        }
+    }
+    // The design in two shards at 8 lanes: each piece's checkpoint line is the
+    // whole search's.
+    let design: Vec<&str> = want.lines().take(3).collect();
+    for units in [&[0, 2][..], &[1]] {
+        for piece in shard::design_pieces(&search, &set, 8, units, &|_, _| {}) {
+            assert_eq!(
+                piece.texts[1].trim_end(),
+                design[piece.unit],
+                "unit {}",
+                piece.unit
+            );
+        }
+    }
+}

@@ -7,6 +7,7 @@
 //! judged many times ([`claims::judge_all`]).
 
 use crate::util::bearing;
+use bearing_core::dynamics::lanes::default_lanes;
 
 use bearing_core::config::Params;
 use bearing_paper::claims::{self, ClaimSet, Evaluation, Outputs, Profile, Readings};
@@ -71,7 +72,7 @@ fn outputs() -> &'static Outputs {
             ),
             claim("s", "sweep", "measure = \"jumps\"\ndirection = \"up\"\nfrom = 0.0\nto = 6000.0\nmin_jumps = 1\nmin_ratio = 1.5\nmin_step = 0.1"),
         ]);
-        claims::run_all(&probe, &Params::paper(), Profile::Quick).unwrap()
+        claims::run_all(&probe, &Params::paper(), Profile::Quick, default_lanes()).unwrap()
     })
 }
 
@@ -243,8 +244,14 @@ fn evaluate_is_run_all_then_judge_all() {
         "point",
         "measure = \"lines_present\"\nlines = [\"f_r\"]\nmin_relative = 0.05",
     )]);
-    let whole =
-        claims::evaluate(&set, &Params::paper(), Profile::Quick, Readings::default()).unwrap();
+    let whole = claims::evaluate(
+        &set,
+        &Params::paper(),
+        Profile::Quick,
+        Readings::default(),
+        default_lanes(),
+    )
+    .unwrap();
     let parts = judge(&[claim(
         "p",
         "point",
@@ -401,4 +408,105 @@ fn a_report_without_markers_is_refused_and_left_alone() {
         "# no markers here\n"
     );
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// A cheap speed sweep of 16 warm-start blocks (64 values each way in blocks of 8)
+/// and a point: enough chains that 8 lanes on one thread, and 8 on each of two
+/// threads, are filled.
+pub const LANES_CLAIMS: &str = r#"
+[runs.wide]
+kind = "sweep"
+parameter = "speed"
+from = 3000.0
+to = 3630.0
+step = 10.0
+direction = "both"
+transient_s = 0.01
+samples = 16
+
+[runs.point]
+kind = "point"
+speed_rpm = 1200.0
+transient_s = 0.2
+duration_s = 0.2
+sample_rate_hz = 2000.0
+section_samples = 20
+
+[[claim]]
+id = "jumps"
+group = "g"
+figure = "-"
+paper = "-"
+quote = "-"
+run = "wide"
+[claim.check]
+measure = "jumps"
+direction = "up"
+from = 3000.0
+to = 3630.0
+min_jumps = 1
+min_ratio = 1.5
+min_step = 0.1
+
+[[claim]]
+id = "strongest"
+group = "g"
+figure = "-"
+paper = "-"
+quote = "-"
+run = "point"
+[claim.check]
+measure = "strongest_line"
+line = "f_vc"
+"#;
+
+/// `text` without the fields that say how it was run (`wall: 1.2ms`, `threads: 2`).
+fn without_run_fields(text: &str) -> String {
+    let mut out = text.to_string();
+    for key in ["wall: ", "threads: "] {
+        let mut kept = String::with_capacity(out.len());
+        let mut rest = out.as_str();
+        while let Some(i) = rest.find(key) {
+            kept.push_str(&rest[..i]);
+            rest = &rest[i..];
+            rest = &rest[rest.find([',', '}']).unwrap_or(rest.len())..];
+        }
+        kept.push_str(rest);
+        out = kept;
+    }
+    out
+}
+
+#[test]
+fn runs_and_verdicts_are_the_same_bits_at_any_lanes_and_threads() {
+    let set = ClaimSet::parse(LANES_CLAIMS, "test").unwrap();
+    let params = Params::paper();
+    // Every number of every run (Debug prints each f64 exactly) and the report.
+    let at = |threads: usize, lanes: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let outputs = claims::run_all(&set, &params, Profile::Quick, lanes).unwrap();
+            let e = claims::judge_all(&set, &outputs, Profile::Quick, Readings::default());
+            let json = claims::report::json(&e, &params);
+            (
+                without_run_fields(&format!("{outputs:?}")),
+                json.to_string(),
+            )
+        })
+    };
+    let (runs, report) = at(1, 1);
+    assert!(runs.len() > 100_000, "the runs hold the samples");
+    for threads in [1, 2] {
+        for lanes in [1, 4, 8] {
+            let (r, j) = at(threads, lanes);
+            assert!(r == runs, "{threads} threads, {lanes} lanes: other runs");
+            assert!(
+                j == report,
+                "{threads} threads, {lanes} lanes: other report"
+            );
+        }
+    }
 }

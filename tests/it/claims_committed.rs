@@ -14,6 +14,7 @@
 //! --release --test it -- --ignored`), not by every `cargo test`.
 
 use bearing_core::config::Params;
+use bearing_core::dynamics::lanes::default_lanes;
 use bearing_paper::claims::{self, report, ClaimSet, Profile, Readings};
 use std::path::Path;
 
@@ -46,6 +47,7 @@ fn a_fresh_paper_evaluation_is_the_committed_json() {
         &params,
         Profile::Paper,
         Readings::default(),
+        default_lanes(),
     )
     .unwrap();
     eprintln!(
@@ -96,7 +98,13 @@ fn every_named_sets_committed_claims_are_current() {
                 .set(&format!("regime={}", s.regime_reading))
                 .unwrap();
             let evaluation =
-                claims::evaluate(&ClaimSet::embedded(), &params, Profile::Paper, readings)
+                claims::evaluate(
+                    &ClaimSet::embedded(),
+                    &params,
+                    Profile::Paper,
+                    readings,
+                    default_lanes(),
+                )
                     .unwrap();
             let fresh =
                 serde_json::to_string_pretty(&report::json(&evaluation, &params)).unwrap() + "\n";

@@ -94,13 +94,17 @@ fn run(args: &[String]) -> Output {
     ok(&args.iter().map(String::as_str).collect::<Vec<_>>())
 }
 
-/// The command run whole into `dir/whole.csv`, then as N shards for N = 1..=4 merged
-/// (parts in reverse order) into `dir/nN/whole.csv`: the same files, byte for byte,
-/// the run log aside (it holds wall times).
+/// The command run whole into `dir/whole.csv` (one trajectory per lane), then as N
+/// shards for N = 1..=4 (at 8, 4, 2 and 8 lanes, by shard) merged (parts in reverse
+/// order) into `dir/nN/whole.csv`: the same files, byte for byte, the run log aside
+/// (it holds wall times).
 fn merged_equals_whole(base: &[&str], dir: &Path, outputs: &[&str]) {
     let whole = dir.join("whole");
     std::fs::create_dir_all(&whole).unwrap();
-    run(&with(base, &["--out", &s(&whole.join("whole.csv"))]));
+    run(&with(
+        base,
+        &["--lanes", "1", "--out", &s(&whole.join("whole.csv"))],
+    ));
     let want = contents(&whole);
     for f in outputs {
         assert!(want.contains_key(*f), "{f} not written: {:?}", want.keys());
@@ -115,6 +119,8 @@ fn merged_equals_whole(base: &[&str], dir: &Path, outputs: &[&str]) {
             run(&with(
                 base,
                 &[
+                    "--lanes",
+                    ["8", "4", "2"][i % 3],
                     "--shard",
                     &shard,
                     "--part",

@@ -68,7 +68,19 @@ fn timed(
 ) -> ((f64, f64, usize), Vec<Record>) {
     let _ = std::fs::remove_dir_all(dir);
     let (t, c) = (Instant::now(), cpu_s());
-    let f = calibrate::run(dir, search, set, known.to_vec(), prune, None, &|_, _| {}).unwrap();
+    let f = calibrate::run(
+        dir,
+        search,
+        set,
+        known.to_vec(),
+        calibrate::Effort {
+            prune,
+            ..calibrate::Effort::default()
+        },
+        None,
+        &|_, _| {},
+    )
+    .unwrap();
     let (wall, cpu) = (t.elapsed().as_secs_f64(), cpu_s() - c);
     eprintln!(
         "  ({} {}: {} sets in {wall:.1} s)",

@@ -10,6 +10,7 @@
 //! evaluation costs.
 
 use bearing_core::config::Params;
+use bearing_core::dynamics::lanes::default_lanes;
 use bearing_paper::claims::{self, ClaimSet, Profile, Readings};
 use std::time::Instant;
 
@@ -27,7 +28,8 @@ fn main() {
         let (mut best, mut best_cpu) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..REPEATS {
             let (t, c) = (Instant::now(), cpu_s());
-            let e = claims::evaluate(&set, &params, profile, Readings::default()).unwrap();
+            let e = claims::evaluate(&set, &params, profile, Readings::default(), default_lanes())
+                .unwrap();
             best = best.min(t.elapsed().as_secs_f64());
             best_cpu = best_cpu.min(cpu_s() - c);
             assert_eq!(e.claims.len(), set.claims.len());
@@ -49,7 +51,7 @@ fn main() {
                 .map(|name| {
                     let spec = set.run_spec(&name, profile).unwrap();
                     let c = cpu_s();
-                    spec.execute(&name, &params).unwrap();
+                    spec.execute(&name, &params, default_lanes()).unwrap();
                     (name, cpu_s() - c)
                 })
                 .collect()

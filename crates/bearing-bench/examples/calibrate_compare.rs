@@ -43,7 +43,7 @@ fn main() {
             &search(Method::Sobol, design),
             &set,
             vec![],
-            true,
+            calibrate::Effort::default(),
             None,
             &|_, _| {},
         )
@@ -62,7 +62,7 @@ fn main() {
                 &search(method, design + refine),
                 &set,
                 known.clone(),
-                true,
+                calibrate::Effort::default(),
                 None,
                 &|_, _| {},
             )

@@ -30,7 +30,7 @@
 //! assigned when the search ends, so every output is the same for any thread count.
 
 use super::space::Space;
-use super::Phase;
+use super::{Effort, Phase};
 use crate::claims::{self, ClaimSet, Profile, MAX_DISTANCE};
 use bearing_core::config::Params;
 use std::collections::{BTreeMap, HashMap};
@@ -240,8 +240,8 @@ pub struct Evaluator<'a> {
     /// How many evaluations the search may make.
     pub budget: usize,
     /// Whether a question that needs less than every claim may stop an evaluation
-    /// early (off: every evaluation is whole).
-    pub prune: bool,
+    /// early (off: every evaluation is whole), and the lanes of its sweeps.
+    pub effort: Effort,
     known: HashMap<Vec<u64>, Record>,
     done: Mutex<BTreeMap<Vec<u64>, Entry>>,
     log: Mutex<std::fs::File>,
@@ -311,7 +311,7 @@ impl<'a> Evaluator<'a> {
         set: &'a ClaimSet,
         profile: Profile,
         budget: usize,
-        prune: bool,
+        effort: Effort,
         known: Vec<Record>,
         log: std::fs::File,
         stop_after: Option<usize>,
@@ -323,7 +323,7 @@ impl<'a> Evaluator<'a> {
             set,
             profile,
             budget,
-            prune,
+            effort,
             known: known.into_iter().map(|r| (key(&r.u), r)).collect(),
             done: Mutex::new(BTreeMap::new()),
             log: Mutex::new(log),
@@ -373,7 +373,7 @@ impl<'a> Evaluator<'a> {
 
     /// The score at `u` as far as `need` asks (every claim when pruning is off).
     pub(crate) fn score_for(&self, u: &[f64], order: usize, need: Need) -> Scored {
-        let need = if self.prune { need } else { Need::All };
+        let need = if self.effort.prune { need } else { Need::All };
         let k = key(u);
         let seen = {
             let done = self.done.lock().unwrap();
@@ -395,7 +395,15 @@ impl<'a> Evaluator<'a> {
                         pruned: false,
                     };
                 }
-                let r = evaluate_point(self.space, self.base, self.set, self.profile, u, need);
+                let r = evaluate_point(
+                    self.space,
+                    self.base,
+                    self.set,
+                    self.profile,
+                    self.effort.lanes,
+                    u,
+                    need,
+                );
                 let mut log = self.log.lock().unwrap();
                 // A checkpoint line that cannot be written is a lost evaluation, not
                 // a wrong one: the search goes on and a resume evaluates it again.
@@ -445,12 +453,14 @@ impl<'a> Evaluator<'a> {
 /// `base`, as far as `need` asks: every claim ([`claims::evaluate`], every run at
 /// once), or stage by stage until the set has failed more claims than `need` allows
 /// ([`claims::evaluate_until`]). A set that cannot be evaluated fails every claim at
-/// [`MAX_DISTANCE`]. What is judged is judged the same either way.
+/// [`MAX_DISTANCE`]. What is judged is judged the same either way, and at any
+/// `lanes`.
 pub(crate) fn evaluate_point(
     space: &Space,
     base: &Params,
     set: &ClaimSet,
     profile: Profile,
+    lanes: usize,
     u: &[f64],
     need: Need,
 ) -> Record {
@@ -476,14 +486,14 @@ pub(crate) fn evaluate_point(
         value: o.value,
     };
     let claims: Result<Vec<Option<ClaimResult>>, claims::ClaimsError> = match need {
-        Need::All => claims::evaluate(set, &params, profile, readings)
+        Need::All => claims::evaluate(set, &params, profile, readings, lanes)
             .map(|e| e.claims.iter().map(|c| Some(result(&c.outcome))).collect()),
         Need::Outrank { .. } => {
             let stop = |judged: &[Option<claims::Judged>]| {
                 let failed = judged.iter().flatten().filter(|c| !c.outcome.pass).count();
                 need.stops(failed)
             };
-            claims::evaluate_until(set, &params, profile, readings, &stop).map(|p| {
+            claims::evaluate_until(set, &params, profile, readings, lanes, &stop).map(|p| {
                 p.claims
                     .iter()
                     .map(|c| c.as_ref().map(|c| result(&c.outcome)))

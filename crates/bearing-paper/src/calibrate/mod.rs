@@ -299,6 +299,29 @@ pub fn default_design(budget: usize) -> usize {
     1 << (usize::BITS - 1 - quarter.leading_zeros())
 }
 
+/// How a search spends its work. Neither changes what it finds: the same sets are
+/// visited, ranked the same, and the same set is best.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Effort {
+    /// Whether the refinement may stop evaluating a set that cannot outrank the one
+    /// it is compared with ([`evaluator`]; the design is always evaluated whole).
+    pub prune: bool,
+    /// Chains of a sweep integrated together per thread, in SIMD lanes
+    /// ([`bearing_core::dynamics::lanes::LANE_COUNTS`]).
+    pub lanes: usize,
+}
+
+impl Default for Effort {
+    /// Pruning on, this machine's lanes
+    /// ([`bearing_core::dynamics::lanes::default_lanes`]).
+    fn default() -> Effort {
+        Effort {
+            prune: true,
+            lanes: bearing_core::dynamics::lanes::default_lanes(),
+        }
+    }
+}
+
 /// What a finished (or stopped) search gives.
 pub struct Finished {
     /// Every evaluation of the search (those answered from the checkpoint too), in
@@ -311,8 +334,8 @@ pub struct Finished {
 }
 
 /// Run `search` (its runs' claims `set`), appending to DIR's checkpoint. `known`: the
-/// checkpoint's records; `prune`: whether the refinement may stop evaluating a set
-/// that cannot outrank the one it is compared with ([`evaluator`]); `stop_after`:
+/// checkpoint's records; `effort`: whether the refinement may stop evaluating a set
+/// that cannot outrank the one it is compared with, and the lanes ([`Effort`]); `stop_after`:
 /// stop after this many new evaluations (tests of a resume); `progress(entry, done)`
 /// after each evaluation.
 /// # Errors
@@ -324,7 +347,7 @@ pub fn run(
     search: &Search,
     set: &ClaimSet,
     known: Vec<evaluator::Record>,
-    prune: bool,
+    effort: Effort,
     stop_after: Option<usize>,
     progress: &(dyn Fn(&Entry, usize) + Sync),
 ) -> std::io::Result<Finished> {
@@ -340,7 +363,7 @@ pub fn run(
         set,
         search.profile,
         search.budget,
-        prune,
+        effort,
         known,
         log,
         stop_after,

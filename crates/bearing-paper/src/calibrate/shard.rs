@@ -46,11 +46,13 @@ pub fn campaign(search: &Search, set: &ClaimSet) -> Campaign {
     }
 }
 
-/// Evaluate the design points `units` (increasing) in parallel;
-/// `progress(done, total)` after each.
+/// Evaluate the design points `units` (increasing) in parallel, each set's sweeps
+/// `lanes` chains to a thread (the pieces do not depend on it); `progress(done,
+/// total)` after each.
 pub fn design_pieces(
     search: &Search,
     set: &ClaimSet,
+    lanes: usize,
     units: &[usize],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Vec<Piece> {
@@ -65,6 +67,7 @@ pub fn design_pieces(
                 &search.params,
                 set,
                 search.profile,
+                lanes,
                 &u,
                 Need::All,
             );

@@ -462,20 +462,26 @@ impl Evaluation {
 /// The outputs of a claim set's runs, by run name.
 pub type Outputs = BTreeMap<String, RunOutput>;
 
-/// Make every run the claims of `set` need, once each and in parallel. The outputs
-/// depend only on the inputs, never on the thread count.
+/// Make every run the claims of `set` need, once each and in parallel, a sweep's
+/// chains `lanes` to a thread. The outputs depend only on the inputs, never on the
+/// thread or lane count.
 /// # Errors
 ///
 /// A run whose table does not read ([`ClaimSet::run_spec`]), whose parameter
 /// set is not valid ([`ClaimsError::Param`]), or which fails ([`ClaimsError::Run`]).
 ///
-pub fn run_all(set: &ClaimSet, params: &Params, profile: Profile) -> Result<Outputs, ClaimsError> {
+pub fn run_all(
+    set: &ClaimSet,
+    params: &Params,
+    profile: Profile,
+    lanes: usize,
+) -> Result<Outputs, ClaimsError> {
     let names = set.runs_needed();
     let outputs: Vec<(String, RunOutput)> = names
         .par_iter()
         .map(|name| {
             let spec = set.run_spec(name, profile)?;
-            let out = spec.execute(name, params)?;
+            let out = spec.execute(name, params, lanes)?;
             Ok((name.clone(), out))
         })
         .collect::<Result<_, ClaimsError>>()?;
@@ -571,7 +577,7 @@ pub struct Partial {
 /// the claims judged so far, in the set's order) is asked after each stage but the
 /// last whether to go on. A claim is judged on the same outputs as by [`evaluate`],
 /// so what is judged is judged the same, and what is judged depends only on the
-/// inputs and `stop`, never on the thread count.
+/// inputs and `stop`, never on the thread or lane count.
 ///
 /// # Errors
 /// As [`evaluate`]; of two runs that fail, the error of the earlier stage (and of
@@ -581,6 +587,7 @@ pub fn evaluate_until(
     params: &Params,
     profile: Profile,
     readings: Readings,
+    lanes: usize,
     stop: &(dyn Fn(&[Option<Judged>]) -> bool + Sync),
 ) -> Result<Partial, ClaimsError> {
     let stages = stages(set, params, profile)?;
@@ -591,7 +598,7 @@ pub fn evaluate_until(
         let made: Vec<Result<(String, RunOutput), ClaimsError>> = stage
             .par_iter()
             .map(|name| {
-                let out = set.run_spec(name, profile)?.execute(name, params)?;
+                let out = set.run_spec(name, profile)?.execute(name, params, lanes)?;
                 Ok((name.clone(), out))
             })
             .collect();
@@ -621,8 +628,9 @@ pub fn evaluate_until(
     })
 }
 
-/// Evaluate every claim of `set` with `params`: each needed run once (in parallel),
-/// then each claim. The result depends only on the inputs, never on the thread count.
+/// Evaluate every claim of `set` with `params`: each needed run once (in parallel,
+/// a sweep's chains `lanes` to a thread), then each claim. The result depends only
+/// on the inputs, never on the thread or lane count.
 /// # Errors
 ///
 /// As [`run_all`].
@@ -632,7 +640,8 @@ pub fn evaluate(
     params: &Params,
     profile: Profile,
     readings: Readings,
+    lanes: usize,
 ) -> Result<Evaluation, ClaimsError> {
-    let outputs = run_all(set, params, profile)?;
+    let outputs = run_all(set, params, profile, lanes)?;
     Ok(judge_all(set, &outputs, profile, readings))
 }

@@ -9,7 +9,6 @@
 
 use super::ClaimsError;
 use bearing_core::config::{table, Origin, Overrides, ParamError, Params, Value};
-use bearing_core::dynamics::lanes::default_lanes;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::steady::{self, RunPlan, SteadyRun, SteadySpec};
 use bearing_core::dynamics::sweep::{self, Direction, SweepParameter, SweepResult, SweepSpec};
@@ -198,13 +197,20 @@ impl RunSpec {
         matches!(self, RunSpec::Sweep(_))
     }
 
-    /// Make the run with `params` (and the run's own `set`).
+    /// Make the run with `params` (and the run's own `set`), a sweep's chains
+    /// `lanes` to a thread ([`bearing_core::dynamics::lanes::LANE_COUNTS`]; the
+    /// output does not depend on it).
     /// # Errors
     ///
     /// A parameter set that is not valid with the run's overrides
     /// ([`ClaimsError::Param`]), or a run that fails ([`ClaimsError::Run`]).
     ///
-    pub fn execute(&self, name: &str, params: &Params) -> Result<RunOutput, ClaimsError> {
+    pub fn execute(
+        &self,
+        name: &str,
+        params: &Params,
+        lanes: usize,
+    ) -> Result<RunOutput, ClaimsError> {
         let param_err = |source| ClaimsError::Param {
             run: name.to_string(),
             source,
@@ -236,8 +242,8 @@ impl RunSpec {
                     .and_then(|o| o.apply(params))
                     .map_err(param_err)?;
                 let spec = sweep_spec(s);
-                let result = sweep::run_sweep(&params, &spec, default_lanes(), &|_, _| {})
-                    .map_err(|e| run_err(&e))?;
+                let result =
+                    sweep::run_sweep(&params, &spec, lanes, &|_, _| {}).map_err(|e| run_err(&e))?;
                 Ok(RunOutput::Sweep(Box::new(result)))
             }
         }
