@@ -31,10 +31,6 @@ pub mod defect_report;
 pub mod interrupt;
 pub mod io;
 pub mod limits;
-// map.rs is being rewritten elsewhere: its 17 undocumented fields and 5 functions
-// without an `# Errors` section are left to that rewrite, which should remove
-// this `allow`.
-#[allow(missing_docs, clippy::missing_errors_doc)]
 pub mod map;
 pub mod provenance;
 pub mod report;

@@ -10,8 +10,8 @@
 //! start). So each row is the bifurcation sweep a test rig would run at that Y, and
 //! the hysteresis along X (up and down maps differ where several attractors
 //! coexist) is kept over the whole row. Each cell reports what a sweep point does
-//! ([`bearing_core::dynamics::observe`]): the class, the 0-1 test's K, the largest Lyapunov exponent
-//! and the range of Y at the section.
+//! ([`bearing_core::dynamics::observe`]): the class, the 0-1 test's K, the two largest Lyapunov
+//! exponents and the range of Y over the observed orbit.
 //!
 //! Rows are independent, so rayon runs them in parallel, and a shard
 //! ([`super::shard`]) computes whole rows: the output is the same for any thread
@@ -46,7 +46,9 @@ pub const MAX_CELLS: usize = 1_000_000;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Axis {
+    /// The parameter along the axis.
     pub parameter: SweepParameter,
+    /// Its values, in its unit, strictly increasing.
     pub values: Vec<f64>,
 }
 
@@ -175,6 +177,12 @@ impl Axis {
     /// The grid `from, from + step, ...` up to `to`, as a sweep has it
     /// ([`SweepSpec::values`]: `to` included within a billionth of a step, values
     /// rounded to 1e-12). `axis` (`x`, `y`) names the flags in messages.
+    ///
+    /// # Errors
+    ///
+    /// [`MapError::Bad`] for a `from` or `to` that is not finite, or a `step` that
+    /// is not a finite number > 0 or gives more than [`MAX_VALUES`] values;
+    /// [`MapError::Descending`] for `to < from`.
     pub fn grid(
         parameter: SweepParameter,
         (from, to, step): (f64, f64, f64),
@@ -224,6 +232,11 @@ impl Axis {
     }
 
     /// Explicit values: at least one, finite, strictly increasing.
+    ///
+    /// # Errors
+    ///
+    /// [`MapError::Bad`] naming `{axis}_values`: no values, a value not above the
+    /// one before it (a NaN included), or a value that is not finite.
     pub fn list(parameter: SweepParameter, values: Vec<f64>, axis: &str) -> Result<Axis, MapError> {
         if values.is_empty() {
             return Err(MapError::Bad {
@@ -263,6 +276,7 @@ pub struct MapSpec {
     pub transient_s: f64,
     /// Poincaré samples per cell.
     pub samples: usize,
+    /// The period of the Poincaré section.
     pub section: SectionPeriod,
 }
 
@@ -272,7 +286,16 @@ impl MapSpec {
         self.x.values.len() * self.y.values.len()
     }
 
-    /// Check the spec and every cell's parameter set, before any work starts.
+    /// Check the spec and every cell's parameter set, before any work starts (the
+    /// axes are as [`Axis::grid`] and [`Axis::list`] made them).
+    ///
+    /// # Errors
+    ///
+    /// [`MapError::Bad`] for a Y parameter that is X's, the direction `both`, a
+    /// negative or non-finite `transient_s`, or `samples` outside [`MIN_SAMPLES`]
+    /// to 1000000; [`MapError::TooManyCells`] beyond [`MAX_CELLS`];
+    /// [`MapError::Cell`] for the first cell, row by row, whose parameter set is not
+    /// valid.
     pub fn validate(&self, params: &Params) -> Result<(), MapError> {
         let name = |s: &str| s.to_string();
         if self.x.parameter == self.y.parameter {
@@ -378,16 +401,23 @@ impl MapSpec {
 /// One cell of a map: what its observation measured.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cell {
+    /// The cell's X value, in the X parameter's unit.
     pub x: f64,
+    /// The kind of response.
     pub regime: Regime,
+    /// The 0-1 test's K of the section's Y (near 0 regular, near 1 chaotic).
     pub k01: f64,
     /// Largest Lyapunov exponent, 1/s.
     pub lyapunov: f64,
     /// Second largest Lyapunov exponent, 1/s.
     pub lyapunov_2: f64,
-    /// Range of Y at the section, m.
+    /// Lowest Y over the observed orbit (the section instants and their
+    /// sub-samples), m.
     pub y_min: f64,
+    /// Highest Y over the observed orbit, m.
     pub y_max: f64,
+    /// The cell's solver statistics (its observation, the tangent integration
+    /// included).
     pub stats: Stats,
 }
 
@@ -409,7 +439,9 @@ impl From<&PointResult> for Cell {
 /// One row of a map: its Y and its cells by increasing X.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapRow {
+    /// The row's Y value, in the Y parameter's unit.
     pub y: f64,
+    /// Its cells, by increasing X whatever the direction.
     pub cells: Vec<Cell>,
 }
 
@@ -466,7 +498,7 @@ impl MapRow {
 ///
 /// # Errors
 ///
-/// The cell whose run failed ([`MapError::Failed`]).
+/// As [`run_rows`] for the one row.
 pub fn run_row(
     params: &Params,
     spec: &MapSpec,
@@ -485,7 +517,9 @@ pub fn run_row(
 ///
 /// # Errors
 ///
-/// The first cell whose run failed ([`MapError::Failed`]).
+/// [`MapError::Failed`] for the first cell whose run failed, in the first failed row
+/// in the order of `rows`; [`MapError::Cell`] for a row whose parameter set cannot
+/// take its Y (which [`MapSpec::validate`] finds before).
 pub fn run_rows(
     params: &Params,
     spec: &MapSpec,
@@ -504,7 +538,8 @@ pub fn run_rows(
 ///
 /// # Errors
 ///
-/// As [`run_rows`], the first failed row in the order of `rows`.
+/// As [`run_rows`]: the first failed row in the order of `rows` (a row that stopped
+/// before it gives `None`, not the error).
 pub fn run_rows_until(
     params: &Params,
     spec: &MapSpec,
@@ -616,8 +651,12 @@ pub fn provenance(campaign: &Campaign, pieces: &[Piece]) -> Value {
 /// A whole map, computed in one process.
 #[derive(Debug, Clone)]
 pub struct MapResult {
+    /// The map as asked.
     pub spec: MapSpec,
+    /// Its rows, by increasing Y.
     pub rows: Vec<MapRow>,
+    /// The map as a campaign (its rows the units), from which its CSV and
+    /// provenance are assembled.
     pub campaign: Campaign,
 }
 
@@ -666,13 +705,23 @@ pub fn run_map(
 /// One line of a map CSV read back (a figure drawn from a committed map).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CsvCell {
+    /// The X value (first column).
     pub x: f64,
+    /// The Y value (second column).
     pub y: f64,
+    /// The class (`class` column; the period of `Pk` from its name).
     pub regime: Regime,
+    /// The largest Lyapunov exponent, 1/s (`lyapunov_per_s`).
     pub lyapunov: f64,
 }
 
 /// A map CSV read back: its X and Y keys and its cells. Messages name the line.
+///
+/// # Errors
+///
+/// An empty text, a header that is not a map's (9 columns, the last 7 those of
+/// [`csv_header`]), or a line with an unknown class, other than 9 columns, or an
+/// X, Y or `lyapunov_per_s` that is not a number.
 pub fn read_csv(text: &str) -> Result<(String, String, Vec<CsvCell>), String> {
     let mut lines = text.lines();
     let header = lines.next().ok_or("the map CSV is empty")?;

@@ -38,6 +38,8 @@
 //! how a process exits and how a result is written are its callers' business
 //! (`bearing-campaign`, `bearing-paper` and the `bearing` binary).
 
+#![warn(missing_docs, clippy::missing_errors_doc)]
+
 pub mod config;
 pub mod dynamics;
 pub mod model;

@@ -349,6 +349,12 @@ pub type RotorExponents = ExponentTracker<RotorBearing, 4, 12>;
 impl RotorExponents {
     /// The tracker for a running rotor simulation whose main trajectory is at
     /// `main_state` at time `t`: the same model and tolerances, [`rotor_scale`].
+    ///
+    /// # Errors
+    ///
+    /// [`AnalysisError::BadArgument`] for a scale that is not finite and > 0, and
+    /// [`AnalysisError::Solver`] for tangent tolerances [`tangent_params`] refuses
+    /// (neither happens for a validated parameter set).
     pub fn for_rotor(
         sim: &Simulation,
         params: &Params,
@@ -393,6 +399,12 @@ fn norm<const N: usize>(v: &[f64; N]) -> f64 {
 
 /// The tolerances of the tangent system `M = N (K + 1)` from the state's `params`
 /// and the vectors' `scale` (see the module docs).
+///
+/// # Errors
+///
+/// [`SolverError::BadParameter`](crate::solver::SolverError::BadParameter) when a
+/// tangent component's tolerance is not a finite number > 0 (a `scale` component
+/// that is not, or a product that overflows).
 pub fn tangent_params<const N: usize, const M: usize>(
     params: &Dopri5Params<N>,
     scale: &[f64; N],

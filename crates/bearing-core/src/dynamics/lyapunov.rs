@@ -110,6 +110,11 @@ pub struct LyapunovTracker<S = RotorBearing, const N: usize = 4> {
 impl<S: System<N>, const N: usize> LyapunovTracker<S, N> {
     /// Start a shadow at `d0` from `main_state` at time `t`, displaced equally in
     /// every scaled component; every interval counts (no warm-up).
+    ///
+    /// # Errors
+    ///
+    /// [`AnalysisError::BadArgument`] for a `scale` component or a `d0` that is not
+    /// a finite number > 0.
     pub fn new(
         sys: S,
         params: Dopri5Params<N>,

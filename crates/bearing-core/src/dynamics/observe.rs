@@ -67,6 +67,7 @@ pub struct Observation {
     pub t0: f64,
     /// `T_F`, the forcing period the regime is judged at, s.
     pub forcing_period_s: f64,
+    /// The kind of response ([`crate::dynamics::classify`]).
     pub regime: Regime,
     /// 0-1 test K of the section's Y.
     pub k01: f64,
@@ -79,9 +80,11 @@ pub struct Observation {
     /// The lattice test of the spectrum of Y (None when the section repeats and the
     /// test is not needed).
     pub lattice: Option<LatticeTest>,
-    /// Range of Y over the observation, m (for a single run, its uniform samples
-    /// too).
+    /// Lowest Y over the observation, m: over [`SUBSAMPLES`] points per section
+    /// period, the section instants among them (for a single run, its uniform
+    /// samples too).
     pub y_min: f64,
+    /// Highest Y over the observation, m (as `y_min`).
     pub y_max: f64,
     /// Where the rotor went: largest `|q|`, escape radius, longest stretch without
     /// a ball in contact (what an escape is decided by).
@@ -117,6 +120,7 @@ pub fn aligned_start(model: &RotorBearing, t: f64) -> f64 {
 /// What an observation samples from its aligned start.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Window {
+    /// The period of the section.
     pub section: SectionPeriod,
     /// Section instants, the first at the start.
     pub samples: usize,

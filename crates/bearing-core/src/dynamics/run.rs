@@ -15,6 +15,7 @@ use nalgebra::{Matrix2, Vector2};
 /// exponents' tangent system of the run sits too.
 #[derive(Debug, Clone)]
 pub struct Simulation {
+    /// The model being integrated, built from the run's parameter set.
     pub model: RotorBearing,
     solver: Steps<4>,
     seat: Option<Seat>,
@@ -23,7 +24,9 @@ pub struct Simulation {
 /// Uniform samples of a run: `t` in s, `states` `[u, v, u', v']` in m and m/s.
 #[derive(Debug, Clone, Default)]
 pub struct TimeSeries {
+    /// The sample instants, s, evenly spaced.
     pub t: Vec<f64>,
+    /// The state `[u, v, u', v']` at each instant.
     pub states: Vec<[f64; 4]>,
 }
 
@@ -33,6 +36,8 @@ impl TimeSeries {
         self.states.iter().map(|s| s[1]).collect()
     }
 
+    /// Samples per second, Hz, from the first and last instants (0 with fewer than
+    /// two samples).
     pub fn sample_rate(&self) -> f64 {
         if self.t.len() < 2 {
             return 0.0;
@@ -138,14 +143,19 @@ impl Simulation {
         self.seat.as_ref()
     }
 
+    /// Where the integrator stands, s: the end of its last accepted step (at or a
+    /// little beyond the last instant asked for).
     pub fn t(&self) -> f64 {
         self.solver.t()
     }
 
+    /// The state `[u, v, u', v']` at [`Self::t`], m and m/s.
     pub fn state(&self) -> [f64; 4] {
         self.solver.state()
     }
 
+    /// The main trajectory's solver statistics so far (the exponents' tangent
+    /// integration has its own).
     pub fn stats(&self) -> Stats {
         self.solver.stats()
     }
@@ -174,6 +184,15 @@ impl Simulation {
 
     /// Integrate through the instants `times` (increasing, not before the current
     /// time) and hand each with its state to `f`.
+    ///
+    /// # Errors
+    ///
+    /// The first error of [`Self::advance_to`] (an instant before the last step
+    /// included); the instants before it have been handed to `f`.
+    ///
+    /// # Panics
+    ///
+    /// For a run seated in a lane, as [`Self::advance_to`].
     pub fn sample_at(
         &mut self,
         times: impl IntoIterator<Item = f64>,

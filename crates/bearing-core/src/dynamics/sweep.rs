@@ -80,6 +80,7 @@ impl SweepParameter {
         self.param().key
     }
 
+    /// The unit of its values (`rpm`, `µm`), as the parameter table gives it.
     pub fn unit(self) -> &'static str {
         self.param().unit
     }
@@ -126,9 +127,12 @@ impl std::str::FromStr for SweepParameter {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Direction {
+    /// From the lowest value to the highest (the default).
     #[default]
     Up,
+    /// From the highest value to the lowest.
     Down,
+    /// Up, then down: two chains over the same values, to compare.
     Both,
 }
 
@@ -138,17 +142,23 @@ crate::named_enum!(Direction, "direction", { Up => "up", Down => "down", Both =>
 /// (`figures/specs.toml`), with the CLI's defaults: up, the VC section, a fixed load.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SweepSpec {
+    /// The parameter swept.
     pub parameter: SweepParameter,
-    /// First and last value and step, in the parameter's unit.
+    /// The lowest value, in the parameter's unit.
     pub from: f64,
+    /// The highest value, at least `from` ([`SweepSpec::values`] says when it is
+    /// included).
     pub to: f64,
+    /// The spacing of the values, > 0.
     pub step: f64,
+    /// Which way the warm-started chain runs (up by default).
     #[serde(default)]
     pub direction: Direction,
     /// Time dropped at each value before sampling, s.
     pub transient_s: f64,
     /// Poincaré samples per value.
     pub samples: usize,
+    /// The period of the Poincaré section (the VC period by default).
     #[serde(default = "vc_section")]
     pub section: SectionPeriod,
     /// Values per parallel block.
@@ -275,6 +285,17 @@ impl SweepSpec {
     }
 
     /// Check the spec and every value as a parameter set, before any work starts.
+    ///
+    /// # Errors
+    ///
+    /// The first thing refused: the grid ([`SpecError::Bad`] for a `from` or `to`
+    /// that is not finite, or a `step` that is not a finite number > 0 or gives more
+    /// than [`MAX_VALUES`] values; [`SpecError::Descending`] for `to < from`); then
+    /// [`SpecError::Bad`] for a negative or non-finite `transient_s`, `samples`
+    /// outside [`MIN_SAMPLES`] to 1000000, a `block_size` of 0, or
+    /// `load_follows_weight` on a sweep that is not of the mass; then
+    /// [`SpecError::Value`] for the first value at which the parameter set is not
+    /// valid.
     pub fn validate(&self, params: &Params) -> Result<(), SpecError> {
         self.check_grid()?;
         let bad = |name, value: f64, allowed: &str| SpecError::Bad {
@@ -372,6 +393,11 @@ impl SweepSpec {
 
     /// The parameter set at one value of the sweep: the swept field written through
     /// its table entry (typed, no text round trip), validated.
+    ///
+    /// # Errors
+    ///
+    /// [`SpecError::Value`]: the parameter cannot take `value`, or the set with it
+    /// is not valid ([`Params::validate`]).
     pub fn params_at(&self, params: &Params, value: f64) -> Result<Params, SpecError> {
         let err = |error| SpecError::Value {
             value,
@@ -394,7 +420,10 @@ impl SweepSpec {
 /// The result at one value in one direction.
 #[derive(Debug, Clone, Serialize)]
 pub struct PointResult {
+    /// The swept parameter's value, in its unit.
     pub value: f64,
+    /// The direction of the chain it was reached in ([`Direction::Up`] or
+    /// [`Direction::Down`]).
     pub direction: Direction,
     /// The section and what was measured on it.
     pub obs: Observation,
@@ -410,14 +439,19 @@ pub struct PointResult {
 /// provenance JSON) are in `bearing_campaign::report`.
 #[derive(Debug, Clone)]
 pub struct SweepResult {
+    /// The parameter set the sweep was given (each point sets the swept parameter
+    /// to its own value in it).
     pub params: Params,
+    /// The sweep as asked.
     pub spec: SweepSpec,
+    /// One per value and direction, in output order.
     pub points: Vec<PointResult>,
     /// Solver statistics of the observations summed over all values (wall =
     /// summed solver time).
     pub stats: Stats,
     /// Wall time of the whole sweep.
     pub wall: Duration,
+    /// Threads of the rayon pool it ran on.
     pub threads: usize,
 }
 
@@ -427,6 +461,7 @@ pub enum SweepError {
     /// Bad input: a value the parameter set cannot take, or a spec that cannot run.
     #[error(transparent)]
     Spec(#[from] SpecError),
+    /// A run that failed: its integration, or what was measured on it.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
 }
@@ -642,8 +677,12 @@ impl Iterator for Chain<'_> {
 /// order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Block {
+    /// The direction of the chain the block is part of ([`Direction::Up`] or
+    /// [`Direction::Down`]).
     pub direction: Direction,
+    /// The values, in the order they run.
     pub values: Vec<f64>,
+    /// Where the first value starts from.
     pub start: Start,
 }
 

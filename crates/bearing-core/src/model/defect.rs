@@ -94,6 +94,7 @@ pub use crate::config::DefectKind;
 /// A defect as given, in SI; [`DefectModel::new`] validates it against a bearing.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DefectParams {
+    /// Where the spall is: none, the outer race, the inner race or ball 0.
     pub kind: DefectKind,
     /// Spall depth h, m.
     pub depth_m: f64,
@@ -130,23 +131,46 @@ pub const MAX_SLIP_FRACTION: f64 = 0.1;
 /// Why a [`DefectParams`] is refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DefectError {
+    /// A depth, width, position or slip that is NaN or infinite.
     #[error("defect {name} = {value} is not a finite number")]
-    NotFinite { name: &'static str, value: f64 },
+    NotFinite {
+        /// The quantity (`depth`, `width`, `position`, `slip`).
+        name: &'static str,
+        /// Its value, in SI as given ([`DefectParams`]).
+        value: f64,
+    },
+    /// A depth below 0.
     #[error("defect depth {depth_um} µm is negative; allowed: depth ≥ 0")]
-    NegativeDepth { depth_um: f64 },
+    NegativeDepth {
+        /// The depth, µm.
+        depth_um: f64,
+    },
+    /// A width below 0 or wider than the spacing of the balls, 2 pi / N (also for a
+    /// ball spall, whose width is about the ball centre).
     #[error(
         "defect width {width_deg}° is outside 0 ≤ width ≤ {spacing_deg}°, the ball spacing \
          of {n_balls} balls"
     )]
     WidthOutOfRange {
+        /// The width, degrees.
         width_deg: f64,
+        /// The ball spacing 360° / N, degrees.
         spacing_deg: f64,
+        /// N, the bearing's balls.
         n_balls: usize,
     },
+    /// A slip below 0 or above [`MAX_SLIP_FRACTION`].
     #[error("defect slip {slip_percent} % is outside 0 ≤ slip ≤ 10 % of the impact spacing")]
-    SlipOutOfRange { slip_percent: f64 },
+    SlipOutOfRange {
+        /// The slip, per cent of the impact spacing.
+        slip_percent: f64,
+    },
+    /// A position outside 0 to 2 pi.
     #[error("defect position {position_deg}° is outside 0 ≤ position ≤ 360°")]
-    PositionOutOfRange { position_deg: f64 },
+    PositionOutOfRange {
+        /// The position, degrees.
+        position_deg: f64,
+    },
 }
 
 /// A validated defect on a given bearing, with what its deformation drop needs.
@@ -172,7 +196,14 @@ pub struct DefectModel {
 }
 
 impl DefectModel {
-    /// Check `p` against `bearing` (see [`DefectError`]) and derive the geometry.
+    /// Check `p` against `bearing` and derive the geometry.
+    ///
+    /// # Errors
+    ///
+    /// The first check `p` fails, in this order: a quantity that is not finite
+    /// ([`DefectError::NotFinite`]), a negative depth, a width outside 0 to the
+    /// ball spacing, a slip outside 0 to [`MAX_SLIP_FRACTION`], a position outside 0
+    /// to 2 pi (also for the kind `none`).
     pub fn new(p: &DefectParams, bearing: &Bearing) -> Result<DefectModel, DefectError> {
         for (name, value) in [
             ("depth", p.depth_m),
@@ -232,10 +263,12 @@ impl DefectModel {
         Ok(m)
     }
 
+    /// The defect as given.
     pub fn params(&self) -> &DefectParams {
         &self.params
     }
 
+    /// Where the spall is.
     pub fn kind(&self) -> DefectKind {
         self.params.kind
     }

@@ -18,11 +18,17 @@
 /// Bearing geometry and material for eqs. (10)-(12), in SI.
 #[derive(Debug, Clone, Copy)]
 pub struct HertzInput {
+    /// Ball diameter D_b.
     pub ball_diameter_m: f64,
+    /// Pitch diameter D_p.
     pub pitch_diameter_m: f64,
+    /// Young's modulus E of balls and races.
     pub youngs_modulus_pa: f64,
+    /// Poisson's ratio nu of balls and races.
     pub poisson_ratio: f64,
+    /// Inner groove radius over ball diameter, f_i (above 0.5).
     pub inner_groove_curvature: f64,
+    /// Outer groove radius over ball diameter, f_o (above 0.5).
     pub outer_groove_curvature: f64,
 }
 
@@ -42,7 +48,9 @@ pub struct Contact {
 /// The two contacts and their series combination C_b.
 #[derive(Debug, Clone, Copy)]
 pub struct HertzConstant {
+    /// The ball on the inner race.
     pub inner: Contact,
+    /// The ball on the outer race.
     pub outer: Contact,
     /// C_b in N/m^1.5, eq. (10).
     pub c_b: f64,

@@ -88,6 +88,8 @@ impl Bearing {
         (1.0 - dc * dc) / (2.0 * d)
     }
 
+    /// FTF, BPFO, BPFI and BSF of this bearing (its ball count, diameter ratio and
+    /// contact angle) at the shaft frequency `f_r`, Hz.
     pub fn characteristic_frequencies(&self, f_r: f64) -> CharacteristicFrequencies {
         CharacteristicFrequencies::with_contact_angle(
             f_r,

@@ -22,16 +22,27 @@ use std::cell::Cell;
 /// Why models cannot share one group of lanes.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LaneError {
+    /// No models, more models than lanes, or a lane index beyond the lanes.
     #[error("lanes: {models} models for {lanes} lanes; allowed: 1 to {lanes}")]
-    Count { models: usize, lanes: usize },
+    Count {
+        /// The models given (for a lane index, the index + 1).
+        models: usize,
+        /// K, the lanes.
+        lanes: usize,
+    },
+    /// A model that differs from the group's in what lanes share.
     #[error(
         "lanes: lane {lane} has {what} {other}, lane 0 {first}; models that differ in it \
          go in separate groups (lane_groups)"
     )]
     Mismatch {
+        /// The lane of the model.
         lane: usize,
+        /// What differs: `contact model` or `ball count`.
         what: &'static str,
+        /// The group's (lane 0's) value.
         first: String,
+        /// The model's value.
         other: String,
     },
 }
@@ -160,6 +171,12 @@ struct Phases<const K: usize> {
 impl<const K: usize> RotorLanes<K> {
     /// Put `models` (1 to `K` of them, able to share lanes: see [`lane_groups`]) in
     /// lanes `0..models.len()`.
+    ///
+    /// # Errors
+    ///
+    /// [`LaneError::Count`] for no models or more than `K`;
+    /// [`LaneError::Mismatch`] for a model whose contact model or ball count is not
+    /// the first's.
     pub fn new(models: &[&RotorBearing]) -> Result<Self, LaneError> {
         if models.is_empty() || models.len() > K {
             return Err(LaneError::Count {
@@ -214,6 +231,11 @@ impl<const K: usize> RotorLanes<K> {
 
     /// Put `model` in lane `l` in place of what it held (a lane taking its next
     /// unit of work), if it can share the group's lanes.
+    ///
+    /// # Errors
+    ///
+    /// [`LaneError::Count`] for `l >= K`; [`LaneError::Mismatch`] for a model whose
+    /// contact model or ball count is not the group's. The lane is left as it was.
     pub fn replace(&mut self, l: usize, model: &RotorBearing) -> Result<(), LaneError> {
         if l >= K {
             return Err(LaneError::Count {

@@ -47,6 +47,7 @@ pub const STANDARD_GRAVITY: f64 = 9.806_65;
 /// The bearing: geometry and contact constant in SI, and the balls' base angles.
 #[derive(Debug, Clone)]
 pub struct Bearing {
+    /// N, the number of balls.
     pub n_balls: usize,
     /// r_mean = D_p / 2 (eq. 16).
     pub r_mean: f64,
@@ -361,10 +362,16 @@ pub struct BallContact {
 /// The rotor on its bearing: everything eqs. (1)-(23) need, in SI.
 #[derive(Debug, Clone)]
 pub struct RotorBearing {
+    /// The bearing's geometry and contact constant.
     pub bearing: Bearing,
+    /// Which deformation and force direction the balls have (traditional or
+    /// improved, section 2 of the paper).
     pub model: ContactModel,
+    /// Rotor mass m, kg.
     pub mass: f64,
+    /// Support damping c (the same in x and y), N s/m.
     pub damping: f64,
+    /// Support stiffness k (the same in x and y), N/m.
     pub stiffness: f64,
     /// Mass eccentricity e, m.
     pub eccentricity: f64,
@@ -445,6 +452,11 @@ impl RotorBearing {
 
     /// Give the bearing a defect (validated against its geometry); kind `none`
     /// removes it.
+    ///
+    /// # Errors
+    ///
+    /// A defect [`DefectModel::new`] refuses for this bearing ([`DefectError`]);
+    /// the model keeps the defect it had.
     pub fn set_defect(&mut self, p: &DefectParams) -> Result<(), DefectError> {
         let d = DefectModel::new(p, &self.bearing)?;
         self.defect = (d.kind() != DefectKind::None).then_some(d);

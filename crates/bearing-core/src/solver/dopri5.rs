@@ -66,7 +66,9 @@ const FAC_MAX: f64 = 10.0;
 /// Tolerances and limits of a [`Dopri5`] run; validated by [`Dopri5Params::new`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dopri5Params<const N: usize> {
+    /// Relative tolerance of the local error, the same for every component.
     pub rel_tol: f64,
+    /// Absolute tolerance of the local error per component, in its unit.
     pub abs_tol: [f64; N],
     /// Largest step, s (infinite by default).
     pub h_max: f64,
@@ -77,6 +79,13 @@ pub struct Dopri5Params<const N: usize> {
 }
 
 impl<const N: usize> Dopri5Params<N> {
+    /// The tolerances, with no step bound, the first step chosen from the problem
+    /// and 10^8 steps allowed per call.
+    ///
+    /// # Errors
+    ///
+    /// [`SolverError::BadParameter`] for a `rel_tol` or a component of `abs_tol`
+    /// that is not a finite number > 0.
     pub fn new(rel_tol: f64, abs_tol: [f64; N]) -> Result<Self, SolverError> {
         if !(rel_tol.is_finite() && rel_tol > 0.0) {
             return Err(SolverError::BadParameter {
@@ -101,11 +110,14 @@ impl<const N: usize> Dopri5Params<N> {
         })
     }
 
+    /// With the largest step `h_max`, s (not checked: give a number > 0).
     pub fn with_h_max(mut self, h_max: f64) -> Self {
         self.h_max = h_max;
         self
     }
 
+    /// With the first step `h`, s, in place of Hairer's estimate (not checked;
+    /// still bounded by [`Self::h_max`]).
     pub fn with_h_init(mut self, h: f64) -> Self {
         self.h_init = Some(h);
         self
@@ -225,6 +237,7 @@ impl<const N: usize, const K: usize> LaneDopri5<N, K> {
         }
     }
 
+    /// Each lane's time, s: the end of its last accepted step.
     pub fn t(&self) -> &Lanes<K> {
         &self.t
     }
@@ -250,6 +263,7 @@ impl<const N: usize, const K: usize> LaneDopri5<N, K> {
         self.stats[l].wall += wall;
     }
 
+    /// Lane `l`'s tolerances and limits.
     pub fn params(&self, l: usize) -> &Dopri5Params<N> {
         &self.params[l]
     }
@@ -599,10 +613,12 @@ impl<const N: usize> Dopri5<N> {
         }
     }
 
+    /// The time, s: the end of the last accepted step.
     pub fn t(&self) -> f64 {
         self.lane.t[0]
     }
 
+    /// The state at [`Self::t`].
     pub fn y(&self) -> &[f64; N] {
         self.lane
             .y
@@ -622,6 +638,7 @@ impl<const N: usize> Dopri5<N> {
         self.lane.stats[0]
     }
 
+    /// The tolerances and limits.
     pub fn params(&self) -> &Dopri5Params<N> {
         &self.lane.params[0]
     }
@@ -636,6 +653,12 @@ impl<const N: usize> Dopri5<N> {
     /// output (the integrator itself may stand a little beyond `t_target`). Times
     /// must not decrease between calls by more than the last step: a `t_target`
     /// before the last step's start is an error, never a silently wrong state.
+    ///
+    /// # Errors
+    ///
+    /// [`SolverError::BeforeLastStep`] for such a `t_target`; on the way to it,
+    /// [`SolverError::StepTooSmall`] or [`SolverError::NonFinite`] from a step, or
+    /// [`SolverError::TooManySteps`] beyond [`Dopri5Params::max_steps`] steps.
     pub fn advance_to<S: System<N>>(
         &mut self,
         sys: &S,
@@ -665,6 +688,11 @@ impl<const N: usize> Dopri5<N> {
     }
 
     /// Take one accepted step (retrying with smaller steps as the control demands).
+    ///
+    /// # Errors
+    ///
+    /// [`SolverError::StepTooSmall`] when the retries shrink the step to the float
+    /// resolution of `t`, [`SolverError::NonFinite`] when the state blows up.
     pub fn step<S: System<N>>(&mut self, sys: &S) -> Result<(), SolverError> {
         let start = Instant::now();
         let r = self.step_untimed(sys);

@@ -147,7 +147,9 @@ pub trait Lane:
 {
     /// A condition per lane.
     type Mask: Copy;
+    /// `x` in every lane.
     fn splat(x: f64) -> Self;
+    /// The square root per lane (correctly rounded, as `f64::sqrt`).
     fn sqrt(self) -> Self;
     /// `self > 0` per lane (false for NaN).
     fn positive(self) -> Self::Mask;
@@ -155,6 +157,7 @@ pub trait Lane:
     fn negative(self) -> Self::Mask;
     /// `!(self <= 0)` per lane (true for NaN).
     fn not_at_most_zero(self) -> Self::Mask;
+    /// `a && b` per lane.
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// A mask of one condition for every lane.
     fn mask(m: bool) -> Self::Mask;
@@ -171,7 +174,7 @@ pub trait Lane:
     /// `self.hypot(b)` (libm's) lane by lane where `m` holds, `self` elsewhere.
     fn hypot_where(self, b: Self, m: Self::Mask) -> Self;
     /// `(sin, cos)` lane by lane where `m` holds (libm's, as `f64::sin_cos`), the
-    /// value itself elsewhere.
+    /// value itself elsewhere (for one trajectory, `(sin, cos)` whatever `m`).
     fn sin_cos_where(self, m: Self::Mask) -> (Self, Self);
 }
 
@@ -293,6 +296,7 @@ impl<const K: usize> std::ops::Neg for L<K> {
 pub struct Mask<const K: usize>(pub [u64; K]);
 
 impl<const K: usize> Mask<K> {
+    /// The mask of one condition per lane.
     #[inline(always)]
     pub fn from_bools(b: [bool; K]) -> Mask<K> {
         Mask(b.map(|x| u64::from(x).wrapping_neg()))
@@ -304,6 +308,7 @@ impl<const K: usize> Mask<K> {
         self.0[l] != 0
     }
 
+    /// Set lane `l`'s condition to `v`.
     #[inline(always)]
     pub fn set(&mut self, l: usize, v: bool) {
         self.0[l] = u64::from(v).wrapping_neg();

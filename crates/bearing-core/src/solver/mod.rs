@@ -38,8 +38,12 @@ pub trait System<const N: usize> {
 /// What a run cost.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct Stats {
+    /// Steps accepted by the error test.
     pub accepted_steps: u64,
+    /// Steps rejected by the error test (and retried with a smaller step).
     pub rejected_steps: u64,
+    /// Evaluations of the right-hand side, those of rejected steps and of the
+    /// initial-step estimate included.
     pub rhs_evals: u64,
     /// Time spent in the solver, serialised as `wall_s` (seconds).
     #[serde(serialize_with = "as_seconds", rename = "wall_s")]
@@ -79,20 +83,43 @@ impl fmt::Display for Stats {
 /// drives the solver returns such a stop as data.)
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolverError {
+    /// A tolerance that [`Dopri5Params::new`] refuses.
     #[error("solver: {name} = {value} is not allowed; {allowed}")]
     BadParameter {
+        /// The parameter (`rel_tol`, `abs_tol`).
         name: &'static str,
+        /// The value given (for `abs_tol`, the first component refused).
         value: f64,
+        /// What is allowed, in words.
         allowed: &'static str,
     },
+    /// The step control shrank the step to at most 16 machine epsilons of `|t|`,
+    /// where `t + h` barely differs from `t`: a singularity, or a stretch too stiff
+    /// for an explicit method.
     #[error("solver: step size {h:e} s at t = {t} s fell below the floor of the float resolution")]
-    StepTooSmall { t: f64, h: f64 },
+    StepTooSmall {
+        /// Where the integrator stands, s.
+        t: f64,
+        /// The step it would have taken, s.
+        h: f64,
+    },
+    /// More accepted steps in one call of [`Dopri5::advance_to`] (or
+    /// [`LaneDopri5::advance_lanes_to`]) than [`Dopri5Params::max_steps`], the field.
     #[error("solver: more than {0} steps")]
     TooManySteps(u64),
+    /// A step's error estimate and new state are no longer finite numbers: the
+    /// solution blew up. The field is the time the step started from, s.
     #[error("solver: the state is no longer finite at t = {0} s")]
     NonFinite(f64),
+    /// A state asked for before the start of the last accepted step, which dense
+    /// output no longer covers.
     #[error("solver: t = {t} s lies before the last step, which starts at {t_old} s; dense output covers only the last step")]
-    BeforeLastStep { t: f64, t_old: f64 },
+    BeforeLastStep {
+        /// The instant asked for, s.
+        t: f64,
+        /// The start of the last accepted step, s.
+        t_old: f64,
+    },
 }
 
 #[cfg(test)]
