@@ -584,7 +584,12 @@ pub fn summary_markdown(dir: &str, search_json: &str, groups: &str, conflicts: &
     out
 }
 
-/// A number written by the search (full precision) with four significant digits.
+/// A number the search wrote as text (full precision), shortened: in scientific
+/// notation with four significant digits (`1.221e10`) when `|x| >= 1e5` or
+/// `|x| < 1e-2` (0 excepted); otherwise rounded to four decimals and written
+/// without trailing zeros (`0.706`, `3972.8957`); text that is not a number (a
+/// choice such as `radial`) as it is. Not the claims report's `sig`, which keeps
+/// the trailing zeros (`2421.0000`): each committed report has its own form.
 fn short_number(s: &str) -> String {
     match s.parse::<f64>() {
         Ok(x) if x != 0.0 && (x.abs() >= 1e5 || x.abs() < 1e-2) => format!("{x:.3e}"),

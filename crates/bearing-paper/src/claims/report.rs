@@ -415,7 +415,11 @@ pub fn facts_block(sets: &[(&str, &Params)]) -> String {
     s
 }
 
-/// `x` with four significant digits, in plain or scientific notation.
+/// `x` for a table cell: `0` for zero; in scientific notation with four
+/// significant digits (`1.090e6`) when `|x| >= 1e5` or `|x| < 1e-2`; otherwise
+/// with four decimals, trailing zeros kept (`2421.0000`). Not the calibration
+/// report's `short_number`, which drops them (`0.706`): each committed report has
+/// its own form.
 fn sig(x: f64) -> String {
     if x == 0.0 {
         "0".into()
