@@ -29,8 +29,8 @@ use bearing_core::config::{fmt_num, table, ParamError, Params, Value as ParamVal
 use bearing_core::dynamics::classify::Regime;
 use bearing_core::dynamics::poincare::SectionPeriod;
 use bearing_core::dynamics::sweep::{
-    run_chains, ChainJob, Direction, PointResult, Start, SweepError, SweepParameter, SweepSpec,
-    MAX_VALUES, MIN_SAMPLES,
+    grid_len, run_chains, ChainJob, Direction, PointResult, Start, SweepError, SweepParameter,
+    SweepSpec, MAX_VALUES, MIN_SAMPLES,
 };
 use bearing_core::naming::{Fields, Naming};
 use bearing_core::solver::Stats;
@@ -205,7 +205,7 @@ impl Axis {
         if !(step.is_finite() && step > 0.0) {
             return Err(bad(flag("step"), step, "must be a finite number > 0"));
         }
-        if (to - from) / step > MAX_VALUES as f64 {
+        if grid_len(from, to, step) > MAX_VALUES as f64 {
             return Err(bad(
                 flag("step"),
                 step,

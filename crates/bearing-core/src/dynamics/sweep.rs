@@ -258,6 +258,13 @@ pub const MIN_SAMPLES: usize = 16;
 /// Most values one sweep may have (a guard against a mistyped step).
 pub const MAX_VALUES: usize = 100_000;
 
+/// How many values `from + i step` lie in `from..=to` (`to` counted within a
+/// billionth of a step, as [`SweepSpec::values`] counts it), as a float so that a
+/// mistyped step cannot overflow it.
+pub fn grid_len(from: f64, to: f64, step: f64) -> f64 {
+    ((to - from) / step + 1e-9).floor() + 1.0
+}
+
 impl SweepSpec {
     /// The values of the sweep, in increasing order: `from + i step` up to `to`,
     /// never past it. `to` itself is included when it lies within a billionth of a
@@ -266,7 +273,7 @@ impl SweepSpec {
     /// 0.1-steps print as 0.3, not 0.30000000000000004, in the output and in the
     /// parameter set, and clamped to `to` against that rounding.
     pub fn values(&self) -> Vec<f64> {
-        let n = ((self.to - self.from) / self.step + 1e-9).floor() as usize + 1;
+        let n = grid_len(self.from, self.to, self.step) as usize;
         (0..n)
             .map(|i| (((self.from + i as f64 * self.step) * 1e12).round() / 1e12).min(self.to))
             .collect()
@@ -381,7 +388,7 @@ impl SweepSpec {
         if !(self.step.is_finite() && self.step > 0.0) {
             return Err(bad("step", self.step, "must be a finite number > 0".into()));
         }
-        if (self.to - self.from) / self.step > MAX_VALUES as f64 {
+        if grid_len(self.from, self.to, self.step) > MAX_VALUES as f64 {
             return Err(bad(
                 "step",
                 self.step,
@@ -921,6 +928,25 @@ mod tests {
             block_size,
             load_follows_weight: false,
         }
+    }
+
+    #[test]
+    fn a_sweep_of_max_values_values_is_allowed_and_one_more_is_refused() {
+        // Reference: the values themselves. 0..=99 999 rpm by 1 is MAX_VALUES values;
+        // 0..=100 000 is one more. And 0..=0.3 by 0.1 counts its end (4 values).
+        let params = Params::paper().set("speed_rpm", "1000").unwrap();
+        let at = |to: f64, step: f64| SweepSpec {
+            step,
+            ..speeds(0.0, to, 8, Direction::Up)
+        };
+        let most = at((MAX_VALUES - 1) as f64, 1.0);
+        assert_eq!(most.values().len(), MAX_VALUES);
+        assert!(most.validate(&params).is_ok());
+        let over = at(MAX_VALUES as f64, 1.0);
+        assert_eq!(over.values().len(), MAX_VALUES + 1);
+        let err = over.validate(&params).unwrap_err().to_string();
+        assert!(err.contains("more than 100000 values"), "{err}");
+        assert_eq!(grid_len(0.0, 0.3, 0.1), 4.0);
     }
 
     #[test]
