@@ -11,11 +11,14 @@
 //! and [`now`] runs the function to its end) or sits in a lane (`Steps::Seated`):
 //! `advance` posts its target to the lane's track and waits. The executor
 //! (`run_in_lanes`, under [`super::sweep::run_chains`]) polls each lane's chain
-//! until it waits, then lets the track more lanes wait on (the main trajectory's or
-//! the tangent system's) take attempted steps with all its waiting lanes at once
-//! until one of them is answered, hands each lane that reached its target its
-//! state, and polls that lane again. Nothing but the steps is shared: each lane's driver computes what the
-//! one-trajectory code computes, in the same order, and each attempt is lane by
+//! until it waits, then lets one track (the main trajectory's or the tangent
+//! system's) take attempted steps with all its waiting lanes at once until one of
+//! them is answered, hands each lane that reached its target its state, and polls
+//! that lane again. It keeps to one track until no lane waits on it, then turns to
+//! the other, so that the lanes go through each together (stepping whichever track
+//! more lanes waited on left them half and half, each attempt half full). Nothing
+//! but the steps is shared: each lane's driver computes what the one-trajectory
+//! code computes, in the same order, and each attempt is lane by
 //! lane the one-trajectory attempt (the kernel's guarantee), so a chain gives the
 //! same bits in any lane, beside any other chains, on any thread.
 //!
@@ -488,6 +491,7 @@ fn in_lanes<'a, const K: usize, T: Send>(
         let waits = |l: usize| lock(&main).waiting(l) || lock(&tangent).waiting(l);
         let mut lanes: Vec<Option<(usize, Driver<'a, T>)>> = (0..K).map(|_| None).collect();
         let mut cx = Context::from_waker(Waker::noop());
+        let mut on_main = true;
         loop {
             let mut live = false;
             for (l, slot) in lanes.iter_mut().enumerate() {
@@ -522,9 +526,15 @@ fn in_lanes<'a, const K: usize, T: Send>(
             if !live {
                 break;
             }
-            // Step the track more lanes wait on: the others wait until theirs is the
-            // fuller, so that an attempt's vector holds as many lanes as it can.
-            if lock(&main).waiting_lanes() >= lock(&tangent).waiting_lanes() {
+            // Step one track until no lane waits on it, then the other: a lane done
+            // with this track waits for the other until the rest are done with
+            // this one too, so that the lanes go through both together and an
+            // attempt's vector holds as many of them as it can.
+            let (m, t) = (lock(&main).waiting_lanes(), lock(&tangent).waiting_lanes());
+            if (on_main && m == 0) || (!on_main && t == 0) {
+                on_main = !on_main;
+            }
+            if on_main {
                 lock(&main).step();
             } else {
                 lock(&tangent).step();
