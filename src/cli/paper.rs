@@ -143,7 +143,10 @@ pub fn calibrate_setup(
         .profile
         .parse()
         .map_err(|e: bearing_core::naming::UnknownName| BadInput(e.to_string()))?;
-    let method: Method = a.method.parse().map_err(BadInput)?;
+    let method = a
+        .method
+        .parse::<Method>()
+        .map_err(|e| BadInput(e.to_string()))?;
     let set = ClaimSet::embedded().select(&a.only)?;
     let space = Space::parse(&a.free, &a.readings, &params, &set)?;
     if a.budget == 0 {

@@ -53,29 +53,15 @@ impl Method {
         Method::Pso,
         Method::NelderMead,
     ];
-
-    /// The method's name on the command line and in `search.json`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Cmaes => "cmaes",
-            Method::Sobol => "sobol",
-            Method::Pso => "pso",
-            Method::NelderMead => "nelder-mead",
-        }
-    }
 }
 
-impl std::str::FromStr for Method {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                format!("method `{s}` is not known: allowed are cmaes, sobol, pso, nelder-mead")
-            })
-    }
-}
+// The names on the command line and in `search.json`.
+bearing_core::named_enum!(Method, "method", {
+    Cmaes => "cmaes",
+    Sobol => "sobol",
+    Pso => "pso",
+    NelderMead => "nelder-mead",
+});
 
 /// Point `i` of the scrambled Sobol sequence in `dims` dimensions.
 pub(crate) fn sobol_point(i: usize, dims: usize, seed: u32) -> Vec<f64> {
