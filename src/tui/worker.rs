@@ -20,6 +20,7 @@ use bearing_core::dynamics::steady::SteadySpec;
 use bearing_core::dynamics::sweep::{self, Chain, Direction, Start, SweepParameter, SweepSpec};
 use bearing_core::dynamics::Outcome;
 use bearing_core::model::RotorBearing;
+use bearing_core::model::State;
 use bearing_core::signal::envelope::BandChoice;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
@@ -93,7 +94,7 @@ pub fn strip_spec(top_rpm: f64) -> SweepSpec {
 pub struct StripValue {
     pub y_um: Vec<f64>,
     pub regime: Regime,
-    pub handover: [f64; 4],
+    pub handover: State,
 }
 
 /// The strip's speeds up to `top_rpm`.
@@ -109,7 +110,7 @@ pub struct StripJob {
     pub speeds_rpm: Vec<f64>,
     pub start: usize,
     /// The hand-over state of speed `start - 1`, when that one is done.
-    pub warm: Option<[f64; 4]>,
+    pub warm: Option<State>,
 }
 
 #[derive(Debug, Clone)]

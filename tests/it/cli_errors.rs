@@ -646,7 +646,12 @@ fn unbounded_work_is_refused_at_once() {
     let speeds = ["speed", "--from", "0", "--to", "100000"];
     for (args, needle) in [
         (
-            [&speeds[..], &["--step", "1", "--samples", "1000000"]].concat(),
+            // 0..=99 999 by 1: the most values a sweep may have (100 000).
+            [
+                &speeds[..4],
+                &["99999", "--step", "1", "--samples", "1000000"],
+            ]
+            .concat(),
             "beyond the budget of 1e8",
         ),
         (

@@ -52,7 +52,7 @@ use crate::dynamics::lanes::{now, Steps};
 use crate::dynamics::lyapunov::rotor_scale;
 use crate::dynamics::run::{solver_params, Simulation};
 use crate::dynamics::AnalysisError;
-use crate::model::RotorBearing;
+use crate::model::{RotorBearing, State};
 use crate::solver::{Dopri5, Dopri5Params, Stats, System};
 
 /// Batches the error bar of `lambda_1` is estimated from (see the module docs): ten,
@@ -359,7 +359,7 @@ impl RotorExponents {
         sim: &Simulation,
         params: &Params,
         t: f64,
-        main_state: &[f64; 4],
+        main_state: &State,
     ) -> Result<Self, AnalysisError> {
         let model = sim.model.clone();
         let sp = solver_params(&model, params);

@@ -28,7 +28,7 @@
 //! group's lanes (another contact model or ball count than the first one seated)
 //! runs on its own integrator in its lane's driver, with the same bits.
 
-use crate::model::{RotorBearing, RotorLanes, RotorTangentLanes};
+use crate::model::{RotorBearing, RotorLanes, RotorTangentLanes, State};
 use crate::solver::lanes::LaneSystem;
 use crate::solver::{Attempt, Dopri5, Dopri5Params, LaneDopri5, SolverError, Stats, System};
 use rayon::prelude::*;
@@ -294,7 +294,7 @@ impl Seat {
         model: &RotorBearing,
         p: Dopri5Params<4>,
         t0: f64,
-        y0: [f64; 4],
+        y0: State,
     ) -> Steps<4> {
         seated(&self.main, self.lane, model, model, p, t0, y0)
     }

@@ -252,7 +252,7 @@ impl LyapunovTracker<RotorBearing, 4> {
         sim: &Simulation,
         params: &Params,
         t: f64,
-        main_state: &[f64; 4],
+        main_state: &crate::model::State,
         d0: f64,
     ) -> Result<Self, AnalysisError> {
         let model = sim.model.clone();

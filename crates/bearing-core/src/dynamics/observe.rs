@@ -40,7 +40,7 @@ use crate::dynamics::lattice::{lattice_test, LatticeTest};
 use crate::dynamics::lyapunov::{rotor_scale, warmup_for, ROTOR_D0};
 use crate::dynamics::poincare::{forcing_subsection, SectionPeriod, Strobe};
 use crate::dynamics::run::{Simulation, TimeSeries};
-use crate::model::RotorBearing;
+use crate::model::{RotorBearing, State};
 use crate::signal::spectrum::amplitude_spectrum;
 use crate::signal::zero_one::zero_one_test;
 use crate::solver::Stats;
@@ -60,7 +60,7 @@ pub const PROGRESS_INTERVAL_S: f64 = 0.5;
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Observation {
     /// States `[u, v, u', v']` at the section instants `t_0 + k T`.
-    pub section: Vec<[f64; 4]>,
+    pub section: Vec<State>,
     /// `T`, s.
     pub section_period_s: f64,
     /// `t_0`, s.
@@ -176,7 +176,7 @@ pub(crate) async fn observe_seated(
 pub fn observe_from(
     sim: &mut Simulation,
     params: &Params,
-    start: (f64, [f64; 4]),
+    start: (f64, State),
     window: &Window,
     progress: &dyn Fn(f64) -> bool,
 ) -> Result<Outcome<(Observation, TimeSeries)>, AnalysisError> {
@@ -187,7 +187,7 @@ pub fn observe_from(
 async fn observe_from_seated(
     sim: &mut Simulation,
     params: &Params,
-    (t0, y0): (f64, [f64; 4]),
+    (t0, y0): (f64, State),
     window: &Window,
     progress: &dyn Fn(f64) -> bool,
 ) -> Result<Outcome<(Observation, TimeSeries)>, AnalysisError> {
@@ -229,7 +229,7 @@ pub(crate) async fn advance_checked(
     sim: &mut Simulation,
     t: f64,
     progress: &dyn Fn(f64) -> bool,
-) -> Result<Outcome<[f64; 4]>, AnalysisError> {
+) -> Result<Outcome<State>, AnalysisError> {
     while sim.t() + PROGRESS_INTERVAL_S < t {
         let next = sim.t() + PROGRESS_INTERVAL_S;
         sim.advance(next).await?;
@@ -275,7 +275,7 @@ fn schedule(strobe: &Strobe, uniform: Option<(f64, usize)>) -> Vec<(f64, Sample)
 struct Recorder {
     t0: f64,
     tracker: RotorExponents,
-    section: Vec<[f64; 4]>,
+    section: Vec<State>,
     /// Y at the section instants and their sub-samples, in time order.
     y_samples: Vec<f64>,
     y_min: f64,
@@ -290,7 +290,7 @@ struct Path {
     /// Largest |q|, m.
     q_max: f64,
     /// Largest |y_i| of every state component, SI.
-    state_max: [f64; 4],
+    state_max: State,
     /// The first and the last instant with a ball in contact, s.
     contact: Option<(f64, f64)>,
     /// Longest stretch between two instants in contact, s.
@@ -310,7 +310,7 @@ impl Path {
         }
     }
 
-    fn visit(&mut self, model: &RotorBearing, t: f64, y: &[f64; 4]) {
+    fn visit(&mut self, model: &RotorBearing, t: f64, y: &State) {
         // NaN would be lost by max: keep it, the classifier treats it as escape.
         let q = y[0].hypot(y[1]);
         self.q_max = if q.is_nan() { q } else { self.q_max.max(q) };
@@ -378,7 +378,7 @@ impl Recorder {
         model: &RotorBearing,
         kind: Sample,
         t: f64,
-        y: &[f64; 4],
+        y: &State,
     ) -> Result<(), AnalysisError> {
         match kind {
             Sample::Section => {
@@ -486,7 +486,7 @@ mod tests {
     use crate::dynamics::poincare::section;
 
     /// The paper's set at `rpm`, run from rest for 0.2 s to an aligned start.
-    fn settled(rpm: &str) -> (Params, Simulation, f64, [f64; 4]) {
+    fn settled(rpm: &str) -> (Params, Simulation, f64, State) {
         let params = Params::paper().set("speed_rpm", rpm).unwrap();
         let mut sim = Simulation::new(&params);
         let t0 = aligned_start(&sim.model, 0.2);

@@ -23,7 +23,7 @@
 
 use crate::dynamics::run::Simulation;
 use crate::dynamics::AnalysisError;
-use crate::model::RotorBearing;
+use crate::model::{RotorBearing, State};
 
 /// Largest denominator tried by [`rational_bn`].
 pub(crate) const MAX_BN_DENOMINATOR: u32 = 64;
@@ -189,7 +189,7 @@ pub fn section(
     t0: f64,
     period: f64,
     n: usize,
-) -> Result<Vec<[f64; 4]>, AnalysisError> {
+) -> Result<Vec<State>, AnalysisError> {
     let strobe = Strobe::new(t0, period, n)?;
     let mut out = Vec::with_capacity(n);
     sim.sample_at(strobe.instants(), |_, y| out.push(*y))?;

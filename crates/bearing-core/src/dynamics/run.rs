@@ -6,7 +6,7 @@
 
 use crate::config::Params;
 use crate::dynamics::lanes::{now, Seat, Steps};
-use crate::model::RotorBearing;
+use crate::model::{RotorBearing, State};
 use crate::solver::{Dopri5, Dopri5Params, SolverError, Stats};
 use nalgebra::{Matrix2, Vector2};
 
@@ -27,7 +27,7 @@ pub struct TimeSeries {
     /// The sample instants, s, evenly spaced.
     pub t: Vec<f64>,
     /// The state `[u, v, u', v']` at each instant.
-    pub states: Vec<[f64; 4]>,
+    pub states: Vec<State>,
 }
 
 impl TimeSeries {
@@ -114,17 +114,12 @@ impl Simulation {
     }
 
     /// Start from a given state (a warm start from another run's end).
-    pub fn from_state(params: &Params, t0: f64, y0: [f64; 4]) -> Simulation {
+    pub fn from_state(params: &Params, t0: f64, y0: State) -> Simulation {
         Simulation::seated(params, t0, y0, None)
     }
 
     /// [`Self::from_state`] in the lane `seat` if there is one.
-    pub(crate) fn seated(
-        params: &Params,
-        t0: f64,
-        y0: [f64; 4],
-        seat: Option<&Seat>,
-    ) -> Simulation {
+    pub(crate) fn seated(params: &Params, t0: f64, y0: State, seat: Option<&Seat>) -> Simulation {
         let model = RotorBearing::from_params(params);
         let sp = solver_params(&model, params);
         let solver = match seat {
@@ -150,7 +145,7 @@ impl Simulation {
     }
 
     /// The state `[u, v, u', v']` at [`Self::t`], m and m/s.
-    pub fn state(&self) -> [f64; 4] {
+    pub fn state(&self) -> State {
         self.solver.state()
     }
 
@@ -169,7 +164,7 @@ impl Simulation {
     /// # Panics
     ///
     /// For a run seated in a lane, which its executor drives.
-    pub fn advance_to(&mut self, t_end: f64) -> Result<[f64; 4], SolverError> {
+    pub fn advance_to(&mut self, t_end: f64) -> Result<State, SolverError> {
         now(self.advance(t_end))
     }
 
@@ -178,7 +173,7 @@ impl Simulation {
     /// # Errors
     ///
     /// As [`Self::advance_to`].
-    pub(crate) async fn advance(&mut self, t_end: f64) -> Result<[f64; 4], SolverError> {
+    pub(crate) async fn advance(&mut self, t_end: f64) -> Result<State, SolverError> {
         self.solver.advance(&self.model, t_end).await
     }
 
@@ -196,7 +191,7 @@ impl Simulation {
     pub fn sample_at(
         &mut self,
         times: impl IntoIterator<Item = f64>,
-        mut f: impl FnMut(f64, &[f64; 4]),
+        mut f: impl FnMut(f64, &State),
     ) -> Result<(), SolverError> {
         for t in times {
             let y = self.advance_to(t)?;

@@ -30,7 +30,7 @@ use crate::dynamics::observe::{aligned_start, observe_seated, Observation};
 use crate::dynamics::poincare::SectionPeriod;
 use crate::dynamics::run::{static_equilibrium, Simulation};
 use crate::dynamics::AnalysisError;
-use crate::model::RotorBearing;
+use crate::model::{RotorBearing, State};
 use crate::naming::{Fields, Naming};
 use crate::solver::{SolverError, Stats};
 use serde::{Deserialize, Serialize};
@@ -438,7 +438,7 @@ pub struct PointResult {
     /// forcing period after the observation (t = 0 of the next value). A chain
     /// resumed from here ([`Start::Warm`]) goes on as if it had never stopped.
     #[serde(skip)]
-    pub handover: [f64; 4],
+    pub handover: State,
 }
 
 /// A finished sweep: the points in output order (up then down, each in its own
@@ -501,7 +501,7 @@ pub fn sweep_point(
     spec: &SweepSpec,
     value: f64,
     direction: Direction,
-    start: [f64; 4],
+    start: State,
 ) -> Result<PointResult, SweepError> {
     now(point_seated(params, spec, value, direction, start, None))
 }
@@ -512,7 +512,7 @@ async fn point_seated(
     spec: &SweepSpec,
     value: f64,
     direction: Direction,
-    start: [f64; 4],
+    start: State,
     seat: Option<&Seat>,
 ) -> Result<PointResult, SweepError> {
     let p = spec.params_at(params, value)?;
@@ -528,7 +528,7 @@ async fn point_seated(
 }
 
 /// Run on to the next whole forcing period and return the state there.
-async fn hand_over(sim: &mut Simulation) -> Result<[f64; 4], SolverError> {
+async fn hand_over(sim: &mut Simulation) -> Result<State, SolverError> {
     let t = aligned_start(&sim.model, sim.t());
     sim.advance(t).await
 }
@@ -538,7 +538,7 @@ async fn hand_over(sim: &mut Simulation) -> Result<[f64; 4], SolverError> {
 /// # Errors
 ///
 /// A value the spec refuses.
-pub fn cold_start(params: &Params, spec: &SweepSpec, value: f64) -> Result<[f64; 4], SweepError> {
+pub fn cold_start(params: &Params, spec: &SweepSpec, value: f64) -> Result<State, SweepError> {
     let p = spec.params_at(params, value)?;
     let q = static_equilibrium(&RotorBearing::from_params(&p), 0.0);
     Ok([q[0], q[1], 0.0, 0.0])
@@ -558,7 +558,7 @@ pub enum Start {
     },
     /// A hand-over state ([`PointResult::handover`]): the chain goes on from an
     /// earlier point.
-    Warm([f64; 4]),
+    Warm(State),
 }
 
 impl Start {
@@ -569,7 +569,7 @@ impl Start {
         spec: &SweepSpec,
         value: f64,
         seat: Option<&Seat>,
-    ) -> Result<[f64; 4], SweepError> {
+    ) -> Result<State, SweepError> {
         match self {
             Start::Cold => cold_start(params, spec, value),
             Start::LeadIn { before } => {

@@ -4,7 +4,7 @@
 use crate::dynamics::exponents::{ExponentTracker, Exponents, Linearised};
 use crate::dynamics::lyapunov::{rotor_scale, LyapunovTracker};
 use crate::dynamics::poincare::SectionPeriod;
-use crate::model::RotorBearing;
+use crate::model::{RotorBearing, State};
 use crate::solver::{Dopri5, Dopri5Params, Stats, System};
 
 /// `n` iterates of the logistic map x -> r x (1 - x) from `x0`, after `skip`
@@ -122,7 +122,7 @@ pub struct Floquet {
 /// response at an aligned instant): the variational equations above over one
 /// forcing period at tight tolerances (rel 1e-11), independent of any tracker: no
 /// second trajectory, no renormalisation.
-pub(crate) fn rotor_floquet(m: &RotorBearing, t0: f64, y0: [f64; 4]) -> Floquet {
+pub(crate) fn rotor_floquet(m: &RotorBearing, t0: f64, y0: State) -> Floquet {
     let t_f = SectionPeriod::Forcing.seconds(m);
     let sc = rotor_scale(m);
     let mut abs = [0.0; 20];

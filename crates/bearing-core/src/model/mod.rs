@@ -39,6 +39,10 @@ use crate::solver::System;
 pub use defect::{DefectError, DefectKind, DefectModel, DefectParams};
 pub use kinematics::CharacteristicFrequencies;
 pub use lanes::{lane_groups, LaneError, RotorLanes, RotorTangentLanes};
+
+/// The rotor's state `[u, v, u', v']`: the inner-ring centre's displacement from
+/// the outer ring's, m, and its velocity, m/s.
+pub type State = [f64; 4];
 use std::f64::consts::PI;
 
 /// Standard gravity, for the rotor's weight.
@@ -580,7 +584,7 @@ impl RotorBearing {
 
     /// The equations of motion and their Jacobian at `(t, y)` in one pass over the
     /// balls: `dy` as [`System::rhs`] writes it, and [`Self::jacobian`].
-    pub fn rhs_and_jacobian(&self, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) -> [[f64; 4]; 4] {
+    pub fn rhs_and_jacobian(&self, t: f64, y: &State, dy: &mut [f64; 4]) -> [[f64; 4]; 4] {
         let (fb, kb) = self.force_and_stiffness(t, [y[0], y[1]]);
         let fe = self.external_force(t);
         *dy = motion(fb, fe, *y, self.damping, self.stiffness, 1.0 / self.mass);
@@ -590,7 +594,7 @@ impl RotorBearing {
     /// The Jacobian `d(dy/dt)/dy` of the equations of motion at `(t, y)`, row-major
     /// over `[u, v, u', v']`: the bearing's stiffness ([`Self::bearing_stiffness`])
     /// less the support's, over the mass, and the damping.
-    pub fn jacobian(&self, t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
+    pub fn jacobian(&self, t: f64, y: &State) -> [[f64; 4]; 4] {
         self.jacobian_from(self.bearing_stiffness(t, [y[0], y[1]]))
     }
 
@@ -709,7 +713,7 @@ impl RotorBearing {
     /// The rotor's acceleration `(u'', v'')` in state `y = [u, v, u', v']` at time
     /// `t`, m/s^2: what an accelerometer on the rotor reads, straight from the
     /// equations of motion.
-    pub fn acceleration(&self, t: f64, y: &[f64; 4]) -> [f64; 2] {
+    pub fn acceleration(&self, t: f64, y: &State) -> [f64; 2] {
         let mut dy = [0.0; 4];
         self.rhs(t, y, &mut dy);
         [dy[2], dy[3]]
@@ -719,7 +723,7 @@ impl RotorBearing {
 /// The equations of motion (eqs. 1-2), state `[u, v, u', v']`.
 impl System<4> for RotorBearing {
     #[inline(always)]
-    fn rhs(&self, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
+    fn rhs(&self, t: f64, y: &State, dy: &mut [f64; 4]) {
         let (x, z) = self.bearing_force_xy(t, [y[0], y[1]]);
         let fb = [x, z];
         let fe = self.external_force(t);
