@@ -86,15 +86,19 @@ def test_the_gil_is_released_while_a_sweep_runs():
     done = threading.Event()
 
     def work():
-        b.sweep(b.Params.paper(), "speed", 1000, 2000, 250, transient_s=0.1, samples=50)
+        b.sweep(b.Params.paper(), "speed", 1000, 2000, 250, transient_s=0.1, samples=200)
         done.set()
 
     t = threading.Thread(target=work)
+    started = time.monotonic()
     t.start()
     ticks = 0
     while not done.is_set():
         ticks += 1
         time.sleep(0.001)
     t.join()
-    # Holding the GIL the run would leave this thread no tick until it ended.
-    assert ticks > 50, ticks
+    elapsed_ms = 1000.0 * (time.monotonic() - started)
+    # Holding the GIL the run would leave this thread a tick or two until it ended,
+    # however long it took; released, the thread ticks about once a millisecond (a
+    # tenth of that on a loaded machine still passes).
+    assert ticks >= 20 and ticks >= 0.1 * elapsed_ms, (ticks, elapsed_ms)
