@@ -3,8 +3,9 @@
 //!
 //! 1. The 121 × 61 map (50 rpm × 1 µm over 0-6000 rpm × 0-60 µm) at the quick
 //!    profile (the figures' quick maps: 0.1 s transient, 20 samples per cell), in
-//!    process on all cores: goal ≤ 90 s wall on 2 cores. Prints the wall and CPU time
-//!    and the CPU time per cell.
+//!    process on all cores: goal ≤ 90 s wall on 2 cores (issue 11), ≤ 25 s at the
+//!    default lanes (issue 20). Prints the wall and CPU time and the CPU time per
+//!    cell.
 //! 2. Shards through the binary, as a job array runs them: a 121 × 13 map (0-60 µm by
 //!    5 µm) at the same profile run whole on one thread, then as N = 1, 2, 4 shards
 //!    started together (one thread each) and merged. Prints each campaign's wall
@@ -20,8 +21,8 @@
 //! 0. First, the lanes (issue 20): a 23 × 9 map at 1, 2, 4 and 8 lanes,
 //!    `MAP_BENCH_RUNS` runs each (default 5), min/median/max wall and CPU time, and
 //!    each lane count's CPU speed-up over one lane's; every CSV must be the first's.
-//!    Part 1 runs at 1 lane and at the default lanes. `MAP_BENCH_LANES_ONLY=1`
-//!    stops after part 0.
+//!    Part 1 runs at 1 lane and at the default lanes, alternating, `MAP_BENCH_RUNS`
+//!    runs each. `MAP_BENCH_LANES_ONLY=1` stops after part 0.
 
 use bearing_campaign::map::{run_map, Axis, MapSpec};
 use bearing_core::config::Params;
@@ -47,26 +48,45 @@ fn speed_gap_map(speed: (f64, f64, f64), gap: (f64, f64, f64)) -> MapSpec {
     }
 }
 
-fn big_map() {
+/// Min, median and max.
+fn spread(v: &mut [f64]) -> (f64, f64, f64) {
+    v.sort_by(f64::total_cmp);
+    (v[0], v[v.len() / 2], v[v.len() - 1])
+}
+
+/// The 121 x 61 map at 1 lane and at the default lanes, `runs` runs each,
+/// alternating: min, median and max wall and CPU time. Every CSV must be the first's.
+fn big_map(runs: usize) {
     let spec = speed_gap_map((0.0, 6000.0, 50.0), (0.0, 60.0, 1.0));
     let mut csv = None;
-    for lanes in [1, default_lanes()] {
-        let (t, (c, _)) = (Instant::now(), bearing_bench::cpu_s());
-        let m = run_map(&Params::paper(), &spec, lanes, &|_, _| {}).unwrap();
-        let (wall, cpu) = (t.elapsed().as_secs_f64(), bearing_bench::cpu_s().0 - c);
-        let cells = spec.cells();
-        assert_eq!(m.rows.iter().map(|r| r.cells.len()).sum::<usize>(), cells);
+    let counts = [1, default_lanes()];
+    let (mut walls, mut cpus) = ([vec![], vec![]], [vec![], vec![]]);
+    for _ in 0..runs {
+        for (k, &lanes) in counts.iter().enumerate() {
+            let (t, (c, _)) = (Instant::now(), bearing_bench::cpu_s());
+            let m = run_map(&Params::paper(), &spec, lanes, &|_, _| {}).unwrap();
+            walls[k].push(t.elapsed().as_secs_f64());
+            cpus[k].push(bearing_bench::cpu_s().0 - c);
+            assert_eq!(
+                m.rows.iter().map(|r| r.cells.len()).sum::<usize>(),
+                spec.cells()
+            );
+            let this = m.csv();
+            assert!(
+                csv.get_or_insert_with(|| this.clone()) == &this,
+                "lanes change the map's bytes"
+            );
+        }
+    }
+    for (k, lanes) in counts.into_iter().enumerate() {
+        let ((w0, w, w1), (c0, c, c1)) = (spread(&mut walls[k]), spread(&mut cpus[k]));
         println!(
-            "map 121 x 61, quick profile, {lanes} lanes: {cells} cells, wall {wall:.1} s \
-             (goal <= 25 s at the default lanes on 2 cores), CPU {cpu:.1} s, {:.2} ms CPU per \
-             cell, {} threads",
-            1e3 * cpu / cells as f64,
-            rayon::current_num_threads()
-        );
-        let this = m.csv();
-        assert!(
-            csv.get_or_insert_with(|| this.clone()) == &this,
-            "lanes change the map's bytes"
+            "map 121 x 61, quick profile, {lanes} lanes, {runs} runs, {} threads: {} cells, \
+             wall {w0:.1} / {w:.1} / {w1:.1} s (goal <= 25 s at the default lanes on 2 cores), \
+             CPU {c0:.1} / {c:.1} / {c1:.1} s (min / median / max), {:.2} ms CPU per cell",
+            rayon::current_num_threads(),
+            spec.cells(),
+            1e3 * c / spec.cells() as f64,
         );
     }
 }
@@ -92,10 +112,6 @@ fn lanes_map(runs: usize) {
                 "{lanes} lanes change the map's bytes"
             );
         }
-        let spread = |v: &mut Vec<f64>| {
-            v.sort_by(f64::total_cmp);
-            (v[0], v[v.len() / 2], v[v.len() - 1])
-        };
         let ((w0, w, w1), (c0, c, c1)) = (spread(&mut walls), spread(&mut cpus));
         let base = *one_lane.get_or_insert(c);
         println!(
@@ -210,7 +226,7 @@ fn main() {
         return;
     }
     if std::env::var_os("MAP_BENCH_SKIP_BIG").is_none() {
-        big_map();
+        big_map(runs);
     }
     let dir = std::env::temp_dir().join(format!("bd-map-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
