@@ -657,8 +657,10 @@ impl RotorBearing {
                 };
                 let rb = self.bearing.r_ball;
                 let (ct, st) = (theta_tilde.cos(), theta_tilde.sin());
+                // The magnitude as the force sum computes it (`bearing_force`), so that
+                // the balls' forces add up to the bearing's to the bit.
                 let mag = if delta > 0.0 {
-                    self.bearing.c_b * delta.powf(1.5)
+                    self.bearing.c_b * delta * delta.sqrt()
                 } else {
                     0.0
                 };
@@ -879,6 +881,34 @@ mod tests {
                     .filter(|b| b.deformation >= 0.0)
                     .count();
                 assert_eq!(m.balls_in_contact(t, q), by_geometry, "{kind:?} {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_balls_forces_add_up_to_the_bearing_force_to_the_bit() {
+        // Reference: the force sum of the equations of motion. Summed in ball order
+        // from zero, each ball's force of `ball_contacts` (what the schematic figures
+        // draw) gives `bearing_force` exactly, in both models, across the gap and
+        // well beyond it; a magnitude computed otherwise (`powf(1.5)`) differs in
+        // the last bits of some states.
+        for kind in [ContactModel::Traditional, ContactModel::Improved] {
+            let m = model(kind);
+            let c = m.bearing.gap;
+            for k in 0..400 {
+                let (t, a) = (1e-3 * f64::from(k), 0.37 * f64::from(k));
+                let r = c * (0.3 + 0.01 * f64::from(k));
+                let q = [r * a.cos(), r * a.sin()];
+                let sum = m
+                    .ball_contacts(t, q)
+                    .iter()
+                    .fold([0.0, 0.0], |f, b| [f[0] + b.force[0], f[1] + b.force[1]]);
+                let want = m.bearing_force(t, q);
+                assert_eq!(
+                    sum.map(f64::to_bits),
+                    want.map(f64::to_bits),
+                    "{kind:?} {k}: {sum:?} against {want:?}"
+                );
             }
         }
     }
