@@ -160,7 +160,10 @@ pub enum DefectError {
         n_balls: usize,
     },
     /// A slip below 0 or above [`MAX_SLIP_FRACTION`].
-    #[error("defect slip {slip_percent} % is outside 0 ≤ slip ≤ 10 % of the impact spacing")]
+    #[error(
+        "defect slip {slip_percent} % is outside 0 ≤ slip ≤ {} % of the impact spacing",
+        100.0 * MAX_SLIP_FRACTION
+    )]
     SlipOutOfRange {
         /// The slip, per cent of the impact spacing.
         slip_percent: f64,
