@@ -63,9 +63,8 @@ pub const BATCHES: usize = 10;
 /// The tangent vectors' tolerance over the state's (see the module docs). Measured
 /// on the paper's set at 1200 rpm against the Floquet exponent (-172.89 1/s): a
 /// sweep point +0.49 % off at 1, +0.30 % at 10, +1.4 % at 100; a single run +0.39 %,
-/// +0.73 %, +1.4 %. At 1 the tangent takes 40 % more steps than the state, and a
-/// quick-profile claims evaluation 25 % more time than at 10; at 10 the steps are
-/// the state's.
+/// +0.73 %, +1.4 %. At 1 the tangent takes 40 % more steps than the state; at 10
+/// the steps are the state's.
 pub const TANGENT_TOL_FACTOR: f64 = 10.0;
 
 /// A system whose Jacobian is known: what the variational equations need.

@@ -49,9 +49,10 @@ use crate::solver::Stats;
 /// included (dense output evaluations only; no extra integration).
 pub const SUBSAMPLES: usize = 8;
 
-/// Longest stretch of rotor time between two progress reports, s: about 1700
-/// solver steps (1 ms) at the paper's contact mode, so a stale dashboard run stops
-/// within a millisecond or two even where samples are far apart (low speeds).
+/// Longest stretch of rotor time between two progress reports, s: half a
+/// rotor-second, about 5000 solver steps with the paper's set (a rotor-second takes
+/// about 9700 at 1200 rpm and 12 000 at 3000 rpm), so that a stale dashboard run
+/// stops soon even where samples are far apart (low speeds).
 pub const PROGRESS_INTERVAL_S: f64 = 0.5;
 
 /// What one steady-state observation found: the measurements a single run
