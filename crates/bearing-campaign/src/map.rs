@@ -245,18 +245,15 @@ impl Axis {
                 allowed: "a map axis needs at least one value".into(),
             });
         }
-        if let Some(w) = values
-            .windows(2)
-            .find(|w| w[0].partial_cmp(&w[1]) != Some(std::cmp::Ordering::Less))
-        {
+        if let Some(&v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(bad(format!("{axis}_values"), v, "must be a finite number"));
+        }
+        if let Some(w) = values.windows(2).find(|w| w[0] >= w[1]) {
             return Err(bad(
                 format!("{axis}_values"),
                 w[1],
                 format!("must be above the value before it ({})", fmt_num(w[0])),
             ));
-        }
-        if let Some(&v) = values.iter().find(|v| !v.is_finite()) {
-            return Err(bad(format!("{axis}_values"), v, "must be a finite number"));
         }
         Ok(Axis { parameter, values })
     }
@@ -783,6 +780,26 @@ mod tests {
             samples: 100,
             section: SectionPeriod::Vc,
         }
+    }
+
+    #[test]
+    fn an_axis_list_names_a_value_that_is_not_a_number_before_the_order() {
+        // Reference: the two rules, each broken alone and both at once.
+        let err = |v: Vec<f64>| {
+            Axis::list(SweepParameter::GAP, v, "y")
+                .unwrap_err()
+                .render(&Fields)
+        };
+        assert!(err(vec![10.0, 5.0]).contains("must be above the value before it (10)"));
+        for v in [
+            vec![10.0, f64::NAN],
+            vec![f64::NAN, 10.0],
+            vec![10.0, f64::INFINITY, 5.0],
+        ] {
+            let e = err(v.clone());
+            assert!(e.contains("must be a finite number"), "{v:?}: {e}");
+        }
+        assert!(Axis::list(SweepParameter::GAP, vec![5.0, 10.0], "y").is_ok());
     }
 
     #[test]
