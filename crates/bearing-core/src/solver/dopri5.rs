@@ -110,15 +110,29 @@ impl<const N: usize> Dopri5Params<N> {
         })
     }
 
-    /// With the largest step `h_max`, s (not checked: give a number > 0).
+    /// With the largest step `h_max`, s (infinite: no bound).
+    ///
+    /// # Panics
+    ///
+    /// If `h_max` is not a number > 0 (a negative bound would integrate backwards,
+    /// a NaN would drop the bound): a caller's mistake, not an input's.
     pub fn with_h_max(mut self, h_max: f64) -> Self {
+        assert!(h_max > 0.0, "h_max = {h_max}: must be a number > 0");
         self.h_max = h_max;
         self
     }
 
-    /// With the first step `h`, s, in place of Hairer's estimate (not checked;
-    /// still bounded by [`Self::h_max`]).
+    /// With the first step `h`, s, in place of Hairer's estimate (still bounded by
+    /// [`Self::h_max`]).
+    ///
+    /// # Panics
+    ///
+    /// If `h` is not a finite number > 0, as [`Self::with_h_max`].
     pub fn with_h_init(mut self, h: f64) -> Self {
+        assert!(
+            h > 0.0 && h.is_finite(),
+            "h_init = {h}: must be a finite number > 0"
+        );
         self.h_init = Some(h);
         self
     }

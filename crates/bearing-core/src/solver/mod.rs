@@ -308,6 +308,22 @@ mod lane_tests {
         Dopri5Params::new(tol, [tol * 1e-2, tol]).unwrap()
     }
 
+    #[test]
+    fn a_step_bound_or_first_step_that_is_not_a_number_above_0_is_a_panic() {
+        // Reference: the bounds themselves; the allowed edge cases pass.
+        let p = params(1e-6).with_h_max(f64::INFINITY).with_h_max(1e-3);
+        let p = p.with_h_init(1e-9);
+        assert_eq!((p.h_max, p.h_init), (1e-3, Some(1e-9)));
+        for bad in [0.0, -1e-3, f64::NAN] {
+            let h_max = std::panic::catch_unwind(|| params(1e-6).with_h_max(bad));
+            assert!(h_max.is_err(), "h_max = {bad} was taken");
+        }
+        for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+            let h_init = std::panic::catch_unwind(|| params(1e-6).with_h_init(bad));
+            assert!(h_init.is_err(), "h_init = {bad} was taken");
+        }
+    }
+
     fn bits<const N: usize>(y: &[f64; N]) -> [u64; N] {
         y.map(f64::to_bits)
     }
