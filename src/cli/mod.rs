@@ -273,6 +273,15 @@ pub struct ParamsArgs {
 #[error("{0}")]
 pub struct BadInput(pub String);
 
+/// A name of a `named_enum!` type (a profile, a refinement method) as given on the
+/// command line; an unknown one is bad input, its message listing the names.
+pub(crate) fn parse_named<T>(given: &str) -> std::result::Result<T, BadInput>
+where
+    T: std::str::FromStr<Err = bearing_core::naming::UnknownName>,
+{
+    given.parse().map_err(|e: T::Err| BadInput(e.to_string()))
+}
+
 impl HasExitKind for BadInput {
     fn exit_kind(&self) -> ExitKind {
         ExitKind::BadInput
@@ -417,10 +426,7 @@ pub fn run(cli: Cli) -> Result<()> {
 }
 
 fn figures_cmd(a: FiguresArgs) -> Result<()> {
-    let profile = a
-        .profile
-        .parse()
-        .map_err(|e: bearing_core::naming::UnknownName| BadInput(e.to_string()))?;
+    let profile = parse_named(&a.profile)?;
     let options = bearing_paper::figures::Options {
         profile,
         only: a.only,

@@ -139,14 +139,8 @@ pub fn calibrate_setup(
     use bearing_paper::calibrate::{self, methods::Method, space::Space, Search};
     use bearing_paper::claims::ClaimSet;
     let params = a.params.resolve()?;
-    let profile: bearing_paper::claims::Profile = a
-        .profile
-        .parse()
-        .map_err(|e: bearing_core::naming::UnknownName| BadInput(e.to_string()))?;
-    let method = a
-        .method
-        .parse::<Method>()
-        .map_err(|e| BadInput(e.to_string()))?;
+    let profile: bearing_paper::claims::Profile = super::parse_named(&a.profile)?;
+    let method: Method = super::parse_named(&a.method)?;
     let set = ClaimSet::embedded().select(&a.only)?;
     let space = Space::parse(&a.free, &a.readings, &params, &set)?;
     if a.budget == 0 {
@@ -337,10 +331,7 @@ pub fn calibrate_cmd(a: CalibrateArgs) -> Result<()> {
 pub fn claims_cmd(a: ClaimsArgs) -> Result<()> {
     use bearing_paper::claims::{self, report, ClaimSet, Readings};
     let params = a.params.resolve()?;
-    let profile: claims::Profile = a
-        .profile
-        .parse()
-        .map_err(|e: bearing_core::naming::UnknownName| BadInput(e.to_string()))?;
+    let profile: claims::Profile = super::parse_named(&a.profile)?;
     let mut readings = Readings::default();
     for r in &a.readings {
         readings.set(r)?;
