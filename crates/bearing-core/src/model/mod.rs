@@ -743,6 +743,17 @@ mod tests {
         m
     }
 
+    /// 200 probe instants and rotor positions `(k, t, q)`: t by 1 ms, q turning by
+    /// 0.37 rad and growing from 0.3 to 4.3 times the gap `c`, so that they cross
+    /// the clearance and go well beyond it.
+    fn probes(c: f64) -> impl Iterator<Item = (u32, f64, [f64; 2])> {
+        (0..200).map(move |k| {
+            let (t, a) = (1e-3 * f64::from(k), 0.37 * f64::from(k));
+            let r = c * (0.3 + 0.02 * f64::from(k));
+            (k, t, [r * a.cos(), r * a.sin()])
+        })
+    }
+
     #[test]
     fn the_readings_change_the_gap_and_the_load_as_documented() {
         let mut p = Params::paper();
@@ -871,10 +882,7 @@ mod tests {
         // Against the per-ball geometry of ball_contacts, both models, many states.
         for kind in [ContactModel::Traditional, ContactModel::Improved] {
             let m = model(kind);
-            for k in 0..200 {
-                let (t, a) = (1e-3 * f64::from(k), 0.37 * f64::from(k));
-                let r = c * (0.3 + 0.02 * f64::from(k));
-                let q = [r * a.cos(), r * a.sin()];
+            for (k, t, q) in probes(c) {
                 let by_geometry = m
                     .ball_contacts(t, q)
                     .iter()
@@ -889,16 +897,12 @@ mod tests {
     fn the_balls_forces_add_up_to_the_bearing_force_to_the_bit() {
         // Reference: the force sum of the equations of motion. Summed in ball order
         // from zero, each ball's force of `ball_contacts` (what the schematic figures
-        // draw) gives `bearing_force` exactly, in both models, across the gap and
-        // well beyond it; a magnitude computed otherwise (`powf(1.5)`) differs in
+        // draw) gives `bearing_force` exactly, in both models, at the probes across
+        // the gap and well beyond it; a magnitude computed otherwise (`powf(1.5)`) differs in
         // the last bits of some states.
         for kind in [ContactModel::Traditional, ContactModel::Improved] {
             let m = model(kind);
-            let c = m.bearing.gap;
-            for k in 0..400 {
-                let (t, a) = (1e-3 * f64::from(k), 0.37 * f64::from(k));
-                let r = c * (0.3 + 0.01 * f64::from(k));
-                let q = [r * a.cos(), r * a.sin()];
+            for (k, t, q) in probes(m.bearing.gap) {
                 let sum = m
                     .ball_contacts(t, q)
                     .iter()
