@@ -574,14 +574,11 @@ fn searches_and_design_shards_are_the_same_bits_at_any_lanes_and_threads() {
     // search run at `threads` and `lanes`.
     let at = |threads: usize, lanes: usize| -> String {
         let out = dir.join(format!("t{threads}-l{lanes}"));
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
         let effort = Effort { prune: true, lanes };
-        let f = pool
-            .install(|| calibrate::run(&out, &search, &set, vec![], effort, None, &|_, _| {}))
-            .unwrap();
+        let f = crate::util::on_threads(threads, || {
+            calibrate::run(&out, &search, &set, vec![], effort, None, &|_, _| {})
+        })
+        .unwrap();
         assert_eq!(f.fresh, 4);
         calibrate::evaluator::canonical_checkpoint(&f.entries)
     };

@@ -483,11 +483,7 @@ fn runs_and_verdicts_are_the_same_bits_at_any_lanes_and_threads() {
     let params = Params::paper();
     // Every number of every run (Debug prints each f64 exactly) and the report.
     let at = |threads: usize, lanes: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        crate::util::on_threads(threads, || {
             let outputs = claims::run_all(&set, &params, Profile::Quick, lanes).unwrap();
             let e = claims::judge_all(&set, &outputs, Profile::Quick, Readings::default());
             let json = claims::report::json(&e, &params);

@@ -148,12 +148,10 @@ fn results_do_not_depend_on_the_thread_count() {
     };
     let speeds = [2000.0, 3000.0, 4000.0, 5000.0, 6000.0];
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| defect_scan::line_vs_speed(&p, DefectKind::Inner, &speeds, &spec))
-            .unwrap()
+        crate::util::on_threads(threads, || {
+            defect_scan::line_vs_speed(&p, DefectKind::Inner, &speeds, &spec)
+        })
+        .unwrap()
     };
     let one = run(1);
     let bits = |v: &[defect_scan::LinePoint]| -> Vec<(u64, u64)> {

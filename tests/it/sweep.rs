@@ -30,11 +30,9 @@ fn sweep_output_is_byte_identical_for_any_threads_and_lanes() {
     let params = Params::paper();
     let spec = small_speed_sweep();
     let run = |threads, lanes| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| run_sweep(&params, &spec, lanes, &|_, _| {}).unwrap())
+        crate::util::on_threads(threads, || {
+            run_sweep(&params, &spec, lanes, &|_, _| {}).unwrap()
+        })
     };
     let one = run(1, 1);
     assert_eq!(one.points.len(), 18);

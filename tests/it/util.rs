@@ -35,6 +35,15 @@ pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// `f` run on a rayon pool of its own with `threads` threads.
+pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool")
+        .install(f)
+}
+
 /// A directory of one test, `bd-MODULE-PID-NAME` in the temporary directory: made
 /// empty when created (what an earlier run of this process left is removed, and so
 /// is the same test's directory of a run that has ended, found by its process id),
